@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(omnibench VERSION 0.1.0
+  DESCRIPTION "Simulator and test bench for three-omni-wheel mobile robots"
+  LANGUAGES CXX)
+
+set(OMNI_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(OMNI_BUILD_TESTS "Build the GoogleTest suites" ${OMNI_TOP_LEVEL})
+option(OMNI_BUILD_APPS "Build the command-line apps" ${OMNI_TOP_LEVEL})
+option(OMNI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${OMNI_TOP_LEVEL})
+option(OMNI_WARNINGS_AS_ERRORS "Treat compiler warnings on project code as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings for project code only; third-party headers come in as SYSTEM through imported targets.
+add_library(omni_warnings INTERFACE)
+add_library(omni::warnings ALIAS omni_warnings)
+target_compile_options(omni_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+  $<$<BOOL:${OMNI_WARNINGS_AS_ERRORS}>:-Werror>)
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+if(OMNI_BUILD_APPS OR OMNI_BUILD_TESTS)
+  find_package(CLI11 REQUIRED CONFIG)
+  find_package(nlohmann_json 3 REQUIRED CONFIG)
+endif()
+
+# core: SE(2) and omni kinematics (Eigen only).
+add_library(omni_core
+  src/core/checks.cpp
+  src/core/se2.cpp
+  src/core/kinematics.cpp
+  src/core/odometry.cpp)
+add_library(omni::core ALIAS omni_core)
+target_include_directories(omni_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(omni_core PUBLIC Eigen3::Eigen PRIVATE omni::warnings)
+target_compile_features(omni_core PUBLIC cxx_std_20)
+
+# firmware: header-only, portable (C++11, no heap, no exceptions, no standard library containers).
+add_library(omni_firmware INTERFACE)
+add_library(omni::firmware ALIAS omni_firmware)
+target_include_directories(omni_firmware INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+
+# bench: scenarios, metrics, reports (core and the RobotLink interface only).
+add_library(omni_bench
+  src/bench/kinematics_check.cpp)
+add_library(omni::bench ALIAS omni_bench)
+target_include_directories(omni_bench PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(omni_bench PUBLIC omni::core PRIVATE omni::warnings)
+
+if(OMNI_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(OMNI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

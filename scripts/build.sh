@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Configures and builds one CMake preset (default: release) after installing what is missing.
+# Usage: scripts/build.sh [release|debug|asan]
+# With CI=true in the environment, compiler warnings on project code are errors.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+preset="${1:-release}"
+cd "${root}"
+
+bash scripts/setup.sh
+
+export CMAKE_BUILD_PARALLEL_LEVEL="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
+extra=()
+if [[ "${CI:-}" == "true" ]]; then
+  extra+=(-DOMNI_WARNINGS_AS_ERRORS=ON)
+fi
+cmake --preset "${preset}" "${extra[@]}" >/dev/null
+cmake --build --preset "${preset}"

@@ -1,0 +1,48 @@
+find_package(GTest REQUIRED CONFIG)
+include(GoogleTest)
+
+# omni_add_gtest(NAME name SOURCES ... LIBS ... [LABELS ...]): one gtest executable, its tests
+# discovered at test time (so sanitizer and cross builds behave), labelled "unit" unless told.
+function(omni_add_gtest)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock
+                                            omni::warnings)
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+omni_add_gtest(NAME core_test
+  SOURCES core/se2_test.cpp core/kinematics_test.cpp core/odometry_test.cpp
+  LIBS omni::core)
+
+omni_add_gtest(NAME firmware_test
+  SOURCES firmware/velocity_pi_test.cpp firmware/speed_estimator_test.cpp
+          firmware/twist_map_test.cpp
+  LIBS omni::firmware omni::core)
+
+omni_add_gtest(NAME bench_test
+  SOURCES bench/kinematics_check_test.cpp
+  LIBS omni::bench)
+
+# The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
+# standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.
+add_executable(firmware_portable_check firmware/portable_cxx11_check.cpp)
+target_link_libraries(firmware_portable_check PRIVATE omni::firmware omni::warnings)
+set_target_properties(firmware_portable_check PROPERTIES
+  CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(firmware_portable_check PRIVATE -fno-exceptions -fno-rtti -nostdinc++)
+add_test(NAME firmware.portable_cxx11 COMMAND firmware_portable_check)
+set_tests_properties(firmware.portable_cxx11 PROPERTIES LABELS unit)
+
+if(OMNI_BUILD_APPS)
+  omni_add_gtest(NAME omni_bench_cli_test
+    SOURCES apps/omni_bench_cli_test.cpp
+    LIBS nlohmann_json::nlohmann_json
+    LABELS cli)
+  target_compile_definitions(omni_bench_cli_test PRIVATE
+    OMNI_BENCH_EXE="$<TARGET_FILE:omni-bench>")
+  add_dependencies(omni_bench_cli_test omni-bench)
+endif()

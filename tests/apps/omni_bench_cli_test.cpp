@@ -1,0 +1,102 @@
+// Runs the omni-bench executable as a user would and checks its output and exit codes.
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+CliRun run_cli(const std::string& args) {
+  const std::string dir = ::testing::TempDir();
+  const std::string out_path = dir + "omni_bench_cli_out.txt";
+  const std::string err_path = dir + "omni_bench_cli_err.txt";
+  const std::string command = std::string(OMNI_BENCH_EXE) + " " + args + " >" + out_path + " 2>" +
+                              err_path + " </dev/null";
+  const int status = std::system(command.c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out_path);
+  r.err = slurp(err_path);
+  return r;
+}
+
+TEST(OmniBenchCliTest, CheckKinematicsPrintsThePapersNumbers) {
+  const CliRun r = run_cli("check-kinematics");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("phi1 =    0.00   phi2 =   -8.49   phi3 =    8.49 rad/s"));
+  EXPECT_THAT(r.out, HasSubstr("vx =  0.5000 m/s   vy =  0.0000 m/s   omega =  0.0000 rad/s"));
+}
+
+TEST(OmniBenchCliTest, CheckKinematicsJsonHasTheDocumentedFields) {
+  const CliRun r = run_cli("check-kinematics --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("wheel_speeds_rad_s").size(), 3u);
+  EXPECT_NEAR(j["wheel_speeds_rad_s"][0].get<double>(), 0.0, 1e-12);
+  // phi2 = -sin(120 deg) 0.5 / 0.051 = -0.4330127 / 0.051 = -8.490445 rad/s.
+  EXPECT_NEAR(j["wheel_speeds_rad_s"][1].get<double>(), -8.490445, 1e-6);
+  EXPECT_NEAR(j["wheel_speeds_rad_s"][2].get<double>(), 8.490445, 1e-6);
+  ASSERT_EQ(j.at("twist_recovered").size(), 3u);
+  EXPECT_NEAR(j["twist_recovered"][0].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(j["twist_recovered"][1].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(j["twist_recovered"][2].get<double>(), 0.0, 1e-12);
+}
+
+TEST(OmniBenchCliTest, CheckKinematicsTakesTwistAndHeading) {
+  // World twist (0.5, 0, 0) at heading 90 deg is body (0, -0.5, 0): phi1 = -0.5 / 0.051 = -9.80.
+  const CliRun r = run_cli("check-kinematics --vx 0.5 --theta 90 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["wheel_speeds_rad_s"][0].get<double>(), -0.5 / 0.051, 1e-9);
+  EXPECT_NEAR(j["twist_recovered"][0].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(j["paper_printed"]["wheel_speeds_rad_s"][0].get<double>(), 0.0, 1e-12);
+}
+
+TEST(OmniBenchCliTest, HelpExplainsEveryOption) {
+  const CliRun r = run_cli("check-kinematics --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* option : {"--vx", "--vy", "--omega", "--theta", "--json"}) {
+    EXPECT_THAT(r.out, HasSubstr(option));
+  }
+}
+
+TEST(OmniBenchCliTest, BadValuesExitTwoNamingTheOption) {
+  for (const char* bad : {"--vx abc", "--vy nan", "--omega inf", "--theta 1e9", "--vx"}) {
+    SCOPED_TRACE(bad);
+    const CliRun r = run_cli(std::string("check-kinematics ") + bad);
+    EXPECT_EQ(r.exit_code, 2);
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_THAT(r.err, HasSubstr(option));
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(OmniBenchCliTest, UnknownSubcommandOrOptionExitsTwo) {
+  EXPECT_EQ(run_cli("fly").exit_code, 2);
+  EXPECT_EQ(run_cli("check-kinematics --warp 9").exit_code, 2);
+  EXPECT_EQ(run_cli("").exit_code, 2);
+}
+
+}  // namespace

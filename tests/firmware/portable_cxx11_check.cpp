@@ -1,0 +1,43 @@
+// Compiled as C++11 with -fno-exceptions -fno-rtti -nostdinc++ (tests/CMakeLists.txt): the firmware
+// headers must build as the Arduino sketch builds them. The run then checks a few results in float,
+// the Arduino's type, and returns non-zero on a mismatch.
+
+#include <math.h>
+#include <stdint.h>
+
+#include "omni/firmware/portable.hpp"
+#include "omni/firmware/speed_estimator.hpp"
+#include "omni/firmware/twist_map.hpp"
+#include "omni/firmware/velocity_pi.hpp"
+
+namespace fw = omni::firmware;
+
+static int failures = 0;
+
+static void expect_near(float actual, float expected, float tol) {
+  if (fabsf(actual - expected) > tol) {
+    ++failures;
+  }
+}
+
+int main() {
+  fw::VelocityPi<float>::Config config;
+  if (fw::VelocityPi<float>::check(config) != fw::PiConfigError::kNone) {
+    return 1;
+  }
+  fw::VelocityPi<float> pi(config);
+  expect_near(pi.step(15.0f, 0.0f), 6.0f, 1e-5f);  // 0.1 * 15 + 0.3 * 15
+  expect_near(pi.step(15.0f, 2.0f), 9.7f, 1e-5f);  // 6 - 0.2 + 3.9
+
+  fw::SpeedEstimator<float, int16_t> estimator(550.0f, 0.015f, static_cast<int16_t>(32767));
+  expect_near(estimator.update(static_cast<int16_t>(-32768)), 0.761598f, 1e-5f);
+
+  fw::TwistMap<float> map = {{{0.0f, 1.0f / 0.051f, 0.13f / 0.051f},
+                              {-0.8660254f / 0.051f, -0.5f / 0.051f, 0.13f / 0.051f},
+                              {0.8660254f / 0.051f, -0.5f / 0.051f, 0.13f / 0.051f}}};
+  float wheels[3];
+  map.apply(0.5f, 0.0f, 0.0f, wheels);
+  expect_near(wheels[1], -8.490445f, 1e-4f);  // the paper's section 4.2: -0.4330127 / 0.051
+  expect_near(wheels[2], 8.490445f, 1e-4f);
+  return failures == 0 ? 0 : 2;
+}
