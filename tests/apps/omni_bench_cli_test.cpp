@@ -29,9 +29,11 @@ std::string slurp(const std::string& path) {
 }
 
 CliRun run_cli(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out_path = dir + "omni_bench_cli_out.txt";
-  const std::string err_path = dir + "omni_bench_cli_err.txt";
+  // One pair of files per test: ctest runs the tests of this file in parallel.
+  const std::string stem = ::testing::TempDir() + "omni_bench_cli_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string out_path = stem + ".out";
+  const std::string err_path = stem + ".err";
   const std::string command = std::string(OMNI_BENCH_EXE) + " " + args + " >" + out_path + " 2>" +
                               err_path + " </dev/null";
   const int status = std::system(command.c_str());
