@@ -34,6 +34,7 @@ endif()
 # core: SE(2) and omni kinematics (Eigen only).
 add_library(omni_core
   src/core/checks.cpp
+  src/core/random.cpp
   src/core/se2.cpp
   src/core/kinematics.cpp
   src/core/odometry.cpp)
@@ -49,6 +50,21 @@ add_library(omni::firmware ALIAS omni_firmware)
 target_include_directories(omni_firmware INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 
+# plant: the simulated robot (the only part that links Box2D).
+find_package(box2d 2.4 REQUIRED CONFIG)
+add_library(omni_plant
+  src/plant/dc_motor.cpp
+  src/plant/firmware_bridge.cpp
+  src/plant/hall_encoder.cpp
+  src/plant/omni_plant.cpp
+  src/plant/robot_config.cpp
+  src/plant/sim_robot.cpp)
+add_library(omni::plant ALIAS omni_plant)
+target_include_directories(omni_plant PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(omni_plant PUBLIC omni::core omni::firmware PRIVATE box2d::box2d
+                                        omni::warnings)
+
 # bench: scenarios, metrics, reports (core and the RobotLink interface only).
 add_library(omni_bench
   src/bench/kinematics_check.cpp)
@@ -59,6 +75,10 @@ target_link_libraries(omni_bench PUBLIC omni::core PRIVATE omni::warnings)
 
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+if(OMNI_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
 endif()
 
 if(OMNI_BUILD_TESTS)

@@ -21,7 +21,13 @@ std::string format_value(double value) {
 void refuse(std::string_view field, double value, std::string_view allowed) {
   std::string message(field);
   message.append(" = ").append(format_value(value)).append(": ").append(allowed);
-  throw std::invalid_argument(message);
+  throw ConfigError(std::string(field), message);
+}
+
+void refuse(std::string_view field, std::string_view reason) {
+  std::string message(field);
+  message.append(": ").append(reason);
+  throw ConfigError(std::string(field), message);
 }
 
 void check_in_range(std::string_view field, double value, double lo, double hi,

@@ -2,16 +2,33 @@
 // One way to refuse a bad configuration value: std::invalid_argument with a message that names the
 // field, shows the value as it would be written in a file, and says what is allowed.
 
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <string_view>
 
 namespace omni {
 
+/// A configuration value out of range. field() is the dotted path of the value ("motor.resistance_ohm",
+/// "geometry.wheel_radii_m[1]"), so that a file loader can add where in the file it stands.
+class ConfigError : public std::invalid_argument {
+ public:
+  ConfigError(std::string field, const std::string& message)
+      : std::invalid_argument(message), field_(std::move(field)) {}
+  [[nodiscard]] const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
 /// The shortest text that reads back as the same double ("0.051", "nan", "inf", "-1e+30").
 [[nodiscard]] std::string format_value(double value);
 
-/// Throws std::invalid_argument("<field> = <value>: <allowed>").
+/// Throws ConfigError("<field> = <value>: <allowed>").
 [[noreturn]] void refuse(std::string_view field, double value, std::string_view allowed);
+
+/// Throws ConfigError("<field>: <reason>") for a rule that is not about one number.
+[[noreturn]] void refuse(std::string_view field, std::string_view reason);
 
 /// Refuses value unless it is finite and lo <= value <= hi (lo < value when lo_open), with the
 /// message "<field> = <value>: must be in [lo, hi] <unit>" (or "(lo, hi]").

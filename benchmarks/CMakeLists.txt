@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED CONFIG)
+find_package(box2d 2.4 REQUIRED CONFIG)
+
+add_executable(sim_step_benchmark sim_step_benchmark.cpp)
+target_link_libraries(sim_step_benchmark PRIVATE omni::plant box2d::box2d benchmark::benchmark
+                                                 omni::warnings)

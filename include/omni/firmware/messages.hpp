@@ -1,0 +1,59 @@
+#pragma once
+// What the bench sends the robot and what the robot reports every tick, as the firmware sees them.
+// Plain structs of fixed size, the same on the Arduino and on the host.
+
+#include "omni/firmware/portable.hpp"
+
+namespace omni {
+namespace firmware {
+
+/// Number of wheels the firmware drives.
+static const int kWheels = 3;
+
+/// What the firmware does with a command's three values.
+enum class Mode : uint8_t {
+  kStop = 0,         ///< PWM 0, controllers reset; values ignored
+  kWheelSpeeds = 1,  ///< values are wheel speed setpoints, rad/s, run through the PI
+  kBodyTwist = 2,    ///< values are (vx m/s, vy m/s, omega rad/s) in the body frame, through the
+                     ///< inverse-kinematics matrix to wheel setpoints, then the PI
+  kRawPwm = 3,       ///< values are PWM counts per wheel, open loop (the top-speed tests)
+};
+
+/// True for the four modes above (a byte from the wire may hold anything).
+inline bool is_valid_mode(uint8_t mode) { return mode <= static_cast<uint8_t>(Mode::kRawPwm); }
+
+/// One command. It takes effect at the next firmware tick and holds until the next command or
+/// until the watchdog trips.
+template <typename Scalar>
+struct Command {
+  Mode mode = Mode::kStop;
+  Scalar values[kWheels] = {Scalar(0), Scalar(0), Scalar(0)};
+  uint32_t sequence = 0;  ///< chosen by the sender, echoed in telemetry
+};
+
+/// How the firmware took a command.
+enum class CommandStatus : uint8_t {
+  kAccepted = 0,
+  kClamped = 1,   ///< beyond a limit: scaled or clamped into range, then applied (counted)
+  kRejected = 2,  ///< a non-finite value or an unknown mode: ignored, the last command holds (counted)
+};
+
+/// What the firmware reports after every tick.
+template <typename Scalar>
+struct Telemetry {
+  uint32_t time_us = 0;         ///< firmware clock at the tick (wraps after 71.6 min)
+  uint32_t sequence = 0;        ///< tick number, +1 every tick
+  int32_t counts[kWheels] = {0, 0, 0};  ///< encoder counters, free-running
+  Scalar measured_rad_s[kWheels] = {Scalar(0), Scalar(0), Scalar(0)};  ///< from count deltas
+  Scalar setpoint_rad_s[kWheels] = {Scalar(0), Scalar(0), Scalar(0)};  ///< 0 in kStop and kRawPwm
+  int16_t pwm[kWheels] = {0, 0, 0};     ///< written this tick, held for the period
+  Scalar battery_v = Scalar(0);         ///< supply voltage as the firmware measured it
+  Mode mode = Mode::kStop;              ///< mode of the command in force
+  bool watchdog_tripped = false;        ///< no command for command_timeout_s: PWM forced to 0
+  uint32_t command_sequence = 0;        ///< sequence of the command in force
+  uint16_t commands_clamped = 0;        ///< running count
+  uint16_t commands_rejected = 0;       ///< running count
+};
+
+}  // namespace firmware
+}  // namespace omni

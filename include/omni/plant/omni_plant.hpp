@@ -1,0 +1,128 @@
+#pragma once
+// The physical robot on the floor: a Box2D chassis, three DC gear motors, omni-wheel traction and
+// Hall encoders, advanced one physics step at a time from the PWM the firmware last wrote.
+//
+// One physics step of length h:
+//  1. each motor: V = duty V_batt, I = (V - K omega)/R (current-limited), tau = eta K I; the wheel
+//     spin omega_i is advanced implicitly in its end-of-step value (back-EMF and viscous terms; every
+//     impulse below acts on the inertia J + h (eta K^2/R + b));
+//  2. impulses, accumulated and clamped, swept until none changes: gearbox Coulomb friction and, on
+//     the ground, rolling resistance on each wheel spin, capped at (c + c_rr N r) h (they can stop a
+//     wheel, never reverse it); the rollers across each wheel, capped at c_roll N h; no slip along
+//     each drive direction, coupling wheel spin and chassis, solved for all three wheels at once and
+//     capped at mu N h (the wheel slips beyond);
+//  3. the chassis velocity goes to Box2D, world.Step(h) moves it and resolves contacts with walls;
+//  4. wheel angles advance by omega_i h and the encoders count.
+// All impulses are velocity-level, so the result barely depends on h (tested for 0.5 to 2 ms).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "omni/core/se2.hpp"
+#include "omni/plant/dc_motor.hpp"
+#include "omni/plant/hall_encoder.hpp"
+#include "omni/plant/robot_config.hpp"
+
+class b2World;
+class b2Body;
+
+namespace omni::plant {
+
+/// State and last-step values of one wheel.
+struct WheelState {
+  double omega_rad_s = 0.0;       ///< spin rate
+  double angle_rad = 0.0;         ///< total angle turned since the start
+  double voltage_v = 0.0;         ///< motor terminal voltage over the last step
+  double current_a = 0.0;         ///< armature current over the last step
+  double slip_m_s = 0.0;          ///< r omega - ground speed along the drive direction, after the step
+  double traction_force_n = 0.0;  ///< floor on chassis along the drive direction, last step
+};
+
+class OmniPlant {
+ public:
+  /// @param config a validated robot configuration; @param instance its resolved instance.
+  OmniPlant(const RobotConfig& config, const RobotInstance& instance);
+  ~OmniPlant();
+  OmniPlant(const OmniPlant&) = delete;
+  OmniPlant& operator=(const OmniPlant&) = delete;
+
+  /// The PWM counts that hold from now on, per wheel (duty = pwm / pwm_full_scale, clamped to +-1).
+  void set_pwm(const std::array<std::int16_t, kNumWheels>& pwm) noexcept;
+  /// The battery voltage from now on, V.
+  void set_battery_voltage(double battery_v) noexcept { battery_v_ = battery_v; }
+  /// Scales wheel i's rolling resistance from now on (a patch of floor, a worn wheel).
+  void set_rolling_resistance_scale(int wheel, double scale) noexcept;
+
+  /// Advances one physics step.
+  void step() noexcept;
+
+  /// Pose X_WB of the body frame (the wheel centre, not the centre of mass).
+  [[nodiscard]] Pose2 pose() const noexcept;
+  /// Twist of the body frame origin, in the body frame.
+  [[nodiscard]] Twist2 twist_B() const noexcept;
+  [[nodiscard]] const WheelState& wheel(int i) const noexcept {
+    return wheels_[static_cast<std::size_t>(i)];
+  }
+  /// Encoder counter of wheel i.
+  [[nodiscard]] std::int64_t counts(int i) const noexcept {
+    return encoders_[static_cast<std::size_t>(i)].counts();
+  }
+  [[nodiscard]] double battery_v() const noexcept { return battery_v_; }
+  /// Electrical energy drawn by the three motors since the start, J (sum of V I h; regeneration
+  /// counts negative).
+  [[nodiscard]] double energy_j() const noexcept { return energy_j_; }
+  /// The Box2D world, for callers that add bodies of their own.
+  [[nodiscard]] b2World& world() noexcept { return *world_; }
+  /// Steps whose contacts needed the iterative solver (a wheel skidding at its traction limit).
+  [[nodiscard]] std::int64_t iterative_solves() const noexcept { return iterative_solves_; }
+
+ private:
+  void solve_contacts(double v[3]) noexcept;
+  void solve_contacts_iterative(double v[3]) noexcept;
+  void update_drive_mass() noexcept;
+
+  struct WheelParams {
+    DcMotorParams motor;
+    double radius_m = 0.0;
+    double inertia = 0.0;           // J
+    double implicit_inertia = 0.0;  // J + h (eta K^2 / R + b): the inertia an impulse meets
+    double step_inertia = 0.0;      // implicit_inertia, or J + h b while current-limited
+    bool current_limited = false;
+    double normal_n = 0.0;
+    double drive[3] = {0, 0, 0};    // chassis Jacobian of the drive direction (dx, dy, q x d)
+    double lateral[3] = {0, 0, 0};  // chassis Jacobian across the wheel (nx, ny, q x n)
+    double lateral_mass_inv = 0.0;  // L M^-1 L^T
+  };
+
+  double h_;
+  double battery_v_;
+  double drop_v_;
+  double pwm_full_scale_;
+  double coulomb_nm_;
+  double viscous_nm_s_;
+  double mu_;
+  double rolling_resistance_;
+  double roller_resistance_;
+  bool lifted_;
+  double mass_inv_;
+  double inertia_inv_;
+  std::array<double, 2> com_B_;
+  std::array<WheelParams, kNumWheels> params_;
+  std::array<double, kNumWheels> rolling_scale_{1.0, 1.0, 1.0};
+  double drive_mass_inv_[3][3] = {};  // A^-1 of the coupled no-slip problem
+  double drive_mass_diag_[3] = {};    // A_ii, for the capped iterations
+  double drive_mass_[3][3] = {};      // A
+  double drive_mass_inv_by_mask_[8][3][3] = {};  // A^-1 with the held wheels of each mask
+  unsigned stick_mask_ = 0;           // wheels held by their friction in the last step
+  std::int64_t iterative_solves_ = 0;
+  std::array<double, kNumWheels> duty_{0.0, 0.0, 0.0};
+  std::array<WheelState, kNumWheels> wheels_;
+  std::vector<HallEncoder> encoders_;
+  double energy_j_ = 0.0;
+  std::unique_ptr<b2World> world_;
+  b2Body* chassis_ = nullptr;
+};
+
+}  // namespace omni::plant

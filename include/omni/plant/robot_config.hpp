@@ -1,0 +1,152 @@
+#pragma once
+// Configuration of one simulated robot: geometry, chassis, motors, traction, encoders, firmware,
+// manufacturing tolerances, simulation settings and the arena. Plain aggregates with defaulted
+// members: the defaults are the calibrated paper robot with perfect wheels (robots/paper.yaml is the
+// same robot as built, with its per-wheel deviations). Every field, its unit and its range:
+// docs/robot-config.md. No Box2D here: file loaders and apps include this header alone.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omni/core/kinematics.hpp"
+#include "omni/core/se2.hpp"
+
+namespace omni::plant {
+
+/// Three values, one per wheel, in wheel order.
+using PerWheel = std::array<double, kNumWheels>;
+
+/// The rigid chassis (one Box2D body).
+struct ChassisConfig {
+  double mass_kg = 3.0;                      ///< whole robot; (0, 100] kg
+  double yaw_inertia_kg_m2 = 0.028;          ///< about the centre of mass; (0, 100] kg m^2
+  std::array<double, 2> com_offset_m{0, 0};  ///< centre of mass in the body frame; inside the wheels
+  double collision_radius_m = 0.16;          ///< circle used for contacts with walls; (0, 2] m
+};
+
+/// One DC gear motor with its driver, referred to the wheel shaft (after the gearbox).
+struct MotorConfig {
+  double torque_constant_nm_per_a = 0.54;  ///< K = back-EMF constant, V s/rad; (0, 100]
+  double resistance_ohm = 8.0;             ///< armature resistance; (0, 1000] ohm
+  double gear_ratio = 50.0;                ///< motor turns per wheel turn; [1, 1000]
+  double efficiency = 0.7;                 ///< gearbox efficiency on the motor torque; (0, 1]
+  double coulomb_friction_nm = 0.02;       ///< gearbox dry friction at the wheel; [0, 10] N m
+  double viscous_friction_nm_s = 0.0013;   ///< gearbox viscous friction; [0, 10] N m s/rad
+  double wheel_inertia_kg_m2 = 2.66e-3;    ///< rotor (reflected) + gearbox + wheel; (0, 1] kg m^2
+  double current_limit_a = 2.0;            ///< driver current limit; (0, 100] A
+  double driver_drop_v = 0.0;              ///< H-bridge voltage drop; [0, 10] V
+  double pwm_full_scale = 255.0;           ///< PWM count that means 100 % duty; [1, 65535]
+};
+
+/// Contact between each omni wheel and the floor.
+struct TractionConfig {
+  double mu = 0.5;                   ///< friction coefficient along the drive direction; (0, 2]
+  double rolling_resistance = 0.06;  ///< drive-direction rolling resistance / N; [0, 1]
+  double roller_resistance = 0.005;  ///< resistance of the free rollers across the wheel / N; [0, 1]
+};
+
+/// A Hall-effect encoder on each motor shaft.
+struct EncoderConfig {
+  int pulses_per_motor_rev = 11;         ///< edges counted per motor turn, one channel; [1, 10000]
+  bool quadrature = false;               ///< count all four edges of two channels (x4)
+  double missed_edge_probability = 0.0;  ///< chance an edge is not counted; [0, 1]
+  double spurious_edge_probability = 0.0;  ///< chance an edge is counted twice; [0, 1]
+};
+
+/// The firmware's settings (the PI, its period, the watchdog).
+struct FirmwareSettings {
+  double period_s = 0.015;                ///< sample period T; a whole multiple of physics_dt_s
+  double kp = 0.1;                        ///< PWM counts per rad/s; [0, 1000]
+  double ki = 0.3;                        ///< PWM counts per rad/s per sample; [0, 1000]
+  bool cut_at_zero_setpoint = true;       ///< a zero setpoint cuts the PWM and resets the PI
+  int pwm_limit = 255;                    ///< |PWM| <= pwm_limit; [1, 32767] counts
+  double command_timeout_s = 0.5;         ///< watchdog; [0, 60] s, 0 disables it
+  double max_wheel_speed_rad_s = 30.0;    ///< setpoints beyond this are scaled back; (0, 1000]
+};
+
+/// How the robot as built differs from its drawing, wheel by wheel, and how much a seeded instance
+/// varies (relative standard deviations, drawn once per robot from the kRobotInstance stream).
+struct ToleranceConfig {
+  PerWheel wheel_radius_scale{1, 1, 1};    ///< actual r_i / nominal r; each [0.8, 1.2]
+  PerWheel motor_constant_scale{1, 1, 1};  ///< actual K_i / K; each [0.5, 1.5]
+  PerWheel resistance_scale{1, 1, 1};      ///< actual R_i / R; each [0.5, 1.5]
+  PerWheel mount_offset_rad{0, 0, 0};      ///< drive direction error; each [-0.1745, 0.1745] rad
+  double wheel_radius_sd = 0.0;            ///< relative; [0, 0.05]
+  double motor_constant_sd = 0.0;          ///< relative; [0, 0.2]
+  double resistance_sd = 0.0;              ///< relative; [0, 0.2]
+  double mount_offset_sd_rad = 0.0;        ///< [0, 0.05] rad
+};
+
+/// Simulation settings.
+struct SimSettings {
+  double physics_dt_s = 0.001;  ///< physics step; [0.0001, 0.01] s, a whole number of microseconds
+  double battery_v = 12.0;      ///< supply voltage; (0, 50] V
+  bool lifted = false;          ///< on a stand: wheels in the air, chassis held still
+  std::uint64_t seed = 1;       ///< master seed of every random stream
+  Pose2 start_pose;             ///< X_WB at t = 0
+};
+
+/// A static box in the arena (a wall), world frame.
+struct StaticBox {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double half_width_m = 0.5;   ///< (0, 100] m
+  double half_height_m = 0.05; ///< (0, 100] m
+  double angle_rad = 0.0;
+};
+
+/// A static round obstacle, world frame.
+struct StaticCircle {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.1;  ///< (0, 100] m
+};
+
+/// The arena: static walls and obstacles (none by default: an open floor).
+struct ArenaConfig {
+  std::vector<StaticBox> boxes;
+  std::vector<StaticCircle> circles;
+};
+
+/// Everything about one simulated robot.
+struct RobotConfig {
+  std::string name = "paper";
+  OmniGeometry geometry;  ///< nominal: what the firmware and the odometry believe
+  ChassisConfig chassis;
+  MotorConfig motor;
+  TractionConfig traction;
+  EncoderConfig encoder;
+  FirmwareSettings firmware;
+  ToleranceConfig tolerances;
+  SimSettings sim;
+  ArenaConfig arena;
+
+  /// Encoder counts per wheel revolution: pulses x gear ratio (x4 with quadrature).
+  [[nodiscard]] double counts_per_rev() const noexcept {
+    return encoder.pulses_per_motor_rev * motor.gear_ratio * (encoder.quadrature ? 4.0 : 1.0);
+  }
+  /// Physics steps per firmware period (valid after validate()).
+  [[nodiscard]] int steps_per_tick() const noexcept;
+};
+
+/// Standard gravity, m/s^2.
+inline constexpr double kGravity = 9.80665;
+
+/// Checks every rule. @throws omni::ConfigError naming the field (dotted path) and allowed range.
+void validate(const RobotConfig& config);
+
+/// The robot as built: per-wheel values after tolerances and the seeded instance variation.
+struct RobotInstance {
+  OmniGeometry geometry;        ///< actual radii and mounting offsets
+  PerWheel torque_constant{};   ///< N m/A (= V s/rad)
+  PerWheel resistance_ohm{};
+  PerWheel normal_load_n{};     ///< from the mass and the centre of mass
+};
+
+/// Resolves the instance of a validated config (deterministic in config.sim.seed).
+/// @throws omni::ConfigError if the centre of mass leaves a wheel unloaded.
+[[nodiscard]] RobotInstance resolve_instance(const RobotConfig& config);
+
+}  // namespace omni::plant

@@ -1,0 +1,95 @@
+#pragma once
+// The simulated robot: the plant and the firmware core joined through a simulated HAL, exactly as
+// the Arduino sketch joins the same firmware core to its pins. Simulated time is an integer count of
+// physics steps; the firmware ticks every steps_per_tick() steps.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "omni/core/kinematics.hpp"
+#include "omni/core/se2.hpp"
+#include "omni/firmware/firmware_core.hpp"
+#include "omni/plant/omni_plant.hpp"
+#include "omni/plant/robot_config.hpp"
+
+namespace omni::plant {
+
+/// What only a simulator knows, sampled at the same instant as the telemetry beside it.
+struct GroundTruth {
+  std::uint64_t time_us = 0;
+  Pose2 X_WB;                              ///< pose of the body frame
+  Twist2 twist_B;                          ///< its velocity, body frame
+  std::array<double, kNumWheels> wheel_speed_rad_s{};
+  std::array<double, kNumWheels> slip_m_s{};
+  std::array<double, kNumWheels> current_a{};
+  std::array<double, kNumWheels> voltage_v{};
+  double energy_j = 0.0;                   ///< electrical energy drawn since the start
+};
+
+class SimRobot {
+ public:
+  using Command = firmware::Command<double>;
+  using Telemetry = firmware::Telemetry<double>;
+
+  /// Validates the configuration, resolves the robot instance from its seed, builds the plant and
+  /// runs the firmware's first tick at t = 0.
+  /// @throws omni::ConfigError naming the field and its allowed range.
+  explicit SimRobot(const RobotConfig& config);
+  ~SimRobot();
+  SimRobot(const SimRobot&) = delete;
+  SimRobot& operator=(const SimRobot&) = delete;
+
+  /// Hands a command to the firmware; it takes effect at the next tick.
+  firmware::CommandStatus send(const Command& command) noexcept;
+
+  /// Advances one physics step; when the step ends on a tick, the firmware runs (reads the counters,
+  /// writes the PWM for the next period, updates telemetry()).
+  void step() noexcept;
+  /// Advances to the next firmware tick and runs it: steps_per_tick() physics steps.
+  void advance_tick() noexcept;
+
+  [[nodiscard]] std::int64_t steps() const noexcept { return steps_; }
+  [[nodiscard]] std::uint64_t time_us() const noexcept;
+  [[nodiscard]] double time_s() const noexcept { return static_cast<double>(time_us()) * 1e-6; }
+  /// Firmware ticks run so far (the first, at t = 0, counts).
+  [[nodiscard]] std::uint64_t ticks() const noexcept { return ticks_; }
+  [[nodiscard]] int steps_per_tick() const noexcept { return steps_per_tick_; }
+
+  /// Telemetry of the last tick.
+  [[nodiscard]] const Telemetry& telemetry() const noexcept;
+  /// Ground truth now (after the last step).
+  [[nodiscard]] GroundTruth ground_truth() const noexcept;
+
+  [[nodiscard]] const RobotConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const RobotInstance& instance() const noexcept { return instance_; }
+  /// The nominal kinematics the firmware and an odometry use.
+  [[nodiscard]] const OmniKinematics& nominal_kinematics() const noexcept { return nominal_; }
+  [[nodiscard]] OmniPlant& plant() noexcept { return *plant_; }
+  [[nodiscard]] const OmniPlant& plant() const noexcept { return *plant_; }
+
+ private:
+  // The HAL the firmware core runs on: counters from the encoders, PWM into the plant, the
+  // simulated clock.
+  struct Hal {
+    SimRobot* robot;
+    void read_counts(int32_t counts[3]) noexcept;
+    void write_pwm(const int16_t pwm[3]) noexcept;
+    uint32_t micros() noexcept;
+    double battery_v() noexcept;
+  };
+  using Firmware = firmware::FirmwareCore<double, Hal>;
+
+  RobotConfig config_;
+  RobotInstance instance_;
+  OmniKinematics nominal_;
+  std::unique_ptr<OmniPlant> plant_;
+  Hal hal_{this};
+  std::unique_ptr<Firmware> firmware_;
+  std::int64_t steps_ = 0;
+  std::uint64_t ticks_ = 0;
+  std::uint64_t dt_us_ = 0;
+  int steps_per_tick_ = 1;
+};
+
+}  // namespace omni::plant

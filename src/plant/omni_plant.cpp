@@ -1,0 +1,447 @@
+#include "omni/plant/omni_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/LU>
+#include <box2d/box2d.h>
+
+#include "omni/core/random.hpp"
+
+namespace omni::plant {
+namespace {
+
+constexpr int kCappedIterations = 8;      // projected Gauss-Seidel passes when a wheel slips
+constexpr int kMaxContactSweeps = 24;     // friction / rollers / drive sweeps, at most
+constexpr double kContactTolerance = 1e-9;  // m/s: a sweep that changes no velocity more ends it
+constexpr int kMaxActiveSetRounds = 6;    // stick/turn guesses before falling back to the sweeps
+constexpr int kBox2dVelocityIterations = 8;
+constexpr int kBox2dPositionIterations = 3;
+
+double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
+
+}  // namespace
+
+OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance)
+    : h_(config.sim.physics_dt_s),
+      battery_v_(config.sim.battery_v),
+      drop_v_(config.motor.driver_drop_v),
+      pwm_full_scale_(config.motor.pwm_full_scale),
+      coulomb_nm_(config.motor.coulomb_friction_nm),
+      viscous_nm_s_(config.motor.viscous_friction_nm_s),
+      mu_(config.traction.mu),
+      rolling_resistance_(config.traction.rolling_resistance),
+      roller_resistance_(config.traction.roller_resistance),
+      lifted_(config.sim.lifted),
+      mass_inv_(1.0 / config.chassis.mass_kg),
+      inertia_inv_(1.0 / config.chassis.yaw_inertia_kg_m2),
+      com_B_(config.chassis.com_offset_m) {
+  const OmniGeometry& g = instance.geometry;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    WheelParams& w = params_[k];
+    w.motor.torque_constant = instance.torque_constant[k];
+    w.motor.resistance_ohm = instance.resistance_ohm[k];
+    w.motor.efficiency = config.motor.efficiency;
+    w.motor.current_limit_a = config.motor.current_limit_a;
+    w.radius_m = g.radius_of(i);
+    w.inertia = config.motor.wheel_inertia_kg_m2;
+    w.normal_n = instance.normal_load_n[k];
+    const double alpha = g.wheel_angles_rad[k];
+    const double drive_angle = alpha + g.mount_offsets_rad[k];
+    const double qx = g.base_radius_m * std::cos(alpha) - com_B_[0];
+    const double qy = g.base_radius_m * std::sin(alpha) - com_B_[1];
+    const double dx = -std::sin(drive_angle);
+    const double dy = std::cos(drive_angle);
+    const double nx = std::cos(drive_angle);
+    const double ny = std::sin(drive_angle);
+    w.drive[0] = dx;
+    w.drive[1] = dy;
+    w.drive[2] = qx * dy - qy * dx;
+    w.lateral[0] = nx;
+    w.lateral[1] = ny;
+    w.lateral[2] = qx * ny - qy * nx;
+    w.lateral_mass_inv = (nx * nx + ny * ny) * mass_inv_ + w.lateral[2] * w.lateral[2] * inertia_inv_;
+  }
+  for (WheelParams& w : params_) {
+    const double k = w.motor.torque_constant;
+    w.implicit_inertia =
+        w.inertia + h_ * (w.motor.efficiency * k * k / w.motor.resistance_ohm + viscous_nm_s_);
+    w.step_inertia = w.implicit_inertia;
+  }
+  update_drive_mass();
+
+  encoders_.reserve(kNumWheels);
+  for (int i = 0; i < kNumWheels; ++i) {
+    std::mt19937_64 rng = make_rng(config.sim.seed, RandomStream::kEncoder, static_cast<std::uint64_t>(i));
+    const double phase = uniform01(rng);
+    encoders_.emplace_back(config.counts_per_rev(), phase, config.encoder.missed_edge_probability,
+                           config.encoder.spurious_edge_probability, rng());
+  }
+
+  world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  b2BodyDef def;
+  def.type = lifted_ ? b2_staticBody : b2_dynamicBody;
+  def.allowSleep = false;
+  def.position.Set(static_cast<float>(config.sim.start_pose.x),
+                   static_cast<float>(config.sim.start_pose.y));
+  def.angle = static_cast<float>(config.sim.start_pose.theta);
+  chassis_ = world_->CreateBody(&def);
+  b2CircleShape hull;
+  hull.m_radius = static_cast<float>(config.chassis.collision_radius_m);
+  b2FixtureDef fixture;
+  fixture.shape = &hull;
+  fixture.density = 0.0f;
+  fixture.friction = 0.3f;
+  chassis_->CreateFixture(&fixture);
+  if (!lifted_) {
+    b2MassData mass;
+    mass.mass = static_cast<float>(config.chassis.mass_kg);
+    mass.center.Set(static_cast<float>(com_B_[0]), static_cast<float>(com_B_[1]));
+    // Box2D takes the inertia about the body origin.
+    mass.I = static_cast<float>(config.chassis.yaw_inertia_kg_m2 +
+                                config.chassis.mass_kg *
+                                    (com_B_[0] * com_B_[0] + com_B_[1] * com_B_[1]));
+    chassis_->SetMassData(&mass);
+  }
+
+  for (const StaticBox& box : config.arena.boxes) {
+    b2BodyDef wall;
+    wall.position.Set(static_cast<float>(box.x_m), static_cast<float>(box.y_m));
+    wall.angle = static_cast<float>(box.angle_rad);
+    b2Body* body = world_->CreateBody(&wall);
+    b2PolygonShape shape;
+    shape.SetAsBox(static_cast<float>(box.half_width_m), static_cast<float>(box.half_height_m));
+    body->CreateFixture(&shape, 0.0f);
+  }
+  for (const StaticCircle& circle : config.arena.circles) {
+    b2BodyDef post;
+    post.position.Set(static_cast<float>(circle.x_m), static_cast<float>(circle.y_m));
+    b2Body* body = world_->CreateBody(&post);
+    b2CircleShape shape;
+    shape.m_radius = static_cast<float>(circle.radius_m);
+    body->CreateFixture(&shape, 0.0f);
+  }
+}
+
+OmniPlant::~OmniPlant() = default;
+
+void OmniPlant::update_drive_mass() noexcept {
+  // A_ij = delta_ij r_i^2 / J'_i + J_i M^-1 J_j^T with J'_i the wheel's step inertia; constant in
+  // the body frame while no motor changes between current-limited and not.
+  Eigen::Matrix3d a;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const WheelParams& wi = params_[static_cast<std::size_t>(i)];
+    for (int j = 0; j < kNumWheels; ++j) {
+      const WheelParams& wj = params_[static_cast<std::size_t>(j)];
+      a(i, j) = (wi.drive[0] * wj.drive[0] + wi.drive[1] * wj.drive[1]) * mass_inv_ +
+                wi.drive[2] * wj.drive[2] * inertia_inv_;
+    }
+    a(i, i) += wi.radius_m * wi.radius_m / wi.step_inertia;
+  }
+  const Eigen::Matrix3d a_inv = a.inverse();
+  for (int i = 0; i < kNumWheels; ++i) {
+    drive_mass_diag_[i] = a(i, i);
+    for (int j = 0; j < kNumWheels; ++j) {
+      drive_mass_[i][j] = a(i, j);
+      drive_mass_inv_[i][j] = a_inv(i, j);
+    }
+  }
+  // A wheel held by its friction does not turn: its r^2 / J' term drops out.
+  for (unsigned mask = 0; mask < 8U; ++mask) {
+    Eigen::Matrix3d held = a;
+    for (int i = 0; i < kNumWheels; ++i) {
+      if ((mask >> i) & 1U) {
+        const WheelParams& w = params_[static_cast<std::size_t>(i)];
+        held(i, i) -= w.radius_m * w.radius_m / w.step_inertia;
+      }
+    }
+    const Eigen::Matrix3d inv = held.inverse();
+    for (int i = 0; i < kNumWheels; ++i) {
+      for (int j = 0; j < kNumWheels; ++j) {
+        drive_mass_inv_by_mask_[mask][i][j] =
+            inv(i, j);
+      }
+    }
+  }
+}
+
+void OmniPlant::set_pwm(const std::array<std::int16_t, kNumWheels>& pwm) noexcept {
+  for (std::size_t i = 0; i < pwm.size(); ++i) {
+    duty_[i] = std::clamp(static_cast<double>(pwm[i]) / pwm_full_scale_, -1.0, 1.0);
+  }
+}
+
+void OmniPlant::set_rolling_resistance_scale(int wheel, double scale) noexcept {
+  if (wheel >= 0 && wheel < kNumWheels && std::isfinite(scale) && scale >= 0.0) {
+    rolling_scale_[static_cast<std::size_t>(wheel)] = scale;
+  }
+}
+
+void OmniPlant::step() noexcept {
+  const bool on_ground = !lifted_;
+  // 1. Motors and the friction inside each wheel. The step is implicit in the end-of-step speed w1:
+  //    J (w1 - w0) = h (g v - B w1) - (friction and traction impulses),  g = eta K / R,
+  //    B = g K + b (back-EMF and viscous), so every impulse acts on the inertia J + h B.
+  bool limit_changed = false;
+  for (std::size_t i = 0; i < wheels_.size(); ++i) {
+    WheelParams& p = params_[i];
+    WheelState& w = wheels_[i];
+    const double k = p.motor.torque_constant;
+    const double v = terminal_voltage(duty_[i], battery_v_, drop_v_);
+    const double gain = p.motor.efficiency * k / p.motor.resistance_ohm;  // N m per V
+    double omega = (p.inertia * w.omega_rad_s + h_ * gain * v) / p.implicit_inertia;
+    double current = (v - k * omega) / p.motor.resistance_ohm;
+    const bool limited = std::abs(current) > p.motor.current_limit_a;
+    if (limited) {
+      current = sign(current) * p.motor.current_limit_a;
+      omega = (p.inertia * w.omega_rad_s + h_ * motor_torque(p.motor, current)) /
+              (p.inertia + h_ * viscous_nm_s_);
+    }
+    if (limited != p.current_limited) {
+      p.current_limited = limited;
+      p.step_inertia = limited ? p.inertia + h_ * viscous_nm_s_ : p.implicit_inertia;
+      limit_changed = true;
+    }
+    // Dry friction in the air acts on the wheel alone: an impulse toward rest that can stop the
+    // wheel but not reverse it. On the ground it is solved with the traction (solve_contacts).
+    if (!on_ground) {
+      const double momentum = p.step_inertia * omega;
+      const double cap = coulomb_nm_ * h_;
+      omega = std::abs(momentum) <= cap ? 0.0 : omega - sign(momentum) * cap / p.step_inertia;
+    }
+    w.omega_rad_s = omega;
+    w.voltage_v = v;
+    w.current_a = current;
+    energy_j_ += v * current * h_;
+  }
+  if (limit_changed) {
+    update_drive_mass();
+  }
+
+  // 2. Traction, in the body frame at the centre of mass.
+  if (on_ground) {
+    const b2Rot& q = chassis_->GetTransform().q;
+    const double c = q.c;
+    const double s = q.s;
+    const b2Vec2 v_W = chassis_->GetLinearVelocity();
+    double v[3] = {c * v_W.x + s * v_W.y, -s * v_W.x + c * v_W.y,
+                   static_cast<double>(chassis_->GetAngularVelocity())};
+    solve_contacts(v);
+    chassis_->SetLinearVelocity(b2Vec2(static_cast<float>(c * v[0] - s * v[1]),
+                                       static_cast<float>(s * v[0] + c * v[1])));
+    chassis_->SetAngularVelocity(static_cast<float>(v[2]));
+  }
+
+  // 3. Box2D moves the chassis and resolves contacts.
+  world_->Step(static_cast<float>(h_), kBox2dVelocityIterations, kBox2dPositionIterations);
+
+  // 4. Wheel angles and encoders.
+  for (std::size_t i = 0; i < wheels_.size(); ++i) {
+    wheels_[i].angle_rad += wheels_[i].omega_rad_s * h_;
+    encoders_[i].update(wheels_[i].angle_rad);
+  }
+}
+
+void OmniPlant::solve_contacts(double v[3]) noexcept {
+  // The rollers first: each wheel resists sliding across itself, up to c_roll N h (one pass; these
+  // impulses are two orders below the drive impulses).
+  for (const WheelParams& p : params_) {
+    const double slide = p.lateral[0] * v[0] + p.lateral[1] * v[1] + p.lateral[2] * v[2];
+    const double cap = roller_resistance_ * p.normal_n * h_;
+    const double impulse = std::clamp(-slide / p.lateral_mass_inv, -cap, cap);
+    v[0] += p.lateral[0] * impulse * mass_inv_;
+    v[1] += p.lateral[1] * impulse * mass_inv_;
+    v[2] += p.lateral[2] * impulse * inertia_inv_;
+  }
+
+  // Dry friction in each wheel and no slip along each drive direction, solved together exactly by
+  // an active set: each wheel either sticks (friction holds it at rest, |J' w* - r lambda| <= F) or
+  // turns (friction F opposes it, sign sigma). For a guess of the states the drive impulses solve
+  // one 3x3 system, A_mask lambda = s', whose inverse was computed beforehand for each of the eight
+  // stick patterns; the guess starts from the last step's states and is corrected until consistent.
+  double w_star[3];
+  double friction_cap[3];
+  double j_v[3];
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const WheelParams& p = params_[k];
+    w_star[i] = wheels_[k].omega_rad_s;
+    friction_cap[i] =
+        (coulomb_nm_ + rolling_resistance_ * rolling_scale_[k] * p.normal_n * p.radius_m) * h_;
+    j_v[i] = p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2];
+  }
+  unsigned mask = stick_mask_;
+  double lambda[3] = {0, 0, 0};
+  bool solved = false;
+  for (int round = 0; round < kMaxActiveSetRounds && !solved; ++round) {
+    double rhs[3];
+    for (int i = 0; i < 3; ++i) {
+      const WheelParams& p = params_[static_cast<std::size_t>(i)];
+      if ((mask >> i) & 1U) {
+        rhs[i] = -j_v[i];  // the wheel is held: r w = 0
+      } else {
+        const double sigma = sign(p.step_inertia * w_star[i]);
+        rhs[i] = p.radius_m * (w_star[i] - sigma * friction_cap[i] / p.step_inertia) - j_v[i];
+      }
+    }
+    const auto& a_inv = drive_mass_inv_by_mask_[mask];
+    bool over_cap = false;
+    for (int i = 0; i < 3; ++i) {
+      lambda[i] = a_inv[i][0] * rhs[0] + a_inv[i][1] * rhs[1] + a_inv[i][2] * rhs[2];
+      over_cap = over_cap || std::abs(lambda[i]) > mu_ * params_[static_cast<std::size_t>(i)].normal_n * h_;
+    }
+    unsigned next_mask = 0;
+    bool consistent = true;
+    for (int i = 0; i < 3; ++i) {
+      const WheelParams& p = params_[static_cast<std::size_t>(i)];
+      const double momentum = p.step_inertia * w_star[i] - p.radius_m * lambda[i];
+      const bool sticks = std::abs(momentum) <= friction_cap[i];
+      next_mask |= static_cast<unsigned>(sticks) << i;
+      if (!sticks && !((mask >> i) & 1U) &&
+          (momentum < 0.0) != (p.step_inertia * w_star[i] < 0.0)) {
+        consistent = false;  // friction would have reversed the wheel: not this state
+      }
+    }
+    if (next_mask == mask && consistent) {
+      if (over_cap) {
+        break;  // the states are right but a wheel skids: the iterative solver handles the caps
+      }
+      solved = true;
+    } else {
+      mask = next_mask;
+    }
+  }
+  if (!solved) {
+    ++iterative_solves_;
+    solve_contacts_iterative(v);
+    stick_mask_ = 0;
+    for (int i = 0; i < 3; ++i) {
+      stick_mask_ |= static_cast<unsigned>(wheels_[static_cast<std::size_t>(i)].omega_rad_s == 0.0)
+                     << i;
+    }
+    return;
+  }
+  stick_mask_ = mask;
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const WheelParams& p = params_[k];
+    WheelState& w = wheels_[k];
+    v[0] += p.drive[0] * lambda[i] * mass_inv_;
+    v[1] += p.drive[1] * lambda[i] * mass_inv_;
+    v[2] += p.drive[2] * lambda[i] * inertia_inv_;
+    if ((mask >> i) & 1U) {
+      w.omega_rad_s = 0.0;
+    } else {
+      const double sigma = sign(p.step_inertia * w_star[i]);
+      w.omega_rad_s = w_star[i] - (p.radius_m * lambda[i] + sigma * friction_cap[i]) / p.step_inertia;
+    }
+    w.traction_force_n = lambda[i] / h_;
+  }
+  for (int i = 0; i < 3; ++i) {
+    WheelState& w = wheels_[static_cast<std::size_t>(i)];
+    const WheelParams& p = params_[static_cast<std::size_t>(i)];
+    w.slip_m_s =
+        p.radius_m * w.omega_rad_s - (p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2]);
+  }
+}
+
+void OmniPlant::solve_contacts_iterative(double v[3]) noexcept {
+  // For skidding wheels, where the active set does not apply. Sequential impulses (accumulated and
+  // clamped, as Box2D's contact solver does) for two kinds of constraint sharing wheels and chassis:
+  //  - dry friction in each wheel (gearbox Coulomb + rolling resistance), on the wheel spin, |f| <= cap;
+  //  - no slip along each drive direction, on wheel and chassis together, |lambda| <= mu N h, solved
+  //    for all three wheels at once through A^-1, then projected Gauss-Seidel on the caps.
+  // Sweeps repeat until no impulse changes, so the split between them leaves no O(h) error.
+  double friction[3] = {0, 0, 0};
+  double friction_cap[3];
+  double lambda[3] = {0, 0, 0};
+  double lambda_cap[3];
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const WheelParams& p = params_[k];
+    friction_cap[i] =
+        (coulomb_nm_ + rolling_resistance_ * rolling_scale_[k] * p.normal_n * p.radius_m) * h_;
+    lambda_cap[i] = mu_ * p.normal_n * h_;
+  }
+  double* omega[3] = {&wheels_[0].omega_rad_s, &wheels_[1].omega_rad_s, &wheels_[2].omega_rad_s};
+
+  for (int sweep = 0; sweep < kMaxContactSweeps; ++sweep) {
+    double change = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const WheelParams& p = params_[static_cast<std::size_t>(i)];
+      const double next =
+          std::clamp(friction[i] - p.step_inertia * *omega[i], -friction_cap[i], friction_cap[i]);
+      const double d = next - friction[i];
+      friction[i] = next;
+      *omega[i] += d / p.step_inertia;
+      change = std::max(change, std::abs(d) * p.radius_m / p.step_inertia * p.radius_m);
+    }
+    double slip[3];
+    for (int i = 0; i < 3; ++i) {
+      const WheelParams& p = params_[static_cast<std::size_t>(i)];
+      slip[i] = p.radius_m * *omega[i] - (p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2]);
+    }
+    double next[3];
+    bool capped = false;
+    for (int i = 0; i < 3; ++i) {
+      next[i] = lambda[i] + drive_mass_inv_[i][0] * slip[0] + drive_mass_inv_[i][1] * slip[1] +
+                drive_mass_inv_[i][2] * slip[2];
+      if (std::abs(next[i]) > lambda_cap[i]) {
+        capped = true;
+        next[i] = std::clamp(next[i], -lambda_cap[i], lambda_cap[i]);
+      }
+    }
+    if (capped) {
+      // Projected Gauss-Seidel on the accumulated impulses: residual slip after next.
+      for (int pass = 0; pass < kCappedIterations; ++pass) {
+        for (int i = 0; i < 3; ++i) {
+          double residual = slip[i];
+          for (int j = 0; j < 3; ++j) {
+            residual -= drive_mass_[i][j] * (next[j] - lambda[j]);
+          }
+          next[i] = std::clamp(next[i] + residual / drive_mass_diag_[i], -lambda_cap[i],
+                               lambda_cap[i]);
+        }
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const WheelParams& p = params_[static_cast<std::size_t>(i)];
+      const double d = next[i] - lambda[i];
+      lambda[i] = next[i];
+      v[0] += p.drive[0] * d * mass_inv_;
+      v[1] += p.drive[1] * d * mass_inv_;
+      v[2] += p.drive[2] * d * inertia_inv_;
+      *omega[i] -= p.radius_m * d / p.step_inertia;
+      change = std::max(change, std::abs(d) * drive_mass_diag_[i]);
+    }
+    // change is the largest velocity (m/s) any impulse of this sweep made: stop when negligible.
+    if (change < kContactTolerance) {
+      break;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    WheelState& w = wheels_[static_cast<std::size_t>(i)];
+    const WheelParams& p = params_[static_cast<std::size_t>(i)];
+    w.traction_force_n = lambda[i] / h_;
+    w.slip_m_s =
+        p.radius_m * w.omega_rad_s - (p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2]);
+  }
+}
+
+Pose2 OmniPlant::pose() const noexcept {
+  const b2Vec2 p = chassis_->GetPosition();
+  return {p.x, p.y, chassis_->GetAngle()};
+}
+
+Twist2 OmniPlant::twist_B() const noexcept {
+  const b2Rot& q = chassis_->GetTransform().q;
+  const b2Vec2 v_W = chassis_->GetLinearVelocity();  // of the centre of mass
+  const double w = chassis_->GetAngularVelocity();
+  const double vx = q.c * v_W.x + q.s * v_W.y;
+  const double vy = -q.s * v_W.x + q.c * v_W.y;
+  // The body origin sits at -c from the centre of mass: v_o = v_cm + w x (-c).
+  return {vx + w * com_B_[1], vy - w * com_B_[0], w};
+}
+
+}  // namespace omni::plant

@@ -1,0 +1,89 @@
+#include "omni/plant/sim_robot.hpp"
+
+#include <cmath>
+
+#include "firmware_bridge.hpp"
+
+namespace omni::plant {
+namespace {
+
+RobotConfig validated(const RobotConfig& config) {
+  validate(config);
+  return config;
+}
+
+}  // namespace
+
+SimRobot::SimRobot(const RobotConfig& config)
+    : config_(validated(config)),
+      instance_(resolve_instance(config_)),
+      nominal_(config_.geometry),
+      plant_(std::make_unique<OmniPlant>(config_, instance_)),
+      dt_us_(static_cast<std::uint64_t>(std::llround(config_.sim.physics_dt_s * 1e6))),
+      steps_per_tick_(config_.steps_per_tick()) {
+  firmware_ = std::make_unique<Firmware>(make_firmware_config(config_, nominal_), hal_);
+  firmware_->tick();
+  ticks_ = 1;
+}
+
+SimRobot::~SimRobot() = default;
+
+firmware::CommandStatus SimRobot::send(const Command& command) noexcept {
+  return firmware_->on_command(command);
+}
+
+void SimRobot::step() noexcept {
+  plant_->step();
+  ++steps_;
+  if (steps_ % steps_per_tick_ == 0) {
+    firmware_->tick();
+    ++ticks_;
+  }
+}
+
+void SimRobot::advance_tick() noexcept {
+  const std::uint64_t target = ticks_ + 1;
+  while (ticks_ < target) {
+    step();
+  }
+}
+
+std::uint64_t SimRobot::time_us() const noexcept {
+  return static_cast<std::uint64_t>(steps_) * dt_us_;
+}
+
+const SimRobot::Telemetry& SimRobot::telemetry() const noexcept { return firmware_->telemetry(); }
+
+GroundTruth SimRobot::ground_truth() const noexcept {
+  GroundTruth truth;
+  truth.time_us = time_us();
+  truth.X_WB = plant_->pose();
+  truth.twist_B = plant_->twist_B();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const WheelState& w = plant_->wheel(i);
+    const auto k = static_cast<std::size_t>(i);
+    truth.wheel_speed_rad_s[k] = w.omega_rad_s;
+    truth.slip_m_s[k] = w.slip_m_s;
+    truth.current_a[k] = w.current_a;
+    truth.voltage_v[k] = w.voltage_v;
+  }
+  truth.energy_j = plant_->energy_j();
+  return truth;
+}
+
+void SimRobot::Hal::read_counts(int32_t counts[3]) noexcept {
+  for (int i = 0; i < 3; ++i) {
+    // The firmware's counters are 32 bits and wrap; the plant's never do.
+    counts[i] = static_cast<int32_t>(static_cast<uint32_t>(robot->plant_->counts(i)));
+  }
+}
+
+void SimRobot::Hal::write_pwm(const int16_t pwm[3]) noexcept {
+  robot->plant_->set_pwm({pwm[0], pwm[1], pwm[2]});
+}
+
+uint32_t SimRobot::Hal::micros() noexcept { return static_cast<uint32_t>(robot->time_us()); }
+
+double SimRobot::Hal::battery_v() noexcept { return robot->plant_->battery_v(); }
+
+}  // namespace omni::plant
