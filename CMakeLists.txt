@@ -65,6 +65,15 @@ target_include_directories(omni_plant PUBLIC
 target_link_libraries(omni_plant PUBLIC omni::core omni::firmware PRIVATE box2d::box2d
                                         omni::warnings)
 
+# config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
+find_package(yaml-cpp REQUIRED CONFIG)
+add_library(omni_config
+  src/config/robot_file.cpp)
+add_library(omni::config ALIAS omni_config)
+target_include_directories(omni_config PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(omni_config PUBLIC omni::plant PRIVATE yaml-cpp omni::warnings)
+
 # bench: scenarios, metrics, reports (core and the RobotLink interface only).
 add_library(omni_bench
   src/bench/kinematics_check.cpp)

@@ -20,8 +20,18 @@ omni_add_gtest(NAME core_test
 
 omni_add_gtest(NAME firmware_test
   SOURCES firmware/velocity_pi_test.cpp firmware/speed_estimator_test.cpp
-          firmware/twist_map_test.cpp
+          firmware/twist_map_test.cpp firmware/firmware_core_test.cpp
   LIBS omni::firmware omni::core)
+
+omni_add_gtest(NAME plant_test
+  SOURCES plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
+          plant/robot_config_test.cpp
+  LIBS omni::plant)
+
+omni_add_gtest(NAME config_test
+  SOURCES config/robot_file_test.cpp
+  LIBS omni::config)
+target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 omni_add_gtest(NAME bench_test
   SOURCES bench/kinematics_check_test.cpp

@@ -246,13 +246,15 @@ void OmniPlant::step() noexcept {
 void OmniPlant::solve_contacts(double v[3]) noexcept {
   // The rollers first: each wheel resists sliding across itself, up to c_roll N h (one pass; these
   // impulses are two orders below the drive impulses).
-  for (const WheelParams& p : params_) {
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    const WheelParams& p = params_[i];
     const double slide = p.lateral[0] * v[0] + p.lateral[1] * v[1] + p.lateral[2] * v[2];
     const double cap = roller_resistance_ * p.normal_n * h_;
     const double impulse = std::clamp(-slide / p.lateral_mass_inv, -cap, cap);
     v[0] += p.lateral[0] * impulse * mass_inv_;
     v[1] += p.lateral[1] * impulse * mass_inv_;
     v[2] += p.lateral[2] * impulse * inertia_inv_;
+    wheels_[i].roller_force_n = impulse / h_;
   }
 
   // Dry friction in each wheel and no slip along each drive direction, solved together exactly by

@@ -5,6 +5,8 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "omni/firmware/firmware_core.hpp"
+#include "omni/firmware/messages.hpp"
 #include "omni/firmware/portable.hpp"
 #include "omni/firmware/speed_estimator.hpp"
 #include "omni/firmware/twist_map.hpp"
@@ -39,5 +41,31 @@ int main() {
   map.apply(0.5f, 0.0f, 0.0f, wheels);
   expect_near(wheels[1], -8.490445f, 1e-4f);  // the paper's section 4.2: -0.4330127 / 0.051
   expect_near(wheels[2], 8.490445f, 1e-4f);
+
+  // The whole loop over a HAL that does nothing, in float, as on the Arduino.
+  struct NullHal {
+    int32_t c;
+    void read_counts(int32_t counts[3]) { counts[0] = counts[1] = counts[2] = c; }
+    void write_pwm(const int16_t pwm[3]) { c += pwm[0] > 0 ? 1 : 0; }
+    uint32_t micros() { return 0; }
+    float battery_v() { return 12.0f; }
+  };
+  NullHal hal = {0};
+  fw::FirmwareConfig<float> fc;
+  fc.twist_map = map;
+  if (fw::FirmwareCore<float, NullHal>::check(fc) != fw::FirmwareConfigError::kNone) {
+    return 3;
+  }
+  fw::FirmwareCore<float, NullHal> core(fc, hal);
+  fw::Command<float> cmd;
+  cmd.mode = fw::Mode::kWheelSpeeds;
+  cmd.values[0] = 15.0f;
+  if (core.on_command(cmd) != fw::CommandStatus::kAccepted) {
+    return 4;
+  }
+  core.tick();
+  if (core.telemetry().pwm[0] != 6) {  // round(0.1 * 15 + 0.3 * 15)
+    ++failures;
+  }
   return failures == 0 ? 0 : 2;
 }

@@ -33,8 +33,8 @@ struct OmniGeometry {
   double wheel_radius_m = 0.051;  ///< nominal wheel radius r, m; allowed (0, 1]
   double base_radius_m = 0.13;    ///< centre to wheel contact, R (the paper's l), m; allowed (0, 10]
   /// Wheel positions alpha_i, rad, counter-clockwise from x_B; finite, at least 1 deg apart.
-  std::array<double, kNumWheels> wheel_angles_rad{0.0, 2.0 * std::numbers::pi / 3.0,
-                                                  4.0 * std::numbers::pi / 3.0};
+  std::array<double, kNumWheels> wheel_angles_rad{deg_to_rad(0.0), deg_to_rad(120.0),
+                                                  deg_to_rad(240.0)};
   /// Optional per-wheel radii r_i, m, replacing wheel_radius_m wheel by wheel; each in (0, 1].
   std::optional<std::array<double, kNumWheels>> wheel_radii_m;
   /// Mounting error delta_i of each drive direction from the tangent, rad; each in [-0.1745, 0.1745]

@@ -30,6 +30,12 @@ struct Pose2 {
   double theta = 0.0;  ///< rad, not wrapped (a pose may record whole turns)
 };
 
+/// Degrees to radians, deg * (pi / 180): the one conversion used everywhere (files, defaults, CLI), so
+/// that 120 deg is the same double wherever it comes from.
+[[nodiscard]] constexpr double deg_to_rad(double deg) noexcept { return deg * (3.14159265358979323846 / 180.0); }
+/// Radians to degrees, rad * (180 / pi).
+[[nodiscard]] constexpr double rad_to_deg(double rad) noexcept { return rad * (180.0 / 3.14159265358979323846); }
+
 /// Wraps an angle into (-pi, pi].
 [[nodiscard]] double wrap_angle(double angle_rad) noexcept;
 

@@ -38,6 +38,7 @@ struct WheelState {
   double current_a = 0.0;         ///< armature current over the last step
   double slip_m_s = 0.0;          ///< r omega - ground speed along the drive direction, after the step
   double traction_force_n = 0.0;  ///< floor on chassis along the drive direction, last step
+  double roller_force_n = 0.0;    ///< floor on chassis across the wheel (rollers), last step
 };
 
 class OmniPlant {

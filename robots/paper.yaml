@@ -1,0 +1,69 @@
+# The robot of Ismael & Hedley (three omni wheels 120 deg apart, Arduino velocity PI at 15 ms,
+# Hall encoders), as omnibench models it. Units are in the key names; every key, its range and
+# where its value comes from: docs/robot-config.md. Keys left out keep the built-in defaults, which
+# are this robot with perfect wheels.
+name: paper
+
+geometry:                        # what the firmware and the odometry believe (paper section 3.1)
+  wheel_radius_m: 0.051
+  base_radius_m: 0.13
+  wheel_angles_deg: [0, 120, 240]
+
+chassis:
+  mass_kg: 3.0                   # three acrylic decks, three gear motors, 4" omni wheels, battery
+  yaw_inertia_kg_m2: 0.028
+  com_offset_m: [0, 0]
+  collision_radius_m: 0.16
+
+motor:                           # 12 V gear motor, referred to the wheel shaft
+  torque_constant_nm_per_a: 0.54
+  resistance_ohm: 8.0            # stall 1.5 A at 12 V
+  gear_ratio: 50
+  efficiency: 0.7
+  coulomb_friction_nm: 0.02
+  viscous_friction_nm_s: 0.0013  # with the above: no-load 20.4 rad/s, stall 0.55 N m
+  wheel_inertia_kg_m2: 0.00266   # the rotor reflected through the gearbox dominates
+  current_limit_a: 2.0
+  driver_drop_v: 0.0
+  pwm_full_scale: 255
+
+traction:
+  mu: 0.5
+  rolling_resistance: 0.06
+  roller_resistance: 0.005
+
+encoder:
+  pulses_per_motor_rev: 11       # x 50 gear ratio = 550 counts per wheel turn
+  quadrature: false
+  missed_edge_probability: 0
+  spurious_edge_probability: 0
+
+firmware:                        # the paper's chosen tuning (Table 1)
+  period_s: 0.015
+  kp: 0.1
+  ki: 0.3
+  cut_at_zero_setpoint: true
+  pwm_limit: 255
+  command_timeout_s: 0.5
+  max_wheel_speed_rad_s: 30
+
+tolerances:                      # this robot as built: wheel 2 a little large, wheel 3 a little small,
+  wheel_radius_scale: [1.0, 1.003, 0.997]     # and the motors' constants 5 % apart
+  motor_constant_scale: [1.0, 0.95, 1.05]
+  resistance_scale: [1.0, 1.0, 1.0]
+  mount_offset_deg: [0, 0, 0]
+  wheel_radius_sd: 0             # seeded variation on top, for sweeps
+  motor_constant_sd: 0
+  resistance_sd: 0
+  mount_offset_sd_deg: 0
+
+sim:
+  physics_dt_s: 0.001
+  battery_v: 12.0
+  lifted: false
+  seed: 1
+  start_pose: {x_m: 0, y_m: 0, theta_deg: 0}
+
+arena:                           # an open floor
+  boxes: []
+  circles: []

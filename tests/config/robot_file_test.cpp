@@ -1,0 +1,139 @@
+#include "omni/config/robot_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace omni::config {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+constexpr double kExactTol = 1e-12;
+
+std::string refusal(const std::string& yaml) {
+  try {
+    (void)parse_robot_config(yaml, "bad.yaml");
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << yaml;
+  return {};
+}
+
+TEST(RobotFileTest, EmptyFileGivesTheDefaults) {
+  const plant::RobotConfig c = parse_robot_config("", "empty.yaml");
+  EXPECT_EQ(c.geometry.wheel_radius_m, 0.051);
+  EXPECT_EQ(c.firmware.period_s, 0.015);
+  EXPECT_EQ(c.counts_per_rev(), 550.0);
+}
+
+TEST(RobotFileTest, ShippedPaperRobotLoads) {
+  const plant::RobotConfig c = load_robot_config(OMNI_SOURCE_DIR "/robots/paper.yaml");
+  EXPECT_EQ(c.name, "paper");
+  EXPECT_EQ(c.motor.resistance_ohm, 8.0);
+  EXPECT_EQ(c.tolerances.wheel_radius_scale[1], 1.003);
+  EXPECT_EQ(c.tolerances.motor_constant_scale[2], 1.05);
+  EXPECT_EQ(c.geometry.wheel_angles_rad[1], plant::RobotConfig{}.geometry.wheel_angles_rad[1]);
+  EXPECT_FALSE(c.sim.lifted);
+}
+
+TEST(RobotFileTest, ReadsNestedValuesWithUnitsConverted) {
+  const plant::RobotConfig c = parse_robot_config(R"(
+geometry: {wheel_angles_deg: [90, 210, 330]}
+tolerances: {mount_offset_deg: [0, 1, 0]}
+sim: {seed: 18446744073709551615, start_pose: {x_m: 1, y_m: 2, theta_deg: 90}, lifted: yes}
+arena:
+  boxes: [{x_m: 3, y_m: 0, half_width_m: 0.05, half_height_m: 2, angle_deg: 0}]
+  circles: [{x_m: -1, y_m: 1, radius_m: 0.2}]
+)",
+                                                  "ok.yaml");
+  EXPECT_NEAR(c.geometry.wheel_angles_rad[0], std::numbers::pi / 2.0, kExactTol);
+  EXPECT_NEAR(c.tolerances.mount_offset_rad[1], std::numbers::pi / 180.0, kExactTol);
+  EXPECT_EQ(c.sim.seed, 18446744073709551615ULL);
+  EXPECT_NEAR(c.sim.start_pose.theta, std::numbers::pi / 2.0, kExactTol);
+  EXPECT_TRUE(c.sim.lifted);
+  ASSERT_EQ(c.arena.boxes.size(), 1u);
+  EXPECT_EQ(c.arena.boxes[0].half_height_m, 2.0);
+  ASSERT_EQ(c.arena.circles.size(), 1u);
+  EXPECT_EQ(c.arena.circles[0].radius_m, 0.2);
+}
+
+TEST(RobotFileTest, WrittenFileReadsBackTheSameValues) {
+  plant::RobotConfig c = load_robot_config(OMNI_SOURCE_DIR "/robots/paper.yaml");
+  c.tolerances.mount_offset_rad = {0.0, 0.0123, -0.004};
+  c.sim.start_pose = {1.5, -2.25, 0.75};
+  c.arena.boxes.push_back({2.0, 0.0, 0.05, 1.0, 0.3});
+  c.arena.circles.push_back({-1.0, 0.5, 0.1});
+  c.encoder.quadrature = true;
+  const plant::RobotConfig back = parse_robot_config(to_yaml(c), "written.yaml");
+  EXPECT_EQ(to_yaml(back), to_yaml(c));
+  EXPECT_EQ(back.motor.viscous_friction_nm_s, c.motor.viscous_friction_nm_s);
+  EXPECT_EQ(back.geometry.wheel_angles_rad, c.geometry.wheel_angles_rad);  // 120 deg is 120 deg
+  EXPECT_NEAR(back.tolerances.mount_offset_rad[1], 0.0123, 1e-15);
+  EXPECT_NEAR(back.sim.start_pose.theta, 0.75, 1e-15);
+  EXPECT_TRUE(back.encoder.quadrature);
+  EXPECT_EQ(back.arena.boxes.size(), 1u);
+}
+
+TEST(RobotFileTest, RefusesUnknownKeysNamingWhereAndWhatIsAllowed) {
+  EXPECT_THAT(refusal("motor:\n  resistanse_ohm: 8\n"),
+              AllOf(StartsWith("bad.yaml:2:3: motor.resistanse_ohm: unknown key"),
+                    HasSubstr("resistance_ohm")));
+  EXPECT_THAT(refusal("wheels: 3\n"), StartsWith("bad.yaml:1:1: wheels: unknown key"));
+}
+
+TEST(RobotFileTest, RefusesWrongTypes) {
+  EXPECT_THAT(refusal("motor:\n  resistance_ohm: eight\n"),
+              StartsWith("bad.yaml:2:19: motor.resistance_ohm: expected a number, got 'eight'"));
+  EXPECT_THAT(refusal("encoder: {pulses_per_motor_rev: 11.5}\n"),
+              HasSubstr("encoder.pulses_per_motor_rev: expected a whole number"));
+  EXPECT_THAT(refusal("sim: {lifted: maybe}\n"), HasSubstr("sim.lifted: expected true or false"));
+  EXPECT_THAT(refusal("sim: {seed: -3}\n"), HasSubstr("sim.seed: expected a whole number"));
+  EXPECT_THAT(refusal("geometry: {wheel_angles_deg: [0, 120]}\n"),
+              HasSubstr("geometry.wheel_angles_deg: expected a list of 3 numbers"));
+  EXPECT_THAT(refusal("motor: 3\n"), HasSubstr("motor: expected a map of keys"));
+}
+
+TEST(RobotFileTest, RefusesOutOfRangeAndNanWithLineAndRange) {
+  EXPECT_THAT(refusal("\nmotor:\n  resistance_ohm: -8\n"),
+              StartsWith("bad.yaml:3:19: motor.resistance_ohm: motor.resistance_ohm = -8: must be "
+                         "in (0, 1000] ohm"));
+  EXPECT_THAT(refusal("traction: {mu: .nan}\n"),
+              AllOf(HasSubstr("bad.yaml:1:16: traction.mu"), HasSubstr("= nan: must be in (0, 2]")));
+  EXPECT_THAT(refusal("tolerances: {wheel_radius_scale: [1, 1, 2]}\n"),
+              AllOf(HasSubstr("bad.yaml:1:41: tolerances.wheel_radius_scale[2]"),
+                    HasSubstr("must be in [0.8, 1.2]")));
+  EXPECT_THAT(refusal("geometry: {wheel_angles_deg: [0, 120, 120]}\n"),
+              AllOf(HasSubstr("bad.yaml:1:39: geometry.wheel_angles_rad[2]"),
+                    HasSubstr("at least 1 deg")));
+}
+
+TEST(RobotFileTest, RefusesAPeriodThatIsNotAWholeNumberOfSteps) {
+  EXPECT_THAT(refusal("firmware: {period_s: 0.015}\nsim: {physics_dt_s: 0.002}\n"),
+              AllOf(StartsWith("bad.yaml:1:22: firmware.period_s"),
+                    HasSubstr("whole multiple of sim.physics_dt_s = 0.002 s (it is 7.5 steps)")));
+}
+
+TEST(RobotFileTest, RefusesABadFirmwareGainInTheFirmwaresWords) {
+  EXPECT_THAT(refusal("firmware: {ki: 2000}\n"),
+              AllOf(StartsWith("bad.yaml:1:16: firmware.ki"),
+                    HasSubstr("firmware.ki = 2000: must be finite and in [0, 1000]")));
+}
+
+TEST(RobotFileTest, RefusesSyntaxErrorsWithTheirLine) {
+  EXPECT_THAT(refusal("motor:\n  resistance_ohm: [8\n"), StartsWith("bad.yaml:"));
+}
+
+TEST(RobotFileTest, UnreadableFileIsAFileError) {
+  EXPECT_THROW((void)load_robot_config("/nonexistent/robot.yaml"), FileError);
+}
+
+}  // namespace
+}  // namespace omni::config

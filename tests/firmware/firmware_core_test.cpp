@@ -1,0 +1,250 @@
+#include "omni/firmware/firmware_core.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "omni/core/kinematics.hpp"
+
+namespace omni::firmware {
+namespace {
+
+constexpr double kExactTol = 1e-12;
+
+// A HAL with a hand-driven clock and counters, recording the last PWM.
+struct FakeHal {
+  int32_t counts[3] = {0, 0, 0};
+  int16_t pwm[3] = {0, 0, 0};
+  uint32_t now_us = 0;
+  double battery = 12.0;
+  int writes = 0;
+  void read_counts(int32_t out[3]) {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = counts[i];
+    }
+  }
+  void write_pwm(const int16_t in[3]) {
+    for (int i = 0; i < 3; ++i) {
+      pwm[i] = in[i];
+    }
+    ++writes;
+  }
+  uint32_t micros() { return now_us; }
+  double battery_v() { return battery; }
+};
+
+using Core = FirmwareCore<double, FakeHal>;
+
+Core::Config paper_config() {
+  Core::Config c;
+  const OmniKinematics kin;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      c.twist_map.m[i][j] = kin.inverse_matrix()(i, j);
+    }
+  }
+  return c;
+}
+
+Command<double> command(Mode mode, double a, double b, double c, uint32_t sequence = 1) {
+  Command<double> cmd;
+  cmd.mode = mode;
+  cmd.values[0] = a;
+  cmd.values[1] = b;
+  cmd.values[2] = c;
+  cmd.sequence = sequence;
+  return cmd;
+}
+
+// Advances the fake clock by one period and ticks.
+void tick(Core& dut, FakeHal& hal) {
+  hal.now_us += dut.period_us();
+  dut.tick();
+}
+
+TEST(FirmwareCoreTest, StartsStoppedWithZeroPwm) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  tick(dut, hal);
+  EXPECT_EQ(dut.telemetry().mode, Mode::kStop);
+  EXPECT_EQ(hal.pwm[0], 0);
+  EXPECT_EQ(dut.telemetry().sequence, 1u);
+  EXPECT_EQ(dut.period_us(), 15000u);
+}
+
+TEST(FirmwareCoreTest, WheelSpeedModeRunsThePiOnMeasuredCounts) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  ASSERT_EQ(dut.on_command(command(Mode::kWheelSpeeds, 15.0, 0.0, -15.0)),
+            CommandStatus::kAccepted);
+  // No counts yet: e = 15, u1 = 0.1 * 15 + 0.3 * 15 = 6 PWM; wheel 2 has a zero setpoint: cut to 0.
+  tick(dut, hal);
+  EXPECT_EQ(hal.pwm[0], 6);
+  EXPECT_EQ(hal.pwm[1], 0);
+  EXPECT_EQ(hal.pwm[2], -6);
+  // 13 counts in the next period: 13 * 2 pi / (550 * 0.015) = 9.9008 rad/s measured.
+  hal.counts[0] = 13;
+  tick(dut, hal);
+  const double measured = 13.0 * 2.0 * std::numbers::pi / (550.0 * 0.015);
+  EXPECT_NEAR(dut.telemetry().measured_rad_s[0], measured, kExactTol);
+  // u2 = 6 + 0.1 (e2 - 15) + 0.3 e2 with e2 = 15 - 9.9008 = 5.0992: 6 - 0.990 + 1.530 = 6.54 -> 7.
+  EXPECT_EQ(hal.pwm[0], 7);
+  EXPECT_EQ(dut.telemetry().setpoint_rad_s[0], 15.0);
+  EXPECT_EQ(dut.telemetry().counts[0], 13);
+}
+
+TEST(FirmwareCoreTest, BodyTwistGoesThroughTheMatrix) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  (void)dut.on_command(command(Mode::kBodyTwist, 0.5, 0.0, 0.0));
+  tick(dut, hal);
+  // Section 4.2: (0.5, 0, 0) -> (0, -8.4904, 8.4904) rad/s.
+  EXPECT_NEAR(dut.telemetry().setpoint_rad_s[0], 0.0, kExactTol);
+  EXPECT_NEAR(dut.telemetry().setpoint_rad_s[1], -8.490445, 1e-6);
+  EXPECT_NEAR(dut.telemetry().setpoint_rad_s[2], 8.490445, 1e-6);
+}
+
+TEST(FirmwareCoreTest, RawPwmIsOpenLoopAndClamped) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  EXPECT_EQ(dut.on_command(command(Mode::kRawPwm, 255.0, -100.4, 400.0)),
+            CommandStatus::kAccepted);
+  tick(dut, hal);
+  EXPECT_EQ(hal.pwm[0], 255);
+  EXPECT_EQ(hal.pwm[1], -100);
+  EXPECT_EQ(hal.pwm[2], 255);  // clamped to pwm_limit
+  EXPECT_EQ(dut.telemetry().commands_clamped, 1u);
+  tick(dut, hal);
+  EXPECT_EQ(dut.telemetry().commands_clamped, 1u);  // counted once per command
+}
+
+TEST(FirmwareCoreTest, AbsurdSetpointsAreScaledBackTogether) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  (void)dut.on_command(command(Mode::kWheelSpeeds, 60.0, -30.0, 0.0));
+  tick(dut, hal);
+  // max_wheel_speed 30: scaled by 0.5, keeping the ratio.
+  EXPECT_NEAR(dut.telemetry().setpoint_rad_s[0], 30.0, kExactTol);
+  EXPECT_NEAR(dut.telemetry().setpoint_rad_s[1], -15.0, kExactTol);
+  EXPECT_EQ(dut.telemetry().commands_clamped, 1u);
+}
+
+TEST(FirmwareCoreTest, NonFiniteOrUnknownCommandsAreRejectedAndTheLastHolds) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  (void)dut.on_command(command(Mode::kRawPwm, 50.0, 50.0, 50.0, 7));
+  EXPECT_EQ(dut.on_command(command(Mode::kRawPwm, std::numeric_limits<double>::quiet_NaN(), 0,
+                                   0, 8)),
+            CommandStatus::kRejected);
+  Command<double> bad = command(Mode::kRawPwm, 0, 0, 0, 9);
+  bad.mode = static_cast<Mode>(42);
+  EXPECT_EQ(dut.on_command(bad), CommandStatus::kRejected);
+  tick(dut, hal);
+  EXPECT_EQ(hal.pwm[0], 50);
+  EXPECT_EQ(dut.telemetry().command_sequence, 7u);
+  EXPECT_EQ(dut.telemetry().commands_rejected, 2u);
+}
+
+TEST(FirmwareCoreTest, WatchdogCutsThePwmAfterTheTimeoutAndANewCommandClearsIt) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);  // timeout 0.5 s
+  (void)dut.on_command(command(Mode::kRawPwm, 100.0, 100.0, 100.0));
+  for (int k = 0; k < 33; ++k) {  // 33 * 15 ms = 495 ms: still in time
+    tick(dut, hal);
+  }
+  EXPECT_FALSE(dut.telemetry().watchdog_tripped);
+  EXPECT_EQ(hal.pwm[0], 100);
+  tick(dut, hal);  // 510 ms
+  EXPECT_TRUE(dut.telemetry().watchdog_tripped);
+  EXPECT_EQ(hal.pwm[0], 0);
+  (void)dut.on_command(command(Mode::kRawPwm, 80.0, 80.0, 80.0, 2));
+  tick(dut, hal);
+  EXPECT_FALSE(dut.telemetry().watchdog_tripped);
+  EXPECT_EQ(hal.pwm[0], 80);
+}
+
+TEST(FirmwareCoreTest, WatchdogSurvivesClockWrap) {
+  FakeHal hal;
+  hal.now_us = 0xFFFFFFFFu - 100000u;  // 0.1 s before the 32-bit clock wraps
+  Core dut(paper_config(), hal);
+  (void)dut.on_command(command(Mode::kRawPwm, 100.0, 100.0, 100.0));
+  for (int k = 0; k < 20; ++k) {  // 0.3 s, across the wrap
+    tick(dut, hal);
+  }
+  EXPECT_FALSE(dut.telemetry().watchdog_tripped);
+  for (int k = 0; k < 20; ++k) {
+    tick(dut, hal);
+  }
+  EXPECT_TRUE(dut.telemetry().watchdog_tripped);
+}
+
+TEST(FirmwareCoreTest, ZeroTimeoutDisablesTheWatchdog) {
+  FakeHal hal;
+  Core::Config c = paper_config();
+  c.command_timeout_s = 0.0;
+  Core dut(c, hal);
+  (void)dut.on_command(command(Mode::kRawPwm, 100.0, 100.0, 100.0));
+  for (int k = 0; k < 1000; ++k) {
+    tick(dut, hal);
+  }
+  EXPECT_FALSE(dut.telemetry().watchdog_tripped);
+  EXPECT_EQ(hal.pwm[2], 100);
+}
+
+TEST(FirmwareCoreTest, PollTicksOncePerPeriod) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  int ticks = 0;
+  for (uint32_t t = 0; t <= 150000; t += 500) {  // a 2 kHz loop() for 150 ms
+    hal.now_us = t;
+    ticks += dut.poll() ? 1 : 0;
+  }
+  EXPECT_EQ(ticks, 11);  // at 0, 15, ..., 150 ms
+}
+
+TEST(FirmwareCoreTest, SetGainsRefusesBadGains) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  EXPECT_TRUE(dut.set_gains(0.2, 0.4));
+  EXPECT_EQ(dut.config().ki, 0.4);
+  EXPECT_FALSE(dut.set_gains(-1.0, 0.4));
+  EXPECT_FALSE(dut.set_gains(0.1, std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(dut.config().kp, 0.2);
+}
+
+TEST(FirmwareCoreTest, CheckRefusesEachBadField) {
+  struct Case {
+    void (*spoil)(Core::Config&);
+    FirmwareConfigError error;
+    const char* field;
+  };
+  const Case cases[] = {
+      {[](Core::Config& c) { c.period_s = 0.0; }, FirmwareConfigError::kPeriod, "firmware.period_s"},
+      {[](Core::Config& c) { c.kp = -1.0; }, FirmwareConfigError::kKp, "firmware.kp"},
+      {[](Core::Config& c) { c.ki = std::nan(""); }, FirmwareConfigError::kKi, "firmware.ki"},
+      {[](Core::Config& c) { c.pwm_limit = 0; }, FirmwareConfigError::kPwmLimit,
+       "firmware.pwm_limit"},
+      {[](Core::Config& c) { c.counts_per_rev = 0.5; }, FirmwareConfigError::kCountsPerRev,
+       "firmware.counts_per_rev"},
+      {[](Core::Config& c) { c.command_timeout_s = -1.0; }, FirmwareConfigError::kCommandTimeout,
+       "firmware.command_timeout_s"},
+      {[](Core::Config& c) { c.max_wheel_speed_rad_s = 0.0; }, FirmwareConfigError::kMaxWheelSpeed,
+       "firmware.max_wheel_speed_rad_s"},
+      {[](Core::Config& c) { c.twist_map.m[1][2] = INFINITY; }, FirmwareConfigError::kTwistMap,
+       "firmware.twist_map"},
+  };
+  EXPECT_EQ(Core::check(paper_config()), FirmwareConfigError::kNone);
+  for (const Case& k : cases) {
+    Core::Config c = paper_config();
+    k.spoil(c);
+    EXPECT_EQ(Core::check(c), k.error) << k.field;
+    EXPECT_EQ(std::string(describe(Core::check(c))).rfind(k.field, 0), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace omni::firmware
