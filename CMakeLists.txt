@@ -31,18 +31,23 @@ if(OMNI_BUILD_APPS OR OMNI_BUILD_TESTS)
   find_package(nlohmann_json 3 REQUIRED CONFIG)
 endif()
 
+# omni_part(NAME name SOURCES ... [PUBLIC deps ...] [PRIVATE deps ...]): one library per part
+# (DESIGN.md), omni_<name> with the alias omni::<name>, linking only the parts the layering allows.
+function(omni_part)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(omni_${ARG_NAME} ${ARG_SOURCES})
+  add_library(omni::${ARG_NAME} ALIAS omni_${ARG_NAME})
+  target_include_directories(omni_${ARG_NAME} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(omni_${ARG_NAME} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE} omni::warnings)
+  target_compile_features(omni_${ARG_NAME} PUBLIC cxx_std_20)
+endfunction()
+
 # core: SE(2) and omni kinematics (Eigen only).
-add_library(omni_core
-  src/core/checks.cpp
-  src/core/random.cpp
-  src/core/se2.cpp
-  src/core/kinematics.cpp
-  src/core/odometry.cpp)
-add_library(omni::core ALIAS omni_core)
-target_include_directories(omni_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_link_libraries(omni_core PUBLIC Eigen3::Eigen PRIVATE omni::warnings)
-target_compile_features(omni_core PUBLIC cxx_std_20)
+omni_part(NAME core
+  SOURCES src/core/checks.cpp src/core/random.cpp src/core/se2.cpp src/core/kinematics.cpp
+          src/core/odometry.cpp
+  PUBLIC Eigen3::Eigen)
 
 # firmware: header-only, portable (C++11, no heap, no exceptions, no standard library containers).
 add_library(omni_firmware INTERFACE)
@@ -52,35 +57,23 @@ target_include_directories(omni_firmware INTERFACE
 
 # plant: the simulated robot (the only part that links Box2D).
 find_package(box2d 2.4 REQUIRED CONFIG)
-add_library(omni_plant
-  src/plant/dc_motor.cpp
-  src/plant/firmware_bridge.cpp
-  src/plant/hall_encoder.cpp
-  src/plant/omni_plant.cpp
-  src/plant/robot_config.cpp
-  src/plant/sim_robot.cpp)
-add_library(omni::plant ALIAS omni_plant)
-target_include_directories(omni_plant PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_link_libraries(omni_plant PUBLIC omni::core omni::firmware PRIVATE box2d::box2d
-                                        omni::warnings)
+omni_part(NAME plant
+  SOURCES src/plant/dc_motor.cpp src/plant/firmware_bridge.cpp src/plant/hall_encoder.cpp
+          src/plant/omni_plant.cpp src/plant/robot_config.cpp src/plant/sim_robot.cpp
+  PUBLIC omni::core omni::firmware
+  PRIVATE box2d::box2d)
 
 # config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
 find_package(yaml-cpp REQUIRED CONFIG)
-add_library(omni_config
-  src/config/robot_file.cpp)
-add_library(omni::config ALIAS omni_config)
-target_include_directories(omni_config PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_link_libraries(omni_config PUBLIC omni::plant PRIVATE yaml-cpp omni::warnings)
+omni_part(NAME config
+  SOURCES src/config/robot_file.cpp
+  PUBLIC omni::plant
+  PRIVATE yaml-cpp)
 
 # bench: scenarios, metrics, reports (core and the RobotLink interface only).
-add_library(omni_bench
-  src/bench/kinematics_check.cpp)
-add_library(omni::bench ALIAS omni_bench)
-target_include_directories(omni_bench PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_link_libraries(omni_bench PUBLIC omni::core PRIVATE omni::warnings)
+omni_part(NAME bench
+  SOURCES src/bench/kinematics_check.cpp
+  PUBLIC omni::core)
 
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)

@@ -46,12 +46,7 @@ void BM_SimRobotStep(benchmark::State& state) {
   config.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};
   config.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
   omni::plant::SimRobot robot(config);
-  omni::plant::SimRobot::Command command;
-  command.mode = omni::firmware::Mode::kWheelSpeeds;
-  command.values[0] = 0.0;
-  command.values[1] = 10.0;
-  command.values[2] = -10.0;
-  (void)robot.send(command);
+  (void)robot.send(omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
   for (int k = 0; k < 2000; ++k) {  // past the run-up: measure cruising
     robot.step();
   }

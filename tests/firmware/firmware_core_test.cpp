@@ -51,13 +51,7 @@ Core::Config paper_config() {
 }
 
 Command<double> command(Mode mode, double a, double b, double c, uint32_t sequence = 1) {
-  Command<double> cmd;
-  cmd.mode = mode;
-  cmd.values[0] = a;
-  cmd.values[1] = b;
-  cmd.values[2] = c;
-  cmd.sequence = sequence;
-  return cmd;
+  return make_command(mode, a, b, c, sequence);
 }
 
 // Advances the fake clock by one period and ticks.

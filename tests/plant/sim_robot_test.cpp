@@ -20,13 +20,7 @@ constexpr double kPaperSpinRadps = 7.5;      // Table 3
 constexpr double kPaperBandRel = 0.05;
 
 SimRobot::Command command(Mode mode, double a, double b, double c, std::uint32_t sequence = 1) {
-  SimRobot::Command cmd;
-  cmd.mode = mode;
-  cmd.values[0] = a;
-  cmd.values[1] = b;
-  cmd.values[2] = c;
-  cmd.sequence = sequence;
-  return cmd;
+  return firmware::make_command(mode, a, b, c, sequence);
 }
 
 void run_for(SimRobot& robot, double seconds) {

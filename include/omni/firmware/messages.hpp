@@ -31,6 +31,19 @@ struct Command {
   uint32_t sequence = 0;  ///< chosen by the sender, echoed in telemetry
 };
 
+/// A command from its mode, three values and a sequence number.
+template <typename Scalar>
+inline Command<Scalar> make_command(Mode mode, Scalar a, Scalar b, Scalar c,
+                                    uint32_t sequence = 0) {
+  Command<Scalar> command;
+  command.mode = mode;
+  command.values[0] = a;
+  command.values[1] = b;
+  command.values[2] = c;
+  command.sequence = sequence;
+  return command;
+}
+
 /// How the firmware took a command.
 enum class CommandStatus : uint8_t {
   kAccepted = 0,
