@@ -23,12 +23,15 @@ add_library(omni_warnings INTERFACE)
 add_library(omni::warnings ALIAS omni_warnings)
 target_compile_options(omni_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-  $<$<BOOL:${OMNI_WARNINGS_AS_ERRORS}>:-Werror>)
+  $<$<BOOL:${OMNI_WARNINGS_AS_ERRORS}>:-Werror>
+  # g++ 12 at -O2/-O3 reports impossible overlapping memcpy inside std::string's operator+ (GCC bug
+  # 105329, fixed in 13): a false positive that -Werror would turn into a build failure.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 if(OMNI_BUILD_APPS OR OMNI_BUILD_TESTS)
   find_package(CLI11 REQUIRED CONFIG)
-  find_package(nlohmann_json 3 REQUIRED CONFIG)
 endif()
 
 # omni_part(NAME name SOURCES ... [PUBLIC deps ...] [PRIVATE deps ...]): one library per part
@@ -63,17 +66,34 @@ omni_part(NAME plant
   PUBLIC omni::core omni::firmware
   PRIVATE box2d::box2d)
 
-# config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
-find_package(yaml-cpp REQUIRED CONFIG)
-omni_part(NAME config
-  SOURCES src/config/robot_file.cpp
-  PUBLIC omni::plant
-  PRIVATE yaml-cpp)
+# link: how the bench talks to a robot. The interface is header-only (core and firmware messages);
+# the in-process simulator link is a target of its own, so the bench never links the plant.
+add_library(omni_link INTERFACE)
+add_library(omni::link ALIAS omni_link)
+target_include_directories(omni_link INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(omni_link INTERFACE omni::core omni::firmware)
+
+omni_part(NAME sim_link
+  SOURCES src/link/sim_link.cpp
+  PUBLIC omni::link omni::plant)
 
 # bench: scenarios, metrics, reports (core and the RobotLink interface only).
 omni_part(NAME bench
-  SOURCES src/bench/kinematics_check.cpp
-  PUBLIC omni::core)
+  SOURCES src/bench/experiment.cpp src/bench/kinematics_check.cpp src/bench/metrics.cpp
+          src/bench/paper_report.cpp src/bench/run_output.cpp src/bench/runner.cpp
+          src/bench/scenario.cpp
+  PUBLIC omni::core omni::link
+  PRIVATE nlohmann_json::nlohmann_json)
+
+# config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
+find_package(yaml-cpp REQUIRED CONFIG)
+omni_part(NAME config
+  SOURCES src/config/robot_file.cpp src/config/scenario_file.cpp
+  PUBLIC omni::plant omni::bench
+  PRIVATE yaml-cpp)
+# Shipped robots/ and scenarios/ are found here unless $OMNI_DATA_DIR says otherwise.
+target_compile_definitions(omni_config PRIVATE OMNI_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)

@@ -1,4 +1,5 @@
 add_executable(omni-bench omni-bench/main.cpp)
-target_link_libraries(omni-bench PRIVATE omni::bench CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(omni-bench PRIVATE omni::bench omni::config omni::sim_link CLI11::CLI11
+                                         nlohmann_json::nlohmann_json
                                          omni::warnings)
 set_target_properties(omni-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

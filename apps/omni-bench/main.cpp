@@ -3,20 +3,36 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "omni/bench/experiment.hpp"
 #include "omni/bench/kinematics_check.hpp"
+#include "omni/bench/paper_report.hpp"
+#include "omni/bench/run_output.hpp"
+#include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
+#include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
+#include "omni/link/sim_link.hpp"
 
 namespace {
 
 constexpr int kExitBadUsage = 2;
+constexpr int kExitOutsideBand = 1;
+
+namespace fs = std::filesystem;
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 // A CLI11 validator for a finite number within [lo, hi] (CLI11's Range lets NaN through).
@@ -100,6 +116,117 @@ void print_json(const omni::bench::KinematicsCheck& check, const omni::OmniGeome
   std::cout << out.dump(2) << '\n';
 }
 
+// A scenario ready to run: the file, its parsed content and the robot it runs on.
+struct Loaded {
+  std::string path;
+  omni::bench::Scenario scenario;
+  std::string robot_path;
+  omni::plant::RobotConfig robot;
+};
+
+Loaded load(const std::string& name_or_path, const std::string& robot_override) {
+  Loaded l;
+  l.path = omni::config::resolve_scenario_path(name_or_path);
+  l.scenario = omni::config::load_scenario(l.path);
+  l.robot_path = robot_override.empty()
+                     ? omni::config::resolve_robot_path(l.scenario.robot, l.path)
+                     : robot_override;
+  l.robot = omni::config::load_robot_config(l.robot_path);
+  return l;
+}
+
+omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool progress) {
+  const omni::plant::RobotConfig base = l.robot;
+  const auto factory = [&base](const omni::bench::Case& c, std::uint64_t s) {
+    return std::unique_ptr<omni::link::RobotLink>(
+        new omni::link::SimLink(omni::config::robot_for_case(base, c, s)));
+  };
+  omni::bench::Progress report;
+  progress = progress && isatty(fileno(stderr)) != 0;
+  if (progress) {
+    report = [&l](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\r%s: %zu / ~%zu ticks", l.scenario.name.c_str(), done, total);
+    };
+  }
+  omni::bench::ScenarioResult result = omni::bench::run_scenario(l.scenario, factory, seed, report);
+  if (progress) {
+    std::fprintf(stderr, "\r\033[K");
+  }
+  return result;
+}
+
+// Refuses a folder that already holds results, unless forced; creates it.
+void prepare_out_dir(const fs::path& dir, bool force) {
+  if (fs::exists(dir / "metrics.json") || fs::exists(dir / "report.json")) {
+    if (!force) {
+      throw std::invalid_argument("--out " + dir.string() +
+                                  ": holds an earlier run; choose another folder or pass --force");
+    }
+  }
+  fs::create_directories(dir);
+}
+
+void copy_file_atomic(const std::string& from, const fs::path& to) {
+  std::ifstream in(from);
+  std::stringstream text;
+  text << in.rdbuf();
+  omni::bench::write_file_atomic(to, text.str());
+}
+
+// Writes a scenario's files: per case telemetry, metrics.json, the resolved robot and the scenario.
+void write_run(const fs::path& dir, const Loaded& l, const omni::bench::ScenarioResult& result) {
+  for (const omni::bench::CaseResult& c : result.cases) {
+    const fs::path case_dir = result.cases.size() == 1 ? dir : dir / c.run.case_name;
+    fs::create_directories(case_dir);
+    omni::bench::write_file_atomic(case_dir / "telemetry.csv", omni::bench::telemetry_csv(c.run));
+  }
+  omni::plant::RobotConfig robot = l.robot;
+  robot.sim.seed = result.seed;
+  omni::bench::write_file_atomic(dir / "robot.yaml", omni::config::to_yaml(robot));
+  copy_file_atomic(l.path, dir / "scenario.yaml");
+  omni::bench::write_file_atomic(dir / "metrics.json", omni::bench::metrics_json(result));
+}
+
+void print_metrics(const omni::bench::ScenarioResult& result) {
+  std::printf("%s (seed %llu)%s\n", result.scenario.name.c_str(),
+              static_cast<unsigned long long>(result.seed),
+              result.complete() ? "" : "  INCOMPLETE");
+  if (result.kinematics) {
+    std::printf("  wheel speeds %s\n", wheels_text(result.kinematics->wheel_speeds_rad_s).c_str());
+    std::printf("  recovered    %s\n", twist_text(result.kinematics->twist_recovered_W).c_str());
+  }
+  for (const omni::bench::CaseResult& c : result.cases) {
+    std::printf("  case %s\n", c.run.case_name.c_str());
+    for (const auto& [name, value] : c.metrics.values) {
+      std::printf("    %-42s %12.5g\n", name.c_str(), value);
+    }
+    for (const auto& [name, values] : c.metrics.series) {
+      std::printf("    %-42s", name.c_str());
+      for (double v : values) {
+        std::printf(" %.3g", v);
+      }
+      std::printf("\n");
+    }
+  }
+}
+
+void print_report(const std::vector<omni::bench::ReportRow>& rows) {
+  std::printf("%-44s %10s %10s %-8s %-18s %s\n", "id", "paper", "omnibench", "unit", "band",
+              "within");
+  for (const omni::bench::ReportRow& r : rows) {
+    char band[40] = "-";
+    if (r.band) {
+      std::snprintf(band, sizeof band, "[%.4g, %.4g]", r.band->first, r.band->second);
+    }
+    char paper[16] = "-";
+    if (r.paper) {
+      std::snprintf(paper, sizeof paper, "%.4g", *r.paper);
+    }
+    std::printf("%-44s %10s %10.4g %-8s %-18s %s\n", r.id.c_str(), paper, r.omnibench,
+                r.unit.c_str(), band, r.within ? (*r.within ? "yes" : "NO") : "-");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,6 +260,37 @@ int main(int argc, char** argv) {
   check->add_flag("--json", as_json,
                   "print JSON: {\"wheel_speeds_rad_s\": [3], \"twist_recovered\": [vx, vy, omega], ...}");
 
+  CLI::App* list = app.add_subcommand("list", "List the shipped scenarios.");
+
+  std::string scenario_arg;
+  std::string robot_config;
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  std::string out_dir;
+  bool force = false;
+  bool run_json = false;
+  CLI::App* run = app.add_subcommand(
+      "run", "Run one scenario (a shipped name, see 'list', or a scenario file) on the built-in "
+             "simulator and print its metrics.");
+  run->add_option("scenario", scenario_arg, "scenario name or file")->required();
+  run->add_option("--robot-config", robot_config, "robot file instead of the scenario's robot")
+      ->check(CLI::ExistingFile);
+  run->add_option("--seed", seed, "master seed instead of the scenario's")
+      ->each([&seed_given](const std::string&) { seed_given = true; });
+  run->add_option("--out", out_dir, "write telemetry.csv, metrics.json, robot.yaml, scenario.yaml here");
+  run->add_flag("--force", force, "write into a folder that holds an earlier run");
+  run->add_flag("--json", run_json, "print metrics.json instead of the table");
+
+  bool check_bands = false;
+  std::string paper_out;
+  bool paper_force = false;
+  CLI::App* paper = app.add_subcommand(
+      "paper", "Run the paper's six experiments on the built-in simulator and print omnibench's "
+               "numbers beside the paper's.");
+  paper->add_option("--out", paper_out, "write report.md, report.json and each run's files here");
+  paper->add_flag("--force", paper_force, "write into a folder that holds an earlier report");
+  paper->add_flag("--check", check_bands, "exit 1 when a result falls outside its band");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -141,6 +299,62 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (list->parsed()) {
+      for (const std::string& name : omni::config::shipped_scenarios()) {
+        const omni::bench::Scenario s = omni::config::load_scenario(
+            omni::config::resolve_scenario_path(name));
+        std::string summary = s.description;
+        if (summary.size() > 96) {
+          summary = summary.substr(0, 93) + "...";
+        }
+        std::printf("%-22s %s\n", name.c_str(), summary.c_str());
+      }
+      return 0;
+    }
+    if (run->parsed()) {
+      const Loaded loaded = load(scenario_arg, robot_config);
+      if (!out_dir.empty()) {
+        prepare_out_dir(out_dir, force);
+      }
+      const auto result = run_loaded(loaded, seed_given ? seed : loaded.scenario.seed, true);
+      if (!out_dir.empty()) {
+        write_run(out_dir, loaded, result);
+      }
+      if (run_json) {
+        std::cout << omni::bench::metrics_json(result);
+      } else {
+        print_metrics(result);
+      }
+      return result.complete() ? 0 : 1;
+    }
+    if (paper->parsed()) {
+      if (!paper_out.empty()) {
+        prepare_out_dir(paper_out, paper_force);
+      }
+      std::vector<omni::bench::ScenarioResult> results;
+      std::vector<Loaded> loaded;
+      for (const std::string& name : omni::bench::paper_scenarios()) {
+        loaded.push_back(load(name, ""));
+        results.push_back(run_loaded(loaded.back(), loaded.back().scenario.seed, true));
+        if (!paper_out.empty()) {
+          const fs::path dir = fs::path(paper_out) / name;
+          fs::create_directories(dir);
+          write_run(dir, loaded.back(), results.back());
+        }
+      }
+      const auto rows = omni::bench::paper_rows(results);
+      print_report(rows);
+      if (!paper_out.empty()) {
+        omni::bench::write_file_atomic(fs::path(paper_out) / "report.json",
+                                       omni::bench::report_json(rows));
+        omni::bench::write_file_atomic(fs::path(paper_out) / "report.md",
+                                       omni::bench::report_markdown(rows, results));
+      }
+      const bool ok = omni::bench::all_within(rows);
+      std::printf("\n%s\n", ok ? "every judged result is within its band"
+                                : "some results are outside their bands (see the notes in report.md)");
+      return check_bands && !ok ? kExitOutsideBand : 0;
+    }
     if (check->parsed()) {
       const omni::OmniGeometry geometry;  // the paper's robot
       const omni::OmniKinematics kinematics(geometry);
@@ -152,6 +366,9 @@ int main(int argc, char** argv) {
         print_text(result, geometry);
       }
     }
+  } catch (const omni::config::FileError& e) {
+    std::cerr << "omni-bench: " << e.what() << '\n';
+    return kExitBadUsage;
   } catch (const std::invalid_argument& e) {
     std::cerr << "omni-bench: " << e.what() << '\n';
     return kExitBadUsage;

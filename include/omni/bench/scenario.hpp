@@ -1,0 +1,126 @@
+#pragma once
+// An experiment as data: a sequence of commanded segments with end conditions, repeated for a number
+// of cycles, once per case (gain pairs, lifted or on the ground), with the metrics to compute.
+// Scenario files (YAML) are read by omni::config; the format: docs/scenarios.md.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace omni::bench {
+
+/// What a segment commands.
+enum class CommandKind {
+  kStop,         ///< PWM 0
+  kWheelSpeeds,  ///< values: wheel speeds, rad/s
+  kBodyTwist,    ///< values: (vx m/s, vy m/s, omega rad/s) in the body frame
+  kWorldTwist,   ///< values: (vx m/s, vy m/s, omega rad/s) in the world frame, turned into the body
+                 ///< frame every tick with the heading the robot's own odometry estimates
+  kRawPwm,       ///< values: PWM counts per wheel, open loop
+};
+
+/// When a segment ends. Distances and positions are the robot's own odometry (what a real robot
+/// knows), relative to where the segment (distance) or the run (position) started.
+enum class EndKind {
+  kDuration,   ///< value s after the segment started
+  kDistance,   ///< value m of path travelled in the segment
+  kPositionX,  ///< world x has gone past value m (in the direction of travel)
+  kPositionY,  ///< world y has gone past value m
+  kSettled,    ///< every commanded wheel within settle_band_pct of its setpoint for hold_s
+};
+
+struct EndCondition {
+  EndKind kind = EndKind::kDuration;
+  double value = 1.0;
+  double timeout_s = 60.0;       ///< a segment never runs longer (counted as timed out)
+  double settle_band_pct = 5.0;  ///< kSettled only
+  double hold_s = 0.5;           ///< kSettled only
+};
+
+struct Segment {
+  std::string name;
+  CommandKind command = CommandKind::kStop;
+  std::array<double, 3> values{0.0, 0.0, 0.0};
+  EndCondition until;
+};
+
+/// Robot settings a case changes (the rest comes from the robot file).
+struct CaseOverrides {
+  std::optional<double> kp;
+  std::optional<double> ki;
+  std::optional<double> period_s;
+  std::optional<bool> lifted;
+};
+
+/// One run of the sequence, for `cycles` cycles.
+struct Case {
+  std::string name;
+  CaseOverrides overrides;
+  std::vector<Segment> sequence;  ///< empty: the scenario's sequence
+};
+
+/// Seeded variation of the conditions: battery per cycle, rolling resistance per wheel per segment.
+struct Variation {
+  double battery_sd_v = 0.0;           ///< per cycle, about the robot's battery_v; [0, 2] V
+  double rolling_resistance_sd = 0.0;  ///< relative, per wheel per segment; [0, 0.5]
+};
+
+/// Step response of one wheel to the first non-zero wheel setpoint of the sequence.
+struct StepResponseSpec {
+  int wheel = 1;               ///< 1-based
+  double settle_band_pct = 5;  ///< the settling band, % of the setpoint
+};
+
+/// Lateral drift when the distance along the first segment's direction of travel reaches a value.
+struct DriftSpec {
+  double at_distance_m = 2.5;
+};
+
+/// Actual direction of travel of the run from its start to where world x reaches a value.
+struct DirectionSpec {
+  double at_x_m = 4.0;
+};
+
+struct MetricsSpec {
+  std::optional<StepResponseSpec> step_response;
+  bool cycle_error = false;   ///< distance from each cycle's start to its end
+  std::optional<DriftSpec> drift;
+  std::optional<DirectionSpec> direction;
+  bool speed_limits = false;  ///< top linear and angular speed, and acceleration, per case
+};
+
+/// The section 4.2 kinematics check: no robot needed.
+struct KinematicsCheckSpec {
+  double vx = 0.5;
+  double vy = 0.0;
+  double omega = 0.0;
+  double theta_deg = 0.0;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string robot = "paper";    ///< a robot file: a name in robots/ or a path
+  std::uint64_t seed = 1;
+  int cycles = 1;                 ///< [1, 10000]
+  std::vector<Case> cases;        ///< none: one case named "default" with no overrides
+  std::vector<Segment> sequence;
+  Variation variation;
+  MetricsSpec metrics;
+  std::optional<KinematicsCheckSpec> kinematics_check;
+  std::string notes;              ///< what the scenario chose where the paper is silent
+};
+
+/// Checks every rule. @throws omni::ConfigError naming the field and the allowed range.
+void validate(const Scenario& scenario);
+
+/// The cases to run: scenario.cases, or one default case.
+[[nodiscard]] std::vector<Case> cases_of(const Scenario& scenario);
+
+/// Text names of the enums, as in scenario files.
+[[nodiscard]] const char* to_string(CommandKind kind) noexcept;
+[[nodiscard]] const char* to_string(EndKind kind) noexcept;
+
+}  // namespace omni::bench

@@ -1,0 +1,38 @@
+#pragma once
+// Scenario files (YAML): the paper's experiments and any a user writes. Format: docs/scenarios.md.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omni/bench/scenario.hpp"
+#include "omni/config/robot_file.hpp"
+
+namespace omni::config {
+
+/// Reads a scenario file. @throws FileError naming file, line, key and the allowed range.
+[[nodiscard]] bench::Scenario load_scenario(const std::string& path);
+
+/// The same from text; source names it in messages.
+[[nodiscard]] bench::Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
+
+/// Where shipped files live: $OMNI_DATA_DIR if set, else the source tree this was built from.
+[[nodiscard]] std::string data_dir();
+
+/// A scenario argument: a path to a file (it contains '/' or ends in .yaml), or the name of a
+/// shipped scenario in <data_dir>/scenarios/. @throws FileError if there is no such file.
+[[nodiscard]] std::string resolve_scenario_path(const std::string& name_or_path);
+
+/// A robot reference of a scenario: a shipped robot name in <data_dir>/robots/, or a path
+/// (relative paths are taken from the scenario file's folder).
+[[nodiscard]] std::string resolve_robot_path(const std::string& robot, const std::string& scenario_path);
+
+/// The robot configuration of one case: base with the case's overrides and the seed applied.
+/// @throws omni::ConfigError if an override breaks a rule.
+[[nodiscard]] plant::RobotConfig robot_for_case(const plant::RobotConfig& base, const bench::Case& c,
+                                                std::uint64_t seed);
+
+/// Names of the shipped scenarios, sorted.
+[[nodiscard]] std::vector<std::string> shipped_scenarios();
+
+}  // namespace omni::config

@@ -1,0 +1,68 @@
+#pragma once
+// How the bench talks to any robot: the built-in simulator in the same process, a simulated robot
+// on the LCM bus, or the real one behind its bridge. The bench sees only this interface.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "omni/core/kinematics.hpp"
+#include "omni/core/se2.hpp"
+#include "omni/firmware/messages.hpp"
+
+namespace omni::link {
+
+using Command = firmware::Command<double>;
+using Telemetry = firmware::Telemetry<double>;
+
+/// What the bench must know about the robot behind a link to interpret its telemetry.
+struct RobotInfo {
+  std::string name;
+  OmniGeometry geometry;        ///< nominal: what the firmware and the odometry use
+  double counts_per_rev = 550;  ///< encoder counts per wheel turn
+  double period_s = 0.015;      ///< firmware period T
+  bool simulated = false;       ///< ground truth and conditions are available
+  double battery_v = 12.0;      ///< nominal supply voltage
+};
+
+/// What only a simulated robot knows, at the instant of the telemetry it comes with.
+struct TruthSample {
+  std::uint64_t time_us = 0;
+  Pose2 X_WB;
+  Twist2 twist_B;
+  std::array<double, kNumWheels> wheel_speed_rad_s{};
+  std::array<double, kNumWheels> slip_m_s{};
+  std::array<double, kNumWheels> current_a{};
+  std::array<double, kNumWheels> voltage_v{};
+  double energy_j = 0.0;
+};
+
+/// Conditions of the floor and the supply that an experiment may vary (simulated robots only).
+struct Conditions {
+  double battery_v = 12.0;
+  std::array<double, kNumWheels> rolling_resistance_scale{1.0, 1.0, 1.0};
+};
+
+/// Outcome of a link call.
+enum class LinkStatus {
+  kOk,
+  kLost,  ///< no telemetry within the link's timeout: the run cannot go on
+};
+
+class RobotLink {
+ public:
+  virtual ~RobotLink() = default;
+
+  [[nodiscard]] virtual const RobotInfo& info() const = 0;
+  /// Hands a command to the robot; it takes effect at the robot's next tick.
+  virtual LinkStatus send(const Command& command) = 0;
+  /// Waits for (or, in lockstep, advances to) the robot's next tick and returns its telemetry.
+  virtual LinkStatus next(Telemetry& telemetry) = 0;
+  /// Ground truth at the instant of the last telemetry; empty for a real robot.
+  [[nodiscard]] virtual std::optional<TruthSample> ground_truth() const = 0;
+  /// Applies conditions from the next tick on; false (and nothing changes) for a real robot.
+  virtual bool set_conditions(const Conditions& conditions) = 0;
+};
+
+}  // namespace omni::link

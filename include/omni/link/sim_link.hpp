@@ -1,0 +1,36 @@
+#pragma once
+// The in-process link: the bench drives a SimRobot directly, one firmware tick per next(), as fast
+// as the CPU allows. Deterministic: the same configuration and seed give the same numbers, bit for
+// bit.
+
+#include <memory>
+
+#include "omni/link/robot_link.hpp"
+#include "omni/plant/robot_config.hpp"
+
+namespace omni::plant {
+class SimRobot;
+}
+
+namespace omni::link {
+
+class SimLink final : public RobotLink {
+ public:
+  /// @throws omni::ConfigError if the configuration breaks a rule.
+  explicit SimLink(const plant::RobotConfig& config);
+  ~SimLink() override;
+
+  [[nodiscard]] const RobotInfo& info() const override { return info_; }
+  LinkStatus send(const Command& command) override;
+  LinkStatus next(Telemetry& telemetry) override;
+  [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
+  bool set_conditions(const Conditions& conditions) override;
+
+  [[nodiscard]] plant::SimRobot& robot() noexcept { return *robot_; }
+
+ private:
+  std::unique_ptr<plant::SimRobot> robot_;
+  RobotInfo info_;
+};
+
+}  // namespace omni::link

@@ -1,0 +1,14 @@
+name: fig9-forward
+description: >
+  Paper section 5.3 and Fig. 9: wheel speeds (0, 10, -10) rad/s, the paper's "forward" (-x of the
+  body frame, docs/kinematics.md), until 2.5 m along the direction of travel: the lateral drift and
+  the two driven wheels' speeds.
+notes: >
+  The drift comes from the robot as built (robots/paper.yaml: wheel radii 0.3 % apart, motor
+  constants 5 % apart). The PI holds the measured wheel speeds equal, so the robot's own odometry
+  sees almost none of it; the true trajectory shows it.
+robot: paper
+sequence:
+  - {name: forward, command: wheel_speeds, values: [0, 10, -10], until: {distance_m: 2.7, timeout_s: 20}}
+metrics:
+  drift: {at_distance_m: 2.5}

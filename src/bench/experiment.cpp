@@ -1,0 +1,48 @@
+#include "omni/bench/experiment.hpp"
+
+namespace omni::bench {
+
+bool ScenarioResult::complete() const {
+  for (const CaseResult& c : cases) {
+    if (!c.run.complete) {
+      return false;
+    }
+  }
+  return true;
+}
+
+const CaseResult* ScenarioResult::find(const std::string& case_name) const {
+  for (const CaseResult& c : cases) {
+    if (c.run.case_name == case_name) {
+      return &c;
+    }
+  }
+  return nullptr;
+}
+
+ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
+                            std::uint64_t seed, const Progress& progress) {
+  ScenarioResult result;
+  result.scenario = scenario;
+  result.seed = seed;
+  if (scenario.kinematics_check) {
+    const KinematicsCheckSpec& k = *scenario.kinematics_check;
+    const std::unique_ptr<link::RobotLink> link = make_link(Case{"default", {}, {}}, seed);
+    const OmniKinematics kinematics(link->info().geometry);
+    result.kinematics = check_kinematics(kinematics, {k.vx, k.vy, k.omega}, deg_to_rad(k.theta_deg));
+    return result;
+  }
+  for (const Case& c : cases_of(scenario)) {
+    const std::unique_ptr<link::RobotLink> link = make_link(c, seed);
+    CaseResult out;
+    out.run = run_case(*link, scenario, c, seed, progress);
+    out.metrics = compute_metrics(scenario, out.run);
+    result.cases.push_back(std::move(out));
+    if (!result.cases.back().run.complete) {
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace omni::bench

@@ -1,0 +1,298 @@
+#include "omni/bench/paper_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace omni::bench {
+namespace {
+
+const ScenarioResult* find(const std::vector<ScenarioResult>& results, const std::string& name) {
+  for (const ScenarioResult& r : results) {
+    if (r.scenario.name == name) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
+ReportRow row(std::string id, std::string quantity, std::string unit, std::optional<double> paper,
+              double value, std::optional<std::pair<double, double>> band, std::string note = {}) {
+  ReportRow r;
+  r.id = std::move(id);
+  r.quantity = std::move(quantity);
+  r.unit = std::move(unit);
+  r.paper = paper;
+  r.omnibench = value;
+  r.band = band;
+  if (band) {
+    r.within = std::isfinite(value) && value >= band->first && value <= band->second;
+  }
+  r.note = std::move(note);
+  return r;
+}
+
+std::pair<double, double> relative(double value, double fraction) {
+  return {value * (1.0 - fraction), value * (1.0 + fraction)};
+}
+
+// The true value where the robot is simulated, else the odometry's, and which one it was.
+std::pair<double, const char*> best(const Metrics& m, const std::string& true_name,
+                                    const std::string& odometry_name) {
+  const double t = m.get(true_name);
+  if (std::isfinite(t)) {
+    return {t, "ground truth"};
+  }
+  return {m.get(odometry_name), "odometry (no ground truth)"};
+}
+
+void kinematics_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+  if (!r.kinematics) {
+    return;
+  }
+  const double paper[3] = {0.0, -8.49, 8.49};
+  for (int i = 0; i < 3; ++i) {
+    const double v = r.kinematics->wheel_speeds_rad_s(i);
+    rows.push_back(row("sec42.phi" + std::to_string(i + 1),
+                       "wheel " + std::to_string(i + 1) + " speed for (0.5, 0, 0) m/s", "rad/s",
+                       paper[i], v, std::pair{paper[i] - 0.01, paper[i] + 0.01},
+                       i == 0 ? "inverse kinematics, eq. 2; recovered twist error " +
+                                    std::to_string(r.kinematics->round_trip_error)
+                              : ""));
+  }
+}
+
+void table1_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+  struct Paper {
+    const char* ki;
+    const char* condition;
+    double settling, overshoot, rise;
+  };
+  // Table 1, Kp = 0.1 throughout; "No overshoot" is 0 %.
+  const Paper paper[] = {{"0.1", "lifted", 7.5, 0.0, 4.0}, {"0.3", "lifted", 6.0, 9.0, 0.5},
+                         {"0.5", "lifted", 8.0, 10.0, 1.0}, {"0.1", "ground", 8.0, 0.0, 1.5},
+                         {"0.3", "ground", 4.0, 3.0, 1.0},  {"0.5", "ground", 3.5, 7.0, 0.6}};
+  for (const Paper& p : paper) {
+    const std::string name = std::string("0.1-") + p.ki + "." + p.condition;
+    const CaseResult* c = r.find(name);
+    if (c == nullptr) {
+      continue;
+    }
+    const std::string id = "table1." + name + ".";
+    const bool chosen = std::string(p.ki) == "0.3" && std::string(p.condition) == "ground";
+    const double true_overshoot = c->metrics.get("step.true.overshoot_pct");
+    char overshoot_note[160];
+    std::snprintf(overshoot_note, sizeof overshoot_note,
+                  "from the measured (encoder) speed, as the paper; the true wheel speed overshoots "
+                  "%.2f %%",
+                  true_overshoot);
+    rows.push_back(row(id + "rise_time_s", "rise time 10-90 %, Kp 0.1 Ki " + std::string(p.ki) +
+                                               ", " + p.condition,
+                       "s", p.rise, c->metrics.get("step.measured.rise_time_s"),
+                       chosen ? std::optional<std::pair<double, double>>{{0.5, 1.5}} : std::nullopt));
+    rows.push_back(row(id + "overshoot_pct", "overshoot, Kp 0.1 Ki " + std::string(p.ki) + ", " +
+                                                 p.condition,
+                       "%", p.overshoot, c->metrics.get("step.measured.overshoot_pct"),
+                       chosen ? std::optional<std::pair<double, double>>{{1.0, 10.0}} : std::nullopt,
+                       overshoot_note));
+    rows.push_back(row(id + "settling_time_s",
+                       "settling time (5 % band), Kp 0.1 Ki " + std::string(p.ki) + ", " +
+                           p.condition,
+                       "s", p.settling, c->metrics.get("step.measured.settling_time_s"),
+                       std::nullopt,
+                       "the paper's band is not stated; one count is 5 % of 15 rad/s here"));
+  }
+  // The paper's ordering on the floor: rise time falls and overshoot grows with Ki.
+  const CaseResult* a = r.find("0.1-0.1.ground");
+  const CaseResult* b = r.find("0.1-0.3.ground");
+  const CaseResult* c = r.find("0.1-0.5.ground");
+  if (a && b && c) {
+    const auto get = [](const CaseResult* x, const char* m) { return x->metrics.get(m); };
+    const bool rise_falls = get(a, "step.measured.rise_time_s") > get(b, "step.measured.rise_time_s") &&
+                            get(b, "step.measured.rise_time_s") > get(c, "step.measured.rise_time_s");
+    const bool overshoot_grows =
+        get(a, "step.true.overshoot_pct") <= get(b, "step.true.overshoot_pct") &&
+        get(b, "step.true.overshoot_pct") < get(c, "step.true.overshoot_pct");
+    rows.push_back(row("table1.ordering.rise_time_falls_with_ki", "rise time falls as Ki grows (floor)",
+                       "", 1.0, rise_falls ? 1.0 : 0.0, std::pair{1.0, 1.0}, "1 = holds"));
+    rows.push_back(row("table1.ordering.overshoot_grows_with_ki",
+                       "overshoot grows with Ki (floor, true speed)", "", 1.0,
+                       overshoot_grows ? 1.0 : 0.0, std::pair{1.0, 1.0}, "1 = holds"));
+  }
+}
+
+void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+  if (r.cases.empty()) {
+    return;
+  }
+  const Metrics& m = r.cases.front().metrics;
+  const auto [mean_cm, source] = best(m, "cycle_error.true.mean_cm", "cycle_error.odometry.mean_cm");
+  const auto [max_cm, source2] = best(m, "cycle_error.true.max_cm", "cycle_error.odometry.max_cm");
+  (void)source2;
+  // Table 2: 3.75 3.5 3.25 4.5 4 3.75 3.9 3 3.25 4.25 -> mean 3.715, max 4.5.
+  rows.push_back(row("table2.mean_error_cm", "mean end-point error over the cycles", "cm", 3.715,
+                     mean_cm, std::pair{3.0, 4.5},
+                     std::string("from ") + source + "; the paper used a tape on the floor"));
+  rows.push_back(row("table2.max_error_cm", "largest end-point error", "cm", 4.5, max_cm,
+                     std::pair{0.0, 6.0}, "band: every cycle under 6 cm"));
+}
+
+void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+  const auto value = [&r](const char* c, const char* name) -> double {
+    const CaseResult* x = r.find(c);
+    if (x == nullptr) {
+      return NAN;
+    }
+    return best(x->metrics, std::string("limits.true.") + name, std::string("limits.odometry.") + name)
+        .first;
+  };
+  rows.push_back(row("table3.max_linear_velocity", "top linear speed, wheels 2 and 3 at full PWM",
+                     "m/s", 1.13, value("linear-open-loop", "linear_speed_mps"),
+                     relative(1.13, 0.05)));
+  rows.push_back(row("table3.max_linear_acceleration", "linear acceleration, 0.9 v / t_90 under the PI",
+                     "m/s^2", 0.869, value("linear-pi", "linear_accel_mps2"), relative(0.869, 0.15),
+                     "a run-up limited by the PI's integrator (the motors allow ~2.8 m/s^2)"));
+  rows.push_back(row("table3.max_angular_velocity", "top spin rate, all wheels at full PWM", "rad/s",
+                     7.5, value("spin-open-loop", "angular_speed_rad_s"), relative(7.5, 0.05)));
+  rows.push_back(row("table3.max_angular_acceleration", "angular acceleration, 0.9 w / t_90 under the PI",
+                     "rad/s^2", 6.63, value("spin-pi", "angular_accel_rad_s2"), relative(6.63, 0.15),
+                     "same definition as the linear one"));
+}
+
+void fig9_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+  if (r.cases.empty()) {
+    return;
+  }
+  const Metrics& m = r.cases.front().metrics;
+  const auto [drift, source] = best(m, "drift.true.lateral_m", "drift.odometry.lateral_m");
+  char note[200];
+  std::snprintf(note, sizeof note,
+                "|lateral drift| at 2.5 m along, from %s; the robot's odometry sees %.3f m", source,
+                std::abs(m.get("drift.odometry.lateral_m")));
+  rows.push_back(row("fig9.drift_y_m", "drift across the direction of travel after 2.5 m", "m",
+                     0.15, std::abs(drift), std::pair{0.10, 0.20}, note));
+}
+
+void fig10_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+  if (r.cases.empty()) {
+    return;
+  }
+  const Metrics& m = r.cases.front().metrics;
+  const auto [direction, source] =
+      best(m, "direction.true.direction_deg", "direction.odometry.direction_deg");
+  const auto [error, source2] =
+      best(m, "direction.true.angle_error_deg", "direction.odometry.angle_error_deg");
+  (void)source2;
+  char note[200];
+  std::snprintf(note, sizeof note, "from %s at x = 4 m; y there %.2f m (paper 9 m)", source,
+                best(m, "direction.true.y_m", "direction.odometry.y_m").first);
+  rows.push_back(row("fig10.direction_deg", "actual direction of travel, commanded 65 deg", "deg",
+                     66.0, direction, std::pair{63.0, 69.0}, note));
+  rows.push_back(row("fig10.angle_error_deg", "direction error", "deg", 1.0, error, std::nullopt,
+                     "actual minus commanded"));
+}
+
+std::string fmt(double v) {
+  if (!std::isfinite(v)) {
+    return "-";
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+}  // namespace
+
+const std::vector<std::string>& paper_scenarios() {
+  static const std::vector<std::string> names = {"sec42-kinematics",     "table1-pi-tuning",
+                                                 "table2-repeatability", "table3-limits",
+                                                 "fig9-forward",         "fig10-manoeuvre"};
+  return names;
+}
+
+std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results) {
+  std::vector<ReportRow> rows;
+  if (const ScenarioResult* r = find(results, "sec42-kinematics")) {
+    kinematics_rows(*r, rows);
+  }
+  if (const ScenarioResult* r = find(results, "table1-pi-tuning")) {
+    table1_rows(*r, rows);
+  }
+  if (const ScenarioResult* r = find(results, "table2-repeatability")) {
+    table2_rows(*r, rows);
+  }
+  if (const ScenarioResult* r = find(results, "table3-limits")) {
+    table3_rows(*r, rows);
+  }
+  if (const ScenarioResult* r = find(results, "fig9-forward")) {
+    fig9_rows(*r, rows);
+  }
+  if (const ScenarioResult* r = find(results, "fig10-manoeuvre")) {
+    fig10_rows(*r, rows);
+  }
+  return rows;
+}
+
+bool all_within(const std::vector<ReportRow>& rows) {
+  for (const ReportRow& r : rows) {
+    if (r.within && !*r.within) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string report_markdown(const std::vector<ReportRow>& rows,
+                            const std::vector<ScenarioResult>& results) {
+  std::ostringstream md;
+  md << "# omnibench beside the paper\n\n"
+     << "Ismael & Hedley, \"Analysis, Design, and Implementation of an Omnidirectional Mobile Robot "
+        "Platform\": each of its numbers, the simulator's, and the band in which the simulator's "
+        "counts as reproducing it.\n\n"
+     << "| id | quantity | paper | omnibench | unit | band | within | note |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  int judged = 0;
+  int within = 0;
+  for (const ReportRow& r : rows) {
+    md << "| " << r.id << " | " << r.quantity << " | " << (r.paper ? fmt(*r.paper) : "-") << " | "
+       << fmt(r.omnibench) << " | " << r.unit << " | "
+       << (r.band ? "[" + fmt(r.band->first) + ", " + fmt(r.band->second) + "]" : "-") << " | "
+       << (r.within ? (*r.within ? "yes" : "**no**") : "-") << " | " << r.note << " |\n";
+    judged += r.within ? 1 : 0;
+    within += (r.within && *r.within) ? 1 : 0;
+  }
+  md << "\n" << within << " of " << judged << " judged results within their bands.\n\n";
+  md << "## What each scenario chose\n\n";
+  for (const ScenarioResult& r : results) {
+    md << "### " << r.scenario.name << " (seed " << r.seed << ")\n\n" << r.scenario.description
+       << "\n";
+    if (!r.scenario.notes.empty()) {
+      md << "\n" << r.scenario.notes << "\n";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+std::string report_json(const std::vector<ReportRow>& rows) {
+  nlohmann::json out;
+  out["experiments"] = nlohmann::json::array();
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  for (const ReportRow& r : rows) {
+    nlohmann::json j;
+    j["id"] = r.id;
+    j["quantity"] = r.quantity;
+    j["unit"] = r.unit;
+    j["paper"] = r.paper ? number(*r.paper) : nlohmann::json();
+    j["omnibench"] = number(r.omnibench);
+    j["band"] = r.band ? nlohmann::json::array({r.band->first, r.band->second}) : nlohmann::json();
+    j["within"] = r.within ? nlohmann::json(*r.within) : nlohmann::json();
+    j["note"] = r.note;
+    out["experiments"].push_back(j);
+  }
+  return out.dump(2) + "\n";
+}
+
+}  // namespace omni::bench

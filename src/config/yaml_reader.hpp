@@ -1,0 +1,213 @@
+#pragma once
+// Private to omni::config: a YAML walker that reads values into structs, refuses unknown keys and
+// wrong types with file:line:column, and remembers where each value came from so that a rule
+// broken later (in a validate()) can be reported with its line too.
+
+#include <array>
+#include <cstdint>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "omni/config/robot_file.hpp"
+#include "omni/core/se2.hpp"
+
+namespace omni::config::detail {
+
+/// Walks one document.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& key,
+                         const std::string& what) const {
+    std::ostringstream text;
+    text << source_;
+    if (!mark.is_null()) {
+      text << ':' << mark.line + 1 << ':' << mark.column + 1;
+    }
+    text << ": " << key << ": " << what;
+    throw FileError(text.str());
+  }
+
+  // Checks that node is a map whose keys are all in allowed.
+  void expect_map(const YAML::Node& node, const std::string& path,
+                  std::initializer_list<const char*> allowed) const {
+    if (!node.IsMap()) {
+      fail(node.Mark(), path.empty() ? "(top level)" : path, "expected a map of keys");
+    }
+    for (const auto& item : node) {
+      const std::string key = item.first.Scalar();
+      bool known = false;
+      for (const char* name : allowed) {
+        known = known || key == name;
+      }
+      if (!known) {
+        std::string list;
+        for (const char* name : allowed) {
+          list += list.empty() ? "" : ", ";
+          list += name;
+        }
+        fail(item.first.Mark(), join(path, key), "unknown key; allowed here: " + list);
+      }
+    }
+  }
+
+  void number(const YAML::Node& parent, const std::string& path, const char* key, double& out,
+              const std::string& field = {}) {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    out = scalar_number(node, join(path, key));
+    remember(field.empty() ? join(path, key) : field, node.Mark());
+  }
+
+  void degrees(const YAML::Node& parent, const std::string& path, const char* key, double& rad,
+               const std::string& field) {
+    double deg = rad_to_deg(rad);
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    deg = scalar_number(node, join(path, key));
+    rad = deg_to_rad(deg);
+    remember(field, node.Mark());
+  }
+
+  void integer(const YAML::Node& parent, const std::string& path, const char* key, int& out) {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    const std::string name = join(path, key);
+    if (!node.IsScalar()) {
+      fail(node.Mark(), name, "expected a whole number");
+    }
+    try {
+      out = node.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(node.Mark(), name, "expected a whole number, got '" + node.Scalar() + "'");
+    }
+    remember(name, node.Mark());
+  }
+
+  void seed(const YAML::Node& parent, const std::string& path, const char* key,
+            std::uint64_t& out) {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    const std::string name = join(path, key);
+    const std::string text = node.IsScalar() ? node.Scalar() : std::string();
+    std::size_t used = 0;
+    try {
+      if (text.empty() || text[0] == '-' || text[0] == '+') {
+        throw std::invalid_argument(text);
+      }
+      out = std::stoull(text, &used, 10);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size()) {
+      fail(node.Mark(), name, "expected a whole number in [0, 18446744073709551615], got '" + text + "'");
+    }
+    remember(name, node.Mark());
+  }
+
+  void boolean(const YAML::Node& parent, const std::string& path, const char* key, bool& out) {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    const std::string name = join(path, key);
+    try {
+      if (!node.IsScalar()) {
+        throw YAML::Exception(node.Mark(), "not a scalar");
+      }
+      out = node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(node.Mark(), name, "expected true or false");
+    }
+    remember(name, node.Mark());
+  }
+
+  void text(const YAML::Node& parent, const std::string& path, const char* key, std::string& out) {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    if (!node.IsScalar()) {
+      fail(node.Mark(), join(path, key), "expected a string");
+    }
+    out = node.Scalar();
+  }
+
+  // A list of exactly N numbers; each element is remembered as field[i] (scaled by factor, e.g. deg
+  // to rad).
+  template <std::size_t N>
+  void numbers(const YAML::Node& parent, const std::string& path, const char* key,
+               std::array<double, N>& out, const std::string& field = {}, double factor = 1.0) {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      return;
+    }
+    const std::string name = join(path, key);
+    if (!node.IsSequence() || node.size() != N) {
+      fail(node.Mark(), name, "expected a list of " + std::to_string(N) + " numbers");
+    }
+    const std::string target = field.empty() ? name : field;
+    remember(target, node.Mark());
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::string element = name + "[" + std::to_string(i) + "]";
+      out[i] = scalar_number(node[i], element) * factor;
+      remember(target + "[" + std::to_string(i) + "]", node[i].Mark());
+    }
+  }
+
+  void remember(const std::string& field, const YAML::Mark& mark) { marks_[field] = mark; }
+
+  // Where a field (as plant::validate names it) came from: the field itself, or the nearest
+  // enclosing key that was read.
+  [[nodiscard]] YAML::Mark where(std::string field) const {
+    while (!field.empty()) {
+      const auto it = marks_.find(field);
+      if (it != marks_.end()) {
+        return it->second;
+      }
+      const std::size_t cut = field.find_last_of(".[");
+      if (cut == std::string::npos) {
+        break;
+      }
+      field.resize(cut);
+    }
+    return YAML::Mark::null_mark();
+  }
+
+  [[nodiscard]] const std::string& source() const noexcept { return source_; }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+ private:
+  double scalar_number(const YAML::Node& node, const std::string& name) const {
+    if (!node.IsScalar()) {
+      fail(node.Mark(), name, "expected a number");
+    }
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node.Mark(), name, "expected a number, got '" + node.Scalar() + "'");
+    }
+  }
+
+  std::string source_;
+  std::map<std::string, YAML::Mark> marks_;
+};
+
+
+}  // namespace omni::config::detail

@@ -1,0 +1,53 @@
+#include "omni/link/sim_link.hpp"
+
+#include "omni/plant/sim_robot.hpp"
+
+namespace omni::link {
+
+SimLink::SimLink(const plant::RobotConfig& config)
+    : robot_(std::make_unique<plant::SimRobot>(config)) {
+  info_.name = config.name;
+  info_.geometry = config.geometry;
+  info_.counts_per_rev = config.counts_per_rev();
+  info_.period_s = config.firmware.period_s;
+  info_.simulated = true;
+  info_.battery_v = config.sim.battery_v;
+}
+
+SimLink::~SimLink() = default;
+
+LinkStatus SimLink::send(const Command& command) {
+  (void)robot_->send(command);  // rejections are counted in the telemetry
+  return LinkStatus::kOk;
+}
+
+LinkStatus SimLink::next(Telemetry& telemetry) {
+  robot_->advance_tick();
+  telemetry = robot_->telemetry();
+  return LinkStatus::kOk;
+}
+
+std::optional<TruthSample> SimLink::ground_truth() const {
+  const plant::GroundTruth g = robot_->ground_truth();
+  TruthSample t;
+  t.time_us = g.time_us;
+  t.X_WB = g.X_WB;
+  t.twist_B = g.twist_B;
+  t.wheel_speed_rad_s = g.wheel_speed_rad_s;
+  t.slip_m_s = g.slip_m_s;
+  t.current_a = g.current_a;
+  t.voltage_v = g.voltage_v;
+  t.energy_j = g.energy_j;
+  return t;
+}
+
+bool SimLink::set_conditions(const Conditions& conditions) {
+  robot_->plant().set_battery_voltage(conditions.battery_v);
+  for (int i = 0; i < kNumWheels; ++i) {
+    robot_->plant().set_rolling_resistance_scale(
+        i, conditions.rolling_resistance_scale[static_cast<std::size_t>(i)]);
+  }
+  return true;
+}
+
+}  // namespace omni::link
