@@ -29,13 +29,13 @@ omni_add_gtest(NAME plant_test
   LIBS omni::plant)
 
 omni_add_gtest(NAME config_test
-  SOURCES config/robot_file_test.cpp
+  SOURCES config/robot_file_test.cpp config/scenario_file_test.cpp
   LIBS omni::config)
 target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 omni_add_gtest(NAME bench_test
-  SOURCES bench/kinematics_check_test.cpp
-  LIBS omni::bench)
+  SOURCES bench/kinematics_check_test.cpp bench/metrics_test.cpp bench/experiment_test.cpp
+  LIBS omni::bench omni::sim_link)
 
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.

@@ -101,4 +101,85 @@ TEST(OmniBenchCliTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("").exit_code, 2);
 }
 
+TEST(OmniBenchCliTest, ListNamesTheSixPaperScenarios) {
+  const CliRun r = run_cli("list");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"sec42-kinematics", "table1-pi-tuning", "table2-repeatability",
+                           "table3-limits", "fig9-forward", "fig10-manoeuvre"}) {
+    EXPECT_THAT(r.out, HasSubstr(name));
+  }
+}
+
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "omni_bench_cli_" + name;
+  std::system(("rm -rf '" + dir + "'").c_str());
+  return dir;
+}
+
+TEST(OmniBenchCliTest, RunWritesItsFilesAndRefusesToOverwriteThem) {
+  const std::string dir = fresh_dir("run_out");
+  const CliRun r = run_cli("run fig9-forward --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("drift.true.lateral_m"));
+  for (const char* file : {"telemetry.csv", "metrics.json", "robot.yaml", "scenario.yaml"}) {
+    std::ifstream in(dir + "/" + file);
+    EXPECT_TRUE(in.good()) << file;
+  }
+  const nlohmann::json metrics = nlohmann::json::parse(slurp(dir + "/metrics.json"));
+  EXPECT_EQ(metrics["scenario"], "fig9-forward");
+  EXPECT_TRUE(metrics["complete"].get<bool>());
+  const std::string csv = slurp(dir + "/telemetry.csv");
+  EXPECT_EQ(csv.rfind("time_s,cycle,segment,counts_1", 0), 0u);
+  EXPECT_THAT(csv, HasSubstr("true_x_m"));
+
+  const CliRun again = run_cli("run fig9-forward --out " + dir);
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.err, HasSubstr("--force"));
+  EXPECT_EQ(run_cli("run fig9-forward --force --out " + dir).exit_code, 0);
+}
+
+TEST(OmniBenchCliTest, RunWithTheSameSeedPrintsTheSameNumbers) {
+  const CliRun a = run_cli("run table2-repeatability --seed 3 --json");
+  const CliRun b = run_cli("run table2-repeatability --seed 3 --json");
+  const CliRun c = run_cli("run table2-repeatability --seed 4 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+  EXPECT_EQ(nlohmann::json::parse(a.out)["seed"], 3);
+}
+
+TEST(OmniBenchCliTest, RunRefusesAnUnknownScenarioOrABadFile) {
+  const CliRun unknown = run_cli("run table9");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("no such scenario"));
+  const std::string dir = fresh_dir("bad_scenario");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  std::ofstream(dir + "/bad.yaml") << "name: bad\nsequence:\n  - {command: stop, until: {duration_s: -1}}\n";
+  const CliRun bad = run_cli("run " + dir + "/bad.yaml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("bad.yaml:3:"));
+  EXPECT_THAT(bad.err, HasSubstr("sequence[0].until.duration_s"));
+}
+
+TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
+  const std::string dir = fresh_dir("paper");
+  const CliRun r = run_cli("paper --check --out " + dir);
+  const nlohmann::json report = nlohmann::json::parse(slurp(dir + "/report.json"));
+  bool all = true;
+  std::size_t rows = 0;
+  for (const auto& row : report["experiments"]) {
+    ++rows;
+    if (!row["within"].is_null()) {
+      all = all && row["within"].get<bool>();
+    }
+  }
+  EXPECT_GE(rows, 30u);
+  EXPECT_EQ(r.exit_code, all ? 0 : 1) << r.err;
+  EXPECT_THAT(slurp(dir + "/report.md"), HasSubstr("| table2.mean_error_cm |"));
+  std::ifstream telemetry(dir + "/table1-pi-tuning/0.1-0.3.ground/telemetry.csv");
+  EXPECT_TRUE(telemetry.good());
+  // Without --check the suite exits 0 whatever the bands say.
+  EXPECT_EQ(run_cli("paper").exit_code, 0);
+}
+
 }  // namespace

@@ -1,0 +1,175 @@
+#include "omni/bench/experiment.hpp"
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "omni/bench/paper_report.hpp"
+#include "omni/link/sim_link.hpp"
+
+namespace omni::bench {
+namespace {
+
+LinkFactory sim_factory(plant::RobotConfig base = {}) {
+  return [base](const Case& c, std::uint64_t seed) {
+    plant::RobotConfig config = base;
+    config.sim.seed = seed;
+    if (c.overrides.lifted) {
+      config.sim.lifted = *c.overrides.lifted;
+    }
+    return std::unique_ptr<link::RobotLink>(new link::SimLink(config));
+  };
+}
+
+Segment segment(CommandKind kind, std::array<double, 3> values, EndKind until, double value) {
+  Segment s;
+  s.command = kind;
+  s.values = values;
+  s.until.kind = until;
+  s.until.value = value;
+  return s;
+}
+
+TEST(RunnerTest, DurationSegmentsLastTheirWholeTicks) {
+  Scenario s;
+  s.name = "t";
+  s.sequence = {segment(CommandKind::kWheelSpeeds, {5, 5, 5}, EndKind::kDuration, 0.3),
+                segment(CommandKind::kStop, {0, 0, 0}, EndKind::kDuration, 0.15)};
+  const ScenarioResult r = run_scenario(s, sim_factory(), 1);
+  ASSERT_EQ(r.cases.size(), 1u);
+  const CaseRun& run = r.cases[0].run;
+  ASSERT_EQ(run.spans.size(), 2u);
+  EXPECT_EQ(run.spans[0].last - run.spans[0].first + 1, 20u);  // 0.3 s / 15 ms
+  EXPECT_EQ(run.spans[1].last - run.spans[1].first + 1, 10u);
+  EXPECT_EQ(run.ticks.size(), 31u);  // and the tick before the first segment
+  EXPECT_TRUE(run.complete);
+}
+
+TEST(RunnerTest, DistanceSegmentEndsOnTheOdometry) {
+  Scenario s;
+  s.name = "t";
+  s.sequence = {segment(CommandKind::kBodyTwist, {0.5, 0, 0}, EndKind::kDistance, 0.4)};
+  const CaseRun run = run_scenario(s, sim_factory(), 1).cases[0].run;
+  const TickRecord& end = run.ticks.back();
+  EXPECT_GE(end.odometry.x, 0.4);
+  EXPECT_LT(end.odometry.x, 0.4 + 0.5 * 0.015 + 0.002);  // stopped within one tick of it
+}
+
+TEST(RunnerTest, WorldTwistIsTurnedIntoTheBodyFrame) {
+  plant::RobotConfig robot;
+  robot.sim.start_pose = {0.0, 0.0, std::numbers::pi / 2.0};  // facing world +y
+  Scenario s;
+  s.name = "t";
+  s.sequence = {segment(CommandKind::kWorldTwist, {0.5, 0, 0}, EndKind::kDuration, 2.0)};
+  const CaseRun run = run_scenario(s, sim_factory(robot), 1).cases[0].run;
+  // World +x at heading 90 deg is body -y; every tick the command follows the odometry heading of
+  // the tick before: (0.5 cos theta, -0.5 sin theta). (The heading does wander: wheel 1 runs at twice
+  // the speed of wheels 2 and 3, and their run-ups differ through the gearbox friction.)
+  EXPECT_NEAR(run.ticks[1].command_values[0], 0.0, 1e-7);  // Box2D keeps the start angle in float
+  EXPECT_NEAR(run.ticks[1].command_values[1], -0.5, 1e-7);
+  for (std::size_t k = 2; k < run.ticks.size(); ++k) {
+    const double theta = run.ticks[k - 1].odometry.theta;
+    EXPECT_NEAR(run.ticks[k].command_values[0], 0.5 * std::cos(theta), 1e-12);
+    EXPECT_NEAR(run.ticks[k].command_values[1], -0.5 * std::sin(theta), 1e-12);
+  }
+  EXPECT_GT(run.ticks.back().truth->X_WB.x, 0.5);
+  EXPECT_NEAR(run.ticks.back().truth->X_WB.y, 0.0, 0.05);
+}
+
+TEST(RunnerTest, SameSeedSameNumbersAndVariationFollowsTheSeed) {
+  Scenario s;
+  s.name = "t";
+  s.cycles = 2;
+  s.variation.battery_sd_v = 0.5;
+  s.variation.rolling_resistance_sd = 0.1;
+  s.metrics.cycle_error = true;
+  s.sequence = {segment(CommandKind::kWorldTwist, {0.6, 0, 0}, EndKind::kDuration, 0.6),
+                segment(CommandKind::kStop, {0, 0, 0}, EndKind::kDuration, 0.5)};
+  const ScenarioResult a = run_scenario(s, sim_factory(), 5);
+  const ScenarioResult b = run_scenario(s, sim_factory(), 5);
+  const ScenarioResult c = run_scenario(s, sim_factory(), 6);
+  EXPECT_EQ(a.cases[0].metrics.get("cycle_error.true.mean_cm"),
+            b.cases[0].metrics.get("cycle_error.true.mean_cm"));
+  EXPECT_NE(a.cases[0].metrics.get("cycle_error.true.mean_cm"),
+            c.cases[0].metrics.get("cycle_error.true.mean_cm"));
+  // The battery seen in telemetry is the cycle's draw, not the nominal 12 V.
+  EXPECT_NE(a.cases[0].run.ticks.back().telemetry.battery_v, 12.0);
+}
+
+// A robot that goes silent after a few ticks.
+class DyingLink final : public link::RobotLink {
+ public:
+  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
+  link::LinkStatus next(link::Telemetry& t) override {
+    t = {};
+    return ++ticks_ > 5 ? link::LinkStatus::kLost : link::LinkStatus::kOk;
+  }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
+  bool set_conditions(const link::Conditions&) override { return false; }
+
+ private:
+  link::RobotInfo info_;
+  int ticks_ = 0;
+};
+
+TEST(RunnerTest, LostLinkEndsTheRunIncomplete) {
+  Scenario s;
+  s.name = "t";
+  s.sequence = {segment(CommandKind::kWheelSpeeds, {5, 5, 5}, EndKind::kDuration, 10.0)};
+  const ScenarioResult r = run_scenario(
+      s, [](const Case&, std::uint64_t) { return std::unique_ptr<link::RobotLink>(new DyingLink); }, 1);
+  EXPECT_FALSE(r.complete());
+  EXPECT_EQ(r.cases[0].run.ticks.size(), 5u);
+  EXPECT_FALSE(r.cases[0].run.incomplete_reason.empty());
+}
+
+TEST(PaperReportTest, RowsCarryTheDocumentedIdsAndJudgeTheirBands) {
+  ReportRow inside;
+  ReportRow outside;
+  std::vector<ReportRow> rows;
+  Scenario limits;
+  limits.name = "table3-limits";
+  ScenarioResult result;
+  result.scenario = limits;
+  CaseResult linear;
+  linear.run.case_name = "linear-open-loop";
+  linear.metrics.set("limits.true.linear_speed_mps", 1.12);
+  CaseResult spin;
+  spin.run.case_name = "spin-open-loop";
+  spin.metrics.set("limits.true.angular_speed_rad_s", 6.0);  // 20 % low
+  result.cases = {linear, spin};
+  rows = paper_rows({result});
+  std::set<std::string> ids;
+  for (const ReportRow& r : rows) {
+    ids.insert(r.id);
+  }
+  EXPECT_TRUE(ids.count("table3.max_linear_velocity"));
+  EXPECT_TRUE(ids.count("table3.max_angular_acceleration"));
+  for (const ReportRow& r : rows) {
+    if (r.id == "table3.max_linear_velocity") {
+      EXPECT_TRUE(*r.within);
+    }
+    if (r.id == "table3.max_angular_velocity") {
+      EXPECT_FALSE(*r.within);
+    }
+    if (r.id == "table3.max_linear_acceleration") {
+      EXPECT_FALSE(*r.within);  // not measured: NaN is never within
+    }
+  }
+  EXPECT_FALSE(all_within(rows));
+  const nlohmann::json j = nlohmann::json::parse(report_json(rows));
+  ASSERT_TRUE(j.contains("experiments"));
+  const nlohmann::json& first = j["experiments"][0];
+  for (const char* key : {"id", "quantity", "unit", "paper", "omnibench", "band", "within", "note"}) {
+    EXPECT_TRUE(first.contains(key)) << key;
+  }
+}
+
+}  // namespace
+}  // namespace omni::bench

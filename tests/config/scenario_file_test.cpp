@@ -1,0 +1,115 @@
+#include "omni/config/scenario_file.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gmock/gmock.h>
+#include "omni/core/checks.hpp"
+#include <gtest/gtest.h>
+
+namespace omni::config {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+std::string refusal(const std::string& yaml) {
+  try {
+    (void)parse_scenario(yaml, "s.yaml");
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << yaml;
+  return {};
+}
+
+TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
+  const auto names = shipped_scenarios();
+  EXPECT_EQ(names.size(), 6u);
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const bench::Scenario s = load_scenario(resolve_scenario_path(name));
+    EXPECT_EQ(s.name, name);
+    EXPECT_NO_THROW((void)resolve_robot_path(s.robot, resolve_scenario_path(name)));
+  }
+}
+
+TEST(ScenarioFileTest, ReadsSegmentsCasesAndMetrics) {
+  const bench::Scenario s = parse_scenario(R"(
+name: mine
+cycles: 3
+variation: {battery_sd_v: 0.1}
+cases:
+  - {name: a, kp: 0.2, lifted: true}
+sequence:
+  - {command: world_twist, speed_mps: 2, direction_deg: 90, until: {distance_m: 1.5, timeout_s: 9}}
+  - {command: stop, until: {duration_s: 0.5}}
+  - {command: wheel_speeds, values: [1, 2, 3], until: {settled: {settle_band_pct: 2, hold_s: 1}}}
+metrics: {step_response: {wheel: 2}, cycle_error: true}
+)",
+                                            "mine.yaml");
+  EXPECT_EQ(s.cycles, 3);
+  ASSERT_EQ(s.sequence.size(), 3u);
+  EXPECT_EQ(s.sequence[0].command, bench::CommandKind::kWorldTwist);
+  EXPECT_NEAR(s.sequence[0].values[0], 0.0, 1e-12);
+  EXPECT_NEAR(s.sequence[0].values[1], 2.0, 1e-12);
+  EXPECT_EQ(s.sequence[0].until.kind, bench::EndKind::kDistance);
+  EXPECT_EQ(s.sequence[0].until.timeout_s, 9.0);
+  EXPECT_EQ(s.sequence[2].until.kind, bench::EndKind::kSettled);
+  EXPECT_EQ(s.sequence[2].until.settle_band_pct, 2.0);
+  ASSERT_EQ(s.cases.size(), 1u);
+  EXPECT_EQ(*s.cases[0].overrides.kp, 0.2);
+  EXPECT_TRUE(*s.cases[0].overrides.lifted);
+  EXPECT_FALSE(s.cases[0].overrides.ki.has_value());
+  EXPECT_EQ(s.metrics.step_response->wheel, 2);
+  EXPECT_TRUE(s.metrics.cycle_error);
+}
+
+TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: fly, until: {duration_s: 1}}\n"),
+              AllOf(StartsWith("s.yaml:3:15: sequence[0].command"), HasSubstr("'fly' is not a command")));
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, x_m: 2}}\n"),
+              HasSubstr("give exactly one of duration_s, distance_m, x_m, y_m, settled"));
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: -1}}\n"),
+              AllOf(StartsWith("s.yaml:3:41: sequence[0].until.duration_s"), HasSubstr("[0, 86400] s")));
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: raw_pwm, until: {duration_s: 1}}\n"),
+              HasSubstr("sequence[0].values: missing"));
+  EXPECT_THAT(refusal("name: x\ncycles: 0\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              AllOf(StartsWith("s.yaml:2:9: cycles"), HasSubstr("[1, 10000]")));
+  EXPECT_THAT(refusal("name: x\nsequence: []\n"), HasSubstr("sequence: must hold at least one segment"));
+  EXPECT_THAT(refusal("name: x\nsequense: []\n"), HasSubstr("sequense: unknown key"));
+  EXPECT_THAT(refusal("sequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              HasSubstr("name: must not be empty"));
+  EXPECT_THAT(refusal("name: x\nvariation: {battery_sd_v: .nan}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              HasSubstr("variation.battery_sd_v = nan"));
+  EXPECT_THAT(refusal("name: x\ncases: [{name: a}, {name: a}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              HasSubstr("'a' names two cases"));
+  EXPECT_THAT(refusal("name: x\nmetrics: {step_response: {wheel: 4}}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
+}
+
+TEST(ScenarioFileTest, UnknownScenarioNameListsTheShippedOnes) {
+  try {
+    (void)resolve_scenario_path("table9");
+    ADD_FAILURE();
+  } catch (const FileError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("no such scenario"), HasSubstr("table1-pi-tuning")));
+  }
+}
+
+TEST(ScenarioFileTest, CaseOverridesAreAppliedAndChecked) {
+  bench::Case c;
+  c.overrides.ki = 0.5;
+  c.overrides.lifted = true;
+  const plant::RobotConfig r = robot_for_case(plant::RobotConfig{}, c, 42);
+  EXPECT_EQ(r.firmware.ki, 0.5);
+  EXPECT_TRUE(r.sim.lifted);
+  EXPECT_EQ(r.sim.seed, 42u);
+  c.overrides.period_s = 0.0155;  // not a whole number of 1 ms steps
+  EXPECT_THROW((void)robot_for_case(plant::RobotConfig{}, c, 42), omni::ConfigError);
+}
+
+}  // namespace
+}  // namespace omni::config
