@@ -30,6 +30,7 @@ target_compile_options(omni_warnings INTERFACE
 
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 if(OMNI_BUILD_APPS OR OMNI_BUILD_TESTS)
   find_package(CLI11 REQUIRED CONFIG)
 endif()
@@ -82,9 +83,9 @@ omni_part(NAME sim_link
 omni_part(NAME bench
   SOURCES src/bench/experiment.cpp src/bench/kinematics_check.cpp src/bench/metrics.cpp
           src/bench/paper_report.cpp src/bench/run_output.cpp src/bench/runner.cpp
-          src/bench/scenario.cpp
+          src/bench/scenario.cpp src/bench/sweep.cpp
   PUBLIC omni::core omni::link
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 # config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
 find_package(yaml-cpp REQUIRED CONFIG)

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include "omni/bench/kinematics_check.hpp"
 #include "omni/bench/paper_report.hpp"
 #include "omni/bench/run_output.hpp"
+#include "omni/bench/sweep.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
@@ -135,12 +137,15 @@ Loaded load(const std::string& name_or_path, const std::string& robot_override) 
   return l;
 }
 
-omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool progress) {
-  const omni::plant::RobotConfig base = l.robot;
-  const auto factory = [&base](const omni::bench::Case& c, std::uint64_t s) {
+omni::bench::LinkFactory sim_factory(const omni::plant::RobotConfig& base) {
+  return [base](const omni::bench::Case& c, std::uint64_t s) {
     return std::unique_ptr<omni::link::RobotLink>(
         new omni::link::SimLink(omni::config::robot_for_case(base, c, s)));
   };
+}
+
+omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool progress) {
+  const omni::bench::LinkFactory factory = sim_factory(l.robot);
   omni::bench::Progress report;
   progress = progress && isatty(fileno(stderr)) != 0;
   if (progress) {
@@ -207,6 +212,37 @@ void print_metrics(const omni::bench::ScenarioResult& result) {
       }
       std::printf("\n");
     }
+  }
+}
+
+std::string sweep_json(const omni::bench::SweepResult& r, const std::string& scenario,
+                       std::uint64_t master) {
+  nlohmann::json out;
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  out["scenario"] = scenario;
+  out["master_seed"] = master;
+  out["runs"] = r.seeds.size();
+  out["incomplete_runs"] = r.incomplete_runs;
+  out["seeds"] = r.seeds;
+  out["summaries"] = nlohmann::json::array();
+  for (const omni::bench::Summary& s : r.summaries) {
+    out["summaries"].push_back({{"name", s.name}, {"count", s.count}, {"mean", number(s.mean)},
+                                {"sd", number(s.sd)}, {"min", number(s.min)}, {"p5", number(s.p5)},
+                                {"p50", number(s.p50)}, {"p95", number(s.p95)},
+                                {"max", number(s.max)}});
+  }
+  return out.dump(2) + "\n";
+}
+
+void print_sweep(const omni::bench::SweepResult& r) {
+  std::printf("%-52s %6s %11s %11s %11s %11s %11s %11s %11s\n", "metric", "count", "mean", "sd",
+              "min", "p5", "p50", "p95", "max");
+  for (const omni::bench::Summary& s : r.summaries) {
+    std::printf("%-52s %6d %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g\n", s.name.c_str(),
+                s.count, s.mean, s.sd, s.min, s.p5, s.p50, s.p95, s.max);
+  }
+  if (r.incomplete_runs > 0) {
+    std::printf("%d runs incomplete\n", r.incomplete_runs);
   }
 }
 
@@ -281,6 +317,28 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "write into a folder that holds an earlier run");
   run->add_flag("--json", run_json, "print metrics.json instead of the table");
 
+  std::string sweep_arg;
+  int sweep_runs = 100;
+  int sweep_jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  std::uint64_t sweep_seed = 1;
+  std::string sweep_robot;
+  std::string sweep_out;
+  bool sweep_force = false;
+  bool sweep_as_json = false;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run N seeded variations of a scenario on J threads and print mean, sd, min, max "
+               "and percentiles of every metric.");
+  sweep->add_option("scenario", sweep_arg, "scenario name or file")->required();
+  sweep->add_option("--runs", sweep_runs, "number of runs")->capture_default_str()->check(CLI::Range(1, 1000000));
+  sweep->add_option("--jobs", sweep_jobs, "threads")->capture_default_str()->check(CLI::Range(1, 256));
+  sweep->add_option("--seed", sweep_seed, "master seed; run k uses a seed derived from it and k")
+      ->capture_default_str();
+  sweep->add_option("--robot-config", sweep_robot, "robot file instead of the scenario's robot")
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--out", sweep_out, "write sweep.json here");
+  sweep->add_flag("--force", sweep_force, "write into a folder that holds an earlier sweep");
+  sweep->add_flag("--json", sweep_as_json, "print sweep.json instead of the table");
+
   bool check_bands = false;
   std::string paper_out;
   bool paper_force = false;
@@ -326,6 +384,39 @@ int main(int argc, char** argv) {
         print_metrics(result);
       }
       return result.complete() ? 0 : 1;
+    }
+    if (sweep->parsed()) {
+      const Loaded loaded = load(sweep_arg, sweep_robot);
+      if (!sweep_out.empty()) {
+        if (fs::exists(fs::path(sweep_out) / "sweep.json") && !sweep_force) {
+          throw std::invalid_argument("--out " + sweep_out +
+                                      ": holds an earlier sweep; choose another folder or pass --force");
+        }
+        fs::create_directories(sweep_out);
+      }
+      const bool tty = isatty(fileno(stderr)) != 0;
+      const auto progress = [tty](int done, int total) {
+        if (tty) {
+          std::fprintf(stderr, "\rsweep: %d / %d runs", done, total);
+          if (done == total) {
+            std::fprintf(stderr, "\r\033[K");
+          }
+        } else if (done == total || (total >= 10 && done % (total / 10) == 0)) {
+          std::fprintf(stderr, "sweep: %d / %d runs\n", done, total);
+        }
+      };
+      const auto result = omni::bench::sweep(loaded.scenario, sim_factory(loaded.robot), sweep_seed,
+                                             sweep_runs, sweep_jobs, progress);
+      const std::string json = sweep_json(result, loaded.scenario.name, sweep_seed);
+      if (!sweep_out.empty()) {
+        omni::bench::write_file_atomic(fs::path(sweep_out) / "sweep.json", json);
+      }
+      if (sweep_as_json) {
+        std::cout << json;
+      } else {
+        print_sweep(result);
+      }
+      return result.incomplete_runs == 0 ? 0 : 1;
     }
     if (paper->parsed()) {
       if (!paper_out.empty()) {

@@ -13,6 +13,7 @@ enum class RandomStream : std::uint64_t {
   kEncoder = 2,        ///< encoder phases and edge faults, one sub-stream per wheel
   kRun = 3,            ///< per run or per cycle of a scenario (battery voltage, ...)
   kSegment = 4,        ///< per segment of a scenario (rolling resistance, ...)
+  kSweep = 5,          ///< the seed of each run of a sweep
 };
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche (Steele et al., 2014).

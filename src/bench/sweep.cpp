@@ -1,0 +1,115 @@
+#include "omni/bench/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "omni/core/random.hpp"
+
+namespace omni::bench {
+
+std::uint64_t sweep_seed(std::uint64_t master, int run) {
+  return derive_seed(master, RandomStream::kSweep, static_cast<std::uint64_t>(run));
+}
+
+double percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) {
+    return NAN;
+  }
+  const double rank = p / 100.0 * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  const double f = rank - static_cast<double>(lo);
+  return sorted[lo] + f * (sorted[hi] - sorted[lo]);
+}
+
+SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
+                  int runs, int jobs, const SweepProgress& progress) {
+  SweepResult out;
+  out.seeds.resize(static_cast<std::size_t>(runs));
+  out.metrics.resize(static_cast<std::size_t>(runs));
+  std::vector<char> complete(static_cast<std::size_t>(runs), 1);
+  for (int k = 0; k < runs; ++k) {
+    out.seeds[static_cast<std::size_t>(k)] = sweep_seed(master, k);
+  }
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex report;
+  const auto worker = [&]() {
+    for (int k = next++; k < runs; k = next++) {
+      const auto i = static_cast<std::size_t>(k);
+      ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i]);
+      for (CaseResult& c : r.cases) {
+        out.metrics[i].push_back(std::move(c.metrics));
+      }
+      complete[i] = r.complete() ? 1 : 0;
+      const int finished = ++done;
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(report);
+        progress(finished, runs);
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int workers = std::max(1, std::min(jobs, runs));
+  for (int t = 1; t < workers; ++t) {
+    threads.emplace_back(worker);
+  }
+  worker();
+  for (std::thread& t : threads) {
+    t.join();
+  }
+
+  for (const Case& c : cases_of(scenario)) {
+    out.case_names.push_back(c.name);
+  }
+  for (char ok : complete) {
+    out.incomplete_runs += ok ? 0 : 1;
+  }
+  if (runs == 0 || out.metrics.front().empty()) {
+    return out;
+  }
+  for (std::size_t c = 0; c < out.metrics.front().size(); ++c) {
+    for (const auto& [name, first_value] : out.metrics.front()[c].values) {
+      (void)first_value;
+      std::vector<double> values;
+      for (const std::vector<Metrics>& run : out.metrics) {
+        if (c < run.size()) {
+          const double v = run[c].get(name);
+          if (std::isfinite(v)) {
+            values.push_back(v);
+          }
+        }
+      }
+      Summary s;
+      s.name = (c < out.case_names.size() ? out.case_names[c] : std::to_string(c)) + "/" + name;
+      s.count = static_cast<int>(values.size());
+      if (!values.empty()) {
+        std::sort(values.begin(), values.end());
+        double sum = 0.0;
+        for (double v : values) {
+          sum += v;
+        }
+        s.mean = sum / static_cast<double>(values.size());
+        if (values.size() > 1) {
+          double ss = 0.0;
+          for (double v : values) {
+            ss += (v - s.mean) * (v - s.mean);
+          }
+          s.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
+        }
+        s.min = values.front();
+        s.max = values.back();
+        s.p5 = percentile(values, 5.0);
+        s.p50 = percentile(values, 50.0);
+        s.p95 = percentile(values, 95.0);
+      }
+      out.summaries.push_back(s);
+    }
+  }
+  return out;
+}
+
+}  // namespace omni::bench
