@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -246,6 +247,34 @@ void print_sweep(const omni::bench::SweepResult& r) {
   }
 }
 
+// Runs tools/plot_run.py on dir with Debian's python3 (matplotlib): $OMNI_PYTHON, else
+// /usr/bin/python3, else python3 on the PATH. Returns its exit status (127 if it could not start).
+int plot(const std::string& dir) {
+  std::string python = "python3";
+  if (const char* env = std::getenv("OMNI_PYTHON"); env != nullptr && *env != '\0') {
+    python = env;
+  } else if (access("/usr/bin/python3", X_OK) == 0) {
+    python = "/usr/bin/python3";
+  }
+  const std::string script = omni::config::data_dir() + "/tools/plot_run.py";
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    return 127;
+  }
+  if (pid == 0) {
+    const char* args[] = {python.c_str(), script.c_str(), dir.c_str(), nullptr};
+    execvp(args[0], const_cast<char* const*>(args));
+    std::fprintf(stderr, "omni-bench: cannot start %s\n", python.c_str());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) {
+    return 127;
+  }
+  return WEXITSTATUS(status);
+}
+
 void print_report(const std::vector<omni::bench::ReportRow>& rows) {
   std::printf("%-44s %10s %10s %-8s %-18s %s\n", "id", "paper", "omnibench", "unit", "band",
               "within");
@@ -339,7 +368,14 @@ int main(int argc, char** argv) {
   sweep->add_flag("--force", sweep_force, "write into a folder that holds an earlier sweep");
   sweep->add_flag("--json", sweep_as_json, "print sweep.json instead of the table");
 
+  std::string plot_dir;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "Plot every run under a folder written by run --out or paper --out: trajectory.png "
+              "and wheels.png beside each telemetry.csv (python3 with matplotlib).");
+  plot_cmd->add_option("dir", plot_dir, "the folder")->required()->check(CLI::ExistingDirectory);
+
   bool check_bands = false;
+  bool no_plots = false;
   std::string paper_out;
   bool paper_force = false;
   CLI::App* paper = app.add_subcommand(
@@ -348,6 +384,7 @@ int main(int argc, char** argv) {
   paper->add_option("--out", paper_out, "write report.md, report.json and each run's files here");
   paper->add_flag("--force", paper_force, "write into a folder that holds an earlier report");
   paper->add_flag("--check", check_bands, "exit 1 when a result falls outside its band");
+  paper->add_flag("--no-plots", no_plots, "with --out: do not draw the figures");
 
   try {
     app.parse(argc, argv);
@@ -384,6 +421,10 @@ int main(int argc, char** argv) {
         print_metrics(result);
       }
       return result.complete() ? 0 : 1;
+    }
+    if (plot_cmd->parsed()) {
+      const int status = plot(plot_dir);
+      return status == 0 ? 0 : (status == 2 ? kExitBadUsage : 1);
     }
     if (sweep->parsed()) {
       const Loaded loaded = load(sweep_arg, sweep_robot);
@@ -440,6 +481,10 @@ int main(int argc, char** argv) {
                                        omni::bench::report_json(rows));
         omni::bench::write_file_atomic(fs::path(paper_out) / "report.md",
                                        omni::bench::report_markdown(rows, results));
+        if (!no_plots && plot(paper_out) != 0) {
+          std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
+                               "bash scripts/setup.sh installs it)\n");
+        }
       }
       const bool ok = omni::bench::all_within(rows);
       std::printf("\n%s\n", ok ? "every judged result is within its band"

@@ -178,8 +178,40 @@ TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   EXPECT_THAT(slurp(dir + "/report.md"), HasSubstr("| table2.mean_error_cm |"));
   std::ifstream telemetry(dir + "/table1-pi-tuning/0.1-0.3.ground/telemetry.csv");
   EXPECT_TRUE(telemetry.good());
+  // The figures beside each run.
+  std::ifstream png(dir + "/fig9-forward/trajectory.png", std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
   // Without --check the suite exits 0 whatever the bands say.
   EXPECT_EQ(run_cli("paper").exit_code, 0);
+}
+
+TEST(OmniBenchCliTest, PlotRefusesAFolderWithoutRuns) {
+  const std::string dir = fresh_dir("empty_plot");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  const CliRun r = run_cli("plot " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("no telemetry.csv"));
+  EXPECT_EQ(run_cli("plot /nonexistent/folder").exit_code, 2);
+}
+
+TEST(OmniBenchCliTest, SweepPrintsSummariesAndRefusesBadCounts) {
+  const CliRun r = run_cli("sweep fig9-forward --runs 3 --jobs 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["runs"], 3);
+  EXPECT_EQ(j["seeds"].size(), 3u);
+  bool found = false;
+  for (const auto& s : j["summaries"]) {
+    if (s["name"] == "default/drift.true.lateral_m") {
+      found = true;
+      EXPECT_EQ(s["count"], 3);
+    }
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(run_cli("sweep fig9-forward --runs 0").exit_code, 2);
+  EXPECT_EQ(run_cli("sweep fig9-forward --jobs x").exit_code, 2);
 }
 
 }  // namespace

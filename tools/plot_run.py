@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Plots omnibench runs: for every telemetry.csv under a folder written by `omni-bench run --out` or
+`omni-bench paper --out`, a trajectory plot (true and odometry paths, cycle end points) and a wheel
+plot (measured and set speeds, PWM), as PNG files beside it.
+
+Usage: plot_run.py DIR   (omni-bench plot DIR calls this with Debian's python3 and matplotlib)
+"""
+
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise ValueError(f"{path}: no rows")
+    columns = {key: [float(r[key]) for r in rows] for key in rows[0]}
+    return columns
+
+
+def title_of(folder, root):
+    rel = os.path.relpath(folder, root)
+    return os.path.basename(os.path.abspath(root)) if rel == "." else rel
+
+
+def plot_trajectory(cols, out, title):
+    fig, ax = plt.subplots(figsize=(6, 6))
+    if "true_x_m" in cols:
+        ax.plot(cols["true_x_m"], cols["true_y_m"], color="tab:blue", label="ground truth")
+    ax.plot(cols["odom_x_m"], cols["odom_y_m"], color="tab:orange", linestyle="--",
+            label="odometry (encoders)")
+    # Cycle ends: the last tick of each cycle (Fig. 7's marks on the floor).
+    cycles = cols["cycle"]
+    ends = [k for k in range(len(cycles) - 1) if cycles[k + 1] != cycles[k]] + [len(cycles) - 1]
+    if len(ends) > 1:
+        xs = [cols["true_x_m" if "true_x_m" in cols else "odom_x_m"][k] for k in ends]
+        ys = [cols["true_y_m" if "true_y_m" in cols else "odom_y_m"][k] for k in ends]
+        ax.scatter(xs, ys, color="tab:red", zorder=3, s=14, label="end of each cycle")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_wheels(cols, out, title):
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    t = cols["time_s"]
+    colours = ["tab:blue", "tab:orange", "tab:green"]
+    for i in range(3):
+        top.plot(t, cols[f"measured_{i + 1}_rad_s"], color=colours[i], linewidth=0.9,
+                 label=f"wheel {i + 1} measured")
+        top.plot(t, cols[f"setpoint_{i + 1}_rad_s"], color=colours[i], linestyle=":",
+                 linewidth=0.9)
+        bottom.plot(t, cols[f"pwm_{i + 1}"], color=colours[i], linewidth=0.9,
+                    label=f"wheel {i + 1}")
+    top.set_ylabel("wheel speed [rad/s] (dotted: set)")
+    top.grid(True, alpha=0.3)
+    top.legend(loc="best", fontsize=8)
+    top.set_title(title)
+    bottom.set_ylabel("PWM [counts]")
+    bottom.set_xlabel("time [s]")
+    bottom.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    root = argv[1]
+    if not os.path.isdir(root):
+        print(f"plot_run.py: {root}: not a folder", file=sys.stderr)
+        return 2
+    written = 0
+    for folder, _, files in sorted(os.walk(root)):
+        if "telemetry.csv" not in files:
+            continue
+        cols = read(os.path.join(folder, "telemetry.csv"))
+        title = title_of(folder, root)
+        for name, plot in (("trajectory.png", plot_trajectory), ("wheels.png", plot_wheels)):
+            final = os.path.join(folder, name)
+            temp = final + ".tmp.png"
+            plot(cols, temp, title)
+            os.replace(temp, final)
+            written += 1
+    if written == 0:
+        print(f"plot_run.py: {root}: no telemetry.csv below it", file=sys.stderr)
+        return 2
+    print(f"wrote {written} plots under {root}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
