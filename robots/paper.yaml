@@ -26,6 +26,7 @@ motor:                           # 12 V gear motor, referred to the wheel shaft
   current_limit_a: 2.0
   driver_drop_v: 0.0
   pwm_full_scale: 255
+  zero_pwm: brake                # the bridge shorts the motor at PWM 0 (slow decay)
 
 traction:
   mu: 0.5

@@ -43,7 +43,7 @@ void read_config(Reader& r, const YAML::Node& root, RobotConfig& c) {
     r.expect_map(n, "motor",
                  {"torque_constant_nm_per_a", "resistance_ohm", "gear_ratio", "efficiency",
                   "coulomb_friction_nm", "viscous_friction_nm_s", "wheel_inertia_kg_m2",
-                  "current_limit_a", "driver_drop_v", "pwm_full_scale"});
+                  "current_limit_a", "driver_drop_v", "pwm_full_scale", "zero_pwm"});
     plant::MotorConfig& m = c.motor;
     r.number(n, "motor", "torque_constant_nm_per_a", m.torque_constant_nm_per_a);
     r.number(n, "motor", "resistance_ohm", m.resistance_ohm);
@@ -55,6 +55,15 @@ void read_config(Reader& r, const YAML::Node& root, RobotConfig& c) {
     r.number(n, "motor", "current_limit_a", m.current_limit_a);
     r.number(n, "motor", "driver_drop_v", m.driver_drop_v);
     r.number(n, "motor", "pwm_full_scale", m.pwm_full_scale);
+    std::string zero_pwm = m.zero_pwm == plant::ZeroPwm::kCoast ? "coast" : "brake";
+    r.text(n, "motor", "zero_pwm", zero_pwm);
+    if (zero_pwm == "brake") {
+      m.zero_pwm = plant::ZeroPwm::kBrake;
+    } else if (zero_pwm == "coast") {
+      m.zero_pwm = plant::ZeroPwm::kCoast;
+    } else {
+      r.fail(n["zero_pwm"].Mark(), "motor.zero_pwm", "'" + zero_pwm + "': allowed brake, coast");
+    }
   }
   if (const YAML::Node n = root["traction"]) {
     r.expect_map(n, "traction", {"mu", "rolling_resistance", "roller_resistance"});
@@ -225,7 +234,8 @@ std::string to_yaml(const plant::RobotConfig& c) {
     << "  wheel_inertia_kg_m2: " << num(m.wheel_inertia_kg_m2) << "\n"
     << "  current_limit_a: " << num(m.current_limit_a) << "\n"
     << "  driver_drop_v: " << num(m.driver_drop_v) << "\n"
-    << "  pwm_full_scale: " << num(m.pwm_full_scale) << "\n";
+    << "  pwm_full_scale: " << num(m.pwm_full_scale) << "\n"
+    << "  zero_pwm: " << (m.zero_pwm == plant::ZeroPwm::kCoast ? "coast" : "brake") << "\n";
   y << "traction:\n"
     << "  mu: " << num(c.traction.mu) << "\n"
     << "  rolling_resistance: " << num(c.traction.rolling_resistance) << "\n"

@@ -33,6 +33,7 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance)
       rolling_resistance_(config.traction.rolling_resistance),
       roller_resistance_(config.traction.roller_resistance),
       lifted_(config.sim.lifted),
+      coast_at_zero_pwm_(config.motor.zero_pwm == ZeroPwm::kCoast),
       mass_inv_(1.0 / config.chassis.mass_kg),
       inertia_inv_(1.0 / config.chassis.yaw_inertia_kg_m2),
       com_B_(config.chassis.com_offset_m) {
@@ -192,9 +193,11 @@ void OmniPlant::step() noexcept {
     const double gain = p.motor.efficiency * k / p.motor.resistance_ohm;  // N m per V
     double omega = (p.inertia * w.omega_rad_s + h_ * gain * v) / p.implicit_inertia;
     double current = (v - k * omega) / p.motor.resistance_ohm;
-    const bool limited = std::abs(current) > p.motor.current_limit_a;
+    // A bridge that coasts at zero duty leaves the motor open: no current, no back-EMF braking.
+    const bool open = coast_at_zero_pwm_ && duty_[i] == 0.0;
+    const bool limited = open || std::abs(current) > p.motor.current_limit_a;
     if (limited) {
-      current = sign(current) * p.motor.current_limit_a;
+      current = open ? 0.0 : sign(current) * p.motor.current_limit_a;
       omega = (p.inertia * w.omega_rad_s + h_ * motor_torque(p.motor, current)) /
               (p.inertia + h_ * viscous_nm_s_);
     }

@@ -99,6 +99,10 @@ TEST(RobotFileTest, RefusesWrongTypes) {
   EXPECT_THAT(refusal("geometry: {wheel_angles_deg: [0, 120]}\n"),
               HasSubstr("geometry.wheel_angles_deg: expected a list of 3 numbers"));
   EXPECT_THAT(refusal("motor: 3\n"), HasSubstr("motor: expected a map of keys"));
+  EXPECT_THAT(refusal("motor: {zero_pwm: float}\n"),
+              StartsWith("bad.yaml:1:19: motor.zero_pwm: 'float': allowed brake, coast"));
+  EXPECT_EQ(parse_robot_config("motor: {zero_pwm: coast}\n", "ok.yaml").motor.zero_pwm,
+            plant::ZeroPwm::kCoast);
 }
 
 TEST(RobotFileTest, RefusesOutOfRangeAndNanWithLineAndRange) {

@@ -169,6 +169,28 @@ TEST(SimRobotTest, LiftedChassisStaysAndWheelsFollowTheMotorAlone) {
   EXPECT_NEAR(truth.wheel_speed_rad_s[2], half, 1e-6);
 }
 
+TEST(SimRobotTest, AtZeroPwmABrakingBridgeStopsTheWheelAndACoastingOneLetsItRun) {
+  double speed_after[2] = {0.0, 0.0};
+  for (int coast = 0; coast < 2; ++coast) {
+    RobotConfig c = no_watchdog();
+    c.sim.lifted = true;
+    c.motor.zero_pwm = coast ? ZeroPwm::kCoast : ZeroPwm::kBrake;
+    SimRobot dut(c);
+    (void)dut.send(command(Mode::kRawPwm, 255, 255, 255));
+    run_for(dut, 2.0);
+    (void)dut.send(command(Mode::kRawPwm, 0, 0, 0));
+    run_for(dut, 0.1);
+    speed_after[coast] = dut.ground_truth().wheel_speed_rad_s[0];
+    if (coast) {
+      EXPECT_EQ(dut.ground_truth().current_a[0], 0.0);
+    }
+  }
+  // Braking: J' w' = -(eta K^2 / R + b) w, time constant J / 0.0268 = 0.1 s: 20.4 e^-1 = 7.5 rad/s
+  // less friction. Coasting: only the gearbox, 0.02 N m + 0.0013 w, slows it by ~1 rad/s.
+  EXPECT_LT(speed_after[0], 8.0);
+  EXPECT_GT(speed_after[1], 18.5);
+}
+
 TEST(SimRobotTest, ClosedLoopReachesFifteenRadPerSecond) {
   RobotConfig c = no_watchdog();
   c.firmware.kp = 0.1;

@@ -3,7 +3,8 @@
 // Hall encoders, advanced one physics step at a time from the PWM the firmware last wrote.
 //
 // One physics step of length h:
-//  1. each motor: V = duty V_batt, I = (V - K omega)/R (current-limited), tau = eta K I; the wheel
+//  1. each motor: V = duty V_batt, I = (V - K omega)/R (current-limited; 0 when the bridge coasts at
+//     zero duty), tau = eta K I; the wheel
 //     spin omega_i is advanced implicitly in its end-of-step value (back-EMF and viscous terms; every
 //     impulse below acts on the inertia J + h (eta K^2/R + b));
 //  2. impulses, accumulated and clamped, swept until none changes: gearbox Coulomb friction and, on
@@ -89,8 +90,8 @@ class OmniPlant {
     double radius_m = 0.0;
     double inertia = 0.0;           // J
     double implicit_inertia = 0.0;  // J + h (eta K^2 / R + b): the inertia an impulse meets
-    double step_inertia = 0.0;      // implicit_inertia, or J + h b while current-limited
-    bool current_limited = false;
+    double step_inertia = 0.0;      // implicit_inertia, or J + h b while the current is fixed
+    bool current_limited = false;   // current fixed: at the limit, or open (coasting)
     double normal_n = 0.0;
     double drive[3] = {0, 0, 0};    // chassis Jacobian of the drive direction (dx, dy, q x d)
     double lateral[3] = {0, 0, 0};  // chassis Jacobian across the wheel (nx, ny, q x n)
@@ -107,6 +108,7 @@ class OmniPlant {
   double rolling_resistance_;
   double roller_resistance_;
   bool lifted_;
+  bool coast_at_zero_pwm_;
   double mass_inv_;
   double inertia_inv_;
   std::array<double, 2> com_B_;

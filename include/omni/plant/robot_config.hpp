@@ -26,6 +26,12 @@ struct ChassisConfig {
   double collision_radius_m = 0.16;          ///< circle used for contacts with walls; (0, 2] m
 };
 
+/// What the H-bridge does with the motor at zero duty.
+enum class ZeroPwm {
+  kBrake,  ///< shorts it (slow decay, PWM on the direction pins): back-EMF brakes the wheel
+  kCoast,  ///< leaves it open (PWM on an L298N's enable pin): the wheel runs free
+};
+
 /// One DC gear motor with its driver, referred to the wheel shaft (after the gearbox).
 struct MotorConfig {
   double torque_constant_nm_per_a = 0.54;  ///< K = back-EMF constant, V s/rad; (0, 100]
@@ -38,6 +44,7 @@ struct MotorConfig {
   double current_limit_a = 2.0;            ///< driver current limit; (0, 100] A
   double driver_drop_v = 0.0;              ///< H-bridge voltage drop; [0, 10] V
   double pwm_full_scale = 255.0;           ///< PWM count that means 100 % duty; [1, 65535]
+  ZeroPwm zero_pwm = ZeroPwm::kBrake;      ///< the bridge at zero duty
 };
 
 /// Contact between each omni wheel and the floor.
