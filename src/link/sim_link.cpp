@@ -27,6 +27,8 @@ LinkStatus SimLink::next(Telemetry& telemetry) {
   return LinkStatus::kOk;
 }
 
+std::uint64_t SimLink::time_us() const { return robot_->time_us(); }
+
 std::optional<TruthSample> SimLink::ground_truth() const {
   const plant::GroundTruth g = robot_->ground_truth();
   TruthSample t;

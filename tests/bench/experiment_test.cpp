@@ -50,6 +50,19 @@ TEST(RunnerTest, DurationSegmentsLastTheirWholeTicks) {
   EXPECT_TRUE(run.complete);
 }
 
+TEST(SimLinkTest, TimeAdvancesOnePeriodPerTick) {
+  link::SimLink dut{plant::RobotConfig{}};
+  EXPECT_EQ(dut.time_us(), 0u);
+  link::Telemetry t;
+  ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);
+  ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);
+  EXPECT_EQ(dut.time_us(), 30000u);
+  EXPECT_EQ(t.time_us, 30000u);
+  EXPECT_EQ(dut.ground_truth()->time_us, 30000u);
+  EXPECT_TRUE(dut.info().simulated);
+  EXPECT_EQ(dut.info().counts_per_rev, 550.0);
+}
+
 TEST(RunnerTest, DistanceSegmentEndsOnTheOdometry) {
   Scenario s;
   s.name = "t";
@@ -110,6 +123,7 @@ class DyingLink final : public link::RobotLink {
     t = {};
     return ++ticks_ > 5 ? link::LinkStatus::kLost : link::LinkStatus::kOk;
   }
+  [[nodiscard]] std::uint64_t time_us() const override { return 15000ULL * static_cast<unsigned>(ticks_); }
   [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
   bool set_conditions(const link::Conditions&) override { return false; }
 

@@ -59,6 +59,9 @@ class RobotLink {
   virtual LinkStatus send(const Command& command) = 0;
   /// Waits for (or, in lockstep, advances to) the robot's next tick and returns its telemetry.
   virtual LinkStatus next(Telemetry& telemetry) = 0;
+  /// The robot's time at its last tick, us since it started (the simulator's step count x dt, or
+  /// the utime the robot stamped on its last telemetry); unlike Telemetry::time_us it does not wrap.
+  [[nodiscard]] virtual std::uint64_t time_us() const = 0;
   /// Ground truth at the instant of the last telemetry; empty for a real robot.
   [[nodiscard]] virtual std::optional<TruthSample> ground_truth() const = 0;
   /// Applies conditions from the next tick on; false (and nothing changes) for a real robot.

@@ -23,6 +23,7 @@ class SimLink final : public RobotLink {
   [[nodiscard]] const RobotInfo& info() const override { return info_; }
   LinkStatus send(const Command& command) override;
   LinkStatus next(Telemetry& telemetry) override;
+  [[nodiscard]] std::uint64_t time_us() const override;
   [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
   bool set_conditions(const Conditions& conditions) override;
 
