@@ -28,6 +28,10 @@ omni_add_gtest(NAME plant_test
           plant/robot_config_test.cpp
   LIBS omni::plant)
 
+omni_add_gtest(NAME link_test
+  SOURCES link/lcm_codec_test.cpp
+  LIBS omni::lcm_link)
+
 omni_add_gtest(NAME config_test
   SOURCES config/robot_file_test.cpp config/scenario_file_test.cpp
   LIBS omni::config)

@@ -1,0 +1,137 @@
+#include "omni/link/lcm_codec.hpp"
+
+namespace omni::link {
+
+Channels channels_for(const std::string& name) {
+  const std::string prefix = name.empty() ? std::string() : name + "/";
+  return {prefix + "COMMAND", prefix + "TELEMETRY", prefix + "GROUND_TRUTH", prefix + "PARAMS",
+          prefix + "STEP",    prefix + "STEP_REPLY", prefix + "STATUS"};
+}
+
+omni::command_t encode_command(const Command& command, std::int64_t utime) {
+  omni::command_t m;
+  m.utime = utime;
+  m.sequence = static_cast<std::int32_t>(command.sequence);
+  m.mode = static_cast<std::int8_t>(command.mode);
+  for (int i = 0; i < 3; ++i) {
+    m.values[i] = command.values[i];
+  }
+  return m;
+}
+
+bool decode_command(const omni::command_t& m, Command& out) {
+  if (m.mode < 0 || !firmware::is_valid_mode(static_cast<std::uint8_t>(m.mode))) {
+    return false;
+  }
+  out.mode = static_cast<firmware::Mode>(m.mode);
+  out.sequence = static_cast<std::uint32_t>(m.sequence);
+  for (int i = 0; i < 3; ++i) {
+    out.values[i] = m.values[i];
+  }
+  return true;
+}
+
+omni::telemetry_t encode_telemetry(const Telemetry& t, std::int64_t utime) {
+  omni::telemetry_t m;
+  m.utime = utime;
+  m.sequence = static_cast<std::int32_t>(t.sequence);
+  for (int i = 0; i < 3; ++i) {
+    m.counts[i] = t.counts[i];
+    m.measured_rad_s[i] = t.measured_rad_s[i];
+    m.setpoint_rad_s[i] = t.setpoint_rad_s[i];
+    m.pwm[i] = t.pwm[i];
+  }
+  m.battery_v = t.battery_v;
+  m.mode = static_cast<std::int8_t>(t.mode);
+  m.watchdog_tripped = t.watchdog_tripped;
+  m.command_sequence = static_cast<std::int32_t>(t.command_sequence);
+  m.commands_clamped = t.commands_clamped;
+  m.commands_rejected = t.commands_rejected;
+  return m;
+}
+
+Telemetry decode_telemetry(const omni::telemetry_t& m) {
+  Telemetry t;
+  t.time_us = static_cast<std::uint32_t>(static_cast<std::uint64_t>(m.utime));
+  t.sequence = static_cast<std::uint32_t>(m.sequence);
+  for (int i = 0; i < 3; ++i) {
+    t.counts[i] = m.counts[i];
+    t.measured_rad_s[i] = m.measured_rad_s[i];
+    t.setpoint_rad_s[i] = m.setpoint_rad_s[i];
+    t.pwm[i] = m.pwm[i];
+  }
+  t.battery_v = m.battery_v;
+  t.mode = firmware::is_valid_mode(static_cast<std::uint8_t>(m.mode))
+               ? static_cast<firmware::Mode>(m.mode)
+               : firmware::Mode::kStop;
+  t.watchdog_tripped = m.watchdog_tripped != 0;
+  t.command_sequence = static_cast<std::uint32_t>(m.command_sequence);
+  t.commands_clamped = static_cast<std::uint16_t>(m.commands_clamped);
+  t.commands_rejected = static_cast<std::uint16_t>(m.commands_rejected);
+  return t;
+}
+
+omni::ground_truth_t encode_ground_truth(const TruthSample& g, std::int32_t sequence) {
+  omni::ground_truth_t m;
+  m.utime = static_cast<std::int64_t>(g.time_us);
+  m.sequence = sequence;
+  m.x_m = g.X_WB.x;
+  m.y_m = g.X_WB.y;
+  m.theta_rad = g.X_WB.theta;
+  m.vx_mps = g.twist_B.vx;
+  m.vy_mps = g.twist_B.vy;
+  m.omega_rad_s = g.twist_B.omega;
+  for (std::size_t i = 0; i < 3; ++i) {
+    m.wheel_speed_rad_s[i] = g.wheel_speed_rad_s[i];
+    m.slip_m_s[i] = g.slip_m_s[i];
+    m.current_a[i] = g.current_a[i];
+    m.voltage_v[i] = g.voltage_v[i];
+  }
+  m.energy_j = g.energy_j;
+  return m;
+}
+
+TruthSample decode_ground_truth(const omni::ground_truth_t& m) {
+  TruthSample g;
+  g.time_us = static_cast<std::uint64_t>(m.utime);
+  g.X_WB = {m.x_m, m.y_m, m.theta_rad};
+  g.twist_B = {m.vx_mps, m.vy_mps, m.omega_rad_s};
+  for (std::size_t i = 0; i < 3; ++i) {
+    g.wheel_speed_rad_s[i] = m.wheel_speed_rad_s[i];
+    g.slip_m_s[i] = m.slip_m_s[i];
+    g.current_a[i] = m.current_a[i];
+    g.voltage_v[i] = m.voltage_v[i];
+  }
+  g.energy_j = m.energy_j;
+  return g;
+}
+
+void encode_info(const RobotInfo& info, omni::status_t& m) {
+  m.name = info.name;
+  m.simulated = info.simulated;
+  m.period_s = info.period_s;
+  m.counts_per_rev = info.counts_per_rev;
+  m.wheel_radius_m = info.geometry.wheel_radius_m;
+  m.base_radius_m = info.geometry.base_radius_m;
+  for (std::size_t i = 0; i < 3; ++i) {
+    m.wheel_angles_rad[i] = info.geometry.wheel_angles_rad[i];
+  }
+  m.battery_v = info.battery_v;
+}
+
+RobotInfo decode_info(const omni::status_t& m) {
+  RobotInfo info;
+  info.name = m.name;
+  info.simulated = m.simulated != 0;
+  info.period_s = m.period_s;
+  info.counts_per_rev = m.counts_per_rev;
+  info.geometry.wheel_radius_m = m.wheel_radius_m;
+  info.geometry.base_radius_m = m.base_radius_m;
+  for (std::size_t i = 0; i < 3; ++i) {
+    info.geometry.wheel_angles_rad[i] = m.wheel_angles_rad[i];
+  }
+  info.battery_v = m.battery_v;
+  return info;
+}
+
+}  // namespace omni::link

@@ -1,0 +1,203 @@
+// Every message through a real LCM transport (memq://) and back, in the build's own optimisation:
+// the generated decoders type-pun floats (DESIGN.md's trap), so this is where a wrong flag shows.
+
+#include "omni/link/lcm_codec.hpp"
+
+#include <cstring>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "omni/params_t.hpp"
+#include "omni/step_reply_t.hpp"
+#include "omni/step_request_t.hpp"
+
+namespace omni::link {
+namespace {
+
+// Doubles that use every bit of the mantissa and exponent, so a wrong byte order or a punning
+// error cannot hide.
+double odd_double(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  return u(rng) * 1.000000000000001;
+}
+
+template <typename Message>
+struct Catcher {
+  Message got;
+  int count = 0;
+  void on(const lcm::ReceiveBuffer*, const std::string&, const Message* m) {
+    got = *m;
+    ++count;
+  }
+};
+
+// Publishes m on memq:// and returns what a subscriber decoded.
+template <typename Message>
+Message through_lcm(const Message& m) {
+  lcm::LCM bus("memq://");
+  EXPECT_TRUE(bus.good());
+  Catcher<Message> catcher;
+  bus.subscribe("TEST", &Catcher<Message>::on, &catcher);
+  bus.publish("TEST", &m);
+  while (catcher.count == 0 && bus.handleTimeout(1000) > 0) {
+  }
+  EXPECT_EQ(catcher.count, 1);
+  return catcher.got;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(LcmCodecTest, CommandRoundTripsThroughMemq) {
+  std::mt19937_64 rng(1);
+  for (int k = 0; k < 200; ++k) {
+    Command c = firmware::make_command(static_cast<firmware::Mode>(k % 4), odd_double(rng),
+                                       odd_double(rng), odd_double(rng), static_cast<std::uint32_t>(k * 7919));
+    const omni::command_t wire = through_lcm(encode_command(c, 123456789012LL + k));
+    EXPECT_EQ(wire.utime, 123456789012LL + k);
+    Command back;
+    ASSERT_TRUE(decode_command(wire, back));
+    EXPECT_EQ(back.mode, c.mode);
+    EXPECT_EQ(back.sequence, c.sequence);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(same_bits(back.values[i], c.values[i])) << back.values[i] << " vs " << c.values[i];
+    }
+  }
+}
+
+TEST(LcmCodecTest, TelemetryRoundTripsThroughMemq) {
+  std::mt19937_64 rng(2);
+  for (int k = 0; k < 200; ++k) {
+    Telemetry t;
+    t.time_us = static_cast<std::uint32_t>(k * 15000);
+    t.sequence = static_cast<std::uint32_t>(k);
+    for (int i = 0; i < 3; ++i) {
+      t.counts[i] = static_cast<std::int32_t>(rng());
+      t.measured_rad_s[i] = odd_double(rng);
+      t.setpoint_rad_s[i] = odd_double(rng);
+      t.pwm[i] = static_cast<std::int16_t>(static_cast<int>(rng() % 511) - 255);
+    }
+    t.battery_v = odd_double(rng);
+    t.mode = firmware::Mode::kBodyTwist;
+    t.watchdog_tripped = (k % 2) == 0;
+    t.command_sequence = static_cast<std::uint32_t>(rng());
+    t.commands_clamped = static_cast<std::uint16_t>(k);
+    t.commands_rejected = static_cast<std::uint16_t>(2 * k);
+    const Telemetry back = decode_telemetry(through_lcm(encode_telemetry(t, k * 15000LL)));
+    EXPECT_EQ(back.time_us, t.time_us);
+    EXPECT_EQ(back.sequence, t.sequence);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(back.counts[i], t.counts[i]);
+      EXPECT_TRUE(same_bits(back.measured_rad_s[i], t.measured_rad_s[i]));
+      EXPECT_TRUE(same_bits(back.setpoint_rad_s[i], t.setpoint_rad_s[i]));
+      EXPECT_EQ(back.pwm[i], t.pwm[i]);
+    }
+    EXPECT_TRUE(same_bits(back.battery_v, t.battery_v));
+    EXPECT_EQ(back.mode, t.mode);
+    EXPECT_EQ(back.watchdog_tripped, t.watchdog_tripped);
+    EXPECT_EQ(back.command_sequence, t.command_sequence);
+    EXPECT_EQ(back.commands_clamped, t.commands_clamped);
+    EXPECT_EQ(back.commands_rejected, t.commands_rejected);
+  }
+}
+
+TEST(LcmCodecTest, GroundTruthRoundTripsThroughMemq) {
+  std::mt19937_64 rng(3);
+  TruthSample g;
+  g.time_us = 987654321;
+  g.X_WB = {odd_double(rng), odd_double(rng), odd_double(rng)};
+  g.twist_B = {odd_double(rng), odd_double(rng), odd_double(rng)};
+  for (std::size_t i = 0; i < 3; ++i) {
+    g.wheel_speed_rad_s[i] = odd_double(rng);
+    g.slip_m_s[i] = odd_double(rng);
+    g.current_a[i] = odd_double(rng);
+    g.voltage_v[i] = odd_double(rng);
+  }
+  g.energy_j = odd_double(rng);
+  const omni::ground_truth_t wire = through_lcm(encode_ground_truth(g, 42));
+  EXPECT_EQ(wire.sequence, 42);
+  const TruthSample back = decode_ground_truth(wire);
+  EXPECT_EQ(back.time_us, g.time_us);
+  EXPECT_TRUE(same_bits(back.X_WB.x, g.X_WB.x));
+  EXPECT_TRUE(same_bits(back.X_WB.theta, g.X_WB.theta));
+  EXPECT_TRUE(same_bits(back.twist_B.omega, g.twist_B.omega));
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(same_bits(back.wheel_speed_rad_s[i], g.wheel_speed_rad_s[i]));
+    EXPECT_TRUE(same_bits(back.slip_m_s[i], g.slip_m_s[i]));
+    EXPECT_TRUE(same_bits(back.current_a[i], g.current_a[i]));
+    EXPECT_TRUE(same_bits(back.voltage_v[i], g.voltage_v[i]));
+  }
+  EXPECT_TRUE(same_bits(back.energy_j, g.energy_j));
+}
+
+TEST(LcmCodecTest, StatusCarriesTheRobotInfo) {
+  RobotInfo info;
+  info.name = "alpha";
+  info.simulated = true;
+  info.period_s = 0.02;
+  info.counts_per_rev = 2200;
+  info.geometry.wheel_radius_m = 0.03;
+  info.geometry.base_radius_m = 0.09;
+  info.geometry.wheel_angles_rad = {0.1, 2.2, 4.3};
+  info.battery_v = 11.1;
+  omni::status_t m;
+  m.utime = 5;
+  m.source = "omni-sim";
+  m.lockstep = true;
+  m.ticks = 77;
+  m.commands_received = 3;
+  m.messages_dropped = 1;
+  encode_info(info, m);
+  const omni::status_t wire = through_lcm(m);
+  EXPECT_EQ(wire.source, "omni-sim");
+  EXPECT_EQ(wire.ticks, 77);
+  const RobotInfo back = decode_info(wire);
+  EXPECT_EQ(back.name, "alpha");
+  EXPECT_TRUE(back.simulated);
+  EXPECT_EQ(back.period_s, 0.02);
+  EXPECT_EQ(back.counts_per_rev, 2200.0);
+  EXPECT_EQ(back.geometry.wheel_angles_rad[2], 4.3);
+  EXPECT_EQ(back.battery_v, 11.1);
+}
+
+TEST(LcmCodecTest, LockstepAndParamsMessagesRoundTrip) {
+  omni::step_request_t request;
+  request.utime = 1;
+  request.sequence = 9;
+  request.ticks = 3;
+  EXPECT_EQ(through_lcm(request).ticks, 3);
+  omni::step_reply_t reply;
+  reply.utime = 45000;
+  reply.sequence = 9;
+  reply.ticks_done = 3;
+  reply.tick = 1234567890123LL;
+  EXPECT_EQ(through_lcm(reply).tick, 1234567890123LL);
+  omni::params_t params;
+  params.utime = 2;
+  params.sequence = 1;
+  params.kp = 0.1;
+  params.ki = 0.30000000000000004;
+  EXPECT_TRUE(same_bits(through_lcm(params).ki, 0.30000000000000004));
+}
+
+TEST(LcmCodecTest, UnknownModeIsRefused) {
+  omni::command_t m = encode_command(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0), 0);
+  Command out = firmware::make_command(firmware::Mode::kRawPwm, 1.0, 2.0, 3.0, 5);
+  for (const std::int8_t bad : {std::int8_t{4}, std::int8_t{-1}, std::int8_t{127}}) {
+    m.mode = bad;
+    EXPECT_FALSE(decode_command(m, out));
+    EXPECT_EQ(out.mode, firmware::Mode::kRawPwm);  // unchanged
+    EXPECT_EQ(out.sequence, 5u);
+  }
+}
+
+TEST(LcmCodecTest, ChannelsArePrefixedByTheRobotName) {
+  EXPECT_EQ(channels_for("").telemetry, "TELEMETRY");
+  EXPECT_EQ(channels_for("alpha").command, "alpha/COMMAND");
+  EXPECT_EQ(channels_for("alpha").step_reply, "alpha/STEP_REPLY");
+}
+
+}  // namespace
+}  // namespace omni::link
