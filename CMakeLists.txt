@@ -125,8 +125,13 @@ target_compile_options(omni_lcmtypes INTERFACE -fno-strict-aliasing)
 
 # lcm_link: codecs between domain structs and LCM messages, and the bench's link over LCM.
 omni_part(NAME lcm_link
-  SOURCES src/link/lcm_codec.cpp
+  SOURCES src/link/lcm_codec.cpp src/link/lcm_link.cpp
   PUBLIC omni::link omni::lcmtypes)
+
+# sim_node: a simulated robot on the LCM bus (what omni-sim runs).
+omni_part(NAME sim_node
+  SOURCES src/link/sim_node.cpp
+  PUBLIC omni::lcm_link omni::sim_link)
 
 # config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
 find_package(yaml-cpp REQUIRED CONFIG)

@@ -9,7 +9,7 @@ Channels channels_for(const std::string& name) {
 }
 
 omni::command_t encode_command(const Command& command, std::int64_t utime) {
-  omni::command_t m;
+  omni::command_t m{};
   m.utime = utime;
   m.sequence = static_cast<std::int32_t>(command.sequence);
   m.mode = static_cast<std::int8_t>(command.mode);
@@ -32,7 +32,7 @@ bool decode_command(const omni::command_t& m, Command& out) {
 }
 
 omni::telemetry_t encode_telemetry(const Telemetry& t, std::int64_t utime) {
-  omni::telemetry_t m;
+  omni::telemetry_t m{};
   m.utime = utime;
   m.sequence = static_cast<std::int32_t>(t.sequence);
   for (int i = 0; i < 3; ++i) {
@@ -72,7 +72,7 @@ Telemetry decode_telemetry(const omni::telemetry_t& m) {
 }
 
 omni::ground_truth_t encode_ground_truth(const TruthSample& g, std::int32_t sequence) {
-  omni::ground_truth_t m;
+  omni::ground_truth_t m{};
   m.utime = static_cast<std::int64_t>(g.time_us);
   m.sequence = sequence;
   m.x_m = g.X_WB.x;

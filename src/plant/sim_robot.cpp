@@ -32,6 +32,8 @@ firmware::CommandStatus SimRobot::send(const Command& command) noexcept {
   return firmware_->on_command(command);
 }
 
+bool SimRobot::set_gains(double kp, double ki) noexcept { return firmware_->set_gains(kp, ki); }
+
 void SimRobot::step() noexcept {
   plant_->step();
   ++steps_;

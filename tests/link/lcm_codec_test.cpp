@@ -177,9 +177,17 @@ TEST(LcmCodecTest, LockstepAndParamsMessagesRoundTrip) {
   omni::params_t params;
   params.utime = 2;
   params.sequence = 1;
+  params.set_gains = true;
   params.kp = 0.1;
   params.ki = 0.30000000000000004;
-  EXPECT_TRUE(same_bits(through_lcm(params).ki, 0.30000000000000004));
+  params.set_conditions = false;
+  params.battery_v = 11.9;
+  params.rolling_resistance_scale[2] = 1.04;
+  const omni::params_t back = through_lcm(params);
+  EXPECT_TRUE(same_bits(back.ki, 0.30000000000000004));
+  EXPECT_TRUE(back.set_gains);
+  EXPECT_FALSE(back.set_conditions);
+  EXPECT_EQ(back.rolling_resistance_scale[2], 1.04);
 }
 
 TEST(LcmCodecTest, UnknownModeIsRefused) {

@@ -43,6 +43,9 @@ class SimRobot {
   /// Hands a command to the firmware; it takes effect at the next tick.
   firmware::CommandStatus send(const Command& command) noexcept;
 
+  /// New PI gains from the next tick on (bumpless); false, changing nothing, outside [0, 1000].
+  bool set_gains(double kp, double ki) noexcept;
+
   /// Advances one physics step; when the step ends on a tick, the firmware runs (reads the counters,
   /// writes the PWM for the next period, updates telemetry()).
   void step() noexcept;

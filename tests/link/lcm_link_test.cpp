@@ -1,0 +1,148 @@
+// The bench over LCM against a simulated robot on the same memq:// bus, in lockstep: the results
+// must equal the in-process run for the same seed, number for number.
+
+#include "omni/link/lcm_link.hpp"
+
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "omni/bench/experiment.hpp"
+#include "omni/link/sim_link.hpp"
+#include "omni/link/sim_node.hpp"
+#include "omni/plant/sim_robot.hpp"
+
+namespace omni::link {
+namespace {
+
+// One process, one memq bus: the robot node and the bench's link side by side.
+class LoopbackLink final : public RobotLink {
+ public:
+  LoopbackLink(const plant::RobotConfig& config, bool lockstep)
+      : node_(bus_, config, SimNode::Options{"robot", lockstep, "test"}) {
+    link_ = std::make_unique<LcmLink>(bus_, LcmLink::Options{"robot", lockstep, 0.5});
+  }
+  [[nodiscard]] const RobotInfo& info() const override { return link_->info(); }
+  LinkStatus send(const Command& c) override { return link_->send(c); }
+  LinkStatus next(Telemetry& t) override { return link_->next(t); }
+  [[nodiscard]] std::uint64_t time_us() const override { return link_->time_us(); }
+  [[nodiscard]] std::optional<TruthSample> ground_truth() const override {
+    return link_->ground_truth();
+  }
+  bool set_conditions(const Conditions& c) override { return link_->set_conditions(c); }
+  SimNode& node() { return node_; }
+  LcmLink& link() { return *link_; }
+
+ private:
+  lcm::LCM bus_{"memq://"};
+  SimNode node_;
+  std::unique_ptr<LcmLink> link_;
+};
+
+bench::Scenario triangle() {
+  bench::Scenario s;
+  s.name = "t";
+  s.cycles = 2;
+  s.variation.battery_sd_v = 0.2;
+  s.variation.rolling_resistance_sd = 0.05;
+  s.metrics.cycle_error = true;
+  bench::Segment leg;
+  leg.command = bench::CommandKind::kWorldTwist;
+  leg.values = {0.8, 0.2, 0.0};
+  leg.until.kind = bench::EndKind::kDistance;
+  leg.until.value = 0.4;
+  bench::Segment pause;
+  pause.until.value = 0.3;
+  s.sequence = {leg, pause};
+  return s;
+}
+
+TEST(LcmLinkTest, LockstepOverLcmEqualsInProcess) {
+  plant::RobotConfig robot;
+  robot.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
+  const bench::Scenario s = triangle();
+  const bench::ScenarioResult direct = bench::run_scenario(
+      s,
+      [&robot](const bench::Case&, std::uint64_t seed) {
+        plant::RobotConfig c = robot;
+        c.sim.seed = seed;
+        return std::unique_ptr<RobotLink>(new SimLink(c));
+      },
+      11);
+  const bench::ScenarioResult over_lcm = bench::run_scenario(
+      s,
+      [&robot](const bench::Case&, std::uint64_t seed) {
+        plant::RobotConfig c = robot;
+        c.sim.seed = seed;
+        return std::unique_ptr<RobotLink>(new LoopbackLink(c, true));
+      },
+      11);
+  ASSERT_TRUE(over_lcm.complete());
+  const bench::CaseRun& a = direct.cases[0].run;
+  const bench::CaseRun& b = over_lcm.cases[0].run;
+  ASSERT_EQ(a.ticks.size(), b.ticks.size());
+  for (std::size_t k = 0; k < a.ticks.size(); ++k) {
+    const Telemetry& ta = a.ticks[k].telemetry;
+    const Telemetry& tb = b.ticks[k].telemetry;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(ta.counts[i], tb.counts[i]) << "tick " << k;
+      ASSERT_EQ(ta.measured_rad_s[i], tb.measured_rad_s[i]) << "tick " << k;
+      ASSERT_EQ(ta.pwm[i], tb.pwm[i]) << "tick " << k;
+    }
+    ASSERT_EQ(ta.battery_v, tb.battery_v) << "tick " << k;  // the conditions went over params_t
+    ASSERT_EQ(a.ticks[k].truth->X_WB.x, b.ticks[k].truth->X_WB.x) << "tick " << k;
+    ASSERT_EQ(a.ticks[k].odometry.theta, b.ticks[k].odometry.theta) << "tick " << k;
+  }
+  EXPECT_EQ(direct.cases[0].metrics.get("cycle_error.true.mean_cm"),
+            over_lcm.cases[0].metrics.get("cycle_error.true.mean_cm"));
+}
+
+TEST(LcmLinkTest, NoRobotOnTheBusIsAClearError) {
+  lcm::LCM bus("memq://");
+  try {
+    LcmLink dut(bus, LcmLink::Options{"nobody", true, 0.05});
+    ADD_FAILURE() << "connected to nobody";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("nobody/STATUS"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LcmLinkTest, SilentRobotIsReportedLost) {
+  // A real-time robot that never ticks: next() gives up after the link timeout, never hangs.
+  plant::RobotConfig robot;
+  LoopbackLink dut(robot, false);
+  Telemetry t;
+  EXPECT_EQ(dut.next(t), LinkStatus::kLost);
+}
+
+TEST(LcmLinkTest, GarbageOnTheCommandChannelIsDroppedAndCounted) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  const char junk[] = "definitely not a command_t";
+  bus.publish("r/COMMAND", junk, sizeof junk);
+  omni::command_t bad_mode{};
+  bad_mode.mode = 9;
+  bus.publish("r/COMMAND", &bad_mode);
+  while (bus.handleTimeout(10) > 0) {
+  }
+  EXPECT_EQ(node.messages_dropped(), 2);
+  EXPECT_EQ(node.commands_received(), 0);
+  node.tick();
+  EXPECT_EQ(node.robot().robot().telemetry().pwm[0], 0);  // no motion
+}
+
+TEST(LcmLinkTest, GainsGoOverParams) {
+  plant::RobotConfig robot;
+  LoopbackLink dut(robot, true);
+  dut.link().set_gains(0.2, 0.4);
+  Telemetry t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(dut.node().robot().robot().config().firmware.ki, 0.3);  // the config is as built...
+  // ...but the firmware runs the new gains: a 10 rad/s step gives u1 = (0.2 + 0.4) 10 = 6.
+  (void)dut.send(firmware::make_command(firmware::Mode::kWheelSpeeds, 10.0, 0.0, 0.0, 1));
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(t.pwm[0], 6);
+}
+
+}  // namespace
+}  // namespace omni::link
