@@ -60,4 +60,12 @@ if(OMNI_BUILD_APPS)
   target_compile_definitions(omni_bench_cli_test PRIVATE
     OMNI_BENCH_EXE="$<TARGET_FILE:omni-bench>")
   add_dependencies(omni_bench_cli_test omni-bench)
+
+  # Real processes over real UDP multicast, in a private network namespace each (needs root).
+  find_program(OMNI_UNSHARE unshare REQUIRED)
+  add_test(NAME lcm.cross_process
+    COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_cross_process_test.sh
+            $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/lcm_cross_process)
+  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 60)
 endif()

@@ -28,6 +28,7 @@
 #include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
+#include "omni/link/lcm_link.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace {
@@ -145,8 +146,46 @@ omni::bench::LinkFactory sim_factory(const omni::plant::RobotConfig& base) {
   };
 }
 
+// How the bench reaches its robot: the built-in simulator, or whatever answers on an LCM bus.
+struct LinkChoice {
+  std::string kind = "sim";
+  std::string name;
+  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  bool lockstep = false;
+  double timeout_s = 0.5;
+  std::shared_ptr<lcm::LCM> bus;  // opened once, shared by the links of every case
+};
+
+LinkChoice g_link;
+
+omni::bench::LinkFactory lcm_factory() {
+  if (!g_link.bus) {
+    g_link.bus = std::make_shared<lcm::LCM>(g_link.url);
+    if (!g_link.bus->good()) {
+      throw std::invalid_argument("--lcm-url " + g_link.url + ": cannot open this LCM provider");
+    }
+  }
+  return [](const omni::bench::Case& c, std::uint64_t) -> std::unique_ptr<omni::link::RobotLink> {
+    if (c.overrides.lifted || c.overrides.period_s) {
+      throw std::invalid_argument(
+          "case '" + c.name + "' sets lifted or period_s, which a robot on the bus cannot be switched "
+          "to: run it against a robot started that way, or without --link lcm");
+    }
+    if (c.overrides.kp.has_value() != c.overrides.ki.has_value()) {
+      throw std::invalid_argument("case '" + c.name +
+                                  "' sets only one of kp and ki; over LCM give both");
+    }
+    auto link = std::make_unique<omni::link::LcmLink>(
+        *g_link.bus, omni::link::LcmLink::Options{g_link.name, g_link.lockstep, g_link.timeout_s});
+    if (c.overrides.kp) {
+      link->set_gains(*c.overrides.kp, *c.overrides.ki);
+    }
+    return link;
+  };
+}
+
 omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool progress) {
-  const omni::bench::LinkFactory factory = sim_factory(l.robot);
+  const omni::bench::LinkFactory factory = g_link.kind == "lcm" ? lcm_factory() : sim_factory(l.robot);
   omni::bench::Progress report;
   progress = progress && isatty(fileno(stderr)) != 0;
   if (progress) {
@@ -191,6 +230,10 @@ void write_run(const fs::path& dir, const Loaded& l, const omni::bench::Scenario
   omni::bench::write_file_atomic(dir / "robot.yaml", omni::config::to_yaml(robot));
   copy_file_atomic(l.path, dir / "scenario.yaml");
   omni::bench::write_file_atomic(dir / "metrics.json", omni::bench::metrics_json(result));
+  if (!result.complete()) {
+    omni::bench::write_file_atomic(dir / "INCOMPLETE",
+                                   "the robot stopped answering; the files hold what ran\n");
+  }
 }
 
 void print_metrics(const omni::bench::ScenarioResult& result) {
@@ -345,6 +388,18 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "write telemetry.csv, metrics.json, robot.yaml, scenario.yaml here");
   run->add_flag("--force", force, "write into a folder that holds an earlier run");
   run->add_flag("--json", run_json, "print metrics.json instead of the table");
+  const auto add_link_options = [](CLI::App* cmd) {
+    cmd->add_option("--link", g_link.kind, "sim: the built-in simulator; lcm: whatever robot answers on the bus")
+        ->check(CLI::IsMember({"sim", "lcm"}))
+        ->capture_default_str();
+    cmd->add_option("--name", g_link.name, "with --link lcm: the robot's name (channel prefix)");
+    cmd->add_option("--lcm-url", g_link.url, "with --link lcm: the LCM provider")->capture_default_str();
+    cmd->add_flag("--lockstep", g_link.lockstep, "with --link lcm: advance the robot tick by tick");
+    cmd->add_option("--link-timeout", g_link.timeout_s, "with --link lcm: seconds without telemetry before the run stops")
+        ->check(CLI::Range(0.01, 3600.0))
+        ->capture_default_str();
+  };
+  add_link_options(run);
 
   std::string sweep_arg;
   int sweep_runs = 100;
@@ -385,6 +440,7 @@ int main(int argc, char** argv) {
   paper->add_flag("--force", paper_force, "write into a folder that holds an earlier report");
   paper->add_flag("--check", check_bands, "exit 1 when a result falls outside its band");
   paper->add_flag("--no-plots", no_plots, "with --out: do not draw the figures");
+  add_link_options(paper);
 
   try {
     app.parse(argc, argv);
@@ -414,6 +470,14 @@ int main(int argc, char** argv) {
       const auto result = run_loaded(loaded, seed_given ? seed : loaded.scenario.seed, true);
       if (!out_dir.empty()) {
         write_run(out_dir, loaded, result);
+      }
+      if (!result.complete()) {
+        for (const auto& c : result.cases) {
+          if (!c.run.complete) {
+            std::fprintf(stderr, "omni-bench: case %s incomplete: %s\n", c.run.case_name.c_str(),
+                         c.run.incomplete_reason.c_str());
+          }
+        }
       }
       if (run_json) {
         std::cout << omni::bench::metrics_json(result);

@@ -82,9 +82,11 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
 
   std::uint32_t sequence_number = 0;
   link::Telemetry telemetry;
-  const auto lose = [&run](const char* why) {
+  const auto lose = [&run, &link, &sequence_number](const char* why) {
     run.complete = false;
     run.incomplete_reason = why;
+    // Whatever is still listening is told to stop.
+    (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number));
   };
   (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number));
   if (link.next(telemetry) != link::LinkStatus::kOk) {

@@ -55,7 +55,7 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 /// robot's watchdog fed); a world twist is turned into a body twist with the odometry heading. With
 /// a simulated link and a variation in the scenario, the battery voltage is drawn per cycle
 /// (RandomStream::kRun) and each wheel's rolling resistance per segment (kSegment) from seed.
-/// A lost link ends the run with complete = false.
+/// A lost link ends the run with complete = false, after a stop command to the robot.
 [[nodiscard]] CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
                                std::uint64_t seed, const Progress& progress = {});
 

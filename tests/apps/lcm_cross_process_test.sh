@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Cross-process tests over real UDP multicast, each in a private network namespace (ctest runs this
+# under `unshare -n`) so that parallel runs cannot hear each other and nothing leaves the machine.
+#   1. omni-bench over LCM in lockstep against omni-sim gives the in-process numbers exactly.
+#   2. A robot that vanishes mid-run: the bench stops within its link timeout, writes what it has
+#      with an INCOMPLETE mark and exits non-zero.
+# Usage: lcm_cross_process_test.sh BIN_DIR DATA_DIR WORK_DIR
+set -uo pipefail
+bin=$1
+data=$2
+work=$3
+rm -rf "$work" && mkdir -p "$work"
+passed=0
+failed=0
+check() {  # check NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then
+    echo "ok: $name"
+    passed=$((passed + 1))
+  else
+    echo "FAILED: $name"
+    failed=$((failed + 1))
+  fi
+}
+
+ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up loopback multicast"; exit 1; }
+url="udpm://239.255.76.67:7667?ttl=0"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
+trap cleanup EXIT
+
+# 1. Lockstep equals in-process.
+"$bin/omni-sim" --lockstep --name t --lcm-url "$url" --robot-config "$data/robots/paper.yaml" \
+  2>"$work/sim.log" &
+pids+=($!)
+"$bin/omni-bench" run fig9-forward --json > "$work/direct.json"
+"$bin/omni-bench" run fig9-forward --json --link lcm --name t --lockstep --lcm-url "$url" \
+  --link-timeout 3 --out "$work/lcm-run" > "$work/lcm.json" 2>"$work/lcm.err"
+check "lockstep run exits 0" test $? -eq 0
+check "lockstep metrics equal the in-process metrics" cmp -s "$work/direct.json" "$work/lcm.json"
+check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
+check "no robot answering is a clear error" bash -c \
+  "! '$bin/omni-bench' run fig9-forward --link lcm --name nobody --lcm-url '$url' --link-timeout 0.3 2>'$work/nobody.err' && grep -q 'nobody/STATUS' '$work/nobody.err'"
+
+# 2. The robot vanishes mid-run (real time: fig9 takes ~5 s of wall time).
+"$bin/omni-sim" --realtime --name rt --lcm-url "$url" --robot-config "$data/robots/paper.yaml" \
+  2>"$work/sim-rt.log" &
+rt=$!
+pids+=($rt)
+sleep 0.3
+( sleep 1.5; kill "$rt" ) &
+start=$(date +%s.%N)
+"$bin/omni-bench" run fig9-forward --link lcm --name rt --lcm-url "$url" --link-timeout 0.5 \
+  --out "$work/lost-run" > "$work/lost.out" 2>"$work/lost.err"
+status=$?
+took=$(echo "$(date +%s.%N) - $start" | bc)
+check "lost link exits 1" test "$status" -eq 1
+check "lost link stops within the timeout (took ${took} s)" bash -c "echo '$took < 3.0' | bc | grep -q 1"
+check "lost link leaves an INCOMPLETE mark" test -f "$work/lost-run/INCOMPLETE"
+check "lost link still writes the metrics of what ran" grep -q '"complete": false' "$work/lost-run/metrics.json"
+check "lost link says so" grep -q "incomplete" "$work/lost.err"
+
+echo "$passed passed, $failed failed"
+test "$failed" -eq 0
