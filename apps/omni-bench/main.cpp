@@ -1,7 +1,9 @@
 // omni-bench: the test bench for three-omni-wheel robots. Parses the command line, builds the
 // configuration, runs the chosen experiment and prints its result.
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -158,6 +160,10 @@ struct LinkChoice {
 
 LinkChoice g_link;
 
+// Ctrl-C or SIGTERM: the run in progress stops the robot and ends incomplete; files get written.
+std::atomic<bool> g_interrupted{false};
+void on_signal(int /*signal*/) { g_interrupted = true; }
+
 omni::bench::LinkFactory lcm_factory() {
   if (!g_link.bus) {
     g_link.bus = std::make_shared<lcm::LCM>(g_link.url);
@@ -193,7 +199,8 @@ omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool
       std::fprintf(stderr, "\r%s: %zu / ~%zu ticks", l.scenario.name.c_str(), done, total);
     };
   }
-  omni::bench::ScenarioResult result = omni::bench::run_scenario(l.scenario, factory, seed, report);
+  omni::bench::ScenarioResult result =
+      omni::bench::run_scenario(l.scenario, factory, seed, report, &g_interrupted);
   if (progress) {
     std::fprintf(stderr, "\r\033[K");
   }
@@ -449,6 +456,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadUsage;
   }
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     if (list->parsed()) {
       for (const std::string& name : omni::config::shipped_scenarios()) {
@@ -532,6 +541,9 @@ int main(int argc, char** argv) {
       for (const std::string& name : omni::bench::paper_scenarios()) {
         loaded.push_back(load(name, ""));
         results.push_back(run_loaded(loaded.back(), loaded.back().scenario.seed, true));
+        if (g_interrupted) {
+          std::fprintf(stderr, "omni-bench: interrupted during %s\n", name.c_str());
+        }
         if (!paper_out.empty()) {
           const fs::path dir = fs::path(paper_out) / name;
           fs::create_directories(dir);
@@ -549,6 +561,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
                                "bash scripts/setup.sh installs it)\n");
         }
+      }
+      if (g_interrupted) {
+        return 1;
       }
       const bool ok = omni::bench::all_within(rows);
       std::printf("\n%s\n", ok ? "every judged result is within its band"

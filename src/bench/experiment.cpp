@@ -21,7 +21,8 @@ const CaseResult* ScenarioResult::find(const std::string& case_name) const {
 }
 
 ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
-                            std::uint64_t seed, const Progress& progress) {
+                            std::uint64_t seed, const Progress& progress,
+                            const std::atomic<bool>* cancel) {
   ScenarioResult result;
   result.scenario = scenario;
   result.seed = seed;
@@ -35,7 +36,7 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
   for (const Case& c : cases_of(scenario)) {
     const std::unique_ptr<link::RobotLink> link = make_link(c, seed);
     CaseResult out;
-    out.run = run_case(*link, scenario, c, seed, progress);
+    out.run = run_case(*link, scenario, c, seed, progress, cancel);
     out.metrics = compute_metrics(scenario, out.run);
     result.cases.push_back(std::move(out));
     if (!result.cases.back().run.complete) {

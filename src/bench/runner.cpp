@@ -62,7 +62,7 @@ bool segment_done(const Segment& seg, const std::vector<TickRecord>& ticks, std:
 }  // namespace
 
 CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
-                 std::uint64_t seed, const Progress& progress) {
+                 std::uint64_t seed, const Progress& progress, const std::atomic<bool>* cancel) {
   CaseRun run;
   run.case_name = c.name;
   run.info = link.info();
@@ -140,6 +140,12 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
         }
         (void)link.send(firmware::make_command(mode_of(seg.command), values[0], values[1],
                                                values[2], ++sequence_number));
+        if (cancel != nullptr && cancel->load()) {
+          lose("interrupted");
+          span.last = run.ticks.size() - 1;
+          run.spans.push_back(span);
+          return run;
+        }
         if (link.next(telemetry) != link::LinkStatus::kOk) {
           lose("the robot stopped sending telemetry");
           span.last = run.ticks.size() - 1;

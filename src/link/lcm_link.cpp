@@ -60,9 +60,8 @@ bool LcmLink::wait(Done done, std::chrono::steady_clock::time_point deadline) {
     if (left.count() <= 0) {
       return done();
     }
-    if (bus_.handleTimeout(static_cast<int>(left.count())) < 0) {
-      return false;
-    }
+    // A signal (Ctrl-C) interrupts the wait: go on waiting; the caller decides what it means.
+    (void)bus_.handleTimeout(static_cast<int>(left.count()));
   }
   return true;
 }

@@ -61,5 +61,20 @@ check "lost link leaves an INCOMPLETE mark" test -f "$work/lost-run/INCOMPLETE"
 check "lost link still writes the metrics of what ran" grep -q '"complete": false' "$work/lost-run/metrics.json"
 check "lost link says so" grep -q "incomplete" "$work/lost.err"
 
+# 3. Ctrl-C: the bench stops the robot, writes what ran with the INCOMPLETE mark, exits 1.
+"$bin/omni-sim" --realtime --name ci --lcm-url "$url" 2>"$work/sim-ci.log" &
+pids+=($!)
+sleep 0.3
+"$bin/omni-bench" run fig9-forward --link lcm --name ci --lcm-url "$url" --out "$work/int-run" \
+  > "$work/int.out" 2>"$work/int.err" &
+bench=$!
+sleep 1.0
+kill -INT "$bench"
+wait "$bench"
+status=$?
+check "interrupted run exits 1" test "$status" -eq 1
+check "interrupted run leaves an INCOMPLETE mark" test -f "$work/int-run/INCOMPLETE"
+check "interrupted run says why" grep -q "interrupted" "$work/int.err"
+
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0

@@ -1,6 +1,7 @@
 #pragma once
 // A whole scenario: every case on a fresh robot from a factory, with its metrics.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -36,7 +37,9 @@ using LinkFactory =
     std::function<std::unique_ptr<link::RobotLink>(const Case& c, std::uint64_t seed)>;
 
 /// Runs every case of the scenario on a robot of its own, seeded with `seed`.
+/// cancel: see run_case.
 [[nodiscard]] ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
-                                          std::uint64_t seed, const Progress& progress = {});
+                                          std::uint64_t seed, const Progress& progress = {},
+                                          const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace omni::bench

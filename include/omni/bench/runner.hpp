@@ -1,6 +1,7 @@
 #pragma once
 // Runs one case of a scenario on any robot link, tick by tick, and keeps what it saw.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -55,8 +56,10 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 /// robot's watchdog fed); a world twist is turned into a body twist with the odometry heading. With
 /// a simulated link and a variation in the scenario, the battery voltage is drawn per cycle
 /// (RandomStream::kRun) and each wheel's rolling resistance per segment (kSegment) from seed.
-/// A lost link ends the run with complete = false, after a stop command to the robot.
+/// A lost link, or cancel becoming true (Ctrl-C), ends the run with complete = false, after a stop
+/// command to the robot.
 [[nodiscard]] CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
-                               std::uint64_t seed, const Progress& progress = {});
+                               std::uint64_t seed, const Progress& progress = {},
+                               const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace omni::bench
