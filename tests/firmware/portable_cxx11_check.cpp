@@ -8,6 +8,7 @@
 #include "omni/firmware/firmware_core.hpp"
 #include "omni/firmware/messages.hpp"
 #include "omni/firmware/portable.hpp"
+#include "omni/firmware/serial_codec.hpp"
 #include "omni/firmware/speed_estimator.hpp"
 #include "omni/firmware/twist_map.hpp"
 #include "omni/firmware/velocity_pi.hpp"
@@ -65,6 +66,20 @@ int main() {
   }
   core.tick();
   if (core.telemetry().pwm[0] != 6) {  // round(0.1 * 15 + 0.3 * 15)
+    ++failures;
+  }
+
+  // The serial codec, both ways, in float.
+  uint8_t wire[fw::serial::kMaxEncoded];
+  const int n = fw::serial::encode_command(cmd, wire);
+  fw::serial::FrameDecoder decoder;
+  bool framed = false;
+  for (int i = 0; i < n; ++i) {
+    framed = decoder.feed(wire[i]);
+  }
+  fw::Command<float> back;
+  if (!framed || !fw::serial::decode_command(decoder.payload(), decoder.payload_size(), back) ||
+      back.values[0] != 15.0f) {
     ++failures;
   }
   return failures == 0 ? 0 : 2;

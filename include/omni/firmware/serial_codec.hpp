@@ -1,0 +1,303 @@
+#pragma once
+// The serial protocol between the robot's firmware and omni-bridge (docs/serial-protocol.md).
+// A frame is [id][length][payload...][crc16 low][crc16 high], COBS-encoded so that it holds no zero
+// byte, then a 0x00 delimiter. CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over id, length and
+// payload. Numbers little-endian; floats IEEE 754 single (the Arduino's double is 32 bits too).
+// Portable: no heap, fixed buffers, C++11.
+
+#include <string.h>
+
+#include "omni/firmware/messages.hpp"
+#include "omni/firmware/portable.hpp"
+
+namespace omni {
+namespace firmware {
+namespace serial {
+
+/// Message ids.
+enum class MessageId : uint8_t { kCommand = 1, kTelemetry = 2, kParams = 3 };
+
+static const int kMaxPayload = 96;              ///< bytes
+static const int kMaxFrame = kMaxPayload + 4;   ///< id, length, payload, CRC
+static const int kMaxEncoded = kMaxFrame + kMaxFrame / 254 + 2;  ///< COBS overhead and delimiter
+static const int kCommandPayload = 17;          ///< mode u8, sequence u32, 3 x f32
+static const int kTelemetryPayload = 64;
+static const int kParamsPayload = 8;            ///< kp f32, ki f32
+
+/// CRC-16/CCITT-FALSE of n bytes, continuing from crc (0xFFFF to start). Check value for the
+/// ASCII digits "123456789": 0x29B1.
+inline uint16_t crc16(const uint8_t* data, int n, uint16_t crc = 0xFFFF) {
+  for (int i = 0; i < n; ++i) {
+    crc = static_cast<uint16_t>(crc ^ static_cast<uint16_t>(data[i] << 8));
+    for (int bit = 0; bit < 8; ++bit) {
+      crc = (crc & 0x8000U) != 0 ? static_cast<uint16_t>((crc << 1) ^ 0x1021U)
+                                 : static_cast<uint16_t>(crc << 1);
+    }
+  }
+  return crc;
+}
+
+/// COBS-encodes n bytes into out (room for n + n / 254 + 1 bytes) and returns the encoded length
+/// (no delimiter).
+inline int cobs_encode(const uint8_t* in, int n, uint8_t* out) {
+  int code_at = 0;
+  int o = 1;
+  uint8_t code = 1;
+  for (int i = 0; i < n; ++i) {
+    if (in[i] == 0) {
+      out[code_at] = code;
+      code_at = o++;
+      code = 1;
+    } else {
+      out[o++] = in[i];
+      if (++code == 0xFF) {
+        out[code_at] = code;
+        code_at = o++;
+        code = 1;
+      }
+    }
+  }
+  out[code_at] = code;
+  return o;
+}
+
+/// COBS-decodes n bytes (no delimiter) into out (room for n bytes); returns the decoded length, or
+/// -1 for malformed input.
+inline int cobs_decode(const uint8_t* in, int n, uint8_t* out) {
+  int i = 0;
+  int o = 0;
+  while (i < n) {
+    const uint8_t code = in[i++];
+    if (code == 0) {
+      return -1;
+    }
+    for (int k = 1; k < code; ++k) {
+      if (i >= n || in[i] == 0) {
+        return -1;
+      }
+      out[o++] = in[i++];
+    }
+    if (code != 0xFF && i < n) {
+      out[o++] = 0;
+    }
+  }
+  return o;
+}
+
+// Little-endian field writers and readers over a byte cursor.
+inline void put_u8(uint8_t*& p, uint8_t v) { *p++ = v; }
+inline void put_u16(uint8_t*& p, uint16_t v) {
+  *p++ = static_cast<uint8_t>(v & 0xFFU);
+  *p++ = static_cast<uint8_t>(v >> 8);
+}
+inline void put_u32(uint8_t*& p, uint32_t v) {
+  for (int k = 0; k < 4; ++k) {
+    *p++ = static_cast<uint8_t>((v >> (8 * k)) & 0xFFU);
+  }
+}
+inline void put_f32(uint8_t*& p, float v) {
+  uint32_t bits;
+  memcpy(&bits, &v, 4);
+  put_u32(p, bits);
+}
+inline uint8_t get_u8(const uint8_t*& p) { return *p++; }
+inline uint16_t get_u16(const uint8_t*& p) {
+  const uint16_t v = static_cast<uint16_t>(p[0] | (p[1] << 8));
+  p += 2;
+  return v;
+}
+inline uint32_t get_u32(const uint8_t*& p) {
+  uint32_t v = 0;
+  for (int k = 0; k < 4; ++k) {
+    v |= static_cast<uint32_t>(p[k]) << (8 * k);
+  }
+  p += 4;
+  return v;
+}
+inline float get_f32(const uint8_t*& p) {
+  const uint32_t bits = get_u32(p);
+  float v;
+  memcpy(&v, &bits, 4);
+  return v;
+}
+
+/// Builds a complete frame for payload (n <= kMaxPayload bytes) into out (kMaxEncoded bytes),
+/// delimiter included; returns its length.
+inline int encode_frame(MessageId id, const uint8_t* payload, int n, uint8_t* out) {
+  uint8_t raw[kMaxFrame];
+  raw[0] = static_cast<uint8_t>(id);
+  raw[1] = static_cast<uint8_t>(n);
+  memcpy(raw + 2, payload, static_cast<size_t>(n));
+  const uint16_t crc = crc16(raw, n + 2);
+  raw[n + 2] = static_cast<uint8_t>(crc & 0xFFU);
+  raw[n + 3] = static_cast<uint8_t>(crc >> 8);
+  const int len = cobs_encode(raw, n + 4, out);
+  out[len] = 0;
+  return len + 1;
+}
+
+/// Command payload.
+template <typename Scalar>
+inline int encode_command(const Command<Scalar>& c, uint8_t* out) {
+  uint8_t payload[kCommandPayload];
+  uint8_t* p = payload;
+  put_u8(p, static_cast<uint8_t>(c.mode));
+  put_u32(p, c.sequence);
+  for (int i = 0; i < kWheels; ++i) {
+    put_f32(p, static_cast<float>(c.values[i]));
+  }
+  return encode_frame(MessageId::kCommand, payload, kCommandPayload, out);
+}
+
+template <typename Scalar>
+inline bool decode_command(const uint8_t* payload, int n, Command<Scalar>& c) {
+  if (n != kCommandPayload) {
+    return false;
+  }
+  const uint8_t* p = payload;
+  const uint8_t mode = get_u8(p);
+  if (!is_valid_mode(mode)) {
+    return false;
+  }
+  c.mode = static_cast<Mode>(mode);
+  c.sequence = get_u32(p);
+  for (int i = 0; i < kWheels; ++i) {
+    c.values[i] = static_cast<Scalar>(get_f32(p));
+  }
+  return true;
+}
+
+/// Telemetry payload.
+template <typename Scalar>
+inline int encode_telemetry(const Telemetry<Scalar>& t, uint8_t* out) {
+  uint8_t payload[kTelemetryPayload];
+  uint8_t* p = payload;
+  put_u32(p, t.time_us);
+  put_u32(p, t.sequence);
+  for (int i = 0; i < kWheels; ++i) {
+    put_u32(p, static_cast<uint32_t>(t.counts[i]));
+  }
+  for (int i = 0; i < kWheels; ++i) {
+    put_f32(p, static_cast<float>(t.measured_rad_s[i]));
+  }
+  for (int i = 0; i < kWheels; ++i) {
+    put_f32(p, static_cast<float>(t.setpoint_rad_s[i]));
+  }
+  for (int i = 0; i < kWheels; ++i) {
+    put_u16(p, static_cast<uint16_t>(t.pwm[i]));
+  }
+  put_f32(p, static_cast<float>(t.battery_v));
+  put_u8(p, static_cast<uint8_t>(t.mode));
+  put_u8(p, t.watchdog_tripped ? 1 : 0);
+  put_u32(p, t.command_sequence);
+  put_u16(p, t.commands_clamped);
+  put_u16(p, t.commands_rejected);
+  return encode_frame(MessageId::kTelemetry, payload, kTelemetryPayload, out);
+}
+
+template <typename Scalar>
+inline bool decode_telemetry(const uint8_t* payload, int n, Telemetry<Scalar>& t) {
+  if (n != kTelemetryPayload) {
+    return false;
+  }
+  const uint8_t* p = payload;
+  t.time_us = get_u32(p);
+  t.sequence = get_u32(p);
+  for (int i = 0; i < kWheels; ++i) {
+    t.counts[i] = static_cast<int32_t>(get_u32(p));
+  }
+  for (int i = 0; i < kWheels; ++i) {
+    t.measured_rad_s[i] = static_cast<Scalar>(get_f32(p));
+  }
+  for (int i = 0; i < kWheels; ++i) {
+    t.setpoint_rad_s[i] = static_cast<Scalar>(get_f32(p));
+  }
+  for (int i = 0; i < kWheels; ++i) {
+    t.pwm[i] = static_cast<int16_t>(get_u16(p));
+  }
+  t.battery_v = static_cast<Scalar>(get_f32(p));
+  const uint8_t mode = get_u8(p);
+  t.mode = is_valid_mode(mode) ? static_cast<Mode>(mode) : Mode::kStop;
+  t.watchdog_tripped = get_u8(p) != 0;
+  t.command_sequence = get_u32(p);
+  t.commands_clamped = get_u16(p);
+  t.commands_rejected = get_u16(p);
+  return true;
+}
+
+/// Params payload: new PI gains.
+inline int encode_params(float kp, float ki, uint8_t* out) {
+  uint8_t payload[kParamsPayload];
+  uint8_t* p = payload;
+  put_f32(p, kp);
+  put_f32(p, ki);
+  return encode_frame(MessageId::kParams, payload, kParamsPayload, out);
+}
+
+inline bool decode_params(const uint8_t* payload, int n, float& kp, float& ki) {
+  if (n != kParamsPayload) {
+    return false;
+  }
+  const uint8_t* p = payload;
+  kp = get_f32(p);
+  ki = get_f32(p);
+  return true;
+}
+
+/// Byte-at-a-time frame decoder: feed() every received byte; at a delimiter a complete, checked
+/// frame is returned. Garbage, overlong or corrupt frames are counted and skipped: the decoder
+/// resynchronises at the next delimiter.
+class FrameDecoder {
+ public:
+  /// Takes one byte; returns true when it completed a valid frame (then id(), payload(),
+  /// payload_size() describe it until the next feed()).
+  bool feed(uint8_t byte) {
+    if (byte != 0) {
+      if (size_ < kMaxEncoded) {
+        buffer_[size_++] = byte;
+      } else {
+        overflow_ = true;
+      }
+      return false;
+    }
+    const bool had_bytes = size_ > 0 || overflow_;
+    const bool ok = !overflow_ && size_ > 0 && check();
+    size_ = 0;
+    overflow_ = false;
+    if (!ok && had_bytes) {
+      ++errors_;
+    }
+    if (ok) {
+      ++frames_;
+    }
+    return ok;
+  }
+
+  OMNI_NODISCARD MessageId id() const { return static_cast<MessageId>(frame_[0]); }
+  OMNI_NODISCARD const uint8_t* payload() const { return frame_ + 2; }
+  OMNI_NODISCARD int payload_size() const { return frame_[1]; }
+  /// Frames that failed COBS, length or CRC, or overflowed the buffer.
+  OMNI_NODISCARD uint32_t errors() const { return errors_; }
+  OMNI_NODISCARD uint32_t frames() const { return frames_; }
+
+ private:
+  bool check() {
+    const int n = cobs_decode(buffer_, size_, frame_);
+    if (n < 4 || frame_[1] != n - 4) {
+      return false;
+    }
+    const uint16_t crc = static_cast<uint16_t>(frame_[n - 2] | (frame_[n - 1] << 8));
+    return crc16(frame_, n - 2) == crc;
+  }
+
+  uint8_t buffer_[kMaxEncoded];
+  uint8_t frame_[kMaxEncoded];
+  int size_ = 0;
+  bool overflow_ = false;
+  uint32_t errors_ = 0;
+  uint32_t frames_ = 0;
+};
+
+}  // namespace serial
+}  // namespace firmware
+}  // namespace omni
