@@ -68,4 +68,9 @@ if(OMNI_BUILD_APPS)
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_cross_process)
   set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 60)
+  add_test(NAME lcm.hardware_path
+    COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/hardware_path_test.sh
+            $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/hardware_path)
+  set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90)
 endif()

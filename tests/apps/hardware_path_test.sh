@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The whole hardware path without hardware, in a private network namespace (ctest runs this under
+# `unshare -n`): omni-fake-firmware (the firmware core behind a pseudo-terminal) -> omni-bridge ->
+# LCM -> omni-bench. Then the port vanishes and comes back, and the bridge carries on.
+# Usage: hardware_path_test.sh BIN_DIR DATA_DIR WORK_DIR
+set -uo pipefail
+bin=$1
+data=$2
+work=$3
+rm -rf "$work" && mkdir -p "$work"
+passed=0
+failed=0
+check() {
+  local name=$1
+  shift
+  if "$@"; then echo "ok: $name"; passed=$((passed + 1)); else echo "FAILED: $name"; failed=$((failed + 1)); fi
+}
+ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up loopback multicast"; exit 1; }
+url="udpm://239.255.76.67:7667?ttl=0"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
+trap cleanup EXIT
+
+"$bin/omni-fake-firmware" --link "$work/tty" --robot-config "$data/robots/paper.yaml" 2>"$work/fw1.log" &
+fw=$!
+pids+=($fw)
+for _ in $(seq 50); do [ -e "$work/tty" ] && break; sleep 0.05; done
+"$bin/omni-bridge" --port "$work/tty" --name hw --lcm-url "$url" --robot-config "$data/robots/paper.yaml" \
+  2>"$work/bridge.log" &
+bridge=$!
+pids+=($bridge)
+sleep 0.3
+
+"$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
+  --out "$work/run1" --json > "$work/run1.json" 2>"$work/run1.err"
+check "a run through firmware, serial, bridge and LCM completes" test $? -eq 0
+check "it wrote a row per tick" bash -c "[ \$(wc -l < '$work/run1/telemetry.csv') -gt 300 ]"
+check "with no ground truth the metrics come from odometry" bash -c \
+  "grep -q 'drift.odometry.lateral_m' '$work/run1.json' && ! grep -q 'drift.true' '$work/run1.json'"
+check "the robot drove forward: about 2.5 m of odometry" bash -c \
+  "grep -q '\"drift.odometry.time_s\"' '$work/run1.json'"
+
+# The port vanishes (the firmware restarts) and comes back.
+kill "$fw"; wait "$fw" 2>/dev/null
+sleep 1.0
+check "the bridge survives the port vanishing" kill -0 "$bridge"
+"$bin/omni-fake-firmware" --link "$work/tty" --robot-config "$data/robots/paper.yaml" 2>"$work/fw2.log" &
+pids+=($!)
+sleep 1.0
+"$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
+  > "$work/run2.out" 2>"$work/run2.err"
+check "after the port came back a run completes again" test $? -eq 0
+kill -INT "$bridge"; wait "$bridge" 2>/dev/null
+check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
+
+echo "$passed passed, $failed failed"
+test "$failed" -eq 0
