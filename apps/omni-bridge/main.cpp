@@ -44,8 +44,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    const omni::plant::RobotConfig robot =
-        robot_file.empty() ? omni::plant::RobotConfig{} : omni::config::load_robot_config(robot_file);
+    const omni::plant::RobotConfig robot = omni::config::load_robot_or_default(robot_file);
     lcm::LCM bus(url);
     if (!bus.good()) {
       std::cerr << "omni-bridge: --lcm-url " << url << ": cannot open this LCM provider\n";

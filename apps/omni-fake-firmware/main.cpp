@@ -50,8 +50,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    omni::plant::RobotConfig config =
-        robot_file.empty() ? omni::plant::RobotConfig{} : omni::config::load_robot_config(robot_file);
+    omni::plant::RobotConfig config = omni::config::load_robot_or_default(robot_file);
     omni::plant::SimRobot robot(config);
 
     const int master = posix_openpt(O_RDWR | O_NOCTTY);

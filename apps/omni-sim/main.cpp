@@ -89,8 +89,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    omni::plant::RobotConfig config =
-        robot_file.empty() ? omni::plant::RobotConfig{} : omni::config::load_robot_config(robot_file);
+    omni::plant::RobotConfig config = omni::config::load_robot_or_default(robot_file);
     if (seed_given) {
       config.sim.seed = seed;
     }

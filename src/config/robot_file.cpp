@@ -181,34 +181,16 @@ std::string list(const std::array<double, N>& values, bool in_degrees = false) {
 }  // namespace
 
 plant::RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source) {
-  Reader reader(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    reader.fail(e.mark, "(syntax)", e.msg);
-  }
-  RobotConfig config;
-  if (root.IsNull()) {
-    return config;  // an empty file: all defaults
-  }
-  read_config(reader, root, config);
-  try {
-    plant::validate(config);
-  } catch (const ConfigError& e) {
-    reader.fail(reader.where(e.field()), e.field(), e.what());
-  }
-  return config;
+  return detail::parse_document<RobotConfig>(
+      yaml_text, source, true, read_config, [](const RobotConfig& c) { plant::validate(c); });
 }
 
 plant::RobotConfig load_robot_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw FileError(path + ": cannot open the robot file for reading");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_robot_config(text.str(), path);
+  return parse_robot_config(detail::read_text_file(path, "robot file"), path);
+}
+
+plant::RobotConfig load_robot_or_default(const std::string& path) {
+  return path.empty() ? RobotConfig{} : load_robot_config(path);
 }
 
 std::string to_yaml(const plant::RobotConfig& c) {

@@ -209,34 +209,13 @@ bool exists(const std::string& path) {
 }  // namespace
 
 bench::Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
-  Reader reader(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    reader.fail(e.mark, "(syntax)", e.msg);
-  }
-  if (!root.IsMap()) {
-    reader.fail(root.Mark(), "(top level)", "expected a map of keys (name, sequence, ...)");
-  }
-  bench::Scenario scenario;
-  read_scenario(reader, root, scenario);
-  try {
-    bench::validate(scenario);
-  } catch (const ConfigError& e) {
-    reader.fail(reader.where(e.field()), e.field(), e.what());
-  }
-  return scenario;
+  return detail::parse_document<bench::Scenario>(
+      yaml_text, source, false, read_scenario,
+      [](const bench::Scenario& s) { bench::validate(s); });
 }
 
 bench::Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw FileError(path + ": cannot open the scenario file for reading");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path);
+  return parse_scenario(detail::read_text_file(path, "scenario file"), path);
 }
 
 std::string data_dir() {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <fstream>
 #include <initializer_list>
 #include <map>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "omni/config/robot_file.hpp"
+#include "omni/core/checks.hpp"
 #include "omni/core/se2.hpp"
 
 namespace omni::config::detail {
@@ -209,5 +211,45 @@ class Reader {
   std::map<std::string, YAML::Mark> marks_;
 };
 
+
+/// Loads yaml_text, hands the root to read(reader, root, out), then runs validate(out); a rule that
+/// validate() breaks is reported at the line its field came from. An empty document gives out as
+/// default-constructed (and validated) when empty_ok, else an error.
+template <typename T, typename Read, typename Validate>
+T parse_document(const std::string& yaml_text, const std::string& source, bool empty_ok, Read read,
+                 Validate validate) {
+  Reader reader(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    reader.fail(e.mark, "(syntax)", e.msg);
+  }
+  T out{};
+  if (root.IsNull() && empty_ok) {
+    return out;
+  }
+  if (!root.IsMap()) {
+    reader.fail(root.Mark(), "(top level)", "expected a map of keys");
+  }
+  read(reader, root, out);
+  try {
+    validate(out);
+  } catch (const ConfigError& e) {
+    reader.fail(reader.where(e.field()), e.field(), e.what());
+  }
+  return out;
+}
+
+/// The whole text of a file. @throws FileError "<path>: cannot open the <what> for reading".
+inline std::string read_text_file(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) {
+    throw FileError(path + ": cannot open the " + what + " for reading");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 }  // namespace omni::config::detail

@@ -21,6 +21,9 @@ class FileError : public std::runtime_error {
 /// @throws FileError naming file, line, key and allowed range (also for an unreadable file).
 [[nodiscard]] plant::RobotConfig load_robot_config(const std::string& path);
 
+/// load_robot_config(path), or the built-in defaults for an empty path.
+[[nodiscard]] plant::RobotConfig load_robot_or_default(const std::string& path);
+
 /// The same from text; source names it in messages.
 [[nodiscard]] plant::RobotConfig parse_robot_config(const std::string& yaml_text,
                                                     const std::string& source);
