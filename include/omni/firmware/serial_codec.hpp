@@ -27,14 +27,15 @@ static const int kParamsPayload = 8;            ///< kp f32, ki f32
 /// CRC-16/CCITT-FALSE of n bytes, continuing from crc (0xFFFF to start). Check value for the
 /// ASCII digits "123456789": 0x29B1.
 inline uint16_t crc16(const uint8_t* data, int n, uint16_t crc = 0xFFFF) {
+  uint32_t c = crc;  // in 32 bits: no promotions to int, no sign conversions
   for (int i = 0; i < n; ++i) {
-    crc = static_cast<uint16_t>(crc ^ static_cast<uint16_t>(data[i] << 8));
+    c ^= static_cast<uint32_t>(data[i]) << 8U;
     for (int bit = 0; bit < 8; ++bit) {
-      crc = (crc & 0x8000U) != 0 ? static_cast<uint16_t>((crc << 1) ^ 0x1021U)
-                                 : static_cast<uint16_t>(crc << 1);
+      c = (c & 0x8000U) != 0U ? ((c << 1U) ^ 0x1021U) : (c << 1U);
+      c &= 0xFFFFU;
     }
   }
-  return crc;
+  return static_cast<uint16_t>(c);
 }
 
 /// COBS-encodes n bytes into out (room for n + n / 254 + 1 bytes) and returns the encoded length
