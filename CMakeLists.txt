@@ -132,7 +132,8 @@ endif()
 
 # lcm_link: codecs between domain structs and LCM messages, and the bench's link over LCM.
 omni_part(NAME lcm_link
-  SOURCES src/link/lcm_codec.cpp src/link/lcm_link.cpp src/link/serial_bridge.cpp
+  SOURCES src/link/lcm_codec.cpp src/link/lcm_link.cpp src/link/log_replay.cpp
+          src/link/serial_bridge.cpp
   PUBLIC omni::link omni::lcmtypes)
 
 # sim_node: a simulated robot on the LCM bus (what omni-sim runs).

@@ -31,6 +31,7 @@
 #include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
 #include "omni/link/lcm_link.hpp"
+#include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace {
@@ -430,6 +431,22 @@ int main(int argc, char** argv) {
   sweep->add_flag("--force", sweep_force, "write into a folder that holds an earlier sweep");
   sweep->add_flag("--json", sweep_as_json, "print sweep.json instead of the table");
 
+  std::string log_path;
+  std::string analyze_scenario;
+  std::string analyze_name;
+  bool analyze_json = false;
+  std::uint64_t analyze_seed = 0;
+  bool analyze_seed_given = false;
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "Compute a scenario's metrics from an LCM log of a run (lcm-logger's format): the "
+                 "run's own telemetry, replayed through the same runner and metrics.");
+  analyze->add_option("log", log_path, "the LCM log file")->required()->check(CLI::ExistingFile);
+  analyze->add_option("--scenario", analyze_scenario, "the scenario that ran (name or file)")->required();
+  analyze->add_option("--name", analyze_name, "the robot's name (channel prefix)");
+  analyze->add_option("--seed", analyze_seed, "the seed the run used (default: the scenario's)")
+      ->each([&analyze_seed_given](const std::string&) { analyze_seed_given = true; });
+  analyze->add_flag("--json", analyze_json, "print metrics.json instead of the table");
+
   std::string plot_dir;
   CLI::App* plot_cmd = app.add_subcommand(
       "plot", "Plot every run under a folder written by run --out or paper --out: trajectory.png "
@@ -489,6 +506,27 @@ int main(int argc, char** argv) {
         }
       }
       if (run_json) {
+        std::cout << omni::bench::metrics_json(result);
+      } else {
+        print_metrics(result);
+      }
+      return result.complete() ? 0 : 1;
+    }
+    if (analyze->parsed()) {
+      const std::string path = omni::config::resolve_scenario_path(analyze_scenario);
+      const omni::bench::Scenario scenario = omni::config::load_scenario(path);
+      if (omni::bench::cases_of(scenario).size() != 1) {
+        throw std::invalid_argument("--scenario " + analyze_scenario +
+                                    ": analyze takes scenarios of one case");
+      }
+      const std::string log = log_path;
+      const std::string robot = analyze_name;
+      const auto replay = [log, robot](const omni::bench::Case&, std::uint64_t) {
+        return std::unique_ptr<omni::link::RobotLink>(new omni::link::LogReplayLink(log, robot));
+      };
+      const auto result = omni::bench::run_scenario(
+          scenario, replay, analyze_seed_given ? analyze_seed : scenario.seed);
+      if (analyze_json) {
         std::cout << omni::bench::metrics_json(result);
       } else {
         print_metrics(result);

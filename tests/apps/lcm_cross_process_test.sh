@@ -43,6 +43,22 @@ check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
 check "no robot answering is a clear error" bash -c \
   "! '$bin/omni-bench' run fig9-forward --link lcm --name nobody --lcm-url '$url' --link-timeout 0.3 2>'$work/nobody.err' && grep -q 'nobody/STATUS' '$work/nobody.err'"
 
+# 1b. A run recorded by the real lcm-logger gives the same metrics when analysed afterwards.
+lcm-logger --lcm-url="$url" -c 't/.*' -f "$work/run.lcmlog" 2>"$work/logger.log" &
+logger=$!
+pids+=($logger)
+sleep 1.5  # lcm-logger must be listening before the run's first command
+"$bin/omni-bench" run fig9-forward --json --link lcm --name t --lockstep --lcm-url "$url" \
+  --link-timeout 3 > "$work/live.json" 2>"$work/live.err"
+sleep 0.3
+kill -INT "$logger"; wait "$logger" 2>/dev/null
+"$bin/omni-bench" analyze "$work/run.lcmlog" --scenario fig9-forward --name t --json \
+  > "$work/replay.json" 2>"$work/replay.err"
+check "analyze of the lcm-logger recording exits 0" test $? -eq 0
+check "analyze gives the live run's metrics" cmp -s "$work/live.json" "$work/replay.json"
+check "a log without a run's start is refused" bash -c \
+  "! '$bin/omni-bench' analyze '$work/run.lcmlog' --scenario fig9-forward --name nobody 2>'$work/nobody-log.err' && grep -q 'after a run' '$work/nobody-log.err'"
+
 # 2. The robot vanishes mid-run (real time: fig9 takes ~5 s of wall time).
 "$bin/omni-sim" --realtime --name rt --lcm-url "$url" --robot-config "$data/robots/paper.yaml" \
   2>"$work/sim-rt.log" &

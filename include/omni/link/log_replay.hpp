@@ -1,0 +1,46 @@
+#pragma once
+// A recorded robot: the telemetry and ground truth of one robot read from an LCM log file
+// (lcm-logger's format), served tick by tick through RobotLink, so that the bench's runner and
+// metrics turn a recording into the same numbers as the live run (omni-bench analyze).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omni/link/robot_link.hpp"
+
+namespace omni::link {
+
+class LogReplayLink final : public RobotLink {
+ public:
+  /// Reads every TELEMETRY, GROUND_TRUTH and STATUS message of the robot called name from the log.
+  /// The replay starts at the first telemetry after the bench's first command of a run (COMMAND
+  /// with sequence 1): the tick the run began with. A recording started later is refused.
+  /// @throws std::runtime_error naming the file when it cannot be read or holds no telemetry.
+  LogReplayLink(const std::string& path, const std::string& name);
+
+  [[nodiscard]] const RobotInfo& info() const override { return info_; }
+  LinkStatus send(const Command&) override { return LinkStatus::kOk; }  // a recording obeys no one
+  /// The next recorded tick; kLost at the end of the recording.
+  LinkStatus next(Telemetry& telemetry) override;
+  [[nodiscard]] std::uint64_t time_us() const override { return time_us_; }
+  [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
+  bool set_conditions(const Conditions&) override { return info_.simulated; }
+
+  /// Ticks in the recording from the start of the run.
+  [[nodiscard]] std::size_t size() const noexcept { return ticks_.size(); }
+
+ private:
+  struct Tick {
+    Telemetry telemetry;
+    std::int64_t utime = 0;
+    std::optional<TruthSample> truth;
+  };
+  RobotInfo info_;
+  std::vector<Tick> ticks_;
+  std::size_t next_ = 0;
+  std::uint64_t time_us_ = 0;
+};
+
+}  // namespace omni::link
