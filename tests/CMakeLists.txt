@@ -52,6 +52,23 @@ target_compile_options(firmware_portable_check PRIVATE -fno-exceptions -fno-rtti
 add_test(NAME firmware.portable_cxx11 COMMAND firmware_portable_check)
 set_tests_properties(firmware.portable_cxx11 PROPERTIES LABELS unit)
 
+# The sketch's robot numbers against the core; the sketch includes the firmware as "src/omni/...",
+# its place in an Arduino sketch folder: a link makes that path resolve here too.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/arduino_include/src SYMBOLIC)
+omni_add_gtest(NAME arduino_robot_test
+  SOURCES firmware/arduino_robot_test.cpp
+  LIBS omni::core omni::plant)
+target_include_directories(arduino_robot_test PRIVATE
+  ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
+
+# The sketch built for the ATmega2560 with Debian's avr-gcc and Arduino core.
+find_program(OMNI_AVR_GXX avr-g++ REQUIRED)
+add_test(NAME firmware.arduino_mega_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/firmware/arduino_build.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/arduino_build)
+set_tests_properties(firmware.arduino_mega_build PROPERTIES LABELS unit TIMEOUT 300)
+
 if(OMNI_BUILD_APPS)
   omni_add_gtest(NAME omni_bench_cli_test
     SOURCES apps/omni_bench_cli_test.cpp

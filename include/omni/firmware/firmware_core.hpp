@@ -12,11 +12,11 @@
 //   Scalar battery_v();                   // supply voltage
 // omni::plant's simulated HAL and firmware/arduino's sketch both implement it.
 
-#include "omni/firmware/messages.hpp"
-#include "omni/firmware/portable.hpp"
-#include "omni/firmware/speed_estimator.hpp"
-#include "omni/firmware/twist_map.hpp"
-#include "omni/firmware/velocity_pi.hpp"
+#include "messages.hpp"
+#include "portable.hpp"
+#include "speed_estimator.hpp"
+#include "twist_map.hpp"
+#include "velocity_pi.hpp"
 
 namespace omni {
 namespace firmware {

@@ -2,7 +2,7 @@
 // What the bench sends the robot and what the robot reports every tick, as the firmware sees them.
 // Plain structs of fixed size, the same on the Arduino and on the host.
 
-#include "omni/firmware/portable.hpp"
+#include "portable.hpp"
 
 namespace omni {
 namespace firmware {

@@ -7,8 +7,8 @@
 
 #include <string.h>
 
-#include "omni/firmware/messages.hpp"
-#include "omni/firmware/portable.hpp"
+#include "messages.hpp"
+#include "portable.hpp"
 
 namespace omni {
 namespace firmware {

@@ -1,7 +1,7 @@
 #pragma once
 // Wheel speed from integer encoder counts over one firmware period (paper section 3.3).
 
-#include "omni/firmware/portable.hpp"
+#include "portable.hpp"
 
 namespace omni {
 namespace firmware {

@@ -3,7 +3,7 @@
 // omni::OmniKinematics::inverse_matrix() computes on the host from the geometry. The firmware holds
 // only these nine numbers: it needs no trigonometry and no linear-algebra library.
 
-#include "omni/firmware/portable.hpp"
+#include "portable.hpp"
 
 namespace omni {
 namespace firmware {

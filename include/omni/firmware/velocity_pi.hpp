@@ -1,7 +1,7 @@
 #pragma once
 // The discrete velocity PI of the paper (section 3.3, eqs. 11-12), as it runs on the robot.
 
-#include "omni/firmware/portable.hpp"
+#include "portable.hpp"
 
 namespace omni {
 namespace firmware {
