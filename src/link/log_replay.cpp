@@ -53,6 +53,16 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
     throw std::runtime_error(path + ": no status on " + channels.status +
                              " (the robot's geometry and encoder are needed)");
   }
+  // A recording that lost ticks cannot give the run's numbers: say so rather than compute others.
+  for (std::size_t k = 1; k < ticks_.size(); ++k) {
+    const std::uint32_t gap = ticks_[k].telemetry.sequence - ticks_[k - 1].telemetry.sequence;
+    if (gap != 1) {
+      throw std::runtime_error(path + ": the recording lost " + std::to_string(gap - 1) +
+                               " tick(s) after tick " +
+                               std::to_string(ticks_[k - 1].telemetry.sequence) +
+                               " (a logger too slow for the bus?): it cannot reproduce the run");
+    }
+  }
   for (Tick& t : ticks_) {
     const auto it = truth_by_sequence.find(static_cast<std::int32_t>(t.telemetry.sequence));
     if (it != truth_by_sequence.end()) {

@@ -25,6 +25,8 @@ check() {  # check NAME CONDITION...
 }
 
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up loopback multicast"; exit 1; }
+# A lockstep run bursts hundreds of messages; let a recorder's socket hold them (this namespace only).
+sysctl -qw net.core.rmem_max=16777216 2>/dev/null || true
 url="udpm://239.255.76.67:7667?ttl=0"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
@@ -44,7 +46,7 @@ check "no robot answering is a clear error" bash -c \
   "! '$bin/omni-bench' run fig9-forward --link lcm --name nobody --lcm-url '$url' --link-timeout 0.3 2>'$work/nobody.err' && grep -q 'nobody/STATUS' '$work/nobody.err'"
 
 # 1b. A run recorded by the real lcm-logger gives the same metrics when analysed afterwards.
-lcm-logger --lcm-url="$url" -c 't/.*' -f "$work/run.lcmlog" 2>"$work/logger.log" &
+lcm-logger --lcm-url="$url&recv_buf_size=16777216" -c 't/.*' -f "$work/run.lcmlog" 2>"$work/logger.log" &
 logger=$!
 pids+=($logger)
 sleep 1.5  # lcm-logger must be listening before the run's first command
