@@ -4,3 +4,6 @@ find_package(box2d 2.4 REQUIRED CONFIG)
 add_executable(sim_step_benchmark sim_step_benchmark.cpp)
 target_link_libraries(sim_step_benchmark PRIVATE omni::plant box2d::box2d benchmark::benchmark
                                                  omni::warnings)
+
+add_executable(lcm_benchmark lcm_benchmark.cpp)
+target_link_libraries(lcm_benchmark PRIVATE omni::sim_node benchmark::benchmark omni::warnings)

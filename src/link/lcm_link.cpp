@@ -1,5 +1,6 @@
 #include "omni/link/lcm_link.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "omni/params_t.hpp"
@@ -42,6 +43,8 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
     throw std::runtime_error("no robot answered on " + channels_.status + " within " +
                              std::to_string(options_.timeout_s) + " s");
   }
+  fresh_.reset();  // telemetry from before the first command is not the run's
+
 }
 
 LcmLink::~LcmLink() {
@@ -87,6 +90,11 @@ LinkStatus LcmLink::next(Telemetry& telemetry) {
     }
   } else if (!wait([this] { return fresh_.has_value(); }, deadline)) {
     return LinkStatus::kLost;
+  } else if (info_.simulated) {
+    // A simulator publishes the tick's ground truth right after its telemetry: wait a moment for it.
+    const std::int32_t tick = static_cast<std::int32_t>(fresh_->sequence);
+    (void)wait([this, tick] { return truth_sequence_ >= tick; },
+               std::min(deadline, after(0.02)));
   }
   telemetry = *fresh_;
   time_us_ = static_cast<std::uint64_t>(fresh_utime_);

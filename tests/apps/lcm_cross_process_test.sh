@@ -25,8 +25,6 @@ check() {  # check NAME CONDITION...
 }
 
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up loopback multicast"; exit 1; }
-# A lockstep run bursts hundreds of messages; let a recorder's socket hold them (this namespace only).
-sysctl -qw net.core.rmem_max=16777216 2>/dev/null || true
 url="udpm://239.255.76.67:7667?ttl=0"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
@@ -45,16 +43,21 @@ check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
 check "no robot answering is a clear error" bash -c \
   "! '$bin/omni-bench' run fig9-forward --link lcm --name nobody --lcm-url '$url' --link-timeout 0.3 2>'$work/nobody.err' && grep -q 'nobody/STATUS' '$work/nobody.err'"
 
-# 1b. A run recorded by the real lcm-logger gives the same metrics when analysed afterwards.
-lcm-logger --lcm-url="$url&recv_buf_size=16777216" -c 't/.*' -f "$work/run.lcmlog" 2>"$work/logger.log" &
+# 1b. A real-time run recorded by the real lcm-logger gives the same metrics when analysed
+# afterwards. (A lockstep run bursts faster than lcm-logger 1.3.1's 30-message queue drains on a
+# loaded machine; analyze refuses such a recording, as the last check here shows.)
+"$bin/omni-sim" --realtime --name rec --lcm-url "$url" --robot-config "$data/robots/paper.yaml" \
+  2>"$work/sim-rec.log" &
+pids+=($!)
+lcm-logger --lcm-url="$url" -c 'rec/.*' -f "$work/run.lcmlog" 2>"$work/logger.log" &
 logger=$!
 pids+=($logger)
 sleep 1.5  # lcm-logger must be listening before the run's first command
-"$bin/omni-bench" run fig9-forward --json --link lcm --name t --lockstep --lcm-url "$url" \
-  --link-timeout 3 > "$work/live.json" 2>"$work/live.err"
+"$bin/omni-bench" run fig9-forward --json --link lcm --name rec --lcm-url "$url" \
+  --link-timeout 1 > "$work/live.json" 2>"$work/live.err"
 sleep 0.3
 kill -INT "$logger"; wait "$logger" 2>/dev/null
-"$bin/omni-bench" analyze "$work/run.lcmlog" --scenario fig9-forward --name t --json \
+"$bin/omni-bench" analyze "$work/run.lcmlog" --scenario fig9-forward --name rec --json \
   > "$work/replay.json" 2>"$work/replay.err"
 check "analyze of the lcm-logger recording exits 0" test $? -eq 0
 check "analyze gives the live run's metrics" cmp -s "$work/live.json" "$work/replay.json"
