@@ -8,18 +8,9 @@ bin=$1
 data=$2
 work=$3
 rm -rf "$work" && mkdir -p "$work"
-passed=0
-failed=0
-check() {
-  local name=$1
-  shift
-  if "$@"; then echo "ok: $name"; passed=$((passed + 1)); else echo "FAILED: $name"; failed=$((failed + 1)); fi
-}
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up loopback multicast"; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
+setup_loopback_multicast
 url="udpm://239.255.76.67:7667?ttl=0"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
-trap cleanup EXIT
 
 "$bin/omni-fake-firmware" --link "$work/tty" --robot-config "$data/robots/paper.yaml" 2>"$work/fw1.log" &
 fw=$!
