@@ -130,6 +130,30 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
   target_compile_options(omni_lcmtypes INTERFACE -fno-sanitize=vptr,null)
 endif()
 
+# The Java types for lcm-spy (optional: when a JDK and Debian's lcm.jar are there).
+find_package(Java COMPONENTS Development QUIET)
+find_file(OMNI_LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java)
+if(Java_FOUND AND OMNI_LCM_JAR)
+  set(OMNI_LCM_JAVA_DIR ${PROJECT_BINARY_DIR}/lcmtypes-java)
+  set(OMNI_LCM_TYPES_JAR ${PROJECT_BINARY_DIR}/omni_lcmtypes.jar)
+  set(OMNI_LCM_JAVA_SOURCES "")
+  foreach(type IN LISTS OMNI_LCM_TYPES)
+    list(APPEND OMNI_LCM_JAVA_SOURCES ${OMNI_LCM_JAVA_DIR}/src/omni/${type}.java)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${OMNI_LCM_TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${OMNI_LCM_JAVA_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${OMNI_LCM_JAVA_DIR}/classes
+    COMMAND ${OMNI_LCM_GEN} --java --jpath ${OMNI_LCM_JAVA_DIR}/src ${OMNI_LCM_SOURCES}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${OMNI_LCM_JAR} -d ${OMNI_LCM_JAVA_DIR}/classes
+            ${OMNI_LCM_JAVA_SOURCES}
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${OMNI_LCM_TYPES_JAR} -C ${OMNI_LCM_JAVA_DIR}/classes .
+    DEPENDS ${OMNI_LCM_SOURCES}
+    COMMENT "lcm-gen --java and javac: omni_lcmtypes.jar for lcm-spy"
+    VERBATIM)
+  add_custom_target(omni_lcmtypes_jar ALL DEPENDS ${OMNI_LCM_TYPES_JAR})
+endif()
+
 # lcm_link: codecs between domain structs and LCM messages, and the bench's link over LCM.
 omni_part(NAME lcm_link
   SOURCES src/link/lcm_codec.cpp src/link/lcm_link.cpp src/link/log_replay.cpp

@@ -90,4 +90,11 @@ if(OMNI_BUILD_APPS)
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/hardware_path)
   set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90)
+  if(TARGET omni_lcmtypes_jar)
+    add_test(NAME lcm.spy_starts
+      COMMAND ${CMAKE_COMMAND} -E env OMNI_LCM_TYPES_JAR=${OMNI_LCM_TYPES_JAR}
+              ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_spy_test.sh
+              ${PROJECT_SOURCE_DIR})
+    set_tests_properties(lcm.spy_starts PROPERTIES LABELS lcm TIMEOUT 60)
+  endif()
 endif()
