@@ -9,6 +9,9 @@
 namespace omni::bench {
 namespace {
 
+// Ticks the robot may take to show the run's first command in force (a few periods of transport).
+constexpr int kMaxTicksToAcknowledge = 100;
+
 firmware::Mode mode_of(CommandKind kind) {
   switch (kind) {
     case CommandKind::kStop:
@@ -88,10 +91,22 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
     // Whatever is still listening is told to stop.
     (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number));
   };
-  (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number));
-  if (link.next(telemetry) != link::LinkStatus::kOk) {
-    lose("no telemetry from the robot before the first segment");
-    return run;
+  // The run starts at the first tick that shows the run's first command in force, so that a live
+  // run and its recording (which may order a command and a tick differently) agree on the start.
+  const std::uint32_t first_command = ++sequence_number;
+  (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
+  for (int tries = 0;; ++tries) {
+    if (link.next(telemetry) != link::LinkStatus::kOk) {
+      lose("no telemetry from the robot before the first segment");
+      return run;
+    }
+    if (telemetry.command_sequence == first_command) {
+      break;
+    }
+    if (tries >= kMaxTicksToAcknowledge) {
+      lose("the robot does not acknowledge commands (telemetry never shows the first one)");
+      return run;
+    }
   }
   int32_t last_counts[3] = {telemetry.counts[0], telemetry.counts[1], telemetry.counts[2]};
   TickRecord first;

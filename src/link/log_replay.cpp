@@ -38,7 +38,8 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
       }
     } else if (event->channel == channels.telemetry && started) {
       omni::telemetry_t m{};
-      if (m.decode(event->data, 0, size) >= 0 &&
+      // As the runner does: the run's first tick is the first one with its first command in force.
+      if (m.decode(event->data, 0, size) >= 0 && (!ticks_.empty() || m.command_sequence == 1) &&
           (ticks_.empty() || m.sequence > static_cast<std::int32_t>(ticks_.back().telemetry.sequence))) {
         ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
       }

@@ -118,9 +118,13 @@ TEST(RunnerTest, SameSeedSameNumbersAndVariationFollowsTheSeed) {
 class DyingLink final : public link::RobotLink {
  public:
   [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
+  link::LinkStatus send(const link::Command& c) override {
+    sequence_ = c.sequence;
+    return link::LinkStatus::kOk;
+  }
   link::LinkStatus next(link::Telemetry& t) override {
     t = {};
+    t.command_sequence = sequence_;
     return ++ticks_ > 5 ? link::LinkStatus::kLost : link::LinkStatus::kOk;
   }
   [[nodiscard]] std::uint64_t time_us() const override { return 15000ULL * static_cast<unsigned>(ticks_); }
@@ -130,7 +134,35 @@ class DyingLink final : public link::RobotLink {
  private:
   link::RobotInfo info_;
   int ticks_ = 0;
+  std::uint32_t sequence_ = 0;
 };
+
+// A robot that answers but never takes a command.
+class DeafLink final : public link::RobotLink {
+ public:
+  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
+  link::LinkStatus next(link::Telemetry& t) override {
+    t = {};
+    return link::LinkStatus::kOk;
+  }
+  [[nodiscard]] std::uint64_t time_us() const override { return 0; }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
+  bool set_conditions(const link::Conditions&) override { return false; }
+
+ private:
+  link::RobotInfo info_;
+};
+
+TEST(RunnerTest, ARobotThatIgnoresCommandsEndsTheRunIncomplete) {
+  Scenario s;
+  s.name = "t";
+  s.sequence = {segment(CommandKind::kWheelSpeeds, {5, 5, 5}, EndKind::kDuration, 1.0)};
+  const ScenarioResult r = run_scenario(
+      s, [](const Case&, std::uint64_t) { return std::unique_ptr<link::RobotLink>(new DeafLink); }, 1);
+  EXPECT_FALSE(r.complete());
+  EXPECT_NE(r.cases[0].run.incomplete_reason.find("does not acknowledge"), std::string::npos);
+}
 
 TEST(RunnerTest, LostLinkEndsTheRunIncomplete) {
   Scenario s;

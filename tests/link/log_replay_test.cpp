@@ -43,6 +43,7 @@ std::string record(const std::vector<std::uint32_t>& run_ticks) {
     Telemetry t;
     t.sequence = s;
     t.counts[0] = static_cast<std::int32_t>(s * 10);
+    t.command_sequence = 1;  // the run's first command in force
     write(log, "r/TELEMETRY", encode_telemetry(t, s * 15000LL), 4 + s);
     TruthSample g;
     g.X_WB.x = s;

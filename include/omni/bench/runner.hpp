@@ -51,7 +51,8 @@ struct CaseRun {
 /// Called every so many ticks with (ticks done, a rough total), for progress lines; may be empty.
 using Progress = std::function<void(std::size_t, std::size_t)>;
 
-/// Runs the case on the link: one tick before the first segment (to read the counters), then the
+/// Runs the case on the link: a stop command and the first tick that shows it in force (to read the
+/// counters and fix the start, see docs/lcm.md), then the
 /// sequence for scenario.cycles cycles. Every tick the segment's command is sent again (keeping the
 /// robot's watchdog fed); a world twist is turned into a body twist with the odometry heading. With
 /// a simulated link and a variation in the scenario, the battery voltage is drawn per cycle

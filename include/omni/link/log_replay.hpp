@@ -15,8 +15,8 @@ namespace omni::link {
 class LogReplayLink final : public RobotLink {
  public:
   /// Reads every TELEMETRY, GROUND_TRUTH and STATUS message of the robot called name from the log.
-  /// The replay starts at the first telemetry after the bench's first command of a run (COMMAND
-  /// with sequence 1): the tick the run began with. A recording started later, or one with a gap
+  /// The replay starts, as the runner does, at the first telemetry after the bench's first command
+  /// of a run (COMMAND with sequence 1) that shows that command in force (command_sequence 1). A recording started later, or one with a gap
   /// in the telemetry sequence (lost packets), is refused.
   /// @throws std::runtime_error naming the file when it cannot be read or holds no telemetry.
   LogReplayLink(const std::string& path, const std::string& name);
