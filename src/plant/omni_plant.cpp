@@ -140,15 +140,14 @@ void OmniPlant::update_drive_mass() noexcept {
     }
     a(i, i) += wi.radius_m * wi.radius_m / wi.step_inertia;
   }
-  const Eigen::Matrix3d a_inv = a.inverse();
   for (int i = 0; i < kNumWheels; ++i) {
     drive_mass_diag_[i] = a(i, i);
     for (int j = 0; j < kNumWheels; ++j) {
       drive_mass_[i][j] = a(i, j);
-      drive_mass_inv_[i][j] = a_inv(i, j);
     }
   }
-  // A wheel held by its friction does not turn: its r^2 / J' term drops out.
+  // A wheel held by its friction does not turn: its r^2 / J' term drops out. Mask 0 (no wheel held)
+  // is A^-1 itself.
   for (unsigned mask = 0; mask < 8U; ++mask) {
     Eigen::Matrix3d held = a;
     for (int i = 0; i < kNumWheels; ++i) {
@@ -390,8 +389,8 @@ void OmniPlant::solve_contacts_iterative(double v[3]) noexcept {
     double next[3];
     bool capped = false;
     for (int i = 0; i < 3; ++i) {
-      next[i] = lambda[i] + drive_mass_inv_[i][0] * slip[0] + drive_mass_inv_[i][1] * slip[1] +
-                drive_mass_inv_[i][2] * slip[2];
+      const auto& a_inv = drive_mass_inv_by_mask_[0];
+      next[i] = lambda[i] + a_inv[i][0] * slip[0] + a_inv[i][1] * slip[1] + a_inv[i][2] * slip[2];
       if (std::abs(next[i]) > lambda_cap[i]) {
         capped = true;
         next[i] = std::clamp(next[i], -lambda_cap[i], lambda_cap[i]);

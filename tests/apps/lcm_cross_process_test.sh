@@ -2,8 +2,10 @@
 # Cross-process tests over real UDP multicast, each in a private network namespace (ctest runs this
 # under `unshare -n`) so that parallel runs cannot hear each other and nothing leaves the machine.
 #   1. omni-bench over LCM in lockstep against omni-sim gives the in-process numbers exactly.
+#   1b. A real-time run recorded by lcm-logger, analysed, gives the live run's metrics exactly.
 #   2. A robot that vanishes mid-run: the bench stops within its link timeout, writes what it has
 #      with an INCOMPLETE mark and exits non-zero.
+#   3. Ctrl-C does the same.
 # Usage: lcm_cross_process_test.sh BIN_DIR DATA_DIR WORK_DIR
 set -uo pipefail
 bin=$1

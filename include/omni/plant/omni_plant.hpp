@@ -114,7 +114,6 @@ class OmniPlant {
   std::array<double, 2> com_B_;
   std::array<WheelParams, kNumWheels> params_;
   std::array<double, kNumWheels> rolling_scale_{1.0, 1.0, 1.0};
-  double drive_mass_inv_[3][3] = {};  // A^-1 of the coupled no-slip problem
   double drive_mass_diag_[3] = {};    // A_ii, for the capped iterations
   double drive_mass_[3][3] = {};      // A
   double drive_mass_inv_by_mask_[8][3][3] = {};  // A^-1 with the held wheels of each mask
