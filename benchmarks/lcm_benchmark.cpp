@@ -83,7 +83,7 @@ void BM_LockstepTick(benchmark::State& state) {
   std::atomic<bool> stop{false};
   std::thread robot([&] { serve(robot_bus, stop); });
   {
-    omni::link::LcmLink link(bench_bus, {"bench", true, 2.0});
+    omni::link::LcmLink link(bench_bus, {"bench", true, 2.0, std::nullopt});
     (void)link.send(omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0, 1));
     omni::link::Telemetry t;
     for (auto _ : state) {

@@ -33,7 +33,7 @@ omni_add_gtest(NAME link_test
   LIBS omni::lcm_link omni::sim_node omni::bench)
 
 omni_add_gtest(NAME config_test
-  SOURCES config/robot_file_test.cpp config/scenario_file_test.cpp
+  SOURCES config/robot_file_test.cpp config/scenario_file_test.cpp config/measurements_file_test.cpp
   LIBS omni::config)
 target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -26,6 +27,7 @@
 #include "omni/bench/paper_report.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
+#include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
@@ -172,22 +174,23 @@ omni::bench::LinkFactory lcm_factory() {
       throw std::invalid_argument("--lcm-url " + g_link.url + ": cannot open this LCM provider");
     }
   }
-  return [](const omni::bench::Case& c, std::uint64_t) -> std::unique_ptr<omni::link::RobotLink> {
-    if (c.overrides.lifted || c.overrides.period_s) {
-      throw std::invalid_argument(
-          "case '" + c.name + "' sets lifted or period_s, which a robot on the bus cannot be switched "
-          "to: run it against a robot started that way, or without --link lcm");
-    }
+  return [](const omni::bench::Case& c,
+            std::uint64_t seed) -> std::unique_ptr<omni::link::RobotLink> {
     if (c.overrides.kp.has_value() != c.overrides.ki.has_value()) {
       throw std::invalid_argument("case '" + c.name +
                                   "' sets only one of kp and ki; over LCM give both");
     }
-    auto link = std::make_unique<omni::link::LcmLink>(
-        *g_link.bus, omni::link::LcmLink::Options{g_link.name, g_link.lockstep, g_link.timeout_s});
-    if (c.overrides.kp) {
-      link->set_gains(*c.overrides.kp, *c.overrides.ki);
-    }
-    return link;
+    // Every case starts the robot afresh, as in process: a simulated robot redraws itself from the
+    // case's seed (so lockstep gives the in-process numbers); hardware takes only the gains.
+    omni::link::LcmLink::Reset reset;
+    reset.seed = seed;
+    reset.lifted = c.overrides.lifted;
+    reset.period_s = c.overrides.period_s.value_or(0.0);
+    reset.kp = c.overrides.kp;
+    reset.ki = c.overrides.ki;
+    return std::make_unique<omni::link::LcmLink>(
+        *g_link.bus,
+        omni::link::LcmLink::Options{g_link.name, g_link.lockstep, g_link.timeout_s, reset});
   };
 }
 
@@ -327,8 +330,8 @@ int plot(const std::string& dir) {
 }
 
 void print_report(const std::vector<omni::bench::ReportRow>& rows) {
-  std::printf("%-44s %10s %10s %-8s %-18s %s\n", "id", "paper", "omnibench", "unit", "band",
-              "within");
+  std::printf("%-44s %10s %10s %10s %-8s %-18s %s\n", "id", "paper", "omnibench", "measured",
+              "unit", "band", "within");
   for (const omni::bench::ReportRow& r : rows) {
     char band[40] = "-";
     if (r.band) {
@@ -338,8 +341,12 @@ void print_report(const std::vector<omni::bench::ReportRow>& rows) {
     if (r.paper) {
       std::snprintf(paper, sizeof paper, "%.4g", *r.paper);
     }
-    std::printf("%-44s %10s %10.4g %-8s %-18s %s\n", r.id.c_str(), paper, r.omnibench,
-                r.unit.c_str(), band, r.within ? (*r.within ? "yes" : "NO") : "-");
+    char measured[16] = "-";
+    if (r.measured) {
+      std::snprintf(measured, sizeof measured, "%.4g", *r.measured);
+    }
+    std::printf("%-44s %10s %10.4g %10s %-8s %-18s %s\n", r.id.c_str(), paper, r.omnibench,
+                measured, r.unit.c_str(), band, r.within ? (*r.within ? "yes" : "NO") : "-");
   }
 }
 
@@ -422,7 +429,9 @@ int main(int argc, char** argv) {
                "and percentiles of every metric.");
   sweep->add_option("scenario", sweep_arg, "scenario name or file")->required();
   sweep->add_option("--runs", sweep_runs, "number of runs")->capture_default_str()->check(CLI::Range(1, 1000000));
-  sweep->add_option("--jobs", sweep_jobs, "threads")->capture_default_str()->check(CLI::Range(1, 256));
+  CLI::Option* jobs_option = sweep->add_option("--jobs", sweep_jobs, "threads (1 with --link lcm: one robot runs one run at a time)")
+                                 ->capture_default_str()
+                                 ->check(CLI::Range(1, 256));
   sweep->add_option("--seed", sweep_seed, "master seed; run k uses a seed derived from it and k")
       ->capture_default_str();
   sweep->add_option("--robot-config", sweep_robot, "robot file instead of the scenario's robot")
@@ -430,6 +439,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "write sweep.json here");
   sweep->add_flag("--force", sweep_force, "write into a folder that holds an earlier sweep");
   sweep->add_flag("--json", sweep_as_json, "print sweep.json instead of the table");
+  add_link_options(sweep);
 
   std::string log_path;
   std::string analyze_scenario;
@@ -457,6 +467,7 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   std::string paper_out;
   bool paper_force = false;
+  std::string measured_file;
   CLI::App* paper = app.add_subcommand(
       "paper", "Run the paper's six experiments on the built-in simulator and print omnibench's "
                "numbers beside the paper's.");
@@ -464,6 +475,10 @@ int main(int argc, char** argv) {
   paper->add_flag("--force", paper_force, "write into a folder that holds an earlier report");
   paper->add_flag("--check", check_bands, "exit 1 when a result falls outside its band");
   paper->add_flag("--no-plots", no_plots, "with --out: do not draw the figures");
+  paper->add_option("--measured", measured_file,
+                    "YAML of your own measurements of the robot (tape, stopwatch), put beside "
+                    "omnibench's numbers and judged by the bands (docs/scenarios.md)")
+      ->check(CLI::ExistingFile);
   add_link_options(paper);
 
   try {
@@ -557,8 +572,17 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "sweep: %d / %d runs\n", done, total);
         }
       };
-      const auto result = omni::bench::sweep(loaded.scenario, sim_factory(loaded.robot), sweep_seed,
-                                             sweep_runs, sweep_jobs, progress);
+      const bool over_lcm = g_link.kind == "lcm";
+      if (over_lcm && jobs_option->count() > 0 && sweep_jobs > 1) {
+        throw std::invalid_argument("--jobs " + std::to_string(sweep_jobs) +
+                                    ": with --link lcm one robot runs one run at a time; use --jobs 1");
+      }
+      const auto result = omni::bench::sweep(
+          loaded.scenario, over_lcm ? lcm_factory() : sim_factory(loaded.robot), sweep_seed,
+          sweep_runs, over_lcm ? 1 : sweep_jobs, progress, &g_interrupted);
+      if (g_interrupted) {
+        std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the runs that finished\n");
+      }
       const std::string json = sweep_json(result, loaded.scenario.name, sweep_seed);
       if (!sweep_out.empty()) {
         omni::bench::write_file_atomic(fs::path(sweep_out) / "sweep.json", json);
@@ -571,6 +595,10 @@ int main(int argc, char** argv) {
       return result.incomplete_runs == 0 ? 0 : 1;
     }
     if (paper->parsed()) {
+      std::optional<omni::bench::Measurements> measured;
+      if (!measured_file.empty()) {
+        measured = omni::config::load_measurements(measured_file);  // refused before any run
+      }
       if (!paper_out.empty()) {
         prepare_out_dir(paper_out, paper_force);
       }
@@ -588,7 +616,10 @@ int main(int argc, char** argv) {
           write_run(dir, loaded.back(), results.back());
         }
       }
-      const auto rows = omni::bench::paper_rows(results);
+      auto rows = omni::bench::paper_rows(results);
+      if (measured) {
+        omni::bench::apply_measurements(rows, *measured);
+      }
       print_report(rows);
       if (!paper_out.empty()) {
         omni::bench::write_file_atomic(fs::path(paper_out) / "report.json",

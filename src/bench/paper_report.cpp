@@ -1,5 +1,6 @@
 #include "omni/bench/paper_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -235,6 +236,64 @@ std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results) {
   return rows;
 }
 
+const std::vector<std::string>& measurable_ids() {
+  static const std::vector<std::string> ids = [] {
+    std::vector<std::string> out = {"sec42.phi1", "sec42.phi2", "sec42.phi3"};
+    for (const char* gains : {"0.1-0.1", "0.1-0.3", "0.1-0.5"}) {
+      for (const char* condition : {"lifted", "ground"}) {
+        for (const char* q : {"rise_time_s", "overshoot_pct", "settling_time_s"}) {
+          out.push_back(std::string("table1.") + gains + "." + condition + "." + q);
+        }
+      }
+    }
+    for (const char* id :
+         {"table2.mean_error_cm", "table2.max_error_cm", "table3.max_linear_velocity",
+          "table3.max_linear_acceleration", "table3.max_angular_velocity",
+          "table3.max_angular_acceleration", "fig9.drift_y_m", "fig10.direction_deg",
+          "fig10.angle_error_deg"}) {
+      out.emplace_back(id);
+    }
+    return out;
+  }();
+  return ids;
+}
+
+const std::vector<std::string>& measurable_series() {
+  static const std::vector<std::string> names = {"table2.cycle_error_cm"};
+  return names;
+}
+
+void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m) {
+  std::map<std::string, std::pair<double, std::string>> by_id;  // value, how it was had
+  for (const auto& [id, v] : m.values) {
+    by_id[id] = {v, "measured by hand"};
+  }
+  if (const auto it = m.series.find("table2.cycle_error_cm"); it != m.series.end() && !it->second.empty()) {
+    double sum = 0.0;
+    double max = it->second.front();
+    for (double v : it->second) {
+      sum += v;
+      max = std::max(max, v);
+    }
+    const std::string how = "from " + std::to_string(it->second.size()) + " cycles measured by hand";
+    by_id.try_emplace("table2.mean_error_cm", sum / static_cast<double>(it->second.size()), how);
+    by_id.try_emplace("table2.max_error_cm", max, how);
+  }
+  for (ReportRow& r : rows) {
+    const auto it = by_id.find(r.id);
+    if (it == by_id.end()) {
+      continue;
+    }
+    r.measured = it->second.first;
+    if (r.band) {
+      r.within = r.measured >= r.band->first && r.measured <= r.band->second;
+    }
+    std::string note = it->second.second + " (" + m.file + (m.source.empty() ? "" : ": " + m.source) +
+                       "); the band judges it";
+    r.note = r.note.empty() ? note : note + "; " + r.note;
+  }
+}
+
 bool all_within(const std::vector<ReportRow>& rows) {
   for (const ReportRow& r : rows) {
     if (r.within && !*r.within) {
@@ -251,13 +310,14 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
      << "Ismael & Hedley, \"Analysis, Design, and Implementation of an Omnidirectional Mobile Robot "
         "Platform\": each of its numbers, the simulator's, and the band in which the simulator's "
         "counts as reproducing it.\n\n"
-     << "| id | quantity | paper | omnibench | unit | band | within | note |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+     << "| id | quantity | paper | omnibench | measured | unit | band | within | note |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int judged = 0;
   int within = 0;
   for (const ReportRow& r : rows) {
     md << "| " << r.id << " | " << r.quantity << " | " << (r.paper ? fmt(*r.paper) : "-") << " | "
-       << fmt(r.omnibench) << " | " << r.unit << " | "
+       << fmt(r.omnibench) << " | " << (r.measured ? fmt(*r.measured) : "-") << " | " << r.unit
+       << " | "
        << (r.band ? "[" + fmt(r.band->first) + ", " + fmt(r.band->second) + "]" : "-") << " | "
        << (r.within ? (*r.within ? "yes" : "**no**") : "-") << " | " << r.note << " |\n";
     judged += r.within ? 1 : 0;
@@ -290,6 +350,7 @@ std::string report_json(const std::vector<ReportRow>& rows) {
     j["band"] = r.band ? nlohmann::json::array({r.band->first, r.band->second}) : nlohmann::json();
     j["within"] = r.within ? nlohmann::json(*r.within) : nlohmann::json();
     j["note"] = r.note;
+    j["measured"] = r.measured ? number(*r.measured) : nlohmann::json();
     out["experiments"].push_back(j);
   }
   return out.dump(2) + "\n";

@@ -26,11 +26,12 @@ double percentile(const std::vector<double>& sorted, double p) {
 }
 
 SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
-                  int runs, int jobs, const SweepProgress& progress) {
+                  int runs, int jobs, const SweepProgress& progress,
+                  const std::atomic<bool>* interrupted) {
   SweepResult out;
   out.seeds.resize(static_cast<std::size_t>(runs));
   out.metrics.resize(static_cast<std::size_t>(runs));
-  std::vector<char> complete(static_cast<std::size_t>(runs), 1);
+  std::vector<char> complete(static_cast<std::size_t>(runs), 0);
   for (int k = 0; k < runs; ++k) {
     out.seeds[static_cast<std::size_t>(k)] = sweep_seed(master, k);
   }
@@ -39,8 +40,11 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
   std::mutex report;
   const auto worker = [&]() {
     for (int k = next++; k < runs; k = next++) {
+      if (interrupted != nullptr && interrupted->load()) {
+        return;
+      }
       const auto i = static_cast<std::size_t>(k);
-      ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i]);
+      ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i], {}, interrupted);
       for (CaseResult& c : r.cases) {
         out.metrics[i].push_back(std::move(c.metrics));
       }
@@ -68,15 +72,19 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
   for (char ok : complete) {
     out.incomplete_runs += ok ? 0 : 1;
   }
-  if (runs == 0 || out.metrics.front().empty()) {
+  // A run that ended early has partial metrics: it would shift the statistics silently.
+  const auto first = std::find(complete.begin(), complete.end(), 1);
+  if (first == complete.end()) {
     return out;
   }
-  for (std::size_t c = 0; c < out.metrics.front().size(); ++c) {
-    for (const auto& [name, first_value] : out.metrics.front()[c].values) {
+  const std::vector<Metrics>& model = out.metrics[static_cast<std::size_t>(first - complete.begin())];
+  for (std::size_t c = 0; c < model.size(); ++c) {
+    for (const auto& [name, first_value] : model[c].values) {
       (void)first_value;
       std::vector<double> values;
-      for (const std::vector<Metrics>& run : out.metrics) {
-        if (c < run.size()) {
+      for (std::size_t k = 0; k < out.metrics.size(); ++k) {
+        const std::vector<Metrics>& run = out.metrics[k];
+        if (complete[k] != 0 && c < run.size()) {
           const double v = run[c].get(name);
           if (std::isfinite(v)) {
             values.push_back(v);

@@ -38,10 +38,32 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
   // Any parameter update is answered with a status: an empty one asks who is there.
   omni::params_t hello{};
   hello.utime = wall_utime();
+  // Unique enough to tell this link's answer from a status sent for an earlier run's link.
+  hello.sequence = static_cast<std::int32_t>(hello.utime & 0x3fffffff) | 1;
+  if (const auto& r = options_.reset) {
+    hello.reset = true;
+    hello.seed = static_cast<std::int64_t>(r->seed);
+    hello.lifted = static_cast<std::int8_t>(r->lifted ? (*r->lifted ? 1 : 0) : -1);
+    hello.period_s = r->period_s;
+    if (r->kp && r->ki) {
+      hello.set_gains = true;
+      hello.kp = *r->kp;
+      hello.ki = *r->ki;
+    }
+  }
   bus_.publish(channels_.params, &hello);
-  if (!wait([this] { return have_status_; }, after(options_.timeout_s))) {
+  const std::int32_t asked = hello.sequence;
+  if (!wait([this, asked] { return have_status_ && answered_sequence_ == asked; },
+            after(options_.timeout_s))) {
     throw std::runtime_error("no robot answered on " + channels_.status + " within " +
                              std::to_string(options_.timeout_s) + " s");
+  }
+  if (const auto& r = options_.reset; r && !info_.simulated) {
+    if (r->lifted || r->period_s != 0.0) {  // hardware ignores resets
+      throw std::runtime_error("the robot on " + channels_.status +
+                               " is not simulated: it cannot be lifted or given another period "
+                               "from the bench");
+    }
   }
   fresh_.reset();  // telemetry from before the first command is not the run's
 
@@ -168,6 +190,7 @@ void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
   omni::status_t m{};
   if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) {
     info_ = decode_info(m);
+    answered_sequence_ = m.params_sequence;
     have_status_ = true;
   }
 }

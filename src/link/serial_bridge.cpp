@@ -172,6 +172,7 @@ void SerialBridge::publish_status() {
   s.ticks = ticks_;
   s.commands_received = commands_;
   s.messages_dropped = dropped_ + static_cast<std::int32_t>(decoder_.errors());
+  s.params_sequence = params_sequence_;
   RobotInfo info = options_.info;
   info.simulated = false;
   encode_info(info, s);
@@ -196,7 +197,8 @@ void SerialBridge::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& 
     ++dropped_;
     return;
   }
-  if (m.set_gains) {
+  params_sequence_ = m.sequence;
+  if (m.set_gains) {  // a reset is for simulated robots: hardware cannot redraw itself
     std::uint8_t frame[firmware::serial::kMaxEncoded];
     write_frame(frame, firmware::serial::encode_params(static_cast<float>(m.kp),
                                                        static_cast<float>(m.ki), frame));

@@ -20,6 +20,7 @@ SimNode::SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options option
     : bus_(bus),
       options_(std::move(options)),
       channels_(channels_for(options_.name)),
+      config_(config),
       robot_(std::make_unique<SimLink>(config)) {
   subscriptions_[0] = bus_.subscribe(channels_.command, &SimNode::on_command, this);
   subscriptions_[1] = bus_.subscribe(channels_.params, &SimNode::on_params, this);
@@ -58,6 +59,7 @@ void SimNode::publish_status(std::int64_t utime) {
   s.ticks = ticks_;
   s.commands_received = commands_received_;
   s.messages_dropped = dropped_;
+  s.params_sequence = params_sequence_;
   encode_info(robot_->info(), s);
   bus_.publish(channels_.status, &s);
 }
@@ -79,7 +81,10 @@ void SimNode::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
     ++dropped_;
     return;
   }
-  if (m.set_gains && !robot_->robot().set_gains(m.kp, m.ki)) {
+  params_sequence_ = m.sequence;
+  if (m.reset) {
+    reset(m);
+  } else if (m.set_gains && !robot_->robot().set_gains(m.kp, m.ki)) {
     ++dropped_;
   }
   if (m.set_conditions) {
@@ -88,13 +93,37 @@ void SimNode::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
     for (std::size_t i = 0; i < 3; ++i) {
       c.rolling_resistance_scale[i] = m.rolling_resistance_scale[i];
     }
-    if (!(std::isfinite(c.battery_v) && c.battery_v > 0.0 && c.battery_v <= 50.0)) {
+    if (std::isfinite(c.battery_v) && c.battery_v > 0.0 && c.battery_v <= 50.0) {
+      (void)robot_->set_conditions(c);
+    } else {
       ++dropped_;
-      return;
     }
-    (void)robot_->set_conditions(c);
   }
   publish_status(static_cast<std::int64_t>(robot_->time_us()));  // every update is answered
+}
+
+void SimNode::reset(const omni::params_t& m) {
+  // The same robot a fresh in-process run would build: the configuration with the run's seed,
+  // condition, period and gains, at rest at its start pose.
+  plant::RobotConfig config = config_;
+  config.sim.seed = static_cast<std::uint64_t>(m.seed);
+  if (m.lifted >= 0) {
+    config.sim.lifted = m.lifted != 0;
+  }
+  if (m.period_s != 0.0) {
+    config.firmware.period_s = m.period_s;
+  }
+  if (m.set_gains) {
+    config.firmware.kp = m.kp;
+    config.firmware.ki = m.ki;
+  }
+  try {
+    plant::validate(config);
+    robot_ = std::make_unique<SimLink>(config);
+    ++resets_;
+  } catch (const std::exception&) {
+    ++dropped_;  // out of range: the robot goes on as it was
+  }
 }
 
 void SimNode::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {

@@ -27,6 +27,20 @@ pids+=($!)
 check "lockstep run exits 0" test $? -eq 0
 check "lockstep metrics equal the in-process metrics" cmp -s "$work/direct.json" "$work/lcm.json"
 check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
+# Every case resets the robot to the case's seed, condition, period and gains: a scenario of six
+# cases (lifted and on the floor, three gain pairs) and a sweep over seeds match in-process too.
+"$bin/omni-bench" run table1-pi-tuning --json > "$work/direct-t1.json"
+"$bin/omni-bench" run table1-pi-tuning --json --link lcm --name t --lockstep --lcm-url "$url" \
+  --link-timeout 3 > "$work/lcm-t1.json" 2>"$work/lcm-t1.err"
+check "multi-case lockstep run exits 0" test $? -eq 0
+check "multi-case lockstep metrics equal the in-process metrics" cmp -s "$work/direct-t1.json" "$work/lcm-t1.json"
+"$bin/omni-bench" sweep fig9-forward --runs 3 --json > "$work/direct-sweep.json" 2>/dev/null
+"$bin/omni-bench" sweep fig9-forward --runs 3 --json --link lcm --name t --lockstep \
+  --lcm-url "$url" --link-timeout 3 > "$work/lcm-sweep.json" 2>"$work/lcm-sweep.err"
+check "sweep over LCM exits 0" test $? -eq 0
+check "sweep over LCM equals the in-process sweep" cmp -s "$work/direct-sweep.json" "$work/lcm-sweep.json"
+check "sweep over LCM refuses --jobs 2" bash -c \
+  "'$bin/omni-bench' sweep fig9-forward --runs 2 --jobs 2 --link lcm --name t --lcm-url '$url' 2>&1 >/dev/null | grep -q 'jobs 1'"
 check "no robot answering is a clear error" bash -c \
   "! '$bin/omni-bench' run fig9-forward --link lcm --name nobody --lcm-url '$url' --link-timeout 0.3 2>'$work/nobody.err' && grep -q 'nobody/STATUS' '$work/nobody.err'"
 

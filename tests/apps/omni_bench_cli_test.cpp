@@ -187,6 +187,40 @@ TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   EXPECT_EQ(run_cli("paper").exit_code, 0);
 }
 
+TEST(OmniBenchCliTest, PaperPutsTheUsersMeasurementsBesideItsOwn) {
+  const std::string dir = fresh_dir("paper_measured");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  {
+    std::ofstream f(dir + "/tape.yaml");
+    f << "source: tape, lab floor\nseries:\n  table2.cycle_error_cm: [3.75, 3.5, 3.25, 4.5]\n";
+  }
+  const CliRun r = run_cli("paper --no-plots --measured " + dir + "/tape.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(dir + "/out/report.json"));
+  bool seen = false;
+  for (const auto& row : report["experiments"]) {
+    if (row["id"] == "table2.mean_error_cm") {
+      seen = true;
+      EXPECT_DOUBLE_EQ(row["measured"].get<double>(), 3.75);  // (3.75 + 3.5 + 3.25 + 4.5) / 4
+      EXPECT_TRUE(row["within"].get<bool>());                 // judged on the measurement
+      EXPECT_GT(row["omnibench"].get<double>(), 0.0);
+    } else if (row["id"] == "fig9.drift_y_m") {
+      EXPECT_TRUE(row["measured"].is_null());
+    }
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_THAT(slurp(dir + "/out/report.md"), HasSubstr("measured by hand"));
+  // A bad file is refused before anything runs, naming file, line and key.
+  {
+    std::ofstream f(dir + "/bad.yaml");
+    f << "values:\n  table9.speed: 1\n";
+  }
+  const CliRun bad = run_cli("paper --measured " + dir + "/bad.yaml --out " + dir + "/bad-out");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("bad.yaml:2:3: values.table9.speed: not a report id"));
+  EXPECT_EQ(run_cli("paper --measured /nonexistent.yaml").exit_code, 2);
+}
+
 TEST(OmniBenchCliTest, PlotRefusesAFolderWithoutRuns) {
   const std::string dir = fresh_dir("empty_plot");
   std::system(("mkdir -p '" + dir + "'").c_str());

@@ -174,7 +174,7 @@ TEST(LcmCodecTest, LockstepAndParamsMessagesRoundTrip) {
   reply.ticks_done = 3;
   reply.tick = 1234567890123LL;
   EXPECT_EQ(through_lcm(reply).tick, 1234567890123LL);
-  omni::params_t params;
+  omni::params_t params{};
   params.utime = 2;
   params.sequence = 1;
   params.set_gains = true;
@@ -183,7 +183,15 @@ TEST(LcmCodecTest, LockstepAndParamsMessagesRoundTrip) {
   params.set_conditions = false;
   params.battery_v = 11.9;
   params.rolling_resistance_scale[2] = 1.04;
+  params.reset = true;
+  params.seed = -7;  // the bench's uint64 seed travels as its int64 bit pattern
+  params.lifted = -1;
+  params.period_s = 0.02;
   const omni::params_t back = through_lcm(params);
+  EXPECT_TRUE(back.reset);
+  EXPECT_EQ(back.seed, -7);
+  EXPECT_EQ(back.lifted, -1);
+  EXPECT_TRUE(same_bits(back.period_s, 0.02));
   EXPECT_TRUE(same_bits(back.ki, 0.30000000000000004));
   EXPECT_TRUE(back.set_gains);
   EXPECT_FALSE(back.set_conditions);

@@ -20,7 +20,7 @@ class LoopbackLink final : public RobotLink {
  public:
   LoopbackLink(const plant::RobotConfig& config, bool lockstep)
       : node_(bus_, config, SimNode::Options{"robot", lockstep, "test"}) {
-    link_ = std::make_unique<LcmLink>(bus_, LcmLink::Options{"robot", lockstep, 0.5});
+    link_ = std::make_unique<LcmLink>(bus_, LcmLink::Options{"robot", lockstep, 0.5, std::nullopt});
   }
   [[nodiscard]] const RobotInfo& info() const override { return link_->info(); }
   LinkStatus send(const Command& c) override { return link_->send(c); }
@@ -100,7 +100,7 @@ TEST(LcmLinkTest, LockstepOverLcmEqualsInProcess) {
 TEST(LcmLinkTest, NoRobotOnTheBusIsAClearError) {
   lcm::LCM bus("memq://");
   try {
-    LcmLink dut(bus, LcmLink::Options{"nobody", true, 0.05});
+    LcmLink dut(bus, LcmLink::Options{"nobody", true, 0.05, std::nullopt});
     ADD_FAILURE() << "connected to nobody";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("nobody/STATUS"), std::string::npos) << e.what();
@@ -142,6 +142,119 @@ TEST(LcmLinkTest, GainsGoOverParams) {
   (void)dut.send(firmware::make_command(firmware::Mode::kWheelSpeeds, 10.0, 0.0, 0.0, 1));
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   EXPECT_EQ(t.pwm[0], 6);
+}
+
+TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
+  // One robot on the bus, started with another seed and on the floor; two cases, one lifted with
+  // other gains, one at another period: each case's reset must give the in-process robot exactly.
+  plant::RobotConfig robot;
+  robot.tolerances.wheel_radius_sd = 0.01;  // the instance depends on the seed
+  robot.tolerances.motor_constant_sd = 0.05;
+  bench::Scenario s;
+  s.name = "cases";
+  bench::Case lifted;
+  lifted.name = "lifted";
+  lifted.overrides.lifted = true;
+  lifted.overrides.kp = 0.2;
+  lifted.overrides.ki = 0.5;
+  bench::Case slow;
+  slow.name = "slow";
+  slow.overrides.period_s = 0.02;
+  bench::Segment step;
+  step.command = bench::CommandKind::kWheelSpeeds;
+  step.values = {5.0, 10.0, -10.0};
+  step.until.value = 0.6;
+  lifted.sequence = {step};
+  slow.sequence = {step};
+  s.cases = {lifted, slow};
+  const auto configured = [&robot](const bench::Case& c, std::uint64_t seed) {
+    plant::RobotConfig config = robot;
+    config.sim.seed = seed;
+    config.sim.lifted = c.overrides.lifted.value_or(config.sim.lifted);
+    config.firmware.period_s = c.overrides.period_s.value_or(config.firmware.period_s);
+    config.firmware.kp = c.overrides.kp.value_or(config.firmware.kp);
+    config.firmware.ki = c.overrides.ki.value_or(config.firmware.ki);
+    return config;
+  };
+  const bench::ScenarioResult direct = bench::run_scenario(
+      s,
+      [&](const bench::Case& c, std::uint64_t seed) {
+        return std::unique_ptr<RobotLink>(new SimLink(configured(c, seed)));
+      },
+      23);
+  plant::RobotConfig started = robot;
+  started.sim.seed = 5;
+  lcm::LCM bus("memq://");
+  SimNode node(bus, started, SimNode::Options{"robot", true, "test"});
+  const bench::ScenarioResult over_lcm = bench::run_scenario(
+      s,
+      [&bus](const bench::Case& c, std::uint64_t seed) {
+        LcmLink::Reset reset;
+        reset.seed = seed;
+        reset.lifted = c.overrides.lifted;
+        reset.period_s = c.overrides.period_s.value_or(0.0);
+        reset.kp = c.overrides.kp;
+        reset.ki = c.overrides.ki;
+        return std::unique_ptr<RobotLink>(
+            new LcmLink(bus, LcmLink::Options{"robot", true, 0.5, reset}));
+      },
+      23);
+  ASSERT_TRUE(over_lcm.complete());
+  EXPECT_EQ(node.resets(), 2);
+  ASSERT_EQ(direct.cases.size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    const bench::CaseRun& a = direct.cases[c].run;
+    const bench::CaseRun& b = over_lcm.cases[c].run;
+    ASSERT_EQ(a.ticks.size(), b.ticks.size()) << a.case_name;
+    for (std::size_t k = 0; k < a.ticks.size(); ++k) {
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(a.ticks[k].telemetry.counts[i], b.ticks[k].telemetry.counts[i])
+            << a.case_name << " tick " << k;
+      }
+      ASSERT_EQ(a.ticks[k].truth->X_WB.x, b.ticks[k].truth->X_WB.x) << a.case_name << " tick " << k;
+    }
+  }
+  // The cases differ as asked: the lifted robot did not move, the other did.
+  EXPECT_EQ(direct.cases[0].run.ticks.back().truth->X_WB.x, 0.0);
+  EXPECT_NE(direct.cases[1].run.ticks.back().truth->X_WB.x, 0.0);
+}
+
+TEST(LcmLinkTest, AnOutOfRangeResetIsCountedAndTheRobotGoesOn) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  LcmLink::Reset bad;
+  bad.period_s = -1.0;
+  LcmLink link(bus, LcmLink::Options{"r", true, 0.5, bad});  // still answered with a status
+  EXPECT_EQ(node.resets(), 0);
+  EXPECT_EQ(node.messages_dropped(), 1);
+  EXPECT_DOUBLE_EQ(link.info().period_s, 0.015);
+}
+
+TEST(LcmLinkTest, WatchdogStopsTheRobotWhenTheBenchFallsSilent) {
+  // The bench sends one command and then nothing, as when it is killed: the firmware on the far
+  // side of the bus holds the command for command_timeout_s, then forces the PWM to zero.
+  plant::RobotConfig robot;  // command_timeout_s 0.5 s = 34 ticks of 15 ms
+  LoopbackLink dut(robot, true);
+  (void)dut.send(firmware::make_command(firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0, 1));
+  Telemetry t;
+  int last_driven_tick = -1;
+  for (int k = 0; k < 60; ++k) {
+    ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+    if (t.pwm[1] != 0 && !t.watchdog_tripped) {
+      last_driven_tick = k;
+    }
+  }
+  EXPECT_TRUE(t.watchdog_tripped);
+  EXPECT_EQ(t.pwm[1], 0);
+  EXPECT_EQ(t.pwm[2], 0);
+  // Driven until the timeout, not before: 0.5 s / 15 ms = 33.3 ticks.
+  EXPECT_GE(last_driven_tick, 30);
+  EXPECT_LE(last_driven_tick, 35);
+  // The robot then comes to rest.
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  }
+  EXPECT_LT(std::abs(dut.ground_truth()->twist_B.vx) + std::abs(dut.ground_truth()->twist_B.vy), 1e-3);
 }
 
 }  // namespace

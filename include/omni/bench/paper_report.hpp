@@ -2,6 +2,7 @@
 // The side-by-side comparison with the paper: each of its numbers, omnibench's, and the band in
 // which omnibench's counts as reproducing it.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,9 +22,29 @@ struct ReportRow {
   std::optional<double> paper;      ///< empty where the paper gives no number ("No overshoot" is 0)
   double omnibench = NAN;
   std::optional<std::pair<double, double>> band;  ///< [lo, hi]; empty: reported, not judged
-  std::optional<bool> within;       ///< set when there is a band
+  std::optional<bool> within;       ///< set when there is a band; judges measured when given
   std::string note;
+  std::optional<double> measured;   ///< the user's own measurement (paper --measured FILE)
 };
+
+/// A user's own measurements of a real robot, made the paper's way (tape, stopwatch): values by
+/// report id, and per-cycle series from which report values are derived.
+struct Measurements {
+  std::string file;    ///< where they came from, for the notes
+  std::string source;  ///< the user's words: how, where, when
+  std::map<std::string, double> values;               ///< report id -> value, in the row's unit
+  std::map<std::string, std::vector<double>> series;  ///< see measurable_series()
+};
+
+/// Report ids a measurement may name (every row paper_rows can make).
+[[nodiscard]] const std::vector<std::string>& measurable_ids();
+/// Series a measurement may give: "table2.cycle_error_cm" (end-point error of each cycle, cm),
+/// which gives table2.mean_error_cm and table2.max_error_cm.
+[[nodiscard]] const std::vector<std::string>& measurable_series();
+
+/// Puts the measurements beside omnibench's values: rows named get `measured`, their band judges
+/// the measured value, and the note says so.
+void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m);
 
 /// Rows for every experiment whose result is in results (found by scenario name).
 [[nodiscard]] std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results);
@@ -36,7 +57,7 @@ struct ReportRow {
                                           const std::vector<ScenarioResult>& results);
 
 /// {"experiments": [{"id", "quantity", "unit", "paper", "omnibench", "band": [lo, hi], "within",
-/// "note"}]} (null where a value is absent).
+/// "note", "measured"}]} (null where a value is absent).
 [[nodiscard]] std::string report_json(const std::vector<ReportRow>& rows);
 
 }  // namespace omni::bench

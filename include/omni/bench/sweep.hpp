@@ -2,6 +2,7 @@
 // Many seeded variations of one scenario, on several threads, and the spread of every metric
 // (the paper's "robustness", section 3.4).
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -39,10 +40,13 @@ struct SweepResult {
 using SweepProgress = std::function<void(int, int)>;
 
 /// Runs the scenario `runs` times with seeds sweep_seed(master, k) on `jobs` threads. The factory
-/// must be callable from several threads at once. Results do not depend on jobs.
+/// must be callable from several threads at once. Results do not depend on jobs. Only complete runs
+/// enter the summaries; once *interrupted is set no run starts and the run in progress ends
+/// incomplete (the runs that never started count as incomplete too).
 [[nodiscard]] SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link,
                                 std::uint64_t master, int runs, int jobs,
-                                const SweepProgress& progress = {});
+                                const SweepProgress& progress = {},
+                                const std::atomic<bool>* interrupted = nullptr);
 
 /// Percentile p in [0, 100] of sorted values, linear between order statistics.
 [[nodiscard]] double percentile(const std::vector<double>& sorted, double p);

@@ -18,16 +18,25 @@ namespace omni::link {
 
 class LcmLink final : public RobotLink {
  public:
+  /// A fresh start for a simulated robot, as a new in-process run: a new instance drawn from seed.
+  struct Reset {
+    std::uint64_t seed = 1;
+    std::optional<bool> lifted;       ///< empty keeps the robot's configured condition
+    double period_s = 0.0;            ///< 0 keeps the robot's configured period
+    std::optional<double> kp, ki;     ///< both or neither
+  };
   struct Options {
     std::string name;             ///< the robot's channel prefix
     bool lockstep = false;        ///< advance the robot with step requests
     double timeout_s = 0.5;       ///< link timeout
+    std::optional<Reset> reset;   ///< sent with the first parameter update
   };
 
-  /// Subscribes on bus (which must outlive the link), asks who is there (an empty params_t, which
-  /// every robot answers with its status) and waits up to timeout_s for the status, which tells the
-  /// robot's geometry, encoder and period.
-  /// @throws std::runtime_error when no status arrives in time.
+  /// Subscribes on bus (which must outlive the link), asks who is there (a params_t, which every
+  /// robot answers with its status; it carries the reset, if any) and waits up to timeout_s for the
+  /// status that answers it, which tells the robot's geometry, encoder and period.
+  /// @throws std::runtime_error when no status arrives in time, or when a reset that asks for a
+  /// lifted robot or another period reaches a robot that is not simulated.
   LcmLink(lcm::LCM& bus, Options options);
   ~LcmLink() override;
   LcmLink(const LcmLink&) = delete;
@@ -59,6 +68,7 @@ class LcmLink final : public RobotLink {
   Channels channels_;
   RobotInfo info_;
   bool have_status_ = false;
+  std::int32_t answered_sequence_ = 0;  ///< params_sequence of the last status
   std::optional<Telemetry> fresh_;       // newest telemetry not yet returned by next()
   std::optional<std::int64_t> last_sequence_;
   std::int64_t fresh_utime_ = 0;

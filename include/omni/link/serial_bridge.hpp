@@ -58,6 +58,7 @@ class SerialBridge {
   std::int64_t ticks_ = 0;
   std::int32_t commands_ = 0;
   std::int32_t dropped_ = 0;
+  std::int32_t params_sequence_ = 0;  ///< of the last params_t answered
   std::int32_t reconnects_ = 0;
   lcm::Subscription* subscriptions_[2] = {nullptr, nullptr};
 };

@@ -12,6 +12,7 @@
 
 #include "omni/link/lcm_codec.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/params_t.hpp"
 #include "omni/plant/robot_config.hpp"
 
 namespace omni::link {
@@ -39,20 +40,26 @@ class SimNode {
   [[nodiscard]] std::int32_t commands_received() const noexcept { return commands_received_; }
   /// Messages that did not decode or were out of range, dropped.
   [[nodiscard]] std::int32_t messages_dropped() const noexcept { return dropped_; }
+  /// Resets (params_t.reset) applied.
+  [[nodiscard]] std::int32_t resets() const noexcept { return resets_; }
   [[nodiscard]] SimLink& robot() noexcept { return *robot_; }
 
  private:
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_params(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_step(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void reset(const omni::params_t& m);
 
   lcm::LCM& bus_;
   Options options_;
   Channels channels_;
+  plant::RobotConfig config_;  ///< as started; a reset builds from it
   std::unique_ptr<SimLink> robot_;
   std::int64_t ticks_ = 0;
   std::int32_t commands_received_ = 0;
   std::int32_t dropped_ = 0;
+  std::int32_t resets_ = 0;
+  std::int32_t params_sequence_ = 0;  ///< of the last params_t answered
   lcm::Subscription* subscriptions_[3] = {nullptr, nullptr, nullptr};
 };
 

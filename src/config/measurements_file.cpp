@@ -1,0 +1,95 @@
+#include "omni/config/measurements_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "yaml_reader.hpp"
+
+namespace omni::config {
+namespace {
+
+using detail::Reader;
+
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) {
+    out += (out.empty() ? "" : ", ") + n;
+  }
+  return out;
+}
+
+bool known(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m) {
+  r.expect_map(root, "", {"source", "values", "series"});
+  r.text(root, "", "source", m.source);
+  if (const YAML::Node values = root["values"]) {
+    if (!values.IsMap()) {
+      r.fail(values.Mark(), "values", "expected a map of report id: number");
+    }
+    for (const auto& item : values) {
+      const std::string id = item.first.Scalar();
+      const std::string key = "values." + id;
+      if (!known(bench::measurable_ids(), id)) {
+        r.fail(item.first.Mark(), key, "not a report id; allowed: " + listed(bench::measurable_ids()));
+      }
+      double v = NAN;
+      r.number(values, "values", id.c_str(), v);
+      if (!std::isfinite(v)) {
+        r.fail(item.second.Mark(), key, "expected a finite number");
+      }
+      m.values[id] = v;
+    }
+  }
+  if (const YAML::Node series = root["series"]) {
+    if (!series.IsMap()) {
+      r.fail(series.Mark(), "series", "expected a map of series name: list of numbers");
+    }
+    for (const auto& item : series) {
+      const std::string name = item.first.Scalar();
+      const std::string key = "series." + name;
+      if (!known(bench::measurable_series(), name)) {
+        r.fail(item.first.Mark(), key, "not a series; allowed: " + listed(bench::measurable_series()));
+      }
+      if (!item.second.IsSequence() || item.second.size() == 0 || item.second.size() > 10000) {
+        r.fail(item.second.Mark(), key, "expected a list of 1 to 10000 numbers");
+      }
+      std::vector<double> values;
+      for (std::size_t i = 0; i < item.second.size(); ++i) {
+        const YAML::Node element = item.second[i];
+        const std::string at = key + "[" + std::to_string(i) + "]";
+        double v = NAN;
+        try {
+          v = element.IsScalar() ? element.as<double>() : NAN;
+        } catch (const YAML::Exception&) {
+          v = NAN;
+        }
+        if (!std::isfinite(v) || v < 0.0) {
+          r.fail(element.Mark(), at, "expected a finite distance >= 0 cm");
+        }
+        values.push_back(v);
+      }
+      m.series[name] = std::move(values);
+    }
+  }
+  if (m.values.empty() && m.series.empty()) {
+    r.fail(root.Mark(), "(top level)", "no measurements: give values or series");
+  }
+}
+
+}  // namespace
+
+bench::Measurements parse_measurements(const std::string& yaml_text, const std::string& source) {
+  bench::Measurements m = detail::parse_document<bench::Measurements>(
+      yaml_text, source, false, read_measurements, [](const bench::Measurements&) {});
+  m.file = source;
+  return m;
+}
+
+bench::Measurements load_measurements(const std::string& path) {
+  return parse_measurements(detail::read_text_file(path, "measurements file"), path);
+}
+
+}  // namespace omni::config
