@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds one CMake preset (default: release) after installing what is missing.
-# Usage: scripts/build.sh [release|debug|asan]
+# Usage: scripts/build.sh [release|debug|asan|fuzz]
 # With CI=true in the environment, compiler warnings on project code are errors.
 set -euo pipefail
 

@@ -164,7 +164,7 @@ void LcmLink::set_gains(double kp, double ki) {
 
 void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::telemetry_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
     ++stale_;
     return;
   }
@@ -180,7 +180,7 @@ void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*
 
 void LcmLink::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::ground_truth_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) {
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
     truth_ = decode_ground_truth(m);
     truth_sequence_ = m.sequence;
   }
@@ -188,7 +188,7 @@ void LcmLink::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*chan
 
 void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::status_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) {
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
     info_ = decode_info(m);
     answered_sequence_ = m.params_sequence;
     have_status_ = true;
@@ -197,7 +197,7 @@ void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
 
 void LcmLink::on_step_reply(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::step_reply_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) {
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
     replied_sequence_ = m.sequence;
   }
 }

@@ -20,26 +20,26 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
   bool have_status = false;
   for (const lcm::LogEvent* event = log.readNextEvent(); event != nullptr;
        event = log.readNextEvent()) {
-    const int size = event->datalen;
+    const auto size = static_cast<std::size_t>(event->datalen < 0 ? 0 : event->datalen);
     if (event->channel == channels.command && !started) {
       // The bench's first command of a run has sequence 1: the run starts with the next telemetry.
       omni::command_t m{};
-      started = m.decode(event->data, 0, size) >= 0 && m.sequence == 1;
+      started = decode_bytes(event->data, size, m) && m.sequence == 1;
     } else if (event->channel == channels.status && !have_status) {
       omni::status_t m{};
-      if (m.decode(event->data, 0, size) >= 0) {
+      if (decode_bytes(event->data, size, m)) {
         info_ = decode_info(m);
         have_status = true;
       }
     } else if (event->channel == channels.ground_truth) {
       omni::ground_truth_t m{};
-      if (m.decode(event->data, 0, size) >= 0) {
+      if (decode_bytes(event->data, size, m)) {
         truth_by_sequence[m.sequence] = decode_ground_truth(m);
       }
     } else if (event->channel == channels.telemetry && started) {
       omni::telemetry_t m{};
       // As the runner does: the run's first tick is the first one with its first command in force.
-      if (m.decode(event->data, 0, size) >= 0 && (!ticks_.empty() || m.command_sequence == 1) &&
+      if (decode_bytes(event->data, size, m) && (!ticks_.empty() || m.command_sequence == 1) &&
           (ticks_.empty() || m.sequence > static_cast<std::int32_t>(ticks_.back().telemetry.sequence))) {
         ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
       }

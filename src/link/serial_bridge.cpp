@@ -182,7 +182,7 @@ void SerialBridge::publish_status() {
 void SerialBridge::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::command_t m{};
   Command c;
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0 || !decode_command(m, c)) {
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || !decode_command(m, c)) {
     ++dropped_;
     return;
   }
@@ -193,7 +193,7 @@ void SerialBridge::on_command(const lcm::ReceiveBuffer* rbuf, const std::string&
 
 void SerialBridge::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::params_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
     ++dropped_;
     return;
   }

@@ -67,7 +67,7 @@ void SimNode::publish_status(std::int64_t utime) {
 void SimNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::command_t m{};
   Command command;
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0 || !decode_command(m, command)) {
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || !decode_command(m, command)) {
     ++dropped_;
     return;
   }
@@ -77,7 +77,7 @@ void SimNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*ch
 
 void SimNode::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::params_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
     ++dropped_;
     return;
   }
@@ -128,7 +128,7 @@ void SimNode::reset(const omni::params_t& m) {
 
 void SimNode::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::step_request_t m{};
-  if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0 || m.ticks < 1 ||
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || m.ticks < 1 ||
       m.ticks > 100000) {
     ++dropped_;
     return;

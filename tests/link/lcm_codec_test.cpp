@@ -8,6 +8,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <stdexcept>
+#include <vector>
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/params_t.hpp"
@@ -196,6 +198,26 @@ TEST(LcmCodecTest, LockstepAndParamsMessagesRoundTrip) {
   EXPECT_TRUE(back.set_gains);
   EXPECT_FALSE(back.set_conditions);
   EXPECT_EQ(back.rolling_resistance_scale[2], 1.04);
+}
+
+TEST(LcmCodecTest, AMessageWhoseStringLengthLiesIsRefusedNotThrown) {
+  // Found by fuzz/fuzz_lcm_log.cpp: LCM 1.3.1's generated decoder takes a string length of 0 as
+  // -1 characters and std::string throws length_error out of decode(). decode_bytes refuses it.
+  omni::status_t status{};
+  status.name = "r";
+  status.source = "omni-sim";
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(status.getEncodedSize()));
+  ASSERT_GT(status.encode(bytes.data(), 0, status.getEncodedSize()), 0);
+  omni::status_t back{};
+  ASSERT_TRUE(decode_bytes(bytes.data(), bytes.size(), back));
+  EXPECT_EQ(back.name, "r");
+  // fingerprint (8 bytes), utime (8 bytes), then the name's int32 length, big-endian.
+  bytes[16] = bytes[17] = bytes[18] = bytes[19] = 0;
+  EXPECT_THROW((void)status.decode(bytes.data(), 0, static_cast<int>(bytes.size())), std::length_error);
+  EXPECT_FALSE(decode_bytes(bytes.data(), bytes.size(), back));
+  bytes[16] = 0x80;  // negative
+  EXPECT_FALSE(decode_bytes(bytes.data(), bytes.size(), back));
+  EXPECT_FALSE(decode_bytes(bytes.data(), 3, back));  // truncated
 }
 
 TEST(LcmCodecTest, UnknownModeIsRefused) {

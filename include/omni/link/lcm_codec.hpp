@@ -3,7 +3,9 @@
 // (lcmtypes/*.lcm). Transport moves bytes; these translate. Part of omni::lcm_link: the bench never
 // includes this header.
 
+#include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <string>
 
 #include "omni/link/robot_link.hpp"
@@ -25,6 +27,51 @@ struct Channels {
   std::string step_reply;
   std::string status;
 };
+
+/// Decodes bytes from the bus or a log into message m; false for anything that is not one. LCM
+/// 1.3.1's generated decoders throw (std::length_error, std::bad_alloc) on a string or array length
+/// that lies, where they should return -1 (found by fuzz/fuzz_lcm_log.cpp): a hostile or corrupt
+/// message must never escape into LCM's dispatch, so every decode goes through here.
+template <typename Message>
+[[nodiscard]] bool decode_bytes(const void* data, std::size_t size, Message& m) noexcept {
+  if (size > static_cast<std::size_t>(INT32_MAX)) {
+    return false;
+  }
+  try {
+    return m.decode(data, 0, static_cast<int>(size)) >= 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+/// status_t is the one message with strings. Its generated decoder trusts their int32 lengths: 0
+/// throws, and a negative one overflows into a read of gigabytes past the buffer. Checked first.
+template <>
+[[nodiscard]] inline bool decode_bytes<omni::status_t>(const void* data, std::size_t size,
+                                                       omni::status_t& m) noexcept {
+  if (size > static_cast<std::size_t>(INT32_MAX)) {
+    return false;
+  }
+  const auto* bytes = static_cast<const std::uint8_t*>(data);
+  std::size_t pos = 16;  // 64-bit fingerprint, int64 utime
+  for (int field = 0; field < 2; ++field) {  // name, source
+    if (size < pos + 4) {
+      return false;
+    }
+    const std::uint32_t raw = (std::uint32_t{bytes[pos]} << 24) | (std::uint32_t{bytes[pos + 1]} << 16) |
+                              (std::uint32_t{bytes[pos + 2]} << 8) | std::uint32_t{bytes[pos + 3]};
+    pos += 4;
+    if (raw < 1 || raw > size - pos) {  // holds its terminating NUL, within the buffer
+      return false;
+    }
+    pos += raw;
+  }
+  try {
+    return m.decode(data, 0, static_cast<int>(size)) >= 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 /// The channels of the robot called name ("" for the default robot).
 [[nodiscard]] Channels channels_for(const std::string& name);
