@@ -1,5 +1,7 @@
 #include "omni/bench/experiment.hpp"
 
+#include "omni/bench/fault_link.hpp"
+
 namespace omni::bench {
 
 bool ScenarioResult::complete() const {
@@ -34,10 +36,24 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
     return result;
   }
   for (const Case& c : cases_of(scenario)) {
-    const std::unique_ptr<link::RobotLink> link = make_link(c, seed);
+    std::unique_ptr<link::RobotLink> link = make_link(c, seed);
+    FaultLink* faults = nullptr;
+    if (scenario.faults.any()) {
+      auto wrapped = std::make_unique<FaultLink>(std::move(link), scenario.faults, seed);
+      faults = wrapped.get();
+      link = std::move(wrapped);
+    }
     CaseResult out;
     out.run = run_case(*link, scenario, c, seed, progress, cancel);
     out.metrics = compute_metrics(scenario, out.run);
+    if (faults != nullptr) {
+      const FaultLink::Counts& n = faults->counts();
+      out.metrics.set("faults.commands_lost", static_cast<double>(n.commands_lost));
+      out.metrics.set("faults.commands_delayed", static_cast<double>(n.commands_delayed));
+      out.metrics.set("faults.telemetry_lost", static_cast<double>(n.telemetry_lost));
+      out.metrics.set("faults.telemetry_duplicated", static_cast<double>(n.telemetry_duplicated));
+      out.metrics.set("faults.telemetry_reordered", static_cast<double>(n.telemetry_reordered));
+    }
     result.cases.push_back(std::move(out));
     if (!result.cases.back().run.complete) {
       break;

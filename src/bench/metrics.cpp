@@ -8,6 +8,11 @@
 namespace omni::bench {
 namespace {
 
+// A wheel driven this hard that the encoder sees standing still has failed (its motor, its encoder
+// or its traction): 200 of 255 counts is beyond any PI start-up transient of a free wheel.
+constexpr int kUnresponsivePwm = 200;
+
+
 // Time at which y first crosses level going up, interpolated; NaN if never.
 double first_crossing(std::span<const double> t, std::span<const double> y, double level) {
   for (std::size_t k = 0; k < y.size(); ++k) {
@@ -330,12 +335,33 @@ double Metrics::get(const std::string& name) const {
   return NAN;
 }
 
+// What went wrong on the way, from telemetry alone (so that it works on a real robot too).
+void health_metrics(const CaseRun& run, Metrics& out) {
+  out.set("link.telemetry_stale", static_cast<double>(run.telemetry_stale));
+  out.set("link.telemetry_gaps", static_cast<double>(run.telemetry_gaps));
+  int watchdog = 0;
+  int unresponsive = 0;
+  for (const TickRecord& t : run.ticks) {
+    watchdog += t.telemetry.watchdog_tripped ? 1 : 0;
+    bool stuck = false;
+    for (int i = 0; i < 3; ++i) {
+      stuck = stuck || (std::abs(t.telemetry.pwm[i]) >= kUnresponsivePwm &&
+                        t.telemetry.measured_rad_s[i] == 0.0);
+    }
+    unresponsive += stuck ? 1 : 0;
+  }
+  const double period = run.info.period_s;
+  out.set("health.watchdog_s", watchdog * period);
+  out.set("health.unresponsive_wheel_s", unresponsive * period);
+}
+
 Metrics compute_metrics(const Scenario& scenario, const CaseRun& run) {
   Metrics out;
   out.set("duration_s", run.ticks.empty() ? 0.0 : run.ticks.back().t_s);
   if (!run.ticks.empty() && run.ticks.back().truth && run.ticks.front().truth) {
     out.set("energy_j", run.ticks.back().truth->energy_j - run.ticks.front().truth->energy_j);
   }
+  health_metrics(run, out);
   if (scenario.metrics.step_response) {
     step_metrics(scenario, run, out);
   }

@@ -31,7 +31,7 @@ firmware::Mode mode_of(CommandKind kind) {
 bool segment_done(const Segment& seg, const std::vector<TickRecord>& ticks, std::size_t first,
                   double path_at_start, double path_now, double period_s, int& settled_ticks) {
   const TickRecord& now = ticks.back();
-  const double elapsed = static_cast<double>(ticks.size() - first) * period_s;
+  const double elapsed = static_cast<double>(now.tick - ticks[first].tick + 1) * period_s;
   const EndCondition& u = seg.until;
   switch (u.kind) {
     case EndKind::kDuration:
@@ -109,6 +109,8 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
     }
   }
   int32_t last_counts[3] = {telemetry.counts[0], telemetry.counts[1], telemetry.counts[2]};
+  const std::uint32_t first_sequence = telemetry.sequence;
+  std::uint32_t last_sequence = telemetry.sequence;
   TickRecord first;
   first.telemetry = telemetry;
   first.truth = link.ground_truth();
@@ -167,6 +169,15 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
           run.spans.push_back(span);
           return run;
         }
+        // By sequence number (wrap-safe): a duplicate or a late one is counted and never used, so
+        // the odometry cannot take a count delta twice; a skipped one is counted as a gap.
+        const auto ahead = static_cast<std::int32_t>(telemetry.sequence - last_sequence);
+        if (ahead <= 0) {
+          ++run.telemetry_stale;
+          continue;
+        }
+        run.telemetry_gaps += ahead - 1;
+        last_sequence = telemetry.sequence;
         CountDeltas delta{};
         for (int i = 0; i < 3; ++i) {
           delta[static_cast<std::size_t>(i)] = firmware::count_delta(telemetry.counts[i], last_counts[i]);
@@ -176,7 +187,8 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
         TickRecord rec;
         rec.cycle = cycle;
         rec.segment = static_cast<int>(j);
-        rec.t_s = static_cast<double>(run.ticks.size()) * period;
+        rec.tick = static_cast<std::int64_t>(telemetry.sequence - first_sequence);
+        rec.t_s = static_cast<double>(rec.tick) * period;
         rec.telemetry = telemetry;
         rec.odometry = odometry.pose();
         rec.truth = link.ground_truth();
@@ -186,7 +198,8 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
         if (progress && run.ticks.size() % 2000 == 0) {
           progress(run.ticks.size(), expected);
         }
-        const double elapsed = static_cast<double>(run.ticks.size() - span.first) * period;
+        const double elapsed =
+            static_cast<double>(rec.tick - run.ticks[span.first].tick + 1) * period;
         if (segment_done(seg, run.ticks, span.first, path_at_start, odometry.path_length_m(),
                          period, settled_ticks)) {
           break;

@@ -55,6 +55,29 @@ void validate(const Scenario& s) {
   check_in_range("variation.battery_sd_v", s.variation.battery_sd_v, 0.0, 2.0, "V");
   check_in_range("variation.rolling_resistance_sd", s.variation.rolling_resistance_sd, 0.0, 0.5,
                  "");
+  const Faults& f = s.faults;
+  for (const auto& [name, value] :
+       {std::pair{"faults.command_loss_pct", f.command_loss_pct},
+        std::pair{"faults.telemetry_loss_pct", f.telemetry_loss_pct},
+        std::pair{"faults.duplicate_pct", f.duplicate_pct},
+        std::pair{"faults.reorder_pct", f.reorder_pct}}) {
+    check_in_range(name, value, 0.0, 100.0, "%");
+  }
+  check_in_range("faults.delay_s", f.delay_s, 0.0, 10.0, "s");
+  check_in_range("faults.jitter_s", f.jitter_s, 0.0, 10.0, "s");
+  check_in_range("faults.cut.at_s", f.cut_at_s, 0.0, 86400.0, "s");
+  check_in_range("faults.cut.duration_s", f.cut_s, 0.0, 86400.0, "s");
+  for (const auto& [name, w] : {std::pair{"faults.motor_open.wheel", f.motor_open.wheel},
+                                std::pair{"faults.encoder_stuck.wheel", f.encoder_stuck.wheel}}) {
+    if (w < 0 || w > 3) {
+      refuse(name, w, "must be 1, 2 or 3 (0 or absent: no fault)");
+    }
+  }
+  check_in_range("faults.motor_open.at_s", f.motor_open.at_s, 0.0, 86400.0, "s");
+  check_in_range("faults.encoder_stuck.at_s", f.encoder_stuck.at_s, 0.0, 86400.0, "s");
+  check_in_range("faults.battery_sag.at_s", f.battery_sag_at_s, 0.0, 86400.0, "s");
+  check_in_range("faults.battery_sag.volts_per_s", f.battery_sag_v_per_s, 0.0, 100.0, "V/s");
+  check_in_range("faults.battery_sag.min_v", f.battery_min_v, 0.0, 50.0, "V");
   if (!s.kinematics_check && s.sequence.empty()) {
     bool all_have_own = !s.cases.empty();
     for (const Case& c : s.cases) {

@@ -111,10 +111,47 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
   return out;
 }
 
+void read_wheel_fault(Reader& r, const YAML::Node& parent, const char* key, bench::WheelFault& w) {
+  if (const YAML::Node n = parent[key]) {
+    const std::string here = std::string("faults.") + key;
+    r.expect_map(n, here, {"wheel", "at_s"});
+    if (!n["wheel"]) {
+      r.fail(n.Mark(), here + ".wheel", "missing: which wheel, 1, 2 or 3");
+    }
+    r.integer(n, here, "wheel", w.wheel);
+    r.number(n, here, "at_s", w.at_s);
+  }
+}
+
+void read_faults(Reader& r, const YAML::Node& f, bench::Faults& faults) {
+  r.expect_map(f, "faults",
+               {"command_loss_pct", "telemetry_loss_pct", "duplicate_pct", "reorder_pct", "delay_s",
+                "jitter_s", "cut", "motor_open", "encoder_stuck", "battery_sag"});
+  r.number(f, "faults", "command_loss_pct", faults.command_loss_pct);
+  r.number(f, "faults", "telemetry_loss_pct", faults.telemetry_loss_pct);
+  r.number(f, "faults", "duplicate_pct", faults.duplicate_pct);
+  r.number(f, "faults", "reorder_pct", faults.reorder_pct);
+  r.number(f, "faults", "delay_s", faults.delay_s);
+  r.number(f, "faults", "jitter_s", faults.jitter_s);
+  if (const YAML::Node cut = f["cut"]) {
+    r.expect_map(cut, "faults.cut", {"at_s", "duration_s"});
+    r.number(cut, "faults.cut", "at_s", faults.cut_at_s);
+    r.number(cut, "faults.cut", "duration_s", faults.cut_s);
+  }
+  read_wheel_fault(r, f, "motor_open", faults.motor_open);
+  read_wheel_fault(r, f, "encoder_stuck", faults.encoder_stuck);
+  if (const YAML::Node sag = f["battery_sag"]) {
+    r.expect_map(sag, "faults.battery_sag", {"at_s", "volts_per_s", "min_v"});
+    r.number(sag, "faults.battery_sag", "at_s", faults.battery_sag_at_s);
+    r.number(sag, "faults.battery_sag", "volts_per_s", faults.battery_sag_v_per_s);
+    r.number(sag, "faults.battery_sag", "min_v", faults.battery_min_v);
+  }
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   r.expect_map(root, "",
-               {"name", "description", "notes", "robot", "seed", "cycles", "variation", "cases",
-                "sequence", "metrics", "kinematics_check"});
+               {"name", "description", "notes", "robot", "seed", "cycles", "variation", "faults",
+                "cases", "sequence", "metrics", "kinematics_check"});
   r.text(root, "", "name", s.name);
   r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
   r.text(root, "", "description", s.description);
@@ -126,6 +163,9 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
     r.expect_map(v, "variation", {"battery_sd_v", "rolling_resistance_sd"});
     r.number(v, "variation", "battery_sd_v", s.variation.battery_sd_v);
     r.number(v, "variation", "rolling_resistance_sd", s.variation.rolling_resistance_sd);
+  }
+  if (const YAML::Node f = root["faults"]) {
+    read_faults(r, f, s.faults);
   }
   if (const YAML::Node seq = root["sequence"]) {
     r.remember("sequence", seq.Mark());

@@ -145,6 +145,8 @@ bool LcmLink::set_conditions(const Conditions& conditions) {
   m.battery_v = conditions.battery_v;
   for (std::size_t i = 0; i < 3; ++i) {
     m.rolling_resistance_scale[i] = conditions.rolling_resistance_scale[i];
+    m.motor_open[i] = conditions.motor_open[i];
+    m.encoder_stuck[i] = conditions.encoder_stuck[i];
   }
   bus_.publish(channels_.params, &m);
   return true;

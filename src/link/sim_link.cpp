@@ -46,8 +46,10 @@ std::optional<TruthSample> SimLink::ground_truth() const {
 bool SimLink::set_conditions(const Conditions& conditions) {
   robot_->plant().set_battery_voltage(conditions.battery_v);
   for (int i = 0; i < kNumWheels; ++i) {
-    robot_->plant().set_rolling_resistance_scale(
-        i, conditions.rolling_resistance_scale[static_cast<std::size_t>(i)]);
+    const auto w = static_cast<std::size_t>(i);
+    robot_->plant().set_rolling_resistance_scale(i, conditions.rolling_resistance_scale[w]);
+    robot_->plant().set_motor_open(i, conditions.motor_open[w]);
+    robot_->plant().set_encoder_stuck(i, conditions.encoder_stuck[w]);
   }
   return true;
 }

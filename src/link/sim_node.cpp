@@ -92,6 +92,8 @@ void SimNode::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
     c.battery_v = m.battery_v;
     for (std::size_t i = 0; i < 3; ++i) {
       c.rolling_resistance_scale[i] = m.rolling_resistance_scale[i];
+      c.motor_open[i] = m.motor_open[i];
+      c.encoder_stuck[i] = m.encoder_stuck[i];
     }
     if (std::isfinite(c.battery_v) && c.battery_v > 0.0 && c.battery_v <= 50.0) {
       (void)robot_->set_conditions(c);

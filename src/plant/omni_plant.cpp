@@ -178,6 +178,19 @@ void OmniPlant::set_rolling_resistance_scale(int wheel, double scale) noexcept {
   }
 }
 
+void OmniPlant::set_encoder_stuck(int wheel, bool stuck) noexcept {
+  const auto w = static_cast<std::size_t>(wheel);
+  if (stuck == encoder_stuck_[w]) {
+    return;
+  }
+  if (stuck) {
+    stuck_counts_[w] = counts(wheel);
+  } else {
+    encoder_lost_[w] = encoders_[w].counts() - stuck_counts_[w];
+  }
+  encoder_stuck_[w] = stuck;
+}
+
 void OmniPlant::step() noexcept {
   const bool on_ground = !lifted_;
   // 1. Motors and the friction inside each wheel. The step is implicit in the end-of-step speed w1:
@@ -193,7 +206,8 @@ void OmniPlant::step() noexcept {
     double omega = (p.inertia * w.omega_rad_s + h_ * gain * v) / p.implicit_inertia;
     double current = (v - k * omega) / p.motor.resistance_ohm;
     // A bridge that coasts at zero duty leaves the motor open: no current, no back-EMF braking.
-    const bool open = coast_at_zero_pwm_ && duty_[i] == 0.0;
+    // A failed motor (motor_open_) is open whatever the duty.
+    const bool open = motor_open_[i] || (coast_at_zero_pwm_ && duty_[i] == 0.0);
     const bool limited = open || std::abs(current) > p.motor.current_limit_a;
     if (limited) {
       current = open ? 0.0 : sign(current) * p.motor.current_limit_a;

@@ -125,6 +125,7 @@ class DyingLink final : public link::RobotLink {
   link::LinkStatus next(link::Telemetry& t) override {
     t = {};
     t.command_sequence = sequence_;
+    t.sequence = static_cast<std::uint32_t>(ticks_);  // a firmware numbers its ticks
     return ++ticks_ > 5 ? link::LinkStatus::kLost : link::LinkStatus::kOk;
   }
   [[nodiscard]] std::uint64_t time_us() const override { return 15000ULL * static_cast<unsigned>(ticks_); }

@@ -90,6 +90,42 @@ TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
               HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
 }
 
+TEST(ScenarioFileTest, ReadsAndChecksFaults) {
+  const bench::Scenario s = parse_scenario(
+      "name: x\n"
+      "faults:\n"
+      "  command_loss_pct: 10\n"
+      "  telemetry_loss_pct: 5\n"
+      "  duplicate_pct: 1\n"
+      "  reorder_pct: 2\n"
+      "  delay_s: 0.03\n"
+      "  jitter_s: 0.01\n"
+      "  cut: {at_s: 3, duration_s: 1}\n"
+      "  motor_open: {wheel: 2, at_s: 1}\n"
+      "  encoder_stuck: {wheel: 3, at_s: 2}\n"
+      "  battery_sag: {at_s: 1, volts_per_s: 0.5, min_v: 10}\n"
+      "sequence: [{command: stop, until: {duration_s: 1}}]\n",
+      "s.yaml");
+  EXPECT_EQ(s.faults.command_loss_pct, 10.0);
+  EXPECT_EQ(s.faults.cut_s, 1.0);
+  EXPECT_EQ(s.faults.motor_open.wheel, 2);
+  EXPECT_EQ(s.faults.encoder_stuck.at_s, 2.0);
+  EXPECT_EQ(s.faults.battery_min_v, 10.0);
+  EXPECT_TRUE(s.faults.any());
+  const std::string tail = "sequence: [{command: stop, until: {duration_s: 1}}]\n";
+  EXPECT_THAT(refusal("name: x\nfaults: {command_loss_pct: 120}\n" + tail),
+              AllOf(StartsWith("s.yaml:2:28: faults.command_loss_pct"), HasSubstr("[0, 100] %")));
+  EXPECT_THAT(refusal("name: x\nfaults: {motor_open: {wheel: 4}}\n" + tail),
+              AllOf(HasSubstr("faults.motor_open.wheel = 4"), HasSubstr("1, 2 or 3")));
+  EXPECT_THAT(refusal("name: x\nfaults: {motor_open: {at_s: 1}}\n" + tail),
+              HasSubstr("faults.motor_open.wheel: missing"));
+  EXPECT_THAT(refusal("name: x\nfaults: {cut: {at_s: 1, duration_s: -2}}\n" + tail),
+              HasSubstr("faults.cut.duration_s = -2"));
+  EXPECT_THAT(refusal("name: x\nfaults: {loss_pct: 1}\n" + tail),
+              AllOf(HasSubstr("faults.loss_pct: unknown key"), HasSubstr("command_loss_pct")));
+  EXPECT_THAT(refusal("name: x\nfaults: {delay_s: .nan}\n" + tail), HasSubstr("faults.delay_s = nan"));
+}
+
 TEST(ScenarioFileTest, UnknownScenarioNameListsTheShippedOnes) {
   try {
     (void)resolve_scenario_path("table9");

@@ -257,5 +257,46 @@ TEST(LcmLinkTest, WatchdogStopsTheRobotWhenTheBenchFallsSilent) {
   EXPECT_LT(std::abs(dut.ground_truth()->twist_B.vx) + std::abs(dut.ground_truth()->twist_B.vy), 1e-3);
 }
 
+TEST(LcmLinkTest, TheFaultLayerActsOverLcmAsInProcess) {
+  // The same faults, drawn from the same seed, in front of the in-process robot and in front of the
+  // robot over LCM in lockstep: the same run, the motor failure sent over params_t.
+  bench::Scenario s;
+  s.name = "faulty";
+  bench::Segment drive;
+  drive.command = bench::CommandKind::kWheelSpeeds;
+  drive.values = {0.0, 10.0, -10.0};
+  drive.until.value = 2.0;
+  s.sequence = {drive};
+  s.faults.command_loss_pct = 10;
+  s.faults.telemetry_loss_pct = 10;
+  s.faults.duplicate_pct = 5;
+  s.faults.motor_open = {2, 1.0};
+  plant::RobotConfig robot;
+  const auto direct = bench::run_scenario(
+      s,
+      [&robot](const bench::Case&, std::uint64_t seed) {
+        plant::RobotConfig c = robot;
+        c.sim.seed = seed;
+        return std::unique_ptr<RobotLink>(new SimLink(c));
+      },
+      3);
+  const auto over_lcm = bench::run_scenario(
+      s,
+      [&robot](const bench::Case&, std::uint64_t seed) {
+        plant::RobotConfig c = robot;
+        c.sim.seed = seed;
+        return std::unique_ptr<RobotLink>(new LoopbackLink(c, true));
+      },
+      3);
+  ASSERT_TRUE(over_lcm.complete());
+  const auto& a = direct.cases[0];
+  const auto& b = over_lcm.cases[0];
+  ASSERT_EQ(a.run.ticks.size(), b.run.ticks.size());
+  EXPECT_EQ(a.run.ticks.back().truth->X_WB.theta, b.run.ticks.back().truth->X_WB.theta);
+  EXPECT_EQ(a.metrics.get("faults.commands_lost"), b.metrics.get("faults.commands_lost"));
+  EXPECT_GT(b.metrics.get("faults.commands_lost"), 0.0);
+  EXPECT_EQ(b.run.ticks.back().truth->current_a[1], 0.0);  // the motor failed over LCM too
+}
+
 }  // namespace
 }  // namespace omni::link

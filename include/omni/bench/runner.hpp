@@ -19,7 +19,8 @@ namespace omni::bench {
 struct TickRecord {
   int cycle = 0;
   int segment = 0;                  ///< index into the case's sequence
-  double t_s = 0.0;                 ///< since the run started (the bench's own clock: ticks x T)
+  std::int64_t tick = 0;            ///< firmware ticks since the run started, from the sequence
+  double t_s = 0.0;                 ///< since the run started: tick x T
   link::Telemetry telemetry;
   Pose2 odometry;                   ///< X_WB from the encoder counts (what the robot knows)
   std::optional<link::TruthSample> truth;
@@ -46,6 +47,8 @@ struct CaseRun {
   std::vector<SegmentSpan> spans;
   bool complete = true;
   std::string incomplete_reason;
+  std::int64_t telemetry_stale = 0;  ///< duplicates or late ones (sequence not newer): ignored
+  std::int64_t telemetry_gaps = 0;   ///< ticks whose telemetry never came (sequence skipped)
 };
 
 /// Called every so many ticks with (ticks done, a rough total), for progress lines; may be empty.

@@ -99,6 +99,37 @@ struct KinematicsCheckSpec {
   double theta_deg = 0.0;
 };
 
+/// A wheel fault that starts at a time of the run and lasts to its end.
+struct WheelFault {
+  int wheel = 0;        ///< 1..3; 0: none
+  double at_s = 0.0;    ///< from the run's start; [0, 86400]
+};
+
+/// Faults the bench injects between itself and the robot (docs/reliability.md). Chances are per
+/// message, in percent [0, 100]; the link faults act in process and over LCM alike, the robot faults
+/// (motor, encoder, battery) on simulated robots.
+struct Faults {
+  double command_loss_pct = 0.0;    ///< a command never arrives
+  double telemetry_loss_pct = 0.0;  ///< a telemetry never arrives
+  double duplicate_pct = 0.0;       ///< a telemetry arrives twice
+  double reorder_pct = 0.0;         ///< a telemetry arrives after the next one
+  double delay_s = 0.0;         ///< commands arrive this late; [0, 10] s
+  double jitter_s = 0.0;        ///< plus up to this, uniform; [0, 10] s
+  double cut_at_s = 0.0;        ///< nothing passes either way from here...
+  double cut_s = 0.0;           ///< ...for this long (0: no cut); [0, 86400] s
+  WheelFault motor_open;        ///< the wheel's motor circuit opens
+  WheelFault encoder_stuck;     ///< the wheel's encoder counter holds
+  double battery_sag_at_s = 0.0;        ///< the supply falls from here...
+  double battery_sag_v_per_s = 0.0;     ///< ...at this rate (0: no sag); [0, 100] V/s
+  double battery_min_v = 6.0;           ///< down to this floor; [0, 50] V
+  [[nodiscard]] bool any() const noexcept {
+    return command_loss_pct > 0 || telemetry_loss_pct > 0 || duplicate_pct > 0 || reorder_pct > 0 ||
+           delay_s > 0 ||
+           jitter_s > 0 || cut_s > 0 || motor_open.wheel != 0 || encoder_stuck.wheel != 0 ||
+           battery_sag_v_per_s > 0;
+  }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -108,6 +139,7 @@ struct Scenario {
   std::vector<Case> cases;        ///< none: one case named "default" with no overrides
   std::vector<Segment> sequence;
   Variation variation;
+  Faults faults;
   MetricsSpec metrics;
   std::optional<KinematicsCheckSpec> kinematics_check;
   std::string notes;              ///< what the scenario chose where the paper is silent

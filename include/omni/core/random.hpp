@@ -14,6 +14,7 @@ enum class RandomStream : std::uint64_t {
   kRun = 3,            ///< per run or per cycle of a scenario (battery voltage, ...)
   kSegment = 4,        ///< per segment of a scenario (rolling resistance, ...)
   kSweep = 5,          ///< the seed of each run of a sweep
+  kFaults = 6,         ///< the fault layer's draws (losses, delays, duplicates), per case
 };
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche (Steele et al., 2014).

@@ -38,10 +38,13 @@ struct TruthSample {
   double energy_j = 0.0;
 };
 
-/// Conditions of the floor and the supply that an experiment may vary (simulated robots only).
+/// Conditions of the floor, the supply and the hardware's health that an experiment may vary
+/// (simulated robots only).
 struct Conditions {
   double battery_v = 12.0;
   std::array<double, kNumWheels> rolling_resistance_scale{1.0, 1.0, 1.0};
+  std::array<bool, kNumWheels> motor_open{false, false, false};     ///< fault: a broken motor circuit
+  std::array<bool, kNumWheels> encoder_stuck{false, false, false};  ///< fault: a counter that holds
 };
 
 /// Outcome of a link call.

@@ -56,6 +56,12 @@ class OmniPlant {
   void set_battery_voltage(double battery_v) noexcept { battery_v_ = battery_v; }
   /// Scales wheel i's rolling resistance from now on (a patch of floor, a worn wheel).
   void set_rolling_resistance_scale(int wheel, double scale) noexcept;
+  /// Fault: wheel i's motor circuit is open from now on (a broken wire): no current, no torque but
+  /// its friction, whatever the PWM. false mends it.
+  void set_motor_open(int wheel, bool open) noexcept { motor_open_[static_cast<std::size_t>(wheel)] = open; }
+  /// Fault: wheel i's encoder counter holds its present value from now on (a dead sensor); false
+  /// lets it count again from where the wheel then is, the turns in between lost.
+  void set_encoder_stuck(int wheel, bool stuck) noexcept;
 
   /// Advances one physics step.
   void step() noexcept;
@@ -69,7 +75,8 @@ class OmniPlant {
   }
   /// Encoder counter of wheel i.
   [[nodiscard]] std::int64_t counts(int i) const noexcept {
-    return encoders_[static_cast<std::size_t>(i)].counts();
+    const auto w = static_cast<std::size_t>(i);
+    return encoder_stuck_[w] ? stuck_counts_[w] : encoders_[w].counts() - encoder_lost_[w];
   }
   [[nodiscard]] double battery_v() const noexcept { return battery_v_; }
   /// Electrical energy drawn by the three motors since the start, J (sum of V I h; regeneration
@@ -114,6 +121,10 @@ class OmniPlant {
   std::array<double, 2> com_B_;
   std::array<WheelParams, kNumWheels> params_;
   std::array<double, kNumWheels> rolling_scale_{1.0, 1.0, 1.0};
+  std::array<bool, kNumWheels> motor_open_{false, false, false};
+  std::array<bool, kNumWheels> encoder_stuck_{false, false, false};
+  std::array<std::int64_t, kNumWheels> stuck_counts_{0, 0, 0};   // held while stuck
+  std::array<std::int64_t, kNumWheels> encoder_lost_{0, 0, 0};   // counts missed while stuck
   double drive_mass_diag_[3] = {};    // A_ii, for the capped iterations
   double drive_mass_[3][3] = {};      // A
   double drive_mass_inv_by_mask_[8][3][3] = {};  // A^-1 with the held wheels of each mask

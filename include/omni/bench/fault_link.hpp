@@ -1,0 +1,75 @@
+#pragma once
+// The fault layer: a RobotLink in front of any other (the in-process simulator or a robot over
+// LCM) that loses, delays, duplicates and reorders messages, cuts the link, and fails a motor, an
+// encoder or the battery of a simulated robot, as a scenario's `faults` asks (docs/reliability.md).
+// Its draws come from the run's seed (RandomStream::kFaults): the same seed, the same faults.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <random>
+
+#include "omni/bench/scenario.hpp"
+#include "omni/link/robot_link.hpp"
+
+namespace omni::bench {
+
+class FaultLink final : public link::RobotLink {
+ public:
+  /// Wraps inner. timeout_s: how long without telemetry before next() reports the link lost
+  /// (the bench's link timeout), in the robot's time.
+  FaultLink(std::unique_ptr<link::RobotLink> inner, const Faults& faults, std::uint64_t seed,
+            double timeout_s = 0.5);
+
+  [[nodiscard]] const link::RobotInfo& info() const override { return inner_->info(); }
+  link::LinkStatus send(const link::Command& command) override;
+  link::LinkStatus next(link::Telemetry& telemetry) override;
+  [[nodiscard]] std::uint64_t time_us() const override { return delivered_.time_us; }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
+    return delivered_.truth;
+  }
+  /// The runner's conditions, with the fault's motor, encoder and battery on top.
+  bool set_conditions(const link::Conditions& conditions) override;
+
+  struct Counts {
+    std::int64_t commands_lost = 0;
+    std::int64_t commands_delayed = 0;
+    std::int64_t telemetry_lost = 0;
+    std::int64_t telemetry_duplicated = 0;
+    std::int64_t telemetry_reordered = 0;
+  };
+  [[nodiscard]] const Counts& counts() const noexcept { return counts_; }
+
+ private:
+  struct Sample {
+    link::Telemetry telemetry;
+    std::uint64_t time_us = 0;
+    std::optional<link::TruthSample> truth;
+  };
+  struct Queued {
+    double release_s;
+    link::Command command;
+  };
+
+  [[nodiscard]] bool chance(double pct);
+  [[nodiscard]] double now_s() const;
+  [[nodiscard]] bool in_cut(double t_s) const;
+  link::LinkStatus fetch(Sample& out);  // the next tick that gets through
+  void apply_robot_faults(double t_s);
+
+  std::unique_ptr<link::RobotLink> inner_;
+  Faults faults_;
+  double timeout_s_;
+  std::mt19937_64 rng_;
+  std::deque<Queued> queue_;
+  std::optional<Sample> held_;     // a duplicate or the older of a reordered pair, next to deliver
+  Sample delivered_;
+  std::optional<std::uint64_t> start_us_;
+  link::Conditions base_;          // as the runner last set them
+  link::Conditions applied_;
+  bool have_base_ = false;
+  Counts counts_;
+};
+
+}  // namespace omni::bench
