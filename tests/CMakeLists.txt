@@ -90,6 +90,11 @@ if(OMNI_BUILD_APPS)
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/hardware_path)
   set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90)
+  # Ten minutes; outside the default set (the test presets exclude the label): ctest --preset soak.
+  add_test(NAME soak.lcm_lockstep_loss
+    COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh
+            $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak)
+  set_tests_properties(soak.lcm_lockstep_loss PROPERTIES LABELS soak TIMEOUT 1800)
   if(TARGET omni_lcmtypes_jar)
     add_test(NAME lcm.spy_starts
       COMMAND ${CMAKE_COMMAND} -E env OMNI_LCM_TYPES_JAR=${OMNI_LCM_TYPES_JAR}

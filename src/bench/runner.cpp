@@ -93,9 +93,10 @@ CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
   };
   // The run starts at the first tick that shows the run's first command in force, so that a live
   // run and its recording (which may order a command and a tick differently) agree on the start.
+  // It is sent again every tick until it shows: a command can be lost on the way.
   const std::uint32_t first_command = ++sequence_number;
-  (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
   for (int tries = 0;; ++tries) {
+    (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
     if (link.next(telemetry) != link::LinkStatus::kOk) {
       lose("no telemetry from the robot before the first segment");
       return run;
