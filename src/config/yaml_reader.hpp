@@ -4,6 +4,7 @@
 // broken later (in a validate()) can be reported with its line too.
 
 #include <array>
+#include <cstdio>
 #include <cstdint>
 #include <fstream>
 #include <initializer_list>
@@ -78,6 +79,7 @@ class Reader {
     deg = scalar_number(node, join(path, key));
     rad = deg_to_rad(deg);
     remember(field, node.Mark());
+    alias(field, join(path, key), rad_to_deg(1.0), "deg");
   }
 
   void integer(const YAML::Node& parent, const std::string& path, const char* key, int& out) {
@@ -167,7 +169,46 @@ class Reader {
       const std::string element = name + "[" + std::to_string(i) + "]";
       out[i] = scalar_number(node[i], element) * factor;
       remember(target + "[" + std::to_string(i) + "]", node[i].Mark());
+      if (target != name) {
+        alias(target + "[" + std::to_string(i) + "]", element, 1.0 / factor,
+              factor == 1.0 ? "" : "deg");
+      }
     }
+    if (target != name) {
+      alias(target, name, 1.0 / factor, factor == 1.0 ? "" : "deg");
+    }
+  }
+
+  // A validated field stored in another unit or under another name than the file's key (an angle
+  // read in degrees and kept in radians): refusals of it are shown as the file has it.
+  void alias(const std::string& field, const std::string& key, double to_file, const char* unit) {
+    aliases_[field] = Alias{key, to_file, unit};
+  }
+
+  // A ConfigError from a validate(), reported at the field's line with the file's key and unit.
+  [[noreturn]] void fail_config(const ConfigError& e) const {
+    const auto it = aliases_.find(e.field());
+    if (it == aliases_.end()) {
+      fail(where(e.field()), e.field(), e.what());
+    }
+    const Alias& a = it->second;
+    // A value converted back to the file's unit, without the last bits of the round trip.
+    const auto shown = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.10g", v);
+      return std::string(text);
+    };
+    std::string message = e.what();
+    if (const auto& r = e.range(); r && !a.unit.empty() && r->is_range) {
+      message = a.key + " = " + shown(r->value * a.to_file) + ": must be in " +
+                (r->lo_open ? "(" : "[") + shown(r->lo * a.to_file) + ", " +
+                shown(r->hi * a.to_file) + "] " + a.unit;
+    } else if (r && !a.unit.empty()) {
+      message = a.key + " = " + shown(r->value * a.to_file) + " " + a.unit + ": " + r->allowed;
+    } else if (message.rfind(e.field(), 0) == 0) {
+      message = a.key + message.substr(e.field().size());
+    }
+    fail(where(e.field()), a.key, message);
   }
 
   void remember(const std::string& field, const YAML::Mark& mark) { marks_[field] = mark; }
@@ -207,8 +248,15 @@ class Reader {
     }
   }
 
+  struct Alias {
+    std::string key;      // as in the file
+    double to_file = 1.0; // stored value x to_file = the file's value
+    std::string unit;     // the file's unit, when it differs
+  };
+
   std::string source_;
   std::map<std::string, YAML::Mark> marks_;
+  std::map<std::string, Alias> aliases_;
 };
 
 
@@ -236,7 +284,7 @@ T parse_document(const std::string& yaml_text, const std::string& source, bool e
   try {
     validate(out);
   } catch (const ConfigError& e) {
-    reader.fail(reader.where(e.field()), e.field(), e.what());
+    reader.fail_config(e);
   }
   return out;
 }

@@ -21,7 +21,11 @@ std::string format_value(double value) {
 void refuse(std::string_view field, double value, std::string_view allowed) {
   std::string message(field);
   message.append(" = ").append(format_value(value)).append(": ").append(allowed);
-  throw ConfigError(std::string(field), message);
+  ConfigError::Range r;
+  r.value = value;
+  r.allowed = std::string(allowed);
+  r.is_range = false;
+  throw ConfigError(std::string(field), message, r);
 }
 
 void refuse(std::string_view field, std::string_view reason) {
@@ -40,7 +44,10 @@ void check_in_range(std::string_view field, double value, double lo, double hi,
     if (!unit.empty()) {
       allowed.append(" ").append(unit);
     }
-    refuse(field, value, allowed);
+    std::string message(field);
+    message.append(" = ").append(format_value(value)).append(": ").append(allowed);
+    throw ConfigError(std::string(field), message,
+                      ConfigError::Range{value, lo, hi, lo_open, std::string(unit), allowed, true});
   }
 }
 

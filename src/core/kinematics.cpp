@@ -3,6 +3,7 @@
 #include "omni/core/checks.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -52,9 +53,9 @@ void validate(const OmniGeometry& g) {
       check_in_range(field("wheel_radii_m", i), (*g.wheel_radii_m)[k], 0.0, kMaxWheelRadiusM, "m",
                      true);
     }
-    if (!std::isfinite(g.wheel_angles_rad[k])) {
-      refuse(field("wheel_angles_rad", i), g.wheel_angles_rad[k], "must be finite");
-    }
+    // One turn either way: beyond it an angle is a typo (and sin/cos lose digits).
+    check_in_range(field("wheel_angles_rad", i), g.wheel_angles_rad[k], -2.0 * std::numbers::pi,
+                   2.0 * std::numbers::pi, "rad");
     const double offset = g.mount_offsets_rad[k];
     if (!std::isfinite(offset) || std::abs(offset) > kMaxMountOffsetRad) {
       refuse(field("mount_offsets_rad", i), offset, "must be in [-0.1745, 0.1745] rad (10 deg)");

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <regex>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -115,7 +117,7 @@ TEST(RobotFileTest, RefusesOutOfRangeAndNanWithLineAndRange) {
               AllOf(HasSubstr("bad.yaml:1:41: tolerances.wheel_radius_scale[2]"),
                     HasSubstr("must be in [0.8, 1.2]")));
   EXPECT_THAT(refusal("geometry: {wheel_angles_deg: [0, 120, 120]}\n"),
-              AllOf(HasSubstr("bad.yaml:1:39: geometry.wheel_angles_rad[2]"),
+              AllOf(HasSubstr("bad.yaml:1:39: geometry.wheel_angles_deg[2]: geometry.wheel_angles_deg[2] = 120 deg"),
                     HasSubstr("at least 1 deg")));
 }
 
@@ -137,6 +139,45 @@ TEST(RobotFileTest, RefusesSyntaxErrorsWithTheirLine) {
 
 TEST(RobotFileTest, UnreadableFileIsAFileError) {
   EXPECT_THROW((void)load_robot_config("/nonexistent/robot.yaml"), FileError);
+}
+
+TEST(RobotFileTest, EveryNumberInTheShippedRobotIsCheckedWhereItStands) {
+  // Each value of robots/paper.yaml in turn replaced by nan, -1e9 and 1e9 (the first element of a
+  // list): every one is refused, naming the file, its line and the key as the file spells it.
+  std::ifstream in(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    lines.push_back(line);
+  }
+  ASSERT_GT(lines.size(), 40u);
+  const std::regex value_line(R"(^(\s*)([a-z_]+):\s*(\[[^\]]*\]|[-0-9.e]+)\s*(#.*)?$)");
+  int fields = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::smatch m;
+    if (!std::regex_match(lines[i], m, value_line) || m[2] == "seed") {
+      continue;  // the seed is any whole number: tested on its own
+    }
+    ++fields;
+    for (const char* bad : {".nan", "-1e9", "1e9"}) {
+      const std::string value = m[3];
+      const std::size_t comma = value.find(',');
+      const std::string replaced =
+          value[0] == '[' ? "[" + std::string(bad) + (comma == std::string::npos ? "]" : value.substr(comma))
+                          : std::string(bad);
+      std::vector<std::string> edited = lines;
+      edited[i] = std::string(m[1]) + std::string(m[2]) + ": " + replaced;
+      std::string text;
+      for (const std::string& l : edited) {
+        text += l + "\n";
+      }
+      const std::string why = refusal(text);
+      EXPECT_THAT(why, StartsWith("bad.yaml:" + std::to_string(i + 1) + ":"))
+          << m[2] << " = " << bad << ": " << why;
+      EXPECT_THAT(why, HasSubstr(std::string(m[2]))) << bad << ": " << why;
+      EXPECT_EQ(why.find('\n'), std::string::npos) << why;  // one line
+    }
+  }
+  EXPECT_GE(fields, 35);
 }
 
 }  // namespace

@@ -206,7 +206,7 @@ TEST(OmniGeometryTest, RefusesBadPerWheelRadius) {
 TEST(OmniGeometryTest, RefusesNonFiniteAngle) {
   OmniGeometry g;
   g.wheel_angles_rad[2] = std::numeric_limits<double>::quiet_NaN();
-  expect_refused(g, "geometry.wheel_angles_rad[2] = nan", "must be finite");
+  expect_refused(g, "geometry.wheel_angles_rad[2] = nan", "must be in [-6.283185307179586, 6.283185307179586] rad");
 }
 
 TEST(OmniGeometryTest, RefusesDuplicateAngles) {
@@ -214,7 +214,7 @@ TEST(OmniGeometryTest, RefusesDuplicateAngles) {
   g.wheel_angles_rad = {0.0, 2.0, 2.0};
   expect_refused(g, "geometry.wheel_angles_rad[2] = 2", "at least 1 deg");
   // The same position one turn apart is a duplicate too.
-  g.wheel_angles_rad = {0.0, 2.0, 2.0 + 2.0 * kPi};
+  g.wheel_angles_rad = {0.0, 2.0, 2.0 - 2.0 * kPi};  // the same direction, one turn round
   expect_refused(g, "geometry.wheel_angles_rad[2]", "at least 1 deg");
 }
 
