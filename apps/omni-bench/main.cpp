@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../cli_checks.hpp"
 #include "omni/bench/experiment.hpp"
 #include "omni/bench/kinematics_check.hpp"
 #include "omni/bench/paper_report.hpp"
@@ -44,27 +45,8 @@ constexpr int kExitOutsideBand = 1;
 namespace fs = std::filesystem;
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-// A CLI11 validator for a finite number within [lo, hi] (CLI11's Range lets NaN through).
-CLI::Validator finite_in(double lo, double hi, const std::string& unit) {
-  std::ostringstream range;
-  range << "a finite number in [" << lo << ", " << hi << "] " << unit;
-  const std::string allowed = range.str();
-  return CLI::Validator(
-      [lo, hi, allowed](std::string& text) -> std::string {
-        double value = 0.0;
-        std::size_t used = 0;
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          return "'" + text + "' is not a number: expected " + allowed;
-        }
-        if (used != text.size() || !std::isfinite(value) || value < lo || value > hi) {
-          return "'" + text + "' is out of range: expected " + allowed;
-        }
-        return {};
-      },
-      allowed);
-}
+using omni::apps::finite_in;
+using omni::apps::seed_value;
 
 // Zero for values that would print as "-0.00".
 double tidy(double x, double resolution) { return std::abs(x) < resolution / 2 ? 0.0 : x; }
@@ -399,6 +381,7 @@ int main(int argc, char** argv) {
   run->add_option("--robot-config", robot_config, "robot file instead of the scenario's robot")
       ->check(CLI::ExistingFile);
   run->add_option("--seed", seed, "master seed instead of the scenario's")
+      ->check(seed_value())
       ->each([&seed_given](const std::string&) { seed_given = true; });
   run->add_option("--out", out_dir, "write telemetry.csv, metrics.json, robot.yaml, scenario.yaml here");
   run->add_flag("--force", force, "write into a folder that holds an earlier run");
@@ -408,10 +391,12 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"sim", "lcm"}))
         ->capture_default_str();
     cmd->add_option("--name", g_link.name, "with --link lcm: the robot's name (channel prefix)");
-    cmd->add_option("--lcm-url", g_link.url, "with --link lcm: the LCM provider")->capture_default_str();
+    cmd->add_option("--lcm-url", g_link.url, "with --link lcm: the LCM provider")
+        ->check(omni::apps::lcm_url())
+        ->capture_default_str();
     cmd->add_flag("--lockstep", g_link.lockstep, "with --link lcm: advance the robot tick by tick");
     cmd->add_option("--link-timeout", g_link.timeout_s, "with --link lcm: seconds without telemetry before the run stops")
-        ->check(CLI::Range(0.01, 3600.0))
+        ->check(finite_in(0.01, 3600.0, "s"))
         ->capture_default_str();
   };
   add_link_options(run);
@@ -433,6 +418,7 @@ int main(int argc, char** argv) {
                                  ->capture_default_str()
                                  ->check(CLI::Range(1, 256));
   sweep->add_option("--seed", sweep_seed, "master seed; run k uses a seed derived from it and k")
+      ->check(seed_value())
       ->capture_default_str();
   sweep->add_option("--robot-config", sweep_robot, "robot file instead of the scenario's robot")
       ->check(CLI::ExistingFile);
@@ -454,6 +440,7 @@ int main(int argc, char** argv) {
   analyze->add_option("--scenario", analyze_scenario, "the scenario that ran (name or file)")->required();
   analyze->add_option("--name", analyze_name, "the robot's name (channel prefix)");
   analyze->add_option("--seed", analyze_seed, "the seed the run used (default: the scenario's)")
+      ->check(seed_value())
       ->each([&analyze_seed_given](const std::string&) { analyze_seed_given = true; });
   analyze->add_flag("--json", analyze_json, "print metrics.json instead of the table");
 

@@ -8,6 +8,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "../cli_checks.hpp"
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/config/robot_file.hpp"
@@ -32,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--baud", baud, "baud rate")
       ->check(CLI::IsMember({9600, 57600, 115200, 230400, 460800, 921600}))
       ->capture_default_str();
-  app.add_option("--lcm-url", url, "LCM provider URL")->capture_default_str();
+  app.add_option("--lcm-url", url, "LCM provider URL")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--name", name, "robot name: channels are prefixed NAME/");
   app.add_option("--robot-config", robot_file,
                  "the robot's file: geometry, encoder and period for the bench (default: the paper robot)")

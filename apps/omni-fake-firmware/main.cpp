@@ -18,6 +18,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "../cli_checks.hpp"
+
 #include "omni/config/robot_file.hpp"
 #include "omni/firmware/serial_codec.hpp"
 #include "omni/plant/sim_robot.hpp"
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("--robot-config", robot_file, "robot file (default: the built-in paper robot)")
       ->check(CLI::ExistingFile);
   app.add_option("--duration", duration_s, "stop after this many seconds (0: until signalled)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(omni::apps::finite_in(0.0, 1e7, "s"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

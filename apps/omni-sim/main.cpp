@@ -12,6 +12,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "../cli_checks.hpp"
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/config/robot_file.hpp"
@@ -70,17 +72,18 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   bool realtime = false;
   double duration_s = 0.0;
-  app.add_option("--lcm-url", url, "LCM provider URL")->capture_default_str();
+  app.add_option("--lcm-url", url, "LCM provider URL")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--name", name, "robot name: channels are prefixed NAME/ (none by default)");
   app.add_option("--robot-config", robot_file, "robot file (default: the built-in paper robot)")
       ->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "master seed instead of the robot file's")
+      ->check(omni::apps::seed_value())
       ->each([&seed_given](const std::string&) { seed_given = true; });
   auto* ls = app.add_flag("--lockstep", lockstep, "advance one firmware tick per step request");
   auto* rt = app.add_flag("--realtime", realtime, "tick by the wall clock, as the hardware (default)");
   ls->excludes(rt);
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: run until signalled)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(omni::apps::finite_in(0.0, 1e7, "s"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

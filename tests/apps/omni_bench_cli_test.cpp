@@ -6,6 +6,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -28,13 +31,23 @@ std::string slurp(const std::string& path) {
   return text.str();
 }
 
-CliRun run_cli(const std::string& args) {
+CliRun run_exe(const std::string& exe, const std::string& args);
+
+CliRun run_cli(const std::string& args) { return run_exe(OMNI_BENCH_EXE, args); }
+
+// Another app of the build, beside omni-bench.
+CliRun run_app(const std::string& app, const std::string& args) {
+  const std::string bench = OMNI_BENCH_EXE;
+  return run_exe(bench.substr(0, bench.rfind('/') + 1) + app, args);
+}
+
+CliRun run_exe(const std::string& exe, const std::string& args) {
   // One pair of files per test: ctest runs the tests of this file in parallel.
   const std::string stem = ::testing::TempDir() + "omni_bench_cli_" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name();
   const std::string out_path = stem + ".out";
   const std::string err_path = stem + ".err";
-  const std::string command = std::string(OMNI_BENCH_EXE) + " " + args + " >" + out_path + " 2>" +
+  const std::string command = exe + " " + args + " >" + out_path + " 2>" +
                               err_path + " </dev/null";
   const int status = std::system(command.c_str());
   CliRun r;
@@ -92,6 +105,66 @@ TEST(OmniBenchCliTest, BadValuesExitTwoNamingTheOption) {
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
     EXPECT_THAT(r.err, HasSubstr(option));
     EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(OmniBenchCliTest, EveryOptionRefusesABadValueWithExitTwoNamingIt) {
+  // {command line, what the one error line must name}: every option that takes a value, of every
+  // subcommand, with a value it must refuse.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run fig9-forward --seed -1", "--seed"},
+      {"run fig9-forward --seed 1.5", "--seed"},
+      {"run fig9-forward --seed 99999999999999999999", "--seed"},
+      {"run fig9-forward --robot-config /nonexistent.yaml", "--robot-config"},
+      {"run fig9-forward --link radio", "--link"},
+      {"run fig9-forward --link-timeout nan", "--link-timeout"},
+      {"run fig9-forward --link-timeout 0", "--link-timeout"},
+      {"run fig9-forward --link lcm --lcm-url bogus://x", "--lcm-url"},
+      {"run no-such-scenario", "no-such-scenario"},
+      {"sweep fig9-forward --runs 0", "--runs"},
+      {"sweep fig9-forward --runs many", "--runs"},
+      {"sweep fig9-forward --jobs 0", "--jobs"},
+      {"sweep fig9-forward --jobs 1000", "--jobs"},
+      {"sweep fig9-forward --seed -3", "--seed"},
+      {"sweep fig9-forward --robot-config /nonexistent.yaml", "--robot-config"},
+      {"sweep fig9-forward --link-timeout inf", "--link-timeout"},
+      {"analyze /nonexistent.lcmlog --scenario fig9-forward", "log"},
+      {"analyze /dev/null --scenario fig9-forward --seed x", "--seed"},
+      {"plot /nonexistent/folder", "dir"},
+      {"paper --measured /nonexistent.yaml", "--measured"},
+      {"paper --link-timeout -1", "--link-timeout"},
+      {"check-kinematics --vx 1e9", "--vx"},
+      {"check-kinematics --vy nan", "--vy"},
+      {"check-kinematics --omega inf", "--omega"},
+      {"check-kinematics --theta abc", "--theta"},
+  };
+  for (const auto& [args, name] : cases) {
+    SCOPED_TRACE(args);
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err.substr(0, r.err.find('\n')), HasSubstr(name));
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(OmniBenchCliTest, TheOtherAppsRefuseBadValuesToo) {
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"omni-sim", "--seed -1", "--seed"},
+      {"omni-sim", "--duration nan", "--duration"},
+      {"omni-sim", "--lcm-url nowhere", "--lcm-url"},
+      {"omni-sim", "--robot-config /nonexistent.yaml", "--robot-config"},
+      {"omni-sim", "--lockstep --realtime", "--lockstep"},
+      {"omni-bridge", "--port /dev/null --baud 1234", "--baud"},
+      {"omni-bridge", "--port /dev/null --lcm-url nowhere", "--lcm-url"},
+      {"omni-bridge", "", "--port"},
+      {"omni-fake-firmware", "--link /tmp/x --duration -1", "--duration"},
+      {"omni-fake-firmware", "", "--link"},
+  };
+  for (const auto& [app, args, name] : cases) {
+    SCOPED_TRACE(app + " " + args);
+    const CliRun r = run_app(app, args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err.substr(0, r.err.find('\n')), HasSubstr(name));
   }
 }
 
