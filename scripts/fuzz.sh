@@ -10,7 +10,8 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_robot_file fuzz_scenario_file fuzz_serial_codec fuzz_lcm_command fuzz_lcm_log)
+  targets=(fuzz_robot_file fuzz_scenario_file fuzz_serial_codec fuzz_lcm_command fuzz_lcm_log
+           fuzz_telemetry_csv)
 fi
 bash scripts/build.sh fuzz
 out=build/fuzz/findings

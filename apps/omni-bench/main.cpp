@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_checks.hpp"
+#include "omni/bench/csv_replay.hpp"
 #include "omni/bench/experiment.hpp"
 #include "omni/bench/kinematics_check.hpp"
 #include "omni/bench/paper_report.hpp"
@@ -433,10 +434,14 @@ int main(int argc, char** argv) {
   bool analyze_json = false;
   std::uint64_t analyze_seed = 0;
   bool analyze_seed_given = false;
+  std::string analyze_robot;
   CLI::App* analyze = app.add_subcommand(
-      "analyze", "Compute a scenario's metrics from an LCM log of a run (lcm-logger's format): the "
-                 "run's own telemetry, replayed through the same runner and metrics.");
-  analyze->add_option("log", log_path, "the LCM log file")->required()->check(CLI::ExistingFile);
+      "analyze", "Compute a scenario's metrics again from a record of a run: an LCM log (lcm-logger's "
+                 "format) or a run folder's telemetry.csv.");
+  analyze->add_option("log", log_path, "the LCM log file, or a telemetry.csv")->required()->check(CLI::ExistingFile);
+  analyze->add_option("--robot-config", analyze_robot,
+                      "with a telemetry.csv: the robot that ran (default: robot.yaml beside it)")
+      ->check(CLI::ExistingFile);
   analyze->add_option("--scenario", analyze_scenario, "the scenario that ran (name or file)")->required();
   analyze->add_option("--name", analyze_name, "the robot's name (channel prefix)");
   analyze->add_option("--seed", analyze_seed, "the seed the run used (default: the scenario's)")
@@ -523,9 +528,29 @@ int main(int argc, char** argv) {
       }
       const std::string log = log_path;
       const std::string robot = analyze_name;
-      const auto replay = [log, robot](const omni::bench::Case&, std::uint64_t) {
-        return std::unique_ptr<omni::link::RobotLink>(new omni::link::LogReplayLink(log, robot));
-      };
+      omni::bench::LinkFactory replay;
+      if (log.size() > 4 && log.compare(log.size() - 4, 4, ".csv") == 0) {
+        const std::string robot_file =
+            !analyze_robot.empty() ? analyze_robot : (fs::path(log).parent_path() / "robot.yaml").string();
+        if (!fs::exists(robot_file)) {
+          throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
+        }
+        const omni::plant::RobotConfig config = omni::config::load_robot_config(robot_file);
+        omni::link::RobotInfo info;
+        info.name = config.name;
+        info.geometry = config.geometry;
+        info.counts_per_rev = config.counts_per_rev();
+        info.period_s = config.firmware.period_s;
+        info.battery_v = config.sim.battery_v;
+        const auto text = std::make_shared<std::string>(omni::bench::read_csv_file(log));
+        replay = [text, log, info](const omni::bench::Case&, std::uint64_t) {
+          return std::unique_ptr<omni::link::RobotLink>(new omni::bench::CsvReplayLink(*text, log, info));
+        };
+      } else {
+        replay = [log, robot](const omni::bench::Case&, std::uint64_t) {
+          return std::unique_ptr<omni::link::RobotLink>(new omni::link::LogReplayLink(log, robot));
+        };
+      }
       const auto result = omni::bench::run_scenario(
           scenario, replay, analyze_seed_given ? analyze_seed : scenario.seed);
       if (analyze_json) {

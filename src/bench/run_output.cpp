@@ -8,15 +8,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "omni/core/checks.hpp"
+
 namespace omni::bench {
 namespace {
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
+// The shortest text that reads back as the same double: analyze on the file recomputes the run's
+// metrics exactly.
 void put(std::string& out, double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, ",%.9g", v);
-  out += text;
+  out += ',';
+  out += format_value(v);
 }
 
 }  // namespace

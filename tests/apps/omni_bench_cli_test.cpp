@@ -294,6 +294,19 @@ TEST(OmniBenchCliTest, PaperPutsTheUsersMeasurementsBesideItsOwn) {
   EXPECT_EQ(run_cli("paper --measured /nonexistent.yaml").exit_code, 2);
 }
 
+TEST(OmniBenchCliTest, AnalyzeOfARunFoldersTelemetryGivesItsMetrics) {
+  const std::string dir = fresh_dir("analyze_csv");
+  const CliRun live = run_cli("run fig9-forward --json --out " + dir);
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  const CliRun again = run_cli("analyze " + dir + "/telemetry.csv --scenario fig9-forward --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(live.out, again.out);  // bit for bit: the file holds every double exactly
+  std::system(("rm -f '" + dir + "/robot.yaml'").c_str());
+  const CliRun lost = run_cli("analyze " + dir + "/telemetry.csv --scenario fig9-forward");
+  EXPECT_EQ(lost.exit_code, 2);
+  EXPECT_THAT(lost.err, HasSubstr("no robot.yaml beside it"));
+}
+
 TEST(OmniBenchCliTest, PlotRefusesAFolderWithoutRuns) {
   const std::string dir = fresh_dir("empty_plot");
   std::system(("mkdir -p '" + dir + "'").c_str());

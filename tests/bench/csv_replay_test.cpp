@@ -1,0 +1,129 @@
+// telemetry.csv read back: the metrics of a run again, exactly; a malformed file refused where it is.
+
+#include "omni/bench/csv_replay.hpp"
+
+#include <memory>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "omni/bench/experiment.hpp"
+#include "omni/bench/run_output.hpp"
+#include "omni/link/sim_link.hpp"
+
+namespace omni::bench {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+Scenario triangle() {
+  Scenario s;
+  s.name = "t";
+  s.cycles = 2;
+  s.metrics.cycle_error = true;
+  Segment leg;
+  leg.command = CommandKind::kWorldTwist;
+  leg.values = {0.6, 0.3, 0.0};
+  leg.until.kind = EndKind::kDistance;
+  leg.until.value = 0.5;
+  Segment back = leg;
+  back.values = {-0.6, -0.3, 0.0};
+  Segment pause;
+  pause.until.value = 0.3;
+  s.sequence = {leg, pause, back, pause};
+  return s;
+}
+
+link::RobotInfo info_of(const plant::RobotConfig& c) { return link::SimLink(c).info(); }
+
+void expect_same_metrics(const Scenario& s, std::uint64_t seed) {
+  const ScenarioResult live = run_scenario(
+      s,
+      [](const Case&, std::uint64_t k) {
+        plant::RobotConfig c;
+        c.sim.seed = k;
+        return std::unique_ptr<link::RobotLink>(new link::SimLink(c));
+      },
+      seed);
+  ASSERT_TRUE(live.complete());
+  const std::string csv = telemetry_csv(live.cases.front().run);
+  link::RobotInfo info = info_of(plant::RobotConfig{});
+  const ScenarioResult again = run_scenario(
+      s,
+      [&csv, &info](const Case&, std::uint64_t) {
+        return std::unique_ptr<link::RobotLink>(new CsvReplayLink(csv, "telemetry.csv", info));
+      },
+      seed);
+  ASSERT_TRUE(again.complete());
+  EXPECT_EQ(metrics_json(live), metrics_json(again));
+}
+
+TEST(CsvReplayTest, ATelemetryFileGivesItsRunsMetricsExactly) { expect_same_metrics(triangle(), 7); }
+
+TEST(CsvReplayTest, GapsFromLostTelemetryReplayAsGaps) {
+  Scenario s = triangle();
+  s.faults.telemetry_loss_pct = 15;
+  // The replay sees the gaps the live run saw (and nothing of the fault layer itself).
+  const ScenarioResult live = run_scenario(
+      s,
+      [](const Case&, std::uint64_t k) {
+        plant::RobotConfig c;
+        c.sim.seed = k;
+        return std::unique_ptr<link::RobotLink>(new link::SimLink(c));
+      },
+      3);
+  const std::string csv = telemetry_csv(live.cases.front().run);
+  Scenario plain = s;
+  plain.faults = {};
+  const ScenarioResult again = run_scenario(
+      plain,
+      [&csv](const Case&, std::uint64_t) {
+        return std::unique_ptr<link::RobotLink>(
+            new CsvReplayLink(csv, "t.csv", info_of(plant::RobotConfig{})));
+      },
+      3);
+  EXPECT_GT(live.cases.front().metrics.get("link.telemetry_gaps"), 10.0);
+  EXPECT_EQ(live.cases.front().metrics.get("link.telemetry_gaps"),
+            again.cases.front().metrics.get("link.telemetry_gaps"));
+  EXPECT_EQ(live.cases.front().metrics.get("cycle_error.true.mean_cm"),
+            again.cases.front().metrics.get("cycle_error.true.mean_cm"));
+}
+
+std::string refusal(const std::string& csv) {
+  try {
+    CsvReplayLink link(csv, "t.csv", info_of(plant::RobotConfig{}));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << csv;
+  return {};
+}
+
+TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {
+  const std::string header =
+      "time_s,cycle,segment,counts_1,counts_2,counts_3,measured_1_rad_s,measured_2_rad_s,"
+      "measured_3_rad_s,setpoint_1_rad_s,setpoint_2_rad_s,setpoint_3_rad_s,pwm_1,pwm_2,pwm_3,"
+      "battery_v,watchdog,odom_x_m,odom_y_m,odom_theta_rad\n";
+  const std::string row = "0.000000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n";
+  EXPECT_NO_THROW(CsvReplayLink(header + row, "t.csv", info_of(plant::RobotConfig{})));
+  EXPECT_THAT(refusal(""), StartsWith("t.csv:1: (header): empty file"));
+  EXPECT_THAT(refusal("time,cycle\n"), HasSubstr("expected 20 or 30 columns"));
+  EXPECT_THAT(refusal(header), StartsWith("t.csv:2: (row): no ticks"));
+  std::string renamed = header;
+  renamed.replace(0, 6, "time_x");
+  EXPECT_THAT(refusal(renamed + row), StartsWith("t.csv:1: column 1: 'time_x', expected 'time_s'"));
+  EXPECT_THAT(refusal(header + row + "0.015,0,0,1,2\n"), StartsWith("t.csv:3: (row): expected 20 values, found 5"));
+  EXPECT_THAT(refusal(header + "0.000000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan,0,0,0,0\n"),
+              StartsWith("t.csv:2: battery_v: 'nan' is not a finite number"));
+  EXPECT_THAT(refusal(header + "0.000000,0,0,0,0,0,0,0,0,0,0,0,0,0,99999,12,0,0,0,0\n"),
+              StartsWith("t.csv:2: pwm_3: '99999' is not a whole number"));
+  EXPECT_THAT(refusal(header + "0.000000,0,0,0.5,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n"),
+              StartsWith("t.csv:2: counts_1: '0.5' is not a whole number"));
+  EXPECT_THAT(refusal(header + row + row), StartsWith("t.csv:3: time_s: '0.000000' does not come after"));
+  EXPECT_THAT(refusal(header + "-1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n"), HasSubstr("out of [0, 1e7] s"));
+}
+
+}  // namespace
+}  // namespace omni::bench
