@@ -82,6 +82,7 @@ check "lost link stops within the timeout (took ${took} s)" bash -c "echo '$took
 check "lost link leaves an INCOMPLETE mark" test -f "$work/lost-run/INCOMPLETE"
 check "lost link still writes the metrics of what ran" grep -q '"complete": false' "$work/lost-run/metrics.json"
 check "lost link says so" grep -q "incomplete" "$work/lost.err"
+check "lost link leaves no half-written file" bash -c "test -z \"\$(find '$work/lost-run' -name '*.tmp')\""
 
 # 3. Ctrl-C: the bench stops the robot, writes what ran with the INCOMPLETE mark, exits 1.
 "$bin/omni-sim" --realtime --name ci --lcm-url "$url" 2>"$work/sim-ci.log" &
@@ -97,6 +98,8 @@ status=$?
 check "interrupted run exits 1" test "$status" -eq 1
 check "interrupted run leaves an INCOMPLETE mark" test -f "$work/int-run/INCOMPLETE"
 check "interrupted run says why" grep -q "interrupted" "$work/int.err"
+check "interrupted run leaves complete files, none half-written" bash -c \
+  "test -s '$work/int-run/telemetry.csv' && test -s '$work/int-run/metrics.json' && test -z \"\$(find '$work/int-run' -name '*.tmp')\""
 
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0
