@@ -42,6 +42,10 @@ omni_add_gtest(NAME bench_test
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
   LIBS omni::bench omni::sim_link)
 
+omni_add_gtest(NAME view_test
+  SOURCES view/view_model_test.cpp
+  LIBS omni::core omni::link)
+
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.
 add_executable(firmware_portable_check firmware/portable_cxx11_check.cpp)
@@ -95,6 +99,13 @@ if(OMNI_BUILD_APPS)
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak)
   set_tests_properties(soak.lcm_lockstep_loss PROPERTIES LABELS soak TIMEOUT 1800)
+  if(TARGET omni-view)
+    find_program(OMNI_XVFB_RUN xvfb-run REQUIRED)
+    add_test(NAME viewer.screenshot
+      COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_test.sh
+              $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+    set_tests_properties(viewer.screenshot PROPERTIES LABELS viewer TIMEOUT 240)
+  endif()
   if(TARGET omni_lcmtypes_jar)
     add_test(NAME lcm.spy_starts
       COMMAND ${CMAKE_COMMAND} -E env OMNI_LCM_TYPES_JAR=${OMNI_LCM_TYPES_JAR}
