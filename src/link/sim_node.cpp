@@ -13,6 +13,9 @@ namespace {
 // Telemetry bursts (a lockstep step of many ticks, or a slow reader) must not overflow LCM's default
 // queue of 30 messages per subscription.
 constexpr int kQueueCapacity = 1000;
+// A step request runs at most this many ticks (15 s at T = 15 ms): a hostile or broken request
+// must not hold the robot for minutes (found by fuzz/fuzz_lcm_command.cpp).
+constexpr std::int32_t kMaxTicksPerStep = 1000;
 
 }  // namespace
 
@@ -131,7 +134,7 @@ void SimNode::reset(const omni::params_t& m) {
 void SimNode::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::step_request_t m{};
   if (!decode_bytes(rbuf->data, rbuf->data_size, m) || m.ticks < 1 ||
-      m.ticks > 100000) {
+      m.ticks > kMaxTicksPerStep) {
     ++dropped_;
     return;
   }

@@ -10,6 +10,7 @@
 #include "omni/bench/experiment.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/link/sim_node.hpp"
+#include "omni/step_request_t.hpp"
 #include "omni/plant/sim_robot.hpp"
 
 namespace omni::link {
@@ -296,6 +297,23 @@ TEST(LcmLinkTest, TheFaultLayerActsOverLcmAsInProcess) {
   EXPECT_EQ(a.metrics.get("faults.commands_lost"), b.metrics.get("faults.commands_lost"));
   EXPECT_GT(b.metrics.get("faults.commands_lost"), 0.0);
   EXPECT_EQ(b.run.ticks.back().truth->current_a[1], 0.0);  // the motor failed over LCM too
+}
+
+TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  for (const std::int32_t ticks : {0, -5, 1001, 2000000000}) {
+    omni::step_request_t m{};
+    m.ticks = ticks;
+    bus.publish("r/STEP", &m);
+  }
+  omni::step_request_t ok{};
+  ok.ticks = 1000;
+  bus.publish("r/STEP", &ok);
+  while (bus.handleTimeout(10) > 0) {
+  }
+  EXPECT_EQ(node.messages_dropped(), 4);
+  EXPECT_EQ(node.ticks(), 1000);
 }
 
 }  // namespace
