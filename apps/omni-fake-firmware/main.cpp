@@ -120,6 +120,11 @@ int main(int argc, char** argv) {
             if (serial::decode_params(decoder.payload(), decoder.payload_size(), kp, ki)) {
               (void)robot.set_gains(kp, ki);
             }
+          } else if (decoder.id() == serial::MessageId::kPeriod) {
+            float period_s = 0.0f;
+            if (serial::decode_period(decoder.payload(), decoder.payload_size(), period_s)) {
+              (void)robot.set_period(static_cast<double>(period_s));
+            }
           }
         }
       }

@@ -37,6 +37,7 @@
 #include "omni/link/sim_link.hpp"
 #include "omni/params_t.hpp"
 #include "omni/plant/sim_robot.hpp"
+#include "omni/step_request_t.hpp"
 #include "omni/view/view_model.hpp"
 
 namespace {
@@ -65,6 +66,8 @@ class Source {
   /// Body twist teleop (m/s, m/s, rad/s); ignored while a scenario drives.
   virtual void teleop(double vx, double vy, double omega) = 0;
   virtual void set_gains(double kp, double ki) = 0;
+  /// A new firmware period, s (in [0.0005, 1]); ignored where it cannot be changed.
+  virtual void set_period(double period_s) = 0;
   virtual void set_paused(bool paused) { (void)paused; }
   virtual void step_once() {}
   [[nodiscard]] virtual bool can_pause() const { return false; }
@@ -96,6 +99,10 @@ class SimSource final : public Source {
   void set_gains(double kp, double ki) override {
     const std::lock_guard<std::mutex> lock(mutex_);
     gains_ = std::pair{kp, ki};
+  }
+  void set_period(double period_s) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    period_ = period_s;
   }
   void set_paused(bool paused) override {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -145,7 +152,7 @@ class SimSource final : public Source {
     omni::link::LinkStatus next(omni::link::Telemetry& t) override {
       owner_.before_tick(sim_);
       const auto status = sim_.next(t);
-      owner_.after_tick(t, sim_.ground_truth());
+      owner_.after_tick(t, sim_.ground_truth(), sim_.info().period_s);
       return status;
     }
     [[nodiscard]] std::uint64_t time_us() const override { return sim_.time_us(); }
@@ -174,6 +181,10 @@ class SimSource final : public Source {
       (void)sim.robot().set_gains(gains_->first, gains_->second);
       gains_.reset();
     }
+    if (period_) {
+      (void)sim.set_period(*period_);  // a period that is no whole number of physics steps is refused
+      period_.reset();
+    }
     wake_.wait(lock, [this] { return stop_ || !paused_ || steps_allowed_ > 0; });
     if (paused_ && steps_allowed_ > 0) {
       --steps_allowed_;
@@ -187,9 +198,10 @@ class SimSource final : public Source {
     }
     wake_.wait_until(lock, due, [this] { return stop_.load(); });
   }
-  void after_tick(const omni::link::Telemetry& t, std::optional<omni::link::TruthSample> truth) {
+  void after_tick(const omni::link::Telemetry& t, std::optional<omni::link::TruthSample> truth,
+                  double period_s) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    sim_time_s_ += info_.period_s;
+    sim_time_s_ += period_s;
     ticks_.push_back({t, std::move(truth)});
     if (ticks_.size() > 100000) {
       ticks_.pop_front();  // nobody is drawing: keep the newest
@@ -218,7 +230,7 @@ class SimSource final : public Source {
       }
       omni::link::Telemetry t;
       (void)sim.next(t);
-      after_tick(t, sim.ground_truth());
+      after_tick(t, sim.ground_truth(), sim.info().period_s);
     }
   }
 
@@ -230,6 +242,7 @@ class SimSource final : public Source {
   std::deque<Tick> ticks_;
   std::array<double, 3> twist_{};
   std::optional<std::pair<double, double>> gains_;
+  std::optional<double> period_;
   bool paused_ = false;
   int steps_allowed_ = 0;
   Clock::time_point start_ = Clock::now();
@@ -266,6 +279,14 @@ class LcmSource final : public Source {
   }
   [[nodiscard]] const omni::link::RobotInfo& info() const override { return info_; }
   std::vector<Tick> take() override {
+    if (lockstep_ && !paused_) {
+      const double due = std::chrono::duration<double>(Clock::now() - start_).count() * speed_ /
+                         info_.period_s;
+      const auto behind = static_cast<std::int64_t>(due) - (requested_ - requested_at_start_);
+      if (behind > 0) {
+        request(static_cast<std::int32_t>(std::min<std::int64_t>(behind, 100)));
+      }
+    }
     while (bus_.handleTimeout(0) > 0) {
     }
     if (pending_) {  // the last tick's ground truth may still be on its way
@@ -295,12 +316,39 @@ class LcmSource final : public Source {
     m.ki = ki;
     bus_.publish(channels_.params, &m);
   }
+  void set_period(double period_s) override {
+    omni::params_t m{};
+    m.sequence = ++params_sequence_;
+    m.set_period = true;
+    m.period_s = period_s;
+    bus_.publish(channels_.params, &m);
+  }
+  // A lockstep robot advances only when asked: the view asks, at the wall clock's pace (x speed),
+  // unless paused; "step" asks for one tick.
+  void set_paused(bool paused) override {
+    paused_ = paused;
+    if (!paused) {
+      start_ = Clock::now();
+      requested_at_start_ = requested_;
+    }
+  }
+  void step_once() override { request(1); }
+  [[nodiscard]] bool can_pause() const override { return lockstep_; }
   [[nodiscard]] std::string status() const override {
     return "on the bus: " + info_.name + (info_.simulated ? " (simulated)" : "") +
-           (teleop_on_ ? ", teleop" : ", watching");
+           (lockstep_ ? ", lockstep" : "") + (teleop_on_ ? ", teleop" : ", watching");
   }
+  void set_speed(double speed) { speed_ = speed; }
 
  private:
+  void request(std::int32_t ticks) {
+    omni::step_request_t m{};
+    m.sequence = ++step_sequence_;
+    m.ticks = ticks;
+    bus_.publish(channels_.step, &m);
+    requested_ += ticks;
+  }
+
   void on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     omni::telemetry_t m{};
     if (omni::link::decode_bytes(rbuf->data, rbuf->data_size, m)) {
@@ -324,6 +372,7 @@ class LcmSource final : public Source {
     omni::status_t m{};
     if (omni::link::decode_bytes(rbuf->data, rbuf->data_size, m)) {
       info_ = omni::link::decode_info(m);
+      lockstep_ = m.lockstep;
       have_status_ = true;
     }
   }
@@ -339,6 +388,13 @@ class LcmSource final : public Source {
   bool teleop_on_ = false;
   std::uint32_t sequence_ = 0;
   std::int32_t params_sequence_ = 1;
+  bool lockstep_ = false;  // the robot advances only on step requests
+  bool paused_ = false;
+  double speed_ = 1.0;
+  Clock::time_point start_ = Clock::now();
+  std::int64_t requested_ = 0;
+  std::int64_t requested_at_start_ = 0;
+  std::int32_t step_sequence_ = 0;
 };
 
 // A recording, played at the wall clock's pace (x speed).
@@ -364,6 +420,7 @@ class LogSource final : public Source {
   }
   void teleop(double, double, double) override {}
   void set_gains(double, double) override {}
+  void set_period(double) override {}
   void set_paused(bool paused) override {
     paused_ = paused;
     if (!paused) {
@@ -451,6 +508,13 @@ void draw_floor(ImDrawList& dl, const omni::view::Projection& p, const omni::vie
     const double dy = std::cos(alpha) * r;
     const Rgb wc = omni::view::pwm_colour(telemetry ? telemetry->pwm[i] : 0.0);
     dl.AddLine(at(cx - dx, cy - dy), at(cx + dx, cy + dy), colour(wc), 7.0F);
+    // Slip (where simulated): a line along the drive direction, 0.3 m per m/s of slip.
+    if (const auto& truth = s.truth()) {
+      const double slip = truth->slip_m_s[static_cast<std::size_t>(i)] * 0.3 / r;
+      if (std::abs(slip * r) > 0.002) {
+        dl.AddLine(at(cx, cy), at(cx + dx * slip, cy + dy * slip), colour(omni::view::kSlip), 3.0F);
+      }
+    }
   }
 }
 
@@ -579,7 +643,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios;
   try {
     if (link == "lcm") {
-      source = std::make_unique<LcmSource>(url, name, 2.0);
+      auto s = std::make_unique<LcmSource>(url, name, 2.0);
+      s->set_speed(speed);
+      source = std::move(s);
     } else if (!log_file.empty()) {
       source = std::make_unique<LogSource>(log_file, name, speed);
     } else {
@@ -637,6 +703,7 @@ int main(int argc, char** argv) {
   bool paused = false;
   float kp = 0.1F;
   float ki = 0.3F;
+  int period_ms = static_cast<int>(std::lround(source->info().period_s * 1000.0));
   float teleop_speed = 0.5F;
   int frame = 0;
   int exit_code = 0;
@@ -733,6 +800,11 @@ int main(int argc, char** argv) {
     gains = ImGui::SliderFloat("Ki", &ki, 0.0F, 2.0F, "%.3f") || gains;
     if (gains) {
       source->set_gains(static_cast<double>(kp), static_cast<double>(ki));
+    }
+    ImGui::Separator();
+    ImGui::TextUnformatted("firmware period");
+    if (ImGui::SliderInt("ms", &period_ms, 1, 100)) {
+      source->set_period(period_ms / 1000.0);
     }
     ImGui::Separator();
       ImGui::TextUnformatted("teleop: W/S forward, A/D sideways, Q/E turn");

@@ -73,7 +73,6 @@ void FaultLink::apply_robot_faults(double t_s) {
 
 bool FaultLink::set_conditions(const link::Conditions& conditions) {
   base_ = conditions;
-  have_base_ = true;
   if (!info().simulated) {
     return false;
   }

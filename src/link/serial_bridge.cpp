@@ -198,10 +198,15 @@ void SerialBridge::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& 
     return;
   }
   params_sequence_ = m.sequence;
-  if (m.set_gains) {  // a reset is for simulated robots: hardware cannot redraw itself
+  // A reset is for simulated robots: hardware cannot redraw itself. Gains and period go through.
+  if (m.set_gains) {
     std::uint8_t frame[firmware::serial::kMaxEncoded];
     write_frame(frame, firmware::serial::encode_params(static_cast<float>(m.kp),
                                                        static_cast<float>(m.ki), frame));
+  }
+  if (m.set_period && !m.reset) {
+    std::uint8_t frame[firmware::serial::kMaxEncoded];
+    write_frame(frame, firmware::serial::encode_period(static_cast<float>(m.period_s), frame));
   }
   publish_status();  // every update is answered
 }

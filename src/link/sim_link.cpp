@@ -27,6 +27,14 @@ LinkStatus SimLink::next(Telemetry& telemetry) {
   return LinkStatus::kOk;
 }
 
+bool SimLink::set_period(double period_s) noexcept {
+  if (!robot_->set_period(period_s)) {
+    return false;
+  }
+  info_.period_s = robot_->config().firmware.period_s;
+  return true;
+}
+
 std::uint64_t SimLink::time_us() const { return robot_->time_us(); }
 
 std::optional<TruthSample> SimLink::ground_truth() const {

@@ -87,8 +87,13 @@ void SimNode::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
   params_sequence_ = m.sequence;
   if (m.reset) {
     reset(m);
-  } else if (m.set_gains && !robot_->robot().set_gains(m.kp, m.ki)) {
-    ++dropped_;
+  } else {
+    if (m.set_gains && !robot_->robot().set_gains(m.kp, m.ki)) {
+      ++dropped_;
+    }
+    if (m.set_period && !robot_->set_period(m.period_s)) {
+      ++dropped_;
+    }
   }
   if (m.set_conditions) {
     Conditions c;

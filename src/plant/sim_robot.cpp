@@ -34,10 +34,23 @@ firmware::CommandStatus SimRobot::send(const Command& command) noexcept {
 
 bool SimRobot::set_gains(double kp, double ki) noexcept { return firmware_->set_gains(kp, ki); }
 
+bool SimRobot::set_period(double period_s) noexcept {
+  const double dt = config_.sim.physics_dt_s;
+  const double steps = std::round(period_s / dt);
+  if (!std::isfinite(period_s) || steps < 1.0 || std::abs(steps * dt - period_s) > 1e-6 ||
+      !firmware_->set_period(steps * dt)) {
+    return false;
+  }
+  steps_per_tick_ = static_cast<int>(steps);
+  config_.firmware.period_s = steps * dt;
+  return true;
+}
+
 void SimRobot::step() noexcept {
   plant_->step();
   ++steps_;
-  if (steps_ % steps_per_tick_ == 0) {
+  if (++steps_since_tick_ >= steps_per_tick_) {
+    steps_since_tick_ = 0;
     firmware_->tick();
     ++ticks_;
   }

@@ -57,6 +57,13 @@ view --link lcm --name v --lcm-url "$url" --frames 60 --screenshot "$work/lcm.pn
 check "omni-view --link lcm exits 0" test $? -eq 0
 check "the bus view shows the robot" check_image "$work/lcm.png" 10
 
+# 2b. A lockstep robot advances only when asked: the view asks, at the wall clock's pace.
+"$bin/omni-sim" --lockstep --name ls --lcm-url "$url" 2>"$work/omni-sim-ls.log" &
+pids+=($!)
+sleep 0.3
+view --link lcm --name ls --lcm-url "$url" --frames 60 --screenshot "$work/lockstep.png" >"$work/lockstep.log" 2>&1
+check "omni-view steps a lockstep robot" check_image "$work/lockstep.png" 10
+
 # 3. A recorded log.
 view --log "$data/fuzz/corpus/fuzz_lcm_log/run.lcmlog" --name r --frames 60 --screenshot "$work/log.png" >"$work/log.log" 2>&1
 check "omni-view --log exits 0" test $? -eq 0

@@ -240,5 +240,22 @@ TEST(FirmwareCoreTest, CheckRefusesEachBadField) {
   }
 }
 
+TEST(FirmwareCoreTest, ANewPeriodTakesEffectAndAnAbsurdOneIsRefused) {
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  EXPECT_EQ(dut.period_us(), 15000u);
+  EXPECT_FALSE(dut.set_period(0.0));
+  EXPECT_FALSE(dut.set_period(2.0));
+  EXPECT_FALSE(dut.set_period(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(dut.period_us(), 15000u);
+  hal.counts[0] = 100;  // counts before the change are not taken as motion in the new period
+  ASSERT_TRUE(dut.set_period(0.030));
+  EXPECT_EQ(dut.period_us(), 30000u);
+  EXPECT_DOUBLE_EQ(dut.config().period_s, 0.030);
+  hal.counts[0] += 11;  // 11 counts of 550 in 30 ms: 2 pi / 50 / 0.03 = 4.189 rad/s
+  tick(dut, hal);
+  EXPECT_NEAR(dut.telemetry().measured_rad_s[0], 2.0 * 3.141592653589793 * 11.0 / 550.0 / 0.030, 1e-9);
+}
+
 }  // namespace
 }  // namespace omni::firmware

@@ -143,5 +143,21 @@ TEST(SerialCodecTest, PayloadOfWrongSizeIsRefused) {
   EXPECT_FALSE(decode_command(payload, kCommandPayload, c));
 }
 
+TEST(SerialCodecTest, APeriodFrameRoundTrips) {
+  uint8_t frame[kMaxEncoded];
+  const int n = encode_period(0.02f, frame);
+  FrameDecoder decoder;
+  bool got = false;
+  for (int i = 0; i < n; ++i) {
+    got = decoder.feed(frame[i]) || got;
+  }
+  ASSERT_TRUE(got);
+  EXPECT_EQ(decoder.id(), MessageId::kPeriod);
+  float period = 0.0f;
+  ASSERT_TRUE(decode_period(decoder.payload(), decoder.payload_size(), period));
+  EXPECT_EQ(period, 0.02f);
+  EXPECT_FALSE(decode_period(decoder.payload(), 3, period));
+}
+
 }  // namespace
 }  // namespace omni::firmware::serial

@@ -316,5 +316,25 @@ TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
   EXPECT_EQ(node.ticks(), 1000);
 }
 
+TEST(LcmLinkTest, ThePeriodChangesOverParams) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  omni::params_t m{};
+  m.sequence = 5;
+  m.set_period = true;
+  m.period_s = 0.030;
+  bus.publish("r/PARAMS", &m);
+  m.sequence = 6;
+  m.period_s = 0.0301;  // not a whole number of physics steps: refused and counted
+  bus.publish("r/PARAMS", &m);
+  while (bus.handleTimeout(10) > 0) {
+  }
+  EXPECT_EQ(node.messages_dropped(), 1);
+  EXPECT_DOUBLE_EQ(node.robot().info().period_s, 0.030);
+  const std::uint64_t t0 = node.robot().time_us();
+  node.tick();
+  EXPECT_EQ(node.robot().time_us() - t0, 30000u);
+}
+
 }  // namespace
 }  // namespace omni::link

@@ -277,5 +277,19 @@ TEST(SimRobotTest, StoredRunHashIsUnchanged) {
   EXPECT_EQ(run_hash(1, 0.0), 8727030313605032581ULL) << "regenerate: " << run_hash(1, 0.0);
 }
 
+TEST(SimRobotTest, ThePeriodChangesOnTheFlyInWholePhysicsSteps) {
+  SimRobot robot{RobotConfig{}};  // 1 ms physics, 15 ms firmware
+  robot.advance_tick();
+  const std::int64_t before = robot.steps();
+  EXPECT_FALSE(robot.set_period(0.0155));  // not a whole number of 1 ms steps
+  EXPECT_FALSE(robot.set_period(-1.0));
+  ASSERT_TRUE(robot.set_period(0.020));
+  EXPECT_EQ(robot.steps_per_tick(), 20);
+  robot.advance_tick();
+  robot.advance_tick();
+  EXPECT_EQ(robot.steps() - before, 40);
+  EXPECT_DOUBLE_EQ(robot.config().firmware.period_s, 0.020);
+}
+
 }  // namespace
 }  // namespace omni::plant

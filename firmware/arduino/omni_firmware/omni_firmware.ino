@@ -98,6 +98,11 @@ void loop() {
       if (fw::serial::decode_params(g_decoder.payload(), g_decoder.payload_size(), kp, ki)) {
         (void)g_core->set_gains(kp, ki);
       }
+    } else if (g_decoder.id() == fw::serial::MessageId::kPeriod) {
+      float period_s = 0.0f;
+      if (fw::serial::decode_period(g_decoder.payload(), g_decoder.payload_size(), period_s)) {
+        (void)g_core->set_period(period_s);
+      }
     }
   }
   if (g_core->poll()) {

@@ -68,7 +68,6 @@ class FaultLink final : public link::RobotLink {
   std::optional<std::uint64_t> start_us_;
   link::Conditions base_;          // as the runner last set them
   link::Conditions applied_;
-  bool have_base_ = false;
   Counts counts_;
 };
 

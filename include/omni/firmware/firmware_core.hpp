@@ -243,6 +243,24 @@ class FirmwareCore {
 
   /// Changes the PI gains of all wheels between ticks (bumpless). Returns false, changing nothing,
   /// for gains outside [0, 1000] or not finite.
+  /// A new sample period T from the next tick on, in [0.0005, 1] s (false, changing nothing,
+  /// outside): the speed estimators restart from the present counts and the PI controllers from
+  /// rest, since their state belongs to the old period.
+  bool set_period(Scalar period_s) noexcept {
+    if (!is_finite(period_s) || period_s < Scalar(0.0005) || period_s > Scalar(1)) {
+      return false;
+    }
+    config_.period_s = period_s;
+    period_us_ = static_cast<uint32_t>(period_s * Scalar(1e6) + Scalar(0.5));
+    int32_t counts[kWheels] = {0, 0, 0};
+    hal_.read_counts(counts);
+    for (int i = 0; i < kWheels; ++i) {
+      estimator_[i] = SpeedEstimator<Scalar>(config_.counts_per_rev, period_s, counts[i]);
+      pi_[i] = VelocityPi<Scalar>(pi_config(config_));
+    }
+    return true;
+  }
+
   bool set_gains(Scalar kp, Scalar ki) noexcept {
     if (!is_finite(kp) || !is_finite(ki) || kp < Scalar(0) || ki < Scalar(0) ||
         kp > Scalar(1000) || ki > Scalar(1000)) {

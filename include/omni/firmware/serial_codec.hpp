@@ -15,7 +15,7 @@ namespace firmware {
 namespace serial {
 
 /// Message ids.
-enum class MessageId : uint8_t { kCommand = 1, kTelemetry = 2, kParams = 3 };
+enum class MessageId : uint8_t { kCommand = 1, kTelemetry = 2, kParams = 3, kPeriod = 4 };
 
 static const int kMaxPayload = 96;              ///< bytes
 static const int kMaxFrame = kMaxPayload + 4;   ///< id, length, payload, CRC
@@ -23,6 +23,7 @@ static const int kMaxEncoded = kMaxFrame + kMaxFrame / 254 + 2;  ///< COBS overh
 static const int kCommandPayload = 17;          ///< mode u8, sequence u32, 3 x f32
 static const int kTelemetryPayload = 64;
 static const int kParamsPayload = 8;            ///< kp f32, ki f32
+static const int kPeriodPayload = 4;            ///< period_s f32
 
 /// CRC-16/CCITT-FALSE of n bytes, continuing from crc (0xFFFF to start). Check value for the
 /// ASCII digits "123456789": 0x29B1.
@@ -242,6 +243,23 @@ inline bool decode_params(const uint8_t* payload, int n, float& kp, float& ki) {
   const uint8_t* p = payload;
   kp = get_f32(p);
   ki = get_f32(p);
+  return true;
+}
+
+/// Period payload: a new firmware period T, s.
+inline int encode_period(float period_s, uint8_t* out) {
+  uint8_t payload[kPeriodPayload];
+  uint8_t* p = payload;
+  put_f32(p, period_s);
+  return encode_frame(MessageId::kPeriod, payload, kPeriodPayload, out);
+}
+
+inline bool decode_period(const uint8_t* payload, int n, float& period_s) {
+  if (n != kPeriodPayload) {
+    return false;
+  }
+  const uint8_t* p = payload;
+  period_s = get_f32(p);
   return true;
 }
 

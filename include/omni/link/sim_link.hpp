@@ -28,6 +28,8 @@ class SimLink final : public RobotLink {
   bool set_conditions(const Conditions& conditions) override;
 
   [[nodiscard]] plant::SimRobot& robot() noexcept { return *robot_; }
+  /// A new firmware period from the next tick on (SimRobot::set_period); info() follows.
+  bool set_period(double period_s) noexcept;
 
  private:
   std::unique_ptr<plant::SimRobot> robot_;

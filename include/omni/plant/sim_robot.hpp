@@ -45,6 +45,9 @@ class SimRobot {
 
   /// New PI gains from the next tick on (bumpless); false, changing nothing, outside [0, 1000].
   bool set_gains(double kp, double ki) noexcept;
+  /// A new firmware period from the next tick on; false, changing nothing, unless it is a whole
+  /// number of physics steps (within 1 us) in [0.0005, 1] s.
+  bool set_period(double period_s) noexcept;
 
   /// Advances one physics step; when the step ends on a tick, the firmware runs (reads the counters,
   /// writes the PWM for the next period, updates telemetry()).
@@ -93,6 +96,7 @@ class SimRobot {
   std::uint64_t ticks_ = 0;
   std::uint64_t dt_us_ = 0;
   int steps_per_tick_ = 1;
+  int steps_since_tick_ = 0;  // physics steps since the firmware last ran
 };
 
 }  // namespace omni::plant

@@ -31,6 +31,7 @@ inline constexpr Rgb kGrid{52, 56, 64};
 inline constexpr Rgb kRobot{255, 140, 0};
 inline constexpr Rgb kTruthTrace{80, 220, 100};
 inline constexpr Rgb kOdometryTrace{90, 150, 255};
+inline constexpr Rgb kSlip{0, 230, 230};
 
 /// PWM as a colour: grey at rest, towards red forward and blue backward with |pwm| / full_scale.
 [[nodiscard]] inline Rgb pwm_colour(double pwm, double full_scale = 255.0) {
