@@ -105,6 +105,13 @@ if(OMNI_BUILD_APPS)
       COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_test.sh
               $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer)
     set_tests_properties(viewer.screenshot PROPERTIES LABELS viewer TIMEOUT 240)
+    # Mesa's GL driver (dlopen'd by libGL, unloaded before LeakSanitizer symbolises) leaks 112 bytes
+    # at exit, reported from "<unknown module>", which no suppression can name. Leak checking is off
+    # for this one test under ASan; everything else (and the viewer's own model, view_test) keeps it.
+    if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+      set_tests_properties(viewer.screenshot PROPERTIES
+        ENVIRONMENT "ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=0")
+    endif()
   endif()
   if(TARGET omni_lcmtypes_jar)
     add_test(NAME lcm.spy_starts
