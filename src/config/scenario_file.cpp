@@ -91,9 +91,20 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
       double speed = 0.0;
       double direction = 0.0;
       double omega = 0.0;
-      r.number(n, here, "speed_mps", speed, here + ".values[0]");
-      r.number(n, here, "direction_deg", direction, here + ".values[1]");
-      r.number(n, here, "omega_rad_s", omega, here + ".values[2]");
+      r.number(n, here, "speed_mps", speed);
+      r.number(n, here, "direction_deg", direction);
+      r.number(n, here, "omega_rad_s", omega);
+      const auto within = [&r, &n, &here](const char* key, double v, double limit, const char* unit) {
+        if (!(std::isfinite(v) && std::abs(v) <= limit)) {
+          r.fail(n[key].Mark(), here + "." + key,
+                 here + "." + key + " = " + format_value(v) + ": must be in [-" +
+                     format_value(limit) + ", " + format_value(limit) + "] " + unit);
+        }
+      };
+      within("speed_mps", speed, 100.0, "m/s");
+      within("direction_deg", direction, 3600.0, "deg");
+      within("omega_rad_s", omega, 1000.0, "rad/s");
+      r.remember(here + ".values", n["speed_mps"] ? n["speed_mps"].Mark() : n.Mark());
       const double a = deg_to_rad(direction);
       seg.values = {speed * std::cos(a), speed * std::sin(a), omega};
     } else if (seg.command != CommandKind::kStop) {

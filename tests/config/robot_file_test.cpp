@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "value_lines.hpp"
+
 namespace omni::config {
 namespace {
 
@@ -151,54 +153,18 @@ TEST(RobotFileTest, EveryNumberInTheShippedRobotIsCheckedWhereItStands) {
   ASSERT_GT(lines.size(), 40u);
   int fields = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    // "<indent><key>: <number or [list]>  # comment" (std::regex trips a GCC 12 warning under ASan).
-    const std::string& l = lines[i];
-    const std::size_t key_at = l.find_first_not_of(' ');
-    const std::size_t colon = l.find(": ");
-    if (key_at == std::string::npos || colon == std::string::npos || colon <= key_at ||
-        l.find_first_not_of("abcdefghijklmnopqrstuvwxyz_", key_at) != colon) {
-      continue;
-    }
-    const std::string key = l.substr(key_at, colon - key_at);
-    const std::size_t value_at = l.find_first_not_of(' ', colon + 1);
-    if (value_at == std::string::npos) {
-      continue;
-    }
-    std::string value;
-    if (l[value_at] == '[') {
-      const std::size_t close = l.find(']', value_at);
-      if (close == std::string::npos) {
-        continue;
-      }
-      value = l.substr(value_at, close - value_at + 1);
-    } else {
-      const std::size_t end = l.find_first_not_of("-0123456789.e", value_at);
-      value = l.substr(value_at, end == std::string::npos ? std::string::npos : end - value_at);
-      const std::size_t rest = l.find_first_not_of(' ', value_at + value.size());
-      if (value.empty() || (rest != std::string::npos && l[rest] != '#')) {
-        continue;  // a word (brake, true, paper), not a number
-      }
-    }
-    if (key == "seed") {
+    const auto v = testing::value_line(lines[i]);
+    if (!v || v->key == "seed") {
       continue;  // the seed is any whole number: tested on its own
     }
-    const std::string indent = l.substr(0, key_at);
     ++fields;
     for (const char* bad : {".nan", "-1e9", "1e9"}) {
-      const std::size_t comma = value.find(',');
-      const std::string replaced =
-          value[0] == '[' ? "[" + std::string(bad) + (comma == std::string::npos ? "]" : value.substr(comma))
-                          : std::string(bad);
       std::vector<std::string> edited = lines;
-      edited[i] = indent + key + ": " + replaced;
-      std::string text;
-      for (const std::string& e : edited) {
-        text += e + "\n";
-      }
-      const std::string why = refusal(text);
+      edited[i] = testing::with_value(*v, bad);
+      const std::string why = refusal(testing::joined(edited));
       EXPECT_THAT(why, StartsWith("bad.yaml:" + std::to_string(i + 1) + ":"))
-          << key << " = " << bad << ": " << why;
-      EXPECT_THAT(why, HasSubstr(key)) << bad << ": " << why;
+          << v->key << " = " << bad << ": " << why;
+      EXPECT_THAT(why, HasSubstr(v->key)) << bad << ": " << why;
       EXPECT_EQ(why.find('\n'), std::string::npos) << why;  // one line
     }
   }

@@ -7,6 +7,9 @@
 #include <gmock/gmock.h>
 #include "omni/core/checks.hpp"
 #include <gtest/gtest.h>
+#include <vector>
+
+#include "value_lines.hpp"
 
 namespace omni::config {
 namespace {
@@ -145,6 +148,101 @@ TEST(ScenarioFileTest, CaseOverridesAreAppliedAndChecked) {
   EXPECT_EQ(r.sim.seed, 42u);
   c.overrides.period_s = 0.0155;  // not a whole number of 1 ms steps
   EXPECT_THROW((void)robot_for_case(plant::RobotConfig{}, c, 42), omni::ConfigError);
+}
+
+// A scenario with every field there is, each number in turn made nan, -1e9 and 1e9: every one is
+// refused at its line, naming the key as the file spells it, on one line.
+constexpr const char* kEveryField = R"(name: every-field
+cycles: 2
+variation:
+  battery_sd_v: 0.1
+  rolling_resistance_sd: 0.04
+faults:
+  command_loss_pct: 1
+  telemetry_loss_pct: 1
+  duplicate_pct: 1
+  reorder_pct: 1
+  delay_s: 0.01
+  jitter_s: 0.01
+  cut:
+    at_s: 3
+    duration_s: 0.1
+  motor_open:
+    wheel: 2
+    at_s: 1
+  encoder_stuck:
+    wheel: 3
+    at_s: 1
+  battery_sag:
+    at_s: 1
+    volts_per_s: 0.1
+    min_v: 10
+cases:
+  - name: a
+    kp: 0.1
+    ki: 0.3
+    period_s: 0.015
+sequence:
+  - command: world_twist
+    speed_mps: 0.5
+    direction_deg: 30
+    omega_rad_s: 0.1
+    until:
+      distance_m: 0.5
+      timeout_s: 10
+  - command: wheel_speeds
+    values: [1, 2, 3]
+    until:
+      settled:
+        settle_band_pct: 5
+        hold_s: 0.5
+  - command: body_twist
+    values: [0.1, 0.2, 0.3]
+    until:
+      x_m: 0.5
+  - command: stop
+    until:
+      y_m: 0.5
+  - command: raw_pwm
+    values: [10, 20, 30]
+    until:
+      duration_s: 1
+metrics:
+  step_response:
+    wheel: 1
+    settle_band_pct: 5
+  drift:
+    at_distance_m: 2.5
+  direction:
+    at_x_m: 4.0)";
+
+TEST(ScenarioFileTest, EveryNumberOfEveryFieldIsCheckedWhereItStands) {
+  std::vector<std::string> lines;
+  std::string text = kEveryField;
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = text.find('\n', at);
+    lines.push_back(text.substr(at, end == std::string::npos ? std::string::npos : end - at));
+    at = end == std::string::npos ? text.size() + 1 : end + 1;
+  }
+  EXPECT_NO_THROW((void)parse_scenario(testing::joined(lines), "s.yaml"));
+  int fields = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const auto v = testing::value_line(lines[i]);
+    if (!v) {
+      continue;
+    }
+    ++fields;
+    for (const char* bad : {".nan", "-1e9", "1e9"}) {
+      std::vector<std::string> edited = lines;
+      edited[i] = testing::with_value(*v, bad);
+      const std::string why = refusal(testing::joined(edited));
+      EXPECT_THAT(why, StartsWith("s.yaml:" + std::to_string(i + 1) + ":"))
+          << v->key << " = " << bad << ": " << why;
+      EXPECT_THAT(why, HasSubstr(v->key)) << bad << ": " << why;
+      EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+    }
+  }
+  EXPECT_GE(fields, 38);
 }
 
 }  // namespace
