@@ -536,12 +536,8 @@ int main(int argc, char** argv) {
           throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
         }
         const omni::plant::RobotConfig config = omni::config::load_robot_config(robot_file);
-        omni::link::RobotInfo info;
-        info.name = config.name;
-        info.geometry = config.geometry;
-        info.counts_per_rev = config.counts_per_rev();
-        info.period_s = config.firmware.period_s;
-        info.battery_v = config.sim.battery_v;
+        // CsvReplayLink sets `simulated` from the file: true columns or not.
+        const omni::link::RobotInfo info = omni::link::robot_info(config);
         const auto text = std::make_shared<std::string>(omni::bench::read_csv_file(log));
         replay = [text, log, info](const omni::bench::Case&, std::uint64_t) {
           return std::unique_ptr<omni::link::RobotLink>(new omni::bench::CsvReplayLink(*text, log, info));

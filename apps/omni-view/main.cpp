@@ -79,7 +79,7 @@ class Source {
 class SimSource final : public Source {
  public:
   SimSource(omni::plant::RobotConfig config, double speed)
-      : config_(std::move(config)), speed_(speed), info_(omni::link::SimLink(config_).info()) {
+      : config_(std::move(config)), speed_(speed), info_(omni::link::robot_info(config_)) {
     worker_ = std::thread([this] { teleop_loop(); });
   }
   ~SimSource() override { stop_worker(); }

@@ -4,15 +4,19 @@
 
 namespace omni::link {
 
-SimLink::SimLink(const plant::RobotConfig& config)
-    : robot_(std::make_unique<plant::SimRobot>(config)) {
-  info_.name = config.name;
-  info_.geometry = config.geometry;
-  info_.counts_per_rev = config.counts_per_rev();
-  info_.period_s = config.firmware.period_s;
-  info_.simulated = true;
-  info_.battery_v = config.sim.battery_v;
+RobotInfo robot_info(const plant::RobotConfig& config) {
+  RobotInfo info;
+  info.name = config.name;
+  info.geometry = config.geometry;
+  info.counts_per_rev = config.counts_per_rev();
+  info.period_s = config.firmware.period_s;
+  info.simulated = true;
+  info.battery_v = config.sim.battery_v;
+  return info;
 }
+
+SimLink::SimLink(const plant::RobotConfig& config)
+    : robot_(std::make_unique<plant::SimRobot>(config)), info_(robot_info(config)) {}
 
 SimLink::~SimLink() = default;
 

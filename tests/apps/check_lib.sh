@@ -10,6 +10,16 @@ check() {
 setup_loopback_multicast() {
   ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "cannot set up loopback multicast"; exit 1; }
 }
+# The start of a test on the bus: start_bus_test BIN_DIR DATA_DIR WORK_DIR sets bin, data and work
+# (emptied), the loopback multicast, and url, the LCM provider on it.
+start_bus_test() {
+  bin=$1
+  data=$2
+  work=$3
+  rm -rf "$work" && mkdir -p "$work"
+  setup_loopback_multicast
+  url="udpm://239.255.76.67:7667?ttl=0"
+}
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
 trap cleanup EXIT

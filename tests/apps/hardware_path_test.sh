@@ -4,13 +4,8 @@
 # LCM -> omni-bench. Then the port vanishes and comes back, and the bridge carries on.
 # Usage: hardware_path_test.sh BIN_DIR DATA_DIR WORK_DIR
 set -uo pipefail
-bin=$1
-data=$2
-work=$3
-rm -rf "$work" && mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
-setup_loopback_multicast
-url="udpm://239.255.76.67:7667?ttl=0"
+start_bus_test "$1" "$2" "$3"
 
 "$bin/omni-fake-firmware" --link "$work/tty" --robot-config "$data/robots/paper.yaml" 2>"$work/fw1.log" &
 fw=$!

@@ -8,14 +8,9 @@
 #   3. Ctrl-C does the same.
 # Usage: lcm_cross_process_test.sh BIN_DIR DATA_DIR WORK_DIR
 set -uo pipefail
-bin=$1
-data=$2
-work=$3
-rm -rf "$work" && mkdir -p "$work"
 
 source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
-setup_loopback_multicast
-url="udpm://239.255.76.67:7667?ttl=0"
+start_bus_test "$1" "$2" "$3"
 
 # 1. Lockstep equals in-process.
 "$bin/omni-sim" --lockstep --name t --lcm-url "$url" --robot-config "$data/robots/paper.yaml" \

@@ -7,14 +7,9 @@
 # counted twice, the robot dropped no message).
 # Usage: soak_test.sh BIN_DIR DATA_DIR WORK_DIR [SECONDS]   (ctest -L soak runs it in a netns)
 set -uo pipefail
-bin=$1
-data=$2
-work=$3
 seconds=${4:-${OMNI_SOAK_S:-600}}
-rm -rf "$work" && mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
-setup_loopback_multicast
-url="udpm://239.255.76.67:7667?ttl=0"
+start_bus_test "$1" "$2" "$3"
 
 rss_kib() { awk '/VmRSS/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
 

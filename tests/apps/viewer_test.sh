@@ -4,13 +4,8 @@
 # has the robot's colour). Also attached to omni-sim over LCM and replaying an LCM log.
 # Usage: viewer_test.sh BIN_DIR DATA_DIR WORK_DIR   (ctest runs it under unshare -n)
 set -uo pipefail
-bin=$1
-data=$2
-work=$3
-rm -rf "$work" && mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
-setup_loopback_multicast
-url="udpm://239.255.76.67:7667?ttl=0"
+start_bus_test "$1" "$2" "$3"
 view() { timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" "$bin/omni-view" "$@"; }
 
 check_image() {  # check_image PNG MIN_TICKS: not blank, robot colour at its projected pixel

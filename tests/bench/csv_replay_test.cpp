@@ -36,7 +36,7 @@ Scenario triangle() {
   return s;
 }
 
-link::RobotInfo info_of(const plant::RobotConfig& c) { return link::SimLink(c).info(); }
+link::RobotInfo info_of(const plant::RobotConfig& c) { return link::robot_info(c); }
 
 void expect_same_metrics(const Scenario& s, std::uint64_t seed) {
   const ScenarioResult live = run_scenario(

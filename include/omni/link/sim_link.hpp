@@ -14,6 +14,9 @@ class SimRobot;
 
 namespace omni::link {
 
+/// What a bench must know of the robot a configuration describes (simulated).
+[[nodiscard]] RobotInfo robot_info(const plant::RobotConfig& config);
+
 class SimLink final : public RobotLink {
  public:
   /// @throws omni::ConfigError if the configuration breaks a rule.
