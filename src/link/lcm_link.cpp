@@ -112,20 +112,23 @@ LinkStatus LcmLink::next(Telemetry& telemetry) {
     }
   } else if (!wait([this] { return fresh_.has_value(); }, deadline)) {
     return LinkStatus::kLost;
-  } else if (info_.simulated) {
-    // A simulator publishes the tick's ground truth right after its telemetry: wait a moment for it.
-    const std::int32_t tick = static_cast<std::int32_t>(fresh_->sequence);
-    (void)wait([this, tick] { return truth_sequence_ >= tick; },
-               std::min(deadline, after(0.02)));
   }
   telemetry = *fresh_;
   time_us_ = static_cast<std::uint64_t>(fresh_utime_);
+  delivered_sequence_ = static_cast<std::int32_t>(fresh_->sequence);
   fresh_.reset();
+  if (!options_.lockstep && info_.simulated) {
+    // A simulator publishes a tick's ground truth right after its telemetry and before the next
+    // tick's: wait for it until the next telemetry shows (then it was lost) or the deadline. (A
+    // fixed 20 ms wait lost the truth of a tick on a loaded machine under ASan.)
+    const std::int32_t tick = delivered_sequence_;
+    (void)wait([this, tick] { return truth_sequence_ >= tick || fresh_.has_value(); }, deadline);
+  }
   return LinkStatus::kOk;
 }
 
 std::optional<TruthSample> LcmLink::ground_truth() const {
-  if (truth_ && truth_sequence_ == telemetry_sequence_) {
+  if (truth_ && truth_sequence_ == delivered_sequence_) {
     return truth_;
   }
   return std::nullopt;
@@ -175,7 +178,6 @@ void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*
     return;
   }
   last_sequence_ = m.sequence;
-  telemetry_sequence_ = m.sequence;
   fresh_ = decode_telemetry(m);
   fresh_utime_ = m.utime;
 }

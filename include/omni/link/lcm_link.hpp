@@ -75,7 +75,7 @@ class LcmLink final : public RobotLink {
   std::uint64_t time_us_ = 0;
   std::optional<TruthSample> truth_;
   std::int32_t truth_sequence_ = -1;
-  std::int32_t telemetry_sequence_ = -1;
+  std::int32_t delivered_sequence_ = -1;  ///< of the telemetry next() returned last
   std::int32_t step_sequence_ = 0;
   std::int32_t replied_sequence_ = -1;
   std::int32_t sent_ = 0;
