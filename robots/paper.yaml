@@ -48,9 +48,10 @@ firmware:                        # the paper's chosen tuning (Table 1)
   command_timeout_s: 0.5
   max_wheel_speed_rad_s: 30
 
-tolerances:                      # this robot as built: wheel 2 a little large, wheel 3 a little small,
-  wheel_radius_scale: [1.0, 1.003, 0.997]     # and the motors' constants 5 % apart
-  motor_constant_scale: [1.0, 0.95, 1.05]
+tolerances:                      # this robot as built: wheel 2 0.56 mm larger in radius, wheel 3 as
+  wheel_radius_scale: [1.0, 1.011, 0.989]     # much smaller, their motors' constants 1 % either
+  motor_constant_scale: [1.0, 1.01, 0.99]     # side; identified from Table 2 + Fig. 9 together
+                                              # (docs/paper-results.md, "The robot as built")
   resistance_scale: [1.0, 1.0, 1.0]
   mount_offset_deg: [0, 0, 0]
   wheel_radius_sd: 0             # seeded variation on top, for sweeps

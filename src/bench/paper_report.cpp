@@ -159,7 +159,7 @@ void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
                      7.5, value("spin-open-loop", "angular_speed_rad_s"), relative(7.5, 0.05)));
   rows.push_back(row("table3.max_angular_acceleration", "angular acceleration, 0.9 w / t_90 under the PI",
                      "rad/s^2", 6.63, value("spin-pi", "angular_accel_rad_s2"), relative(6.63, 0.15),
-                     "same definition as the linear one"));
+                     "same definition as the linear one; the PI's run-up, not the inertia, sets it"));
 }
 
 void fig9_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
@@ -186,9 +186,11 @@ void fig10_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   const auto [error, source2] =
       best(m, "direction.true.angle_error_deg", "direction.odometry.angle_error_deg");
   (void)source2;
-  char note[200];
-  std::snprintf(note, sizeof note, "from %s at x = 4 m; y there %.2f m (paper 9 m)", source,
-                best(m, "direction.true.y_m", "direction.odometry.y_m").first);
+  char note[240];
+  std::snprintf(note, sizeof note,
+                "from %s at x = 4 m; y there %.2f m (paper 9 m); the robot's odometry says %.1f deg",
+                source, best(m, "direction.true.y_m", "direction.odometry.y_m").first,
+                m.get("direction.odometry.direction_deg"));
   rows.push_back(row("fig10.direction_deg", "actual direction of travel, commanded 65 deg", "deg",
                      66.0, direction, std::pair{63.0, 69.0}, note));
   rows.push_back(row("fig10.angle_error_deg", "direction error", "deg", 1.0, error, std::nullopt,
