@@ -94,6 +94,51 @@ TEST(RunnerTest, WorldTwistIsTurnedIntoTheBodyFrame) {
   EXPECT_NEAR(run.ticks.back().truth->X_WB.y, 0.0, 0.05);
 }
 
+// The triangle of Table 2 (1 m legs at 1 m/s in directions 0, 120, 240 deg, 1 s stops), three
+// cycles, default seed, no variation.
+Scenario triangle(CommandKind kind) {
+  Scenario s;
+  s.name = "triangle";
+  s.cycles = 3;
+  s.metrics.cycle_error = true;
+  for (const double deg : {0.0, 120.0, 240.0}) {
+    const double a = deg * std::numbers::pi / 180.0;
+    Segment leg = segment(kind, {std::cos(a), std::sin(a), 0.0}, EndKind::kDistance, 1.0);
+    leg.until.timeout_s = 10.0;
+    s.sequence.push_back(leg);
+    s.sequence.push_back(segment(CommandKind::kStop, {0, 0, 0}, EndKind::kDuration, 1.0));
+  }
+  return s;
+}
+
+// The physics behind the Table 2 row (docs/paper-results.md, "The robot as built and how the
+// paper's robot was driven"). Perfect wheels, legs in the robot's own frame: nothing turns the
+// robot, and the triangle closes to a centimetre or two.
+TEST(TrianglePhysicsTest, PerfectWheelsInTheRobotsFrameCloseTheTriangle) {
+  const Metrics m = run_scenario(triangle(CommandKind::kBodyTwist), sim_factory(), 1).cases[0].metrics;
+  EXPECT_LT(m.get("cycle_error.true.max_cm"), 4.0);  // 2.7 cm here, in the first cycle
+}
+
+// The same perfect robot with each leg's direction turned through its odometry heading: at the
+// first small heading error the standing wheel is asked for a fraction of a rad/s it cannot turn
+// against its friction under the nearly integral-only PI, and the stuck wheel turns the robot
+// further; the first cycles miss by far more than the paper's 4.5 cm.
+TEST(TrianglePhysicsTest, LegsTurnedThroughTheOdometryHeadingRunOff) {
+  const Metrics m = run_scenario(triangle(CommandKind::kWorldTwist), sim_factory(), 1).cases[0].metrics;
+  EXPECT_GT(m.get("cycle_error.true.max_cm"), 6.0);
+}
+
+// Driving wheels whose motor constants are 10 % apart run up unequally under their PI loops, and
+// in the robot's frame nothing corrects the turn that leaves: the starting instance of the
+// calibration misses by over 10 cm a cycle, which is why the default robot's motors are 1 % apart.
+TEST(TrianglePhysicsTest, MotorConstantsTenPercentApartTurnTheTriangle) {
+  plant::RobotConfig robot;
+  robot.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
+  const Metrics m =
+      run_scenario(triangle(CommandKind::kBodyTwist), sim_factory(robot), 1).cases[0].metrics;
+  EXPECT_GT(m.get("cycle_error.true.mean_cm"), 10.0);
+}
+
 TEST(RunnerTest, SameSeedSameNumbersAndVariationFollowsTheSeed) {
   Scenario s;
   s.name = "t";
