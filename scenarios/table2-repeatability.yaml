@@ -10,7 +10,7 @@ notes: >
   the seed. The paper measured with a tape on the floor: the true end points are the comparison.
   The legs are commanded in the robot's own frame (body_twist, turn rate 0), as a robot with no
   heading sensor runs the paper's cycle of (speed, direction) pairs: a robot that turned each
-  leg's direction through its odometry heading (world_twist) misses by 10-13 cm in its first
+  leg's direction through its odometry heading (world_twist) misses by 7-13 cm in its first
   cycles even with perfect wheels, against the paper's 4.5 cm at most (docs/paper-results.md).
 robot: paper
 cycles: 10

@@ -135,7 +135,9 @@ void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   // Table 2: 3.75 3.5 3.25 4.5 4 3.75 3.9 3 3.25 4.25 -> mean 3.715, max 4.5.
   rows.push_back(row("table2.mean_error_cm", "mean end-point error over the cycles", "cm", 3.715,
                      mean_cm, std::pair{3.0, 4.5},
-                     std::string("from ") + source + "; the paper used a tape on the floor"));
+                     std::string("from ") + source +
+                         "; the paper used a tape on the floor; the default robot's wheel deviations "
+                         "were fitted to this row and Fig. 9 together"));
   rows.push_back(row("table2.max_error_cm", "largest end-point error", "cm", 4.5, max_cm,
                      std::pair{0.0, 6.0}, "band: every cycle under 6 cm"));
 }
@@ -168,9 +170,11 @@ void fig9_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   }
   const Metrics& m = r.cases.front().metrics;
   const auto [drift, source] = best(m, "drift.true.lateral_m", "drift.odometry.lateral_m");
-  char note[200];
+  char note[256];
   std::snprintf(note, sizeof note,
-                "|lateral drift| at 2.5 m along, from %s; the robot's odometry sees %.3f m", source,
+                "|lateral drift| at 2.5 m along, from %s; the robot's odometry sees %.3f m; the "
+                "default robot's wheel deviations were fitted to this row and Table 2",
+                source,
                 std::abs(m.get("drift.odometry.lateral_m")));
   rows.push_back(row("fig9.drift_y_m", "drift across the direction of travel after 2.5 m", "m",
                      0.15, std::abs(drift), std::pair{0.10, 0.20}, note));
@@ -305,6 +309,22 @@ bool all_within(const std::vector<ReportRow>& rows) {
   return true;
 }
 
+namespace {
+
+// A table cell's text: a '|' in it would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string report_markdown(const std::vector<ReportRow>& rows,
                             const std::vector<ScenarioResult>& results) {
   std::ostringstream md;
@@ -317,11 +337,11 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
   int judged = 0;
   int within = 0;
   for (const ReportRow& r : rows) {
-    md << "| " << r.id << " | " << r.quantity << " | " << (r.paper ? fmt(*r.paper) : "-") << " | "
+    md << "| " << r.id << " | " << cell(r.quantity) << " | " << (r.paper ? fmt(*r.paper) : "-") << " | "
        << fmt(r.omnibench) << " | " << (r.measured ? fmt(*r.measured) : "-") << " | " << r.unit
        << " | "
        << (r.band ? "[" + fmt(r.band->first) + ", " + fmt(r.band->second) + "]" : "-") << " | "
-       << (r.within ? (*r.within ? "yes" : "**no**") : "-") << " | " << r.note << " |\n";
+       << (r.within ? (*r.within ? "yes" : "**no**") : "-") << " | " << cell(r.note) << " |\n";
     judged += r.within ? 1 : 0;
     within += (r.within && *r.within) ? 1 : 0;
   }

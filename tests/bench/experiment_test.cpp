@@ -221,6 +221,25 @@ TEST(RunnerTest, LostLinkEndsTheRunIncomplete) {
   EXPECT_FALSE(r.cases[0].run.incomplete_reason.empty());
 }
 
+TEST(PaperReportTest, AVerticalBarInANoteStaysInItsCell) {
+  ReportRow row;
+  row.id = "fig9.drift_y_m";
+  row.quantity = "drift";
+  row.unit = "m";
+  row.omnibench = 0.13;
+  row.note = "|lateral drift| at 2.5 m";
+  const std::string md = report_markdown({row}, {});
+  const std::size_t at = md.find("| fig9.drift_y_m |");
+  ASSERT_NE(at, std::string::npos);
+  const std::string line = md.substr(at, md.find('\n', at) - at);
+  EXPECT_NE(line.find("\\|lateral drift\\| at 2.5 m"), std::string::npos) << line;
+  int bars = 0;  // the cell borders only: ten for nine columns
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    bars += line[k] == '|' && (k == 0 || line[k - 1] != '\\') ? 1 : 0;
+  }
+  EXPECT_EQ(bars, 10) << line;
+}
+
 TEST(PaperReportTest, RowsCarryTheDocumentedIdsAndJudgeTheirBands) {
   ReportRow inside;
   ReportRow outside;
