@@ -4,9 +4,10 @@ description: >
   body frame, docs/kinematics.md), until 2.5 m along the direction of travel: the lateral drift and
   the two driven wheels' speeds.
 notes: >
-  The drift comes from the robot as built (robots/paper.yaml: wheel radii 0.3 % apart, motor
-  constants 5 % apart). The PI holds the measured wheel speeds equal, so the robot's own odometry
-  sees almost none of it; the true trajectory shows it.
+  The drift comes from the robot as built (robots/paper.yaml: wheel 2's radius 1.1 % over nominal
+  and wheel 3's as much under, their motor constants 1 % above and below, an instance fitted to
+  this drift and Table 2 together). The PI holds the measured wheel speeds equal, so the robot's
+  own odometry sees only a third of it (what the run-ups leave); the true trajectory shows it.
 robot: paper
 sequence:
   - {name: forward, command: wheel_speeds, values: [0, 10, -10], until: {distance_m: 2.7, timeout_s: 20}}
