@@ -1,16 +1,103 @@
 #include "omni/link/log_replay.hpp"
 
+#include <sys/types.h>
+
+#include <cstdint>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
-
-#include <lcm/lcm-cpp.hpp>
+#include <string>
+#include <vector>
 
 #include "omni/link/lcm_codec.hpp"
 
 namespace omni::link {
+namespace {
+
+// lcm-logger's file format (https://lcm-proj.github.io/lcm/content/log-file-format.html): events,
+// each a 28-byte big-endian header (sync word 0xEDA1DA01, int64 event number, int64 timestamp,
+// int32 channel length, int32 data length), then the channel's name and the message's bytes.
+// Read here rather than with lcm::LogFile: LCM 1.3.1's reader allocates whatever lengths a header
+// gives, unchecked, and a data length of 2^31-1 or below 0 makes it write through a null pointer
+// (found by fuzz_lcm_log). This one takes an event only when its lengths fit the file.
+class LogReader {
+ public:
+  explicit LogReader(const std::string& path) : file_(std::fopen(path.c_str(), "rb")) {
+    if (file_ != nullptr && (fseeko(file_, 0, SEEK_END) != 0 || (size_ = ftello(file_)) < 0 ||
+                             fseeko(file_, 0, SEEK_SET) != 0)) {
+      std::fclose(file_);
+      file_ = nullptr;
+    }
+  }
+  ~LogReader() {
+    if (file_ != nullptr) {
+      std::fclose(file_);
+    }
+  }
+  LogReader(const LogReader&) = delete;
+  LogReader& operator=(const LogReader&) = delete;
+
+  [[nodiscard]] bool good() const noexcept { return file_ != nullptr; }
+
+  /// The next event; false at the end of the file. Bytes that are not an event (garbage, or a sync
+  /// word whose lengths do not fit, as in a recording cut off mid-event) are passed over, as LCM
+  /// passes over bytes until the next sync word.
+  bool next(std::string& channel, std::vector<std::uint8_t>& data) {
+    std::uint32_t word = 0;
+    for (;;) {
+      int c = 0;
+      while ((c = std::fgetc(file_)) != EOF) {
+        word = (word << 8) | static_cast<std::uint32_t>(c);
+        if (word == kSync) {
+          break;
+        }
+      }
+      if (c == EOF) {
+        return false;
+      }
+      const off_t after_sync = ftello(file_);
+      unsigned char header[24];
+      if (std::fread(header, 1, sizeof header, file_) != sizeof header) {
+        return false;
+      }
+      const std::int32_t channel_length = big_endian_32(header + 16);
+      const std::int32_t data_length = big_endian_32(header + 20);
+      const off_t left = size_ - after_sync - static_cast<off_t>(sizeof header);
+      if (channel_length <= 0 || channel_length >= kMaxChannelLength || data_length < 0 ||
+          static_cast<off_t>(channel_length) + static_cast<off_t>(data_length) > left) {
+        if (fseeko(file_, after_sync, SEEK_SET) != 0) {
+          return false;
+        }
+        word = 0;
+        continue;
+      }
+      channel.resize(static_cast<std::size_t>(channel_length));
+      data.resize(static_cast<std::size_t>(data_length));
+      if (std::fread(channel.data(), 1, channel.size(), file_) != channel.size() ||
+          std::fread(data.data(), 1, data.size(), file_) != data.size()) {
+        return false;
+      }
+      return true;
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kSync = 0xEDA1DA01u;
+  static constexpr std::int32_t kMaxChannelLength = 1000;  // as newer LCM readers check
+
+  static std::int32_t big_endian_32(const unsigned char* p) noexcept {
+    return static_cast<std::int32_t>((std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) |
+                                     (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]});
+  }
+
+  std::FILE* file_ = nullptr;
+  off_t size_ = 0;
+};
+
+}  // namespace
 
 LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
-  lcm::LogFile log(path, "r");
+  LogReader log(path);
   if (!log.good()) {
     throw std::runtime_error(path + ": cannot read this LCM log");
   }
@@ -18,28 +105,30 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
   std::map<std::int32_t, TruthSample> truth_by_sequence;
   bool started = false;
   bool have_status = false;
-  for (const lcm::LogEvent* event = log.readNextEvent(); event != nullptr;
-       event = log.readNextEvent()) {
-    const auto size = static_cast<std::size_t>(event->datalen < 0 ? 0 : event->datalen);
-    if (event->channel == channels.command && !started) {
+  std::string channel;
+  std::vector<std::uint8_t> bytes;
+  while (log.next(channel, bytes)) {
+    const std::uint8_t* data = bytes.data();
+    const std::size_t size = bytes.size();
+    if (channel == channels.command && !started) {
       // The bench's first command of a run has sequence 1: the run starts with the next telemetry.
       omni::command_t m{};
-      started = decode_bytes(event->data, size, m) && m.sequence == 1;
-    } else if (event->channel == channels.status && !have_status) {
+      started = decode_bytes(data, size, m) && m.sequence == 1;
+    } else if (channel == channels.status && !have_status) {
       omni::status_t m{};
-      if (decode_bytes(event->data, size, m)) {
+      if (decode_bytes(data, size, m)) {
         info_ = decode_info(m);
         have_status = true;
       }
-    } else if (event->channel == channels.ground_truth) {
+    } else if (channel == channels.ground_truth) {
       omni::ground_truth_t m{};
-      if (decode_bytes(event->data, size, m)) {
+      if (decode_bytes(data, size, m)) {
         truth_by_sequence[m.sequence] = decode_ground_truth(m);
       }
-    } else if (event->channel == channels.telemetry && started) {
+    } else if (channel == channels.telemetry && started) {
       omni::telemetry_t m{};
       // As the runner does: the run's first tick is the first one with its first command in force.
-      if (decode_bytes(event->data, size, m) && (!ticks_.empty() || m.command_sequence == 1) &&
+      if (decode_bytes(data, size, m) && (!ticks_.empty() || m.command_sequence == 1) &&
           (ticks_.empty() || m.sequence > static_cast<std::int32_t>(ticks_.back().telemetry.sequence))) {
         ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
       }

@@ -2,6 +2,10 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,6 +54,55 @@ std::string record(const std::vector<std::uint32_t>& run_ticks) {
     write(log, "r/GROUND_TRUTH", encode_ground_truth(g, static_cast<std::int32_t>(s)), 4 + s);
   }
   return path;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// A sync word and a header whose channel and data lengths are the ones given.
+std::string bad_header(std::uint32_t channel_length, std::uint32_t data_length) {
+  std::string h = {'\xED', '\xA1', '\xDA', '\x01'};
+  h += std::string(16, '\0');  // event number, timestamp
+  for (const std::uint32_t v : {channel_length, data_length}) {
+    for (int shift = 24; shift >= 0; shift -= 8) {
+      h += static_cast<char>((v >> shift) & 0xFFu);
+    }
+  }
+  return h + "r/TELEMETRY";
+}
+
+// LCM 1.3.1's own reader wrote through a null pointer on a data length of 2^31-1 or below 0
+// (fuzz_lcm_log); headers that do not fit the file are passed over, and the events after them read.
+TEST(LogReplayLinkTest, HeadersWhoseLengthsDoNotFitTheFileArePassedOver) {
+  const std::string path = record({4, 5, 6});
+  const std::string good = slurp(path);
+  spit(path, bad_header(11, 0x7FFFFFFFu) + bad_header(11, 0xFFFFFFFFu) + bad_header(0x80000000u, 4) +
+                 bad_header(0, 4) + bad_header(11, 1u << 30) + good);
+  LogReplayLink dut(path, "r");
+  EXPECT_EQ(dut.size(), 3u);
+  // Only those: the whole file made of them holds no events at all.
+  spit(path, bad_header(11, 0x7FFFFFFFu) + bad_header(11, 0xFFFFFFFFu));
+  EXPECT_THROW(LogReplayLink(path, "r"), std::runtime_error);
+}
+
+// A recording cut off in its last event (the logger killed): the events before it are read.
+TEST(LogReplayLinkTest, ARecordingCutOffMidEventKeepsTheEventsBeforeIt) {
+  const std::string path = record({4, 5, 6});
+  const std::string good = slurp(path);
+  spit(path, good.substr(0, good.size() - 5));  // into tick 6's GROUND_TRUTH
+  LogReplayLink dut(path, "r");
+  ASSERT_EQ(dut.size(), 3u);
+  Telemetry t;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+    EXPECT_EQ(dut.ground_truth().has_value(), k < 2) << "tick " << t.sequence;
+  }
 }
 
 TEST(LogReplayLinkTest, ServesTheRunsTicksWithTheirTruth) {
