@@ -6,8 +6,8 @@ notes: >
   Acceleration is defined as 0.9 v_top / t_90, where t_90 is the time from the command until the
   speed first reaches 90 % of its final value, in a closed-loop step to wheel speeds of 19 rad/s
   (just under the 19.2 rad/s that full PWM gives on the floor). Under the PI the run-up is limited
-  by the integrator, not by the motors (about 2.8 m/s^2) or the traction: this is the reading of
-  the paper's figures that fits them.
+  by the integrator, not by the motors (full PWM gives 1.45 m/s^2 and 18.5 rad/s^2 by the same
+  definition) or the traction: this is the reading of the paper's figures that fits them.
 robot: paper
 cases:
   - name: linear-open-loop

@@ -156,7 +156,7 @@ void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
                      relative(1.13, 0.05)));
   rows.push_back(row("table3.max_linear_acceleration", "linear acceleration, 0.9 v / t_90 under the PI",
                      "m/s^2", 0.869, value("linear-pi", "linear_accel_mps2"), relative(0.869, 0.15),
-                     "a run-up limited by the PI's integrator (the motors allow ~2.8 m/s^2)"));
+                     "a run-up limited by the PI's integrator (full PWM gives 1.45 m/s^2 by this definition)"));
   rows.push_back(row("table3.max_angular_velocity", "top spin rate, all wheels at full PWM", "rad/s",
                      7.5, value("spin-open-loop", "angular_speed_rad_s"), relative(7.5, 0.05)));
   rows.push_back(row("table3.max_angular_acceleration", "angular acceleration, 0.9 w / t_90 under the PI",
