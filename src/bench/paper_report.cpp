@@ -210,6 +210,18 @@ std::string fmt(double v) {
   return text;
 }
 
+// A table cell's text: a '|' in it would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
 const std::vector<std::string>& paper_scenarios() {
@@ -308,22 +320,6 @@ bool all_within(const std::vector<ReportRow>& rows) {
   }
   return true;
 }
-
-namespace {
-
-// A table cell's text: a '|' in it would end the cell.
-std::string cell(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '|') {
-      out += '\\';
-    }
-    out += c;
-  }
-  return out;
-}
-
-}  // namespace
 
 std::string report_markdown(const std::vector<ReportRow>& rows,
                             const std::vector<ScenarioResult>& results) {
