@@ -151,23 +151,10 @@ TEST(RobotFileTest, EveryNumberInTheShippedRobotIsCheckedWhereItStands) {
     lines.push_back(line);
   }
   ASSERT_GT(lines.size(), 40u);
-  int fields = 0;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const auto v = testing::value_line(lines[i]);
-    if (!v || v->key == "seed") {
-      continue;  // the seed is any whole number: tested on its own
-    }
-    ++fields;
-    for (const char* bad : {".nan", "-1e9", "1e9"}) {
-      std::vector<std::string> edited = lines;
-      edited[i] = testing::with_value(*v, bad);
-      const std::string why = refusal(testing::joined(edited));
-      EXPECT_THAT(why, StartsWith("bad.yaml:" + std::to_string(i + 1) + ":"))
-          << v->key << " = " << bad << ": " << why;
-      EXPECT_THAT(why, HasSubstr(v->key)) << bad << ": " << why;
-      EXPECT_EQ(why.find('\n'), std::string::npos) << why;  // one line
-    }
-  }
+  // The seed is any whole number: tested on its own.
+  const int fields = testing::expect_every_value_refused(
+      lines, "bad.yaml", [](const std::string& t) { return refusal(t); },
+      [](const std::string& key) { return key == "seed"; });
   EXPECT_GE(fields, 35);
 }
 

@@ -225,23 +225,9 @@ TEST(ScenarioFileTest, EveryNumberOfEveryFieldIsCheckedWhereItStands) {
     at = end == std::string::npos ? text.size() + 1 : end + 1;
   }
   EXPECT_NO_THROW((void)parse_scenario(testing::joined(lines), "s.yaml"));
-  int fields = 0;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const auto v = testing::value_line(lines[i]);
-    if (!v) {
-      continue;
-    }
-    ++fields;
-    for (const char* bad : {".nan", "-1e9", "1e9"}) {
-      std::vector<std::string> edited = lines;
-      edited[i] = testing::with_value(*v, bad);
-      const std::string why = refusal(testing::joined(edited));
-      EXPECT_THAT(why, StartsWith("s.yaml:" + std::to_string(i + 1) + ":"))
-          << v->key << " = " << bad << ": " << why;
-      EXPECT_THAT(why, HasSubstr(v->key)) << bad << ": " << why;
-      EXPECT_EQ(why.find('\n'), std::string::npos) << why;
-    }
-  }
+  const int fields = testing::expect_every_value_refused(
+      lines, "s.yaml", [](const std::string& t) { return refusal(t); },
+      [](const std::string&) { return false; });
   EXPECT_GE(fields, 38);
 }
 

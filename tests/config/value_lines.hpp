@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 namespace omni::config::testing {
 
 struct ValueLine {
@@ -59,6 +62,33 @@ inline std::string joined(const std::vector<std::string>& lines) {
     text += l + "\n";
   }
   return text;
+}
+
+/// Each number of lines in turn replaced by nan, -1e9 and 1e9 (the first element of a list), given
+/// to refuse (the text -> its refusal): each must be refused on one line that names file, the line
+/// and the key as the file spells it. Keys for which skip(key) holds are left alone. Returns the
+/// number of fields tried.
+template <typename Refuse, typename Skip>
+int expect_every_value_refused(const std::vector<std::string>& lines, const std::string& file,
+                               Refuse refuse, Skip skip) {
+  int fields = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const auto v = value_line(lines[i]);
+    if (!v || skip(v->key)) {
+      continue;
+    }
+    ++fields;
+    for (const char* bad : {".nan", "-1e9", "1e9"}) {
+      std::vector<std::string> edited = lines;
+      edited[i] = with_value(*v, bad);
+      const std::string why = refuse(joined(edited));
+      EXPECT_THAT(why, ::testing::StartsWith(file + ":" + std::to_string(i + 1) + ":"))
+          << v->key << " = " << bad << ": " << why;
+      EXPECT_THAT(why, ::testing::HasSubstr(v->key)) << bad << ": " << why;
+      EXPECT_EQ(why.find('\n'), std::string::npos) << why;  // one line
+    }
+  }
+  return fields;
 }
 
 }  // namespace omni::config::testing
