@@ -142,6 +142,21 @@ void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
                      std::pair{0.0, 6.0}, "band: every cycle under 6 cm"));
 }
 
+// The largest wheel speed the first segment of a case asks for (NaN when the case is not there).
+double asked_wheel_speed(const Scenario& s, const std::string& case_name) {
+  for (const Case& c : s.cases) {
+    const std::vector<Segment>& sequence = c.sequence.empty() ? s.sequence : c.sequence;
+    if (c.name == case_name && !sequence.empty()) {
+      double most = 0.0;
+      for (const double v : sequence.front().values) {
+        most = std::max(most, std::abs(v));
+      }
+      return most;
+    }
+  }
+  return NAN;
+}
+
 void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   const auto value = [&r](const char* c, const char* name) -> double {
     const CaseResult* x = r.find(c);
@@ -151,17 +166,26 @@ void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
     return best(x->metrics, std::string("limits.true.") + name, std::string("limits.odometry.") + name)
         .first;
   };
+  char linear_note[256];
+  std::snprintf(linear_note, sizeof linear_note,
+                "the PI asked for %.1f rad/s at the wheels, a run-up set by its integrator; full PWM "
+                "from rest gives %.3g m/s^2 by this definition",
+                asked_wheel_speed(r.scenario, "linear-pi"), value("linear-open-loop", "linear_accel_mps2"));
+  char spin_note[256];
+  std::snprintf(spin_note, sizeof spin_note,
+                "the PI asked for %.1f rad/s, as the linear row; full PWM from rest gives %.3g rad/s^2",
+                asked_wheel_speed(r.scenario, "spin-pi"), value("spin-open-loop", "angular_accel_rad_s2"));
   rows.push_back(row("table3.max_linear_velocity", "top linear speed, wheels 2 and 3 at full PWM",
                      "m/s", 1.13, value("linear-open-loop", "linear_speed_mps"),
                      relative(1.13, 0.05)));
   rows.push_back(row("table3.max_linear_acceleration", "linear acceleration, 0.9 v / t_90 under the PI",
                      "m/s^2", 0.869, value("linear-pi", "linear_accel_mps2"), relative(0.869, 0.15),
-                     "a run-up limited by the PI's integrator (full PWM gives 1.45 m/s^2 by this definition)"));
+                     linear_note));
   rows.push_back(row("table3.max_angular_velocity", "top spin rate, all wheels at full PWM", "rad/s",
                      7.5, value("spin-open-loop", "angular_speed_rad_s"), relative(7.5, 0.05)));
   rows.push_back(row("table3.max_angular_acceleration", "angular acceleration, 0.9 w / t_90 under the PI",
                      "rad/s^2", 6.63, value("spin-pi", "angular_accel_rad_s2"), relative(6.63, 0.15),
-                     "same definition as the linear one; the PI's run-up, not the inertia, sets it"));
+                     spin_note));
 }
 
 void fig9_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {

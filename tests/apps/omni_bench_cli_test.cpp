@@ -261,25 +261,22 @@ TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   EXPECT_EQ(run_cli("paper").exit_code, 0);
 }
 
-// The calibration gate for the default robot and seed: every banded row within its band but the
-// one the model cannot give (docs/paper-results.md: Table 3's angular acceleration, a run-up set by
-// the PI, 5.5 against 5.64-7.62 rad/s^2). A row that leaves its band fails here, and so does the
-// known miss coming into its band (then this list and the docs are out of date).
-TEST(OmniBenchCliTest, PaperDefaultRobotHoldsEveryBandButTheKnownMiss) {
+// The calibration gate for the default robot and seed (the "paper --check passes"): every
+// banded row within its band, and --check says so with exit 0. A row that leaves its band fails
+// here, and so does a row that loses its band (the count).
+TEST(OmniBenchCliTest, PaperCheckPassesForTheDefaultRobot) {
   const std::string dir = fresh_dir("paper_gate");
-  const CliRun r = run_cli("paper --no-plots --out " + dir);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CliRun r = run_cli("paper --check --no-plots --out " + dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(slurp(dir + "/report.json"));
-  const std::set<std::string> known_misses = {"table3.max_angular_acceleration"};
   std::size_t banded = 0;
   for (const auto& row : report["experiments"]) {
     if (row["within"].is_null()) {
       continue;
     }
     ++banded;
-    const std::string id = row["id"].get<std::string>();
-    EXPECT_EQ(row["within"].get<bool>(), known_misses.count(id) == 0)
-        << id << ": " << row["omnibench"] << " against " << row["band"];
+    EXPECT_TRUE(row["within"].get<bool>())
+        << row["id"] << ": " << row["omnibench"] << " against " << row["band"];
   }
   EXPECT_EQ(banded, 15u);  // sec42 x3, table1 x4, table2 x2, table3 x4, fig9, fig10
 }

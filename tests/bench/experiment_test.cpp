@@ -139,6 +139,60 @@ TEST(TrianglePhysicsTest, MotorConstantsTenPercentApartTurnTheTriangle) {
   EXPECT_GT(m.get("cycle_error.true.mean_cm"), 10.0);
 }
 
+// One drive of Table 3 through the PI, the wheels asked for `wheels` for 4 s, default seed.
+Metrics table3_drive(std::array<double, 3> wheels, CommandKind kind = CommandKind::kWheelSpeeds,
+                     plant::RobotConfig robot = {}) {
+  Scenario s;
+  s.name = "limits";
+  s.metrics.speed_limits = true;
+  s.sequence = {segment(kind, wheels, EndKind::kDuration, 4.0)};
+  return run_scenario(s, sim_factory(robot), 1).cases[0].metrics;
+}
+
+// Acceleration per unit of top speed (0.9 / t_90) of the spin over that of the linear drive.
+double spin_over_linear(double wheel_speed) {
+  const Metrics linear = table3_drive({0, wheel_speed, -wheel_speed});
+  const Metrics spin = table3_drive({wheel_speed, wheel_speed, wheel_speed});
+  return (spin.get("limits.true.angular_accel_rad_s2") / spin.get("limits.true.angular_speed_rad_s")) /
+         (linear.get("limits.true.linear_accel_mps2") / linear.get("limits.true.linear_speed_mps"));
+}
+
+// The physics behind the Table 3 rows (docs/paper-results.md, Table 3). Asked for the motor's
+// no-load speed, more than the wheels reach on the floor, the PI ends at full PWM: the drive gives
+// the open-loop top speeds, as one drive per row pair of the paper does. Asked for 19 rad/s, which
+// they reach, it settles short of them.
+TEST(Table3PhysicsTest, AskedBeyondReachThePiEndsAtTheOpenLoopTopSpeed) {
+  const double open_loop =
+      table3_drive({0, 255, -255}, CommandKind::kRawPwm).get("limits.true.linear_speed_mps");
+  EXPECT_NEAR(table3_drive({0, 20.4, -20.4}).get("limits.true.linear_speed_mps"), open_loop,
+              1e-3 * open_loop);
+  EXPECT_LT(table3_drive({0, 19, -19}).get("limits.true.linear_speed_mps"), 0.995 * open_loop);
+}
+
+// The spin's lighter load per wheel runs up ahead of the linear drive, but with a setpoint the
+// wheels reach, its last approach slows as the error shrinks and the two reach 90 % together
+// (0.99x); asked beyond reach the error stays large to the end (1.08x here, the paper's 1.15x).
+TEST(Table3PhysicsTest, TheSpinRunsUpAheadOnlyWhenAskedBeyondReach) {
+  const double reachable = spin_over_linear(19.0);
+  const double beyond = spin_over_linear(20.4);
+  EXPECT_GT(beyond, 1.03);
+  EXPECT_GT(beyond, reachable + 0.05);
+}
+
+// Under the PI the yaw inertia hardly moves the spin's run-up (the integrator sets it), where at
+// full PWM it does: the paper's 6.63 rad/s^2 says little about the robot's inertia.
+TEST(Table3PhysicsTest, YawInertiaMovesTheOpenLoopSpinNotThePiRunUp) {
+  const auto accel = [](double inertia, CommandKind kind, double value) {
+    plant::RobotConfig robot;
+    robot.chassis.yaw_inertia_kg_m2 = inertia;
+    return table3_drive({value, value, value}, kind, robot).get("limits.true.angular_accel_rad_s2");
+  };
+  const double pi_light = accel(0.015, CommandKind::kWheelSpeeds, 20.4);
+  const double pi_heavy = accel(0.035, CommandKind::kWheelSpeeds, 20.4);
+  EXPECT_NEAR(pi_light / pi_heavy, 1.0, 0.03);
+  EXPECT_GT(accel(0.015, CommandKind::kRawPwm, 255) / accel(0.035, CommandKind::kRawPwm, 255), 1.2);
+}
+
 TEST(RunnerTest, SameSeedSameNumbersAndVariationFollowsTheSeed) {
   Scenario s;
   s.name = "t";
