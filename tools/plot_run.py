@@ -7,6 +7,7 @@ Usage: plot_run.py DIR   (omni-bench plot DIR calls this with Debian's python3 a
 """
 
 import csv
+import multiprocessing
 import os
 import sys
 
@@ -14,6 +15,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def save(fig, out):
+    # Fixed margins (set by the callers) rather than tight_layout, and light PNG compression: each
+    # would otherwise cost about as much as drawing the figure.
+    fig.savefig(out, dpi=110, pil_kwargs={"compress_level": 3})
 
 
 def read(path):
@@ -49,8 +56,8 @@ def plot_trajectory(cols, out, title):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.09, top=0.94)
+    save(fig, out)
     plt.close(fig)
 
 
@@ -72,9 +79,22 @@ def plot_wheels(cols, out, title):
     bottom.set_ylabel("PWM [counts]")
     bottom.set_xlabel("time [s]")
     bottom.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.09, top=0.94, hspace=0.08)
+    save(fig, out)
     plt.close(fig)
+
+
+def plot_folder(job):
+    """Both plots of one run folder, each written to a temporary name and renamed."""
+    folder, root = job
+    cols = read(os.path.join(folder, "telemetry.csv"))
+    title = title_of(folder, root)
+    for name, plot in (("trajectory.png", plot_trajectory), ("wheels.png", plot_wheels)):
+        final = os.path.join(folder, name)
+        temp = final + ".tmp.png"
+        plot(cols, temp, title)
+        os.replace(temp, final)
+    return 2
 
 
 def main(argv):
@@ -85,21 +105,17 @@ def main(argv):
     if not os.path.isdir(root):
         print(f"plot_run.py: {root}: not a folder", file=sys.stderr)
         return 2
-    written = 0
-    for folder, _, files in sorted(os.walk(root)):
-        if "telemetry.csv" not in files:
-            continue
-        cols = read(os.path.join(folder, "telemetry.csv"))
-        title = title_of(folder, root)
-        for name, plot in (("trajectory.png", plot_trajectory), ("wheels.png", plot_wheels)):
-            final = os.path.join(folder, name)
-            temp = final + ".tmp.png"
-            plot(cols, temp, title)
-            os.replace(temp, final)
-            written += 1
-    if written == 0:
+    jobs = [(folder, root) for folder, _, files in sorted(os.walk(root)) if "telemetry.csv" in files]
+    if not jobs:
         print(f"plot_run.py: {root}: no telemetry.csv below it", file=sys.stderr)
         return 2
+    # One folder per process: the figures are independent, and matplotlib is single-threaded.
+    workers = min(len(jobs), os.cpu_count() or 1)
+    if workers > 1:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            written = sum(pool.map(plot_folder, jobs, chunksize=1))
+    else:
+        written = sum(map(plot_folder, jobs))
     print(f"wrote {written} plots under {root}")
     return 0
 
