@@ -6,6 +6,7 @@
 # outputs agree (they must: results do not depend on --jobs). docs/performance.md.
 #
 #   bash scripts/sweep-speedup.sh [RUNS] [PAIRS] [SCENARIO]    # defaults: 1000 2 table2-repeatability
+#   OMNI_BENCH=path/to/omni-bench picks another build.
 set -euo pipefail
 
 runs=${1:-1000}
@@ -19,9 +20,9 @@ for n in "$runs" "$pairs"; do
 done
 
 root=$(cd "$(dirname "$0")/.." && pwd)
-bench="$root/build/release/bin/omni-bench"
+bench=${OMNI_BENCH:-$root/build/release/bin/omni-bench}   # the release build unless told
 if [[ ! -x "$bench" ]]; then
-  echo "sweep-speedup.sh: $bench not found; build first: bash scripts/build.sh release" >&2
+  echo "sweep-speedup.sh: $bench not found; build first (bash scripts/build.sh release) or set OMNI_BENCH" >&2
   exit 2
 fi
 work=$(mktemp -d)

@@ -82,6 +82,13 @@ if(OMNI_BUILD_APPS)
     OMNI_BENCH_EXE="$<TARGET_FILE:omni-bench>")
   add_dependencies(omni_bench_cli_test omni-bench)
 
+  # The speed-up script runs (a tiny pair) and finds the two summaries equal.
+  add_test(NAME cli.sweep_speedup_script
+    COMMAND ${CMAKE_COMMAND} -E env OMNI_BENCH=$<TARGET_FILE:omni-bench>
+            bash ${PROJECT_SOURCE_DIR}/scripts/sweep-speedup.sh 4 1)
+  set_tests_properties(cli.sweep_speedup_script PROPERTIES LABELS cli TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "pair 1: speed-up [0-9.]+x wall; summaries identical")
+
   # Real processes over real UDP multicast, in a private network namespace each (needs root).
   find_program(OMNI_UNSHARE unshare REQUIRED)
   add_test(NAME lcm.cross_process
