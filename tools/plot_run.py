@@ -84,17 +84,20 @@ def plot_wheels(cols, out, title):
     plt.close(fig)
 
 
+PLOTS = (("trajectory.png", plot_trajectory), ("wheels.png", plot_wheels))
+
+
 def plot_folder(job):
     """Both plots of one run folder, each written to a temporary name and renamed."""
     folder, root = job
     cols = read(os.path.join(folder, "telemetry.csv"))
     title = title_of(folder, root)
-    for name, plot in (("trajectory.png", plot_trajectory), ("wheels.png", plot_wheels)):
+    for name, plot in PLOTS:
         final = os.path.join(folder, name)
         temp = final + ".tmp.png"
         plot(cols, temp, title)
         os.replace(temp, final)
-    return 2
+    return len(PLOTS)
 
 
 def main(argv):
@@ -110,7 +113,7 @@ def main(argv):
         print(f"plot_run.py: {root}: no telemetry.csv below it", file=sys.stderr)
         return 2
     # One folder per process: the figures are independent, and matplotlib is single-threaded.
-    workers = min(len(jobs), os.cpu_count() or 1)
+    workers = min(len(jobs), len(os.sched_getaffinity(0)))
     if workers > 1:
         with multiprocessing.get_context("fork").Pool(workers) as pool:
             written = sum(pool.map(plot_folder, jobs, chunksize=1))

@@ -139,7 +139,7 @@ TEST(TrianglePhysicsTest, MotorConstantsTenPercentApartTurnTheTriangle) {
   EXPECT_GT(m.get("cycle_error.true.mean_cm"), 10.0);
 }
 
-// One drive of Table 3 through the PI, the wheels asked for `wheels` for 4 s, default seed.
+// One drive of Table 3 for 4 s, default seed: wheel speeds through the PI, or raw PWM.
 Metrics table3_drive(std::array<double, 3> wheels, CommandKind kind = CommandKind::kWheelSpeeds,
                      plant::RobotConfig robot = {}) {
   Scenario s;
