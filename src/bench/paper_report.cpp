@@ -142,19 +142,17 @@ void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
                      std::pair{0.0, 6.0}, "band: every cycle under 6 cm"));
 }
 
-// The largest wheel speed the first segment of a case asks for (NaN when the case is not there).
-double asked_wheel_speed(const Scenario& s, const std::string& case_name) {
-  for (const Case& c : s.cases) {
-    const std::vector<Segment>& sequence = c.sequence.empty() ? s.sequence : c.sequence;
-    if (c.name == case_name && !sequence.empty()) {
-      double most = 0.0;
-      for (const double v : sequence.front().values) {
-        most = std::max(most, std::abs(v));
-      }
-      return most;
-    }
+// The largest wheel speed the first segment of a case asked for (NaN when the case did not run).
+double asked_wheel_speed(const ScenarioResult& r, const std::string& case_name) {
+  const CaseResult* c = r.find(case_name);
+  if (c == nullptr || c->run.sequence.empty()) {
+    return NAN;
   }
-  return NAN;
+  double most = 0.0;
+  for (const double v : c->run.sequence.front().values) {
+    most = std::max(most, std::abs(v));
+  }
+  return most;
 }
 
 void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
@@ -170,11 +168,11 @@ void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   std::snprintf(linear_note, sizeof linear_note,
                 "the PI asked for %.1f rad/s at the wheels, a run-up set by its integrator; full PWM "
                 "from rest gives %.3g m/s^2 by this definition",
-                asked_wheel_speed(r.scenario, "linear-pi"), value("linear-open-loop", "linear_accel_mps2"));
+                asked_wheel_speed(r, "linear-pi"), value("linear-open-loop", "linear_accel_mps2"));
   char spin_note[256];
   std::snprintf(spin_note, sizeof spin_note,
                 "the PI asked for %.1f rad/s, as the linear row; full PWM from rest gives %.3g rad/s^2",
-                asked_wheel_speed(r.scenario, "spin-pi"), value("spin-open-loop", "angular_accel_rad_s2"));
+                asked_wheel_speed(r, "spin-pi"), value("spin-open-loop", "angular_accel_rad_s2"));
   rows.push_back(row("table3.max_linear_velocity", "top linear speed, wheels 2 and 3 at full PWM",
                      "m/s", 1.13, value("linear-open-loop", "linear_speed_mps"),
                      relative(1.13, 0.05)));
