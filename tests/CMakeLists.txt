@@ -89,6 +89,12 @@ if(OMNI_BUILD_APPS)
   set_tests_properties(cli.sweep_speedup_script PROPERTIES LABELS cli TIMEOUT 120
     PASS_REGULAR_EXPRESSION "pair 1: speed-up [0-9.]+x wall; summaries identical")
 
+  # Every shipped scenario's metrics against the stored table (tests/golden/run_all.sh).
+  add_test(NAME cli.golden_metrics
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_all.sh $<TARGET_FILE_DIR:omni-bench>
+            ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_BINARY_DIR}/golden)
+  set_tests_properties(cli.golden_metrics PROPERTIES LABELS cli TIMEOUT 120)
+
   # Real processes over real UDP multicast, in a private network namespace each (needs root).
   find_program(OMNI_UNSHARE unshare REQUIRED)
   add_test(NAME lcm.cross_process
@@ -96,6 +102,11 @@ if(OMNI_BUILD_APPS)
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_cross_process)
   set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 60)
+  # The same table over LCM in lockstep against omni-sim.
+  add_test(NAME lcm.golden_metrics
+    COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_golden_test.sh
+            $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_golden)
+  set_tests_properties(lcm.golden_metrics PROPERTIES LABELS lcm TIMEOUT 180)
   add_test(NAME lcm.hardware_path
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/hardware_path_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
