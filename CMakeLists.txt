@@ -158,8 +158,14 @@ endif()
 # lcm_link: codecs between domain structs and LCM messages, and the bench's link over LCM.
 omni_part(NAME lcm_link
   SOURCES src/link/lcm_codec.cpp src/link/lcm_link.cpp src/link/log_replay.cpp
-          src/link/serial_bridge.cpp
+          src/link/robot_server.cpp
   PUBLIC omni::link omni::lcmtypes)
+
+# serial_bridge: the real robot's serial port on the bus (what omni-bridge runs; termios lives here,
+# out of what the bench and the viewer link).
+omni_part(NAME serial_bridge
+  SOURCES src/link/serial_bridge.cpp
+  PUBLIC omni::lcm_link)
 
 # sim_node: a simulated robot on the LCM bus (what omni-sim runs).
 omni_part(NAME sim_node

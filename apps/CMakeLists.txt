@@ -10,7 +10,7 @@ target_link_libraries(omni-sim PRIVATE omni::sim_node omni::config CLI11::CLI11 
 set_target_properties(omni-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(omni-bridge omni-bridge/main.cpp)
-target_link_libraries(omni-bridge PRIVATE omni::lcm_link omni::config CLI11::CLI11 omni::warnings)
+target_link_libraries(omni-bridge PRIVATE omni::serial_bridge omni::sim_link omni::config CLI11::CLI11 omni::warnings)
 set_target_properties(omni-bridge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(omni-fake-firmware omni-fake-firmware/main.cpp)

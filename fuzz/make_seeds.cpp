@@ -69,16 +69,18 @@ int main(int argc, char** argv) {
         with_channel(0, omni::link::encode_command(
                             omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0,
                                                          10.0, -10.0, 1u),
-                            1)));
+                            1, 7)));
   omni::params_t params{};
   params.set_gains = true;
   params.kp = 0.1;
   params.ki = 0.3;
+  params.client = 7;
   params.reset = true;
   params.seed = 3;
   params.lifted = -1;
   write(dir / "fuzz_lcm_command" / "params", with_channel(1, params));
   omni::step_request_t step{};
+  step.client = 7;
   step.ticks = 2;
   write(dir / "fuzz_lcm_command" / "step", with_channel(2, step));
 
@@ -101,19 +103,22 @@ int main(int argc, char** argv) {
     };
     omni::link::SimLink robot{omni::plant::RobotConfig{}};
     omni::status_t status{};
-    omni::link::encode_info(robot.info(), status);
-    status.name = "r";
+    omni::link::RobotInfo info = robot.info();
+    info.bus_name = "r";
+    info.source = "omni-sim";
+    omni::link::encode_info(info, status);
     put("r/STATUS", status);
     const auto command =
         omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0, 1u);
-    put("r/COMMAND", omni::link::encode_command(command, 0));
+    put("r/COMMAND", omni::link::encode_command(command, 0, 7));
     (void)robot.send(command);
     for (int k = 0; k < 20; ++k) {
       omni::link::Telemetry t;
       (void)robot.next(t);
-      const omni::telemetry_t m = omni::link::encode_telemetry(t, static_cast<std::int64_t>(robot.time_us()));
+      const omni::telemetry_t m =
+          omni::link::encode_telemetry(t, static_cast<std::int64_t>(robot.time_us()), 0);
       put("r/TELEMETRY", m);
-      put("r/GROUND_TRUTH", omni::link::encode_ground_truth(*robot.ground_truth(), m.sequence));
+      put("r/GROUND_TRUTH", omni::link::encode_ground_truth(*robot.ground_truth(), 0, m.sequence));
     }
   }
   std::printf("seeds written under %s\n", dir.c_str());

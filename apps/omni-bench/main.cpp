@@ -165,15 +165,15 @@ omni::bench::LinkFactory lcm_factory() {
     }
     // Every case starts the robot afresh, as in process: a simulated robot redraws itself from the
     // case's seed (so lockstep gives the in-process numbers); hardware takes only the gains.
-    omni::link::LcmLink::Reset reset;
+    omni::link::RobotSetup reset;
     reset.seed = seed;
     reset.lifted = c.overrides.lifted;
-    reset.period_s = c.overrides.period_s.value_or(0.0);
+    reset.period_s = c.overrides.period_s;
     reset.kp = c.overrides.kp;
     reset.ki = c.overrides.ki;
     return std::make_unique<omni::link::LcmLink>(
         *g_link.bus,
-        omni::link::LcmLink::Options{g_link.name, g_link.lockstep, g_link.timeout_s, reset});
+        omni::link::LcmLink::Options{g_link.name, g_link.lockstep, g_link.timeout_s, reset, 0});
   };
 }
 

@@ -9,11 +9,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "../cli_checks.hpp"
 #include <lcm/lcm-cpp.hpp>
 
+#include "../app_main.hpp"
+#include "../cli_checks.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/link/serial_bridge.hpp"
+#include "omni/link/sim_link.hpp"
 
 namespace {
 
@@ -37,44 +39,37 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", url, "LCM provider URL")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--name", name, "robot name: channels are prefixed NAME/");
   app.add_option("--robot-config", robot_file,
-                 "the robot's file: geometry, encoder and period for the bench (default: the paper robot)")
+                 "the robot's file: geometry, encoder and period for the bench (default: the shipped robots/paper.yaml)")
       ->check(CLI::ExistingFile);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+  if (const auto status = omni::apps::parse(app, argc, argv)) {
+    return *status;
   }
-  try {
-    const omni::plant::RobotConfig robot = omni::config::load_robot_or_default(robot_file);
+  return omni::apps::run("omni-bridge", [&] {
+    const std::string file = omni::apps::robot_file_or_default(robot_file);
+    const omni::plant::RobotConfig robot = omni::config::load_robot_config(file);
     lcm::LCM bus(url);
     if (!bus.good()) {
-      std::cerr << "omni-bridge: --lcm-url " << url << ": cannot open this LCM provider\n";
-      return 2;
+      throw std::invalid_argument("--lcm-url " + url + ": cannot open this LCM provider");
     }
     omni::link::SerialBridge::Options options;
     options.port = port;
     options.baud = baud;
     options.name = name;
-    options.info.name = robot.name;
-    options.info.geometry = robot.geometry;
-    options.info.counts_per_rev = robot.counts_per_rev();
-    options.info.period_s = robot.firmware.period_s;
-    options.info.battery_v = robot.sim.battery_v;
+    // What the robot is, as its robot file says: a real robot cannot report its configuration.
+    options.info = omni::link::robot_info(robot);
+    options.info.simulated = false;
+    options.info.config_yaml = omni::config::to_yaml(robot);
+    options.info.config_source = "omni-bridge --robot-config " + file +
+                                 ": the robot file the bridge was given, not read off the robot";
     omni::link::SerialBridge bridge(bus, options);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     std::signal(SIGPIPE, SIG_IGN);
-    std::fprintf(stderr, "omni-bridge: %s <-> %s\n", port.c_str(), url.c_str());
+    std::fprintf(stderr, "omni-bridge: %s <-> %s, robot '%s' (%s)\n", port.c_str(), url.c_str(),
+                 robot.name.c_str(), file.c_str());
     bridge.run(g_stop);
     std::fprintf(stderr, "omni-bridge: %u frames, %u bad frames, %d reconnects\n", bridge.frames(),
                  bridge.crc_errors(), bridge.reconnects());
-  } catch (const omni::config::FileError& e) {
-    std::cerr << "omni-bridge: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "omni-bridge: " << e.what() << '\n';
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

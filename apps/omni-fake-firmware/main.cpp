@@ -13,24 +13,34 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "../app_main.hpp"
 #include "../cli_checks.hpp"
-
 #include "omni/config/robot_file.hpp"
 #include "omni/firmware/serial_codec.hpp"
+#include "omni/link/pacer.hpp"
 #include "omni/plant/sim_robot.hpp"
 
 namespace {
 
 namespace serial = omni::firmware::serial;
-using Clock = std::chrono::steady_clock;
+using Clock = omni::link::RealTimePacer::Clock;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int /*signal*/) { g_stop = true; }
+
+// What a frame from omni-bridge asks of the simulated robot (serial::dispatch, as the sketch).
+struct RobotTarget {
+  omni::plant::SimRobot& robot;
+  void on_command(const omni::plant::SimRobot::Command& command) { (void)robot.send(command); }
+  void set_gains(float kp, float ki) { (void)robot.set_gains(kp, ki); }
+  void set_period(float period_s) { (void)robot.set_period(static_cast<double>(period_s)); }
+};
 
 }  // namespace
 
@@ -41,24 +51,22 @@ int main(int argc, char** argv) {
   std::string robot_file;
   double duration_s = 0.0;
   app.add_option("--link", link_path, "make this path a symlink to the pseudo-terminal")->required();
-  app.add_option("--robot-config", robot_file, "robot file (default: the built-in paper robot)")
+  app.add_option("--robot-config", robot_file, "robot file (default: the shipped robots/paper.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--duration", duration_s, "stop after this many seconds (0: until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+  if (const auto status = omni::apps::parse(app, argc, argv)) {
+    return *status;
   }
-  try {
-    omni::plant::RobotConfig config = omni::config::load_robot_or_default(robot_file);
-    omni::plant::SimRobot robot(config);
+  return omni::apps::run("omni-fake-firmware", [&] {
+    const std::string file = omni::apps::robot_file_or_default(robot_file);
+    omni::plant::SimRobot robot(omni::config::load_robot_config(file));
+    RobotTarget target{robot};
 
     const int master = posix_openpt(O_RDWR | O_NOCTTY);
     if (master < 0 || grantpt(master) != 0 || unlockpt(master) != 0) {
       std::perror("omni-fake-firmware: pseudo-terminal");
-      return 1;
+      return omni::apps::kExitFailed;
     }
     const char* slave_name = ptsname(master);
     // Keep the slave open ourselves so that the master does not see a hang-up between clients, and
@@ -70,61 +78,45 @@ int main(int argc, char** argv) {
     tcsetattr(slave, TCSANOW, &tio);
     ::unlink(link_path.c_str());
     if (::symlink(slave_name, link_path.c_str()) != 0) {
-      std::perror(("omni-fake-firmware: --link " + link_path).c_str());
-      return 2;
+      throw std::invalid_argument("--link " + link_path + ": " + std::strerror(errno));
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    std::fprintf(stderr, "omni-fake-firmware: %s -> %s\n", link_path.c_str(), slave_name);
+    std::fprintf(stderr, "omni-fake-firmware: %s -> %s, robot '%s' (%s)\n", link_path.c_str(),
+                 slave_name, robot.config().name.c_str(), file.c_str());
 
     serial::FrameDecoder decoder;
     const auto start = Clock::now();
-    const auto period = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(config.firmware.period_s));
-    auto next_tick = start + period;
+    // The pace follows the period in force: a period frame changes it from the next tick on.
+    omni::link::RealTimePacer pacer(robot.config().firmware.period_s, start);
     std::uint8_t frame[serial::kMaxEncoded];
-    while (!g_stop) {
+    // The firmware's first tick ran at t = 0, as the sketch's first poll() does: sequence 1.
+    bool ok = ::write(master, frame, static_cast<std::size_t>(serial::encode_telemetry(robot.telemetry(), frame))) > 0;
+    while (ok && !g_stop) {
       const auto now = Clock::now();
       if (duration_s > 0.0 && now - start >= std::chrono::duration<double>(duration_s)) {
         break;
       }
-      if (now >= next_tick) {
+      if (pacer.due(now)) {
         robot.advance_tick();
         const int n = serial::encode_telemetry(robot.telemetry(), frame);
         if (::write(master, frame, static_cast<std::size_t>(n)) != n && errno != EAGAIN) {
           break;
         }
-        next_tick += period;
+        pacer.ticked(robot.config().firmware.period_s);
         continue;
       }
       fd_set fds;
       FD_ZERO(&fds);
       FD_SET(master, &fds);
-      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(next_tick - now);
+      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(pacer.next_tick() - now);
       timeval tv{0, static_cast<suseconds_t>(left.count())};
       if (select(master + 1, &fds, nullptr, nullptr, &tv) > 0) {
         std::uint8_t buffer[256];
         const long got = ::read(master, buffer, sizeof buffer);
         for (long i = 0; i < got; ++i) {
-          if (!decoder.feed(buffer[i])) {
-            continue;
-          }
-          if (decoder.id() == serial::MessageId::kCommand) {
-            omni::plant::SimRobot::Command command;
-            if (serial::decode_command(decoder.payload(), decoder.payload_size(), command)) {
-              (void)robot.send(command);
-            }
-          } else if (decoder.id() == serial::MessageId::kParams) {
-            float kp = 0.0f;
-            float ki = 0.0f;
-            if (serial::decode_params(decoder.payload(), decoder.payload_size(), kp, ki)) {
-              (void)robot.set_gains(kp, ki);
-            }
-          } else if (decoder.id() == serial::MessageId::kPeriod) {
-            float period_s = 0.0f;
-            if (serial::decode_period(decoder.payload(), decoder.payload_size(), period_s)) {
-              (void)robot.set_period(static_cast<double>(period_s));
-            }
+          if (decoder.feed(buffer[i])) {
+            (void)serial::dispatch<double>(decoder, target);
           }
         }
       }
@@ -134,12 +126,6 @@ int main(int argc, char** argv) {
     ::close(master);
     std::fprintf(stderr, "omni-fake-firmware: %llu ticks, %u bad frames\n",
                  static_cast<unsigned long long>(robot.ticks()), decoder.errors());
-  } catch (const omni::config::FileError& e) {
-    std::cerr << "omni-fake-firmware: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "omni-fake-firmware: " << e.what() << '\n';
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

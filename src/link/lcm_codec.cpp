@@ -8,9 +8,10 @@ Channels channels_for(const std::string& name) {
           prefix + "STEP",    prefix + "STEP_REPLY", prefix + "STATUS"};
 }
 
-omni::command_t encode_command(const Command& command, std::int64_t utime) {
+omni::command_t encode_command(const Command& command, std::int64_t utime, std::int64_t client) {
   omni::command_t m{};
   m.utime = utime;
+  m.client = client;
   m.sequence = static_cast<std::int32_t>(command.sequence);
   m.mode = static_cast<std::int8_t>(command.mode);
   for (int i = 0; i < 3; ++i) {
@@ -31,9 +32,10 @@ bool decode_command(const omni::command_t& m, Command& out) {
   return true;
 }
 
-omni::telemetry_t encode_telemetry(const Telemetry& t, std::int64_t utime) {
+omni::telemetry_t encode_telemetry(const Telemetry& t, std::int64_t utime, std::int32_t epoch) {
   omni::telemetry_t m{};
   m.utime = utime;
+  m.epoch = epoch;
   m.sequence = static_cast<std::int32_t>(t.sequence);
   for (int i = 0; i < 3; ++i) {
     m.counts[i] = t.counts[i];
@@ -71,9 +73,11 @@ Telemetry decode_telemetry(const omni::telemetry_t& m) {
   return t;
 }
 
-omni::ground_truth_t encode_ground_truth(const TruthSample& g, std::int32_t sequence) {
+omni::ground_truth_t encode_ground_truth(const TruthSample& g, std::int32_t epoch,
+                                         std::int32_t sequence) {
   omni::ground_truth_t m{};
   m.utime = static_cast<std::int64_t>(g.time_us);
+  m.epoch = epoch;
   m.sequence = sequence;
   m.x_m = g.X_WB.x;
   m.y_m = g.X_WB.y;
@@ -107,8 +111,14 @@ TruthSample decode_ground_truth(const omni::ground_truth_t& m) {
 }
 
 void encode_info(const RobotInfo& info, omni::status_t& m) {
-  m.name = info.name;
+  m.name = info.bus_name;
+  m.robot = info.name;
+  m.source = info.source;
+  m.config_yaml = info.config_yaml;
+  m.config_source = info.config_source;
+  m.config_hash = info.config_yaml.empty() ? std::string() : config_hash(info.config_yaml);
   m.simulated = info.simulated;
+  m.lockstep = info.lockstep;
   m.period_s = info.period_s;
   m.counts_per_rev = info.counts_per_rev;
   m.wheel_radius_m = info.geometry.wheel_radius_m;
@@ -121,8 +131,14 @@ void encode_info(const RobotInfo& info, omni::status_t& m) {
 
 RobotInfo decode_info(const omni::status_t& m) {
   RobotInfo info;
-  info.name = m.name;
+  info.bus_name = m.name;
+  info.name = m.robot;
+  info.source = m.source;
+  info.config_yaml = m.config_yaml;
+  info.config_source = m.config_source;
+  info.config_hash = m.config_hash;
   info.simulated = m.simulated != 0;
+  info.lockstep = m.lockstep != 0;
   info.period_s = m.period_s;
   info.counts_per_rev = m.counts_per_rev;
   info.geometry.wheel_radius_m = m.wheel_radius_m;
@@ -132,6 +148,32 @@ RobotInfo decode_info(const omni::status_t& m) {
   }
   info.battery_v = m.battery_v;
   return info;
+}
+
+void encode_setup(const RobotSetup& setup, omni::params_t& m) {
+  m.reset = true;
+  m.seed = static_cast<std::int64_t>(setup.seed);
+  m.lifted = static_cast<std::int8_t>(setup.lifted ? (*setup.lifted ? 1 : 0) : -1);
+  m.period_s = setup.period_s.value_or(0.0);
+  m.set_gains = setup.kp.has_value() && setup.ki.has_value();
+  m.kp = m.set_gains ? *setup.kp : 0.0;
+  m.ki = m.set_gains ? *setup.ki : 0.0;
+}
+
+RobotSetup decode_setup(const omni::params_t& m) {
+  RobotSetup setup;
+  setup.seed = static_cast<std::uint64_t>(m.seed);
+  if (m.lifted >= 0) {
+    setup.lifted = m.lifted != 0;
+  }
+  if (m.period_s != 0.0) {
+    setup.period_s = m.period_s;
+  }
+  if (m.set_gains) {
+    setup.kp = m.kp;
+    setup.ki = m.ki;
+  }
+  return setup;
 }
 
 }  // namespace omni::link

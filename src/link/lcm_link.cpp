@@ -1,6 +1,9 @@
 #include "omni/link/lcm_link.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <random>
 #include <stdexcept>
 
 #include "omni/params_t.hpp"
@@ -10,69 +13,73 @@
 namespace omni::link {
 namespace {
 
-constexpr int kQueueCapacity = 1000;
-
-std::int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 std::chrono::steady_clock::time_point after(double seconds) {
   return std::chrono::steady_clock::now() +
          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
              std::chrono::duration<double>(seconds));
 }
 
+// A client id that no other bench on the bus will draw: random bits, the process and the clock.
+// One per process: the links of one bench's cases share it, so that a command of the last case
+// still in flight is not taken for another bench's.
+std::int64_t draw_client() {
+  std::random_device device;
+  const std::uint64_t bits = (std::uint64_t{device()} << 32) ^ std::uint64_t{device()} ^
+                             (static_cast<std::uint64_t>(::getpid()) << 16) ^
+                             static_cast<std::uint64_t>(wall_utime());
+  return static_cast<std::int64_t>(bits & 0x7fffffffffffffffULL) | 1;  // never 0: 0 is "none"
+}
+
+std::string hex(std::int64_t client) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(client));
+  return text;
+}
+
 }  // namespace
 
 LcmLink::LcmLink(lcm::LCM& bus, Options options)
-    : bus_(bus), options_(std::move(options)), channels_(channels_for(options_.name)) {
-  subscriptions_[0] = bus_.subscribe(channels_.telemetry, &LcmLink::on_telemetry, this);
-  subscriptions_[1] = bus_.subscribe(channels_.ground_truth, &LcmLink::on_truth, this);
-  subscriptions_[2] = bus_.subscribe(channels_.status, &LcmLink::on_status, this);
-  subscriptions_[3] = bus_.subscribe(channels_.step_reply, &LcmLink::on_step_reply, this);
-  for (lcm::Subscription* s : subscriptions_) {
-    s->setQueueCapacity(kQueueCapacity);
+    : bus_(bus), options_(std::move(options)), channels_(channels_for(options_.name)), subscriptions_(bus) {
+  if (options_.client == 0) {
+    static const std::int64_t kProcessClient = draw_client();
+    options_.client = kProcessClient;
   }
+  subscriptions_.add(channels_.telemetry, &LcmLink::on_telemetry, this);
+  subscriptions_.add(channels_.ground_truth, &LcmLink::on_truth, this);
+  subscriptions_.add(channels_.status, &LcmLink::on_status, this);
+  subscriptions_.add(channels_.step_reply, &LcmLink::on_step_reply, this);
+  subscriptions_.add(channels_.command, &LcmLink::on_command, this);
+  subscriptions_.add(channels_.step, &LcmLink::on_step, this);
   // Any parameter update is answered with a status: an empty one asks who is there.
-  omni::params_t hello{};
-  hello.utime = wall_utime();
-  // Unique enough to tell this link's answer from a status sent for an earlier run's link.
-  hello.sequence = static_cast<std::int32_t>(hello.utime & 0x3fffffff) | 1;
-  if (const auto& r = options_.reset) {
-    hello.reset = true;
-    hello.seed = static_cast<std::int64_t>(r->seed);
-    hello.lifted = static_cast<std::int8_t>(r->lifted ? (*r->lifted ? 1 : 0) : -1);
-    hello.period_s = r->period_s;
-    if (r->kp && r->ki) {
-      hello.set_gains = true;
-      hello.kp = *r->kp;
-      hello.ki = *r->ki;
-    }
+  omni::params_t hello = params_message();
+  if (options_.reset) {
+    encode_setup(*options_.reset, hello);
   }
+  hello_sequence_ = hello.sequence;
   bus_.publish(channels_.params, &hello);
-  const std::int32_t asked = hello.sequence;
-  if (!wait([this, asked] { return have_status_ && answered_sequence_ == asked; },
-            after(options_.timeout_s))) {
+  if (!wait([this] { return answered_; }, after(options_.timeout_s))) {
     throw std::runtime_error("no robot answered on " + channels_.status + " within " +
                              std::to_string(options_.timeout_s) + " s");
   }
-  if (const auto& r = options_.reset; r && !info_.simulated) {
-    if (r->lifted || r->period_s != 0.0) {  // hardware ignores resets
-      throw std::runtime_error("the robot on " + channels_.status +
-                               " is not simulated: it cannot be lifted or given another period "
-                               "from the bench");
-    }
-  }
+  check_identity_after_handshake();
   fresh_.reset();  // telemetry from before the first command is not the run's
-
+  started_ = true;
 }
 
-LcmLink::~LcmLink() {
-  for (lcm::Subscription* s : subscriptions_) {
-    if (s != nullptr) {
-      bus_.unsubscribe(s);
+void LcmLink::check_identity_after_handshake() {
+  const std::string robot = "the robot on " + channels_.status + " ('" + info_.name + "', " +
+                            (info_.source.empty() ? std::string("?") : info_.source) + ")";
+  if (info_.lockstep && !options_.lockstep) {
+    throw LinkSetupError(robot + " runs in lockstep: it ticks only when asked; pass --lockstep");
+  }
+  if (!info_.lockstep && options_.lockstep) {
+    throw LinkSetupError(robot + " runs in real time: drop --lockstep (or start it with "
+                                 "omni-sim --lockstep)");
+  }
+  if (const auto& r = options_.reset; r && !info_.simulated) {
+    if (r->lifted || r->period_s) {  // hardware ignores resets
+      throw std::runtime_error(robot + " is not simulated: it cannot be lifted or given another "
+                                       "period from the bench");
     }
   }
 }
@@ -91,26 +98,41 @@ bool LcmLink::wait(Done done, std::chrono::steady_clock::time_point deadline) {
   return true;
 }
 
+omni::params_t LcmLink::params_message() {
+  omni::params_t m{};
+  m.utime = wall_utime();
+  m.client = options_.client;
+  m.sequence = ++sent_;
+  m.lifted = -1;
+  return m;
+}
+
 LinkStatus LcmLink::send(const Command& command) {
-  const omni::command_t m = encode_command(command, wall_utime());
+  const omni::command_t m = encode_command(command, wall_utime(), options_.client);
   bus_.publish(channels_.command, &m);
-  ++sent_;
-  return LinkStatus::kOk;
+  return conflict_.empty() ? LinkStatus::kOk : LinkStatus::kLost;
 }
 
 LinkStatus LcmLink::next(Telemetry& telemetry) {
   const auto deadline = after(options_.timeout_s);
+  const auto lost_or_conflict = [this] { return !conflict_.empty(); };
+  if (!conflict_.empty()) {
+    return LinkStatus::kLost;
+  }
   if (options_.lockstep) {
     omni::step_request_t request{};
     request.utime = wall_utime();
+    request.client = options_.client;
     request.sequence = ++step_sequence_;
     request.ticks = 1;
     bus_.publish(channels_.step, &request);
     // The reply comes after the tick's telemetry and ground truth.
-    if (!wait([this] { return replied_sequence_ == step_sequence_; }, deadline) || !fresh_) {
+    if (!wait([&] { return replied_sequence_ == step_sequence_ || lost_or_conflict(); }, deadline) ||
+        !conflict_.empty() || !fresh_) {
       return LinkStatus::kLost;
     }
-  } else if (!wait([this] { return fresh_.has_value(); }, deadline)) {
+  } else if (!wait([&] { return fresh_.has_value() || lost_or_conflict(); }, deadline) ||
+             !conflict_.empty()) {
     return LinkStatus::kLost;
   }
   telemetry = *fresh_;
@@ -138,12 +160,7 @@ bool LcmLink::set_conditions(const Conditions& conditions) {
   if (!info_.simulated) {
     return false;
   }
-  omni::params_t m{};
-  m.utime = wall_utime();
-  m.sequence = ++sent_;
-  m.set_gains = false;
-  m.kp = 0.0;
-  m.ki = 0.0;
+  omni::params_t m = params_message();
   m.set_conditions = true;
   m.battery_v = conditions.battery_v;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -156,14 +173,10 @@ bool LcmLink::set_conditions(const Conditions& conditions) {
 }
 
 void LcmLink::set_gains(double kp, double ki) {
-  omni::params_t m{};
-  m.utime = wall_utime();
-  m.sequence = ++sent_;
+  omni::params_t m = params_message();
   m.set_gains = true;
   m.kp = kp;
   m.ki = ki;
-  m.set_conditions = false;
-  m.battery_v = 0.0;
   bus_.publish(channels_.params, &m);
 }
 
@@ -171,6 +184,10 @@ void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*
   omni::telemetry_t m{};
   if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
     ++stale_;
+    return;
+  }
+  if (m.epoch != epoch_) {
+    ++foreign_;  // before the handshake, or from before a reset arriving late: not this run's
     return;
   }
   if (last_sequence_ && m.sequence <= *last_sequence_) {
@@ -184,7 +201,7 @@ void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*
 
 void LcmLink::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::ground_truth_t m{};
-  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
+  if (decode_bytes(rbuf->data, rbuf->data_size, m) && m.epoch == epoch_) {
     truth_ = decode_ground_truth(m);
     truth_sequence_ = m.sequence;
   }
@@ -192,10 +209,20 @@ void LcmLink::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*chan
 
 void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::status_t m{};
-  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
-    info_ = decode_info(m);
-    answered_sequence_ = m.params_sequence;
-    have_status_ = true;
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
+    return;
+  }
+  if (!answered_) {
+    if (m.params_client == options_.client && m.params_sequence == hello_sequence_) {
+      info_ = decode_info(m);
+      epoch_ = m.epoch;
+      answered_ = true;
+    }
+    return;
+  }
+  if (m.epoch != epoch_ && conflict_.empty()) {
+    conflict_ = "the robot on " + channels_.status + " was reset by another client (" +
+                hex(m.params_client) + ") during the run: is another bench using it?";
   }
 }
 
@@ -203,6 +230,26 @@ void LcmLink::on_step_reply(const lcm::ReceiveBuffer* rbuf, const std::string& /
   omni::step_reply_t m{};
   if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
     replied_sequence_ = m.sequence;
+  }
+}
+
+void LcmLink::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  omni::command_t m{};
+  if (started_ && decode_bytes(rbuf->data, rbuf->data_size, m) && m.client != options_.client &&
+      conflict_.empty()) {
+    conflict_ = "another bench (client " + hex(m.client) + ") is commanding the robot on " +
+                channels_.command + ": two benches cannot drive one robot; give each its own "
+                "robot (omni-sim --name) and --name";
+  }
+}
+
+void LcmLink::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  omni::step_request_t m{};
+  if (started_ && decode_bytes(rbuf->data, rbuf->data_size, m) && m.client != options_.client &&
+      conflict_.empty()) {
+    conflict_ = "another bench (client " + hex(m.client) + ") is stepping the robot on " +
+                channels_.step + ": two benches cannot drive one robot; give each its own "
+                "robot (omni-sim --name) and --name";
   }
 }
 

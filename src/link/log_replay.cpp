@@ -102,7 +102,8 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
     throw std::runtime_error(path + ": cannot read this LCM log");
   }
   const Channels channels = channels_for(name);
-  std::map<std::int32_t, TruthSample> truth_by_sequence;
+  std::map<std::pair<std::int32_t, std::int32_t>, TruthSample> truth_by_tick;  // (epoch, sequence)
+  std::int32_t epoch = 0;  // of the run's first tick
   bool started = false;
   bool have_status = false;
   std::string channel;
@@ -123,13 +124,20 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
     } else if (channel == channels.ground_truth) {
       omni::ground_truth_t m{};
       if (decode_bytes(data, size, m)) {
-        truth_by_sequence[m.sequence] = decode_ground_truth(m);
+        truth_by_tick[{m.epoch, m.sequence}] = decode_ground_truth(m);
       }
     } else if (channel == channels.telemetry && started) {
       omni::telemetry_t m{};
-      // As the runner does: the run's first tick is the first one with its first command in force.
-      if (decode_bytes(data, size, m) && (!ticks_.empty() || m.command_sequence == 1) &&
-          (ticks_.empty() || m.sequence > static_cast<std::int32_t>(ticks_.back().telemetry.sequence))) {
+      // As the runner does: the run's first tick is the first one with its first command in force;
+      // the run's ticks are those of its epoch (telemetry from before a reset is not the run's).
+      if (!decode_bytes(data, size, m)) {
+        continue;
+      }
+      if (ticks_.empty() && m.command_sequence == 1) {
+        epoch = m.epoch;
+        ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
+      } else if (!ticks_.empty() && m.epoch == epoch &&
+                 m.sequence > static_cast<std::int32_t>(ticks_.back().telemetry.sequence)) {
         ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
       }
     }
@@ -154,8 +162,8 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
     }
   }
   for (Tick& t : ticks_) {
-    const auto it = truth_by_sequence.find(static_cast<std::int32_t>(t.telemetry.sequence));
-    if (it != truth_by_sequence.end()) {
+    const auto it = truth_by_tick.find({epoch, static_cast<std::int32_t>(t.telemetry.sequence)});
+    if (it != truth_by_tick.end()) {
       t.truth = it->second;
     }
   }

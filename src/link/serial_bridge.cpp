@@ -30,28 +30,13 @@ speed_t speed_of(int baud) {
   }
 }
 
-std::int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 }  // namespace
 
 SerialBridge::SerialBridge(lcm::LCM& bus, Options options)
-    : bus_(bus), options_(std::move(options)), channels_(channels_for(options_.name)) {
-  subscriptions_[0] = bus_.subscribe(channels_.command, &SerialBridge::on_command, this);
-  subscriptions_[1] = bus_.subscribe(channels_.params, &SerialBridge::on_params, this);
-}
+    : options_(std::move(options)),
+      server_(bus, *this, RobotServer::Options{options_.name, false, "omni-bridge"}) {}
 
-SerialBridge::~SerialBridge() {
-  close_port();
-  for (lcm::Subscription* s : subscriptions_) {
-    if (s != nullptr) {
-      bus_.unsubscribe(s);
-    }
-  }
-}
+SerialBridge::~SerialBridge() { close_port(); }
 
 bool SerialBridge::open_port() {
   const int fd = ::open(options_.port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
@@ -82,7 +67,8 @@ void SerialBridge::run(const std::atomic<bool>& stop) {
   auto next_status = Clock::now();
   auto next_open = Clock::now();
   bool ever_open = false;
-  const int lcm_fd = bus_.getFileno();
+  lcm::LCM& bus = server_.bus();
+  const int lcm_fd = bus.getFileno();
   while (!stop) {
     const auto now = Clock::now();
     if (fd_ < 0 && now >= next_open) {
@@ -95,7 +81,7 @@ void SerialBridge::run(const std::atomic<bool>& stop) {
       }
     }
     if (now >= next_status) {
-      publish_status();
+      server_.publish_status(wall_utime());
       next_status += std::chrono::seconds(1);
     }
     fd_set fds;
@@ -115,7 +101,7 @@ void SerialBridge::run(const std::atomic<bool>& stop) {
       break;
     }
     if (FD_ISSET(lcm_fd, &fds)) {
-      bus_.handle();
+      bus.handle();
     }
     if (fd_ >= 0 && FD_ISSET(fd_, &fds)) {
       std::uint8_t buffer[512];
@@ -131,14 +117,22 @@ void SerialBridge::run(const std::atomic<bool>& stop) {
 }
 
 void SerialBridge::on_bytes(const std::uint8_t* data, long n) {
+  const std::uint32_t errors_before = decoder_.errors();
   for (long i = 0; i < n; ++i) {
     if (!decoder_.feed(data[i]) || decoder_.id() != firmware::serial::MessageId::kTelemetry) {
       continue;
     }
     Telemetry t;
     if (!firmware::serial::decode_telemetry(decoder_.payload(), decoder_.payload_size(), t)) {
-      ++dropped_;
+      server_.count_dropped();
       continue;
+    }
+    // A tick number that does not move on is a firmware that started again (an Arduino resets when
+    // its port opens): a new epoch, and its clock from zero.
+    if (have_time_ && static_cast<std::int32_t>(t.sequence - last_sequence_) <= 0) {
+      server_.new_epoch();
+      have_time_ = false;
+      wraps_ = 0;
     }
     // The firmware's clock is 32 bits of microseconds: unwrap it.
     if (have_time_ && t.time_us < last_time_us_) {
@@ -146,69 +140,51 @@ void SerialBridge::on_bytes(const std::uint8_t* data, long n) {
     }
     have_time_ = true;
     last_time_us_ = t.time_us;
-    ++ticks_;
-    const omni::telemetry_t m =
-        encode_telemetry(t, wraps_ * 4294967296LL + static_cast<std::int64_t>(t.time_us));
-    bus_.publish(channels_.telemetry, &m);
+    last_sequence_ = t.sequence;
+    server_.publish_tick(t, wraps_ * 4294967296LL + static_cast<std::int64_t>(t.time_us),
+                         std::nullopt);
+  }
+  for (std::uint32_t k = errors_before; k != decoder_.errors(); ++k) {
+    server_.count_dropped();  // frames that failed COBS, length or CRC
   }
 }
 
 void SerialBridge::write_frame(const std::uint8_t* frame, int n) {
-  if (fd_ < 0) {
-    ++dropped_;
-    return;
-  }
-  const long written = ::write(fd_, frame, static_cast<std::size_t>(n));
-  if (written != n) {
-    ++dropped_;
+  if (fd_ < 0 || ::write(fd_, frame, static_cast<std::size_t>(n)) != n) {
+    server_.count_dropped();
   }
 }
 
-void SerialBridge::publish_status() {
-  omni::status_t s{};
-  s.utime = wall_utime();
-  s.source = "omni-bridge";
-  s.lockstep = false;
-  s.ticks = ticks_;
-  s.commands_received = commands_;
-  s.messages_dropped = dropped_ + static_cast<std::int32_t>(decoder_.errors());
-  s.params_sequence = params_sequence_;
+RobotInfo SerialBridge::describe() const {
   RobotInfo info = options_.info;
   info.simulated = false;
-  encode_info(info, s);
-  bus_.publish(channels_.status, &s);
+  return info;
 }
 
-void SerialBridge::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-  omni::command_t m{};
-  Command c;
-  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || !decode_command(m, c)) {
-    ++dropped_;
-    return;
-  }
-  ++commands_;
+void SerialBridge::command(const Command& c) {
   std::uint8_t frame[firmware::serial::kMaxEncoded];
   write_frame(frame, firmware::serial::encode_command(c, frame));
 }
 
-void SerialBridge::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-  omni::params_t m{};
-  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
-    ++dropped_;
-    return;
+bool SerialBridge::set_gains(double kp, double ki) {
+  std::uint8_t frame[firmware::serial::kMaxEncoded];
+  write_frame(frame, firmware::serial::encode_params(static_cast<float>(kp),
+                                                     static_cast<float>(ki), frame));
+  return true;
+}
+
+bool SerialBridge::set_period(double period_s) {
+  std::uint8_t frame[firmware::serial::kMaxEncoded];
+  write_frame(frame, firmware::serial::encode_period(static_cast<float>(period_s), frame));
+  return true;
+}
+
+bool SerialBridge::reset(const RobotSetup& setup) {
+  // Hardware cannot redraw itself: of a case's settings only the gains go through.
+  if (setup.kp && setup.ki) {
+    (void)set_gains(*setup.kp, *setup.ki);
   }
-  params_sequence_ = m.sequence;
-  // A reset is for simulated robots: hardware cannot redraw itself. Gains and period go through.
-  if (m.set_gains) {
-    std::uint8_t frame[firmware::serial::kMaxEncoded];
-    write_frame(frame, firmware::serial::encode_params(static_cast<float>(m.kp),
-                                                       static_cast<float>(m.ki), frame));
-  }
-  if (m.set_period && !m.reset) {
-    std::uint8_t frame[firmware::serial::kMaxEncoded];
-    write_frame(frame, firmware::serial::encode_period(static_cast<float>(m.period_s), frame));
-  }
-  publish_status();  // every update is answered
+  return false;
 }
 
 }  // namespace omni::link

@@ -15,6 +15,25 @@ RobotInfo robot_info(const plant::RobotConfig& config) {
   return info;
 }
 
+plant::RobotConfig configured(const plant::RobotConfig& base, const RobotSetup& setup) {
+  plant::RobotConfig config = base;
+  config.sim.seed = setup.seed;
+  if (setup.lifted) {
+    config.sim.lifted = *setup.lifted;
+  }
+  if (setup.period_s) {
+    config.firmware.period_s = *setup.period_s;
+  }
+  if (setup.kp) {
+    config.firmware.kp = *setup.kp;
+  }
+  if (setup.ki) {
+    config.firmware.ki = *setup.ki;
+  }
+  plant::validate(config);
+  return config;
+}
+
 SimLink::SimLink(const plant::RobotConfig& config)
     : robot_(std::make_unique<plant::SimRobot>(config)), info_(robot_info(config)) {}
 

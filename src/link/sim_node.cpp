@@ -1,157 +1,123 @@
 #include "omni/link/sim_node.hpp"
 
-#include <cmath>
+#include <sys/select.h>
 
-#include "omni/params_t.hpp"
+#include <algorithm>
+#include <cerrno>
+
+#include "omni/link/pacer.hpp"
 #include "omni/plant/sim_robot.hpp"
-#include "omni/step_reply_t.hpp"
-#include "omni/step_request_t.hpp"
 
 namespace omni::link {
 namespace {
 
-// Telemetry bursts (a lockstep step of many ticks, or a slow reader) must not overflow LCM's default
-// queue of 30 messages per subscription.
-constexpr int kQueueCapacity = 1000;
-// A step request runs at most this many ticks (15 s at T = 15 ms): a hostile or broken request
-// must not hold the robot for minutes (found by fuzz/fuzz_lcm_command.cpp).
-constexpr std::int32_t kMaxTicksPerStep = 1000;
+using Clock = RealTimePacer::Clock;
+
+// Handles the bus's messages until `until` or stop: microsecond resolution through select on its
+// file descriptor where the provider has one, milliseconds through handleTimeout where not (memq).
+void handle_until(lcm::LCM& bus, Clock::time_point until, const std::atomic<bool>& stop) {
+  const int fd = bus.getFileno();
+  while (!stop) {
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(until - Clock::now());
+    if (left.count() <= 0) {
+      return;
+    }
+    if (fd < 0) {
+      (void)bus.handleTimeout(static_cast<int>(std::max<long long>(1, left.count() / 1000)));
+      continue;
+    }
+    fd_set fds;
+    FD_ZERO(&fds);
+    FD_SET(fd, &fds);
+    timeval tv{static_cast<time_t>(left.count() / 1000000),
+               static_cast<suseconds_t>(left.count() % 1000000)};
+    const int ready = select(fd + 1, &fds, nullptr, nullptr, &tv);
+    if (ready > 0) {
+      bus.handle();
+    } else if (ready < 0 && errno != EINTR) {
+      return;
+    }
+  }
+}
 
 }  // namespace
 
 SimNode::SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options options)
-    : bus_(bus),
-      options_(std::move(options)),
-      channels_(channels_for(options_.name)),
+    : options_(std::move(options)),
       config_(config),
-      robot_(std::make_unique<SimLink>(config)) {
-  subscriptions_[0] = bus_.subscribe(channels_.command, &SimNode::on_command, this);
-  subscriptions_[1] = bus_.subscribe(channels_.params, &SimNode::on_params, this);
-  subscriptions_[2] = bus_.subscribe(channels_.step, &SimNode::on_step, this);
-  for (lcm::Subscription* s : subscriptions_) {
-    s->setQueueCapacity(kQueueCapacity);
-  }
-}
-
-SimNode::~SimNode() {
-  for (lcm::Subscription* s : subscriptions_) {
-    if (s != nullptr) {
-      bus_.unsubscribe(s);
-    }
-  }
+      running_(config),
+      config_yaml_(options_.describe_config ? options_.describe_config(config) : std::string()),
+      robot_(std::make_unique<SimLink>(config)),
+      server_(bus, *this, RobotServer::Options{options_.name, options_.lockstep, options_.source}) {
+  publish_current();
 }
 
 void SimNode::tick() {
   Telemetry telemetry;
   (void)robot_->next(telemetry);
-  ++ticks_;
-  const auto utime = static_cast<std::int64_t>(robot_->time_us());
-  const omni::telemetry_t t = encode_telemetry(telemetry, utime);
-  bus_.publish(channels_.telemetry, &t);
-  if (const auto truth = robot_->ground_truth()) {
-    const omni::ground_truth_t g = encode_ground_truth(*truth, t.sequence);
-    bus_.publish(channels_.ground_truth, &g);
-  }
+  server_.publish_tick(telemetry, utime(), robot_->ground_truth());
 }
 
-void SimNode::publish_status(std::int64_t utime) {
-  omni::status_t s{};
-  s.utime = utime;
-  s.source = options_.source;
-  s.lockstep = options_.lockstep;
-  s.ticks = ticks_;
-  s.commands_received = commands_received_;
-  s.messages_dropped = dropped_;
-  s.params_sequence = params_sequence_;
-  encode_info(robot_->info(), s);
-  bus_.publish(channels_.status, &s);
+void SimNode::run(const std::atomic<bool>& stop, double duration_s) {
+  const auto start = Clock::now();
+  const auto end = duration_s > 0.0 ? start + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(duration_s))
+                                    : Clock::time_point::max();
+  RealTimePacer pacer(period_s(), start);
+  auto next_status = start;
+  lcm::LCM& bus = server_.bus();
+  while (!stop && Clock::now() < end) {
+    if (Clock::now() >= next_status) {
+      publish_status(wall_utime());
+      next_status += std::chrono::seconds(1);
+    }
+    const auto wake = std::min({next_status, end, options_.lockstep
+                                                      ? Clock::now() + std::chrono::milliseconds(100)
+                                                      : pacer.next_tick()});
+    handle_until(bus, wake, stop);
+    if (!options_.lockstep && pacer.due(Clock::now())) {
+      tick();
+      pacer.ticked(period_s());  // the period in force now: a reset may have changed it
+    }
+  }
+  publish_status(wall_utime());
 }
 
-void SimNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-  omni::command_t m{};
-  Command command;
-  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || !decode_command(m, command)) {
-    ++dropped_;
-    return;
-  }
-  ++commands_received_;
-  (void)robot_->send(command);
+void SimNode::publish_current() {
+  // The firmware's first tick ran at t = 0 when the robot was built: sequence 1 of the epoch.
+  server_.publish_tick(robot_->robot().telemetry(), utime(), robot_->ground_truth());
 }
 
-void SimNode::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-  omni::params_t m{};
-  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
-    ++dropped_;
-    return;
+RobotInfo SimNode::describe() const {
+  RobotInfo info = robot_->info();
+  info.config_yaml = config_yaml_;
+  if (!config_yaml_.empty()) {
+    info.config_source = options_.source + ": the simulated robot's resolved configuration";
   }
-  params_sequence_ = m.sequence;
-  if (m.reset) {
-    reset(m);
-  } else {
-    if (m.set_gains && !robot_->robot().set_gains(m.kp, m.ki)) {
-      ++dropped_;
-    }
-    if (m.set_period && !robot_->set_period(m.period_s)) {
-      ++dropped_;
-    }
-  }
-  if (m.set_conditions) {
-    Conditions c;
-    c.battery_v = m.battery_v;
-    for (std::size_t i = 0; i < 3; ++i) {
-      c.rolling_resistance_scale[i] = m.rolling_resistance_scale[i];
-      c.motor_open[i] = m.motor_open[i];
-      c.encoder_stuck[i] = m.encoder_stuck[i];
-    }
-    if (std::isfinite(c.battery_v) && c.battery_v > 0.0 && c.battery_v <= 50.0) {
-      (void)robot_->set_conditions(c);
-    } else {
-      ++dropped_;
-    }
-  }
-  publish_status(static_cast<std::int64_t>(robot_->time_us()));  // every update is answered
+  return info;
 }
 
-void SimNode::reset(const omni::params_t& m) {
-  // The same robot a fresh in-process run would build: the configuration with the run's seed,
-  // condition, period and gains, at rest at its start pose.
-  plant::RobotConfig config = config_;
-  config.sim.seed = static_cast<std::uint64_t>(m.seed);
-  if (m.lifted >= 0) {
-    config.sim.lifted = m.lifted != 0;
-  }
-  if (m.period_s != 0.0) {
-    config.firmware.period_s = m.period_s;
-  }
-  if (m.set_gains) {
-    config.firmware.kp = m.kp;
-    config.firmware.ki = m.ki;
-  }
+void SimNode::command(const Command& command) { (void)robot_->send(command); }
+
+bool SimNode::set_gains(double kp, double ki) { return robot_->robot().set_gains(kp, ki); }
+
+bool SimNode::set_period(double period_s) { return robot_->set_period(period_s); }
+
+bool SimNode::set_conditions(const Conditions& conditions) {
+  return robot_->set_conditions(conditions);
+}
+
+bool SimNode::reset(const RobotSetup& setup) {
+  // The robot a fresh in-process run would build: link::configured, the one path for a case.
   try {
-    plant::validate(config);
-    robot_ = std::make_unique<SimLink>(config);
-    ++resets_;
+    running_ = configured(config_, setup);
+    robot_ = std::make_unique<SimLink>(running_);
   } catch (const std::exception&) {
-    ++dropped_;  // out of range: the robot goes on as it was
+    server_.count_dropped();  // out of range: the robot goes on as it was
+    return false;
   }
-}
-
-void SimNode::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-  omni::step_request_t m{};
-  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || m.ticks < 1 ||
-      m.ticks > kMaxTicksPerStep) {
-    ++dropped_;
-    return;
-  }
-  for (std::int32_t k = 0; k < m.ticks; ++k) {
-    tick();
-  }
-  omni::step_reply_t reply{};
-  reply.utime = static_cast<std::int64_t>(robot_->time_us());
-  reply.sequence = m.sequence;
-  reply.ticks_done = m.ticks;
-  reply.tick = ticks_;
-  bus_.publish(channels_.step_reply, &reply);
+  config_yaml_ = options_.describe_config ? options_.describe_config(running_) : std::string();
+  return true;
 }
 
 }  // namespace omni::link

@@ -118,7 +118,8 @@ TEST(LcmCodecTest, GroundTruthRoundTripsThroughMemq) {
     g.voltage_v[i] = odd_double(rng);
   }
   g.energy_j = odd_double(rng);
-  const omni::ground_truth_t wire = through_lcm(encode_ground_truth(g, 42));
+  const omni::ground_truth_t wire = through_lcm(encode_ground_truth(g, 3, 42));
+  EXPECT_EQ(wire.epoch, 3);
   EXPECT_EQ(wire.sequence, 42);
   const TruthSample back = decode_ground_truth(wire);
   EXPECT_EQ(back.time_us, g.time_us);
@@ -134,9 +135,12 @@ TEST(LcmCodecTest, GroundTruthRoundTripsThroughMemq) {
   EXPECT_TRUE(same_bits(back.energy_j, g.energy_j));
 }
 
-TEST(LcmCodecTest, StatusCarriesTheRobotInfo) {
+TEST(LcmCodecTest, StatusCarriesTheRobotInfoAndIdentity) {
   RobotInfo info;
   info.name = "alpha";
+  info.bus_name = "a1";
+  info.source = "omni-sim";
+  info.lockstep = true;
   info.simulated = true;
   info.period_s = 0.02;
   info.counts_per_rev = 2200;
@@ -144,10 +148,11 @@ TEST(LcmCodecTest, StatusCarriesTheRobotInfo) {
   info.geometry.base_radius_m = 0.09;
   info.geometry.wheel_angles_rad = {0.1, 2.2, 4.3};
   info.battery_v = 11.1;
+  info.config_yaml = "name: alpha\n";
+  info.config_source = "omni-sim: the resolved configuration";
   omni::status_t m;
   m.utime = 5;
-  m.source = "omni-sim";
-  m.lockstep = true;
+  m.epoch = 4;
   m.ticks = 77;
   m.commands_received = 3;
   m.messages_dropped = 1;
@@ -155,13 +160,60 @@ TEST(LcmCodecTest, StatusCarriesTheRobotInfo) {
   const omni::status_t wire = through_lcm(m);
   EXPECT_EQ(wire.source, "omni-sim");
   EXPECT_EQ(wire.ticks, 77);
+  EXPECT_EQ(wire.epoch, 4);
+  EXPECT_EQ(wire.name, "a1");    // what it answers to on the bus
+  EXPECT_EQ(wire.robot, "alpha");  // its robot file's name
+  EXPECT_EQ(wire.config_hash, config_hash("name: alpha\n"));
   const RobotInfo back = decode_info(wire);
   EXPECT_EQ(back.name, "alpha");
+  EXPECT_EQ(back.bus_name, "a1");
+  EXPECT_EQ(back.source, "omni-sim");
+  EXPECT_TRUE(back.lockstep);
   EXPECT_TRUE(back.simulated);
   EXPECT_EQ(back.period_s, 0.02);
   EXPECT_EQ(back.counts_per_rev, 2200.0);
   EXPECT_EQ(back.geometry.wheel_angles_rad[2], 4.3);
   EXPECT_EQ(back.battery_v, 11.1);
+  EXPECT_EQ(back.config_yaml, info.config_yaml);
+  EXPECT_EQ(back.config_source, info.config_source);
+  EXPECT_EQ(back.config_hash, config_hash(info.config_yaml));
+}
+
+TEST(LcmCodecTest, ConfigHashIsFnv1a64InHex) {
+  // FNV-1a 64 of "" is the offset basis; of "a" the published test vector af63dc4c8601ec8c.
+  EXPECT_EQ(config_hash(""), "cbf29ce484222325");
+  EXPECT_EQ(config_hash("a"), "af63dc4c8601ec8c");
+  EXPECT_NE(config_hash("kp: 0.1\n"), config_hash("kp: 0.2\n"));
+}
+
+TEST(LcmCodecTest, EveryRobotSetupRoundTripsThroughAReset) {
+  for (int lifted = -1; lifted <= 1; ++lifted) {
+    for (const bool period : {false, true}) {
+      for (const bool gains : {false, true}) {
+        RobotSetup setup;
+        setup.seed = 18446744073709551615ull;  // travels as its int64 bit pattern
+        if (lifted >= 0) {
+          setup.lifted = lifted == 1;
+        }
+        if (period) {
+          setup.period_s = 0.03;
+        }
+        if (gains) {
+          setup.kp = 0.1;
+          setup.ki = 0.30000000000000004;
+        }
+        omni::params_t m{};
+        encode_setup(setup, m);
+        EXPECT_TRUE(m.reset);
+        const RobotSetup back = decode_setup(through_lcm(m));
+        EXPECT_EQ(back.seed, setup.seed);
+        EXPECT_EQ(back.lifted, setup.lifted);
+        EXPECT_EQ(back.period_s, setup.period_s);
+        EXPECT_EQ(back.kp, setup.kp);
+        EXPECT_EQ(back.ki, setup.ki);
+      }
+    }
+  }
 }
 
 TEST(LcmCodecTest, LockstepAndParamsMessagesRoundTrip) {
@@ -218,6 +270,30 @@ TEST(LcmCodecTest, AMessageWhoseStringLengthLiesIsRefusedNotThrown) {
   bytes[16] = 0x80;  // negative
   EXPECT_FALSE(decode_bytes(bytes.data(), bytes.size(), back));
   EXPECT_FALSE(decode_bytes(bytes.data(), 3, back));  // truncated
+}
+
+TEST(LcmCodecTest, AStatusWhoseLastStringLengthLiesIsRefused) {
+  omni::status_t status{};
+  status.name = "r";
+  status.robot = "paper";
+  status.source = "omni-sim";
+  status.config_hash = "0123456789abcdef";
+  status.config_yaml = "name: paper\n";
+  status.config_source = "s";
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(status.getEncodedSize()));
+  ASSERT_GT(status.encode(bytes.data(), 0, status.getEncodedSize()), 0);
+  omni::status_t back{};
+  ASSERT_TRUE(decode_bytes(bytes.data(), bytes.size(), back));
+  EXPECT_EQ(back.config_yaml, "name: paper\n");
+  // The sixth string's length sits after the five before it (each int32 length, then its bytes
+  // and a NUL): make it negative.
+  std::size_t pos = 16;
+  for (const std::string* text : {&status.name, &status.robot, &status.source, &status.config_hash,
+                                  &status.config_yaml}) {
+    pos += 4 + text->size() + 1;
+  }
+  bytes[pos] = 0x80;
+  EXPECT_FALSE(decode_bytes(bytes.data(), bytes.size(), back));
 }
 
 TEST(LcmCodecTest, UnknownModeIsRefused) {

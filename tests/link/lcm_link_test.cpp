@@ -190,10 +190,10 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
   const bench::ScenarioResult over_lcm = bench::run_scenario(
       s,
       [&bus](const bench::Case& c, std::uint64_t seed) {
-        LcmLink::Reset reset;
+        RobotSetup reset;
         reset.seed = seed;
         reset.lifted = c.overrides.lifted;
-        reset.period_s = c.overrides.period_s.value_or(0.0);
+        reset.period_s = c.overrides.period_s;
         reset.kp = c.overrides.kp;
         reset.ki = c.overrides.ki;
         return std::unique_ptr<RobotLink>(
@@ -223,7 +223,7 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
 TEST(LcmLinkTest, AnOutOfRangeResetIsCountedAndTheRobotGoesOn) {
   lcm::LCM bus("memq://");
   SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
-  LcmLink::Reset bad;
+  RobotSetup bad;
   bad.period_s = -1.0;
   LcmLink link(bus, LcmLink::Options{"r", true, 0.5, bad});  // still answered with a status
   EXPECT_EQ(node.resets(), 0);
@@ -313,7 +313,7 @@ TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
   while (bus.handleTimeout(10) > 0) {
   }
   EXPECT_EQ(node.messages_dropped(), 4);
-  EXPECT_EQ(node.ticks(), 1000);
+  EXPECT_EQ(node.ticks(), 1 + 1000);  // the tick at t = 0, published when the node started, and 1000
 }
 
 TEST(LcmLinkTest, ThePeriodChangesOverParams) {
@@ -334,6 +334,137 @@ TEST(LcmLinkTest, ThePeriodChangesOverParams) {
   const std::uint64_t t0 = node.robot().time_us();
   node.tick();
   EXPECT_EQ(node.robot().time_us() - t0, 30000u);
+}
+
+// Listens on a channel and keeps the last message's bytes.
+class Spy {
+ public:
+  Spy(lcm::LCM& bus, const std::string& channel) : subscriptions_(bus) {
+    subscriptions_.add(channel, &Spy::on_message, this);
+  }
+  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+    const auto* p = static_cast<const std::uint8_t*>(rbuf->data);
+    last_.assign(p, p + rbuf->data_size);
+    ++count_;
+  }
+  [[nodiscard]] const std::vector<std::uint8_t>& last() const { return last_; }
+  [[nodiscard]] int count() const { return count_; }
+
+ private:
+  std::vector<std::uint8_t> last_;
+  int count_ = 0;
+  Subscriptions subscriptions_;
+};
+
+void drain(lcm::LCM& bus) {
+  while (bus.handleTimeout(5) > 0) {
+  }
+}
+
+TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNotLoseIt) {
+  // Found from outside: the last telemetry of one case (sequence 68) arriving after the next case's
+  // reset made the link drop every new tick up to 68 and report the robot lost.
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  Spy spy(bus, "r/TELEMETRY");
+  {
+    LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}});
+    Telemetry t;
+    for (int k = 0; k < 67; ++k) {
+      ASSERT_EQ(first.next(t), LinkStatus::kOk);
+    }
+    EXPECT_EQ(t.sequence, 68u);  // 1 at t = 0, then 67 steps
+  }
+  const std::vector<std::uint8_t> late = spy.last();
+  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}});
+  bus.publish("r/TELEMETRY", late.data(), static_cast<unsigned>(late.size()));
+  Telemetry t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(t.sequence, 2u);  // the reset robot's first step after its tick at t = 0
+  EXPECT_EQ(dut.epoch(), 2);  // two resets so far
+  EXPECT_GE(dut.foreign_telemetry(), 1);
+}
+
+TEST(LcmLinkTest, AResetRobotNumbersItsTelemetryFromOneInANewEpoch) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  Spy spy(bus, "r/TELEMETRY");
+  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}});
+  drain(bus);
+  omni::telemetry_t m{};
+  ASSERT_TRUE(decode_bytes(spy.last().data(), spy.last().size(), m));
+  EXPECT_EQ(m.sequence, 1);  // the tick at t = 0 of the reset robot
+  EXPECT_EQ(m.epoch, 1);
+  EXPECT_EQ(node.epoch(), 1);
+}
+
+TEST(LcmLinkTest, ALockstepBenchAgainstARealTimeRobotIsToldWhichFlagToDrop) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", false, "test"});
+  try {
+    LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt});
+    FAIL() << "a lockstep link on a real-time robot was accepted";
+  } catch (const LinkSetupError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs in real time: drop --lockstep"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LcmLinkTest, ARealTimeBenchAgainstALockstepRobotIsToldToPassLockstep) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  try {
+    LcmLink dut(bus, LcmLink::Options{"r", false, 0.5, std::nullopt});
+    FAIL() << "a real-time link on a lockstep robot was accepted";
+  } catch (const LinkSetupError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs in lockstep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pass --lockstep"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 111});
+  LcmLink other(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 222});
+  Telemetry t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  (void)other.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1));
+  EXPECT_EQ(dut.next(t), LinkStatus::kLost);
+  EXPECT_NE(dut.why_lost().find("another bench"), std::string::npos) << dut.why_lost();
+  EXPECT_NE(dut.why_lost().find("r/COMMAND"), std::string::npos) << dut.why_lost();
+}
+
+TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
+  Telemetry t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  LcmLink other(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});
+  EXPECT_EQ(dut.next(t), LinkStatus::kLost);
+  EXPECT_NE(dut.why_lost().find("was reset by another client"), std::string::npos) << dut.why_lost();
+}
+
+TEST(LcmLinkTest, TheStatusSaysWhoTheRobotIs) {
+  lcm::LCM bus("memq://");
+  plant::RobotConfig robot;
+  robot.name = "mine";
+  SimNode::Options options{"r7", true, "test", {}};
+  options.describe_config = [](const plant::RobotConfig& c) {
+    return "name: " + c.name + "\nseed: " + std::to_string(c.sim.seed) + "\n";
+  };
+  SimNode node(bus, robot, options);
+  RobotSetup setup;
+  setup.seed = 42;
+  LcmLink dut(bus, LcmLink::Options{"r7", true, 0.5, setup});
+  EXPECT_EQ(dut.info().name, "mine");
+  EXPECT_EQ(dut.info().bus_name, "r7");
+  EXPECT_EQ(dut.info().source, "test");
+  EXPECT_TRUE(dut.info().lockstep);
+  // The configuration that runs: the reset's seed applied.
+  EXPECT_EQ(dut.info().config_yaml, "name: mine\nseed: 42\n");
+  EXPECT_EQ(dut.info().config_hash, config_hash("name: mine\nseed: 42\n"));
 }
 
 }  // namespace

@@ -28,8 +28,10 @@ void write(lcm::LogFile& log, const std::string& channel, const Message& m, std:
   log.writeEvent(&event);
 }
 
-// A recording: status, some telemetry from before the run, the run's first command, its ticks.
-std::string record(const std::vector<std::uint32_t>& run_ticks) {
+// A recording: status, some telemetry from before the run, the run's first command, its ticks (in
+// epoch 1, as after a reset); with late_after, a telemetry and truth of the epoch before the reset
+// (sequence 68) arrives late after that tick.
+std::string record(const std::vector<std::uint32_t>& run_ticks, int late_after = -1) {
   const std::string path = ::testing::TempDir() + "omni_replay_" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".lcmlog";
   lcm::LogFile log(path, "w");
@@ -41,17 +43,26 @@ std::string record(const std::vector<std::uint32_t>& run_ticks) {
   write(log, "r/STATUS", status, 1);
   Telemetry early;
   early.sequence = 3;
-  write(log, "r/TELEMETRY", encode_telemetry(early, 0), 2);  // before the run: skipped
+  write(log, "r/TELEMETRY", encode_telemetry(early, 0, 0), 2);  // before the run: skipped
   write(log, "r/COMMAND", encode_command(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1), 3), 3);
   for (std::uint32_t s : run_ticks) {
     Telemetry t;
     t.sequence = s;
     t.counts[0] = static_cast<std::int32_t>(s * 10);
     t.command_sequence = 1;  // the run's first command in force
-    write(log, "r/TELEMETRY", encode_telemetry(t, s * 15000LL), 4 + s);
+    write(log, "r/TELEMETRY", encode_telemetry(t, s * 15000LL, 1), 4 + s);
     TruthSample g;
     g.X_WB.x = s;
-    write(log, "r/GROUND_TRUTH", encode_ground_truth(g, static_cast<std::int32_t>(s)), 4 + s);
+    write(log, "r/GROUND_TRUTH", encode_ground_truth(g, 1, static_cast<std::int32_t>(s)), 4 + s);
+    if (static_cast<int>(s) == late_after) {
+      Telemetry stale;
+      stale.sequence = 68;
+      stale.command_sequence = 1;
+      write(log, "r/TELEMETRY", encode_telemetry(stale, 68 * 15000LL, 0), 4 + s);
+      TruthSample wrong;
+      wrong.X_WB.x = -1.0;
+      write(log, "r/GROUND_TRUTH", encode_ground_truth(wrong, 0, static_cast<std::int32_t>(s)), 4 + s);
+    }
   }
   return path;
 }
@@ -118,6 +129,17 @@ TEST(LogReplayLinkTest, ServesTheRunsTicksWithTheirTruth) {
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);  // the end of the recording
+}
+
+TEST(LogReplayLinkTest, ATickOfAnotherEpochIsNotTheRunsNorIsItsTruth) {
+  LogReplayLink dut(record({4, 5, 6}, 4), "r");
+  ASSERT_EQ(dut.size(), 3u);  // not refused as a gap, and the stale tick not served
+  Telemetry t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(t.sequence, 4u);
+  EXPECT_EQ(dut.ground_truth()->X_WB.x, 4.0);  // not the old epoch's truth for sequence 4
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(t.sequence, 5u);
 }
 
 TEST(LogReplayLinkTest, RefusesARecordingWithLostTicks) {

@@ -82,27 +82,18 @@ void setup() {
   g_core = &core;
 }
 
+// What a frame from omni-bridge asks of the firmware core (fw::serial::dispatch).
+struct CoreTarget {
+  void on_command(const fw::Command<float>& command) { (void)g_core->on_command(command); }
+  void set_gains(float kp, float ki) { (void)g_core->set_gains(kp, ki); }
+  void set_period(float period_s) { (void)g_core->set_period(period_s); }
+};
+
 void loop() {
+  CoreTarget target;
   while (Serial.available() > 0) {
-    if (!g_decoder.feed(static_cast<uint8_t>(Serial.read()))) {
-      continue;
-    }
-    if (g_decoder.id() == fw::serial::MessageId::kCommand) {
-      fw::Command<float> command;
-      if (fw::serial::decode_command(g_decoder.payload(), g_decoder.payload_size(), command)) {
-        (void)g_core->on_command(command);
-      }
-    } else if (g_decoder.id() == fw::serial::MessageId::kParams) {
-      float kp = 0.0f;
-      float ki = 0.0f;
-      if (fw::serial::decode_params(g_decoder.payload(), g_decoder.payload_size(), kp, ki)) {
-        (void)g_core->set_gains(kp, ki);
-      }
-    } else if (g_decoder.id() == fw::serial::MessageId::kPeriod) {
-      float period_s = 0.0f;
-      if (fw::serial::decode_period(g_decoder.payload(), g_decoder.payload_size(), period_s)) {
-        (void)g_core->set_period(period_s);
-      }
+    if (g_decoder.feed(static_cast<uint8_t>(Serial.read()))) {
+      (void)fw::serial::dispatch<float>(g_decoder, target);
     }
   }
   if (g_core->poll()) {

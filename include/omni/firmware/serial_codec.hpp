@@ -317,6 +317,47 @@ class FrameDecoder {
   uint32_t frames_ = 0;
 };
 
+/// Carries out the robot-bound frame decoder has just completed (feed() returned true) on robot, the
+/// one dispatch of the Arduino sketch and of omni-fake-firmware. Robot has
+/// on_command(const Command<Scalar>&), set_gains(float kp, float ki) and set_period(float period_s)
+/// (what each does with a value it refuses is its own affair). Returns false for a frame it does not
+/// take: one whose payload does not decode, or one that is not robot-bound (telemetry).
+template <typename Scalar, typename Robot>
+inline bool dispatch(const FrameDecoder& decoder, Robot& robot) {
+  const uint8_t* payload = decoder.payload();
+  const int n = decoder.payload_size();
+  switch (decoder.id()) {
+    case MessageId::kCommand: {
+      Command<Scalar> command;
+      if (!decode_command(payload, n, command)) {
+        return false;
+      }
+      robot.on_command(command);
+      return true;
+    }
+    case MessageId::kParams: {
+      float kp = 0.0f;
+      float ki = 0.0f;
+      if (!decode_params(payload, n, kp, ki)) {
+        return false;
+      }
+      robot.set_gains(kp, ki);
+      return true;
+    }
+    case MessageId::kPeriod: {
+      float period_s = 0.0f;
+      if (!decode_period(payload, n, period_s)) {
+        return false;
+      }
+      robot.set_period(period_s);
+      return true;
+    }
+    case MessageId::kTelemetry:
+      break;
+  }
+  return false;
+}
+
 }  // namespace serial
 }  // namespace firmware
 }  // namespace omni

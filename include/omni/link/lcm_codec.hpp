@@ -11,6 +11,7 @@
 #include "omni/link/robot_link.hpp"
 #include "omni/command_t.hpp"
 #include "omni/ground_truth_t.hpp"
+#include "omni/params_t.hpp"
 #include "omni/status_t.hpp"
 #include "omni/telemetry_t.hpp"
 
@@ -44,17 +45,19 @@ template <typename Message>
   }
 }
 
-/// status_t is the one message with strings. Its generated decoder trusts their int32 lengths: 0
-/// throws, and a negative one overflows into a read of gigabytes past the buffer. Checked first.
+/// status_t is the one message with strings, and they come first. Its generated decoder trusts
+/// their int32 lengths: 0 throws, and a negative one overflows into a read of gigabytes past the
+/// buffer. Checked first.
 template <>
 [[nodiscard]] inline bool decode_bytes<omni::status_t>(const void* data, std::size_t size,
                                                        omni::status_t& m) noexcept {
+  constexpr int kStrings = 6;  // name, robot, source, config_hash, config_yaml, config_source
   if (size > static_cast<std::size_t>(INT32_MAX)) {
     return false;
   }
   const auto* bytes = static_cast<const std::uint8_t*>(data);
   std::size_t pos = 16;  // 64-bit fingerprint, int64 utime
-  for (int field = 0; field < 2; ++field) {  // name, source
+  for (int field = 0; field < kStrings; ++field) {
     if (size < pos + 4) {
       return false;
     }
@@ -76,22 +79,31 @@ template <>
 /// The channels of the robot called name ("" for the default robot).
 [[nodiscard]] Channels channels_for(const std::string& name);
 
-/// Command <-> command_t. utime is the sender's clock.
-[[nodiscard]] omni::command_t encode_command(const Command& command, std::int64_t utime);
+/// Command <-> command_t. utime is the sender's clock, client its id.
+[[nodiscard]] omni::command_t encode_command(const Command& command, std::int64_t utime,
+                                             std::int64_t client = 0);
 /// False (and out unchanged) when the message's mode is not one of the four; values are passed on
 /// as they are (the firmware refuses non-finite ones and counts them).
 [[nodiscard]] bool decode_command(const omni::command_t& message, Command& out);
 
-/// Telemetry <-> telemetry_t. utime is the robot's non-wrapping clock.
-[[nodiscard]] omni::telemetry_t encode_telemetry(const Telemetry& telemetry, std::int64_t utime);
+/// Telemetry <-> telemetry_t. utime is the robot's non-wrapping clock, epoch its resets so far.
+[[nodiscard]] omni::telemetry_t encode_telemetry(const Telemetry& telemetry, std::int64_t utime,
+                                                 std::int32_t epoch = 0);
 [[nodiscard]] Telemetry decode_telemetry(const omni::telemetry_t& message);
 
-/// TruthSample <-> ground_truth_t.
-[[nodiscard]] omni::ground_truth_t encode_ground_truth(const TruthSample& truth, std::int32_t sequence);
+/// TruthSample <-> ground_truth_t, for the telemetry tick (epoch, sequence).
+[[nodiscard]] omni::ground_truth_t encode_ground_truth(const TruthSample& truth, std::int32_t epoch,
+                                                       std::int32_t sequence);
 [[nodiscard]] TruthSample decode_ground_truth(const omni::ground_truth_t& message);
 
-/// RobotInfo <-> the descriptive fields of status_t.
+/// RobotInfo <-> the descriptive fields of status_t (all but utime, epoch, the counters and the
+/// params answered).
 void encode_info(const RobotInfo& info, omni::status_t& message);
 [[nodiscard]] RobotInfo decode_info(const omni::status_t& message);
+
+/// RobotSetup <-> the reset fields of params_t (reset, seed, lifted, period_s, set_gains, kp, ki).
+/// encode_setup sets reset; gains travel only when both are given.
+void encode_setup(const RobotSetup& setup, omni::params_t& message);
+[[nodiscard]] RobotSetup decode_setup(const omni::params_t& message);
 
 }  // namespace omni::link

@@ -1,44 +1,49 @@
 #pragma once
 // The bench's link to whatever robot answers on an LCM bus: omni-sim (in real time or in lockstep),
 // or the real robot behind omni-bridge. It never hangs: when nothing arrives for the link timeout,
-// next() reports the link lost.
+// next() reports the link lost. It takes only its own robot's telemetry: that of the epoch it
+// started in (a reset starts a new one), newer than the last it took; and it notices another bench
+// driving the same robot.
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "omni/link/lcm_bus.hpp"
 #include "omni/link/lcm_codec.hpp"
 #include "omni/link/robot_link.hpp"
 
 namespace omni::link {
 
+/// A robot on the bus that cannot be run as asked (a lockstep robot for a real-time bench, or the
+/// other way round): the message says which flag to pass. A user's mistake, not a lost link.
+class LinkSetupError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 class LcmLink final : public RobotLink {
  public:
-  /// A fresh start for a simulated robot, as a new in-process run: a new instance drawn from seed.
-  struct Reset {
-    std::uint64_t seed = 1;
-    std::optional<bool> lifted;       ///< empty keeps the robot's configured condition
-    double period_s = 0.0;            ///< 0 keeps the robot's configured period
-    std::optional<double> kp, ki;     ///< both or neither
-  };
   struct Options {
-    std::string name;             ///< the robot's channel prefix
-    bool lockstep = false;        ///< advance the robot with step requests
-    double timeout_s = 0.5;       ///< link timeout
-    std::optional<Reset> reset;   ///< sent with the first parameter update
+    std::string name;                ///< the robot's channel prefix
+    bool lockstep = false;           ///< advance the robot with step requests
+    double timeout_s = 0.5;          ///< link timeout
+    std::optional<RobotSetup> reset; ///< sent with the first parameter update
+    std::int64_t client = 0;         ///< this bench's id on the bus; 0: the process's, drawn once
   };
 
   /// Subscribes on bus (which must outlive the link), asks who is there (a params_t, which every
   /// robot answers with its status; it carries the reset, if any) and waits up to timeout_s for the
-  /// status that answers it, which tells the robot's geometry, encoder and period.
+  /// status that answers it, which tells the robot's identity, geometry, encoder, period and epoch.
+  /// @throws LinkSetupError when the robot runs in lockstep and the link not, or the other way round.
   /// @throws std::runtime_error when no status arrives in time, or when a reset that asks for a
   /// lifted robot or another period reaches a robot that is not simulated.
   LcmLink(lcm::LCM& bus, Options options);
-  ~LcmLink() override;
   LcmLink(const LcmLink&) = delete;
   LcmLink& operator=(const LcmLink&) = delete;
 
@@ -48,27 +53,40 @@ class LcmLink final : public RobotLink {
   [[nodiscard]] std::uint64_t time_us() const override { return time_us_; }
   [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
   bool set_conditions(const Conditions& conditions) override;
+  [[nodiscard]] std::string why_lost() const override { return conflict_; }
   /// New PI gains for the robot (params_t), from its next tick on.
   void set_gains(double kp, double ki);
 
   /// Telemetry that arrived with a sequence already seen or out of order (duplicates, reordering).
   [[nodiscard]] std::int64_t stale_telemetry() const noexcept { return stale_; }
+  /// Telemetry of another epoch (from before a reset, arriving late), ignored.
+  [[nodiscard]] std::int64_t foreign_telemetry() const noexcept { return foreign_; }
+  /// The epoch this link takes telemetry from.
+  [[nodiscard]] std::int32_t epoch() const noexcept { return epoch_; }
+  [[nodiscard]] std::int64_t client() const noexcept { return options_.client; }
 
  private:
   void on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_step_reply(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_step(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   // Handles messages until done() or the deadline; false on the deadline.
   template <typename Done>
   bool wait(Done done, std::chrono::steady_clock::time_point deadline);
+  omni::params_t params_message();
+  void check_identity_after_handshake();
 
   lcm::LCM& bus_;
   Options options_;
   Channels channels_;
   RobotInfo info_;
-  bool have_status_ = false;
-  std::int32_t answered_sequence_ = 0;  ///< params_sequence of the last status
+  bool started_ = false;                 ///< the handshake is over
+  std::int32_t hello_sequence_ = 0;
+  bool answered_ = false;                ///< the status answering the hello came
+  std::int32_t epoch_ = -1;              ///< -1 until the answer tells it
+  std::string conflict_;                 ///< another client on this robot, in words
   std::optional<Telemetry> fresh_;       // newest telemetry not yet returned by next()
   std::optional<std::int64_t> last_sequence_;
   std::int64_t fresh_utime_ = 0;
@@ -80,7 +98,8 @@ class LcmLink final : public RobotLink {
   std::int32_t replied_sequence_ = -1;
   std::int32_t sent_ = 0;
   std::int64_t stale_ = 0;
-  lcm::Subscription* subscriptions_[4] = {nullptr, nullptr, nullptr, nullptr};
+  std::int64_t foreign_ = 0;
+  Subscriptions subscriptions_;
 };
 
 }  // namespace omni::link

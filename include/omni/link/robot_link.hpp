@@ -16,14 +16,49 @@ namespace omni::link {
 using Command = firmware::Command<double>;
 using Telemetry = firmware::Telemetry<double>;
 
-/// What the bench must know about the robot behind a link to interpret its telemetry.
+/// What the bench must know about the robot behind a link to interpret its telemetry, and who it is.
 struct RobotInfo {
-  std::string name;
+  std::string name;             ///< the robot's own name (its robot file's `name`)
   OmniGeometry geometry;        ///< nominal: what the firmware and the odometry use
   double counts_per_rev = 550;  ///< encoder counts per wheel turn
   double period_s = 0.015;      ///< firmware period T
   bool simulated = false;       ///< ground truth and conditions are available
   double battery_v = 12.0;      ///< nominal supply voltage
+  // Known over LCM only (empty in process, where the bench built the robot itself):
+  std::string bus_name;         ///< the name it answers to on the bus (its channel prefix)
+  std::string source;           ///< what serves it: "omni-sim", "omni-bridge", ...
+  bool lockstep = false;        ///< advances only on step requests
+  std::string config_yaml;      ///< its resolved configuration as a robot file, when it says
+  std::string config_source;    ///< where config_yaml comes from, in words
+  std::string config_hash;      ///< config_hash(config_yaml), or empty
+};
+
+/// FNV-1a 64 of a robot's resolved configuration text, as 16 hex digits: a robot's identity on the
+/// bus. Equal texts give equal hashes; the text is written by omni::config::to_yaml.
+[[nodiscard]] inline std::string config_hash(const std::string& config_yaml) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : config_yaml) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4) {
+    out[static_cast<std::size_t>(i)] = kHex[h & 0xf];
+  }
+  return out;
+}
+
+/// A fresh start for a robot, as each case of a scenario begins: the seed a simulated robot draws
+/// its instance and noise from, and the case's settings (empty: as the robot is configured).
+/// In process the bench builds the robot with it; over LCM it travels as a reset (params_t), which a
+/// simulated robot applies the same way (link::configured) and a real one ignores but for the gains.
+struct RobotSetup {
+  std::uint64_t seed = 1;
+  std::optional<bool> lifted;    ///< on a stand (wheels in the air) or on the floor
+  std::optional<double> period_s;  ///< firmware period T, s
+  std::optional<double> kp;      ///< PI gains: over LCM both or neither
+  std::optional<double> ki;
 };
 
 /// What only a simulated robot knows, at the instant of the telemetry it comes with.
@@ -69,6 +104,9 @@ class RobotLink {
   [[nodiscard]] virtual std::optional<TruthSample> ground_truth() const = 0;
   /// Applies conditions from the next tick on; false (and nothing changes) for a real robot.
   virtual bool set_conditions(const Conditions& conditions) = 0;
+  /// Why next() reported the link lost, when the link knows more than "nothing arrived" (another
+  /// bench driving the same robot, a reset from elsewhere); empty otherwise.
+  [[nodiscard]] virtual std::string why_lost() const { return {}; }
 };
 
 }  // namespace omni::link

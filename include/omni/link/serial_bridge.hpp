@@ -9,18 +9,18 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/firmware/serial_codec.hpp"
-#include "omni/link/lcm_codec.hpp"
-#include "omni/link/robot_link.hpp"
+#include "omni/link/robot_server.hpp"
 
 namespace omni::link {
 
-class SerialBridge {
+class SerialBridge final : private RobotBackend {
  public:
   struct Options {
     std::string port;        ///< serial device (or pty)
     int baud = 115200;
     std::string name;        ///< channel prefix
-    RobotInfo info;          ///< what the robot is (a real robot cannot say): from its robot file
+    RobotInfo info;          ///< what the robot is (a real robot cannot say): from its robot file,
+                             ///< config_yaml and config_source saying which file
     double reopen_s = 0.5;   ///< retry period while the port is gone
   };
 
@@ -39,28 +39,29 @@ class SerialBridge {
   [[nodiscard]] bool connected() const noexcept { return fd_ >= 0; }
 
  private:
+  RobotInfo describe() const override;
+  void command(const Command& command) override;
+  bool set_gains(double kp, double ki) override;
+  bool set_period(double period_s) override;
+  bool set_conditions(const Conditions&) override { return false; }  // a real robot's are real
+  bool reset(const RobotSetup& setup) override;
+  void step_tick() override {}  // never called: the bridge is not lockstep
+  std::int64_t utime() const override { return wall_utime(); }
+
   bool open_port();
   void close_port();
   void on_bytes(const std::uint8_t* data, long n);
   void write_frame(const std::uint8_t* frame, int n);
-  void publish_status();
-  void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  void on_params(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
 
-  lcm::LCM& bus_;
   Options options_;
-  Channels channels_;
   int fd_ = -1;
   firmware::serial::FrameDecoder decoder_;
   bool have_time_ = false;
   std::uint32_t last_time_us_ = 0;
+  std::uint32_t last_sequence_ = 0;
   std::int64_t wraps_ = 0;
-  std::int64_t ticks_ = 0;
-  std::int32_t commands_ = 0;
-  std::int32_t dropped_ = 0;
-  std::int32_t params_sequence_ = 0;  ///< of the last params_t answered
   std::int32_t reconnects_ = 0;
-  lcm::Subscription* subscriptions_[2] = {nullptr, nullptr};
+  RobotServer server_;
 };
 
 }  // namespace omni::link

@@ -17,6 +17,11 @@ namespace omni::link {
 /// What a bench must know of the robot a configuration describes (simulated).
 [[nodiscard]] RobotInfo robot_info(const plant::RobotConfig& config);
 
+/// The robot a case runs on: base with the setup's seed and settings applied, validated. The one
+/// place a case's settings reach a configuration: the in-process link, omni-sim's reset and the
+/// viewer all build their robot through it. @throws omni::ConfigError if a setting breaks a rule.
+[[nodiscard]] plant::RobotConfig configured(const plant::RobotConfig& base, const RobotSetup& setup);
+
 class SimLink final : public RobotLink {
  public:
   /// @throws omni::ConfigError if the configuration breaks a rule.

@@ -1,66 +1,80 @@
 #pragma once
 // A simulated robot on the LCM bus, speaking exactly the channels of the real one (what omni-sim
-// runs): commands and parameter updates in; telemetry and ground truth out every firmware tick;
-// status on request (omni-sim sends it once a second). In lockstep it advances only on step
-// requests and answers each; in real time its owner calls tick() every period.
+// runs): a RobotServer over the built-in simulator. In lockstep it advances only on step requests
+// and answers each; in real time its owner calls tick() every period (RealTimePacer).
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "omni/link/lcm_codec.hpp"
+#include "omni/link/robot_server.hpp"
 #include "omni/link/sim_link.hpp"
-#include "omni/params_t.hpp"
 #include "omni/plant/robot_config.hpp"
 
 namespace omni::link {
 
-class SimNode {
+class SimNode final : private RobotBackend {
  public:
   struct Options {
     std::string name;        ///< channel prefix ("" for the default robot)
     bool lockstep = true;    ///< advance only on step requests
     std::string source = "omni-sim";
+    /// The robot's resolved configuration as a robot file (omni::config::to_yaml), sent in its
+    /// status so that a bench records the robot that ran; empty: not sent.
+    std::function<std::string(const plant::RobotConfig&)> describe_config;
   };
 
-  /// Subscribes on bus (which must outlive the node). @throws omni::ConfigError for a bad config.
+  /// Subscribes on bus (which must outlive the node) and publishes the robot's tick at t = 0.
+  /// @throws omni::ConfigError for a bad config.
   SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options options);
-  ~SimNode();
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;
 
   /// Runs one firmware tick and publishes its telemetry and ground truth.
   void tick();
   /// Publishes status_t with utime.
-  void publish_status(std::int64_t utime);
+  void publish_status(std::int64_t utime) { server_.publish_status(utime); }
+  /// Serves the robot until stop becomes true (or duration_s of wall time, if > 0): handles its
+  /// messages, publishes its status once a second and, in real time, ticks it every firmware period,
+  /// following the period as resets and updates change it (RealTimePacer). In lockstep the step
+  /// requests tick it.
+  void run(const std::atomic<bool>& stop, double duration_s = 0.0);
 
-  [[nodiscard]] std::int64_t ticks() const noexcept { return ticks_; }
-  [[nodiscard]] std::int32_t commands_received() const noexcept { return commands_received_; }
+  [[nodiscard]] std::int64_t ticks() const noexcept { return server_.ticks(); }
+  [[nodiscard]] std::int32_t commands_received() const noexcept { return server_.commands_received(); }
   /// Messages that did not decode or were out of range, dropped.
-  [[nodiscard]] std::int32_t messages_dropped() const noexcept { return dropped_; }
+  [[nodiscard]] std::int32_t messages_dropped() const noexcept { return server_.messages_dropped(); }
   /// Resets (params_t.reset) applied.
-  [[nodiscard]] std::int32_t resets() const noexcept { return resets_; }
+  [[nodiscard]] std::int32_t resets() const noexcept { return server_.resets(); }
+  [[nodiscard]] std::int32_t epoch() const noexcept { return server_.epoch(); }
   [[nodiscard]] SimLink& robot() noexcept { return *robot_; }
+  /// The configuration the robot runs now (the start one with the last reset applied).
+  [[nodiscard]] const plant::RobotConfig& config() const noexcept { return running_; }
+  /// The firmware period now, s (a reset or a period update changes it).
+  [[nodiscard]] double period_s() const noexcept { return robot_->info().period_s; }
 
  private:
-  void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  void on_params(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  void on_step(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  void reset(const omni::params_t& m);
+  RobotInfo describe() const override;
+  void command(const Command& command) override;
+  bool set_gains(double kp, double ki) override;
+  bool set_period(double period_s) override;
+  bool set_conditions(const Conditions& conditions) override;
+  bool reset(const RobotSetup& setup) override;
+  void started() override { publish_current(); }
+  void step_tick() override { tick(); }
+  std::int64_t utime() const override { return static_cast<std::int64_t>(robot_->time_us()); }
+  void publish_current();
 
-  lcm::LCM& bus_;
   Options options_;
-  Channels channels_;
-  plant::RobotConfig config_;  ///< as started; a reset builds from it
+  plant::RobotConfig config_;   ///< as started; a reset builds from it
+  plant::RobotConfig running_;  ///< config_ with the last reset applied
+  std::string config_yaml_;     ///< describe_config(running_)
   std::unique_ptr<SimLink> robot_;
-  std::int64_t ticks_ = 0;
-  std::int32_t commands_received_ = 0;
-  std::int32_t dropped_ = 0;
-  std::int32_t resets_ = 0;
-  std::int32_t params_sequence_ = 0;  ///< of the last params_t answered
-  lcm::Subscription* subscriptions_[3] = {nullptr, nullptr, nullptr};
+  RobotServer server_;
 };
 
 }  // namespace omni::link
