@@ -29,7 +29,7 @@ omni_add_gtest(NAME plant_test
   LIBS omni::plant)
 
 omni_add_gtest(NAME link_test
-  SOURCES link/lcm_codec_test.cpp link/lcm_link_test.cpp link/log_replay_test.cpp
+  SOURCES link/lcm_codec_test.cpp link/lcm_link_test.cpp link/log_replay_test.cpp link/pacer_test.cpp
   LIBS omni::lcm_link omni::sim_node omni::bench)
 
 omni_add_gtest(NAME config_test

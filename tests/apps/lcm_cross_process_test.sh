@@ -79,6 +79,31 @@ check "lost link still writes the metrics of what ran" grep -q '"complete": fals
 check "lost link says so" grep -q "incomplete" "$work/lost.err"
 check "lost link leaves no half-written file" bash -c "test -z \"\$(find '$work/lost-run' -name '*.tmp')\""
 
+# 2b. Real time follows the robot's period: a case at 30 ms against a robot started at 15 ms plays
+# its 3 s of robot time in 3 s of wall time (the pace was once fixed at start-up: 2x too fast).
+cat > "$work/pace30.yaml" <<YAML
+name: pace30
+description: three seconds at a 30 ms firmware period
+robot: $data/robots/paper.yaml
+cases:
+  - {name: slow, period_s: 0.03}
+sequence:
+  - {command: wheel_speeds, values: [0, 5, -5], until: {duration_s: 3}}
+YAML
+"$bin/omni-sim" --realtime --name pace --lcm-url "$url" 2>"$work/sim-pace.log" &
+pids+=($!)
+sleep 0.3
+start=$(date +%s.%N)
+"$bin/omni-bench" run "$work/pace30.yaml" --json --link lcm --name pace --lcm-url "$url" \
+  --link-timeout 1 > "$work/pace.json" 2>"$work/pace.err"
+status=$?
+wall=$(echo "$(date +%s.%N) - $start" | bc)
+robot=$(/usr/bin/python3 -c "import json; print(json.load(open('$work/pace.json'))['cases'][0]['metrics']['duration_s'])")
+check "the 30 ms real-time run exits 0" test "$status" -eq 0
+# Within 5 % of robot time, plus 0.2 s for the bench's start-up and handshake.
+check "3 s at 30 ms take 3 s of wall time (robot ${robot} s, wall ${wall} s)" bash -c \
+  "echo '$wall >= 0.95 * $robot && $wall <= 1.05 * $robot + 0.2' | bc | grep -q 1"
+
 # 3. Ctrl-C: the bench stops the robot, writes what ran with the INCOMPLETE mark, exits 1.
 "$bin/omni-sim" --realtime --name ci --lcm-url "$url" 2>"$work/sim-ci.log" &
 pids+=($!)
