@@ -181,6 +181,13 @@ omni_part(NAME config
 # Shipped robots/ and scenarios/ are found here unless $OMNI_DATA_DIR says otherwise.
 target_compile_definitions(omni_config PRIVATE OMNI_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
+# rig: how a bench reaches its robot (in process or over LCM) and records the robot that ran; the
+# wiring the apps share.
+omni_part(NAME rig
+  SOURCES src/rig/rig.cpp
+  PUBLIC omni::bench omni::sim_link omni::lcm_link
+  PRIVATE omni::config)
+
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -1,5 +1,5 @@
 add_executable(omni-bench omni-bench/main.cpp)
-target_link_libraries(omni-bench PRIVATE omni::bench omni::config omni::sim_link omni::lcm_link
+target_link_libraries(omni-bench PRIVATE omni::rig omni::bench omni::config omni::sim_link omni::lcm_link
                                          CLI11::CLI11
                                          nlohmann_json::nlohmann_json
                                          omni::warnings)

@@ -42,6 +42,10 @@ omni_add_gtest(NAME bench_test
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
   LIBS omni::bench omni::sim_link)
 
+omni_add_gtest(NAME rig_test
+  SOURCES rig/rig_test.cpp
+  LIBS omni::rig omni::sim_node omni::config)
+
 omni_add_gtest(NAME view_test
   SOURCES view/view_model_test.cpp
   LIBS omni::core omni::link)

@@ -37,6 +37,7 @@
 #include "omni/link/lcm_link.hpp"
 #include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/rig/rig.hpp"
 
 namespace {
 
@@ -127,58 +128,24 @@ Loaded load(const std::string& name_or_path, const std::string& robot_override) 
   return l;
 }
 
-omni::bench::LinkFactory sim_factory(const omni::plant::RobotConfig& base) {
-  return [base](const omni::bench::Case& c, std::uint64_t s) {
-    return std::unique_ptr<omni::link::RobotLink>(
-        new omni::link::SimLink(omni::config::robot_for_case(base, c, s)));
-  };
-}
-
-// How the bench reaches its robot: the built-in simulator, or whatever answers on an LCM bus.
-struct LinkChoice {
-  std::string kind = "sim";
-  std::string name;
-  std::string url = "udpm://239.255.76.67:7667?ttl=0";
-  bool lockstep = false;
-  double timeout_s = 0.5;
-  std::shared_ptr<lcm::LCM> bus;  // opened once, shared by the links of every case
-};
-
-LinkChoice g_link;
-
 // Ctrl-C or SIGTERM: the run in progress stops the robot and ends incomplete; files get written.
 std::atomic<bool> g_interrupted{false};
 void on_signal(int /*signal*/) { g_interrupted = true; }
 
-omni::bench::LinkFactory lcm_factory() {
-  if (!g_link.bus) {
-    g_link.bus = std::make_shared<lcm::LCM>(g_link.url);
-    if (!g_link.bus->good()) {
-      throw std::invalid_argument("--lcm-url " + g_link.url + ": cannot open this LCM provider");
-    }
-  }
-  return [](const omni::bench::Case& c,
-            std::uint64_t seed) -> std::unique_ptr<omni::link::RobotLink> {
-    if (c.overrides.kp.has_value() != c.overrides.ki.has_value()) {
-      throw std::invalid_argument("case '" + c.name +
-                                  "' sets only one of kp and ki; over LCM give both");
-    }
-    // Every case starts the robot afresh, as in process: a simulated robot redraws itself from the
-    // case's seed (so lockstep gives the in-process numbers); hardware takes only the gains.
-    omni::link::RobotSetup reset;
-    reset.seed = seed;
-    reset.lifted = c.overrides.lifted;
-    reset.period_s = c.overrides.period_s;
-    reset.kp = c.overrides.kp;
-    reset.ki = c.overrides.ki;
-    return std::make_unique<omni::link::LcmLink>(
-        *g_link.bus,
-        omni::link::LcmLink::Options{g_link.name, g_link.lockstep, g_link.timeout_s, reset, 0});
-  };
+// How the bench reaches its robot (--link and the LCM options of run, paper and sweep).
+omni::rig::LinkSpec g_link;
+std::string g_link_kind = "sim";
+
+// The wiring of the bench to the robot of a loaded scenario.
+std::unique_ptr<omni::rig::Rig> make_rig(const Loaded& l) {
+  omni::rig::LinkSpec spec = g_link;
+  spec.kind = g_link_kind == "lcm" ? omni::rig::LinkSpec::Kind::kLcm : omni::rig::LinkSpec::Kind::kSim;
+  return std::make_unique<omni::rig::Rig>(spec, l.robot, l.robot_path);
 }
 
-omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool progress) {
-  const omni::bench::LinkFactory factory = g_link.kind == "lcm" ? lcm_factory() : sim_factory(l.robot);
+omni::bench::ScenarioResult run_loaded(const Loaded& l, const omni::rig::Rig& rig,
+                                       std::uint64_t seed, bool progress) {
+  const omni::bench::LinkFactory factory = rig.factory();
   omni::bench::Progress report;
   progress = progress && isatty(fileno(stderr)) != 0;
   if (progress) {
@@ -190,6 +157,9 @@ omni::bench::ScenarioResult run_loaded(const Loaded& l, std::uint64_t seed, bool
       omni::bench::run_scenario(l.scenario, factory, seed, report, &g_interrupted);
   if (progress) {
     std::fprintf(stderr, "\r\033[K");
+  }
+  for (const std::string& w : rig.warnings(result)) {
+    std::fprintf(stderr, "omni-bench: warning: %s\n", w.c_str());
   }
   return result;
 }
@@ -213,15 +183,19 @@ void copy_file_atomic(const std::string& from, const fs::path& to) {
 }
 
 // Writes a scenario's files: per case telemetry, metrics.json, the resolved robot and the scenario.
-void write_run(const fs::path& dir, const Loaded& l, const omni::bench::ScenarioResult& result) {
+void write_run(const fs::path& dir, const Loaded& l, const omni::rig::Rig& rig,
+               const omni::bench::ScenarioResult& result) {
   for (const omni::bench::CaseResult& c : result.cases) {
     const fs::path case_dir = result.cases.size() == 1 ? dir : dir / c.run.case_name;
     fs::create_directories(case_dir);
     omni::bench::write_file_atomic(case_dir / "telemetry.csv", omni::bench::telemetry_csv(c.run));
   }
-  omni::plant::RobotConfig robot = l.robot;
-  robot.sim.seed = result.seed;
-  omni::bench::write_file_atomic(dir / "robot.yaml", omni::config::to_yaml(robot));
+  const omni::rig::RobotRecord robot = rig.record(result);
+  omni::bench::write_file_atomic(dir / "robot.yaml", "# " + robot.source + "\n" + robot.yaml);
+  for (const auto& [case_name, yaml] : robot.case_yaml) {
+    omni::bench::write_file_atomic(dir / case_name / "robot.yaml",
+                                   "# case " + case_name + " as the robot ran it\n" + yaml);
+  }
   copy_file_atomic(l.path, dir / "scenario.yaml");
   omni::bench::write_file_atomic(dir / "metrics.json", omni::bench::metrics_json(result));
   if (!result.complete()) {
@@ -388,7 +362,7 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "write into a folder that holds an earlier run");
   run->add_flag("--json", run_json, "print metrics.json instead of the table");
   const auto add_link_options = [](CLI::App* cmd) {
-    cmd->add_option("--link", g_link.kind, "sim: the built-in simulator; lcm: whatever robot answers on the bus")
+    cmd->add_option("--link", g_link_kind, "sim: the built-in simulator; lcm: whatever robot answers on the bus")
         ->check(CLI::IsMember({"sim", "lcm"}))
         ->capture_default_str();
     cmd->add_option("--name", g_link.name, "with --link lcm: the robot's name (channel prefix)");
@@ -500,9 +474,10 @@ int main(int argc, char** argv) {
       if (!out_dir.empty()) {
         prepare_out_dir(out_dir, force);
       }
-      const auto result = run_loaded(loaded, seed_given ? seed : loaded.scenario.seed, true);
+      const auto rig = make_rig(loaded);
+      const auto result = run_loaded(loaded, *rig, seed_given ? seed : loaded.scenario.seed, true);
       if (!out_dir.empty()) {
-        write_run(out_dir, loaded, result);
+        write_run(out_dir, loaded, *rig, result);
       }
       if (!result.complete()) {
         for (const auto& c : result.cases) {
@@ -580,14 +555,15 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "sweep: %d / %d runs\n", done, total);
         }
       };
-      const bool over_lcm = g_link.kind == "lcm";
+      const bool over_lcm = g_link_kind == "lcm";
       if (over_lcm && jobs_option->count() > 0 && sweep_jobs > 1) {
         throw std::invalid_argument("--jobs " + std::to_string(sweep_jobs) +
                                     ": with --link lcm one robot runs one run at a time; use --jobs 1");
       }
-      const auto result = omni::bench::sweep(
-          loaded.scenario, over_lcm ? lcm_factory() : sim_factory(loaded.robot), sweep_seed,
-          sweep_runs, over_lcm ? 1 : sweep_jobs, progress, &g_interrupted);
+      const auto rig = make_rig(loaded);
+      const auto result = omni::bench::sweep(loaded.scenario, rig->factory(), sweep_seed,
+                                             sweep_runs, over_lcm ? 1 : sweep_jobs, progress,
+                                             &g_interrupted);
       if (g_interrupted) {
         std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the runs that finished\n");
       }
@@ -614,14 +590,15 @@ int main(int argc, char** argv) {
       std::vector<Loaded> loaded;
       for (const std::string& name : omni::bench::paper_scenarios()) {
         loaded.push_back(load(name, ""));
-        results.push_back(run_loaded(loaded.back(), loaded.back().scenario.seed, true));
+        const auto rig = make_rig(loaded.back());
+        results.push_back(run_loaded(loaded.back(), *rig, loaded.back().scenario.seed, true));
         if (g_interrupted) {
           std::fprintf(stderr, "omni-bench: interrupted during %s\n", name.c_str());
         }
         if (!paper_out.empty()) {
           const fs::path dir = fs::path(paper_out) / name;
           fs::create_directories(dir);
-          write_run(dir, loaded.back(), results.back());
+          write_run(dir, loaded.back(), *rig, results.back());
         }
       }
       auto rows = omni::bench::paper_rows(results);

@@ -79,6 +79,58 @@ check "lost link still writes the metrics of what ran" grep -q '"complete": fals
 check "lost link says so" grep -q "incomplete" "$work/lost.err"
 check "lost link leaves no half-written file" bash -c "test -z \"\$(find '$work/lost-run' -name '*.tmp')\""
 
+# 1c. Identity: the robot on the bus is the robot in the report.
+cat > "$work/mine.yaml" <<YAML
+name: mine
+geometry: {wheel_radius_m: 0.03, base_radius_m: 0.09}
+firmware: {period_s: 0.01}
+YAML
+cat > "$work/six-volt.yaml" <<YAML
+name: paper-6v
+sim: {battery_v: 6.0}
+YAML
+cat > "$work/mine-drive.yaml" <<YAML
+name: mine-drive
+description: one second forward on the user's robot
+robot: $work/mine.yaml
+sequence:
+  - {command: body_twist, values: [0.2, 0, 0], until: {duration_s: 1}}
+YAML
+"$bin/omni-sim" --lockstep --name other --lcm-url "$url" 2>"$work/sim-other.log" &
+pids+=($!)
+"$bin/omni-sim" --lockstep --name six --lcm-url "$url" --robot-config "$work/six-volt.yaml" 2>"$work/sim-six.log" &
+pids+=($!)
+"$bin/omni-sim" --realtime --name rtid --lcm-url "$url" 2>"$work/sim-rtid.log" &
+pids+=($!)
+sleep 0.3
+"$bin/omni-bench" run "$work/mine-drive.yaml" --link lcm --name other --lockstep --lcm-url "$url" \
+  --out "$work/wrong-robot" > /dev/null 2>"$work/wrong-robot.err"
+check "another robot on the bus is refused with exit 2" test $? -eq 2
+check "the refusal names both periods" grep -q "firmware.period_s 0.015 s (the scenario's robot: 0.01 s)" "$work/wrong-robot.err"
+check "the refusal names both wheel radii" grep -q "wheel_radius_m 0.051 m (the scenario's robot: 0.03 m)" "$work/wrong-robot.err"
+check "a refused run writes no metrics" test ! -e "$work/wrong-robot/metrics.json"
+"$bin/omni-bench" run fig9-forward --link lcm --name six --lockstep --lcm-url "$url" \
+  --out "$work/six-run" > /dev/null 2>"$work/six.err"
+check "another configuration of the same robot runs (exit 0)" test $? -eq 0
+check "and warns naming the key that differs" grep -q "warning: .*another configuration.*sim.battery_v" "$work/six.err"
+check "the run folder's robot.yaml is the robot that ran (6 V)" grep -q "battery_v: 6$" "$work/six-run/robot.yaml"
+check "and says where it comes from" bash -c "head -1 '$work/six-run/robot.yaml' | grep -q omni-sim"
+"$bin/omni-bench" run fig9-forward --link lcm --name rtid --lockstep --lcm-url "$url" > /dev/null 2>"$work/flag1.err"
+check "a lockstep bench on a real-time robot is exit 2" test $? -eq 2
+check "and is told to drop --lockstep" grep -q "drop --lockstep" "$work/flag1.err"
+"$bin/omni-bench" run fig9-forward --link lcm --name six --lcm-url "$url" > /dev/null 2>"$work/flag2.err"
+check "a real-time bench on a lockstep robot is exit 2" test $? -eq 2
+check "and is told to pass --lockstep" grep -q "pass --lockstep" "$work/flag2.err"
+"$bin/omni-bench" run fig9-forward --link lcm --name rtid --lcm-url "$url" > /dev/null 2>"$work/two-a.err" &
+first=$!
+sleep 0.5
+"$bin/omni-bench" run fig9-forward --link lcm --name rtid --lcm-url "$url" > /dev/null 2>"$work/two-b.err"
+second=$?
+wait "$first"
+first=$?
+check "two benches on one robot: both stop (exit $first, $second)" bash -c "test $first -eq 1 && test $second -eq 1"
+check "and say why" bash -c "grep -q 'another bench' '$work/two-a.err' && grep -q 'another bench' '$work/two-b.err'"
+
 # 2b. Real time follows the robot's period: a case at 30 ms against a robot started at 15 ms plays
 # its 3 s of robot time in 3 s of wall time (the pace was once fixed at start-up: 2x too fast).
 cat > "$work/pace30.yaml" <<YAML

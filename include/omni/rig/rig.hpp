@@ -1,0 +1,100 @@
+#pragma once
+// How a bench reaches the robot its scenario names, and what it records of the robot that ran: a
+// LinkSpec (in process, or over LCM in real time or lockstep) and the factory that makes each case's
+// link from it, checking the robot that answers against the scenario's robot before the first
+// command. What the apps (omni-bench, omni-view) wire; tested over memq://.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "omni/bench/experiment.hpp"
+#include "omni/link/robot_link.hpp"
+#include "omni/plant/robot_config.hpp"
+
+namespace lcm {
+class LCM;
+}
+
+namespace omni::rig {
+
+/// How the bench reaches its robot.
+struct LinkSpec {
+  enum class Kind { kSim, kLcm };
+  Kind kind = Kind::kSim;
+  std::string name;                                  ///< over LCM: the robot's channel prefix
+  std::string url = "udpm://239.255.76.67:7667?ttl=0";  ///< over LCM: the provider
+  bool lockstep = false;                             ///< over LCM: step the robot tick by tick
+  double timeout_s = 0.5;                            ///< over LCM: the link timeout
+};
+
+/// A case's settings as the robot gets them: the case's seed, condition, period and gains. A case
+/// that gives one gain takes the other from base, so that over LCM (which carries both or neither)
+/// the robot runs what it would run in process.
+[[nodiscard]] link::RobotSetup setup_for_case(const bench::Case& c, std::uint64_t seed,
+                                              const plant::RobotConfig& base);
+
+/// How the robot that answered differs from the one the scenario names.
+struct IdentityCheck {
+  /// Differences that make the telemetry mean something else (period, nominal geometry, encoder
+  /// counts): the run is refused. Each names the field and both values.
+  std::vector<std::string> refusals;
+  /// Differences that do not (another configuration hash: the keys that differ), or what cannot be
+  /// known (a robot that does not say its configuration).
+  std::vector<std::string> warnings;
+};
+
+/// Compares the robot that answered (actual, from its status) with the expected one (the scenario's
+/// robot with the case's setup applied; its config_yaml the text the robot would send). Where both
+/// texts are given and differ, the warning names the keys whose values differ.
+[[nodiscard]] IdentityCheck compare_robots(const link::RobotInfo& expected,
+                                           const link::RobotInfo& actual,
+                                           const std::string& robot_file);
+
+/// What a run folder records of the robot: the robot file that reruns the run (robot.yaml), where it
+/// comes from (its opening comment), and, where the cases ran on different configurations over LCM,
+/// each case's own.
+struct RobotRecord {
+  std::string yaml;
+  std::string source;
+  std::vector<std::pair<std::string, std::string>> case_yaml;  ///< (case name, robot file)
+};
+
+/// The wiring of a bench to its robot for one scenario.
+class Rig {
+ public:
+  /// base: the robot the scenario names (or --robot-config), read from robot_file. Over LCM the rig
+  /// opens spec.url, or uses bus when given (memq:// in tests: one in-process bus for both sides).
+  /// @throws std::invalid_argument when the LCM provider cannot be opened.
+  Rig(LinkSpec spec, plant::RobotConfig base, std::string robot_file,
+      std::shared_ptr<lcm::LCM> bus = nullptr);
+  ~Rig();
+  Rig(const Rig&) = delete;
+  Rig& operator=(const Rig&) = delete;
+
+  /// Makes each case's link: in process a SimLink on link::configured(base, setup); over LCM an
+  /// LcmLink whose first parameter update resets the robot to the case's setup.
+  /// The factory throws std::invalid_argument (naming both values) when the robot on the bus has
+  /// another period, geometry or encoder than the scenario's robot, and LinkSetupError (an
+  /// invalid_argument) for a lockstep/real-time mismatch: bad input, exit 2.
+  [[nodiscard]] bench::LinkFactory factory() const;
+  /// Warnings about the robot that ran a case (run.info, from its status).
+  [[nodiscard]] std::vector<std::string> warnings(const bench::ScenarioResult& result) const;
+  /// The robot file that records the robot that ran (see RobotRecord).
+  [[nodiscard]] RobotRecord record(const bench::ScenarioResult& result) const;
+
+  [[nodiscard]] const LinkSpec& spec() const noexcept { return spec_; }
+  [[nodiscard]] const plant::RobotConfig& base() const noexcept { return base_; }
+  [[nodiscard]] const std::string& robot_file() const noexcept { return robot_file_; }
+  /// What the scenario's robot is expected to be for a case: its RobotInfo with config_yaml.
+  [[nodiscard]] link::RobotInfo expected(const bench::Case& c, std::uint64_t seed) const;
+
+ private:
+  LinkSpec spec_;
+  plant::RobotConfig base_;
+  std::string robot_file_;
+  std::shared_ptr<lcm::LCM> bus_;  // over LCM: opened once, shared by every case's link
+};
+
+}  // namespace omni::rig

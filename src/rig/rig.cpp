@@ -1,0 +1,266 @@
+#include "omni/rig/rig.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "omni/config/robot_file.hpp"
+#include "omni/core/checks.hpp"
+#include "omni/link/lcm_link.hpp"
+#include "omni/link/sim_link.hpp"
+
+namespace omni::rig {
+namespace {
+
+// Values a robot reports as doubles over LCM arrive bit for bit; this only forgives the last digit
+// of a value typed in another form in two files.
+constexpr double kSameValueTol = 1e-9;
+
+bool same(double a, double b) {
+  return std::abs(a - b) <= kSameValueTol * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+// "section.key" -> value, for the lines of a robot file as omni::config::to_yaml writes it (a key per
+// line under its section; list items gathered under the section's last key).
+std::map<std::string, std::string> keyed_lines(const std::string& yaml) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(yaml);
+  std::string line;
+  std::string section;
+  std::string last_key;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      continue;
+    }
+    const std::size_t indent = line.find_first_not_of(' ');
+    const std::size_t colon = line.find(':');
+    if (indent == std::string::npos) {
+      continue;
+    }
+    if (line.compare(indent, 2, "- ") == 0 || colon == std::string::npos) {
+      out[last_key] += line.substr(indent) + ";";
+      continue;
+    }
+    const std::string key = line.substr(indent, colon - indent);
+    const std::string value = line.substr(colon + 1);
+    if (indent == 0) {
+      section = key;
+      last_key = key;
+      out[key] = value;
+    } else {
+      last_key = section + "." + key;
+      out[last_key] = value;
+    }
+  }
+  return out;
+}
+
+std::string differing_keys(const std::string& a, const std::string& b) {
+  const auto ka = keyed_lines(a);
+  const auto kb = keyed_lines(b);
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : ka) {
+    const auto it = kb.find(key);
+    if (it == kb.end() || it->second != value) {
+      keys.push_back(key);
+    }
+  }
+  for (const auto& [key, value] : kb) {
+    if (ka.find(key) == ka.end()) {
+      keys.push_back(key);
+    }
+  }
+  std::string text;
+  for (std::size_t i = 0; i < keys.size() && i < 8; ++i) {
+    text += (i ? ", " : "") + keys[i];
+  }
+  if (keys.size() > 8) {
+    text += " and " + std::to_string(keys.size() - 8) + " more";
+  }
+  return text.empty() ? "(no key differs: the texts differ in form)" : text;
+}
+
+std::string describe(const link::RobotInfo& info) {
+  return "'" + info.name + "'" + (info.source.empty() ? std::string() : ", " + info.source);
+}
+
+std::string yaml_for(const plant::RobotConfig& c) { return config::to_yaml(c); }
+
+}  // namespace
+
+link::RobotSetup setup_for_case(const bench::Case& c, std::uint64_t seed,
+                                const plant::RobotConfig& base) {
+  link::RobotSetup setup;
+  setup.seed = seed;
+  setup.lifted = c.overrides.lifted;
+  setup.period_s = c.overrides.period_s;
+  if (c.overrides.kp || c.overrides.ki) {
+    setup.kp = c.overrides.kp.value_or(base.firmware.kp);
+    setup.ki = c.overrides.ki.value_or(base.firmware.ki);
+  }
+  return setup;
+}
+
+IdentityCheck compare_robots(const link::RobotInfo& expected, const link::RobotInfo& actual,
+                             const std::string& robot_file) {
+  IdentityCheck out;
+  const std::string who = "the robot on the bus (" + describe(actual) + ")";
+  const std::string mine = "the scenario's robot (" + robot_file + ")";
+  const auto refuse = [&](const std::string& what, double theirs, double ours, const char* unit) {
+    std::ostringstream text;
+    text.precision(10);
+    text << what << " " << theirs << unit << " (the scenario's robot: " << ours << unit << ")";
+    out.refusals.push_back(text.str());
+  };
+  if (!same(actual.period_s, expected.period_s)) {
+    refuse("firmware.period_s", actual.period_s, expected.period_s, " s");
+  }
+  if (!same(actual.counts_per_rev, expected.counts_per_rev)) {
+    refuse("counts per wheel turn", actual.counts_per_rev, expected.counts_per_rev, "");
+  }
+  if (!same(actual.geometry.wheel_radius_m, expected.geometry.wheel_radius_m)) {
+    refuse("geometry.wheel_radius_m", actual.geometry.wheel_radius_m,
+           expected.geometry.wheel_radius_m, " m");
+  }
+  if (!same(actual.geometry.base_radius_m, expected.geometry.base_radius_m)) {
+    refuse("geometry.base_radius_m", actual.geometry.base_radius_m,
+           expected.geometry.base_radius_m, " m");
+  }
+  for (std::size_t i = 0; i < kNumWheels; ++i) {
+    if (!same(actual.geometry.wheel_angles_rad[i], expected.geometry.wheel_angles_rad[i])) {
+      refuse("wheel " + std::to_string(i + 1) + "'s angle", rad_to_deg(actual.geometry.wheel_angles_rad[i]),
+             rad_to_deg(expected.geometry.wheel_angles_rad[i]), " deg");
+    }
+  }
+  if (actual.config_yaml.empty()) {
+    out.warnings.push_back(who + " does not say its configuration: the run folder's robot.yaml is " +
+                           mine + ", which may not be the one that ran");
+  } else if (link::config_hash(actual.config_yaml) != link::config_hash(expected.config_yaml)) {
+    out.warnings.push_back(who + " runs another configuration than " + mine + " (hash " +
+                           link::config_hash(actual.config_yaml) + ", expected " +
+                           link::config_hash(expected.config_yaml) + "); it differs in " +
+                           differing_keys(expected.config_yaml, actual.config_yaml) +
+                           ". The run folder records the robot's own");
+  }
+  return out;
+}
+
+Rig::Rig(LinkSpec spec, plant::RobotConfig base, std::string robot_file,
+         std::shared_ptr<lcm::LCM> bus)
+    : spec_(std::move(spec)),
+      base_(std::move(base)),
+      robot_file_(std::move(robot_file)),
+      bus_(std::move(bus)) {
+  if (spec_.kind == LinkSpec::Kind::kLcm && !bus_) {
+    bus_ = std::make_shared<lcm::LCM>(spec_.url);
+    if (!bus_->good()) {
+      throw std::invalid_argument("--lcm-url " + spec_.url + ": cannot open this LCM provider");
+    }
+  }
+}
+
+Rig::~Rig() = default;
+
+link::RobotInfo Rig::expected(const bench::Case& c, std::uint64_t seed) const {
+  const plant::RobotConfig config = link::configured(base_, setup_for_case(c, seed, base_));
+  link::RobotInfo info = link::robot_info(config);
+  info.config_yaml = yaml_for(config);
+  return info;
+}
+
+bench::LinkFactory Rig::factory() const {
+  if (spec_.kind == LinkSpec::Kind::kSim) {
+    return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
+      return std::make_unique<link::SimLink>(link::configured(base_, setup_for_case(c, seed, base_)));
+    };
+  }
+  return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
+    // Every case starts the robot afresh, as in process: a simulated robot redraws itself from the
+    // case's seed (so lockstep gives the in-process numbers); hardware takes only the gains.
+    auto lcm_link = std::make_unique<link::LcmLink>(
+        *bus_, link::LcmLink::Options{spec_.name, spec_.lockstep, spec_.timeout_s,
+                                      setup_for_case(c, seed, base_), 0});
+    link::RobotInfo want = expected(c, seed);
+    if (!lcm_link->info().simulated) {
+      want.config_yaml = yaml_for(base_);  // a bridge sends its robot file as it is
+    }
+    const IdentityCheck check = compare_robots(want, lcm_link->info(), robot_file_);
+    if (!check.refusals.empty()) {
+      std::string text = "the robot on the bus (" + describe(lcm_link->info()) + ") has ";
+      for (std::size_t i = 0; i < check.refusals.size(); ++i) {
+        text += (i ? ", " : "") + check.refusals[i];
+      }
+      throw std::invalid_argument(
+          text + ": it is not the scenario's robot (" + robot_file_ +
+          ") and its telemetry would be read as another's. Start the robot with that robot file "
+          "(omni-sim --robot-config), or give the bench the robot's own (--robot-config)");
+    }
+    return lcm_link;
+  };
+}
+
+std::vector<std::string> Rig::warnings(const bench::ScenarioResult& result) const {
+  std::vector<std::string> out;
+  if (spec_.kind == LinkSpec::Kind::kSim) {
+    return out;
+  }
+  const std::vector<bench::Case> cases = bench::cases_of(result.scenario);
+  for (const bench::CaseResult& c : result.cases) {
+    for (const bench::Case& k : cases) {
+      if (k.name != c.run.case_name) {
+        continue;
+      }
+      link::RobotInfo want = expected(k, c.run.seed);
+      if (!c.run.info.simulated) {
+        want.config_yaml = yaml_for(base_);
+      }
+      for (const std::string& w : compare_robots(want, c.run.info, robot_file_).warnings) {
+        const std::string text = (result.cases.size() > 1 ? "case " + c.run.case_name + ": " : "") + w;
+        if (std::find(out.begin(), out.end(), text) == out.end()) {
+          out.push_back(text);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+RobotRecord Rig::record(const bench::ScenarioResult& result) const {
+  plant::RobotConfig as_run = base_;
+  as_run.sim.seed = result.seed;
+  RobotRecord out;
+  out.yaml = yaml_for(as_run);
+  if (spec_.kind == LinkSpec::Kind::kSim) {
+    out.source = "the robot that ran, in process: " + robot_file_ + " with the run's seed";
+    return out;
+  }
+  const bool matched = warnings(result).empty();
+  if (result.cases.empty() || matched) {
+    out.source = "the robot that ran on the bus matched " + robot_file_ +
+                 " case by case (configuration hash); this is that file with the run's seed";
+    return out;
+  }
+  const link::RobotInfo& first = result.cases.front().run.info;
+  if (first.config_yaml.empty()) {
+    out.source = "the robot on the bus did not say its configuration: this is " + robot_file_ +
+                 ", which may not be the one that ran";
+    return out;
+  }
+  out.source = first.config_source.empty() ? "the robot on the bus, as it described itself"
+                                           : first.config_source;
+  out.yaml = first.config_yaml;
+  if (result.cases.size() > 1) {
+    out.source += "; case " + result.cases.front().run.case_name +
+                  "'s configuration (its settings applied): each case's own is in its folder";
+    for (const bench::CaseResult& c : result.cases) {
+      out.case_yaml.emplace_back(c.run.case_name, c.run.info.config_yaml);
+    }
+  }
+  return out;
+}
+
+}  // namespace omni::rig
