@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   static lcm::LCM bus("memq://");
   static const omni::plant::RobotConfig config;
-  omni::link::SimNode node(bus, config, {"f", true, "fuzz"});
+  omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}});
   static const char* const channels[] = {"f/COMMAND", "f/PARAMS", "f/STEP"};
   const char* channel = channels[data[0] % 3];
   bus.publish(channel, data + 1, static_cast<unsigned int>(size - 1));

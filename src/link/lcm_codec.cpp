@@ -92,6 +92,8 @@ omni::ground_truth_t encode_ground_truth(const TruthSample& g, std::int32_t epoc
     m.voltage_v[i] = g.voltage_v[i];
   }
   m.energy_j = g.energy_j;
+  m.contact = g.contact;
+  m.contact_impulse_n_s = g.contact_impulse_n_s;
   return m;
 }
 
@@ -107,6 +109,8 @@ TruthSample decode_ground_truth(const omni::ground_truth_t& m) {
     g.voltage_v[i] = m.voltage_v[i];
   }
   g.energy_j = m.energy_j;
+  g.contact = m.contact != 0;
+  g.contact_impulse_n_s = m.contact_impulse_n_s;
   return g;
 }
 

@@ -60,19 +60,7 @@ bool SimLink::set_period(double period_s) noexcept {
 
 std::uint64_t SimLink::time_us() const { return robot_->time_us(); }
 
-std::optional<TruthSample> SimLink::ground_truth() const {
-  const plant::GroundTruth g = robot_->ground_truth();
-  TruthSample t;
-  t.time_us = g.time_us;
-  t.X_WB = g.X_WB;
-  t.twist_B = g.twist_B;
-  t.wheel_speed_rad_s = g.wheel_speed_rad_s;
-  t.slip_m_s = g.slip_m_s;
-  t.current_a = g.current_a;
-  t.voltage_v = g.voltage_v;
-  t.energy_j = g.energy_j;
-  return t;
-}
+std::optional<TruthSample> SimLink::ground_truth() const { return robot_->ground_truth(); }
 
 bool SimLink::set_conditions(const Conditions& conditions) {
   robot_->plant().set_battery_voltage(conditions.battery_v);

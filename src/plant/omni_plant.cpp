@@ -251,6 +251,18 @@ void OmniPlant::step() noexcept {
 
   // 3. Box2D moves the chassis and resolves contacts.
   world_->Step(static_cast<float>(h_), kBox2dVelocityIterations, kBox2dPositionIterations);
+  in_contact_ = false;
+  for (const b2ContactEdge* edge = chassis_->GetContactList(); edge != nullptr; edge = edge->next) {
+    const b2Contact* contact = edge->contact;
+    if (!contact->IsTouching()) {
+      continue;
+    }
+    in_contact_ = true;
+    const b2Manifold* manifold = contact->GetManifold();
+    for (int k = 0; k < manifold->pointCount; ++k) {
+      contact_impulse_n_s_ += manifold->points[k].normalImpulse;
+    }
+  }
 
   // 4. Wheel angles and encoders.
   for (std::size_t i = 0; i < wheels_.size(); ++i) {

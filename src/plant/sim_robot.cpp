@@ -83,6 +83,8 @@ GroundTruth SimRobot::ground_truth() const noexcept {
     truth.voltage_v[k] = w.voltage_v;
   }
   truth.energy_j = plant_->energy_j();
+  truth.contact = plant_->in_contact();
+  truth.contact_impulse_n_s = plant_->contact_impulse_n_s();
   return truth;
 }
 

@@ -118,6 +118,8 @@ TEST(LcmCodecTest, GroundTruthRoundTripsThroughMemq) {
     g.voltage_v[i] = odd_double(rng);
   }
   g.energy_j = odd_double(rng);
+  g.contact = true;
+  g.contact_impulse_n_s = odd_double(rng);
   const omni::ground_truth_t wire = through_lcm(encode_ground_truth(g, 3, 42));
   EXPECT_EQ(wire.epoch, 3);
   EXPECT_EQ(wire.sequence, 42);
@@ -133,6 +135,8 @@ TEST(LcmCodecTest, GroundTruthRoundTripsThroughMemq) {
     EXPECT_TRUE(same_bits(back.voltage_v[i], g.voltage_v[i]));
   }
   EXPECT_TRUE(same_bits(back.energy_j, g.energy_j));
+  EXPECT_TRUE(back.contact);
+  EXPECT_TRUE(same_bits(back.contact_impulse_n_s, g.contact_impulse_n_s));
 }
 
 TEST(LcmCodecTest, StatusCarriesTheRobotInfoAndIdentity) {

@@ -20,8 +20,8 @@ namespace {
 class LoopbackLink final : public RobotLink {
  public:
   LoopbackLink(const plant::RobotConfig& config, bool lockstep)
-      : node_(bus_, config, SimNode::Options{"robot", lockstep, "test"}) {
-    link_ = std::make_unique<LcmLink>(bus_, LcmLink::Options{"robot", lockstep, 0.5, std::nullopt});
+      : node_(bus_, config, SimNode::Options{"robot", lockstep, "test", {}}) {
+    link_ = std::make_unique<LcmLink>(bus_, LcmLink::Options{"robot", lockstep, 0.5, std::nullopt, 0});
   }
   [[nodiscard]] const RobotInfo& info() const override { return link_->info(); }
   LinkStatus send(const Command& c) override { return link_->send(c); }
@@ -101,7 +101,7 @@ TEST(LcmLinkTest, LockstepOverLcmEqualsInProcess) {
 TEST(LcmLinkTest, NoRobotOnTheBusIsAClearError) {
   lcm::LCM bus("memq://");
   try {
-    LcmLink dut(bus, LcmLink::Options{"nobody", true, 0.05, std::nullopt});
+    LcmLink dut(bus, LcmLink::Options{"nobody", true, 0.05, std::nullopt, 0});
     ADD_FAILURE() << "connected to nobody";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("nobody/STATUS"), std::string::npos) << e.what();
@@ -118,7 +118,7 @@ TEST(LcmLinkTest, SilentRobotIsReportedLost) {
 
 TEST(LcmLinkTest, GarbageOnTheCommandChannelIsDroppedAndCounted) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   const char junk[] = "definitely not a command_t";
   bus.publish("r/COMMAND", junk, sizeof junk);
   omni::command_t bad_mode{};
@@ -186,7 +186,7 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
   plant::RobotConfig started = robot;
   started.sim.seed = 5;
   lcm::LCM bus("memq://");
-  SimNode node(bus, started, SimNode::Options{"robot", true, "test"});
+  SimNode node(bus, started, SimNode::Options{"robot", true, "test", {}});
   const bench::ScenarioResult over_lcm = bench::run_scenario(
       s,
       [&bus](const bench::Case& c, std::uint64_t seed) {
@@ -197,7 +197,7 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
         reset.kp = c.overrides.kp;
         reset.ki = c.overrides.ki;
         return std::unique_ptr<RobotLink>(
-            new LcmLink(bus, LcmLink::Options{"robot", true, 0.5, reset}));
+            new LcmLink(bus, LcmLink::Options{"robot", true, 0.5, reset, 0}));
       },
       23);
   ASSERT_TRUE(over_lcm.complete());
@@ -222,10 +222,10 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
 
 TEST(LcmLinkTest, AnOutOfRangeResetIsCountedAndTheRobotGoesOn) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   RobotSetup bad;
   bad.period_s = -1.0;
-  LcmLink link(bus, LcmLink::Options{"r", true, 0.5, bad});  // still answered with a status
+  LcmLink link(bus, LcmLink::Options{"r", true, 0.5, bad, 0});  // still answered with a status
   EXPECT_EQ(node.resets(), 0);
   EXPECT_EQ(node.messages_dropped(), 1);
   EXPECT_DOUBLE_EQ(link.info().period_s, 0.015);
@@ -301,7 +301,7 @@ TEST(LcmLinkTest, TheFaultLayerActsOverLcmAsInProcess) {
 
 TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   for (const std::int32_t ticks : {0, -5, 1001, 2000000000}) {
     omni::step_request_t m{};
     m.ticks = ticks;
@@ -318,7 +318,7 @@ TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
 
 TEST(LcmLinkTest, ThePeriodChangesOverParams) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   omni::params_t m{};
   m.sequence = 5;
   m.set_period = true;
@@ -365,10 +365,10 @@ TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNo
   // Found from outside: the last telemetry of one case (sequence 68) arriving after the next case's
   // reset made the link drop every new tick up to 68 and report the robot lost.
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   Spy spy(bus, "r/TELEMETRY");
   {
-    LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}});
+    LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
     Telemetry t;
     for (int k = 0; k < 67; ++k) {
       ASSERT_EQ(first.next(t), LinkStatus::kOk);
@@ -376,7 +376,7 @@ TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNo
     EXPECT_EQ(t.sequence, 68u);  // 1 at t = 0, then 67 steps
   }
   const std::vector<std::uint8_t> late = spy.last();
-  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}});
+  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
   bus.publish("r/TELEMETRY", late.data(), static_cast<unsigned>(late.size()));
   Telemetry t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
@@ -387,9 +387,9 @@ TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNo
 
 TEST(LcmLinkTest, AResetRobotNumbersItsTelemetryFromOneInANewEpoch) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   Spy spy(bus, "r/TELEMETRY");
-  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}});
+  LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
   drain(bus);
   omni::telemetry_t m{};
   ASSERT_TRUE(decode_bytes(spy.last().data(), spy.last().size(), m));
@@ -400,9 +400,9 @@ TEST(LcmLinkTest, AResetRobotNumbersItsTelemetryFromOneInANewEpoch) {
 
 TEST(LcmLinkTest, ALockstepBenchAgainstARealTimeRobotIsToldWhichFlagToDrop) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", false, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", false, "test", {}});
   try {
-    LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt});
+    LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 0});
     FAIL() << "a lockstep link on a real-time robot was accepted";
   } catch (const LinkSetupError& e) {
     EXPECT_NE(std::string(e.what()).find("runs in real time: drop --lockstep"), std::string::npos)
@@ -412,9 +412,9 @@ TEST(LcmLinkTest, ALockstepBenchAgainstARealTimeRobotIsToldWhichFlagToDrop) {
 
 TEST(LcmLinkTest, ARealTimeBenchAgainstALockstepRobotIsToldToPassLockstep) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   try {
-    LcmLink dut(bus, LcmLink::Options{"r", false, 0.5, std::nullopt});
+    LcmLink dut(bus, LcmLink::Options{"r", false, 0.5, std::nullopt, 0});
     FAIL() << "a real-time link on a lockstep robot was accepted";
   } catch (const LinkSetupError& e) {
     EXPECT_NE(std::string(e.what()).find("runs in lockstep"), std::string::npos) << e.what();
@@ -424,7 +424,7 @@ TEST(LcmLinkTest, ARealTimeBenchAgainstALockstepRobotIsToldToPassLockstep) {
 
 TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 111});
   LcmLink other(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 222});
   Telemetry t;
@@ -437,7 +437,7 @@ TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
 
 TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test"});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
   Telemetry t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
@@ -457,7 +457,7 @@ TEST(LcmLinkTest, TheStatusSaysWhoTheRobotIs) {
   SimNode node(bus, robot, options);
   RobotSetup setup;
   setup.seed = 42;
-  LcmLink dut(bus, LcmLink::Options{"r7", true, 0.5, setup});
+  LcmLink dut(bus, LcmLink::Options{"r7", true, 0.5, setup, 0});
   EXPECT_EQ(dut.info().name, "mine");
   EXPECT_EQ(dut.info().bus_name, "r7");
   EXPECT_EQ(dut.info().source, "test");

@@ -235,6 +235,21 @@ TEST(SimRobotTest, AWallStopsTheChassisAndTheWheelsSlip) {
   EXPECT_NEAR(truth.X_WB.x, -0.95 + 0.16, 0.01);
   EXPECT_LT(std::abs(truth.twist_B.vx), 0.01);
   EXPECT_GT(std::abs(truth.slip_m_s[1]), 0.5);
+  EXPECT_TRUE(truth.contact);
+  // Pushing for a second more: the wall takes the wheels' push, at most their traction along x,
+  // 2 mu (m g / 3) cos 30 deg = 2 x 0.5 x 9.81 x 0.866 = 8.5 N, so 0 < impulse < 8.5 N s.
+  run_for(dut, 1.0);
+  const double pushed = dut.ground_truth().contact_impulse_n_s - truth.contact_impulse_n_s;
+  EXPECT_GT(pushed, 1.0);
+  EXPECT_LT(pushed, 8.5);
+}
+
+TEST(SimRobotTest, AnOpenFloorHasNoContact) {
+  SimRobot dut(no_watchdog());
+  (void)dut.send(command(Mode::kRawPwm, 0, 255, -255));
+  run_for(dut, 2.0);
+  EXPECT_FALSE(dut.ground_truth().contact);
+  EXPECT_EQ(dut.ground_truth().contact_impulse_n_s, 0.0);
 }
 
 // FNV-1a over the bytes of what a run reports, tick by tick.

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "omni/core/ground_truth.hpp"
 #include "omni/core/kinematics.hpp"
 #include "omni/core/se2.hpp"
 #include "omni/firmware/messages.hpp"
@@ -62,16 +63,7 @@ struct RobotSetup {
 };
 
 /// What only a simulated robot knows, at the instant of the telemetry it comes with.
-struct TruthSample {
-  std::uint64_t time_us = 0;
-  Pose2 X_WB;
-  Twist2 twist_B;
-  std::array<double, kNumWheels> wheel_speed_rad_s{};
-  std::array<double, kNumWheels> slip_m_s{};
-  std::array<double, kNumWheels> current_a{};
-  std::array<double, kNumWheels> voltage_v{};
-  double energy_j = 0.0;
-};
+using TruthSample = GroundTruth;
 
 /// Conditions of the floor, the supply and the hardware's health that an experiment may vary
 /// (simulated robots only).

@@ -82,8 +82,10 @@ class OmniPlant {
   /// Electrical energy drawn by the three motors since the start, J (sum of V I h; regeneration
   /// counts negative).
   [[nodiscard]] double energy_j() const noexcept { return energy_j_; }
-  /// The Box2D world, for callers that add bodies of their own.
-  [[nodiscard]] b2World& world() noexcept { return *world_; }
+  /// Whether the chassis touched a wall or an obstacle at the end of the last step.
+  [[nodiscard]] bool in_contact() const noexcept { return in_contact_; }
+  /// Normal impulse of the chassis's contacts with walls and obstacles since the start, N s.
+  [[nodiscard]] double contact_impulse_n_s() const noexcept { return contact_impulse_n_s_; }
   /// Steps whose contacts needed the iterative solver (a wheel skidding at its traction limit).
   [[nodiscard]] std::int64_t iterative_solves() const noexcept { return iterative_solves_; }
 
@@ -134,6 +136,8 @@ class OmniPlant {
   std::array<WheelState, kNumWheels> wheels_;
   std::vector<HallEncoder> encoders_;
   double energy_j_ = 0.0;
+  bool in_contact_ = false;
+  double contact_impulse_n_s_ = 0.0;
   std::unique_ptr<b2World> world_;
   b2Body* chassis_ = nullptr;
 };

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "omni/core/ground_truth.hpp"
 #include "omni/core/kinematics.hpp"
 #include "omni/core/se2.hpp"
 #include "omni/firmware/firmware_core.hpp"
@@ -15,17 +16,9 @@
 
 namespace omni::plant {
 
-/// What only a simulator knows, sampled at the same instant as the telemetry beside it.
-struct GroundTruth {
-  std::uint64_t time_us = 0;
-  Pose2 X_WB;                              ///< pose of the body frame
-  Twist2 twist_B;                          ///< its velocity, body frame
-  std::array<double, kNumWheels> wheel_speed_rad_s{};
-  std::array<double, kNumWheels> slip_m_s{};
-  std::array<double, kNumWheels> current_a{};
-  std::array<double, kNumWheels> voltage_v{};
-  double energy_j = 0.0;                   ///< electrical energy drawn since the start
-};
+/// What only a simulator knows, sampled at the same instant as the telemetry beside it
+/// (omni/core/ground_truth.hpp: the type the links carry too).
+using omni::GroundTruth;
 
 class SimRobot {
  public:
