@@ -52,7 +52,7 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
   subscriptions_.add(channels_.step, &LcmLink::on_step, this);
   // Any parameter update is answered with a status: an empty one asks who is there.
   omni::params_t hello = params_message();
-  if (options_.reset) {
+  if (options_.reset && !options_.watch) {
     encode_setup(*options_.reset, hello);
   }
   hello_sequence_ = hello.sequence;
@@ -186,6 +186,11 @@ void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*
     ++stale_;
     return;
   }
+  if (options_.watch && started_ && m.epoch > epoch_) {
+    epoch_ = m.epoch;  // the robot was reset: a watcher follows it
+    last_sequence_.reset();
+    ++resets_followed_;
+  }
   if (m.epoch != epoch_) {
     ++foreign_;  // before the handshake, or from before a reset arriving late: not this run's
     return;
@@ -220,7 +225,7 @@ void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
     }
     return;
   }
-  if (m.epoch != epoch_ && conflict_.empty()) {
+  if (m.epoch != epoch_ && conflict_.empty() && !options_.watch) {
     conflict_ = "the robot on " + channels_.status + " was reset by another client (" +
                 hex(m.params_client) + ") during the run: is another bench using it?";
   }
@@ -235,8 +240,8 @@ void LcmLink::on_step_reply(const lcm::ReceiveBuffer* rbuf, const std::string& /
 
 void LcmLink::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::command_t m{};
-  if (started_ && decode_bytes(rbuf->data, rbuf->data_size, m) && m.client != options_.client &&
-      conflict_.empty()) {
+  if (started_ && !options_.watch && decode_bytes(rbuf->data, rbuf->data_size, m) &&
+      m.client != options_.client && conflict_.empty()) {
     conflict_ = "another bench (client " + hex(m.client) + ") is commanding the robot on " +
                 channels_.command + ": two benches cannot drive one robot; give each its own "
                 "robot (omni-sim --name) and --name";
@@ -245,8 +250,8 @@ void LcmLink::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*ch
 
 void LcmLink::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::step_request_t m{};
-  if (started_ && decode_bytes(rbuf->data, rbuf->data_size, m) && m.client != options_.client &&
-      conflict_.empty()) {
+  if (started_ && !options_.watch && decode_bytes(rbuf->data, rbuf->data_size, m) &&
+      m.client != options_.client && conflict_.empty()) {
     conflict_ = "another bench (client " + hex(m.client) + ") is stepping the robot on " +
                 channels_.step + ": two benches cannot drive one robot; give each its own "
                 "robot (omni-sim --name) and --name";

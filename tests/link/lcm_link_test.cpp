@@ -446,6 +446,23 @@ TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
   EXPECT_NE(dut.why_lost().find("was reset by another client"), std::string::npos) << dut.why_lost();
 }
 
+TEST(LcmLinkTest, AWatchingLinkFollowsTheRobotThroughAResetAndMindsNoOtherBench) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  LcmLink::Options watching{"r", true, 0.5, RobotSetup{}, 111};
+  watching.watch = true;
+  LcmLink dut(bus, watching);
+  EXPECT_EQ(node.resets(), 0);  // a watcher sends no reset
+  Telemetry t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  LcmLink bench(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});  // resets the robot
+  (void)bench.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1));
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk) << dut.why_lost();
+  EXPECT_EQ(dut.epoch(), 1);
+  EXPECT_EQ(dut.resets_followed(), 1);
+  EXPECT_EQ(t.sequence, 2u);  // the reset robot's first step after its tick at t = 0
+}
+
 TEST(LcmLinkTest, TheStatusSaysWhoTheRobotIs) {
   lcm::LCM bus("memq://");
   plant::RobotConfig robot;

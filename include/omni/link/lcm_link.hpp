@@ -35,6 +35,9 @@ class LcmLink final : public RobotLink {
     double timeout_s = 0.5;          ///< link timeout
     std::optional<RobotSetup> reset; ///< sent with the first parameter update
     std::int64_t client = 0;         ///< this bench's id on the bus; 0: the process's, drawn once
+    /// Watch the robot rather than run it (omni-view): no reset is sent, other clients' commands are
+    /// no conflict, and when the robot is reset (a new epoch) the link follows it into the new one.
+    bool watch = false;
   };
 
   /// Subscribes on bus (which must outlive the link), asks who is there (a params_t, which every
@@ -63,6 +66,8 @@ class LcmLink final : public RobotLink {
   [[nodiscard]] std::int64_t foreign_telemetry() const noexcept { return foreign_; }
   /// The epoch this link takes telemetry from.
   [[nodiscard]] std::int32_t epoch() const noexcept { return epoch_; }
+  /// Watching: the robot's resets followed so far (a view clears its traces at each).
+  [[nodiscard]] std::int32_t resets_followed() const noexcept { return resets_followed_; }
   [[nodiscard]] std::int64_t client() const noexcept { return options_.client; }
 
  private:
@@ -99,6 +104,7 @@ class LcmLink final : public RobotLink {
   std::int32_t sent_ = 0;
   std::int64_t stale_ = 0;
   std::int64_t foreign_ = 0;
+  std::int32_t resets_followed_ = 0;
   Subscriptions subscriptions_;
 };
 
