@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../app_main.hpp"
 #include "../cli_checks.hpp"
 #include "omni/bench/csv_replay.hpp"
 #include "omni/bench/experiment.hpp"
@@ -337,6 +338,10 @@ int main(int argc, char** argv) {
   check->add_option("--theta", theta_deg, "heading of the robot, deg (counter-clockwise positive)")
       ->capture_default_str()
       ->check(finite_in(-3600.0, 3600.0, "deg"));
+  std::string check_robot;
+  check->add_option("--robot-config", check_robot,
+                    "the robot whose nominal geometry to use (default: the paper's robot)")
+      ->check(CLI::ExistingFile);
   check->add_flag("--json", as_json,
                   "print JSON: {\"wheel_speeds_rad_s\": [3], \"twist_recovered\": [vx, vy, omega], ...}");
 
@@ -434,6 +439,7 @@ int main(int argc, char** argv) {
   std::string paper_out;
   bool paper_force = false;
   std::string measured_file;
+  std::string paper_robot;
   CLI::App* paper = app.add_subcommand(
       "paper", "Run the paper's six experiments on the built-in simulator and print omnibench's "
                "numbers beside the paper's.");
@@ -444,6 +450,10 @@ int main(int argc, char** argv) {
   paper->add_option("--measured", measured_file,
                     "YAML of your own measurements of the robot (tape, stopwatch), put beside "
                     "omnibench's numbers and judged by the bands (docs/scenarios.md)")
+      ->check(CLI::ExistingFile);
+  paper->add_option("--robot-config", paper_robot,
+                    "run the experiments on this robot instead of robots/paper.yaml (the bands stay "
+                    "the paper's)")
       ->check(CLI::ExistingFile);
   add_link_options(paper);
 
@@ -589,7 +599,7 @@ int main(int argc, char** argv) {
       std::vector<omni::bench::ScenarioResult> results;
       std::vector<Loaded> loaded;
       for (const std::string& name : omni::bench::paper_scenarios()) {
-        loaded.push_back(load(name, ""));
+        loaded.push_back(load(name, paper_robot));
         const auto rig = make_rig(loaded.back());
         results.push_back(run_loaded(loaded.back(), *rig, loaded.back().scenario.seed, true));
         if (g_interrupted) {
@@ -605,12 +615,19 @@ int main(int argc, char** argv) {
       if (measured) {
         omni::bench::apply_measurements(rows, *measured);
       }
+      const omni::bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path,
+                                           measured_file};
+      std::printf("robot: %s (%s)%s\n", robot.name.c_str(), robot.file.c_str(),
+                  paper_robot.empty() ? "" : "; the bands are the paper's, for the paper's robot");
+      if (measured) {
+        std::printf("measured: %s, compared against this robot\n", measured_file.c_str());
+      }
       print_report(rows);
       if (!paper_out.empty()) {
         omni::bench::write_file_atomic(fs::path(paper_out) / "report.json",
-                                       omni::bench::report_json(rows));
+                                       omni::bench::report_json(rows, robot));
         omni::bench::write_file_atomic(fs::path(paper_out) / "report.md",
-                                       omni::bench::report_markdown(rows, results));
+                                       omni::bench::report_markdown(rows, results, robot));
         if (!no_plots && plot(paper_out) != 0) {
           std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
                                "bash scripts/setup.sh installs it)\n");
@@ -625,7 +642,8 @@ int main(int argc, char** argv) {
       return check_bands && !ok ? kExitOutsideBand : 0;
     }
     if (check->parsed()) {
-      const omni::OmniGeometry geometry;  // the paper's robot
+      const omni::OmniGeometry geometry =
+          omni::config::load_robot_config(omni::apps::robot_file_or_default(check_robot)).geometry;
       const omni::OmniKinematics kinematics(geometry);
       const auto result = omni::bench::check_kinematics(kinematics, {vx, vy, omega},
                                                         theta_deg / kDegPerRad);

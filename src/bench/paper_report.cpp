@@ -136,8 +136,8 @@ void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   rows.push_back(row("table2.mean_error_cm", "mean end-point error over the cycles", "cm", 3.715,
                      mean_cm, std::pair{3.0, 4.5},
                      std::string("from ") + source +
-                         "; the paper used a tape on the floor; the default robot's wheel deviations "
-                         "were fitted to this row and Fig. 9 together"));
+                         "; the paper used a tape on the floor; the wheel deviations of robots/paper.yaml "
+                         "(the default robot) were fitted to this row and Fig. 9 together"));
   rows.push_back(row("table2.max_error_cm", "largest end-point error", "cm", 4.5, max_cm,
                      std::pair{0.0, 6.0}, "band: every cycle under 6 cm"));
 }
@@ -195,7 +195,7 @@ void fig9_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   char note[256];
   std::snprintf(note, sizeof note,
                 "|lateral drift| at 2.5 m along, from %s; the robot's odometry sees %.3f m; the "
-                "default robot's wheel deviations were fitted to this row and Table 2",
+                "wheel deviations of robots/paper.yaml were fitted to this row and Table 2",
                 source,
                 std::abs(m.get("drift.odometry.lateral_m")));
   rows.push_back(row("fig9.drift_y_m", "drift across the direction of travel after 2.5 m", "m",
@@ -344,12 +344,18 @@ bool all_within(const std::vector<ReportRow>& rows) {
 }
 
 std::string report_markdown(const std::vector<ReportRow>& rows,
-                            const std::vector<ScenarioResult>& results) {
+                            const std::vector<ScenarioResult>& results, const ReportRobot& robot) {
   std::ostringstream md;
   md << "# omnibench beside the paper\n\n"
      << "Ismael & Hedley, \"Analysis, Design, and Implementation of an Omnidirectional Mobile Robot "
         "Platform\": each of its numbers, the simulator's, and the band in which the simulator's "
         "counts as reproducing it.\n\n"
+     << "Robot: " << cell(robot.name) << " (" << cell(robot.file)
+     << "). The bands are the paper's, for the paper's robot.\n\n";
+  if (!robot.measured_file.empty()) {
+    md << "Measured: " << cell(robot.measured_file) << ", compared against this robot.\n\n";
+  }
+  md << ""
      << "| id | quantity | paper | omnibench | measured | unit | band | within | note |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int judged = 0;
@@ -376,8 +382,11 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
   return md.str();
 }
 
-std::string report_json(const std::vector<ReportRow>& rows) {
+std::string report_json(const std::vector<ReportRow>& rows, const ReportRobot& robot) {
   nlohmann::json out;
+  out["robot"] = {{"name", robot.name}, {"file", robot.file},
+                  {"measured_file", robot.measured_file.empty() ? nlohmann::json()
+                                                                : nlohmann::json(robot.measured_file)}};
   out["experiments"] = nlohmann::json::array();
   const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   for (const ReportRow& r : rows) {

@@ -238,17 +238,10 @@ TEST(OmniBenchCliTest, RunRefusesAnUnknownScenarioOrABadFile) {
 TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   const std::string dir = fresh_dir("paper");
   const CliRun r = run_cli("paper --check --out " + dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;  // the default robot is within every band (the gate below)
   const nlohmann::json report = nlohmann::json::parse(slurp(dir + "/report.json"));
-  bool all = true;
-  std::size_t rows = 0;
-  for (const auto& row : report["experiments"]) {
-    ++rows;
-    if (!row["within"].is_null()) {
-      all = all && row["within"].get<bool>();
-    }
-  }
-  EXPECT_GE(rows, 30u);
-  EXPECT_EQ(r.exit_code, all ? 0 : 1) << r.err;
+  EXPECT_GE(report["experiments"].size(), 30u);
+  EXPECT_EQ(report["robot"]["name"], "paper");
   EXPECT_THAT(slurp(dir + "/report.md"), HasSubstr("| table2.mean_error_cm |"));
   std::ifstream telemetry(dir + "/table1-pi-tuning/0.1-0.3.ground/telemetry.csv");
   EXPECT_TRUE(telemetry.good());
@@ -257,8 +250,36 @@ TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   char magic[8] = {};
   png.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+TEST(OmniBenchCliTest, PaperOnTheUsersRobotSaysSoAndCheckFailsWhereItMissesTheBands) {
+  const std::string dir = fresh_dir("paper_mine");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  {
+    // Wheels of 3 cm at 9 cm: the section 4.2 check gives phi2 = -sin(120 deg) 0.5 / 0.03 =
+    // -14.43 rad/s, outside the paper's [-8.5, -8.48].
+    std::ofstream f(dir + "/mine.yaml");
+    f << "name: mine\ngeometry: {wheel_radius_m: 0.03, base_radius_m: 0.09}\n";
+  }
+  const CliRun r = run_cli("paper --check --no-plots --robot-config " + dir + "/mine.yaml --out " +
+                           dir + "/out");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("robot: mine (" + dir + "/mine.yaml)"));
+  const nlohmann::json report = nlohmann::json::parse(slurp(dir + "/out/report.json"));
+  EXPECT_EQ(report["robot"]["name"], "mine");
+  for (const auto& row : report["experiments"]) {
+    if (row["id"] == "sec42.phi2") {
+      EXPECT_NEAR(row["omnibench"].get<double>(), -14.4338, 1e-3);
+      EXPECT_FALSE(row["within"].get<bool>());
+    }
+  }
+  EXPECT_THAT(slurp(dir + "/out/report.md"), HasSubstr("Robot: mine"));
   // Without --check the suite exits 0 whatever the bands say.
-  EXPECT_EQ(run_cli("paper").exit_code, 0);
+  EXPECT_EQ(run_cli("paper --no-plots --robot-config " + dir + "/mine.yaml").exit_code, 0);
+  // check-kinematics on the same robot: phi2 = -14.43 rad/s.
+  const CliRun k = run_cli("check-kinematics --json --robot-config " + dir + "/mine.yaml");
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  EXPECT_NEAR(nlohmann::json::parse(k.out)["wheel_speeds_rad_s"][1].get<double>(), -14.4338, 1e-3);
 }
 
 // The calibration gate for the default robot and seed (the "paper --check passes"): every
@@ -304,6 +325,8 @@ TEST(OmniBenchCliTest, PaperPutsTheUsersMeasurementsBesideItsOwn) {
   }
   EXPECT_TRUE(seen);
   EXPECT_THAT(slurp(dir + "/out/report.md"), HasSubstr("measured by hand"));
+  EXPECT_THAT(r.out, HasSubstr("tape.yaml, compared against this robot"));
+  EXPECT_THAT(slurp(dir + "/out/report.md"), HasSubstr("tape.yaml, compared against this robot"));
   // A bad file is refused before anything runs, naming file, line and key.
   {
     std::ofstream f(dir + "/bad.yaml");

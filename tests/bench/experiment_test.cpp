@@ -282,7 +282,7 @@ TEST(PaperReportTest, AVerticalBarInANoteStaysInItsCell) {
   row.unit = "m";
   row.omnibench = 0.13;
   row.note = "|lateral drift| at 2.5 m";
-  const std::string md = report_markdown({row}, {});
+  const std::string md = report_markdown({row}, {}, ReportRobot{});
   const std::size_t at = md.find("| fig9.drift_y_m |");
   ASSERT_NE(at, std::string::npos);
   const std::string line = md.substr(at, md.find('\n', at) - at);
@@ -328,8 +328,12 @@ TEST(PaperReportTest, RowsCarryTheDocumentedIdsAndJudgeTheirBands) {
     }
   }
   EXPECT_FALSE(all_within(rows));
-  const nlohmann::json j = nlohmann::json::parse(report_json(rows));
+  const nlohmann::json j =
+      nlohmann::json::parse(report_json(rows, ReportRobot{"mine", "robots/mine.yaml", ""}));
   ASSERT_TRUE(j.contains("experiments"));
+  EXPECT_EQ(j["robot"]["name"], "mine");  // a report on the user's robot says so
+  EXPECT_EQ(j["robot"]["file"], "robots/mine.yaml");
+  EXPECT_TRUE(j["robot"]["measured_file"].is_null());
   const nlohmann::json& first = j["experiments"][0];
   for (const char* key : {"id", "quantity", "unit", "paper", "omnibench", "band", "within", "note"}) {
     EXPECT_TRUE(first.contains(key)) << key;

@@ -52,12 +52,21 @@ void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m);
 /// True when every banded row is within its band.
 [[nodiscard]] bool all_within(const std::vector<ReportRow>& rows);
 
-/// The report as Markdown: a table per experiment with the scenario notes.
-[[nodiscard]] std::string report_markdown(const std::vector<ReportRow>& rows,
-                                          const std::vector<ScenarioResult>& results);
+/// Which robot a report is about: the bands are the paper's whatever the robot, so a report on a
+/// robot of the user's says so at its head.
+struct ReportRobot {
+  std::string name;           ///< its robot file's name
+  std::string file;           ///< the robot file
+  std::string measured_file;  ///< paper --measured: the file of measurements put beside it
+};
 
-/// {"experiments": [{"id", "quantity", "unit", "paper", "omnibench", "band": [lo, hi], "within",
-/// "note", "measured"}]} (null where a value is absent).
-[[nodiscard]] std::string report_json(const std::vector<ReportRow>& rows);
+/// The report as Markdown: which robot, a table per experiment with the scenario notes.
+[[nodiscard]] std::string report_markdown(const std::vector<ReportRow>& rows,
+                                          const std::vector<ScenarioResult>& results,
+                                          const ReportRobot& robot);
+
+/// {"robot": {"name", "file", "measured_file"}, "experiments": [{"id", "quantity", "unit", "paper",
+/// "omnibench", "band": [lo, hi], "within", "note", "measured"}]} (null where a value is absent).
+[[nodiscard]] std::string report_json(const std::vector<ReportRow>& rows, const ReportRobot& robot);
 
 }  // namespace omni::bench
