@@ -1,6 +1,7 @@
 // omni-bench: the test bench for three-omni-wheel robots. Parses the command line, builds the
 // configuration, runs the chosen experiment and prints its result.
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -200,10 +201,18 @@ void write_run(const fs::path& dir, const Loaded& l, const omni::rig::Rig& rig,
   copy_file_atomic(l.path, dir / "scenario.yaml");
   omni::bench::write_file_atomic(dir / "metrics.json", omni::bench::metrics_json(result));
   if (!result.complete()) {
-    omni::bench::write_file_atomic(dir / "INCOMPLETE",
-                                   "the robot stopped answering; the files hold what ran\n");
+    std::string why;
+    for (const omni::bench::CaseResult& c : result.cases) {
+      if (!c.run.complete) {
+        why += "case " + c.run.case_name + ": " + c.run.incomplete_reason + "\n";
+      }
+    }
+    omni::bench::write_file_atomic(dir / "INCOMPLETE", why + "the files hold what ran\n");
   }
 }
+
+// Per-cycle series longer than this print as count, mean and max.
+constexpr std::size_t kSeriesShownWhole = 12;
 
 void print_metrics(const omni::bench::ScenarioResult& result) {
   std::printf("%s (seed %llu)%s\n", result.scenario.name.c_str(),
@@ -220,6 +229,17 @@ void print_metrics(const omni::bench::ScenarioResult& result) {
     }
     for (const auto& [name, values] : c.metrics.series) {
       std::printf("    %-42s", name.c_str());
+      if (values.size() > kSeriesShownWhole) {  // the whole series is in metrics.json
+        double sum = 0.0;
+        double top = -INFINITY;
+        for (double v : values) {
+          sum += v;
+          top = std::max(top, v);
+        }
+        std::printf(" %zu values, mean %.3g, max %.3g (all in metrics.json)\n", values.size(),
+                    sum / static_cast<double>(values.size()), top);
+        continue;
+      }
       for (double v : values) {
         std::printf(" %.3g", v);
       }
@@ -306,6 +326,70 @@ void print_report(const std::vector<omni::bench::ReportRow>& rows) {
     std::printf("%-44s %10s %10.4g %10s %-8s %-18s %s\n", r.id.c_str(), paper, r.omnibench,
                 measured, r.unit.c_str(), band, r.within ? (*r.within ? "yes" : "NO") : "-");
   }
+}
+
+// What analyze needs of a record: the scenario of one case that ran, the robot file and the seed.
+// A run folder's telemetry.csv brings its own: scenario.yaml, robot.yaml and metrics.json beside it,
+// or one folder up for a case of a scenario of several (DIR/CASE/telemetry.csv).
+struct Record {
+  bool csv = false;
+  omni::bench::Scenario scenario;
+  std::string robot_path;
+  std::optional<std::uint64_t> seed;
+};
+
+Record find_record(const std::string& log, const std::string& scenario_arg, const std::string& robot_arg) {
+  Record r;
+  r.csv = log.size() > 4 && log.compare(log.size() - 4, 4, ".csv") == 0;
+  const fs::path folder = fs::path(log).parent_path();
+  const auto beside = [&](const char* name) -> std::optional<fs::path> {
+    for (const fs::path& dir : {folder, folder.parent_path()}) {
+      if (r.csv && fs::exists(dir / name)) {
+        return dir / name;
+      }
+    }
+    return std::nullopt;
+  };
+  std::string scenario_path;
+  if (!scenario_arg.empty()) {
+    scenario_path = omni::config::resolve_scenario_path(scenario_arg);
+  } else if (const auto found = beside("scenario.yaml")) {
+    scenario_path = found->string();
+  } else {
+    throw std::invalid_argument(log + (r.csv ? ": no scenario.yaml beside it or one folder up; give --scenario"
+                                             : ": an LCM log names no scenario; give --scenario"));
+  }
+  r.scenario = omni::config::load_scenario(scenario_path);
+  const std::vector<omni::bench::Case> cases = omni::bench::cases_of(r.scenario);
+  if (cases.size() != 1) {
+    // A case folder of a run of several cases: that case alone.
+    const std::string case_name = folder.filename().string();
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [&case_name](const omni::bench::Case& c) { return c.name == case_name; });
+    if (!r.csv || it == cases.end()) {
+      throw std::invalid_argument(scenario_path + ": " + std::to_string(cases.size()) +
+                                  " cases; analyze takes one: give the telemetry.csv of a case "
+                                  "folder (DIR/CASE/telemetry.csv)");
+    }
+    r.scenario.cases = {*it};
+  }
+  if (r.csv) {
+    if (!robot_arg.empty()) {
+      r.robot_path = robot_arg;
+    } else if (const auto found = beside("robot.yaml")) {
+      r.robot_path = found->string();
+    } else {
+      throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
+    }
+    if (const auto metrics = beside("metrics.json")) {
+      std::ifstream in(*metrics);
+      const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+      if (j.is_object() && j.contains("seed") && j["seed"].is_number_unsigned()) {
+        r.seed = j["seed"].get<std::uint64_t>();
+      }
+    }
+  }
+  return r;
 }
 
 }  // namespace
@@ -421,9 +505,12 @@ int main(int argc, char** argv) {
   analyze->add_option("--robot-config", analyze_robot,
                       "with a telemetry.csv: the robot that ran (default: robot.yaml beside it)")
       ->check(CLI::ExistingFile);
-  analyze->add_option("--scenario", analyze_scenario, "the scenario that ran (name or file)")->required();
+  analyze->add_option("--scenario", analyze_scenario,
+                      "the scenario that ran (name or file); default for a telemetry.csv: the "
+                      "scenario.yaml of its run folder");
   analyze->add_option("--name", analyze_name, "the robot's name (channel prefix)");
-  analyze->add_option("--seed", analyze_seed, "the seed the run used (default: the scenario's)")
+  analyze->add_option("--seed", analyze_seed,
+                      "the seed the run used (default: its run folder's metrics.json, else the scenario's)")
       ->check(seed_value())
       ->each([&analyze_seed_given](const std::string&) { analyze_seed_given = true; });
   analyze->add_flag("--json", analyze_json, "print metrics.json instead of the table");
@@ -505,26 +592,17 @@ int main(int argc, char** argv) {
       return result.complete() ? 0 : 1;
     }
     if (analyze->parsed()) {
-      const std::string path = omni::config::resolve_scenario_path(analyze_scenario);
-      const omni::bench::Scenario scenario = omni::config::load_scenario(path);
-      if (omni::bench::cases_of(scenario).size() != 1) {
-        throw std::invalid_argument("--scenario " + analyze_scenario +
-                                    ": analyze takes scenarios of one case");
-      }
+      const Record record = find_record(log_path, analyze_scenario, analyze_robot);
       const std::string log = log_path;
       const std::string robot = analyze_name;
       omni::bench::LinkFactory replay;
-      if (log.size() > 4 && log.compare(log.size() - 4, 4, ".csv") == 0) {
-        const std::string robot_file =
-            !analyze_robot.empty() ? analyze_robot : (fs::path(log).parent_path() / "robot.yaml").string();
-        if (!fs::exists(robot_file)) {
-          throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
-        }
-        const omni::plant::RobotConfig config = omni::config::load_robot_config(robot_file);
+      if (record.csv) {
+        const omni::plant::RobotConfig base = omni::config::load_robot_config(record.robot_path);
         // CsvReplayLink sets `simulated` from the file: true columns or not.
-        const omni::link::RobotInfo info = omni::link::robot_info(config);
         const auto text = std::make_shared<std::string>(omni::bench::read_csv_file(log));
-        replay = [text, log, info](const omni::bench::Case&, std::uint64_t) {
+        replay = [text, log, base](const omni::bench::Case& c, std::uint64_t case_seed) {
+          const omni::link::RobotInfo info = omni::link::robot_info(
+              omni::link::configured(base, omni::rig::setup_for_case(c, case_seed, base)));
           return std::unique_ptr<omni::link::RobotLink>(new omni::bench::CsvReplayLink(*text, log, info));
         };
       } else {
@@ -532,8 +610,9 @@ int main(int argc, char** argv) {
           return std::unique_ptr<omni::link::RobotLink>(new omni::link::LogReplayLink(log, robot));
         };
       }
-      const auto result = omni::bench::run_scenario(
-          scenario, replay, analyze_seed_given ? analyze_seed : scenario.seed);
+      const std::uint64_t run_seed =
+          analyze_seed_given ? analyze_seed : record.seed.value_or(record.scenario.seed);
+      const auto result = omni::bench::run_scenario(record.scenario, replay, run_seed);
       if (analyze_json) {
         std::cout << omni::bench::metrics_json(result);
       } else {

@@ -351,6 +351,45 @@ TEST(OmniBenchCliTest, AnalyzeOfARunFoldersTelemetryGivesItsMetrics) {
   EXPECT_THAT(lost.err, HasSubstr("no robot.yaml beside it"));
 }
 
+TEST(OmniBenchCliTest, AnalyzeFindsTheRunFoldersScenarioRobotAndSeed) {
+  // A case of a scenario of several, run with another seed: its folder says all analyze needs.
+  const std::string dir = fresh_dir("analyze_folder");
+  const CliRun live = run_cli("run table1-pi-tuning --seed 5 --json --out " + dir);
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  const CliRun again = run_cli("analyze " + dir + "/0.1-0.3.ground/telemetry.csv --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json a = nlohmann::json::parse(live.out);
+  const nlohmann::json b = nlohmann::json::parse(again.out);
+  EXPECT_EQ(b["seed"], 5);
+  ASSERT_EQ(b["cases"].size(), 1u);
+  for (const auto& c : a["cases"]) {
+    if (c["name"] == "0.1-0.3.ground") {
+      EXPECT_EQ(c["metrics"], b["cases"][0]["metrics"]);  // bit for bit
+    }
+  }
+  // The scenario's several cases and no case folder: refused, saying what to give.
+  std::system(("cp '" + dir + "/0.1-0.3.ground/telemetry.csv' '" + dir + "/telemetry.csv'").c_str());
+  const CliRun top = run_cli("analyze " + dir + "/telemetry.csv");
+  EXPECT_EQ(top.exit_code, 2);
+  EXPECT_THAT(top.err, HasSubstr("give the telemetry.csv of a case folder"));
+}
+
+TEST(OmniBenchCliTest, LongPerCycleSeriesPrintSummarised) {
+  const std::string dir = fresh_dir("series");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  {
+    std::ofstream f(dir + "/many.yaml");
+    f << "name: many\ndescription: many cycles\nrobot: paper\ncycles: 20\nsequence:\n"
+         "  - {command: body_twist, values: [0.3, 0, 0], until: {duration_s: 0.1}}\n"
+         "metrics: {cycle_error: true}\n";
+  }
+  const CliRun r = run_cli("run " + dir + "/many.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("cycle_error.true.per_cycle_cm              20 values, mean "));
+  const CliRun j = run_cli("run " + dir + "/many.yaml --json");
+  EXPECT_EQ(nlohmann::json::parse(j.out)["cases"][0]["series"]["cycle_error.true.per_cycle_cm"].size(), 20u);
+}
+
 TEST(OmniBenchCliTest, PlotRefusesAFolderWithoutRuns) {
   const std::string dir = fresh_dir("empty_plot");
   std::system(("mkdir -p '" + dir + "'").c_str());
