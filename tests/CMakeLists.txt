@@ -93,6 +93,12 @@ if(OMNI_BUILD_APPS)
   set_tests_properties(cli.sweep_speedup_script PROPERTIES LABELS cli TIMEOUT 120
     PASS_REGULAR_EXPRESSION "pair 1: speed-up [0-9.]+x wall; summaries identical")
 
+  # tools/plot_run.py: walls, text columns, long runs thinned, titles (Debian's python3-matplotlib).
+  add_test(NAME cli.plot_run
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_test.py ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_run)
+  set_tests_properties(cli.plot_run PROPERTIES LABELS cli TIMEOUT 120)
+
   # Every shipped scenario's metrics against the stored table (tests/golden/run_all.sh).
   add_test(NAME cli.golden_metrics
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_all.sh $<TARGET_FILE_DIR:omni-bench>

@@ -7,13 +7,16 @@ Usage: plot_run.py DIR   (omni-bench plot DIR calls this with Debian's python3 a
 """
 
 import csv
+import json
 import multiprocessing
 import os
+import re
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -23,33 +26,141 @@ def save(fig, out):
     fig.savefig(out, dpi=110, pil_kwargs={"compress_level": 3})
 
 
+# Columns that hold text, not numbers.
+TEXT_COLUMNS = {"segment_name"}
+# Points drawn per line at most: a long run is thinned to this many evenly spaced ticks (a figure
+# cannot show more), so that plotting an hour takes the memory of a minute.
+MAX_POINTS = 20000
+
+
 def read(path):
+    """The columns of a telemetry.csv as lists of floats (text columns dropped), every k-th row for
+    a long run, plus the rows where the cycle changes (kept whatever k)."""
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
+        rows = sum(1 for _ in f) - 1
+    if rows <= 0:
         raise ValueError(f"{path}: no rows")
-    columns = {key: [float(r[key]) for r in rows] for key in rows[0]}
-    return columns
+    stride = max(1, -(-rows // MAX_POINTS))
+    cols = None
+    cycle_ends = []  # (x, y) of the last tick of each cycle
+    last = None
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        keep = [i for i, name in enumerate(header) if name not in TEXT_COLUMNS]
+        cols = {header[i]: [] for i in keep}
+        at = {name: i for i, name in enumerate(header)}
+        xi = at.get("true_x_m", at["odom_x_m"])
+        yi = at.get("true_y_m", at["odom_y_m"])
+        ci = at["cycle"]
+        for k, row in enumerate(reader):
+            if last is not None and row[ci] != last[ci]:
+                cycle_ends.append((float(last[xi]), float(last[yi])))
+            last = row
+            if k % stride == 0 or k == rows - 1:
+                for i in keep:
+                    cols[header[i]].append(float(row[i]))
+        if last is not None:
+            cycle_ends.append((float(last[xi]), float(last[yi])))
+    cols["_cycle_ends"] = cycle_ends
+    return cols
+
+
+def arena_of(folder):
+    """The walls and obstacles of the robot that ran: the arena of robot.yaml beside the run (or one
+    folder up), as omni::config::to_yaml writes it: lists of {x_m, y_m, half_width_m,
+    half_height_m, angle_deg} boxes and {x_m, y_m, radius_m} circles."""
+    path = beside(folder, "robot.yaml")
+    if path is None:
+        return [], []
+    boxes, circles = [], []
+    section = None
+    with open(path) as f:
+        for line in f:
+            stripped = line.strip()
+            if stripped.startswith("boxes:"):
+                section = boxes
+            elif stripped.startswith("circles:"):
+                section = circles
+            elif stripped.startswith("- {") and section is not None:
+                fields = dict(re.findall(r"(\w+):\s*([-+0-9.eE]+)", stripped))
+                section.append({k: float(v) for k, v in fields.items()})
+            elif not line.startswith("    ") and not line.startswith("  boxes") and \
+                    not line.startswith("  circles"):
+                section = None if not line.startswith("arena:") else section
+    return boxes, circles
+
+
+def draw_arena(ax, folder):
+    boxes, circles = arena_of(folder)
+    first = True
+    for b in boxes:
+        w, h = 2 * b.get("half_width_m", 0.0), 2 * b.get("half_height_m", 0.0)
+        angle = b.get("angle_deg", 0.0)
+        # The rectangle's corner before the turn about its centre.
+        rect = matplotlib.patches.Rectangle(
+            (b.get("x_m", 0.0) - w / 2, b.get("y_m", 0.0) - h / 2), w, h, angle=angle,
+            rotation_point="center", facecolor="0.55", edgecolor="0.3",
+            label="walls" if first else None, zorder=1)
+        ax.add_patch(rect)
+        first = False
+    for c in circles:
+        ax.add_patch(matplotlib.patches.Circle(
+            (c.get("x_m", 0.0), c.get("y_m", 0.0)), c.get("radius_m", 0.0), facecolor="0.55",
+            edgecolor="0.3", label="walls" if first else None, zorder=1))
+        first = False
+
+
+def beside(folder, name):
+    """folder/name, or the same one folder up (a case of a run of several), or None."""
+    for where in (folder, os.path.dirname(folder)):
+        path = os.path.join(where, name)
+        if os.path.exists(path):
+            return path
+    return None
 
 
 def title_of(folder, root):
+    """What ran: the scenario, its case, the robot and the seed, from the run folder's files."""
     rel = os.path.relpath(folder, root)
-    return os.path.basename(os.path.abspath(root)) if rel == "." else rel
+    fallback = os.path.basename(os.path.abspath(root)) if rel == "." else rel
+    metrics_path = beside(folder, "metrics.json")
+    robot_path = beside(folder, "robot.yaml")
+    if metrics_path is None:
+        return fallback
+    try:
+        with open(metrics_path) as f:
+            metrics = json.load(f)
+    except (OSError, ValueError):
+        return fallback
+    title = str(metrics.get("scenario", fallback))
+    if len(metrics.get("cases", [])) > 1:
+        title += " / " + os.path.basename(folder)
+    if robot_path is not None:
+        with open(robot_path) as f:
+            for line in f:
+                if line.startswith("name:"):
+                    title += ", robot " + line[5:].strip().strip('"')
+                    break
+    if "seed" in metrics:
+        title += f", seed {metrics['seed']}"
+    if os.path.exists(os.path.join(os.path.dirname(metrics_path), "INCOMPLETE")):
+        title += " (INCOMPLETE)"
+    return title
 
 
-def plot_trajectory(cols, out, title):
+def plot_trajectory(cols, out, title, folder):
     fig, ax = plt.subplots(figsize=(6, 6))
+    draw_arena(ax, folder)
     if "true_x_m" in cols:
         ax.plot(cols["true_x_m"], cols["true_y_m"], color="tab:blue", label="ground truth")
     ax.plot(cols["odom_x_m"], cols["odom_y_m"], color="tab:orange", linestyle="--",
             label="odometry (encoders)")
     # Cycle ends: the last tick of each cycle (Fig. 7's marks on the floor).
-    cycles = cols["cycle"]
-    ends = [k for k in range(len(cycles) - 1) if cycles[k + 1] != cycles[k]] + [len(cycles) - 1]
+    ends = cols["_cycle_ends"]
     if len(ends) > 1:
-        xs = [cols["true_x_m" if "true_x_m" in cols else "odom_x_m"][k] for k in ends]
-        ys = [cols["true_y_m" if "true_y_m" in cols else "odom_y_m"][k] for k in ends]
-        ax.scatter(xs, ys, color="tab:red", zorder=3, s=14, label="end of each cycle")
+        ax.scatter([e[0] for e in ends], [e[1] for e in ends], color="tab:red", zorder=3, s=14,
+                   label="end of each cycle")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -61,7 +172,7 @@ def plot_trajectory(cols, out, title):
     plt.close(fig)
 
 
-def plot_wheels(cols, out, title):
+def plot_wheels(cols, out, title, folder):
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     t = cols["time_s"]
     colours = ["tab:blue", "tab:orange", "tab:green"]
@@ -95,7 +206,7 @@ def plot_folder(job):
     for name, plot in PLOTS:
         final = os.path.join(folder, name)
         temp = final + ".tmp.png"
-        plot(cols, temp, title)
+        plot(cols, temp, title, folder)
         os.replace(temp, final)
     return len(PLOTS)
 
@@ -114,11 +225,23 @@ def main(argv):
         return 2
     # One folder per process: the figures are independent, and matplotlib is single-threaded.
     workers = min(len(jobs), len(os.sched_getaffinity(0)))
+    total = len(jobs) * len(PLOTS)
+    written = 0
+
+    def progress(n):
+        nonlocal written
+        written += n
+        if len(jobs) > 1 or sys.stderr.isatty():
+            end = "\n" if not sys.stderr.isatty() or written == total else ""
+            print(f"\rplot: {written} / {total} figures", end=end, file=sys.stderr, flush=True)
+
     if workers > 1:
         with multiprocessing.get_context("fork").Pool(workers) as pool:
-            written = sum(pool.map(plot_folder, jobs, chunksize=1))
+            for n in pool.imap_unordered(plot_folder, jobs, chunksize=1):
+                progress(n)
     else:
-        written = sum(map(plot_folder, jobs))
+        for job in jobs:
+            progress(plot_folder(job))
     print(f"wrote {written} plots under {root}")
     return 0
 

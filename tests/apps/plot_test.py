@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""tools/plot_run.py on a run folder of its own making: a robot with walls, a telemetry.csv with a
+text column and more rows than a figure draws. Usage: plot_test.py DATA_DIR WORK_DIR"""
+import os
+import sys
+
+data, work = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(data, "tools"))
+import plot_run  # noqa: E402
+
+os.makedirs(work, exist_ok=True)
+with open(os.path.join(work, "robot.yaml"), "w") as f:
+    f.write("# the robot that ran\nname: walled\narena:\n  boxes:\n"
+            "    - {x_m: -1.2, y_m: 0, half_width_m: 0.05, half_height_m: 1, angle_deg: 30}\n"
+            "  circles:\n    - {x_m: 0.5, y_m: 0.8, radius_m: 0.2}\n")
+with open(os.path.join(work, "metrics.json"), "w") as f:
+    f.write('{"scenario": "square", "seed": 7, "cases": [{"name": "default"}]}\n')
+rows = 3 * plot_run.MAX_POINTS + 1
+with open(os.path.join(work, "telemetry.csv"), "w") as f:
+    f.write("time_s,cycle,segment,segment_name,odom_x_m,odom_y_m,measured_1_rad_s,setpoint_1_rad_s,"
+            "pwm_1,measured_2_rad_s,setpoint_2_rad_s,pwm_2,measured_3_rad_s,setpoint_3_rad_s,pwm_3\n")
+    for k in range(rows):
+        cycle = k * 4 // rows  # four cycles
+        f.write(f"{k * 0.015},{cycle},0,\"leg, one\",{k},{-k},0,0,0,0,0,0,0,0,0\n")
+
+failed = 0
+
+
+def check(name, ok):
+    global failed
+    print(("ok: " if ok else "FAILED: ") + name)
+    failed += 0 if ok else 1
+
+
+cols = plot_run.read(os.path.join(work, "telemetry.csv"))
+check("a text column is left out", "segment_name" not in cols)
+check("a long run is thinned to at most MAX_POINTS (+1 for the last tick)",
+      len(cols["time_s"]) <= plot_run.MAX_POINTS + 1)
+check("the last tick is kept", cols["odom_x_m"][-1] == rows - 1)
+# The cycle ends come from every row, not the thinned ones: the last tick of each of four cycles.
+ends = cols["_cycle_ends"]
+check(f"four cycle ends ({len(ends)})", len(ends) == 4)
+first_end = max(k for k in range(rows) if k * 4 // rows == 0)
+check("the first cycle ends at its last tick", ends[0] == (first_end, -first_end))
+boxes, circles = plot_run.arena_of(work)
+check("the wall is read", len(boxes) == 1 and boxes[0]["angle_deg"] == 30 and boxes[0]["x_m"] == -1.2)
+check("the obstacle is read", len(circles) == 1 and circles[0]["radius_m"] == 0.2)
+title = plot_run.title_of(work, work)
+check(f"the title says what ran ({title})", title == "square, robot walled, seed 7")
+check("both figures are drawn", plot_run.plot_folder((work, work)) == 2 and
+      os.path.getsize(os.path.join(work, "trajectory.png")) > 1000)
+print(f"{failed} failed")
+sys.exit(1 if failed else 0)
