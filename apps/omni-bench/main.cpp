@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -145,19 +146,38 @@ std::unique_ptr<omni::rig::Rig> make_rig(const Loaded& l) {
   return std::make_unique<omni::rig::Rig>(spec, l.robot, l.robot_path);
 }
 
+// run's progress line: shown after this much wall time, and in a log every so often.
+constexpr std::chrono::seconds kQuietStart{2};
+constexpr std::chrono::seconds kLogLineEvery{10};
+
 omni::bench::ScenarioResult run_loaded(const Loaded& l, const omni::rig::Rig& rig,
                                        std::uint64_t seed, bool progress) {
   const omni::bench::LinkFactory factory = rig.factory();
+  // A progress line once a run has taken a few seconds of wall time: on a terminal one line kept
+  // up to date, elsewhere (a CI log) a line every 10 s.
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const auto started = std::chrono::steady_clock::now();
+  auto next_line = started + kQuietStart;
+  bool shown = false;
   omni::bench::Progress report;
-  progress = progress && isatty(fileno(stderr)) != 0;
   if (progress) {
-    report = [&l](std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\r%s: %zu / ~%zu ticks", l.scenario.name.c_str(), done, total);
+    report = [&](std::size_t done, std::size_t total) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now < next_line) {
+        return;
+      }
+      const double robot_s = static_cast<double>(done) * l.robot.firmware.period_s;
+      const double wall_s = std::chrono::duration<double>(now - started).count();
+      std::fprintf(stderr, "%s%s: %zu / ~%zu ticks, %.0f s of robot time in %.0f s%s",
+                   tty ? "\r\033[K" : "", l.scenario.name.c_str(), done, total, robot_s, wall_s,
+                   tty ? "" : "\n");
+      shown = true;
+      next_line = tty ? now : now + kLogLineEvery;
     };
   }
   omni::bench::ScenarioResult result =
       omni::bench::run_scenario(l.scenario, factory, seed, report, &g_interrupted);
-  if (progress) {
+  if (shown && tty) {
     std::fprintf(stderr, "\r\033[K");
   }
   for (const std::string& w : rig.warnings(result)) {
