@@ -50,6 +50,12 @@ omni_add_gtest(NAME view_test
   SOURCES view/view_model_test.cpp
   LIBS omni::core omni::link)
 
+# The layering of DESIGN.md's table on every include of include/ and src/ (and a self-test that a bench
+# file including a plant header is caught).
+add_test(NAME unit.layering COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(unit.layering PROPERTIES LABELS unit)
+
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.
 add_executable(firmware_portable_check firmware/portable_cxx11_check.cpp)
