@@ -13,7 +13,8 @@ bash scripts/setup.sh
 export CMAKE_BUILD_PARALLEL_LEVEL="${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)}"
 extra=()
 if [[ "${CI:-}" == "true" ]]; then
-  extra+=(-DOMNI_WARNINGS_AS_ERRORS=ON)
+  # CI: warnings are errors, and every test's tool must be there (none may be skipped).
+  extra+=(-DOMNI_WARNINGS_AS_ERRORS=ON -DOMNI_REQUIRE_TEST_TOOLS=ON)
 fi
 cmake --preset "${preset}" "${extra[@]}" >/dev/null
 cmake --build --preset "${preset}"

@@ -1,6 +1,24 @@
 find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
+# omni_tool(VAR PROGRAM): VAR is the program's path. Where it is missing, configuring does not fail
+# (unless OMNI_REQUIRE_TEST_TOOLS, on in CI): VAR is then a command that says so and exits 77, and the
+# tests that run it carry SKIP_RETURN_CODE 77, so ctest lists them as not run, never as passed.
+option(OMNI_REQUIRE_TEST_TOOLS "Fail the configure step when a test's tool (avr-g++, unshare, xvfb-run) is missing" OFF)
+function(omni_tool VAR PROGRAM)
+  find_program(${VAR}_PATH ${PROGRAM})
+  if(${VAR}_PATH)
+    set(${VAR} ${${VAR}_PATH} PARENT_SCOPE)
+    set(${VAR}_FOUND ON PARENT_SCOPE)
+  elseif(OMNI_REQUIRE_TEST_TOOLS)
+    message(FATAL_ERROR "${PROGRAM} is missing (bash scripts/setup.sh installs it)")
+  else()
+    message(STATUS "${PROGRAM} not found: the tests that need it will be skipped")
+    set(${VAR} bash ${CMAKE_CURRENT_SOURCE_DIR}/skip_missing.sh ${PROGRAM} PARENT_SCOPE)
+    set(${VAR}_FOUND OFF PARENT_SCOPE)
+  endif()
+endfunction()
+
 # omni_add_gtest(NAME name SOURCES ... LIBS ... [LABELS ...]): one gtest executable, its tests
 # discovered at test time (so sanitizer and cross builds behave), labelled "unit" unless told.
 function(omni_add_gtest)
@@ -77,11 +95,16 @@ target_include_directories(arduino_robot_test PRIVATE
   ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
 
 # The sketch built for the ATmega2560 with Debian's avr-gcc and Arduino core.
-find_program(OMNI_AVR_GXX avr-g++ REQUIRED)
+omni_tool(OMNI_AVR_GXX avr-g++)
+if(OMNI_AVR_GXX_FOUND)
+  set(OMNI_ARDUINO_BUILD bash ${CMAKE_CURRENT_SOURCE_DIR}/firmware/arduino_build.sh)
+else()
+  set(OMNI_ARDUINO_BUILD ${OMNI_AVR_GXX})
+endif()
 add_test(NAME firmware.arduino_mega_build
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/firmware/arduino_build.sh ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/arduino_build)
-set_tests_properties(firmware.arduino_mega_build PROPERTIES LABELS unit TIMEOUT 300)
+  COMMAND ${OMNI_ARDUINO_BUILD} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/arduino_build)
+set_tests_properties(firmware.arduino_mega_build PROPERTIES LABELS unit TIMEOUT 300
+  SKIP_RETURN_CODE 77)
 
 if(OMNI_BUILD_APPS)
   omni_add_gtest(NAME omni_bench_cli_test
@@ -112,33 +135,38 @@ if(OMNI_BUILD_APPS)
   set_tests_properties(cli.golden_metrics PROPERTIES LABELS cli TIMEOUT 120)
 
   # Real processes over real UDP multicast, in a private network namespace each (needs root).
-  find_program(OMNI_UNSHARE unshare REQUIRED)
+  omni_tool(OMNI_UNSHARE unshare)
   add_test(NAME lcm.cross_process
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_cross_process_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_cross_process)
-  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 60)
+  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 60 SKIP_RETURN_CODE 77)
   # The same table over LCM in lockstep against omni-sim.
   add_test(NAME lcm.golden_metrics
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_golden_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_golden)
-  set_tests_properties(lcm.golden_metrics PROPERTIES LABELS lcm TIMEOUT 180)
+  set_tests_properties(lcm.golden_metrics PROPERTIES LABELS lcm TIMEOUT 180 SKIP_RETURN_CODE 77)
   add_test(NAME lcm.hardware_path
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/hardware_path_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/hardware_path)
-  set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90)
+  set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90 SKIP_RETURN_CODE 77)
   # Ten minutes; outside the default set (the test presets exclude the label): ctest --preset soak.
   add_test(NAME soak.lcm_lockstep_loss
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak)
-  set_tests_properties(soak.lcm_lockstep_loss PROPERTIES LABELS soak TIMEOUT 1800)
+  set_tests_properties(soak.lcm_lockstep_loss PROPERTIES LABELS soak TIMEOUT 1800 SKIP_RETURN_CODE 77)
   if(TARGET omni-view)
-    find_program(OMNI_XVFB_RUN xvfb-run REQUIRED)
+    omni_tool(OMNI_XVFB_RUN xvfb-run)
+    if(NOT OMNI_XVFB_RUN_FOUND)
+      set(OMNI_UNSHARE_FOR_VIEWER ${OMNI_XVFB_RUN})
+    else()
+      set(OMNI_UNSHARE_FOR_VIEWER ${OMNI_UNSHARE})
+    endif()
     add_test(NAME viewer.screenshot
-      COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_test.sh
+      COMMAND ${OMNI_UNSHARE_FOR_VIEWER} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_test.sh
               $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer)
-    set_tests_properties(viewer.screenshot PROPERTIES LABELS viewer TIMEOUT 240)
+    set_tests_properties(viewer.screenshot PROPERTIES LABELS viewer TIMEOUT 240 SKIP_RETURN_CODE 77)
     # Mesa's GL driver (dlopen'd by libGL, unloaded before LeakSanitizer symbolises) leaks 112 bytes
     # at exit, reported from "<unknown module>", which no suppression can name. Leak checking is off
     # for this one test under ASan; everything else (and the viewer's own model, view_test) keeps it.
@@ -152,6 +180,6 @@ if(OMNI_BUILD_APPS)
       COMMAND ${CMAKE_COMMAND} -E env OMNI_LCM_TYPES_JAR=${OMNI_LCM_TYPES_JAR}
               ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_spy_test.sh
               ${PROJECT_SOURCE_DIR})
-    set_tests_properties(lcm.spy_starts PROPERTIES LABELS lcm TIMEOUT 60)
+    set_tests_properties(lcm.spy_starts PROPERTIES LABELS lcm TIMEOUT 60 SKIP_RETURN_CODE 77)
   endif()
 endif()
