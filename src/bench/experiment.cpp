@@ -13,6 +13,24 @@ bool ScenarioResult::complete() const {
   return true;
 }
 
+IncompleteCause ScenarioResult::incomplete_cause() const {
+  for (const CaseResult& c : cases) {
+    if (!c.run.complete) {
+      return c.run.incomplete_cause;
+    }
+  }
+  return IncompleteCause::kNone;
+}
+
+std::string ScenarioResult::incomplete_reason() const {
+  for (const CaseResult& c : cases) {
+    if (!c.run.complete) {
+      return c.run.incomplete_reason;
+    }
+  }
+  return {};
+}
+
 const CaseResult* ScenarioResult::find(const std::string& case_name) const {
   for (const CaseResult& c : cases) {
     if (c.run.case_name == case_name) {
@@ -23,8 +41,7 @@ const CaseResult* ScenarioResult::find(const std::string& case_name) const {
 }
 
 ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
-                            std::uint64_t seed, const Progress& progress,
-                            const std::atomic<bool>* cancel) {
+                            std::uint64_t seed, const ScenarioOptions& options) {
   ScenarioResult result;
   result.scenario = scenario;
   result.seed = seed;
@@ -43,9 +60,18 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
       faults = wrapped.get();
       link = std::move(wrapped);
     }
+    MetricsAccumulator metrics(scenario, link->info(), sequence_of(scenario, c));
+    RunOptions run_options;
+    run_options.progress = options.progress;
+    run_options.cancel = options.cancel;
+    run_options.keep_ticks = options.keep_ticks;
+    run_options.sink = &metrics;
+    if (options.tick_callback_for) {
+      run_options.on_tick = options.tick_callback_for(c);
+    }
     CaseResult out;
-    out.run = run_case(*link, scenario, c, seed, progress, cancel);
-    out.metrics = compute_metrics(scenario, out.run);
+    out.run = run_case(*link, scenario, c, seed, run_options);
+    out.metrics = metrics.finish(out.run);
     if (faults != nullptr) {
       const FaultLink::Counts& n = faults->counts();
       out.metrics.set("faults.commands_lost", static_cast<double>(n.commands_lost));
@@ -60,6 +86,15 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
     }
   }
   return result;
+}
+
+ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
+                            std::uint64_t seed, const Progress& progress,
+                            const std::atomic<bool>* cancel) {
+  ScenarioOptions options;
+  options.progress = progress;
+  options.cancel = cancel;
+  return run_scenario(scenario, make_link, seed, options);
 }
 
 }  // namespace omni::bench

@@ -1,9 +1,13 @@
 #include "omni/bench/metrics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <numbers>
+#include <cstdint>
 #include <numeric>
+#include <optional>
+
+#include "omni/core/checks.hpp"
 
 namespace omni::bench {
 namespace {
@@ -11,7 +15,10 @@ namespace {
 // A wheel driven this hard that the encoder sees standing still has failed (its motor, its encoder
 // or its traction): 200 of 255 counts is beyond any PI start-up transient of a free wheel.
 constexpr int kUnresponsivePwm = 200;
-
+// Odometry speeds are displacements over this many ticks (one count is coarse).
+constexpr std::size_t kSpeedWindowTicks = 5;
+// The speed limits need at least this many ticks of the first moving segment.
+constexpr std::size_t kMinLimitTicks = 7;
 
 // Time at which y first crosses level going up, interpolated; NaN if never.
 double first_crossing(std::span<const double> t, std::span<const double> y, double level) {
@@ -43,9 +50,16 @@ double sd(const std::vector<double>& v) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
+// Mean of the last 20 % of y (at least one sample), summed front to back.
+double tail_mean(const std::vector<double>& y) {
+  const std::size_t tail = std::max<std::size_t>(1, y.size() / 5);
+  return std::accumulate(y.end() - static_cast<std::ptrdiff_t>(tail), y.end(), 0.0) /
+         static_cast<double>(tail);
+}
+
 double distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-// The first segment that commands motion, and its first wheel speed setpoint.
+// The first segment that commands motion.
 const Segment* first_moving(const std::vector<Segment>& sequence) {
   for (const Segment& s : sequence) {
     if (s.command != CommandKind::kStop) {
@@ -55,101 +69,9 @@ const Segment* first_moving(const std::vector<Segment>& sequence) {
   return nullptr;
 }
 
-void step_metrics(const Scenario& scenario, const CaseRun& run, Metrics& out) {
-  const StepResponseSpec& spec = *scenario.metrics.step_response;
-  const int w = spec.wheel - 1;
-  if (run.spans.empty()) {
-    return;
-  }
-  const SegmentSpan& span = run.spans.front();
-  const TickRecord& at_first = run.ticks[span.first];
-  const double setpoint = at_first.telemetry.setpoint_rad_s[w];
-  if (setpoint == 0.0) {
-    return;
-  }
-  std::vector<double> t;
-  std::vector<double> measured;
-  std::vector<double> truth;
-  const double t0 = run.ticks[span.first - 1].t_s;  // the command went out after this tick
-  for (std::size_t k = span.first; k <= span.last; ++k) {
-    const TickRecord& r = run.ticks[k];
-    t.push_back(r.t_s - t0);
-    measured.push_back(r.telemetry.measured_rad_s[w]);
-    if (r.truth) {
-      truth.push_back(r.truth->wheel_speed_rad_s[static_cast<std::size_t>(w)]);
-    }
-  }
-  const auto put = [&out](const std::string& prefix, const StepResponse& s) {
-    out.set(prefix + ".rise_time_s", s.rise_time_s);
-    out.set(prefix + ".overshoot_pct", s.overshoot_pct);
-    out.set(prefix + ".settling_time_s", s.settling_time_s);
-    out.set(prefix + ".steady_state_error_rad_s", s.steady_state_error);
-  };
-  put("step.measured", step_response(t, measured, setpoint, spec.settle_band_pct));
-  if (truth.size() == t.size()) {
-    put("step.true", step_response(t, truth, setpoint, spec.settle_band_pct));
-  }
-  out.set("step.setpoint_rad_s", setpoint);
-  out.set("step.settle_band_pct", spec.settle_band_pct);
-  // Reactivity (paper section 3.4): from the command to the first measured count and to 90 %.
-  const double sign = setpoint > 0 ? 1.0 : -1.0;
-  double first_response = NAN;
-  for (std::size_t k = 0; k < measured.size(); ++k) {
-    if (sign * measured[k] > 0.0) {
-      first_response = t[k];
-      break;
-    }
-  }
-  out.set("reactivity.first_response_s", first_response);
-  std::vector<double> mirrored(measured.size());
-  std::transform(measured.begin(), measured.end(), mirrored.begin(),
-                 [sign](double v) { return sign * v; });
-  out.set("reactivity.to_90pct_s", first_crossing(t, mirrored, 0.9 * std::abs(setpoint)));
-}
-
-void cycle_metrics(const CaseRun& run, Metrics& out) {
-  std::vector<double> odo_cm;
-  std::vector<double> true_cm;
-  for (int cycle = 0;; ++cycle) {
-    std::size_t first = 0;
-    std::size_t last = 0;
-    bool found = false;
-    for (const SegmentSpan& s : run.spans) {
-      if (s.cycle == cycle) {
-        if (!found) {
-          first = s.first;
-          found = true;
-        }
-        last = s.last;
-      }
-    }
-    if (!found) {
-      break;
-    }
-    const TickRecord& start = run.ticks[first - 1];
-    const TickRecord& end = run.ticks[last];
-    odo_cm.push_back(100.0 * distance(start.odometry, end.odometry));
-    if (start.truth && end.truth) {
-      true_cm.push_back(100.0 * distance(start.truth->X_WB, end.truth->X_WB));
-    }
-  }
-  const auto put = [&out](const std::string& prefix, const std::vector<double>& cm) {
-    if (cm.empty()) {
-      return;
-    }
-    out.set(prefix + ".mean_cm", mean(cm));
-    out.set(prefix + ".sd_cm", sd(cm));
-    out.set(prefix + ".max_cm", *std::max_element(cm.begin(), cm.end()));
-    out.set(prefix + ".min_cm", *std::min_element(cm.begin(), cm.end()));
-    out.series.emplace_back(prefix + ".per_cycle_cm", cm);
-  };
-  put("cycle_error.odometry", odo_cm);
-  put("cycle_error.true", true_cm);
-}
-
-// Direction of travel of the first moving segment, world frame, at the run's start heading.
-double commanded_direction(const CaseRun& run, const Segment& seg) {
-  const OmniKinematics kin(run.info.geometry);
+// Direction of travel of a segment, world frame, at the run's start heading theta0.
+double commanded_direction(const link::RobotInfo& info, const Segment& seg, double theta0) {
+  const OmniKinematics kin(info.geometry);
   Twist2 body{};
   switch (seg.command) {
     case CommandKind::kWheelSpeeds:
@@ -166,129 +88,572 @@ double commanded_direction(const CaseRun& run, const Segment& seg) {
     case CommandKind::kStop:
       break;
   }
-  const double theta0 = run.ticks.front().odometry.theta;
   return std::atan2(body.vy, body.vx) + theta0;
 }
 
-void drift_metrics(const Scenario& scenario, const CaseRun& run, Metrics& out) {
-  const Segment* seg = first_moving(run.sequence);
-  if (seg == nullptr) {
-    return;
-  }
-  const double dir = commanded_direction(run, *seg);
-  const double ux = std::cos(dir);
-  const double uy = std::sin(dir);
-  const double target = scenario.metrics.drift->at_distance_m;
-  const auto measure = [&](const std::string& prefix, auto pose_of) {
-    const Pose2 p0 = pose_of(run.ticks.front());
-    for (const TickRecord& r : run.ticks) {
-      const Pose2 p = pose_of(r);
-      const double along = (p.x - p0.x) * ux + (p.y - p0.y) * uy;
-      if (along >= target) {
-        // Lateral: positive to the left of the direction of travel.
-        out.set(prefix + ".lateral_m", -(p.x - p0.x) * uy + (p.y - p0.y) * ux);
-        out.set(prefix + ".heading_change_deg", rad_to_deg(p.theta - p0.theta));
-        out.set(prefix + ".time_s", r.t_s);
-        return;
-      }
-    }
-    out.set(prefix + ".lateral_m", NAN);
-  };
-  out.set("drift.direction_deg", rad_to_deg(dir));
-  out.set("drift.at_distance_m", target);
-  measure("drift.odometry", [](const TickRecord& r) { return r.odometry; });
-  if (run.ticks.front().truth) {
-    measure("drift.true", [](const TickRecord& r) { return r.truth->X_WB; });
+// What every metric family may read of the run so far.
+struct RunSoFar {
+  MetricsSpec spec;
+  link::RobotInfo info;
+  std::vector<Segment> sequence;
+  std::size_t ticks = 0;            // added so far
+  std::optional<TickRecord> first;  // the run's first tick
+  std::optional<TickRecord> last;   // the last tick added
+  bool in_span = false;             // between begin_span and end_span
+
+  // "true" metrics are listed for a simulated robot, and measured where the first tick has truth.
+  [[nodiscard]] bool lists_truth() const { return info.simulated || (first && first->truth); }
+  [[nodiscard]] bool has_truth() const { return first && first->truth; }
+};
+
+// Why numbers are missing, worded once per run.
+struct Why {
+  std::string no_ticks;  // the run has no ticks
+  std::string early;     // appended to "never reached" reasons when the run ended early
+  std::string no_truth;  // why the "true" metrics have no number
+};
+
+void set_all_missing(Metrics& out, const std::string& prefix, std::span<const char* const> names,
+                     const std::string& reason) {
+  for (const char* name : names) {
+    out.set_missing(prefix + name, reason);
   }
 }
 
-void direction_metrics(const Scenario& scenario, const CaseRun& run, Metrics& out) {
-  const Segment* seg = first_moving(run.sequence);
-  if (seg == nullptr) {
+// duration_s, energy_j.
+void put_basics(const RunSoFar& run, const Why& why, Metrics& out) {
+  if (!run.first) {
+    out.set_missing("duration_s", why.no_ticks);
+    if (run.lists_truth()) {
+      out.set_missing("energy_j", why.no_ticks);
+    }
     return;
   }
-  const double commanded = commanded_direction(run, *seg);
-  const double at_x = scenario.metrics.direction->at_x_m;
-  const auto measure = [&](const std::string& prefix, auto pose_of) {
-    const Pose2 p0 = pose_of(run.ticks.front());
-    for (const TickRecord& r : run.ticks) {
-      const Pose2 p = pose_of(r);
-      const double dx = p.x - p0.x;
-      if ((at_x >= 0 && dx >= at_x) || (at_x < 0 && dx <= at_x)) {
-        const double dy = p.y - p0.y;
-        const double actual = std::atan2(dy, dx);
-        out.set(prefix + ".direction_deg", rad_to_deg(actual));
-        out.set(prefix + ".angle_error_deg", rad_to_deg(actual - commanded));
-        out.set(prefix + ".x_m", dx);
-        out.set(prefix + ".y_m", dy);
-        out.set(prefix + ".drift_m", dy - dx * std::tan(commanded));
-        out.set(prefix + ".distance_m", std::hypot(dx, dy));
-        return;
-      }
+  out.set("duration_s", run.last->t_s);
+  if (run.ticks < 2) {
+    if (run.lists_truth()) {
+      out.set_missing("energy_j", "the run has no tick after its first");
     }
-    out.set(prefix + ".direction_deg", NAN);
-  };
-  out.set("direction.commanded_deg", rad_to_deg(commanded));
-  measure("direction.odometry", [](const TickRecord& r) { return r.odometry; });
-  if (run.ticks.front().truth) {
-    measure("direction.true", [](const TickRecord& r) { return r.truth->X_WB; });
+  } else if (run.last->truth && run.first->truth) {
+    out.set("energy_j", run.last->truth->energy_j - run.first->truth->energy_j);
+  } else if (run.lists_truth()) {
+    out.set_missing("energy_j", "no ground truth at the run's first or last tick");
   }
 }
+
+// What went wrong on the way, from telemetry alone (so that it works on a real robot too).
+class HealthFamily {
+ public:
+  void add(const TickRecord& t) {
+    watchdog_ticks_ += t.telemetry.watchdog_tripped ? 1 : 0;
+    bool stuck = false;
+    for (int i = 0; i < 3; ++i) {
+      stuck = stuck || (std::abs(t.telemetry.pwm[i]) >= kUnresponsivePwm &&
+                        t.telemetry.measured_rad_s[i] == 0.0);
+    }
+    unresponsive_ticks_ += stuck ? 1 : 0;
+  }
+
+  void put(const CaseRun& counters, const RunSoFar& run, Metrics& out) const {
+    out.set("link.telemetry_stale", static_cast<double>(counters.telemetry_stale));
+    out.set("link.telemetry_gaps", static_cast<double>(counters.telemetry_gaps));
+    const double period = run.info.period_s;
+    out.set("health.watchdog_s", static_cast<double>(watchdog_ticks_) * period);
+    out.set("health.unresponsive_wheel_s", static_cast<double>(unresponsive_ticks_) * period);
+  }
+
+ private:
+  std::int64_t watchdog_ticks_ = 0;
+  std::int64_t unresponsive_ticks_ = 0;
+};
+
+// Step response and reactivity of one wheel over the first segment: keeps that segment's samples.
+class StepFamily {
+ public:
+  explicit StepFamily(const StepResponseSpec& spec)
+      : spec_(spec), w_(static_cast<std::size_t>(spec.wheel - 1)) {}
+
+  void begin_span(const RunSoFar& run) {
+    if (begun_ || !run.last) {
+      return;
+    }
+    begun_ = true;
+    inside_ = true;
+    t0_ = run.last->t_s;  // the command went out after this tick
+  }
+
+  void add(const TickRecord& r) {
+    if (!inside_) {
+      return;
+    }
+    if (t_.empty()) {
+      setpoint_ = r.telemetry.setpoint_rad_s[w_];
+    }
+    t_.push_back(r.t_s - t0_);
+    measured_.push_back(r.telemetry.measured_rad_s[w_]);
+    if (r.truth) {
+      truth_.push_back(r.truth->wheel_speed_rad_s[w_]);
+    }
+  }
+
+  void end_span() { inside_ = false; }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    const std::string wheel = "wheel " + std::to_string(spec_.wheel);
+    if (run.ticks == 0) {
+      put_missing(run, why.no_ticks, out);
+      return;
+    }
+    if (t_.empty()) {
+      put_missing(run, "the first segment has no tick" + why.early, out);
+      return;
+    }
+    if (setpoint_ == 0.0) {
+      put_missing(run, wheel + "'s setpoint is 0 at the first segment's first tick", out);
+      return;
+    }
+    const auto put_response = [&out, &why, &wheel](const std::string& prefix,
+                                                   const StepResponse& s) {
+      out.set(prefix + ".rise_time_s", s.rise_time_s,
+              wheel + " never reached 90 % of its setpoint in the first segment" + why.early);
+      out.set(prefix + ".overshoot_pct", s.overshoot_pct);
+      out.set(prefix + ".settling_time_s", s.settling_time_s,
+              wheel + " is outside the settling band at the first segment's last tick" + why.early);
+      out.set(prefix + ".steady_state_error_rad_s", s.steady_state_error);
+    };
+    put_response("step.measured", step_response(t_, measured_, setpoint_, spec_.settle_band_pct));
+    if (truth_.size() == t_.size()) {
+      put_response("step.true", step_response(t_, truth_, setpoint_, spec_.settle_band_pct));
+    } else if (run.lists_truth()) {
+      set_all_missing(out, "step.true", kResponseNames,
+                      "no ground truth at some ticks of the first segment");
+    }
+    out.set("step.setpoint_rad_s", setpoint_);
+    out.set("step.settle_band_pct", spec_.settle_band_pct);
+    // Reactivity (paper section 3.4): from the command to the first measured count and to 90 %.
+    const double sign = setpoint_ > 0 ? 1.0 : -1.0;
+    double first_response = NAN;
+    for (std::size_t k = 0; k < measured_.size(); ++k) {
+      if (sign * measured_[k] > 0.0) {
+        first_response = t_[k];
+        break;
+      }
+    }
+    out.set("reactivity.first_response_s", first_response,
+            wheel + "'s encoder saw no motion in the setpoint's direction in the first segment" +
+                why.early);
+    std::vector<double> mirrored(measured_.size());
+    std::transform(measured_.begin(), measured_.end(), mirrored.begin(),
+                   [sign](double v) { return sign * v; });
+    out.set("reactivity.to_90pct_s", first_crossing(t_, mirrored, 0.9 * std::abs(setpoint_)),
+            wheel + "'s measured speed never reached 90 % of its setpoint in the first segment" +
+                why.early);
+  }
+
+ private:
+  static constexpr std::array<const char*, 4> kResponseNames = {
+      ".rise_time_s", ".overshoot_pct", ".settling_time_s", ".steady_state_error_rad_s"};
+
+  void put_missing(const RunSoFar& run, const std::string& reason, Metrics& out) const {
+    set_all_missing(out, "step.measured", kResponseNames, reason);
+    if (run.lists_truth()) {
+      set_all_missing(out, "step.true", kResponseNames, reason);
+    }
+    out.set_missing("step.setpoint_rad_s", reason);
+    out.set("step.settle_band_pct", spec_.settle_band_pct);
+    out.set_missing("reactivity.first_response_s", reason);
+    out.set_missing("reactivity.to_90pct_s", reason);
+  }
+
+  StepResponseSpec spec_;
+  std::size_t w_;
+  bool begun_ = false;
+  bool inside_ = false;
+  double t0_ = 0.0;
+  double setpoint_ = 0.0;
+  std::vector<double> t_;
+  std::vector<double> measured_;
+  std::vector<double> truth_;
+};
+
+// The distance from each cycle's start (the tick before its first segment) to its end (its last
+// tick): two poses per cycle.
+class CycleFamily {
+ public:
+  void begin_span(const RunSoFar& run, int cycle) {
+    if (open_ && open_->cycle == cycle) {
+      return;
+    }
+    close_open();
+    if (run.last) {
+      open_ = Open{cycle, mark_of(*run.last), mark_of(*run.last), false};
+    }
+  }
+
+  void add(const RunSoFar& run, const TickRecord& r) {
+    if (open_ && run.in_span) {
+      open_->end = mark_of(r);
+      open_->has_tick = true;
+    }
+  }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    std::vector<double> odometry_cm = odometry_cm_;
+    std::vector<double> true_cm = true_cm_;
+    append_open(odometry_cm, true_cm);  // the cycle in progress (the last one)
+    const std::string none = run.ticks == 0 ? why.no_ticks : "no cycle ran" + why.early;
+    put_one("cycle_error.odometry", odometry_cm, none, out);
+    if (run.lists_truth()) {
+      put_one("cycle_error.true", true_cm,
+              odometry_cm.empty() ? none : "no ground truth at a cycle's start or end", out);
+    }
+  }
+
+ private:
+  struct Mark {
+    Pose2 odometry;
+    std::optional<Pose2> truth;
+  };
+  struct Open {
+    int cycle = 0;
+    Mark start;
+    Mark end;
+    bool has_tick = false;  // a cycle the run ended in before its first tick is no cycle
+  };
+
+  static Mark mark_of(const TickRecord& r) {
+    return {r.odometry, r.truth ? std::optional<Pose2>(r.truth->X_WB) : std::nullopt};
+  }
+
+  // Adds the open cycle's error to the lists.
+  void append_open(std::vector<double>& odometry_cm, std::vector<double>& true_cm) const {
+    if (!open_ || !open_->has_tick) {
+      return;
+    }
+    odometry_cm.push_back(100.0 * distance(open_->start.odometry, open_->end.odometry));
+    if (open_->start.truth && open_->end.truth) {
+      true_cm.push_back(100.0 * distance(*open_->start.truth, *open_->end.truth));
+    }
+  }
+
+  // Ends the open cycle: its error joins the list.
+  void close_open() {
+    append_open(odometry_cm_, true_cm_);
+    open_.reset();
+  }
+
+  static void put_one(const std::string& prefix, const std::vector<double>& cm,
+                      const std::string& none, Metrics& out) {
+    if (cm.empty()) {
+      static constexpr std::array<const char*, 4> kNames = {".mean_cm", ".sd_cm", ".max_cm",
+                                                           ".min_cm"};
+      set_all_missing(out, prefix, kNames, none);
+      return;
+    }
+    out.set(prefix + ".mean_cm", mean(cm));
+    out.set(prefix + ".sd_cm", sd(cm), "one cycle: no spread");
+    out.set(prefix + ".max_cm", *std::max_element(cm.begin(), cm.end()));
+    out.set(prefix + ".min_cm", *std::min_element(cm.begin(), cm.end()));
+    out.series.emplace_back(prefix + ".per_cycle_cm", cm);
+  }
+
+  std::optional<Open> open_;
+  std::vector<double> odometry_cm_;
+  std::vector<double> true_cm_;
+};
+
+// The first tick of the run at which a pose source (odometry or ground truth) has reached a
+// condition on its displacement from the run's first tick.
+struct FirstReach {
+  bool watching = false;
+  Pose2 p0;
+  std::optional<Pose2> at;  // the pose at that tick
+  double t_s = NAN;
+
+  template <typename Reached>
+  void see(const Pose2& p, double time_s, Reached reached) {
+    if (watching && !at && reached(p0, p)) {
+      at = p;
+      t_s = time_s;
+    }
+  }
+};
+
+// The direction of travel of the first moving segment, and a reach watched on the odometry and on
+// ground truth from the run's first tick: the common part of drift and direction.
+class TrajectoryWatch {
+ public:
+  explicit TrajectoryWatch(const RunSoFar& run) : moving_(first_moving(run.sequence)) {}
+
+  // The run's first tick: the start of every displacement, and its heading that of the command.
+  void start(const RunSoFar& run, const TickRecord& r) {
+    if (moving_ == nullptr) {
+      return;
+    }
+    commanded_ = commanded_direction(run.info, *moving_, r.odometry.theta);
+    odometry_ = {true, r.odometry, std::nullopt, NAN};
+    if (r.truth) {
+      truth_ = {true, r.truth->X_WB, std::nullopt, NAN};
+    }
+  }
+
+  template <typename Reached>
+  void see(const TickRecord& r, Reached reached) {
+    odometry_.see(r.odometry, r.t_s, reached);
+    if (r.truth) {
+      truth_.see(r.truth->X_WB, r.t_s, reached);
+    }
+  }
+
+  // Why nothing can be measured at all; empty when something can.
+  [[nodiscard]] std::string unmeasurable(const RunSoFar& run, const Why& why) const {
+    if (moving_ == nullptr) {
+      return "the sequence has no moving segment";
+    }
+    return run.ticks == 0 ? why.no_ticks : std::string();
+  }
+
+  [[nodiscard]] double commanded() const { return commanded_; }
+  [[nodiscard]] const FirstReach& odometry() const { return odometry_; }
+  [[nodiscard]] const FirstReach& truth() const { return truth_; }
+
+ private:
+  const Segment* moving_;
+  double commanded_ = NAN;
+  FirstReach odometry_;
+  FirstReach truth_;
+};
+
+// Lateral offset and heading change where the distance along the direction of travel first
+// reaches at_distance_m.
+class DriftFamily {
+ public:
+  DriftFamily(const RunSoFar& run, const DriftSpec& spec) : spec_(spec), watch_(run) {}
+
+  void add(const RunSoFar& run, const TickRecord& r) {
+    if (run.ticks == 0) {
+      watch_.start(run, r);
+      ux_ = std::cos(watch_.commanded());
+      uy_ = std::sin(watch_.commanded());
+    }
+    const double target = spec_.at_distance_m;
+    watch_.see(r, [this, target](const Pose2& p0, const Pose2& p) {
+      return (p.x - p0.x) * ux_ + (p.y - p0.y) * uy_ >= target;
+    });
+  }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    if (const std::string none = watch_.unmeasurable(run, why); !none.empty()) {
+      out.set_missing("drift.direction_deg", none);
+      out.set("drift.at_distance_m", spec_.at_distance_m);
+      set_all_missing(out, "drift.odometry", kNames, none);
+      if (run.lists_truth()) {
+        set_all_missing(out, "drift.true", kNames, none);
+      }
+      return;
+    }
+    out.set("drift.direction_deg", rad_to_deg(watch_.commanded()));
+    out.set("drift.at_distance_m", spec_.at_distance_m);
+    const std::string never = "the robot never went " + format_value(spec_.at_distance_m) +
+                              " m along the direction of travel" + why.early;
+    put_one("drift.odometry", watch_.odometry(), never, out);
+    if (run.has_truth()) {
+      put_one("drift.true", watch_.truth(), never, out);
+    } else if (run.lists_truth()) {
+      set_all_missing(out, "drift.true", kNames, why.no_truth);
+    }
+  }
+
+ private:
+  static constexpr std::array<const char*, 3> kNames = {".lateral_m", ".heading_change_deg",
+                                                       ".time_s"};
+
+  void put_one(const std::string& prefix, const FirstReach& reach, const std::string& never,
+               Metrics& out) const {
+    if (!reach.at) {
+      set_all_missing(out, prefix, kNames, never);
+      return;
+    }
+    const Pose2& p = *reach.at;
+    const Pose2& p0 = reach.p0;
+    // Lateral: positive to the left of the direction of travel.
+    out.set(prefix + ".lateral_m", -(p.x - p0.x) * uy_ + (p.y - p0.y) * ux_);
+    out.set(prefix + ".heading_change_deg", rad_to_deg(p.theta - p0.theta));
+    out.set(prefix + ".time_s", reach.t_s);
+  }
+
+  DriftSpec spec_;
+  TrajectoryWatch watch_;
+  double ux_ = NAN;
+  double uy_ = NAN;
+};
+
+// The actual direction of travel where world x has first moved at_x_m from the start.
+class DirectionFamily {
+ public:
+  DirectionFamily(const RunSoFar& run, const DirectionSpec& spec) : spec_(spec), watch_(run) {}
+
+  void add(const RunSoFar& run, const TickRecord& r) {
+    if (run.ticks == 0) {
+      watch_.start(run, r);
+    }
+    const double at_x = spec_.at_x_m;
+    watch_.see(r, [at_x](const Pose2& p0, const Pose2& p) {
+      const double dx = p.x - p0.x;
+      return (at_x >= 0 && dx >= at_x) || (at_x < 0 && dx <= at_x);
+    });
+  }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    if (const std::string none = watch_.unmeasurable(run, why); !none.empty()) {
+      out.set_missing("direction.commanded_deg", none);
+      set_all_missing(out, "direction.odometry", kNames, none);
+      if (run.lists_truth()) {
+        set_all_missing(out, "direction.true", kNames, none);
+      }
+      return;
+    }
+    out.set("direction.commanded_deg", rad_to_deg(watch_.commanded()));
+    const std::string never = "the robot's world x never moved " + format_value(spec_.at_x_m) +
+                              " m from the start" + why.early;
+    put_one("direction.odometry", watch_.odometry(), never, out);
+    if (run.has_truth()) {
+      put_one("direction.true", watch_.truth(), never, out);
+    } else if (run.lists_truth()) {
+      set_all_missing(out, "direction.true", kNames, why.no_truth);
+    }
+  }
+
+ private:
+  static constexpr std::array<const char*, 6> kNames = {
+      ".direction_deg", ".angle_error_deg", ".x_m", ".y_m", ".drift_m", ".distance_m"};
+
+  void put_one(const std::string& prefix, const FirstReach& reach, const std::string& never,
+               Metrics& out) const {
+    if (!reach.at) {
+      set_all_missing(out, prefix, kNames, never);
+      return;
+    }
+    const double commanded = watch_.commanded();
+    const double dx = reach.at->x - reach.p0.x;
+    const double dy = reach.at->y - reach.p0.y;
+    const double actual = std::atan2(dy, dx);
+    out.set(prefix + ".direction_deg", rad_to_deg(actual));
+    out.set(prefix + ".angle_error_deg", rad_to_deg(actual - commanded));
+    out.set(prefix + ".x_m", dx);
+    out.set(prefix + ".y_m", dy);
+    out.set(prefix + ".drift_m", dy - dx * std::tan(commanded));
+    out.set(prefix + ".distance_m", std::hypot(dx, dy));
+  }
+
+  DirectionSpec spec_;
+  TrajectoryWatch watch_;
+};
 
 // Top speed (mean over the last 20 % of the first moving segment) and acceleration to it, defined
-// as 0.9 v_top / t_90 (t_90: first time the speed reaches 90 % of v_top after the command).
-void limit_metrics(const CaseRun& run, Metrics& out) {
-  const SegmentSpan* span = nullptr;
-  for (const SegmentSpan& s : run.spans) {
-    if (run.sequence[static_cast<std::size_t>(s.segment)].command != CommandKind::kStop) {
-      span = &s;
-      break;
+// as 0.9 v_top / t_90 (t_90: first time the speed reaches 90 % of v_top after the command). Keeps
+// that segment's speeds, and the odometry of the last ticks for its 5-tick speed window, which
+// reaches back before the segment's first tick.
+class LimitsFamily {
+ public:
+  void begin_span(const RunSoFar& run, int segment) {
+    if (chosen_ || !run.last ||
+        run.sequence[static_cast<std::size_t>(segment)].command == CommandKind::kStop) {
+      return;
+    }
+    chosen_ = true;
+    inside_ = true;
+    t0_ = run.last->t_s;
+  }
+
+  void add(const RunSoFar& run, const TickRecord& r) {
+    const std::size_t k = run.ticks;
+    window_[k % window_.size()] = r.odometry;
+    if (!inside_) {
+      return;
+    }
+    const double t = r.t_s - t0_;
+    // Odometry: displacement between ticks over a 5-tick window (one count is coarse).
+    const std::size_t a = k >= kSpeedWindowTicks ? k - kSpeedWindowTicks : 0;
+    const Pose2& p = r.odometry;
+    const Pose2& q = window_[a % window_.size()];
+    const double dt = static_cast<double>(k - a) * run.info.period_s;
+    odometry_.push(t, std::hypot(p.x - q.x, p.y - q.y) / dt, (p.theta - q.theta) / dt);
+    if (run.has_truth()) {
+      if (r.truth) {
+        const Twist2& v = r.truth->twist_B;
+        truth_.push(t, std::hypot(v.vx, v.vy), v.omega);
+      } else {
+        truth_complete_ = false;
+      }
     }
   }
-  if (span == nullptr || span->last <= span->first + 5) {
-    return;
+
+  void end_span() { inside_ = false; }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    std::string none;
+    if (run.ticks == 0) {
+      none = why.no_ticks;
+    } else if (!chosen_) {
+      none = "no moving segment ran" + why.early;
+    } else if (odometry_.t.size() < kMinLimitTicks) {
+      none = "the first moving segment has fewer than " + std::to_string(kMinLimitTicks) +
+             " ticks" + why.early;
+    }
+    if (!none.empty()) {
+      if (run.lists_truth()) {
+        set_all_missing(out, "limits.true", kNames, none);
+      }
+      set_all_missing(out, "limits.odometry", kNames, none);
+      return;
+    }
+    if (run.has_truth() && truth_complete_) {
+      measure("limits.true", truth_, out);
+    } else if (run.lists_truth()) {
+      set_all_missing(out, "limits.true", kNames,
+                      run.has_truth() ? "no ground truth at some ticks of the first moving segment"
+                                      : why.no_truth);
+    }
+    measure("limits.odometry", odometry_, out);
   }
-  const double period = run.info.period_s;
-  const auto measure = [&](const std::string& prefix, auto speed_of) {
+
+ private:
+  static constexpr std::array<const char*, 4> kNames = {
+      ".linear_speed_mps", ".angular_speed_rad_s", ".linear_accel_mps2", ".angular_accel_rad_s2"};
+
+  struct Samples {
     std::vector<double> t;
     std::vector<double> linear;
-    std::vector<double> angular;
-    const double t0 = run.ticks[span->first - 1].t_s;
-    for (std::size_t k = span->first; k <= span->last; ++k) {
-      const auto [v, w] = speed_of(k);
-      t.push_back(run.ticks[k].t_s - t0);
+    std::vector<double> angular;  // |omega|
+    void push(double t_s, double v, double w) {
+      t.push_back(t_s);
       linear.push_back(v);
       angular.push_back(std::abs(w));
     }
-    const std::size_t tail = std::max<std::size_t>(1, linear.size() / 5);
-    const auto tail_mean = [tail](const std::vector<double>& y) {
-      return std::accumulate(y.end() - static_cast<std::ptrdiff_t>(tail), y.end(), 0.0) /
-             static_cast<double>(tail);
-    };
-    const double v_top = tail_mean(linear);
-    const double w_top = tail_mean(angular);
+  };
+
+  static void measure(const std::string& prefix, const Samples& s, Metrics& out) {
+    const double v_top = tail_mean(s.linear);
+    const double w_top = tail_mean(s.angular);
     out.set(prefix + ".linear_speed_mps", v_top);
     out.set(prefix + ".angular_speed_rad_s", w_top);
-    const double t90_v = first_crossing(t, linear, 0.9 * v_top);
-    const double t90_w = first_crossing(t, angular, 0.9 * w_top);
-    out.set(prefix + ".linear_accel_mps2", 0.9 * v_top / t90_v);
-    out.set(prefix + ".angular_accel_rad_s2", 0.9 * w_top / t90_w);
-  };
-  if (run.ticks.front().truth) {
-    measure("limits.true", [&run](std::size_t k) {
-      const Twist2& v = run.ticks[k].truth->twist_B;
-      return std::pair<double, double>{std::hypot(v.vx, v.vy), v.omega};
-    });
+    const double t90_v = first_crossing(s.t, s.linear, 0.9 * v_top);
+    const double t90_w = first_crossing(s.t, s.angular, 0.9 * w_top);
+    out.set(prefix + ".linear_accel_mps2", 0.9 * v_top / t90_v,
+            "the speed never reached 90 % of its top speed");
+    out.set(prefix + ".angular_accel_rad_s2", 0.9 * w_top / t90_w,
+            "the turn rate never reached 90 % of its top rate");
   }
-  // Odometry: displacement between ticks over a 5-tick window (one count is coarse).
-  measure("limits.odometry", [&run, period](std::size_t k) {
-    const std::size_t a = k >= 5 ? k - 5 : 0;
-    const Pose2& p = run.ticks[k].odometry;
-    const Pose2& q = run.ticks[a].odometry;
-    const double dt = static_cast<double>(k - a) * period;
-    return std::pair<double, double>{std::hypot(p.x - q.x, p.y - q.y) / dt, (p.theta - q.theta) / dt};
-  });
-}
+
+  bool chosen_ = false;
+  bool inside_ = false;
+  bool truth_complete_ = true;
+  double t0_ = 0.0;
+  std::array<Pose2, kSpeedWindowTicks + 1> window_{};  // odometry of the last ticks, by index
+  Samples odometry_;
+  Samples truth_;
+};
 
 }  // namespace
 
@@ -317,13 +682,21 @@ StepResponse step_response(std::span<const double> t, std::span<const double> y_
   } else if (last_outside + 1 < y.size()) {
     out.settling_time_s = t[last_outside + 1];
   }
-  const std::size_t tail = std::max<std::size_t>(1, y.size() / 5);
-  const double final_value =
-      std::accumulate(y.end() - static_cast<std::ptrdiff_t>(tail), y.end(), 0.0) /
-      static_cast<double>(tail);
+  const double final_value = tail_mean(y);
   out.final_value = sign * final_value;
   out.steady_state_error = sign * (final_value - sp);
   return out;
+}
+
+void Metrics::set(std::string name, double value, std::string reason_if_nan) {
+  if (std::isnan(value)) {
+    reasons.emplace_back(name, std::move(reason_if_nan));
+  }
+  values.emplace_back(std::move(name), value);
+}
+
+void Metrics::set_missing(std::string name, std::string reason) {
+  set(std::move(name), NAN, std::move(reason));
 }
 
 double Metrics::get(const std::string& name) const {
@@ -335,54 +708,139 @@ double Metrics::get(const std::string& name) const {
   return NAN;
 }
 
-// What went wrong on the way, from telemetry alone (so that it works on a real robot too).
-void health_metrics(const CaseRun& run, Metrics& out) {
-  out.set("link.telemetry_stale", static_cast<double>(run.telemetry_stale));
-  out.set("link.telemetry_gaps", static_cast<double>(run.telemetry_gaps));
-  int watchdog = 0;
-  int unresponsive = 0;
-  for (const TickRecord& t : run.ticks) {
-    watchdog += t.telemetry.watchdog_tripped ? 1 : 0;
-    bool stuck = false;
-    for (int i = 0; i < 3; ++i) {
-      stuck = stuck || (std::abs(t.telemetry.pwm[i]) >= kUnresponsivePwm &&
-                        t.telemetry.measured_rad_s[i] == 0.0);
+std::string Metrics::reason(const std::string& name) const {
+  for (const auto& [key, why] : reasons) {
+    if (key == name) {
+      return why;
     }
-    unresponsive += stuck ? 1 : 0;
   }
-  const double period = run.info.period_s;
-  out.set("health.watchdog_s", watchdog * period);
-  out.set("health.unresponsive_wheel_s", unresponsive * period);
+  return {};
+}
+
+struct MetricsAccumulator::Impl {
+  Impl(const Scenario& scenario, const link::RobotInfo& info, std::vector<Segment> sequence)
+      : run{scenario.metrics, info, std::move(sequence), 0, std::nullopt, std::nullopt, false} {
+    const MetricsSpec& spec = run.spec;
+    if (spec.step_response) {
+      step.emplace(*spec.step_response);
+    }
+    if (spec.cycle_error) {
+      cycle.emplace();
+    }
+    if (spec.drift) {
+      drift.emplace(run, *spec.drift);
+    }
+    if (spec.direction) {
+      direction.emplace(run, *spec.direction);
+    }
+    if (spec.speed_limits) {
+      limits.emplace();
+    }
+  }
+
+  RunSoFar run;
+  HealthFamily health;
+  std::optional<StepFamily> step;
+  std::optional<CycleFamily> cycle;
+  std::optional<DriftFamily> drift;
+  std::optional<DirectionFamily> direction;
+  std::optional<LimitsFamily> limits;
+  int timed_out = 0;
+};
+
+MetricsAccumulator::MetricsAccumulator(const Scenario& scenario, const link::RobotInfo& info,
+                                       std::vector<Segment> sequence)
+    : impl_(std::make_unique<Impl>(scenario, info, std::move(sequence))) {}
+
+MetricsAccumulator::~MetricsAccumulator() = default;
+MetricsAccumulator::MetricsAccumulator(MetricsAccumulator&&) noexcept = default;
+MetricsAccumulator& MetricsAccumulator::operator=(MetricsAccumulator&&) noexcept = default;
+
+void MetricsAccumulator::begin_span(int cycle, int segment) {
+  Impl& m = *impl_;
+  if (m.step) {
+    m.step->begin_span(m.run);
+  }
+  if (m.cycle) {
+    m.cycle->begin_span(m.run, cycle);
+  }
+  if (m.limits) {
+    m.limits->begin_span(m.run, segment);
+  }
+  m.run.in_span = true;
+}
+
+void MetricsAccumulator::add(const TickRecord& tick) {
+  Impl& m = *impl_;
+  if (!m.run.first) {
+    m.run.first = tick;
+  }
+  m.health.add(tick);
+  if (m.step) {
+    m.step->add(tick);
+  }
+  if (m.cycle) {
+    m.cycle->add(m.run, tick);
+  }
+  if (m.drift) {
+    m.drift->add(m.run, tick);
+  }
+  if (m.direction) {
+    m.direction->add(m.run, tick);
+  }
+  if (m.limits) {
+    m.limits->add(m.run, tick);
+  }
+  m.run.last = tick;
+  ++m.run.ticks;
+}
+
+void MetricsAccumulator::end_span(bool timed_out) {
+  Impl& m = *impl_;
+  if (m.step) {
+    m.step->end_span();
+  }
+  if (m.limits) {
+    m.limits->end_span();
+  }
+  m.timed_out += timed_out ? 1 : 0;
+  m.run.in_span = false;
+}
+
+Metrics MetricsAccumulator::finish(const CaseRun& counters) const {
+  const Impl& m = *impl_;
+  const std::string ended =
+      counters.incomplete_reason.empty() ? std::string() : " (" + counters.incomplete_reason + ")";
+  Why why;
+  why.no_ticks = "the run has no ticks" + ended;
+  why.early = counters.complete ? std::string() : " before the run ended" + ended;
+  why.no_truth = m.run.ticks == 0 ? why.no_ticks : "no ground truth at the run's first tick";
+  Metrics out;
+  put_basics(m.run, why, out);
+  m.health.put(counters, m.run, out);
+  if (m.step) {
+    m.step->put(m.run, why, out);
+  }
+  if (m.cycle) {
+    m.cycle->put(m.run, why, out);
+  }
+  if (m.drift) {
+    m.drift->put(m.run, why, out);
+  }
+  if (m.direction) {
+    m.direction->put(m.run, why, out);
+  }
+  if (m.limits) {
+    m.limits->put(m.run, why, out);
+  }
+  out.set("segments_timed_out", m.timed_out);
+  return out;
 }
 
 Metrics compute_metrics(const Scenario& scenario, const CaseRun& run) {
-  Metrics out;
-  out.set("duration_s", run.ticks.empty() ? 0.0 : run.ticks.back().t_s);
-  if (!run.ticks.empty() && run.ticks.back().truth && run.ticks.front().truth) {
-    out.set("energy_j", run.ticks.back().truth->energy_j - run.ticks.front().truth->energy_j);
-  }
-  health_metrics(run, out);
-  if (scenario.metrics.step_response) {
-    step_metrics(scenario, run, out);
-  }
-  if (scenario.metrics.cycle_error) {
-    cycle_metrics(run, out);
-  }
-  if (scenario.metrics.drift) {
-    drift_metrics(scenario, run, out);
-  }
-  if (scenario.metrics.direction) {
-    direction_metrics(scenario, run, out);
-  }
-  if (scenario.metrics.speed_limits) {
-    limit_metrics(run, out);
-  }
-  int timed_out = 0;
-  for (const SegmentSpan& s : run.spans) {
-    timed_out += s.timed_out ? 1 : 0;
-  }
-  out.set("segments_timed_out", timed_out);
-  return out;
+  MetricsAccumulator metrics(scenario, run.info, run.sequence);
+  replay(run, metrics);
+  return metrics.finish(run);
 }
 
 }  // namespace omni::bench

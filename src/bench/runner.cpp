@@ -1,5 +1,6 @@
 #include "omni/bench/runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "omni/core/odometry.hpp"
@@ -11,6 +12,10 @@ namespace {
 
 // Ticks the robot may take to show the run's first command in force (a few periods of transport).
 constexpr int kMaxTicksToAcknowledge = 100;
+// Ticks between progress reports.
+constexpr std::size_t kProgressEveryTicks = 2000;
+// Slack on time comparisons: a segment of d seconds lasts its whole ticks, not one more.
+constexpr double kTimeSlackS = 1e-9;
 
 firmware::Mode mode_of(CommandKind kind) {
   switch (kind) {
@@ -27,23 +32,33 @@ firmware::Mode mode_of(CommandKind kind) {
   return firmware::Mode::kStop;
 }
 
-// Whether the segment that started at tick `first` is over after tick `now`.
-bool segment_done(const Segment& seg, const std::vector<TickRecord>& ticks, std::size_t first,
-                  double path_at_start, double path_now, double period_s, int& settled_ticks) {
-  const TickRecord& now = ticks.back();
-  const double elapsed = static_cast<double>(now.tick - ticks[first].tick + 1) * period_s;
+// What a segment's end condition measures from: the run's start, and the segment's first tick.
+struct SegmentStart {
+  Pose2 run_start;           // the odometry at the run's first tick
+  std::int64_t first_tick = 0;  // the tick number of the segment's first tick
+  double path_m = 0.0;       // the odometry's path length when the segment began
+};
+
+// Seconds from the segment's first tick to the end of tick `now` (whole ticks).
+double elapsed_s(const TickRecord& now, const SegmentStart& start, double period_s) {
+  return static_cast<double>(now.tick - start.first_tick + 1) * period_s;
+}
+
+// Whether the segment is over after tick `now`.
+bool segment_done(const Segment& seg, const TickRecord& now, const SegmentStart& start,
+                  double path_now, double period_s, int& settled_ticks) {
   const EndCondition& u = seg.until;
   switch (u.kind) {
     case EndKind::kDuration:
-      return elapsed >= u.value - 1e-9;
+      return elapsed_s(now, start, period_s) >= u.value - kTimeSlackS;
     case EndKind::kDistance:
-      return path_now - path_at_start >= u.value;
+      return path_now - start.path_m >= u.value;
     case EndKind::kPositionX: {
-      const double x0 = ticks.front().odometry.x;
+      const double x0 = start.run_start.x;
       return u.value >= x0 ? now.odometry.x >= u.value : now.odometry.x <= u.value;
     }
     case EndKind::kPositionY: {
-      const double y0 = ticks.front().odometry.y;
+      const double y0 = start.run_start.y;
       return u.value >= y0 ? now.odometry.y >= u.value : now.odometry.y <= u.value;
     }
     case EndKind::kSettled: {
@@ -56,165 +71,297 @@ bool segment_done(const Segment& seg, const std::vector<TickRecord>& ticks, std:
         }
       }
       settled_ticks = inside ? settled_ticks + 1 : 0;
-      return static_cast<double>(settled_ticks) * period_s >= u.hold_s - 1e-9;
+      return static_cast<double>(settled_ticks) * period_s >= u.hold_s - kTimeSlackS;
     }
   }
   return true;
 }
 
-}  // namespace
-
-CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
-                 std::uint64_t seed, const Progress& progress, const std::atomic<bool>* cancel) {
-  CaseRun run;
-  run.case_name = c.name;
-  run.info = link.info();
-  run.seed = seed;
-  run.sequence = c.sequence.empty() ? scenario.sequence : c.sequence;
-  const double period = run.info.period_s;
-  const OmniKinematics kinematics(run.info.geometry);
-  Odometry odometry(kinematics, run.info.counts_per_rev);
-
-  // Rough length, for progress: the durations (other end conditions count as 5 s).
-  std::size_t expected = 0;
-  for (const Segment& s : run.sequence) {
-    const double seconds = s.until.kind == EndKind::kDuration ? s.until.value : 5.0;
-    expected += static_cast<std::size_t>(seconds / period) + 1;
+// The command values as sent: a world twist turned into the body frame at the heading given.
+std::array<double, 3> values_to_send(const Segment& seg, double theta) {
+  if (seg.command != CommandKind::kWorldTwist) {
+    return seg.values;
   }
-  expected *= static_cast<std::size_t>(scenario.cycles);
+  const Twist2 body = world_to_body({seg.values[0], seg.values[1], seg.values[2]}, theta);
+  return {body.vx, body.vy, body.omega};
+}
 
-  std::uint32_t sequence_number = 0;
-  link::Telemetry telemetry;
-  const auto lose = [&run, &link, &sequence_number](const char* why) {
-    run.complete = false;
-    run.incomplete_reason = why;
-    // Whatever is still listening is told to stop.
-    (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number));
-  };
+// One case run in progress: the link, the run it fills, the odometry and the sequence numbers.
+class CaseRunner {
+ public:
+  CaseRunner(link::RobotLink& link, const Scenario& scenario, const Case& c, std::uint64_t seed,
+             const RunOptions& options)
+      : link_(link),
+        scenario_(scenario),
+        seed_(seed),
+        options_(options),
+        odometry_(OmniKinematics(link.info().geometry), link.info().counts_per_rev) {
+    run_.case_name = c.name;
+    run_.info = link.info();
+    run_.seed = seed;
+    run_.sequence = sequence_of(scenario, c);
+    expected_ticks_ = expected_ticks();
+  }
+
+  CaseRun run() && {
+    if (!start()) {
+      return std::move(run_);
+    }
+    const bool vary = run_.info.simulated && (scenario_.variation.battery_sd_v > 0.0 ||
+                                              scenario_.variation.rolling_resistance_sd > 0.0);
+    link::Conditions conditions;
+    conditions.battery_v = run_.info.battery_v;
+    for (int cycle = 0; cycle < scenario_.cycles; ++cycle) {
+      if (vary) {
+        draw_battery(cycle, conditions);
+      }
+      for (std::size_t j = 0; j < run_.sequence.size(); ++j) {
+        if (vary) {
+          draw_rolling_resistance(cycle, j, conditions);
+          (void)link_.set_conditions(conditions);
+        }
+        if (!run_segment(cycle, j)) {
+          return std::move(run_);
+        }
+      }
+    }
+    return std::move(run_);
+  }
+
+ private:
+  // Rough length, for progress: the durations (other end conditions count as 5 s).
+  std::size_t expected_ticks() const {
+    std::size_t expected = 0;
+    for (const Segment& s : run_.sequence) {
+      const double seconds = s.until.kind == EndKind::kDuration ? s.until.value : 5.0;
+      expected += static_cast<std::size_t>(seconds / run_.info.period_s) + 1;
+    }
+    return expected * static_cast<std::size_t>(scenario_.cycles);
+  }
+
+  void draw_battery(int cycle, link::Conditions& conditions) const {
+    std::mt19937_64 rng = make_rng(seed_, RandomStream::kRun, static_cast<std::uint64_t>(cycle));
+    conditions.battery_v =
+        run_.info.battery_v + scenario_.variation.battery_sd_v * standard_normal(rng);
+  }
+
+  void draw_rolling_resistance(int cycle, std::size_t j, link::Conditions& conditions) const {
+    std::mt19937_64 rng =
+        make_rng(seed_, RandomStream::kSegment,
+                 static_cast<std::uint64_t>(cycle) * std::uint64_t{100000} + std::uint64_t{j});
+    for (double& scale : conditions.rolling_resistance_scale) {
+      scale = std::max(0.0, 1.0 + scenario_.variation.rolling_resistance_sd * standard_normal(rng));
+    }
+  }
+
+  // Ends the run incomplete; whatever is still listening is told to stop.
+  void lose(IncompleteCause cause, const char* why) {
+    run_.complete = false;
+    run_.incomplete_cause = cause;
+    run_.incomplete_reason = why;
+    (void)link_.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number_));
+  }
+
   // The run starts at the first tick that shows the run's first command in force, so that a live
   // run and its recording (which may order a command and a tick differently) agree on the start.
   // It is sent again every tick until it shows: a command can be lost on the way.
-  const std::uint32_t first_command = ++sequence_number;
-  for (int tries = 0;; ++tries) {
-    (void)link.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
-    if (link.next(telemetry) != link::LinkStatus::kOk) {
-      lose("no telemetry from the robot before the first segment");
-      return run;
-    }
-    if (telemetry.command_sequence == first_command) {
-      break;
-    }
-    if (tries >= kMaxTicksToAcknowledge) {
-      lose("the robot does not acknowledge commands (telemetry never shows the first one)");
-      return run;
-    }
-  }
-  int32_t last_counts[3] = {telemetry.counts[0], telemetry.counts[1], telemetry.counts[2]};
-  const std::uint32_t first_sequence = telemetry.sequence;
-  std::uint32_t last_sequence = telemetry.sequence;
-  TickRecord first;
-  first.telemetry = telemetry;
-  first.truth = link.ground_truth();
-  if (first.truth) {
-    odometry.reset(first.truth->X_WB);  // start the estimate where the robot is
-  }
-  first.odometry = odometry.pose();
-  run.ticks.push_back(first);
-
-  const bool vary = run.info.simulated && (scenario.variation.battery_sd_v > 0.0 ||
-                                           scenario.variation.rolling_resistance_sd > 0.0);
-  link::Conditions conditions;
-  conditions.battery_v = run.info.battery_v;
-
-  for (int cycle = 0; cycle < scenario.cycles; ++cycle) {
-    if (vary) {
-      std::mt19937_64 rng = make_rng(seed, RandomStream::kRun, static_cast<std::uint64_t>(cycle));
-      conditions.battery_v =
-          run.info.battery_v + scenario.variation.battery_sd_v * standard_normal(rng);
-    }
-    for (std::size_t j = 0; j < run.sequence.size(); ++j) {
-      const Segment& seg = run.sequence[j];
-      if (vary) {
-        std::mt19937_64 rng =
-            make_rng(seed, RandomStream::kSegment,
-                     static_cast<std::uint64_t>(cycle) * std::uint64_t{100000} + std::uint64_t{j});
-        for (double& scale : conditions.rolling_resistance_scale) {
-          scale = std::max(0.0, 1.0 + scenario.variation.rolling_resistance_sd *
-                                          standard_normal(rng));
-        }
-        (void)link.set_conditions(conditions);
+  bool start() {
+    const std::uint32_t first_command = ++sequence_number_;
+    for (int tries = 0;; ++tries) {
+      (void)link_.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
+      if (link_.next(telemetry_) != link::LinkStatus::kOk) {
+        lose(IncompleteCause::kNoTelemetry, "no telemetry from the robot before the first segment");
+        return false;
       }
-      SegmentSpan span;
-      span.cycle = cycle;
-      span.segment = static_cast<int>(j);
-      span.first = run.ticks.size();
-      const double path_at_start = odometry.path_length_m();
-      int settled_ticks = 0;
-      for (;;) {
-        std::array<double, 3> values = seg.values;
-        if (seg.command == CommandKind::kWorldTwist) {
-          const Twist2 body = world_to_body({values[0], values[1], values[2]}, odometry.pose().theta);
-          values = {body.vx, body.vy, body.omega};
-        }
-        (void)link.send(firmware::make_command(mode_of(seg.command), values[0], values[1],
-                                               values[2], ++sequence_number));
-        if (cancel != nullptr && cancel->load()) {
-          lose("interrupted");
-          span.last = run.ticks.size() - 1;
-          run.spans.push_back(span);
-          return run;
-        }
-        if (link.next(telemetry) != link::LinkStatus::kOk) {
-          lose("the robot stopped sending telemetry");
-          span.last = run.ticks.size() - 1;
-          run.spans.push_back(span);
-          return run;
-        }
-        // By sequence number (wrap-safe): a duplicate or a late one is counted and never used, so
-        // the odometry cannot take a count delta twice; a skipped one is counted as a gap.
-        const auto ahead = static_cast<std::int32_t>(telemetry.sequence - last_sequence);
-        if (ahead <= 0) {
-          ++run.telemetry_stale;
-          continue;
-        }
-        run.telemetry_gaps += ahead - 1;
-        last_sequence = telemetry.sequence;
-        CountDeltas delta{};
-        for (int i = 0; i < 3; ++i) {
-          delta[static_cast<std::size_t>(i)] = firmware::count_delta(telemetry.counts[i], last_counts[i]);
-          last_counts[i] = telemetry.counts[i];
-        }
-        odometry.update(delta);
-        TickRecord rec;
-        rec.cycle = cycle;
-        rec.segment = static_cast<int>(j);
-        rec.tick = static_cast<std::int64_t>(telemetry.sequence - first_sequence);
-        rec.t_s = static_cast<double>(rec.tick) * period;
-        rec.telemetry = telemetry;
-        rec.odometry = odometry.pose();
-        rec.truth = link.ground_truth();
-        rec.command = seg.command;
-        rec.command_values = values;
-        run.ticks.push_back(rec);
-        if (progress && run.ticks.size() % 2000 == 0) {
-          progress(run.ticks.size(), expected);
-        }
-        const double elapsed =
-            static_cast<double>(rec.tick - run.ticks[span.first].tick + 1) * period;
-        if (segment_done(seg, run.ticks, span.first, path_at_start, odometry.path_length_m(),
-                         period, settled_ticks)) {
-          break;
-        }
-        if (elapsed >= seg.until.timeout_s - 1e-9) {
-          span.timed_out = true;
-          break;
-        }
+      if (telemetry_.command_sequence == first_command) {
+        break;
       }
-      span.last = run.ticks.size() - 1;
-      run.spans.push_back(span);
+      if (tries >= kMaxTicksToAcknowledge) {
+        lose(IncompleteCause::kNoAck,
+             "the robot does not acknowledge commands (telemetry never shows the first one)");
+        return false;
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      last_counts_[i] = telemetry_.counts[i];
+    }
+    first_sequence_ = telemetry_.sequence;
+    last_sequence_ = telemetry_.sequence;
+    TickRecord first;
+    first.telemetry = telemetry_;
+    first.truth = link_.ground_truth();
+    if (first.truth) {
+      odometry_.reset(first.truth->X_WB);  // start the estimate where the robot is
+    }
+    first.odometry = odometry_.pose();
+    run_start_ = first.odometry;
+    record(first);
+    return true;
+  }
+
+  // Runs segment j of the cycle to its end condition or timeout; false if the run ended in it.
+  bool run_segment(int cycle, std::size_t j) {
+    const Segment& seg = run_.sequence[j];
+    SegmentSpan span;
+    span.cycle = cycle;
+    span.segment = static_cast<int>(j);
+    span.first = run_.tick_count;
+    if (options_.sink != nullptr) {
+      options_.sink->begin_span(cycle, span.segment);
+    }
+    SegmentStart start{run_start_, 0, odometry_.path_length_m()};
+    bool first_tick = true;
+    int settled_ticks = 0;
+    bool running = true;
+    while (running) {
+      const std::array<double, 3> values = values_to_send(seg, odometry_.pose().theta);
+      (void)link_.send(firmware::make_command(mode_of(seg.command), values[0], values[1],
+                                              values[2], ++sequence_number_));
+      if (options_.cancel != nullptr && options_.cancel->load()) {
+        lose(IncompleteCause::kInterrupted, "interrupted (Ctrl-C)");
+        end_span(span);
+        return false;
+      }
+      if (link_.next(telemetry_) != link::LinkStatus::kOk) {
+        lose(IncompleteCause::kLost, "the robot stopped sending telemetry");
+        end_span(span);
+        return false;
+      }
+      if (!take_telemetry()) {
+        continue;
+      }
+      TickRecord rec;
+      rec.cycle = cycle;
+      rec.segment = span.segment;
+      rec.tick = static_cast<std::int64_t>(telemetry_.sequence - first_sequence_);
+      rec.t_s = static_cast<double>(rec.tick) * run_.info.period_s;
+      rec.telemetry = telemetry_;
+      rec.odometry = odometry_.pose();
+      rec.truth = link_.ground_truth();
+      rec.command = seg.command;
+      rec.command_values = values;
+      if (first_tick) {
+        start.first_tick = rec.tick;
+        first_tick = false;
+      }
+      record(rec);
+      if (segment_done(seg, rec, start, odometry_.path_length_m(), run_.info.period_s,
+                       settled_ticks)) {
+        running = false;
+      } else if (elapsed_s(rec, start, run_.info.period_s) >= seg.until.timeout_s - kTimeSlackS) {
+        span.timed_out = true;
+        running = false;
+      }
+    }
+    end_span(span);
+    return true;
+  }
+
+  // Checks the telemetry's sequence number (wrap-safe) and moves the odometry: a duplicate or a
+  // late one is counted and never used, so the odometry cannot take a count delta twice; a skipped
+  // one is counted as a gap. False for a telemetry to ignore.
+  bool take_telemetry() {
+    const auto ahead = static_cast<std::int32_t>(telemetry_.sequence - last_sequence_);
+    if (ahead <= 0) {
+      ++run_.telemetry_stale;
+      return false;
+    }
+    run_.telemetry_gaps += ahead - 1;
+    last_sequence_ = telemetry_.sequence;
+    CountDeltas delta{};
+    for (int i = 0; i < 3; ++i) {
+      delta[static_cast<std::size_t>(i)] = firmware::count_delta(telemetry_.counts[i], last_counts_[i]);
+      last_counts_[i] = telemetry_.counts[i];
+    }
+    odometry_.update(delta);
+    return true;
+  }
+
+  // Hands a tick to the sink, the list (if kept) and the callback.
+  void record(const TickRecord& rec) {
+    if (options_.sink != nullptr) {
+      options_.sink->add(rec);
+    }
+    if (options_.keep_ticks) {
+      run_.ticks.push_back(rec);
+    }
+    ++run_.tick_count;
+    if (options_.on_tick) {
+      options_.on_tick(run_, rec);
+    }
+    if (options_.progress && run_.tick_count % kProgressEveryTicks == 0) {
+      options_.progress(run_.tick_count, expected_ticks_);
     }
   }
-  return run;
+
+  void end_span(SegmentSpan& span) {
+    span.last = run_.tick_count - 1;
+    if (options_.sink != nullptr) {
+      options_.sink->end_span(span.timed_out);
+    }
+    run_.spans.push_back(span);
+  }
+
+  link::RobotLink& link_;
+  const Scenario& scenario_;
+  std::uint64_t seed_;
+  const RunOptions& options_;
+  Odometry odometry_;
+  CaseRun run_;
+  std::size_t expected_ticks_ = 0;
+  link::Telemetry telemetry_;
+  std::uint32_t sequence_number_ = 0;
+  std::int32_t last_counts_[3] = {0, 0, 0};
+  std::uint32_t first_sequence_ = 0;
+  std::uint32_t last_sequence_ = 0;
+  Pose2 run_start_;
+};
+
+}  // namespace
+
+const char* to_string(IncompleteCause cause) noexcept {
+  switch (cause) {
+    case IncompleteCause::kNone:
+      return "none";
+    case IncompleteCause::kNoTelemetry:
+      return "no_telemetry";
+    case IncompleteCause::kNoAck:
+      return "no_ack";
+    case IncompleteCause::kLost:
+      return "lost";
+    case IncompleteCause::kInterrupted:
+      return "interrupted";
+  }
+  return "none";
+}
+
+void replay(const CaseRun& run, RunSink& sink) {
+  std::size_t k = 0;
+  const auto add_until = [&run, &sink, &k](std::size_t end) {
+    for (; k < end && k < run.ticks.size(); ++k) {
+      sink.add(run.ticks[k]);
+    }
+  };
+  for (const SegmentSpan& span : run.spans) {
+    add_until(span.first);
+    sink.begin_span(span.cycle, span.segment);
+    add_until(span.last + 1);
+    sink.end_span(span.timed_out);
+  }
+  add_until(run.ticks.size());
+}
+
+CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
+                 std::uint64_t seed, const RunOptions& options) {
+  return CaseRunner(link, scenario, c, seed, options).run();
+}
+
+CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
+                 std::uint64_t seed, const Progress& progress, const std::atomic<bool>* cancel) {
+  RunOptions options;
+  options.progress = progress;
+  options.cancel = cancel;
+  return run_case(link, scenario, c, seed, options);
 }
 
 }  // namespace omni::bench

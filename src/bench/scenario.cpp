@@ -139,6 +139,10 @@ std::vector<Case> cases_of(const Scenario& s) {
   return {Case{"default", {}, {}}};
 }
 
+const std::vector<Segment>& sequence_of(const Scenario& s, const Case& c) {
+  return c.sequence.empty() ? s.sequence : c.sequence;
+}
+
 const char* to_string(CommandKind kind) noexcept {
   switch (kind) {
     case CommandKind::kStop:

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "omni/bench/paper_report.hpp"
+#include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace omni::bench {
@@ -273,6 +275,158 @@ TEST(RunnerTest, LostLinkEndsTheRunIncomplete) {
   EXPECT_FALSE(r.complete());
   EXPECT_EQ(r.cases[0].run.ticks.size(), 5u);
   EXPECT_FALSE(r.cases[0].run.incomplete_reason.empty());
+}
+
+TEST(RunnerTest, CancelEndsTheRunInterruptedNotLost) {
+  Scenario s;
+  s.name = "t";
+  s.sequence = {segment(CommandKind::kWheelSpeeds, {5, 5, 5}, EndKind::kDuration, 10.0)};
+  std::atomic<bool> cancel{false};
+  ScenarioOptions options;
+  options.cancel = &cancel;
+  options.tick_callback_for = [&cancel](const Case&) {
+    return [&cancel](const CaseRun&, const TickRecord& tick) { cancel = tick.tick >= 20; };
+  };
+  const ScenarioResult r = run_scenario(s, sim_factory(), 1, options);
+  EXPECT_FALSE(r.complete());
+  EXPECT_EQ(r.incomplete_cause(), IncompleteCause::kInterrupted);
+  EXPECT_EQ(r.incomplete_reason(), "interrupted (Ctrl-C)");
+  EXPECT_EQ(r.cases[0].run.ticks.size(), 21u);  // ticks 0..20: the next one is never asked for
+  const ScenarioResult lost = run_scenario(
+      s, [](const Case&, std::uint64_t) { return std::unique_ptr<link::RobotLink>(new DyingLink); }, 1);
+  EXPECT_EQ(lost.incomplete_cause(), IncompleteCause::kLost);
+  EXPECT_EQ(lost.incomplete_reason(), "the robot stopped sending telemetry");
+}
+
+TEST(RunnerTest, TheTickCallbackSeesEveryTickInOrderWhetherTheRunKeepsThemOrNot) {
+  Scenario s;
+  s.name = "t";
+  s.cycles = 2;
+  s.sequence = {segment(CommandKind::kWheelSpeeds, {5, 5, 5}, EndKind::kDuration, 0.3),
+                segment(CommandKind::kStop, {0, 0, 0}, EndKind::kDuration, 0.15)};
+  const auto seen_by_callback = [&s](bool keep) {
+    std::vector<std::int64_t> ticks;
+    ScenarioOptions options;
+    options.keep_ticks = keep;
+    options.tick_callback_for = [&ticks](const Case&) {
+      return [&ticks](const CaseRun& run, const TickRecord& tick) {
+        EXPECT_EQ(run.tick_count, ticks.size() + 1);  // the run so far includes this tick
+        ticks.push_back(tick.tick);
+      };
+    };
+    const ScenarioResult r = run_scenario(s, sim_factory(), 1, options);
+    EXPECT_EQ(r.cases[0].run.ticks.size(), keep ? ticks.size() : 0u);
+    return ticks;
+  };
+  const std::vector<std::int64_t> kept = seen_by_callback(true);
+  ASSERT_EQ(kept.size(), 61u);  // two cycles of 20 + 10 ticks, and the tick before them
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    EXPECT_EQ(kept[k], static_cast<std::int64_t>(k));
+  }
+  EXPECT_EQ(seen_by_callback(false), kept);
+}
+
+// A robot that answers to its name and never sends a tick.
+class SilentLink final : public link::RobotLink {
+ public:
+  explicit SilentLink(link::RobotInfo info) : info_(std::move(info)) {}
+  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
+  link::LinkStatus next(link::Telemetry&) override { return link::LinkStatus::kLost; }
+  [[nodiscard]] std::uint64_t time_us() const override { return 0; }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
+  bool set_conditions(const link::Conditions&) override { return info_.simulated; }
+
+ private:
+  link::RobotInfo info_;
+};
+
+// A simulated robot that shows the run's first command in force, with its ground truth, and is
+// never heard of again.
+class OneTickLink final : public link::RobotLink {
+ public:
+  explicit OneTickLink(link::RobotInfo info) : info_(std::move(info)) {}
+  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+  link::LinkStatus send(const link::Command& c) override {
+    sequence_ = c.sequence;
+    return link::LinkStatus::kOk;
+  }
+  link::LinkStatus next(link::Telemetry& t) override {
+    if (ticks_++ > 0) {
+      return link::LinkStatus::kLost;
+    }
+    t = {};
+    t.sequence = 41;
+    t.command_sequence = sequence_;
+    t.battery_v = 12.0;
+    return link::LinkStatus::kOk;
+  }
+  [[nodiscard]] std::uint64_t time_us() const override { return 0; }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
+    return ticks_ > 0 ? std::optional<link::TruthSample>(link::TruthSample{}) : std::nullopt;
+  }
+  bool set_conditions(const link::Conditions&) override { return true; }
+
+ private:
+  link::RobotInfo info_;
+  int ticks_ = 0;
+  std::uint32_t sequence_ = 0;
+};
+
+// Values that are numbers in any run: counts (of ticks, of messages, of commands, in seconds of
+// ticks), the scenario's own settings, and the directions commanded at the start heading.
+bool counted_or_set(const std::string& name) {
+  for (const char* prefix : {"link.", "health.", "faults.", "firmware.", "segments_timed_out",
+                             "duration_s", "step.settle_band_pct", "drift.at_distance_m",
+                             "drift.direction_deg", "direction.commanded_deg"}) {
+    if (name.rfind(prefix, 0) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Every shipped scenario on a robot of the paper's kind behind `make`: it returns, incomplete with
+// `cause`, every metric a number only if it is a count or a setting, and NaN with a reason otherwise.
+template <typename MakeLink>
+void expect_every_shipped_scenario_ends_incomplete(MakeLink make, IncompleteCause cause) {
+  for (const std::string& name : config::shipped_scenarios()) {
+    SCOPED_TRACE(name);
+    const std::string path = config::resolve_scenario_path(name);
+    const Scenario s = config::load_scenario(path);
+    const link::RobotInfo info =
+        link::robot_info(config::load_robot_config(config::resolve_robot_path(s.robot, path)));
+    const ScenarioResult r = run_scenario(
+        s, [&info, &make](const Case&, std::uint64_t) { return make(info); }, s.seed);
+    if (s.kinematics_check) {
+      EXPECT_TRUE(r.kinematics.has_value());  // needs no robot's telemetry
+      continue;
+    }
+    EXPECT_FALSE(r.complete());
+    EXPECT_EQ(r.incomplete_cause(), cause);
+    ASSERT_EQ(r.cases.size(), 1u);  // the cases after an incomplete one do not run
+    const Metrics& m = r.cases[0].metrics;
+    EXPECT_GT(m.values.size(), 8u);
+    for (const auto& [metric, value] : m.values) {
+      if (std::isnan(value)) {
+        EXPECT_FALSE(m.reason(metric).empty()) << metric;
+      } else {
+        EXPECT_TRUE(counted_or_set(metric)) << metric << " = " << value;
+      }
+    }
+  }
+}
+
+TEST(RunScenarioTest, EveryShippedScenarioOnARobotThatNeverSendsATickEndsIncompleteWithReasons) {
+  expect_every_shipped_scenario_ends_incomplete(
+      [](const link::RobotInfo& info) { return std::unique_ptr<link::RobotLink>(new SilentLink(info)); },
+      IncompleteCause::kNoTelemetry);
+}
+
+TEST(RunScenarioTest, EveryShippedScenarioOnARobotLostAfterOneTickEndsIncompleteWithReasons) {
+  expect_every_shipped_scenario_ends_incomplete(
+      [](const link::RobotInfo& info) { return std::unique_ptr<link::RobotLink>(new OneTickLink(info)); },
+      IncompleteCause::kLost);
 }
 
 TEST(PaperReportTest, AVerticalBarInANoteStaysInItsCell) {

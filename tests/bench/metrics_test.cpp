@@ -1,17 +1,24 @@
 #include "omni/bench/metrics.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "omni/bench/experiment.hpp"
 #include "omni/bench/runner.hpp"
+#include "omni/link/sim_link.hpp"
 
 namespace omni::bench {
 namespace {
 
 constexpr double kDt = 0.001;
+constexpr double kExactTol = 1e-12;
 
 // y(t) = sp (1 - exp(-t / tau)), sampled every kDt for `seconds`.
 void first_order(double sp, double tau, double seconds, std::vector<double>& t,
@@ -148,6 +155,162 @@ TEST(TrajectoryMetricsTest, ClosedCircleHasNoCycleError) {
   // Stop half way round: the end is 2 m from the start.
   run.spans.back().last = run.ticks.size() / 2;
   EXPECT_NEAR(compute_metrics(s, run).get("cycle_error.true.mean_cm"), 200.0, 1e-6);
+}
+
+// The same names in the same order, every value the same bits (NaN included), the same series
+// and reasons.
+void expect_identical(const Metrics& a, const Metrics& b) {
+  ASSERT_EQ(a.values.size(), b.values.size());
+  for (std::size_t k = 0; k < a.values.size(); ++k) {
+    EXPECT_EQ(a.values[k].first, b.values[k].first);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.values[k].second),
+              std::bit_cast<std::uint64_t>(b.values[k].second))
+        << a.values[k].first << ": " << a.values[k].second << " vs " << b.values[k].second;
+  }
+  EXPECT_EQ(a.series, b.series);
+  EXPECT_EQ(a.reasons, b.reasons);
+}
+
+// One hour of robot time at T = 15 ms (240 000 ticks) with every metric family on: 600 cycles of
+// a leg forward and back (2.1 s = 140 ticks at 0.5 m/s) each with a pause (0.9 s = 60 ticks),
+// battery and rolling resistance drawn from the seed.
+Scenario hour_long() {
+  Scenario s;
+  s.name = "hour";
+  s.cycles = 600;
+  s.variation.battery_sd_v = 0.1;
+  s.variation.rolling_resistance_sd = 0.04;
+  s.metrics.step_response = StepResponseSpec{2, 5.0};
+  s.metrics.cycle_error = true;
+  s.metrics.drift = DriftSpec{0.5};
+  s.metrics.direction = DirectionSpec{0.5};
+  s.metrics.speed_limits = true;
+  Segment forward;
+  forward.name = "forward";
+  forward.command = CommandKind::kBodyTwist;
+  forward.values = {0.5, 0.0, 0.0};
+  forward.until.value = 2.1;
+  Segment back = forward;
+  back.name = "back";
+  back.values = {-0.5, 0.0, 0.0};
+  Segment pause;
+  pause.name = "pause";
+  pause.until.value = 0.9;
+  s.sequence = {forward, pause, back, pause};
+  return s;
+}
+
+ScenarioResult run_on_sim(const Scenario& s, bool keep_ticks) {
+  ScenarioOptions options;
+  options.keep_ticks = keep_ticks;
+  return run_scenario(
+      s,
+      [](const Case&, std::uint64_t seed) {
+        plant::RobotConfig c;
+        c.sim.seed = seed;
+        return std::unique_ptr<link::RobotLink>(new link::SimLink(c));
+      },
+      4, options);
+}
+
+TEST(MetricsAccumulatorTest, AnHourLongRunThatKeepsNoTicksGivesTheKeptRunsMetricsBitForBit) {
+  const Scenario s = hour_long();
+  const ScenarioResult kept = run_on_sim(s, true);
+  const ScenarioResult streamed = run_on_sim(s, false);
+  ASSERT_TRUE(kept.complete());
+  ASSERT_TRUE(streamed.complete());
+  const CaseRun& a = kept.cases[0].run;
+  const CaseRun& b = streamed.cases[0].run;
+  EXPECT_EQ(a.ticks.size(), 240001u);  // 3600 s / 15 ms, and the tick before the first segment
+  EXPECT_EQ(a.tick_count, a.ticks.size());
+  EXPECT_TRUE(b.ticks.empty());
+  EXPECT_EQ(b.tick_count, a.tick_count);
+  ASSERT_EQ(b.spans.size(), a.spans.size());
+  EXPECT_EQ(b.spans.back().last, a.spans.back().last);
+  expect_identical(kept.cases[0].metrics, streamed.cases[0].metrics);
+  // The kept run replayed afterwards gives the numbers the run took as it went.
+  expect_identical(compute_metrics(s, a), kept.cases[0].metrics);
+  // Every family measured something.
+  for (const char* name : {"step.true.rise_time_s", "cycle_error.true.mean_cm", "drift.true.lateral_m",
+                           "direction.true.direction_deg", "limits.odometry.linear_accel_mps2",
+                           "energy_j"}) {
+    EXPECT_TRUE(std::isfinite(streamed.cases[0].metrics.get(name))) << name;
+  }
+  EXPECT_EQ(streamed.cases[0].metrics.series.front().second.size(), 600u);
+}
+
+TEST(MetricsAccumulatorTest, ARunWithNoTicksHasEveryMeasureMissingWithAReason) {
+  Scenario s = hour_long();
+  link::RobotInfo info;
+  info.simulated = true;
+  const MetricsAccumulator dut(s, info, s.sequence);
+  CaseRun lost;
+  lost.complete = false;
+  lost.incomplete_reason = "no telemetry from the robot before the first segment";
+  const Metrics m = dut.finish(lost);
+  const std::vector<std::string> counts = {"link.telemetry_stale", "link.telemetry_gaps",
+                                           "health.watchdog_s", "health.unresponsive_wheel_s",
+                                           "segments_timed_out"};
+  const std::vector<std::string> settings = {"step.settle_band_pct", "drift.at_distance_m"};
+  int missing = 0;
+  for (const auto& [name, value] : m.values) {
+    if (std::find(counts.begin(), counts.end(), name) != counts.end()) {
+      EXPECT_EQ(value, 0.0) << name;
+    } else if (std::find(settings.begin(), settings.end(), name) == settings.end()) {
+      EXPECT_TRUE(std::isnan(value)) << name;
+      EXPECT_EQ(m.reason(name),
+                "the run has no ticks (no telemetry from the robot before the first segment)")
+          << name;
+      ++missing;
+    }
+  }
+  EXPECT_GT(missing, 40);  // every family, odometry and truth
+  EXPECT_TRUE(m.series.empty());
+}
+
+TEST(TrajectoryMetricsTest, ADriftNeverReachedIsNotANumberAndSaysWhy) {
+  Scenario s;
+  s.metrics.drift = DriftSpec{2.5};
+  Segment forward;
+  forward.command = CommandKind::kBodyTwist;
+  forward.values = {0.5, 0.0, 0.0};
+  const CaseRun run = synthetic_run(
+      forward, [](double t) { return Pose2{0.5 * t, 0.0, 0.0}; }, 4.0);  // 2 m of the 2.5
+  const Metrics m = compute_metrics(s, run);
+  for (const char* name : {"drift.true.lateral_m", "drift.true.heading_change_deg", "drift.true.time_s",
+                           "drift.odometry.lateral_m"}) {
+    EXPECT_TRUE(std::isnan(m.get(name))) << name;
+    EXPECT_EQ(m.reason(name), "the robot never went 2.5 m along the direction of travel") << name;
+  }
+  EXPECT_EQ(m.get("drift.direction_deg"), 0.0);
+  EXPECT_EQ(m.reason("drift.direction_deg"), "");
+}
+
+TEST(MetricsAccumulatorTest, ASpeedWindowReachesBackBeforeTheSegmentsFirstTick) {
+  // The robot moves 1 cm a tick from the start (even in the stop segment): the speed at the moving
+  // segment's first tick is taken over the five ticks before it, not over the one tick it has.
+  Scenario s;
+  s.metrics.speed_limits = true;
+  Segment stop;
+  Segment move;
+  move.command = CommandKind::kBodyTwist;
+  move.values = {1.0, 0.0, 0.0};
+  CaseRun run;
+  run.info.period_s = 0.015;
+  run.sequence = {stop, move};
+  for (int k = 0; k <= 30; ++k) {
+    TickRecord r;
+    r.tick = k;
+    r.t_s = k * 0.015;
+    r.odometry = {0.01 * k, 0.0, 0.0};
+    run.ticks.push_back(r);
+  }
+  run.spans = {{0, 0, 1, 10, false}, {0, 1, 11, 30, false}};
+  const Metrics m = compute_metrics(s, run);
+  // 0.01 m per 0.015 s at every tick of the segment: 0.6667 m/s, reached at its first tick, which is
+  // 0.015 s after the command.
+  EXPECT_NEAR(m.get("limits.odometry.linear_speed_mps"), 0.01 / 0.015, kExactTol);
+  EXPECT_NEAR(m.get("limits.odometry.linear_accel_mps2"), 0.9 * (0.01 / 0.015) / 0.015, 1e-9);
 }
 
 TEST(MetricsTest, AbsentNameIsNotANumber) {

@@ -17,17 +17,24 @@
 
 namespace omni::bench {
 
+/// One case: what ran, and its metrics.
 struct CaseResult {
   CaseRun run;
   Metrics metrics;
 };
 
+/// A whole scenario's results, a case at a time (the cases after an incomplete one do not run).
 struct ScenarioResult {
   Scenario scenario;
   std::uint64_t seed = 0;
   std::vector<CaseResult> cases;
   std::optional<KinematicsCheck> kinematics;  ///< for a kinematics_check scenario
+  /// Every case ran to its end.
   [[nodiscard]] bool complete() const;
+  /// Why the first incomplete case ended early; kNone when complete.
+  [[nodiscard]] IncompleteCause incomplete_cause() const;
+  /// The first incomplete case's reason in a sentence; empty when complete.
+  [[nodiscard]] std::string incomplete_reason() const;
   /// The case of that name, or nullptr.
   [[nodiscard]] const CaseResult* find(const std::string& case_name) const;
 };
@@ -36,8 +43,22 @@ struct ScenarioResult {
 using LinkFactory =
     std::function<std::unique_ptr<link::RobotLink>(const Case& c, std::uint64_t seed)>;
 
-/// Runs every case of the scenario on a robot of its own, seeded with `seed`.
-/// cancel: see run_case.
+/// How run_scenario runs its cases.
+struct ScenarioOptions {
+  Progress progress;                          ///< may be empty
+  const std::atomic<bool>* cancel = nullptr;  ///< see RunOptions
+  bool keep_ticks = true;  ///< false: every CaseRun::ticks stays empty (the metrics are the same)
+  /// Asked before each case runs for the callback of its ticks (e.g. a TelemetryCsvWriter's); may be
+  /// empty, or return an empty callback.
+  std::function<TickCallback(const Case& c)> tick_callback_for;
+};
+
+/// Runs every case of the scenario on a robot of its own, seeded with `seed`, its metrics taken
+/// tick by tick as it runs (MetricsAccumulator), so that a run need not keep its ticks.
+[[nodiscard]] ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
+                                          std::uint64_t seed, const ScenarioOptions& options);
+
+/// The same, keeping every tick. cancel: see run_case.
 [[nodiscard]] ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
                                           std::uint64_t seed, const Progress& progress = {},
                                           const std::atomic<bool>* cancel = nullptr);

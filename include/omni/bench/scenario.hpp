@@ -151,6 +151,9 @@ void validate(const Scenario& scenario);
 /// The cases to run: scenario.cases, or one default case.
 [[nodiscard]] std::vector<Case> cases_of(const Scenario& scenario);
 
+/// The sequence a case runs: its own, or the scenario's when it has none.
+[[nodiscard]] const std::vector<Segment>& sequence_of(const Scenario& scenario, const Case& c);
+
 /// Text names of the enums, as in scenario files.
 [[nodiscard]] const char* to_string(CommandKind kind) noexcept;
 [[nodiscard]] const char* to_string(EndKind kind) noexcept;
