@@ -141,7 +141,8 @@ void put_basics(const RunSoFar& run, const Why& why, Metrics& out) {
   }
 }
 
-// What went wrong on the way, from telemetry alone (so that it works on a real robot too).
+// What went wrong on the way, from telemetry alone (so that it works on a real robot too), and the
+// firmware's own counts of commands it clamped or refused.
 class HealthFamily {
  public:
   void add(const TickRecord& t) {
@@ -152,19 +153,40 @@ class HealthFamily {
                         t.telemetry.measured_rad_s[i] == 0.0);
     }
     unresponsive_ticks_ += stuck ? 1 : 0;
+    // Running 16-bit counts: the difference of each tick from the last, modulo 2^16, so that a
+    // count that wraps over a long run is still counted whole.
+    if (seen_) {
+      clamped_ += static_cast<std::uint16_t>(t.telemetry.commands_clamped - last_clamped_);
+      rejected_ += static_cast<std::uint16_t>(t.telemetry.commands_rejected - last_rejected_);
+    }
+    seen_ = true;
+    last_clamped_ = t.telemetry.commands_clamped;
+    last_rejected_ = t.telemetry.commands_rejected;
   }
 
-  void put(const CaseRun& counters, const RunSoFar& run, Metrics& out) const {
+  void put(const CaseRun& counters, const RunSoFar& run, const Why& why, Metrics& out) const {
     out.set("link.telemetry_stale", static_cast<double>(counters.telemetry_stale));
     out.set("link.telemetry_gaps", static_cast<double>(counters.telemetry_gaps));
     const double period = run.info.period_s;
     out.set("health.watchdog_s", static_cast<double>(watchdog_ticks_) * period);
     out.set("health.unresponsive_wheel_s", static_cast<double>(unresponsive_ticks_) * period);
+    if (!seen_) {
+      out.set_missing("firmware.commands_clamped", why.no_ticks);
+      out.set_missing("firmware.commands_rejected", why.no_ticks);
+      return;
+    }
+    out.set("firmware.commands_clamped", static_cast<double>(clamped_));
+    out.set("firmware.commands_rejected", static_cast<double>(rejected_));
   }
 
  private:
   std::int64_t watchdog_ticks_ = 0;
   std::int64_t unresponsive_ticks_ = 0;
+  bool seen_ = false;
+  std::uint16_t last_clamped_ = 0;
+  std::uint16_t last_rejected_ = 0;
+  std::int64_t clamped_ = 0;
+  std::int64_t rejected_ = 0;
 };
 
 // Step response and reactivity of one wheel over the first segment: keeps that segment's samples.
@@ -817,7 +839,7 @@ Metrics MetricsAccumulator::finish(const CaseRun& counters) const {
   why.no_truth = m.run.ticks == 0 ? why.no_ticks : "no ground truth at the run's first tick";
   Metrics out;
   put_basics(m.run, why, out);
-  m.health.put(counters, m.run, out);
+  m.health.put(counters, m.run, why, out);
   if (m.step) {
     m.step->put(m.run, why, out);
   }

@@ -239,6 +239,31 @@ TEST(MetricsAccumulatorTest, AnHourLongRunThatKeepsNoTicksGivesTheKeptRunsMetric
   EXPECT_EQ(streamed.cases[0].metrics.series.front().second.size(), 600u);
 }
 
+// A tick of a run laid down by hand, with the firmware's running counts of clamped and rejected
+// commands.
+TickRecord tick_with_counts(int k, std::uint16_t clamped, std::uint16_t rejected) {
+  TickRecord r;
+  r.tick = k;
+  r.t_s = k * 0.015;
+  r.telemetry.commands_clamped = clamped;
+  r.telemetry.commands_rejected = rejected;
+  return r;
+}
+
+TEST(MetricsAccumulatorTest, FirmwareCountsAreTheRunsOwnAcrossAWrapOfTheir16Bits) {
+  Scenario s;
+  link::RobotInfo info;
+  MetricsAccumulator dut(s, info, {Segment{}});
+  dut.add(tick_with_counts(0, 65530, 7));  // counts from before the run are not the run's
+  dut.begin_span(0, 0);
+  dut.add(tick_with_counts(1, 65534, 7));
+  dut.add(tick_with_counts(2, 3, 9));  // wrapped: 65534 -> 65535, 0, 1, 2, 3
+  dut.end_span(false);
+  const Metrics m = dut.finish(CaseRun{});
+  EXPECT_EQ(m.get("firmware.commands_clamped"), 9.0);  // 4 + 5
+  EXPECT_EQ(m.get("firmware.commands_rejected"), 2.0);
+}
+
 TEST(MetricsAccumulatorTest, ARunWithNoTicksHasEveryMeasureMissingWithAReason) {
   Scenario s = hour_long();
   link::RobotInfo info;

@@ -51,7 +51,7 @@ struct Metrics {
   [[nodiscard]] std::string reason(const std::string& name) const;
 };
 
-/// The metrics the scenario asks for, plus duration_s, the link and health counts and,
+/// The metrics the scenario asks for, plus duration_s, the link, health and firmware counts and,
 /// where simulated, energy_j, computed from a run given a tick at a time in run_case's order
 /// (RunSink). Memory: a few numbers per metric and per cycle, plus the samples of the first segment
 /// (with a step response) and of the first moving segment (with speed limits).
