@@ -40,6 +40,7 @@ target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE
 omni_add_gtest(NAME bench_test
   SOURCES bench/kinematics_check_test.cpp bench/metrics_test.cpp bench/experiment_test.cpp
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
+          bench/run_output_test.cpp
   LIBS omni::bench omni::sim_link omni::config)
 
 omni_add_gtest(NAME view_test

@@ -28,7 +28,11 @@ def read(path):
         rows = list(csv.DictReader(f))
     if not rows:
         raise ValueError(f"{path}: no rows")
-    columns = {key: [float(r[key]) for r in rows] for key in rows[0]}
+    # Numbers, save the text columns (segment_name); a tick without ground truth has its true
+    # fields empty: NaN, which matplotlib leaves out of a line.
+    text = {"segment_name"}
+    columns = {key: [float(r[key]) if r[key] != "" else float("nan") for r in rows]
+               for key in rows[0] if key not in text}
     return columns
 
 

@@ -1,5 +1,6 @@
 #include "omni/bench/csv_replay.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -8,32 +9,53 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "omni/bench/run_output.hpp"
+
 namespace omni::bench {
 namespace {
 
-// The columns telemetry_csv writes, in order; the true ones only for simulated robots.
-const char* const kColumns[] = {
-    "time_s", "cycle", "segment", "counts_1", "counts_2", "counts_3", "measured_1_rad_s",
-    "measured_2_rad_s", "measured_3_rad_s", "setpoint_1_rad_s", "setpoint_2_rad_s",
-    "setpoint_3_rad_s", "pwm_1", "pwm_2", "pwm_3", "battery_v", "watchdog", "odom_x_m", "odom_y_m",
-    "odom_theta_rad"};
-const char* const kTrueColumns[] = {
-    "true_x_m", "true_y_m", "true_theta_rad", "true_vx_mps", "true_vy_mps", "true_omega_rad_s",
-    "true_wheel_1_rad_s", "true_wheel_2_rad_s", "true_wheel_3_rad_s", "energy_j"};
-constexpr std::size_t kBase = sizeof kColumns / sizeof kColumns[0];
-constexpr std::size_t kTrue = sizeof kTrueColumns / sizeof kTrueColumns[0];
+// The columns of files written before the segment name, the firmware's counters and the true slip,
+// current and voltage were added: still read (those then read as 0).
+std::vector<std::string> old_columns(bool truth) {
+  std::vector<std::string> out = telemetry_csv_columns(truth);
+  out.erase(std::find(out.begin(), out.end(), "segment_name"), out.end());
+  return out;
+}
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) {
-      return out;
+// One record of a CSV text from pos (RFC 4180: a field in double quotes may hold commas, line
+// breaks and doubled quotes), pos moved past its line end and lines by the lines it took. An
+// unclosed quote leaves `open_quote` set.
+std::vector<std::string> read_record(const std::string& text, std::size_t& pos, int& lines,
+                                     bool& open_quote) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  open_quote = false;
+  ++lines;
+  for (; pos < text.size(); ++pos) {
+    const char c = text[pos];
+    if (quoted) {
+      if (c == '"' && pos + 1 < text.size() && text[pos + 1] == '"') {
+        fields.back() += '"';
+        ++pos;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        lines += c == '\n' ? 1 : 0;
+        fields.back() += c;
+      }
+    } else if (c == '"' && fields.back().empty()) {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c == '\n') {
+      ++pos;
+      break;
+    } else if (c != '\r' || pos + 1 >= text.size() || text[pos + 1] != '\n') {
+      fields.back() += c;
     }
-    start = comma + 1;
   }
+  open_quote = quoted;
+  return fields;
 }
 
 }  // namespace
@@ -41,41 +63,57 @@ std::vector<std::string> split(const std::string& line) {
 CsvReplayLink::CsvReplayLink(const std::string& csv_text, const std::string& source,
                              link::RobotInfo info)
     : info_(std::move(info)) {
-  std::istringstream in(csv_text);
-  std::string line;
+  std::size_t pos = 0;
   int line_no = 0;
   const auto fail = [&source, &line_no](const std::string& column, const std::string& what) {
     throw std::invalid_argument(source + ":" + std::to_string(line_no) + ": " + column + ": " + what);
   };
-  if (!std::getline(in, line)) {
+  bool open_quote = false;
+  if (csv_text.empty()) {
     line_no = 1;
     fail("(header)", "empty file: expected the header of a telemetry.csv");
   }
-  ++line_no;
-  const std::vector<std::string> header = split(line);
-  const bool truth = header.size() == kBase + kTrue;
-  if (header.size() != kBase && !truth) {
-    fail("(header)", "expected " + std::to_string(kBase) + " or " + std::to_string(kBase + kTrue) +
-                         " columns, found " + std::to_string(header.size()));
+  const std::vector<std::string> header = read_record(csv_text, pos, line_no, open_quote);
+  // The four layouts: now and before the added columns, each with the true columns or without.
+  const std::vector<std::string> layouts[] = {telemetry_csv_columns(false), telemetry_csv_columns(true),
+                                              old_columns(false), old_columns(true)};
+  const std::vector<std::string>* layout = nullptr;
+  for (const std::vector<std::string>& l : layouts) {
+    layout = l.size() == header.size() ? &l : layout;
+  }
+  if (layout == nullptr) {
+    fail("(header)", "expected " + std::to_string(layouts[0].size()) + " columns, or " +
+                         std::to_string(layouts[1].size()) + " with ground truth (a file of before " +
+                         "the segment name column: " + std::to_string(layouts[2].size()) + " or " +
+                         std::to_string(layouts[3].size()) + "), found " +
+                         std::to_string(header.size()));
   }
   for (std::size_t c = 0; c < header.size(); ++c) {
-    const char* want = c < kBase ? kColumns[c] : kTrueColumns[c - kBase];
-    if (header[c] != want) {
-      fail("column " + std::to_string(c + 1), "'" + header[c] + "', expected '" + want + "'");
+    if (header[c] != (*layout)[c]) {
+      fail("column " + std::to_string(c + 1), "'" + header[c] + "', expected '" + (*layout)[c] + "'");
     }
   }
+  const auto column = [&header](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const bool truth = layout == &layouts[1] || layout == &layouts[3];
+  const bool counters = layout == &layouts[0] || layout == &layouts[1];
   info_.simulated = truth;
   const double period = info_.period_s;
   if (!(std::isfinite(period) && period > 0.0)) {
     throw std::invalid_argument(source + ": the robot's firmware period must be positive");
   }
   std::int64_t last_tick = -1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) {
+  while (pos < csv_text.size()) {
+    const int record_line = line_no + 1;
+    const std::vector<std::string> f = read_record(csv_text, pos, line_no, open_quote);
+    if (open_quote) {
+      line_no = record_line;
+      fail("(row)", "a quoted field is not closed");
+    }
+    if (f.size() == 1 && f[0].empty()) {
       continue;
     }
-    const std::vector<std::string> f = split(line);
     if (f.size() != header.size()) {
       fail("(row)", "expected " + std::to_string(header.size()) + " values, found " +
                         std::to_string(f.size()));
@@ -125,16 +163,35 @@ CsvReplayLink::CsvReplayLink(const std::string& csv_text, const std::string& sou
     for (std::size_t c = 17; c < 20; ++c) {
       (void)number(c);  // the odometry is computed again from the counts
     }
+    if (counters) {  // the segment's name is the scenario's: not read
+      t.commands_clamped = static_cast<std::uint16_t>(whole(column("commands_clamped"), 0, 65535));
+      t.commands_rejected = static_cast<std::uint16_t>(whole(column("commands_rejected"), 0, 65535));
+    }
     if (truth) {
-      link::TruthSample g;
-      g.time_us = static_cast<std::uint64_t>(std::llround(t_s * 1e6));
-      g.X_WB = {number(20), number(21), number(22)};
-      g.twist_B = {number(23), number(24), number(25)};
-      for (std::size_t i = 0; i < 3; ++i) {
-        g.wheel_speed_rad_s[i] = number(26 + i);
+      // A tick whose ground truth never came has its true fields empty.
+      const std::size_t pose = column("true_x_m");
+      const std::size_t wheels = counters ? column("true_slip_1_m_s") : f.size();
+      const auto empty = [&f](std::size_t from, std::size_t to) {
+        return std::all_of(f.begin() + static_cast<std::ptrdiff_t>(from),
+                           f.begin() + static_cast<std::ptrdiff_t>(to),
+                           [](const std::string& field) { return field.empty(); });
+      };
+      if (!empty(pose, pose + 10) || !empty(wheels, f.size())) {
+        link::TruthSample g;
+        g.time_us = static_cast<std::uint64_t>(std::llround(t_s * 1e6));
+        g.X_WB = {number(pose), number(pose + 1), number(pose + 2)};
+        g.twist_B = {number(pose + 3), number(pose + 4), number(pose + 5)};
+        for (std::size_t i = 0; i < 3; ++i) {
+          g.wheel_speed_rad_s[i] = number(pose + 6 + i);
+        }
+        g.energy_j = number(pose + 9);
+        for (std::size_t i = 0; counters && i < 3; ++i) {
+          g.slip_m_s[i] = number(wheels + i);
+          g.current_a[i] = number(wheels + 3 + i);
+          g.voltage_v[i] = number(wheels + 6 + i);
+        }
+        row.truth = g;
       }
-      g.energy_j = number(29);
-      row.truth = g;
     }
     rows_.push_back(row);
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <system_error>
 
@@ -22,57 +23,194 @@ void put(std::string& out, double v) {
   out += format_value(v);
 }
 
-}  // namespace
+void put(std::string& out, long long v) {
+  out += ',';
+  out += std::to_string(v);
+}
 
-std::string telemetry_csv(const CaseRun& run) {
-  std::string out =
-      "time_s,cycle,segment,counts_1,counts_2,counts_3,measured_1_rad_s,measured_2_rad_s,"
-      "measured_3_rad_s,setpoint_1_rad_s,setpoint_2_rad_s,setpoint_3_rad_s,pwm_1,pwm_2,pwm_3,"
-      "battery_v,watchdog,odom_x_m,odom_y_m,odom_theta_rad";
-  const bool truth = !run.ticks.empty() && run.ticks.front().truth.has_value();
-  if (truth) {
-    out += ",true_x_m,true_y_m,true_theta_rad,true_vx_mps,true_vy_mps,true_omega_rad_s,"
-           "true_wheel_1_rad_s,true_wheel_2_rad_s,true_wheel_3_rad_s,energy_j";
+// A text field as CSV writes it: in double quotes, its quotes doubled, if it holds a comma, a
+// quote or a line break; as it is otherwise.
+void put_text(std::string& out, const std::string& text) {
+  out += ',';
+  if (text.find_first_of(",\"\r\n") == std::string::npos) {
+    out += text;
+    return;
+  }
+  out += '"';
+  for (char c : text) {
+    out += c;
+    if (c == '"') {
+      out += '"';
+    }
+  }
+  out += '"';
+}
+
+// Empty fields where a simulated robot's tick came without its ground truth.
+void put_empty(std::string& out, int fields) { out.append(static_cast<std::size_t>(fields), ','); }
+
+const char* const kBaseColumns[] = {
+    "time_s", "cycle", "segment", "counts_1", "counts_2", "counts_3", "measured_1_rad_s",
+    "measured_2_rad_s", "measured_3_rad_s", "setpoint_1_rad_s", "setpoint_2_rad_s",
+    "setpoint_3_rad_s", "pwm_1", "pwm_2", "pwm_3", "battery_v", "watchdog", "odom_x_m", "odom_y_m",
+    "odom_theta_rad"};
+const char* const kTrueColumns[] = {
+    "true_x_m", "true_y_m", "true_theta_rad", "true_vx_mps", "true_vy_mps", "true_omega_rad_s",
+    "true_wheel_1_rad_s", "true_wheel_2_rad_s", "true_wheel_3_rad_s", "energy_j"};
+const char* const kAddedColumns[] = {"segment_name", "commands_clamped", "commands_rejected"};
+const char* const kAddedTrueColumns[] = {
+    "true_slip_1_m_s", "true_slip_2_m_s", "true_slip_3_m_s", "true_current_1_a", "true_current_2_a",
+    "true_current_3_a", "true_voltage_1_v", "true_voltage_2_v", "true_voltage_3_v"};
+constexpr int kAddedTrueFields = static_cast<int>(std::size(kAddedTrueColumns));
+constexpr int kTrueFields = static_cast<int>(std::size(kTrueColumns));
+
+std::string header(bool truth) {
+  std::string out;
+  for (const std::string& c : telemetry_csv_columns(truth)) {
+    out += out.empty() ? "" : ",";
+    out += c;
   }
   out += '\n';
+  return out;
+}
+
+// One tick's row (with its line end) in the order of telemetry_csv_columns(truth).
+void append_row(std::string& out, const CaseRun& run, const TickRecord& r, bool truth) {
   char head[64];
-  for (const TickRecord& r : run.ticks) {
-    std::snprintf(head, sizeof head, "%.6f,%d,%d", r.t_s, r.cycle, r.segment);
-    out += head;
-    const link::Telemetry& t = r.telemetry;
-    for (int i = 0; i < 3; ++i) {
-      out += ',' + std::to_string(t.counts[i]);
+  std::snprintf(head, sizeof head, "%.6f,%d,%d", r.t_s, r.cycle, r.segment);
+  out += head;
+  const link::Telemetry& t = r.telemetry;
+  for (int i = 0; i < 3; ++i) {
+    put(out, static_cast<long long>(t.counts[i]));
+  }
+  for (int i = 0; i < 3; ++i) {
+    put(out, t.measured_rad_s[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    put(out, t.setpoint_rad_s[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    put(out, static_cast<long long>(t.pwm[i]));
+  }
+  put(out, t.battery_v);
+  out += t.watchdog_tripped ? ",1" : ",0";
+  put(out, r.odometry.x);
+  put(out, r.odometry.y);
+  put(out, r.odometry.theta);
+  const link::TruthSample* g = truth && r.truth ? &*r.truth : nullptr;
+  if (g != nullptr) {
+    put(out, g->X_WB.x);
+    put(out, g->X_WB.y);
+    put(out, g->X_WB.theta);
+    put(out, g->twist_B.vx);
+    put(out, g->twist_B.vy);
+    put(out, g->twist_B.omega);
+    for (double w : g->wheel_speed_rad_s) {
+      put(out, w);
     }
-    for (int i = 0; i < 3; ++i) {
-      put(out, t.measured_rad_s[i]);
-    }
-    for (int i = 0; i < 3; ++i) {
-      put(out, t.setpoint_rad_s[i]);
-    }
-    for (int i = 0; i < 3; ++i) {
-      out += ',' + std::to_string(t.pwm[i]);
-    }
-    put(out, t.battery_v);
-    out += t.watchdog_tripped ? ",1" : ",0";
-    put(out, r.odometry.x);
-    put(out, r.odometry.y);
-    put(out, r.odometry.theta);
-    if (truth && r.truth) {
-      const link::TruthSample& g = *r.truth;
-      put(out, g.X_WB.x);
-      put(out, g.X_WB.y);
-      put(out, g.X_WB.theta);
-      put(out, g.twist_B.vx);
-      put(out, g.twist_B.vy);
-      put(out, g.twist_B.omega);
-      for (double w : g.wheel_speed_rad_s) {
-        put(out, w);
+    put(out, g->energy_j);
+  } else if (truth) {
+    put_empty(out, kTrueFields);
+  }
+  const auto segment = static_cast<std::size_t>(r.segment);
+  put_text(out, segment < run.sequence.size() ? run.sequence[segment].name : std::string());
+  put(out, static_cast<long long>(t.commands_clamped));
+  put(out, static_cast<long long>(t.commands_rejected));
+  if (g != nullptr) {
+    for (const auto* wheels : {&g->slip_m_s, &g->current_a, &g->voltage_v}) {
+      for (double v : *wheels) {
+        put(out, v);
       }
-      put(out, g.energy_j);
     }
-    out += '\n';
+  } else if (truth) {
+    put_empty(out, kAddedTrueFields);
+  }
+  out += '\n';
+}
+
+}  // namespace
+
+std::vector<std::string> telemetry_csv_columns(bool truth) {
+  std::vector<std::string> out(std::begin(kBaseColumns), std::end(kBaseColumns));
+  if (truth) {
+    out.insert(out.end(), std::begin(kTrueColumns), std::end(kTrueColumns));
+  }
+  out.insert(out.end(), std::begin(kAddedColumns), std::end(kAddedColumns));
+  if (truth) {
+    out.insert(out.end(), std::begin(kAddedTrueColumns), std::end(kAddedTrueColumns));
   }
   return out;
+}
+
+std::string telemetry_csv(const CaseRun& run) {
+  const bool truth = !run.ticks.empty() && run.ticks.front().truth.has_value();
+  std::string out = header(truth);
+  for (const TickRecord& r : run.ticks) {
+    append_row(out, run, r, truth);
+  }
+  return out;
+}
+
+TelemetryCsvWriter::TelemetryCsvWriter(std::filesystem::path path)
+    : path_(std::move(path)), temp_(path_.string() + ".tmp") {
+  out_.open(temp_, std::ios::binary | std::ios::trunc);
+  if (!out_) {
+    throw std::runtime_error(path_.string() + ": cannot open " + temp_.string() + " for writing");
+  }
+}
+
+TelemetryCsvWriter::~TelemetryCsvWriter() {
+  if (!finished_) {
+    out_.close();
+    std::error_code ignored;
+    std::filesystem::remove(temp_, ignored);
+  }
+}
+
+void TelemetryCsvWriter::write(const CaseRun& run, const TickRecord& tick) noexcept {
+  if (finished_ || failed_) {
+    return;
+  }
+  try {
+    row_.clear();
+    if (rows_ == 0) {
+      truth_ = tick.truth.has_value();
+      row_ = header(truth_);
+    }
+    append_row(row_, run, tick, truth_);
+    out_ << row_;
+    failed_ = !out_;
+    ++rows_;
+  } catch (...) {  // out of memory: reported by finish()
+    failed_ = true;
+  }
+}
+
+TickCallback TelemetryCsvWriter::callback() {
+  return [this](const CaseRun& run, const TickRecord& tick) { write(run, tick); };
+}
+
+void TelemetryCsvWriter::finish() {
+  if (finished_) {
+    return;
+  }
+  finished_ = true;
+  if (rows_ == 0 && !failed_) {
+    out_ << header(false);
+  }
+  out_.flush();
+  const bool written = !failed_ && out_.good();
+  out_.close();
+  std::error_code ec;
+  if (!written || out_.fail()) {
+    std::filesystem::remove(temp_, ec);
+    throw std::runtime_error(path_.string() + ": cannot write");
+  }
+  std::filesystem::rename(temp_, path_, ec);
+  if (ec) {
+    std::filesystem::remove(temp_, ec);
+    throw std::runtime_error(path_.string() + ": cannot rename the finished file into place");
+  }
 }
 
 std::string metrics_json(const ScenarioResult& result) {
@@ -87,6 +225,7 @@ std::string metrics_json(const ScenarioResult& result) {
     j["complete"] = c.run.complete;
     if (!c.run.complete) {
       j["incomplete_reason"] = c.run.incomplete_reason;
+      j["incomplete_cause"] = to_string(c.run.incomplete_cause);
     }
     j["metrics"] = nlohmann::json::object();
     for (const auto& [name, value] : c.metrics.values) {
@@ -99,6 +238,10 @@ std::string metrics_json(const ScenarioResult& result) {
         list.push_back(number(v));
       }
       j["series"][name] = list;
+    }
+    j["reasons"] = nlohmann::json::object();
+    for (const auto& [name, why] : c.metrics.reasons) {
+      j["reasons"][name] = why;
     }
     out["cases"].push_back(j);
   }

@@ -3,6 +3,7 @@
 #include "omni/bench/csv_replay.hpp"
 
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -91,6 +92,89 @@ TEST(CsvReplayTest, GapsFromLostTelemetryReplayAsGaps) {
             again.cases.front().metrics.get("cycle_error.true.mean_cm"));
 }
 
+ScenarioResult live_run(const Scenario& s, std::uint64_t seed) {
+  return run_scenario(
+      s,
+      [](const Case&, std::uint64_t k) {
+        plant::RobotConfig c;
+        c.sim.seed = k;
+        return std::unique_ptr<link::RobotLink>(new link::SimLink(c));
+      },
+      seed);
+}
+
+ScenarioResult replayed_run(const Scenario& s, const std::string& csv, std::uint64_t seed) {
+  return run_scenario(
+      s,
+      [&csv](const Case&, std::uint64_t) {
+        return std::unique_ptr<link::RobotLink>(
+            new CsvReplayLink(csv, "telemetry.csv", info_of(plant::RobotConfig{})));
+      },
+      seed);
+}
+
+// Wheel speeds beyond the firmware's 30 rad/s for 0.3 s, then a stop.
+Scenario beyond_the_limit() {
+  Scenario s;
+  s.name = "fast";
+  s.metrics.step_response = StepResponseSpec{2, 5.0};
+  Segment fast;
+  fast.name = "too fast, \"40\"";
+  fast.command = CommandKind::kWheelSpeeds;
+  fast.values = {0.0, 40.0, -40.0};
+  fast.until.value = 0.3;
+  Segment stop;
+  stop.name = "stop";
+  stop.until.value = 0.15;
+  s.sequence = {fast, stop};
+  return s;
+}
+
+TEST(CsvReplayTest, TheFirmwaresCountsOfClampedCommandsComeBackFromTheFile) {
+  const Scenario s = beyond_the_limit();
+  const ScenarioResult live = live_run(s, 2);
+  // Each of the segment's 20 ticks (0.3 s / 15 ms) takes a fresh command beyond the limit.
+  EXPECT_EQ(live.cases[0].metrics.get("firmware.commands_clamped"), 20.0);
+  EXPECT_EQ(live.cases[0].metrics.get("firmware.commands_rejected"), 0.0);
+  const ScenarioResult again = replayed_run(s, telemetry_csv(live.cases[0].run), 2);
+  EXPECT_EQ(metrics_json(live), metrics_json(again));
+}
+
+// The file as written before the segment name, the firmware counts and the true slip, current and
+// voltage were added: the first 30 columns of each line.
+std::string old_format(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    std::size_t cut = 0;
+    for (int k = 0; k < 30; ++k) {
+      cut = line.find(',', cut) + 1;
+    }
+    out += line.substr(0, cut - 1) + "\n";
+  }
+  return out;
+}
+
+TEST(CsvReplayTest, AFileOfTheOldColumnsStillGivesItsRunsMetrics) {
+  const Scenario s = triangle();
+  const ScenarioResult live = live_run(s, 7);
+  const std::string old = old_format(telemetry_csv(live.cases.front().run));
+  ASSERT_EQ(old.find("segment_name"), std::string::npos);
+  const ScenarioResult again = replayed_run(s, old, 7);
+  ASSERT_TRUE(again.complete());
+  const Metrics& a = live.cases.front().metrics;
+  const Metrics& b = again.cases.front().metrics;
+  ASSERT_EQ(a.values.size(), b.values.size());
+  for (std::size_t k = 0; k < a.values.size(); ++k) {
+    const auto& [name, value] = a.values[k];
+    if (name.rfind("firmware.", 0) == 0) {
+      EXPECT_EQ(b.values[k].second, 0.0) << name;  // the old file does not hold them
+    } else {
+      EXPECT_EQ(b.values[k].second, value) << name;
+    }
+  }
+}
+
 std::string refusal(const std::string& csv) {
   try {
     CsvReplayLink link(csv, "t.csv", info_of(plant::RobotConfig{}));
@@ -109,7 +193,9 @@ TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {
   const std::string row = "0.000000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n";
   EXPECT_NO_THROW(CsvReplayLink(header + row, "t.csv", info_of(plant::RobotConfig{})));
   EXPECT_THAT(refusal(""), StartsWith("t.csv:1: (header): empty file"));
-  EXPECT_THAT(refusal("time,cycle\n"), HasSubstr("expected 20 or 30 columns"));
+  EXPECT_THAT(refusal("time,cycle\n"),
+              HasSubstr("expected 23 columns, or 42 with ground truth (a file of before the segment "
+                        "name column: 20 or 30), found 2"));
   EXPECT_THAT(refusal(header), StartsWith("t.csv:2: (row): no ticks"));
   std::string renamed = header;
   renamed.replace(0, 6, "time_x");
@@ -123,6 +209,20 @@ TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {
               StartsWith("t.csv:2: counts_1: '0.5' is not a whole number"));
   EXPECT_THAT(refusal(header + row + row), StartsWith("t.csv:3: time_s: '0.000000' does not come after"));
   EXPECT_THAT(refusal(header + "-1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n"), HasSubstr("out of [0, 1e7] s"));
+  // The present columns: the segment's name may be quoted; the counters are 16-bit.
+  const std::string now = header.substr(0, header.size() - 1) +
+                          ",segment_name,commands_clamped,commands_rejected\n";
+  const std::string zeros = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0";
+  EXPECT_NO_THROW(CsvReplayLink(now + "0.000000," + zeros + ",\"a, \"\"b\"\"\n2\",3,4\n", "t.csv",
+                                info_of(plant::RobotConfig{})));
+  EXPECT_THAT(refusal(now + "0.000000," + zeros + ",\"a,3,4\n"),
+              StartsWith("t.csv:2: (row): a quoted field is not closed"));
+  EXPECT_THAT(refusal(now + "0.000000," + zeros + ",a,70000,0\n"),
+              StartsWith("t.csv:2: commands_clamped: '70000' is not a whole number in [0, 65535]"));
+  std::string misnamed = now;
+  misnamed.replace(misnamed.find("segment_name"), 12, "segment_text");
+  EXPECT_THAT(refusal(misnamed + "0.000000," + zeros + ",a,3,4\n"),
+              StartsWith("t.csv:1: column 21: 'segment_text', expected 'segment_name'"));
 }
 
 }  // namespace

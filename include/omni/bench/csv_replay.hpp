@@ -12,10 +12,13 @@
 
 namespace omni::bench {
 
+/// A telemetry.csv as a robot: its rows are the ticks, its true columns the ground truth.
 class CsvReplayLink final : public link::RobotLink {
  public:
-  /// Parses csv_text (as telemetry_csv writes it); source names it in messages. info describes the
-  /// robot that ran (from the run's robot.yaml); simulated is set when the file has true columns.
+  /// Parses csv_text (as telemetry_csv writes it, or the older file without the segment name,
+  /// firmware counters and true slip, current and voltage, which then read as 0); source names it
+  /// in messages. info describes the robot that ran (from the run's robot.yaml); simulated is set
+  /// when the file has true columns. A row whose true fields are all empty has no ground truth.
   /// @throws std::invalid_argument "<source>:<line>: <column>: <what>" for a malformed file.
   CsvReplayLink(const std::string& csv_text, const std::string& source, link::RobotInfo info);
 

@@ -1,19 +1,70 @@
 #pragma once
-// What a run writes into its folder, and how: every file complete or not at all.
+// What a run writes into its folder, and how: every file complete or not at all. telemetry.csv can
+// be written as the run goes (TelemetryCsvWriter), so that a long run need not keep its ticks.
 
+#include <cstddef>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "omni/bench/experiment.hpp"
 
 namespace omni::bench {
 
-/// A row per firmware tick: time, cycle, segment, counts, measured and set wheel speeds, PWM,
-/// watchdog, odometry pose and, where simulated, the true pose, twist and energy.
+/// The columns of telemetry.csv, in order (docs/metrics.md gives each one's unit): time, cycle,
+/// segment, counts, measured and set wheel speeds, PWM, battery, watchdog, odometry pose; where
+/// simulated (truth) the true pose, twist, wheel speeds and energy; then the segment's name, the
+/// firmware's running counts of clamped and rejected commands; where simulated each wheel's true
+/// slip, motor current and voltage.
+[[nodiscard]] std::vector<std::string> telemetry_csv_columns(bool truth);
+
+/// A whole kept run as telemetry.csv: the header (with the true columns if its first tick has
+/// ground truth) and a row per tick, as TelemetryCsvWriter writes it.
 [[nodiscard]] std::string telemetry_csv(const CaseRun& run);
 
-/// {"scenario", "seed", "complete", "cases": [{"name", "complete", "metrics": {...},
-/// "series": {...}}], "kinematics_check": {...}} with NaN as null.
+/// Writes telemetry.csv as the run goes: the rows go to `<path>.tmp`, which finish() renames to
+/// path, so that a reader never finds half a file under the final name. Use it through callback()
+/// as a run's TickCallback. Every number is the shortest text that reads back exactly.
+class TelemetryCsvWriter {
+ public:
+  /// Opens `<path>.tmp` for writing. @throws std::runtime_error naming the path if it cannot.
+  explicit TelemetryCsvWriter(std::filesystem::path path);
+  /// An unfinished file's `.tmp` is removed: nothing is left behind.
+  ~TelemetryCsvWriter();
+  TelemetryCsvWriter(const TelemetryCsvWriter&) = delete;
+  TelemetryCsvWriter& operator=(const TelemetryCsvWriter&) = delete;
+
+  /// Appends the tick's row; at the first tick, the header first (the true columns if that tick
+  /// has ground truth). A later tick without ground truth leaves its true fields empty. A write
+  /// error does not throw here: finish() reports it.
+  void write(const CaseRun& run, const TickRecord& tick) noexcept;
+
+  /// The callback that writes each tick here; this writer must outlive the run.
+  [[nodiscard]] TickCallback callback();
+
+  /// Closes the file and renames it into place: the rows of the ticks written, whether the run was
+  /// complete or not (a run with no ticks gives the header of a robot without ground truth).
+  /// @throws std::runtime_error naming the path if a write or the rename failed (the .tmp removed).
+  void finish();
+
+  /// Rows written so far.
+  [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path temp_;
+  std::ofstream out_;
+  std::string row_;
+  bool truth_ = false;
+  bool failed_ = false;
+  bool finished_ = false;
+  std::size_t rows_ = 0;
+};
+
+/// {"scenario", "seed", "complete", "cases": [{"name", "complete", "incomplete_reason" and
+/// "incomplete_cause" (to_string) if not, "metrics": {...}, "series": {...}, "reasons":
+/// {metric: why it is null}}], "kinematics_check": {...}} with NaN as null.
 [[nodiscard]] std::string metrics_json(const ScenarioResult& result);
 
 /// Writes text to path through a temporary file in the same folder renamed over it, so that a
