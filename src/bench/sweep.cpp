@@ -32,6 +32,7 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
   out.seeds.resize(static_cast<std::size_t>(runs));
   out.metrics.resize(static_cast<std::size_t>(runs));
   std::vector<char> complete(static_cast<std::size_t>(runs), 0);
+  std::vector<char> started(static_cast<std::size_t>(runs), 0);
   for (int k = 0; k < runs; ++k) {
     out.seeds[static_cast<std::size_t>(k)] = sweep_seed(master, k);
   }
@@ -44,7 +45,11 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
         return;
       }
       const auto i = static_cast<std::size_t>(k);
-      ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i], {}, interrupted);
+      started[i] = 1;
+      ScenarioOptions options;
+      options.cancel = interrupted;
+      options.keep_ticks = false;  // only the metrics stay
+      ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i], options);
       for (CaseResult& c : r.cases) {
         out.metrics[i].push_back(std::move(c.metrics));
       }
@@ -69,8 +74,9 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
   for (const Case& c : cases_of(scenario)) {
     out.case_names.push_back(c.name);
   }
-  for (char ok : complete) {
-    out.incomplete_runs += ok ? 0 : 1;
+  for (std::size_t k = 0; k < complete.size(); ++k) {
+    out.runs_not_started += started[k] != 0 ? 0 : 1;
+    out.incomplete_runs += started[k] != 0 && complete[k] == 0 ? 1 : 0;
   }
   // A run that ended early has partial metrics: it would shift the statistics silently.
   const auto first = std::find(complete.begin(), complete.end(), 1);
@@ -94,26 +100,28 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
       Summary s;
       s.name = (c < out.case_names.size() ? out.case_names[c] : std::to_string(c)) + "/" + name;
       s.count = static_cast<int>(values.size());
-      if (!values.empty()) {
-        std::sort(values.begin(), values.end());
-        double sum = 0.0;
-        for (double v : values) {
-          sum += v;
-        }
-        s.mean = sum / static_cast<double>(values.size());
-        if (values.size() > 1) {
-          double ss = 0.0;
-          for (double v : values) {
-            ss += (v - s.mean) * (v - s.mean);
-          }
-          s.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
-        }
-        s.min = values.front();
-        s.max = values.back();
-        s.p5 = percentile(values, 5.0);
-        s.p50 = percentile(values, 50.0);
-        s.p95 = percentile(values, 95.0);
+      if (values.empty()) {  // a row of NaN says less than its reason
+        out.unmeasured.push_back({s.name, model[c].reason(name)});
+        continue;
       }
+      std::sort(values.begin(), values.end());
+      double sum = 0.0;
+      for (double v : values) {
+        sum += v;
+      }
+      s.mean = sum / static_cast<double>(values.size());
+      if (values.size() > 1) {
+        double ss = 0.0;
+        for (double v : values) {
+          ss += (v - s.mean) * (v - s.mean);
+        }
+        s.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
+      }
+      s.min = values.front();
+      s.max = values.back();
+      s.p5 = percentile(values, 5.0);
+      s.p50 = percentile(values, 50.0);
+      s.p95 = percentile(values, 95.0);
       out.summaries.push_back(s);
     }
   }

@@ -1,7 +1,9 @@
 #include "omni/bench/sweep.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +75,68 @@ TEST(SweepTest, SummariesDescribeTheRunsAndSeedsDiffer) {
     mean += run[0].get("cycle_error.true.mean_cm") / 6.0;
   }
   EXPECT_NEAR(s->mean, mean, 1e-12);
+}
+
+// The simulator, interrupting the sweep (as Ctrl-C does) at its robot's 30th tick.
+class InterruptingLink final : public link::RobotLink {
+ public:
+  InterruptingLink(const plant::RobotConfig& config, std::atomic<bool>& interrupted)
+      : sim_(config), interrupted_(interrupted) {}
+  [[nodiscard]] const link::RobotInfo& info() const override { return sim_.info(); }
+  link::LinkStatus send(const link::Command& c) override { return sim_.send(c); }
+  link::LinkStatus next(link::Telemetry& t) override {
+    if (++ticks_ == 30) {
+      interrupted_ = true;
+    }
+    return sim_.next(t);
+  }
+  [[nodiscard]] std::uint64_t time_us() const override { return sim_.time_us(); }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
+    return sim_.ground_truth();
+  }
+  bool set_conditions(const link::Conditions& c) override { return sim_.set_conditions(c); }
+
+ private:
+  link::SimLink sim_;
+  std::atomic<bool>& interrupted_;
+  int ticks_ = 0;
+};
+
+TEST(SweepTest, RunsNeverStartedAfterAnInterruptAreCountedApartFromTheIncompleteOne) {
+  std::atomic<bool> interrupted{false};
+  const LinkFactory make = [&interrupted](const Case&, std::uint64_t seed) {
+    plant::RobotConfig c;
+    c.sim.seed = seed;
+    return std::unique_ptr<link::RobotLink>(new InterruptingLink(c, interrupted));
+  };
+  const SweepResult dut = sweep(short_triangle(), make, 9, 4, 1, {}, &interrupted);
+  EXPECT_EQ(dut.incomplete_runs, 1);    // run 0, interrupted at its 30th tick
+  EXPECT_EQ(dut.runs_not_started, 3);   // runs 1..3
+  EXPECT_TRUE(dut.summaries.empty());   // no complete run
+  EXPECT_TRUE(dut.metrics[1].empty());
+}
+
+TEST(SweepTest, AMetricNoCompleteRunMeasuredHasNoRowButIsListedWithItsReason) {
+  Scenario s = short_triangle();
+  s.metrics.drift = DriftSpec{100.0};  // the legs go 0.4 m
+  const SweepResult dut = sweep(s, factory(), 9, 3, 1);
+  EXPECT_EQ(dut.incomplete_runs + dut.runs_not_started, 0);
+  for (const Summary& row : dut.summaries) {
+    EXPECT_GT(row.count, 0) << row.name;
+  }
+  const auto listed = [&dut](const std::string& name) {
+    for (const Unmeasured& u : dut.unmeasured) {
+      if (u.name == name) {
+        return u.reason;
+      }
+    }
+    return std::string("(not listed)");
+  };
+  EXPECT_EQ(listed("default/drift.true.lateral_m"),
+            "the robot never went 100 m along the direction of travel");
+  EXPECT_EQ(listed("default/drift.odometry.time_s"),
+            "the robot never went 100 m along the direction of travel");
+  EXPECT_EQ(listed("default/cycle_error.true.mean_cm"), "(not listed)");  // measured: a row
 }
 
 TEST(SweepTest, PercentileInterpolatesBetweenOrderStatistics) {

@@ -25,12 +25,22 @@ struct Summary {
   double max = NAN;
 };
 
+/// A metric that no complete run gave a number for: left out of the summaries.
+struct Unmeasured {
+  std::string name;    ///< "<case>/<metric>"
+  std::string reason;  ///< why, as the first complete run gave it (may be empty)
+};
+
+/// What a sweep ran and the spread of every metric over its complete runs.
 struct SweepResult {
   std::vector<std::uint64_t> seeds;            ///< seeds[k] ran as run k
-  std::vector<std::vector<Metrics>> metrics;   ///< [run][case]
+  std::vector<std::vector<Metrics>> metrics;   ///< [run][case]; empty for a run that never started
   std::vector<std::string> case_names;
-  std::vector<Summary> summaries;              ///< every metric of every case, in first-run order
-  int incomplete_runs = 0;
+  /// Every metric of every case with a finite value in some complete run, in first-run order.
+  std::vector<Summary> summaries;
+  std::vector<Unmeasured> unmeasured;          ///< the metrics with none, in first-run order
+  int incomplete_runs = 0;    ///< runs that started and ended early (lost robot, Ctrl-C)
+  int runs_not_started = 0;   ///< runs never started because the sweep was interrupted
 };
 
 /// The seed of run k of a sweep from master seed `master` (RandomStream::kSweep).
@@ -41,8 +51,8 @@ using SweepProgress = std::function<void(int, int)>;
 
 /// Runs the scenario `runs` times with seeds sweep_seed(master, k) on `jobs` threads. The factory
 /// must be callable from several threads at once. Results do not depend on jobs. Only complete runs
-/// enter the summaries; once *interrupted is set no run starts and the run in progress ends
-/// incomplete (the runs that never started count as incomplete too).
+/// enter the summaries; once *interrupted is set no run starts (counted in runs_not_started) and
+/// the runs in progress end incomplete (incomplete_runs).
 [[nodiscard]] SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link,
                                 std::uint64_t master, int runs, int jobs,
                                 const SweepProgress& progress = {},
