@@ -196,12 +196,12 @@ class StepFamily {
       : spec_(spec), w_(static_cast<std::size_t>(spec.wheel - 1)) {}
 
   void begin_span(const RunSoFar& run) {
-    if (begun_ || !run.last) {
+    if (begun_) {
       return;
     }
     begun_ = true;
-    inside_ = true;
-    t0_ = run.last->t_s;  // the command went out after this tick
+    inside_ = run.last.has_value();  // no tick before it: no time of the command, no samples
+    t0_ = inside_ ? run.last->t_s : 0.0;  // the command went out after this tick
   }
 
   void add(const TickRecord& r) {
@@ -579,13 +579,13 @@ class DirectionFamily {
 class LimitsFamily {
  public:
   void begin_span(const RunSoFar& run, int segment) {
-    if (chosen_ || !run.last ||
-        run.sequence[static_cast<std::size_t>(segment)].command == CommandKind::kStop) {
+    const auto j = static_cast<std::size_t>(segment);
+    if (chosen_ || j >= run.sequence.size() || run.sequence[j].command == CommandKind::kStop) {
       return;
     }
     chosen_ = true;
-    inside_ = true;
-    t0_ = run.last->t_s;
+    inside_ = run.last.has_value();  // no tick before it: no time of the command, no samples
+    t0_ = inside_ ? run.last->t_s : 0.0;
   }
 
   void add(const RunSoFar& run, const TickRecord& r) {
