@@ -61,11 +61,16 @@ class MetricsAccumulator final : public RunSink {
   MetricsAccumulator(const Scenario& scenario, const link::RobotInfo& info,
                      std::vector<Segment> sequence);
   ~MetricsAccumulator() override;
+  /// Movable (its state lives on the heap), not copyable.
   MetricsAccumulator(MetricsAccumulator&&) noexcept;
+  /// Movable, not copyable.
   MetricsAccumulator& operator=(MetricsAccumulator&&) noexcept;
 
+  /// RunSink: a segment of the run starts (the cycle and step start, the first moving segment).
   void begin_span(int cycle, int segment) override;
+  /// RunSink: the run's next tick.
   void add(const TickRecord& tick) override;
+  /// RunSink: the segment begun last is over.
   void end_span(bool timed_out) override;
 
   /// The metrics of what has been added so far, with the run's own counters (stale and missing
