@@ -218,6 +218,9 @@ std::string metrics_json(const ScenarioResult& result) {
   out["scenario"] = result.scenario.name;
   out["seed"] = result.seed;
   out["complete"] = result.complete();
+  if (!result.warnings.empty()) {
+    out["warnings"] = result.warnings;
+  }
   out["cases"] = nlohmann::json::array();
   for (const CaseResult& c : result.cases) {
     nlohmann::json j;
@@ -275,6 +278,94 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
     std::filesystem::remove(temp, ec);
     throw std::runtime_error(path.string() + ": cannot rename the finished file into place");
   }
+}
+
+std::filesystem::path case_folder(const std::filesystem::path& dir, const Scenario& scenario,
+                                  const std::string& case_name) {
+  return cases_of(scenario).size() == 1 ? dir : dir / case_name;
+}
+
+void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option) {
+  if ((std::filesystem::exists(dir / "metrics.json") || std::filesystem::exists(dir / "report.json") ||
+       std::filesystem::exists(dir / "sweep.json")) &&
+      !force) {
+    throw std::invalid_argument(option + " " + dir.string() +
+                                ": holds an earlier run; choose another folder or pass --force");
+  }
+  std::filesystem::create_directories(dir);
+  std::error_code ignored;
+  std::filesystem::remove(dir / "INCOMPLETE", ignored);  // a mark of the run it held, not this one's
+}
+
+void write_run_folder(const std::filesystem::path& dir, const ScenarioResult& result,
+                      const RunFolderFiles& files) {
+  std::filesystem::create_directories(dir);
+  write_file_atomic(dir / "robot.yaml", "# " + files.robot_source + "\n" + files.robot_yaml);
+  for (const auto& [case_name, yaml] : files.case_robot_yaml) {
+    const std::filesystem::path folder = case_folder(dir, result.scenario, case_name);
+    std::filesystem::create_directories(folder);
+    write_file_atomic(folder / "robot.yaml", "# case " + case_name + " as the robot ran it\n" + yaml);
+  }
+  write_file_atomic(dir / "scenario.yaml", files.scenario_yaml);
+  write_file_atomic(dir / "metrics.json", metrics_json(result));
+  if (!result.complete()) {
+    std::string why;
+    for (const CaseResult& c : result.cases) {
+      if (!c.run.complete) {
+        why += "case " + c.run.case_name + ": " + c.run.incomplete_reason + "\n";
+      }
+    }
+    write_file_atomic(dir / "INCOMPLETE", why + "the files hold what ran\n");
+  }
+}
+
+RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv) {
+  RunFolderRecord r;
+  const std::filesystem::path here = telemetry_csv.parent_path();
+  const std::filesystem::path up = here.parent_path();
+  const bool in_case_folder =
+      !std::filesystem::exists(here / "scenario.yaml") && std::filesystem::exists(up / "scenario.yaml");
+  const std::filesystem::path top = in_case_folder ? up : here;
+  if (std::filesystem::exists(top / "scenario.yaml")) {
+    r.scenario = top / "scenario.yaml";
+  }
+  if (std::filesystem::exists(here / "robot.yaml")) {
+    r.robot = here / "robot.yaml";
+  } else if (std::filesystem::exists(top / "robot.yaml")) {
+    r.robot = top / "robot.yaml";
+  }
+  if (in_case_folder) {
+    r.case_name = here.filename().string();
+  }
+  if (std::ifstream in(top / "metrics.json"); in) {
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_object() && j.contains("seed") && j["seed"].is_number_unsigned()) {
+      r.seed = j["seed"].get<std::uint64_t>();
+    }
+  }
+  return r;
+}
+
+std::string sweep_json(const SweepResult& r, const std::string& scenario, std::uint64_t master) {
+  nlohmann::json out;
+  out["scenario"] = scenario;
+  out["master_seed"] = master;
+  out["runs"] = r.seeds.size();
+  out["incomplete_runs"] = r.incomplete_runs;
+  out["runs_not_started"] = r.runs_not_started;
+  out["seeds"] = r.seeds;
+  out["summaries"] = nlohmann::json::array();
+  for (const Summary& s : r.summaries) {
+    out["summaries"].push_back({{"name", s.name}, {"count", s.count}, {"mean", number(s.mean)},
+                                {"sd", number(s.sd)}, {"min", number(s.min)}, {"p5", number(s.p5)},
+                                {"p50", number(s.p50)}, {"p95", number(s.p95)},
+                                {"max", number(s.max)}});
+  }
+  out["unmeasured"] = nlohmann::json::array();
+  for (const Unmeasured& u : r.unmeasured) {
+    out["unmeasured"].push_back({{"name", u.name}, {"reason", u.reason}});
+  }
+  return out.dump(2) + "\n";
 }
 
 }  // namespace omni::bench

@@ -154,11 +154,13 @@ class CaseRunner {
     }
   }
 
-  // Ends the run incomplete; whatever is still listening is told to stop.
+  // Ends the run incomplete; whatever is still listening is told to stop. Where the link knows more
+  // of why it was lost (another bench on the robot), its reason is the run's.
   void lose(IncompleteCause cause, const char* why) {
     run_.complete = false;
     run_.incomplete_cause = cause;
-    run_.incomplete_reason = why;
+    const std::string link_says = cause == IncompleteCause::kInterrupted ? std::string() : link_.why_lost();
+    run_.incomplete_reason = link_says.empty() ? why : link_says;
     (void)link_.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++sequence_number_));
   }
 

@@ -29,6 +29,9 @@ struct ScenarioResult {
   std::uint64_t seed = 0;
   std::vector<CaseResult> cases;
   std::optional<KinematicsCheck> kinematics;  ///< for a kinematics_check scenario
+  /// What the bench noticed about the robot that ran (another configuration than the scenario's, a
+  /// robot that did not say which it was): printed, and in metrics.json.
+  std::vector<std::string> warnings;
   /// Every case ran to its end.
   [[nodiscard]] bool complete() const;
   /// Why the first incomplete case ended early; kNone when complete.

@@ -3,12 +3,16 @@
 // be written as the run goes (TelemetryCsvWriter), so that a long run need not keep its ticks.
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <utility>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/sweep.hpp"
 
 namespace omni::bench {
 
@@ -62,7 +66,8 @@ class TelemetryCsvWriter {
   std::size_t rows_ = 0;
 };
 
-/// {"scenario", "seed", "complete", "cases": [{"name", "complete", "incomplete_reason" and
+/// {"scenario", "seed", "complete", "warnings" (when any), "cases": [{"name", "complete",
+/// "incomplete_reason" and
 /// "incomplete_cause" (to_string) if not, "metrics": {...}, "series": {...}, "reasons":
 /// {metric: why it is null}}], "kinematics_check": {...}} with NaN as null.
 [[nodiscard]] std::string metrics_json(const ScenarioResult& result);
@@ -70,5 +75,51 @@ class TelemetryCsvWriter {
 /// Writes text to path through a temporary file in the same folder renamed over it, so that a
 /// reader never sees half a file. @throws std::runtime_error naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+
+// A run folder (what run --out and each experiment of paper --out write), docs/metrics.md:
+//   DIR/metrics.json      the metrics of every case (metrics_json)
+//   DIR/robot.yaml        the robot that ran, its first line a comment saying where it comes from
+//   DIR/scenario.yaml     the scenario that ran, naming robot.yaml and the run's seed
+//   DIR/telemetry.csv     a row per tick, for a scenario of one case; else DIR/CASE/telemetry.csv
+//   DIR/CASE/robot.yaml   over LCM, where the cases ran on configurations of their own
+//   DIR/INCOMPLETE        when a case ended early: each such case and why
+
+/// Where a case's telemetry.csv goes: dir itself for a scenario of one case, else dir/CASE.
+[[nodiscard]] std::filesystem::path case_folder(const std::filesystem::path& dir,
+                                                const Scenario& scenario, const std::string& case_name);
+
+/// What a run folder holds besides the telemetry, as text (a robot file and a scenario file are
+/// written by omni::config, which the bench does not see).
+struct RunFolderFiles {
+  std::string robot_yaml;
+  std::string robot_source;  ///< one line: where robot_yaml comes from
+  std::vector<std::pair<std::string, std::string>> case_robot_yaml;  ///< (case, robot file)
+  std::string scenario_yaml;
+};
+
+/// Refuses (std::invalid_argument naming `option` and dir) a folder that holds an earlier run's
+/// results unless force; creates it.
+void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option);
+
+/// Writes metrics.json, robot.yaml, scenario.yaml, the cases' robot files and, for a run that ended
+/// early, INCOMPLETE; every file complete or not at all. The telemetry is written as the run goes.
+void write_run_folder(const std::filesystem::path& dir, const ScenarioResult& result,
+                      const RunFolderFiles& files);
+
+/// What a telemetry.csv's run folder says of its run: the files beside it, or one folder up for a
+/// case of a scenario of several; each empty when absent.
+struct RunFolderRecord {
+  std::filesystem::path scenario;  ///< scenario.yaml
+  std::filesystem::path robot;     ///< robot.yaml (a case's own, where it has one)
+  std::optional<std::uint64_t> seed;  ///< from metrics.json
+  std::string case_name;           ///< the folder's name when one folder up (DIR/CASE)
+};
+[[nodiscard]] RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv);
+
+/// sweep.json: {"scenario", "master_seed", "runs", "incomplete_runs", "runs_not_started", "seeds",
+/// "summaries": [{"name", "count", "mean", "sd", "min", "p5", "p50", "p95", "max"}],
+/// "unmeasured": [{"name", "reason"}]} with NaN as null.
+[[nodiscard]] std::string sweep_json(const SweepResult& result, const std::string& scenario,
+                                     std::uint64_t master_seed);
 
 }  // namespace omni::bench

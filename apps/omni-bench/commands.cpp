@@ -1,0 +1,326 @@
+#include "commands.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "../app_main.hpp"
+#include "console.hpp"
+#include "omni/bench/csv_replay.hpp"
+#include "omni/bench/paper_report.hpp"
+#include "omni/bench/run_output.hpp"
+#include "omni/bench/sweep.hpp"
+#include "omni/config/measurements_file.hpp"
+#include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
+#include "omni/link/log_replay.hpp"
+#include "omni/link/sim_link.hpp"
+
+namespace omni::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scenario ready to run: the file, its parsed content and the robot it runs on.
+struct Loaded {
+  std::string path;
+  bench::Scenario scenario;
+  std::string robot_path;
+  plant::RobotConfig robot;
+};
+
+Loaded load(const std::string& name_or_path, const std::string& robot_override) {
+  Loaded l;
+  l.path = config::resolve_scenario_path(name_or_path);
+  l.scenario = config::load_scenario(l.path);
+  l.robot_path = robot_override.empty() ? config::resolve_robot_path(l.scenario.robot, l.path)
+                                        : robot_override;
+  l.robot = config::load_robot_config(l.robot_path);
+  return l;
+}
+
+std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
+  rig::LinkSpec spec = link.spec;
+  spec.kind = link.kind == "lcm" ? rig::LinkSpec::Kind::kLcm : rig::LinkSpec::Kind::kSim;
+  return std::make_unique<rig::Rig>(spec, l.robot, l.robot_path);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Runs a loaded scenario on its rig, its telemetry streamed into out_dir's run folder (when given)
+// as it comes, then the folder's other files; prints the rig's warnings.
+bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_t seed,
+                              const std::string& out_dir, const std::atomic<bool>& interrupted) {
+  std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
+  RunProgress progress(l.scenario.name, l.robot.firmware.period_s);
+  bench::ScenarioOptions options;
+  options.progress = progress.callback();
+  options.cancel = &interrupted;
+  options.keep_ticks = false;  // the metrics are taken as the run goes; the CSV streams
+  if (!out_dir.empty()) {
+    options.tick_callback_for = [&](const bench::Case& c) {
+      const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
+      fs::create_directories(folder);
+      writers.push_back(std::make_unique<bench::TelemetryCsvWriter>(folder / "telemetry.csv"));
+      return writers.back()->callback();
+    };
+  }
+  bench::ScenarioResult result = bench::run_scenario(l.scenario, rig.factory(), seed, options);
+  result.warnings = rig.warnings(result);
+  for (const std::string& w : result.warnings) {
+    std::fprintf(stderr, "omni-bench: warning: %s\n", w.c_str());
+  }
+  if (!out_dir.empty()) {
+    for (const auto& w : writers) {
+      w->finish();
+    }
+    const rig::RobotRecord robot = rig.record(result);
+    bench::write_run_folder(out_dir, result,
+                            {robot.yaml, robot.source, robot.case_yaml, read_text(l.path)});
+  }
+  return result;
+}
+
+void report_incomplete(const bench::ScenarioResult& result) {
+  for (const bench::CaseResult& c : result.cases) {
+    if (!c.run.complete) {
+      std::fprintf(stderr, "omni-bench: case %s incomplete: %s\n", c.run.case_name.c_str(),
+                   c.run.incomplete_reason.c_str());
+    }
+  }
+}
+
+}  // namespace
+
+int list_command() {
+  for (const std::string& name : config::shipped_scenarios()) {
+    const bench::Scenario s = config::load_scenario(config::resolve_scenario_path(name));
+    std::string summary = s.description;
+    if (summary.size() > 96) {
+      summary = summary.substr(0, 93) + "...";
+    }
+    std::printf("%-22s %s\n", name.c_str(), summary.c_str());
+  }
+  return 0;
+}
+
+int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  const Loaded loaded = load(args.scenario, args.robot_config);
+  if (!args.out_dir.empty()) {
+    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+  }
+  const auto rig = make_rig(loaded, link);
+  const bench::ScenarioResult result =
+      execute(loaded, *rig, args.seed.value_or(loaded.scenario.seed), args.out_dir, interrupted);
+  report_incomplete(result);
+  if (args.json) {
+    std::cout << bench::metrics_json(result);
+  } else {
+    print_metrics(result);
+  }
+  return result.complete() ? 0 : kExitFailed;
+}
+
+int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  const Loaded loaded = load(args.scenario, args.robot_config);
+  if (!args.out_dir.empty()) {
+    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+  }
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const auto progress = [tty](int done, int total) {
+    if (tty) {
+      std::fprintf(stderr, "\rsweep: %d / %d runs", done, total);
+      if (done == total) {
+        std::fprintf(stderr, "\r\033[K");
+      }
+    } else if (done == total || (total >= 10 && done % (total / 10) == 0)) {
+      std::fprintf(stderr, "sweep: %d / %d runs\n", done, total);
+    }
+  };
+  const bool over_lcm = link.kind == "lcm";
+  if (over_lcm && args.jobs_given && args.jobs > 1) {
+    throw std::invalid_argument("--jobs " + std::to_string(args.jobs) +
+                                ": with --link lcm one robot runs one run at a time; use --jobs 1");
+  }
+  const auto rig = make_rig(loaded, link);
+  const bench::SweepResult result = bench::sweep(loaded.scenario, rig->factory(), args.seed,
+                                                 args.runs, over_lcm ? 1 : args.jobs, progress,
+                                                 &interrupted);
+  if (interrupted) {
+    std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the runs that finished\n");
+  }
+  const std::string json = bench::sweep_json(result, loaded.scenario.name, args.seed);
+  if (!args.out_dir.empty()) {
+    bench::write_file_atomic(fs::path(args.out_dir) / "sweep.json", json);
+  }
+  if (args.json) {
+    std::cout << json;
+  } else {
+    print_sweep(result);
+  }
+  return result.incomplete_runs + result.runs_not_started == 0 ? 0 : kExitFailed;
+}
+
+int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  std::optional<bench::Measurements> measured;
+  if (!args.measured_file.empty()) {
+    measured = config::load_measurements(args.measured_file);  // refused before any run
+  }
+  if (!args.out_dir.empty()) {
+    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+  }
+  std::vector<bench::ScenarioResult> results;
+  std::vector<Loaded> loaded;
+  for (const std::string& name : bench::paper_scenarios()) {
+    loaded.push_back(load(name, args.robot_config));
+    const auto rig = make_rig(loaded.back(), link);
+    const std::string dir = args.out_dir.empty() ? std::string() : (fs::path(args.out_dir) / name).string();
+    results.push_back(execute(loaded.back(), *rig, loaded.back().scenario.seed, dir, interrupted));
+    if (interrupted) {
+      std::fprintf(stderr, "omni-bench: interrupted during %s\n", name.c_str());
+    }
+  }
+  auto rows = bench::paper_rows(results);
+  if (measured) {
+    bench::apply_measurements(rows, *measured);
+  }
+  const bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path,
+                                 args.measured_file};
+  std::printf("robot: %s (%s)%s\n", robot.name.c_str(), robot.file.c_str(),
+              args.robot_config.empty() ? "" : "; the bands are the paper's, for the paper's robot");
+  if (measured) {
+    std::printf("measured: %s, compared against this robot\n", args.measured_file.c_str());
+  }
+  print_report(rows);
+  if (!args.out_dir.empty()) {
+    bench::write_file_atomic(fs::path(args.out_dir) / "report.json", bench::report_json(rows, robot));
+    bench::write_file_atomic(fs::path(args.out_dir) / "report.md",
+                             bench::report_markdown(rows, results, robot));
+    if (!args.no_plots && plot_command(args.out_dir) != 0) {
+      std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
+                           "bash scripts/setup.sh installs it)\n");
+    }
+  }
+  if (interrupted) {
+    return kExitFailed;
+  }
+  const bool ok = bench::all_within(rows);
+  std::printf("\n%s\n", ok ? "every judged result is within its band"
+                            : "some results are outside their bands (see the notes in report.md)");
+  return args.check && !ok ? kExitFailed : 0;
+}
+
+int analyze_command(const AnalyzeArgs& args) {
+  const std::string& log = args.record;
+  const bool csv = log.size() > 4 && log.compare(log.size() - 4, 4, ".csv") == 0;
+  const bench::RunFolderRecord folder =
+      csv ? bench::find_run_folder(log) : bench::RunFolderRecord{};
+  std::string scenario_path;
+  if (!args.scenario.empty()) {
+    scenario_path = config::resolve_scenario_path(args.scenario);
+  } else if (!folder.scenario.empty()) {
+    scenario_path = folder.scenario.string();
+  } else {
+    throw std::invalid_argument(log + (csv ? ": no scenario.yaml beside it or one folder up; give --scenario"
+                                           : ": an LCM log names no scenario; give --scenario"));
+  }
+  bench::Scenario scenario = config::load_scenario(scenario_path);
+  const std::vector<bench::Case> cases = bench::cases_of(scenario);
+  if (cases.size() != 1) {
+    // A case folder of a run of several cases: that case alone.
+    const std::string case_name =
+        folder.case_name.empty() ? fs::path(log).parent_path().filename().string() : folder.case_name;
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [&case_name](const bench::Case& c) { return c.name == case_name; });
+    if (!csv || it == cases.end()) {
+      throw std::invalid_argument(scenario_path + ": " + std::to_string(cases.size()) +
+                                  " cases; analyze takes one: give the telemetry.csv of a case "
+                                  "folder (DIR/CASE/telemetry.csv)");
+    }
+    scenario.cases = {*it};
+  }
+  bench::LinkFactory replay;
+  if (csv) {
+    const std::string robot_file = !args.robot_config.empty() ? args.robot_config : folder.robot.string();
+    if (robot_file.empty()) {
+      throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
+    }
+    const plant::RobotConfig base = config::load_robot_config(robot_file);
+    // CsvReplayLink sets `simulated` from the file: true columns or not.
+    const auto text = std::make_shared<std::string>(bench::read_csv_file(log));
+    replay = [text, log, base](const bench::Case& c, std::uint64_t case_seed) {
+      const link::RobotInfo info =
+          link::robot_info(link::configured(base, rig::setup_for_case(c, case_seed, base)));
+      return std::unique_ptr<link::RobotLink>(new bench::CsvReplayLink(*text, log, info));
+    };
+  } else {
+    const std::string name = args.name;
+    replay = [log, name](const bench::Case&, std::uint64_t) {
+      return std::unique_ptr<link::RobotLink>(new link::LogReplayLink(log, name));
+    };
+  }
+  const std::uint64_t seed = args.seed ? *args.seed : folder.seed.value_or(scenario.seed);
+  const bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed);
+  if (args.json) {
+    std::cout << bench::metrics_json(result);
+  } else {
+    print_metrics(result);
+  }
+  return result.complete() ? 0 : kExitFailed;
+}
+
+// Runs tools/plot_run.py on dir with Debian's python3 (matplotlib): $OMNI_PYTHON, else
+// /usr/bin/python3, else python3 on the PATH. Exit 2 for a folder without runs, as the script says.
+int plot_command(const std::string& dir) {
+  std::string python = "python3";
+  if (const char* env = std::getenv("OMNI_PYTHON"); env != nullptr && *env != '\0') {
+    python = env;
+  } else if (access("/usr/bin/python3", X_OK) == 0) {
+    python = "/usr/bin/python3";
+  }
+  const std::string script = config::data_dir() + "/tools/plot_run.py";
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    return kExitFailed;
+  }
+  if (pid == 0) {
+    const char* argv[] = {python.c_str(), script.c_str(), dir.c_str(), nullptr};
+    execvp(argv[0], const_cast<char* const*>(argv));
+    std::fprintf(stderr, "omni-bench: cannot start %s\n", python.c_str());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) {
+    return kExitFailed;
+  }
+  const int code = WEXITSTATUS(status);
+  return code == 0 ? 0 : (code == 2 ? kExitBadInput : kExitFailed);
+}
+
+int kinematics_command(const KinematicsArgs& args) {
+  const OmniGeometry geometry =
+      config::load_robot_config(robot_file_or_default(args.robot_config)).geometry;
+  const OmniKinematics kinematics(geometry);
+  const auto result = bench::check_kinematics(kinematics, {args.vx, args.vy, args.omega},
+                                              deg_to_rad(args.theta_deg));
+  print_kinematics(result, geometry, args.json);
+  return 0;
+}
+
+}  // namespace omni::apps

@@ -1,0 +1,78 @@
+#pragma once
+// omni-bench's subcommands, each from the values its command line gave: loading the scenario and
+// the robot, wiring them (omni::rig), running, writing the run folder (bench/run_output), printing.
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "omni/rig/rig.hpp"
+
+namespace omni::apps {
+
+/// --link and the LCM options of run, sweep and paper.
+struct LinkArgs {
+  std::string kind = "sim";  ///< sim | lcm
+  rig::LinkSpec spec;        ///< its kind is set from `kind`
+};
+
+struct RunArgs {
+  std::string scenario;
+  std::string robot_config;
+  std::optional<std::uint64_t> seed;
+  std::string out_dir;
+  bool force = false;
+  bool json = false;
+};
+
+struct SweepArgs {
+  std::string scenario;
+  std::string robot_config;
+  int runs = 100;
+  int jobs = 1;
+  bool jobs_given = false;
+  std::uint64_t seed = 1;
+  std::string out_dir;
+  bool force = false;
+  bool json = false;
+};
+
+struct PaperArgs {
+  std::string robot_config;
+  std::string out_dir;
+  bool force = false;
+  bool check = false;
+  bool no_plots = false;
+  std::string measured_file;
+};
+
+struct AnalyzeArgs {
+  std::string record;  ///< an LCM log or a telemetry.csv
+  std::string scenario;
+  std::string name;
+  std::string robot_config;
+  std::optional<std::uint64_t> seed;
+  bool json = false;
+};
+
+struct KinematicsArgs {
+  double vx = 0.5;
+  double vy = 0.0;
+  double omega = 0.0;
+  double theta_deg = 0.0;
+  std::string robot_config;
+  bool json = false;
+};
+
+// Each returns the exit status (0, or 1 for a run that lost its robot or a result outside its
+// band) and throws for bad input (the app skeleton turns that into exit 2). interrupted: Ctrl-C.
+int list_command();
+int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
+int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
+int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
+int analyze_command(const AnalyzeArgs& args);
+int plot_command(const std::string& dir);
+int kinematics_command(const KinematicsArgs& args);
+
+}  // namespace omni::apps

@@ -1,0 +1,49 @@
+#pragma once
+// What omni-bench prints: tables of metrics, sweeps and the paper report, the kinematics check, and
+// the progress line of a long run.
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "omni/bench/experiment.hpp"
+#include "omni/bench/kinematics_check.hpp"
+#include "omni/bench/paper_report.hpp"
+#include "omni/bench/sweep.hpp"
+
+namespace omni::apps {
+
+/// The section 4.2 check as text, or as JSON ({"wheel_speeds_rad_s": [3], "twist_recovered": ...}).
+void print_kinematics(const bench::KinematicsCheck& check, const OmniGeometry& geometry, bool json);
+/// A scenario's metrics as a table: a value per line, NaN with its reason, long series summarised.
+void print_metrics(const bench::ScenarioResult& result);
+/// A sweep's summaries, the metrics no run measured and the runs that did not complete.
+void print_sweep(const bench::SweepResult& result);
+/// The paper report's rows.
+void print_report(const std::vector<bench::ReportRow>& rows);
+
+/// The progress line of a run: nothing for its first kQuietStart of wall time; then on a terminal
+/// one line kept up to date, elsewhere (a CI log) a line every kLogLineEvery.
+class RunProgress {
+ public:
+  static constexpr std::chrono::seconds kQuietStart{2};
+  static constexpr std::chrono::seconds kLogLineEvery{10};
+  RunProgress(std::string name, double period_s);
+  ~RunProgress();
+  RunProgress(const RunProgress&) = delete;
+  RunProgress& operator=(const RunProgress&) = delete;
+  /// The bench::Progress callback (this must outlive the run).
+  [[nodiscard]] bench::Progress callback();
+
+ private:
+  void report(std::size_t done, std::size_t total);
+  std::string name_;
+  double period_s_;
+  bool tty_;
+  std::chrono::steady_clock::time_point started_;
+  std::chrono::steady_clock::time_point next_line_;
+  bool shown_ = false;
+};
+
+}  // namespace omni::apps
