@@ -190,6 +190,10 @@ CsvReplayLink::CsvReplayLink(const std::string& csv_text, const std::string& sou
           g.current_a[i] = number(wheels + 3 + i);
           g.voltage_v[i] = number(wheels + 6 + i);
         }
+        if (counters) {
+          g.contact = whole(wheels + 9, 0, 1) != 0;
+          g.contact_impulse_n_s = number(wheels + 10);
+        }
         row.truth = g;
       }
     }

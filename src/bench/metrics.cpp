@@ -189,6 +189,40 @@ class HealthFamily {
   std::int64_t rejected_ = 0;
 };
 
+// Walls and obstacles (simulated robots): how long the chassis touched them and how hard. A robot
+// driven into a wall keeps its odometry running on while it stands still; this says so.
+class ContactFamily {
+ public:
+  void add(const TickRecord& t) {
+    if (!t.truth) {
+      return;
+    }
+    if (!first_impulse_) {
+      first_impulse_ = t.truth->contact_impulse_n_s;
+    }
+    last_impulse_ = t.truth->contact_impulse_n_s;
+    ticks_ += t.truth->contact ? 1 : 0;
+  }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    if (!run.lists_truth()) {
+      return;  // a real robot: no one knows
+    }
+    if (!first_impulse_) {
+      out.set_missing("contact.time_s", why.no_truth);
+      out.set_missing("contact.impulse_n_s", why.no_truth);
+      return;
+    }
+    out.set("contact.time_s", static_cast<double>(ticks_) * run.info.period_s);
+    out.set("contact.impulse_n_s", last_impulse_ - *first_impulse_);
+  }
+
+ private:
+  std::optional<double> first_impulse_;
+  double last_impulse_ = 0.0;
+  std::int64_t ticks_ = 0;
+};
+
 // Step response and reactivity of one wheel over the first segment: keeps that segment's samples.
 class StepFamily {
  public:
@@ -762,6 +796,7 @@ struct MetricsAccumulator::Impl {
 
   RunSoFar run;
   HealthFamily health;
+  ContactFamily contact;
   std::optional<StepFamily> step;
   std::optional<CycleFamily> cycle;
   std::optional<DriftFamily> drift;
@@ -798,6 +833,7 @@ void MetricsAccumulator::add(const TickRecord& tick) {
     m.run.first = tick;
   }
   m.health.add(tick);
+  m.contact.add(tick);
   if (m.step) {
     m.step->add(tick);
   }
@@ -856,6 +892,7 @@ Metrics MetricsAccumulator::finish(const CaseRun& counters) const {
     m.limits->put(m.run, why, out);
   }
   out.set("segments_timed_out", m.timed_out);
+  m.contact.put(m.run, why, out);
   return out;
 }
 

@@ -60,7 +60,8 @@ const char* const kTrueColumns[] = {
 const char* const kAddedColumns[] = {"segment_name", "commands_clamped", "commands_rejected"};
 const char* const kAddedTrueColumns[] = {
     "true_slip_1_m_s", "true_slip_2_m_s", "true_slip_3_m_s", "true_current_1_a", "true_current_2_a",
-    "true_current_3_a", "true_voltage_1_v", "true_voltage_2_v", "true_voltage_3_v"};
+    "true_current_3_a", "true_voltage_1_v", "true_voltage_2_v", "true_voltage_3_v",
+    "true_contact", "true_contact_impulse_n_s"};
 constexpr int kAddedTrueFields = static_cast<int>(std::size(kAddedTrueColumns));
 constexpr int kTrueFields = static_cast<int>(std::size(kTrueColumns));
 
@@ -122,6 +123,8 @@ void append_row(std::string& out, const CaseRun& run, const TickRecord& r, bool 
         put(out, v);
       }
     }
+    out += g->contact ? ",1" : ",0";
+    put(out, g->contact_impulse_n_s);
   } else if (truth) {
     put_empty(out, kAddedTrueFields);
   }

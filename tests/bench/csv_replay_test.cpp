@@ -194,7 +194,7 @@ TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {
   EXPECT_NO_THROW(CsvReplayLink(header + row, "t.csv", info_of(plant::RobotConfig{})));
   EXPECT_THAT(refusal(""), StartsWith("t.csv:1: (header): empty file"));
   EXPECT_THAT(refusal("time,cycle\n"),
-              HasSubstr("expected 23 columns, or 42 with ground truth (a file of before the segment "
+              HasSubstr("expected 23 columns, or 44 with ground truth (a file of before the segment "
                         "name column: 20 or 30), found 2"));
   EXPECT_THAT(refusal(header), StartsWith("t.csv:2: (row): no ticks"));
   std::string renamed = header;

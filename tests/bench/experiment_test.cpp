@@ -376,7 +376,7 @@ class OneTickLink final : public link::RobotLink {
 // Values that are numbers in any run: counts (of ticks, of messages, of commands, in seconds of
 // ticks), the scenario's own settings, and the directions commanded at the start heading.
 bool counted_or_set(const std::string& name) {
-  for (const char* prefix : {"link.", "health.", "faults.", "firmware.", "segments_timed_out",
+  for (const char* prefix : {"link.", "health.", "faults.", "firmware.", "contact.", "segments_timed_out",
                              "duration_s", "step.settle_band_pct", "drift.at_distance_m",
                              "drift.direction_deg", "direction.commanded_deg"}) {
     if (name.rfind(prefix, 0) == 0) {

@@ -345,5 +345,40 @@ TEST(MetricsTest, AbsentNameIsNotANumber) {
   EXPECT_TRUE(std::isnan(m.get("b")));
 }
 
+// Found by a user: driving into a wall, the odometry said 1.04 m and the distance segment
+// "completed" while the robot stood at 0.43 m, and nothing in the metrics said so.
+TEST(MetricsAccumulatorTest, AWallInTheWayShowsAsTimeAndImpulseOfContact) {
+  Scenario s;
+  s.name = "wall";
+  Segment drive;
+  drive.command = CommandKind::kBodyTwist;
+  drive.values = {0.5, 0.0, 0.0};
+  drive.until.kind = EndKind::kDistance;
+  drive.until.value = 1.0;
+  s.sequence = {drive};
+  const auto run_with = [&s](bool wall) {
+    plant::RobotConfig robot;
+    if (wall) {
+      robot.arena.boxes.push_back({0.43 + 0.16 + 0.05, 0.0, 0.05, 1.0, 0.0});  // face at x = 0.59
+    }
+    return run_scenario(s, [robot](const Case&, std::uint64_t seed) {
+      plant::RobotConfig c = robot;
+      c.sim.seed = seed;
+      return std::unique_ptr<link::RobotLink>(new link::SimLink(c));
+    }, 1);
+  };
+  const ScenarioResult open = run_with(false);
+  EXPECT_EQ(open.cases[0].metrics.get("contact.time_s"), 0.0);
+  EXPECT_EQ(open.cases[0].metrics.get("contact.impulse_n_s"), 0.0);
+  const ScenarioResult blocked = run_with(true);
+  const Metrics& m = blocked.cases[0].metrics;
+  const TickRecord& last = blocked.cases[0].run.ticks.back();
+  EXPECT_NEAR(last.truth->X_WB.x, 0.43, 0.01);     // stopped at the wall...
+  EXPECT_GT(last.odometry.x, 0.9);                  // ...while the odometry ran on
+  EXPECT_GT(m.get("contact.time_s"), 0.5);
+  EXPECT_TRUE(last.truth->contact);
+  EXPECT_GT(m.get("contact.impulse_n_s"), 0.1);
+}
+
 }  // namespace
 }  // namespace omni::bench

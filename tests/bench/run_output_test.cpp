@@ -168,8 +168,9 @@ TEST(TelemetryCsvTest, TheAddedColumnsComeAfterTheOldOnesInTheirOrder) {
             old_header +
                 ",segment_name,commands_clamped,commands_rejected,true_slip_1_m_s,true_slip_2_m_s,"
                 "true_slip_3_m_s,true_current_1_a,true_current_2_a,true_current_3_a,"
-                "true_voltage_1_v,true_voltage_2_v,true_voltage_3_v");
-  EXPECT_EQ(telemetry_csv_columns(true).size(), 42u);
+                "true_voltage_1_v,true_voltage_2_v,true_voltage_3_v,true_contact,"
+                "true_contact_impulse_n_s");
+  EXPECT_EQ(telemetry_csv_columns(true).size(), 44u);
   EXPECT_EQ(telemetry_csv_columns(false).size(), 23u);
   // The leg's 30th tick: a moving wheel draws current from a voltage.
   const TickRecord& t = r.cases[0].run.ticks[30];
@@ -199,7 +200,7 @@ TEST(TelemetryCsvTest, ATickWithoutItsGroundTruthLeavesItsTrueFieldsEmpty) {
   const std::string csv = telemetry_csv(run);
   const std::string last_row = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
   EXPECT_EQ(last_row,
-            "0.015000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,,,,,0,0,,,,,,,,,\n");
+            "0.015000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,,,,,0,0,,,,,,,,,,,\n");
   CsvReplayLink dut(csv, "t.csv", link::robot_info(plant::RobotConfig{}));
   link::Telemetry t;
   ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);

@@ -20,7 +20,8 @@ namespace omni::bench {
 /// segment, counts, measured and set wheel speeds, PWM, battery, watchdog, odometry pose; where
 /// simulated (truth) the true pose, twist, wheel speeds and energy; then the segment's name, the
 /// firmware's running counts of clamped and rejected commands; where simulated each wheel's true
-/// slip, motor current and voltage.
+/// slip, motor current and voltage, and whether the chassis touches a wall with the normal impulse
+/// of its contacts so far.
 [[nodiscard]] std::vector<std::string> telemetry_csv_columns(bool truth);
 
 /// A whole kept run as telemetry.csv: the header (with the true columns if its first tick has
