@@ -3,6 +3,7 @@
 
 #include "omni/rig/rig.hpp"
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
 #include "omni/link/sim_node.hpp"
 
 namespace omni::rig {
@@ -130,6 +132,35 @@ TEST(RigTest, ACaseGivingOneGainTakesTheOtherFromTheRobot) {
   EXPECT_EQ(setup.kp, 0.15);
   EXPECT_EQ(setup.ki, 0.5);
   EXPECT_FALSE(setup_for_case(bench::Case{}, 3, base).kp.has_value());
+}
+
+// Found from outside: a run that got no ticks crashed the bench (SIGSEGV in the drift metrics).
+// A robot on the bus that answers its status and never sends telemetry (a real-time node nobody
+// ticks): every shipped scenario ends incomplete, each missing number with its reason.
+TEST(RigTest, EveryShippedScenarioAgainstARobotThatNeverTicksEndsIncompleteWithReasons) {
+  BusPair pair(plant::RobotConfig{});
+  link::SimNode::Options options{"quiet", false, "omni-sim", {}};
+  link::SimNode quiet(*pair.bus, plant::RobotConfig{}, options);  // real time, never run
+  LinkSpec spec = lcm_spec();
+  spec.name = "quiet";
+  spec.lockstep = false;
+  spec.timeout_s = 0.05;
+  for (const std::string& name : config::shipped_scenarios()) {
+    const bench::Scenario s = config::load_scenario(config::resolve_scenario_path(name));
+    const Rig dut(spec, plant::RobotConfig{}, "robots/x.yaml", pair.bus);
+    const bench::ScenarioResult r = bench::run_scenario(s, dut.factory(), s.seed);
+    if (s.kinematics_check) {
+      continue;  // needs no telemetry
+    }
+    EXPECT_FALSE(r.complete()) << name;
+    EXPECT_EQ(r.incomplete_cause(), bench::IncompleteCause::kNoTelemetry) << name;
+    ASSERT_FALSE(r.cases.empty()) << name;
+    for (const auto& [metric, value] : r.cases[0].metrics.values) {
+      if (std::isnan(value)) {
+        EXPECT_FALSE(r.cases[0].metrics.reason(metric).empty()) << name << ": " << metric;
+      }
+    }
+  }
 }
 
 }  // namespace
