@@ -20,7 +20,7 @@ bool FaultLink::chance(double pct) {
   if (pct <= 0.0) {
     return false;
   }
-  return std::uniform_real_distribution<double>(0.0, 100.0)(rng_) < pct;
+  return uniform(rng_, 0.0, 100.0) < pct;
 }
 
 double FaultLink::now_s() const {
@@ -42,7 +42,7 @@ link::LinkStatus FaultLink::send(const link::Command& command) {
     return inner_->send(command);
   }
   const double jitter =
-      faults_.jitter_s > 0.0 ? std::uniform_real_distribution<double>(0.0, faults_.jitter_s)(rng_) : 0.0;
+      faults_.jitter_s > 0.0 ? uniform(rng_, 0.0, faults_.jitter_s) : 0.0;
   queue_.push_back({t + faults_.delay_s + jitter, command});
   ++counts_.commands_delayed;
   return link::LinkStatus::kOk;

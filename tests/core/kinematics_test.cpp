@@ -1,4 +1,5 @@
 #include "omni/core/kinematics.hpp"
+#include "omni/core/random.hpp"
 
 #include <cmath>
 #include <limits>
@@ -73,9 +74,9 @@ TEST(OmniKinematicsTest, ForwardMatrixMatchesThePapersInverseForm) {
 TEST(OmniKinematicsTest, InverseOfForwardIsIdentityForRandomTwistsAndHeadings) {
   const OmniKinematics dut;
   std::mt19937_64 rng(20261214);
-  std::uniform_real_distribution<double> speed(-2.0, 2.0);
-  std::uniform_real_distribution<double> spin(-8.0, 8.0);
-  std::uniform_real_distribution<double> heading(-kPi, kPi);
+  const auto speed = [](std::mt19937_64& draw) { return uniform(draw, -2.0, 2.0); };
+  const auto spin = [](std::mt19937_64& draw) { return uniform(draw, -8.0, 8.0); };
+  const auto heading = [](std::mt19937_64& draw) { return uniform(draw, -kPi, kPi); };
   double worst = 0.0;
   for (int k = 0; k < 10000; ++k) {
     const Twist2 twist_W{speed(rng), speed(rng), spin(rng)};
@@ -128,7 +129,7 @@ TEST(PaperPrintedTest, MatchesTheCorrectFormAtHeadingZero) {
   const OmniKinematics correct;
   const OmniGeometry g;
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto u = [](std::mt19937_64& draw) { return uniform(draw, -1.0, 1.0); };
   for (int k = 0; k < 100; ++k) {
     const Twist2 t{u(rng), u(rng), 0.0};
     EXPECT_TRUE(paper_printed::wheel_speeds(g, t, 0.0)

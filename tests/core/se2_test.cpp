@@ -1,4 +1,5 @@
 #include "omni/core/se2.hpp"
+#include "omni/core/random.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -51,7 +52,7 @@ TEST(Se2Test, BodyToWorldAtQuarterTurnRotatesForwardOntoY) {
 
 TEST(Se2Test, WorldToBodyInvertsBodyToWorld) {
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  const auto u = [](std::mt19937_64& draw) { return uniform(draw, -5.0, 5.0); };
   for (int k = 0; k < 1000; ++k) {
     const Twist2 twist_B{u(rng), u(rng), u(rng)};
     const double theta = u(rng);

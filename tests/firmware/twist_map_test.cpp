@@ -1,4 +1,5 @@
 #include "omni/firmware/twist_map.hpp"
+#include "omni/core/random.hpp"
 
 #include <random>
 
@@ -30,7 +31,7 @@ TEST(TwistMapTest, FirmwareAndCoreGiveTheSameWheelSpeeds) {
     const TwistMap<double> map_d = from_core<double>(kin);
     const TwistMap<float> map_f = from_core<float>(kin);
     std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    const auto u = [](std::mt19937_64& draw) { return uniform(draw, -1.5, 1.5); };
     for (int k = 0; k < 1000; ++k) {
       const Twist2 t{u(rng), u(rng), 4.0 * u(rng)};
       const WheelVector expected = kin.wheel_speeds(t);

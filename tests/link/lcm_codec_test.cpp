@@ -2,6 +2,7 @@
 // the generated decoders type-pun floats (DESIGN.md's trap), so this is where a wrong flag shows.
 
 #include "omni/link/lcm_codec.hpp"
+#include "omni/core/random.hpp"
 
 #include <cstring>
 #include <random>
@@ -22,7 +23,7 @@ namespace {
 // Doubles that use every bit of the mantissa and exponent, so a wrong byte order or a punning
 // error cannot hide.
 double odd_double(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  const auto u = [](std::mt19937_64& draw) { return uniform(draw, -1e6, 1e6); };
   return u(rng) * 1.000000000000001;
 }
 

@@ -9,6 +9,7 @@
 // of any length is measured in bounded memory. compute_metrics replays a kept run through it.
 
 #include <memory>
+#include <cmath>
 #include <span>
 #include <string>
 #include <utility>

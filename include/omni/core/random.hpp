@@ -45,6 +45,12 @@ enum class RandomStream : std::uint64_t {
   return static_cast<double>(rng() >> 11U) * (1.0 / 9007199254740992.0);
 }
 
+/// Uniform in [lo, hi) from one uniform01 draw: the same numbers on every platform
+/// (std::uniform_real_distribution is implementation-defined).
+[[nodiscard]] inline double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * uniform01(rng);
+}
+
 /// Standard normal by Box-Muller from two uniform01 draws: the same numbers on every platform
 /// (std::normal_distribution is implementation-defined).
 [[nodiscard]] double standard_normal(std::mt19937_64& rng);
