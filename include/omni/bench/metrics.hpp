@@ -8,8 +8,8 @@
 // response, of the first moving segment for the speed limits; a few numbers for the rest), so a run
 // of any length is measured in bounded memory. compute_metrics replays a kept run through it.
 
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
