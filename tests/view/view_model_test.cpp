@@ -76,5 +76,21 @@ TEST(ViewModelTest, StateIntegratesOdometryAndKeepsBoundedHistory) {
   EXPECT_DOUBLE_EQ(s.robot_pose().x, s.odometry_pose().x);  // no truth now: the estimate is drawn
 }
 
+TEST(ViewModelTest, ACopyIntegratesOnItsOwn) {
+  // The odometry holds its own copy of the kinematics: a copied state needs nothing of the
+  // original's (the viewer assigns a fresh state in place at every new run).
+  link::RobotInfo info;
+  ViewState original(info);
+  link::Telemetry t;
+  original.on_tick(t, std::nullopt);
+  ViewState dut = original;
+  t.counts[1] = 100;
+  t.counts[2] = -100;
+  dut.on_tick(t, std::nullopt);
+  EXPECT_LT(dut.odometry_pose().x, -0.01);
+  EXPECT_DOUBLE_EQ(original.odometry_pose().x, 0.0);
+  EXPECT_EQ(original.ticks(), 1);
+}
+
 }  // namespace
 }  // namespace omni::view

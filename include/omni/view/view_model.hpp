@@ -79,13 +79,12 @@ struct PlotSample {
 };
 
 /// The state the view draws, fed one tick at a time by whatever source (simulator, bus, log).
+/// Copyable: the odometry holds its own copy of the kinematics' matrix (Odometry's constructor
+/// copies it), so a fresh robot is a fresh ViewState assigned in place.
 class ViewState {
  public:
-  ViewState(const ViewState&) = delete;  // the odometry refers to the kinematics beside it
-  ViewState& operator=(const ViewState&) = delete;
   explicit ViewState(const link::RobotInfo& info, std::size_t history = 600)
-      : info_(info), kinematics_(info.geometry), odometry_(kinematics_, info.counts_per_rev),
-        history_(history) {}
+      : info_(info), odometry_(OmniKinematics(info.geometry), info.counts_per_rev), history_(history) {}
 
   void on_tick(const link::Telemetry& t, const std::optional<link::TruthSample>& truth) {
     if (last_) {
@@ -138,7 +137,6 @@ class ViewState {
   }
 
   link::RobotInfo info_;
-  OmniKinematics kinematics_;
   Odometry odometry_;
   std::size_t history_;
   std::optional<link::Telemetry> last_;
