@@ -188,6 +188,12 @@ omni_part(NAME rig
   PUBLIC omni::bench omni::sim_link omni::lcm_link
   PRIVATE omni::config)
 
+# view: what omni-view draws and drives, without a display: the tick source that drives any robot
+# for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.
+omni_part(NAME view
+  SOURCES src/view/playback.cpp
+  PUBLIC omni::link)
+
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)
 endif()

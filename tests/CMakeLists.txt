@@ -47,8 +47,8 @@ omni_add_gtest(NAME rig_test
   LIBS omni::rig omni::sim_node omni::config)
 
 omni_add_gtest(NAME view_test
-  SOURCES view/view_model_test.cpp
-  LIBS omni::core omni::link)
+  SOURCES view/view_model_test.cpp view/playback_test.cpp
+  LIBS omni::view)
 
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.
