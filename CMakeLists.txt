@@ -191,7 +191,7 @@ omni_part(NAME rig
 # view: what omni-view draws and drives, without a display: the tick source that drives any robot
 # for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.
 omni_part(NAME view
-  SOURCES src/view/playback.cpp
+  SOURCES src/view/playback.cpp src/view/scenario_list.cpp
   PUBLIC omni::link)
 
 if(OMNI_BUILD_APPS)

@@ -47,7 +47,7 @@ omni_add_gtest(NAME rig_test
   LIBS omni::rig omni::sim_node omni::config)
 
 omni_add_gtest(NAME view_test
-  SOURCES view/view_model_test.cpp view/playback_test.cpp
+  SOURCES view/view_model_test.cpp view/playback_test.cpp view/scenario_list_test.cpp
   LIBS omni::view)
 
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
