@@ -191,8 +191,10 @@ omni_part(NAME rig
 # view: what omni-view draws and drives, without a display: the tick source that drives any robot
 # for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.
 omni_part(NAME view
-  SOURCES src/view/playback.cpp src/view/scenario_list.cpp
-  PUBLIC omni::link)
+  SOURCES src/view/playback.cpp src/view/scenario_list.cpp src/view/tick_source.cpp
+          src/view/viewed_robot.cpp
+  PUBLIC omni::bench omni::sim_link Threads::Threads
+  PRIVATE omni::lcm_link omni::config omni::rig)
 
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)

@@ -48,7 +48,8 @@ omni_add_gtest(NAME rig_test
 
 omni_add_gtest(NAME view_test
   SOURCES view/view_model_test.cpp view/playback_test.cpp view/scenario_list_test.cpp
-  LIBS omni::view)
+          view/tick_source_test.cpp view/viewed_robot_test.cpp
+  LIBS omni::view omni::sim_node omni::config)
 
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.

@@ -2,6 +2,9 @@
 
 #include "omni/view/view_model.hpp"
 
+#include <memory>
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 namespace omni::view {
@@ -51,45 +54,137 @@ TEST(ViewModelTest, PwmColourGoesRedForwardAndBlueBackward) {
   EXPECT_LT(back.r, 60);
 }
 
+std::shared_ptr<const RunInfo> run_number(std::uint32_t number) {
+  auto run = std::make_shared<RunInfo>();
+  run->number = number;
+  return run;
+}
+
 TEST(ViewModelTest, StateIntegratesOdometryAndKeepsBoundedHistory) {
-  link::RobotInfo info;
-  ViewState s(info, 10);
-  link::Telemetry t;
-  link::TruthSample truth;
-  truth.X_WB = {0.5, 0.25, 0.0};
-  s.on_tick(t, truth);  // the first tick puts the odometry where the robot is
-  EXPECT_DOUBLE_EQ(s.odometry_pose().x, 0.5);
+  const auto run = run_number(1);
+  ViewState dut(run, 10);
+  Tick tick{link::Telemetry{}, link::TruthSample{}, run};
+  tick.truth->X_WB = {0.5, 0.25, 0.0};
+  dut.on_tick(tick);  // the first tick puts the odometry where the robot is
+  EXPECT_DOUBLE_EQ(dut.odometry_pose().x, 0.5);
   // Wheels 2 and 3 turn equal and opposite: "forward", -x in the body frame.
+  tick.truth.reset();
   for (int k = 1; k <= 30; ++k) {
-    t.counts[1] = 10 * k;
-    t.counts[2] = -10 * k;
-    t.pwm[1] = 100;
-    s.on_tick(t, std::nullopt);
+    tick.telemetry.counts[1] = 10 * k;
+    tick.telemetry.counts[2] = -10 * k;
+    tick.telemetry.pwm[1] = 100;
+    dut.on_tick(tick);
   }
-  EXPECT_LT(s.odometry_pose().x, 0.5 - 0.1);
-  EXPECT_NEAR(s.odometry_pose().y, 0.25, 1e-9);
-  EXPECT_EQ(s.plots().size(), 10u);  // the newest ten
-  EXPECT_FLOAT_EQ(s.plots().back().pwm[1], 100.0F);
-  EXPECT_GT(s.odometry_trace().size(), 5u);
-  EXPECT_EQ(s.truth_trace().size(), 1u);
-  EXPECT_EQ(s.ticks(), 31);
-  EXPECT_DOUBLE_EQ(s.robot_pose().x, s.odometry_pose().x);  // no truth now: the estimate is drawn
+  EXPECT_LT(dut.odometry_pose().x, 0.5 - 0.1);
+  EXPECT_NEAR(dut.odometry_pose().y, 0.25, 1e-9);
+  EXPECT_EQ(dut.plots().size(), 10u);  // the newest ten
+  EXPECT_FLOAT_EQ(dut.plots().back().pwm[1], 100.0F);
+  EXPECT_GT(dut.odometry_trace().size(), 5u);
+  EXPECT_EQ(dut.truth_trace().size(), 1u);
+  EXPECT_EQ(dut.ticks(), 31);
+  EXPECT_DOUBLE_EQ(dut.robot_pose().x, dut.odometry_pose().x);  // no truth now: the estimate is drawn
+}
+
+TEST(ViewModelTest, ATickOfAnotherRunEmptiesTheStateForThatRunsRobot) {
+  ViewState dut(run_number(1));
+  Tick tick{link::Telemetry{}, link::TruthSample{}, run_number(1)};
+  tick.truth->X_WB = {1.0, 0.0, 0.0};
+  dut.on_tick(tick);
+  tick.truth->X_WB = {1.5, 0.0, 0.0};
+  dut.on_tick(tick);
+  ASSERT_EQ(dut.truth_trace().size(), 2u);
+  // A fresh robot at the origin (a scenario's next case): its traces start afresh.
+  auto next = std::make_shared<RunInfo>();
+  next->number = 2;
+  next->info.geometry.base_radius_m = 0.2;
+  tick.run = next;
+  tick.truth->X_WB = {0.0, 0.0, 0.0};
+  dut.on_tick(tick);
+  EXPECT_EQ(dut.ticks(), 1);
+  EXPECT_EQ(dut.truth_trace().size(), 1u);
+  EXPECT_EQ(dut.plots().size(), 1u);
+  EXPECT_DOUBLE_EQ(dut.odometry_pose().x, 0.0);  // restarted where the new robot is
+  EXPECT_EQ(dut.run().number, 2u);
+  EXPECT_DOUBLE_EQ(dut.info().geometry.base_radius_m, 0.2);
 }
 
 TEST(ViewModelTest, ACopyIntegratesOnItsOwn) {
   // The odometry holds its own copy of the kinematics: a copied state needs nothing of the
   // original's (the viewer assigns a fresh state in place at every new run).
-  link::RobotInfo info;
-  ViewState original(info);
-  link::Telemetry t;
-  original.on_tick(t, std::nullopt);
+  const auto run = run_number(1);
+  ViewState original(run);
+  Tick tick{link::Telemetry{}, std::nullopt, run};
+  original.on_tick(tick);
   ViewState dut = original;
-  t.counts[1] = 100;
-  t.counts[2] = -100;
-  dut.on_tick(t, std::nullopt);
+  tick.telemetry.counts[1] = 100;
+  tick.telemetry.counts[2] = -100;
+  dut.on_tick(tick);
   EXPECT_LT(dut.odometry_pose().x, -0.01);
   EXPECT_DOUBLE_EQ(original.odometry_pose().x, 0.0);
   EXPECT_EQ(original.ticks(), 1);
+}
+
+TEST(ViewModelTest, PlotsKeepTheTrueWheelSpeedsWhereSimulated) {
+  const auto run = run_number(1);
+  ViewState dut(run);
+  Tick tick{link::Telemetry{}, std::nullopt, run};
+  tick.telemetry.setpoint_rad_s[0] = 5.0;
+  tick.telemetry.measured_rad_s[0] = 4.0;
+  dut.on_tick(tick);
+  EXPECT_FALSE(dut.plots().back().has_truth);
+  tick.truth = link::TruthSample{};
+  tick.truth->wheel_speed_rad_s[0] = 4.5;
+  dut.on_tick(tick);
+  EXPECT_TRUE(dut.plots().back().has_truth);
+  EXPECT_FLOAT_EQ(dut.plots().back().truth[0], 4.5F);
+  EXPECT_FLOAT_EQ(dut.plots().back().setpoint[0], 5.0F);
+  EXPECT_FLOAT_EQ(dut.plots().back().measured[0], 4.0F);
+}
+
+TEST(AxisScaleTest, StepsAreOneTwoOrFiveTimesAPowerOfTenAndHoldTheValues) {
+  constexpr double kTol = 1e-12;
+  // Wheel speeds of the paper's forward run: (hi - lo) / 4 = 4.245 -> step 5, out to -10 and 10.
+  const AxisScale forward = axis_scale(-8.49, 8.49, 4);
+  EXPECT_NEAR(forward.step, 5.0, kTol);
+  EXPECT_NEAR(forward.lo, -10.0, kTol);
+  EXPECT_NEAR(forward.hi, 10.0, kTol);
+  ASSERT_EQ(forward.ticks.size(), 5u);  // -10, -5, 0, 5, 10
+  EXPECT_NEAR(forward.ticks[2], 0.0, kTol);
+  EXPECT_EQ(forward.decimals, 0);
+  // 0.37 / 4 = 0.0925 -> step 0.1, [0, 0.4], one decimal.
+  const AxisScale small = axis_scale(0.0, 0.37, 4);
+  EXPECT_NEAR(small.step, 0.1, kTol);
+  EXPECT_NEAR(small.hi, 0.4, kTol);
+  EXPECT_EQ(small.ticks.size(), 5u);
+  EXPECT_EQ(small.decimals, 1);
+  // 10 / 4 = 2.5 -> step 5: 0, 5, 10 (the values already on whole steps stay the ends).
+  const AxisScale whole = axis_scale(0.0, 10.0, 4);
+  EXPECT_NEAR(whole.step, 5.0, kTol);
+  EXPECT_EQ(whole.ticks.size(), 3u);
+}
+
+TEST(AxisScaleTest, AnEmptyRangeIsWidenedByOneEachWay) {
+  const AxisScale dut = axis_scale(0.0, 0.0, 4);  // a robot at rest: [-1, 1] in steps of 0.5
+  EXPECT_DOUBLE_EQ(dut.lo, -1.0);
+  EXPECT_DOUBLE_EQ(dut.hi, 1.0);
+  EXPECT_DOUBLE_EQ(dut.step, 0.5);
+  EXPECT_EQ(dut.decimals, 1);
+}
+
+TEST(ArenaTest, BoxCornersAreTheCentrePlusTheRotatedHalfSizes) {
+  constexpr double kTol = 1e-12;
+  plant::StaticBox box;
+  box.x_m = 1.0;
+  box.y_m = 2.0;
+  box.half_width_m = 0.5;
+  box.half_height_m = 0.1;
+  box.angle_rad = std::numbers::pi / 2.0;
+  const auto dut = box_corners(box);
+  // Rot(90 deg) (u, v) = (-v, u): (-0.5, -0.1) -> (0.1, -0.5), (0.5, 0.1) -> (-0.1, 0.5).
+  EXPECT_NEAR(dut[0][0], 1.1, kTol);
+  EXPECT_NEAR(dut[0][1], 1.5, kTol);
+  EXPECT_NEAR(dut[2][0], 0.9, kTol);
+  EXPECT_NEAR(dut[2][1], 2.5, kTol);
 }
 
 }  // namespace

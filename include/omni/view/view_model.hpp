@@ -1,8 +1,8 @@
 #pragma once
 // What omni-view shows, without any window: the state it keeps from the robot's ticks (traces,
-// the last telemetry, a history for the plots) and the projection from the floor to the screen.
-// Header-only and display-free, so that tests check it, and the screenshot test checks the pixels
-// against the same projection.
+// the last telemetry, a history for the plots), the projection from the floor to the screen, the
+// arena's shapes and the plots' axis scale. Header-only and display-free, so that tests check it,
+// and the screenshot test checks the pixels against the same projection.
 
 #include <algorithm>
 #include <array>
@@ -13,10 +13,15 @@
 #include <optional>
 #include <vector>
 
+#include <memory>
+#include <utility>
+
 #include "omni/core/kinematics.hpp"
 #include "omni/core/odometry.hpp"
 #include "omni/firmware/portable.hpp"
 #include "omni/link/robot_link.hpp"
+#include "omni/plant/robot_config.hpp"
+#include "omni/view/tick.hpp"
 
 namespace omni::view {
 
@@ -25,13 +30,17 @@ struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
 };
 
-/// The colours the view draws with (docs/viewer.md); the screenshot test looks for kRobot.
+/// The colours the view draws with (docs/viewer.md); the screenshot test looks for kRobot and kWall.
 inline constexpr Rgb kBackground{24, 26, 30};
 inline constexpr Rgb kGrid{52, 56, 64};
 inline constexpr Rgb kRobot{255, 140, 0};
 inline constexpr Rgb kTruthTrace{80, 220, 100};
 inline constexpr Rgb kOdometryTrace{90, 150, 255};
 inline constexpr Rgb kSlip{0, 230, 230};
+inline constexpr Rgb kWall{175, 160, 140};         ///< the arena's walls and obstacles
+inline constexpr Rgb kSetpointLine{255, 210, 70};  ///< wheel plots: the firmware's setpoint
+inline constexpr Rgb kMeasuredLine{90, 150, 255};  ///< wheel plots: the speed the firmware measured
+inline constexpr Rgb kTrueLine{80, 220, 100};      ///< wheel plots: the true speed (simulated robots)
 
 /// PWM as a colour: grey at rest, towards red forward and blue backward with |pwm| / full_scale.
 [[nodiscard]] inline Rgb pwm_colour(double pwm, double full_scale = 255.0) {
@@ -46,18 +55,20 @@ inline constexpr Rgb kSlip{0, 230, 230};
 /// Floor (m, x right, y up) to screen (pixels, x right, y down): the point `centre` at the middle of
 /// a region of the window, `pixels_per_m` apart.
 struct Projection {
-  double centre_x_m = 0.0;
+  double centre_x_m = 0.0;     ///< the floor point at the middle of the region, m
   double centre_y_m = 0.0;
-  double pixels_per_m = 200.0;
-  double region_x_px = 0.0;  ///< the region's top-left corner in the window
+  double pixels_per_m = 200.0; ///< scale s
+  double region_x_px = 0.0;    ///< the region's top-left corner in the window
   double region_y_px = 0.0;
-  double region_w_px = 800.0;
+  double region_w_px = 800.0;  ///< the region's size
   double region_h_px = 600.0;
 
+  /// px = region_x + region_w / 2 + (x - c_x) s, py = region_y + region_h / 2 - (y - c_y) s.
   [[nodiscard]] std::array<double, 2> to_screen(double x_m, double y_m) const {
     return {region_x_px + region_w_px / 2.0 + (x_m - centre_x_m) * pixels_per_m,
             region_y_px + region_h_px / 2.0 - (y_m - centre_y_m) * pixels_per_m};
   }
+  /// The inverse of to_screen.
   [[nodiscard]] std::array<double, 2> to_floor(double x_px, double y_px) const {
     return {centre_x_m + (x_px - region_x_px - region_w_px / 2.0) / pixels_per_m,
             centre_y_m - (y_px - region_y_px - region_h_px / 2.0) / pixels_per_m};
@@ -72,21 +83,89 @@ struct Projection {
   }
 };
 
-/// One tick as the plots keep it.
-struct PlotSample {
-  double t_s = 0.0;
-  std::array<float, 3> setpoint{}, measured{}, pwm{};
+/// A point on the floor, world frame: (x m, y m).
+using FloorPoint = std::array<double, 2>;
+
+/// The corners of an arena box (a wall), world frame, counter-clockwise from its -x, -y corner:
+/// centre + Rot(angle) (+-half_width, +-half_height).
+[[nodiscard]] inline std::array<FloorPoint, 4> box_corners(const plant::StaticBox& box) {
+  const double c = std::cos(box.angle_rad);
+  const double s = std::sin(box.angle_rad);
+  const auto at = [&](double u, double v) -> FloorPoint {
+    return {box.x_m + c * u - s * v, box.y_m + s * u + c * v};
+  };
+  const double w = box.half_width_m;
+  const double h = box.half_height_m;
+  return {at(-w, -h), at(w, -h), at(w, h), at(-w, h)};
+}
+
+/// A plot's value axis: a range that holds the values, in whole steps of 1, 2 or 5 x 10^k, and
+/// its tick values.
+struct AxisScale {
+  double lo = 0.0;
+  double hi = 1.0;
+  double step = 1.0;
+  int decimals = 0;           ///< digits after the point that tell the ticks apart
+  std::vector<double> ticks;  ///< lo, lo + step, ..., hi
 };
 
-/// The state the view draws, fed one tick at a time by whatever source (simulator, bus, log).
-/// Copyable: the odometry holds its own copy of the kinematics' matrix (Odometry's constructor
-/// copies it), so a fresh robot is a fresh ViewState assigned in place.
+/// The axis for values in [lo, hi] with about target_ticks steps (>= 1): step is the smallest of
+/// 1, 2, 5 x 10^k not below (hi - lo) / target_ticks; lo and hi go out to whole steps. An empty
+/// range (hi - lo below 1e-9) is widened by 1 each way first.
+[[nodiscard]] inline AxisScale axis_scale(double lo, double hi, int target_ticks = 4) {
+  if (hi < lo) {
+    std::swap(lo, hi);
+  }
+  if (hi - lo < 1e-9) {
+    lo -= 1.0;
+    hi += 1.0;
+  }
+  const double raw = (hi - lo) / std::max(1, target_ticks);
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double norm = raw / magnitude;
+  AxisScale a;
+  a.step = (norm <= 1.0 + 1e-9 ? 1.0 : norm <= 2.0 + 1e-9 ? 2.0 : norm <= 5.0 + 1e-9 ? 5.0 : 10.0) *
+           magnitude;
+  const double first = std::floor(lo / a.step + 1e-9);
+  const double last = std::ceil(hi / a.step - 1e-9);
+  a.lo = first * a.step;
+  a.hi = last * a.step;
+  a.decimals = std::max(0, static_cast<int>(-std::floor(std::log10(a.step) + 1e-9)));
+  for (double k = first; k <= last + 0.5; k += 1.0) {
+    a.ticks.push_back(k * a.step);
+  }
+  return a;
+}
+
+/// One tick as the plots keep it.
+struct PlotSample {
+  double t_s = 0.0;  ///< since the run started: ticks x T
+  std::array<float, 3> setpoint{}, measured{};  ///< wheel speeds, rad/s
+  std::array<float, 3> pwm{};                   ///< counts
+  std::array<float, 3> truth{};  ///< true wheel speeds, rad/s, where has_truth
+  bool has_truth = false;
+};
+
+/// The state the view draws, fed one tick at a time by a TickSource. Copyable: the odometry holds
+/// its own copy of the kinematics' matrix (Odometry's constructor copies it), so a fresh robot is
+/// a fresh ViewState assigned in place.
 class ViewState {
  public:
-  explicit ViewState(const link::RobotInfo& info, std::size_t history = 600)
-      : info_(info), odometry_(OmniKinematics(info.geometry), info.counts_per_rev), history_(history) {}
+  /// An empty state for the robot of run (not null); history: ticks the plots keep.
+  explicit ViewState(std::shared_ptr<const RunInfo> run, std::size_t history = 600)
+      : run_(std::move(run)), odometry_(OmniKinematics(run_->info.geometry), run_->info.counts_per_rev),
+        history_(history) {}
 
-  void on_tick(const link::Telemetry& t, const std::optional<link::TruthSample>& truth) {
+  /// Takes one tick. A tick of another run than the state's (a fresh robot: a scenario's next case,
+  /// a reset followed on the bus) first empties the state for that run's robot. The first tick of a
+  /// run with ground truth puts the odometry where the robot truly is; every later one advances it
+  /// by the count increments since the tick before.
+  void on_tick(const Tick& tick) {
+    if (tick.run && tick.run->number != run_->number) {
+      *this = ViewState(tick.run, history_);
+    }
+    const link::Telemetry& t = tick.telemetry;
+    const auto& truth = tick.truth;
     if (last_) {
       CountDeltas d{};
       for (int i = 0; i < 3; ++i) {
@@ -99,7 +178,7 @@ class ViewState {
     last_ = t;
     truth_ = truth;
     ++ticks_;
-    const double t_s = static_cast<double>(ticks_) * info_.period_s;
+    const double t_s = static_cast<double>(ticks_) * run_->info.period_s;
     push(odometry_trace_, odometry_.pose());
     if (truth) {
       push(truth_trace_, truth->X_WB);
@@ -110,7 +189,9 @@ class ViewState {
       s.setpoint[i] = static_cast<float>(t.setpoint_rad_s[i]);
       s.measured[i] = static_cast<float>(t.measured_rad_s[i]);
       s.pwm[i] = static_cast<float>(t.pwm[i]);
+      s.truth[i] = truth ? static_cast<float>(truth->wheel_speed_rad_s[i]) : 0.0F;
     }
+    s.has_truth = truth.has_value();
     plots_.push_back(s);
     if (plots_.size() > history_) {
       plots_.pop_front();
@@ -119,14 +200,25 @@ class ViewState {
 
   /// The pose to draw the robot at: the true one where known, else the odometry's.
   [[nodiscard]] Pose2 robot_pose() const { return truth_ ? truth_->X_WB : odometry_.pose(); }
+  /// X_WB as the robot's own odometry estimates it from its encoder counts.
   [[nodiscard]] Pose2 odometry_pose() const { return odometry_.pose(); }
+  /// The last tick's telemetry; empty before the run's first tick.
   [[nodiscard]] const std::optional<link::Telemetry>& telemetry() const { return last_; }
+  /// The last tick's ground truth; empty for a robot that is not simulated.
   [[nodiscard]] const std::optional<link::TruthSample>& truth() const { return truth_; }
+  /// The true path so far (a point every 5 mm or more), and the odometry's.
   [[nodiscard]] const std::vector<Pose2>& truth_trace() const { return truth_trace_; }
   [[nodiscard]] const std::vector<Pose2>& odometry_trace() const { return odometry_trace_; }
+  /// The newest history() ticks for the wheel plots, oldest first.
   [[nodiscard]] const std::deque<PlotSample>& plots() const { return plots_; }
-  [[nodiscard]] const link::RobotInfo& info() const { return info_; }
+  /// The run the state shows: its robot, its configuration (arena, gains), its label.
+  [[nodiscard]] const RunInfo& run() const { return *run_; }
+  /// The run's robot as its link describes it.
+  [[nodiscard]] const link::RobotInfo& info() const { return run_->info; }
+  /// Ticks taken in this run.
   [[nodiscard]] std::int64_t ticks() const { return ticks_; }
+  /// Ticks the plots keep: the newest history() of them.
+  [[nodiscard]] std::size_t history() const { return history_; }
 
  private:
   static void push(std::vector<Pose2>& trace, const Pose2& p) {
@@ -136,7 +228,7 @@ class ViewState {
     }
   }
 
-  link::RobotInfo info_;
+  std::shared_ptr<const RunInfo> run_;
   Odometry odometry_;
   std::size_t history_;
   std::optional<link::Telemetry> last_;

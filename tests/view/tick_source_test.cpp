@@ -1,0 +1,273 @@
+// TickSource: one worker that drives any robot for the view, paced, paused and stepped, by teleop
+// or through the bench's runner; over SimLink, a lockstep robot on memq:// and a stand-in link.
+
+#include "omni/view/tick_source.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "omni/config/robot_file.hpp"
+#include "omni/link/sim_node.hpp"
+
+namespace omni::view {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kPeriodS = 0.015;  // the default robot's T
+
+// Takes ticks from source until done(ticks) or timeout_s, and those queued then; returns them all.
+std::vector<Tick> take_until(TickSource& source, const std::function<bool(const std::vector<Tick>&)>& done,
+                             double timeout_s = 10.0) {
+  std::vector<Tick> ticks;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  while (!done(ticks) && Clock::now() < deadline) {
+    for (Tick& t : source.take()) {
+      ticks.push_back(std::move(t));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  for (Tick& t : source.take()) {
+    ticks.push_back(std::move(t));
+  }
+  return ticks;
+}
+
+std::function<bool(const std::vector<Tick>&)> at_least(std::size_t n) {
+  return [n](const std::vector<Tick>& ticks) { return ticks.size() >= n; };
+}
+
+// A robot that ticks whenever asked, its clock 15 ms a tick, its resets followed from outside.
+class CountingLink final : public link::RobotLink {
+ public:
+  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
+  link::LinkStatus next(link::Telemetry& t) override {
+    ++ticks_;
+    t.sequence = static_cast<std::uint32_t>(ticks_);
+    return link::LinkStatus::kOk;
+  }
+  [[nodiscard]] std::uint64_t time_us() const override { return static_cast<std::uint64_t>(ticks_) * 15000; }
+  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return std::nullopt; }
+  bool set_conditions(const link::Conditions&) override { return false; }
+
+ private:
+  link::RobotInfo info_;
+  std::int64_t ticks_ = 0;
+};
+
+ViewedRobot counting_robot(const std::shared_ptr<std::atomic<int>>& resets) {
+  ViewedRobot robot;
+  robot.link = std::make_unique<CountingLink>();
+  robot.controls.resets_followed = [resets] { return resets->load(); };
+  robot.command_from_start = false;  // as a robot on the bus
+  return robot;
+}
+
+// A scenario of one segment: wheel speeds for duration_s.
+bench::Scenario short_scenario(double duration_s) {
+  bench::Scenario s;
+  s.name = "short";
+  bench::Segment drive;
+  drive.command = bench::CommandKind::kWheelSpeeds;
+  drive.values = {0.0, 5.0, -5.0};
+  drive.until.value = duration_s;
+  s.sequence = {drive};
+  return s;
+}
+
+TEST(TickSourceTest, TheSimulatorsTicksComeInOrderAtTheWallClocksPace) {
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{1.0});
+  const auto start = Clock::now();
+  const auto ticks = take_until(dut, at_least(21));
+  const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  ASSERT_GE(ticks.size(), 21u);
+  // The first tick at once, each later one 15 ms after the one before: 20 x 15 ms at least.
+  EXPECT_GE(elapsed_s, 20 * kPeriodS - 0.002);
+  for (std::size_t i = 1; i < ticks.size(); ++i) {
+    EXPECT_EQ(ticks[i].telemetry.sequence, ticks[i - 1].telemetry.sequence + 1);
+  }
+  EXPECT_TRUE(ticks.back().truth.has_value());  // simulated
+  EXPECT_EQ(ticks.back().run->number, 1u);
+  EXPECT_EQ(ticks.back().run->label, "teleop");
+  EXPECT_TRUE(dut.can_pause());
+}
+
+TEST(TickSourceTest, APausedRobotAdvancesOneTickPerStep) {
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{1.0});
+  dut.set_paused(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a tick in flight lands
+  (void)dut.take();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(dut.take().empty());  // 100 ms: 6 ticks had it played
+  EXPECT_NE(dut.status().find("paused"), std::string::npos) << dut.status();
+  dut.step_once();
+  dut.step_once();
+  auto ticks = take_until(dut, at_least(2), 2.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_EQ(ticks.size() + dut.take().size(), 2u);
+}
+
+TEST(TickSourceTest, TeleopDrivesTheSimulatedRobot) {
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{20.0});
+  dut.teleop(-0.3, 0.0, 0.0);  // the paper's forward: -x of the body frame
+  const auto ticks = take_until(dut, [](const std::vector<Tick>& t) {
+    return !t.empty() && t.back().truth && t.back().truth->X_WB.x < -0.1;
+  });
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_LT(ticks.back().truth->X_WB.x, -0.1);
+  EXPECT_EQ(dut.status(), "teleop");
+}
+
+TEST(TickSourceTest, GainsAndPeriodReachTheRobotOrAreCountedRefused) {
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{10.0});
+  dut.set_period(0.03);
+  const auto ticks = take_until(dut, [](const std::vector<Tick>& t) {
+    return t.size() >= 2 && t.back().telemetry.time_us - t[t.size() - 2].telemetry.time_us == 30000;
+  });
+  ASSERT_GE(ticks.size(), 2u);
+  EXPECT_EQ(ticks.back().telemetry.time_us - ticks[ticks.size() - 2].telemetry.time_us, 30000u);
+  EXPECT_EQ(dut.refused_settings(), 0);
+  dut.set_gains(2000.0, 0.3);  // beyond [0, 1000]
+  dut.set_period(0.0155);      // 15.5 physics steps
+  (void)take_until(dut, [&dut](const std::vector<Tick>&) { return dut.refused_settings() == 2; });
+  EXPECT_EQ(dut.refused_settings(), 2);
+}
+
+TEST(TickSourceTest, AScenarioRunsThroughTheBenchsRunnerAsARunOfItsOwnAndEnds) {
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{100.0});
+  dut.run(short_scenario(0.3), sim_case_factory(plant::RobotConfig{}), 1);
+  const auto ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.ended(); });
+  ASSERT_TRUE(dut.ended());
+  EXPECT_EQ(dut.status(), "short (done)");
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_GT(ticks.back().run->number, 1u);  // not the teleop's robot
+  EXPECT_EQ(ticks.back().run->label, "short");
+  EXPECT_GT(ticks.back().telemetry.setpoint_rad_s[1], 4.9);  // the runner's command in force
+  // 0.3 s of 15 ms ticks and the runner's first tick: 21 at least.
+  std::size_t scenario_ticks = 0;
+  for (const Tick& t : ticks) {
+    scenario_ticks += t.run->number == ticks.back().run->number ? 1u : 0u;
+  }
+  EXPECT_GE(scenario_ticks, 20u);
+}
+
+TEST(TickSourceTest, EachCaseStartsARunWithTheCasesGains) {
+  bench::Scenario s = short_scenario(0.05);
+  bench::Case slow;
+  slow.name = "slow";
+  slow.overrides.kp = 0.05;
+  bench::Case quick;
+  quick.name = "quick";
+  quick.overrides.kp = 0.4;
+  s.cases = {slow, quick};
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{100.0});
+  dut.run(s, sim_case_factory(plant::RobotConfig{}), 1);
+  const auto ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.ended(); });
+  std::vector<std::shared_ptr<const RunInfo>> runs;
+  for (const Tick& t : ticks) {
+    if (runs.empty() || runs.back()->number != t.run->number) {
+      runs.push_back(t.run);
+    }
+  }
+  ASSERT_GE(runs.size(), 2u);
+  const auto& last_two = std::vector(runs.end() - 2, runs.end());
+  EXPECT_EQ(last_two[0]->label, "short: slow");
+  EXPECT_DOUBLE_EQ(last_two[0]->config.firmware.kp, 0.05);
+  EXPECT_EQ(last_two[1]->label, "short: quick");
+  EXPECT_DOUBLE_EQ(last_two[1]->config.firmware.kp, 0.4);
+  EXPECT_EQ(last_two[1]->number, last_two[0]->number + 1);
+}
+
+TEST(TickSourceTest, ARobotResetOnTheBusStartsANewRun) {
+  const auto resets = std::make_shared<std::atomic<int>>(0);
+  TickSource dut(counting_robot(resets), TickSource::Options{50.0});
+  const auto before = take_until(dut, at_least(3));
+  ASSERT_FALSE(before.empty());
+  EXPECT_EQ(before.back().run->number, 1u);
+  EXPECT_EQ(before.back().run->label, "watching");
+  *resets = 1;  // the link followed the robot into a new epoch
+  const auto after = take_until(dut, [](const std::vector<Tick>& t) { return !t.empty() && t.back().run->number == 2; });
+  ASSERT_FALSE(after.empty());
+  EXPECT_EQ(after.back().run->number, 2u);
+}
+
+TEST(TickSourceTest, TicksNobodyTakesAreBoundedToTheNewest) {
+  TickSource::Options options{1000.0};
+  options.max_pending = 5;
+  TickSource dut(counting_robot(std::make_shared<std::atomic<int>>(0)), options);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // 100 ms x 1000 / 15 ms: thousands
+  const auto ticks = dut.take();
+  ASSERT_EQ(ticks.size(), 5u);
+  EXPECT_GT(ticks.front().telemetry.sequence, 5u);
+  EXPECT_EQ(ticks.back().telemetry.sequence, ticks.front().telemetry.sequence + 4);
+}
+
+TEST(TickSourceTest, ALockstepRobotOnTheBusIsSteppedAtTheWallClocksPace) {
+  auto bus = std::make_shared<lcm::LCM>("memq://");
+  link::SimNode node(*bus, plant::RobotConfig{}, link::SimNode::Options{"r", true, "test", {}});
+  std::vector<Tick> ticks;
+  double elapsed_s = 0.0;
+  {
+    TickSource dut(lcm_robot(bus, "r", 0.5, plant::RobotConfig{}, "robots/paper.yaml"), TickSource::Options{1.0});
+    EXPECT_TRUE(dut.can_pause());
+    const auto start = Clock::now();
+    ticks = take_until(dut, at_least(11));
+    elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  }  // the worker stops: the node is the test's again
+  ASSERT_GE(ticks.size(), 11u);
+  EXPECT_GE(elapsed_s, 10 * kPeriodS - 0.002);
+  EXPECT_TRUE(ticks.back().truth.has_value());
+  EXPECT_FALSE(ticks.back().run->config_known);  // this node sends no configuration
+  EXPECT_EQ(ticks.back().run->config_source.rfind("gains unknown", 0), 0u);
+  EXPECT_GE(node.ticks(), static_cast<std::int64_t>(ticks.size()));
+  EXPECT_EQ(node.commands_received(), 0);  // watching: no command before a teleop
+}
+
+TEST(TickSourceTest, ARealTimeRobotThatFallsSilentIsShownAsNoTelemetryAndCannotBePaused) {
+  auto bus = std::make_shared<lcm::LCM>("memq://");
+  link::SimNode node(*bus, plant::RobotConfig{}, link::SimNode::Options{"r", false, "test", {}});
+  TickSource dut(lcm_robot(bus, "r", 0.05, plant::RobotConfig{}, "robots/paper.yaml"), TickSource::Options{1.0});
+  EXPECT_FALSE(dut.can_pause());
+  dut.set_paused(true);
+  (void)take_until(dut, [&dut](const std::vector<Tick>&) { return dut.status() == "no telemetry"; }, 2.0);
+  EXPECT_EQ(dut.status(), "no telemetry");  // nobody ticks this robot; and no ", paused"
+}
+
+TEST(TickSourceTest, ARecordingEndsTheSource) {
+  // A log replayed by the same loop: its end is the source's, every tick shown first.
+  ViewedRobot robot = counting_robot(std::make_shared<std::atomic<int>>(0));
+  struct ShortLink final : link::RobotLink {
+    link::RobotInfo info_;
+    int left = 4;
+    [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+    link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
+    link::LinkStatus next(link::Telemetry& t) override {
+      t.sequence = static_cast<std::uint32_t>(5 - left);
+      return left-- > 0 ? link::LinkStatus::kOk : link::LinkStatus::kLost;
+    }
+    [[nodiscard]] std::uint64_t time_us() const override { return static_cast<std::uint64_t>(5 - left) * 15000; }
+    [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return std::nullopt; }
+    bool set_conditions(const link::Conditions&) override { return false; }
+  };
+  robot.link = std::make_unique<ShortLink>();
+  robot.end_when_lost = true;
+  robot.controls = {};
+  TickSource dut(std::move(robot), TickSource::Options{10.0});
+  const auto ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.ended(); });
+  EXPECT_TRUE(dut.ended());
+  EXPECT_EQ(ticks.size(), 4u);
+  EXPECT_EQ(dut.status(), "at the end of the recording");
+}
+
+}  // namespace
+}  // namespace omni::view
