@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # omni-view under Xvfb: it starts, runs a scenario for a few seconds and writes a screenshot; the
 # image is not blank and the robot is drawn where its pose says (the pixel at its projected position
-# has the robot's colour). Also attached to omni-sim over LCM and replaying an LCM log.
+# has the robot's colour). A user's own scenario file on its own robot file: the list selects it,
+# the sliders start at that robot's gains, and its arena wall is drawn where the file puts it. Also
+# attached to omni-sim over LCM (real time and lockstep) and replaying an LCM log.
 # Usage: viewer_test.sh BIN_DIR DATA_DIR WORK_DIR   (ctest runs it under unshare -n)
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
@@ -44,6 +46,51 @@ check "the screenshot shows the robot where it is" check_image "$work/sim.png" 3
 check "the robot has moved off the origin" /usr/bin/python3 -c "
 import json; m = json.load(open('$work/sim.png.json')); assert abs(m['robot_pose'][0]) > 0.05, m['robot_pose']"
 
+# 1b. A user's scenario file naming its own robot file (a wall 1 m below the origin, other gains).
+cat >"$work/walled.yaml" <<'YAML'
+name: walled
+firmware: {kp: 0.2, ki: 0.4}
+arena:
+  boxes:
+    - {x_m: 0, y_m: -1.0, half_width_m: 1.5, half_height_m: 0.05, angle_deg: 0}
+YAML
+cat >"$work/square.yaml" <<'YAML'
+name: square
+robot: walled.yaml
+sequence:
+  - {command: world_twist, speed_mps: 0.3, direction_deg: 0, until: {distance_m: 0.3, timeout_s: 5}}
+  - {command: world_twist, speed_mps: 0.3, direction_deg: 90, until: {distance_m: 0.3, timeout_s: 5}}
+  - {command: world_twist, speed_mps: 0.3, direction_deg: 180, until: {distance_m: 0.3, timeout_s: 5}}
+  - {command: world_twist, speed_mps: 0.3, direction_deg: 270, until: {distance_m: 0.3, timeout_s: 5}}
+YAML
+view --sim --scenario "$work/square.yaml" --no-follow --frames 120 --screenshot "$work/square.png" >"$work/square.log" 2>&1
+check "omni-view --sim --scenario FILE exits 0" test $? -eq 0
+check "the square's screenshot shows the robot where it is" check_image "$work/square.png" 30
+check "the list selects the user's scenario, the sliders hold its robot's gains" /usr/bin/python3 -c "
+import json; m = json.load(open('$work/square.png.json'))
+assert m['scenario_path'] == '$work/square.yaml' and m['scenario'].startswith('square'), (m['scenario'], m['scenario_path'])
+g = m['gains']; assert g['known'] and abs(g['kp'] - 0.2) < 1e-6 and abs(g['ki'] - 0.4) < 1e-6, g"
+check "the robot file's wall is drawn where it stands" /usr/bin/python3 - "$work/square.png" <<'PY'
+import json, sys
+import matplotlib.image as mpimg
+png = sys.argv[1]
+img = (mpimg.imread(png)[:, :, :3] * 255).round().astype(int)
+m = json.load(open(png + ".json"))
+p = m["projection"]
+rx, ry, rw, rh = p["region_px"]
+def pixel(x, y):  # the projection of docs/viewer.md, worked from its parameters
+    return (int(round(rx + rw / 2 + (x - p["centre_m"][0]) * p["pixels_per_m"])),
+            int(round(ry + rh / 2 - (y - p["centre_m"][1]) * p["pixels_per_m"])))
+want = m["wall_colour"]
+is_wall = lambda c: all(abs(int(a) - int(b)) <= 8 for a, b in zip(c, want))
+for x in (-1.2, 0.0, 1.2):  # along the wall, from the file: y = -1.0, 3 m long
+    px, py = pixel(x, -1.0)
+    assert is_wall(img[py, px]), f"({x}, -1.0) at {px},{py} is {list(img[py, px])}, the wall is {want}"
+px, py = pixel(0.0, -1.2)  # 0.15 m beyond its 0.05 m half height: floor
+assert not is_wall(img[py, px]), f"the floor at {px},{py} has the wall's colour"
+print(f"wall at y = -1.0 m drawn at row {pixel(0, -1.0)[1]}")
+PY
+
 # 2. Attached to omni-sim over LCM, driving it by teleop is not needed: it shows what comes.
 "$bin/omni-sim" --realtime --name v --lcm-url "$url" 2>"$work/omni-sim.log" &
 pids+=($!)
@@ -51,6 +98,9 @@ sleep 0.3
 view --link lcm --name v --lcm-url "$url" --frames 60 --screenshot "$work/lcm.png" >"$work/lcm.log" 2>&1
 check "omni-view --link lcm exits 0" test $? -eq 0
 check "the bus view shows the robot" check_image "$work/lcm.png" 10
+check "the sliders hold the gains omni-sim sends" /usr/bin/python3 -c "
+import json; g = json.load(open('$work/lcm.png.json'))['gains']
+assert g['known'] and abs(g['kp'] - 0.1) < 1e-6 and abs(g['ki'] - 0.3) < 1e-6, g"
 
 # 2b. A lockstep robot advances only when asked: the view asks, at the wall clock's pace.
 "$bin/omni-sim" --lockstep --name ls --lcm-url "$url" 2>"$work/omni-sim-ls.log" &
