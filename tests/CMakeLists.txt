@@ -46,10 +46,13 @@ omni_add_gtest(NAME rig_test
   SOURCES rig/rig_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
 
-omni_add_gtest(NAME view_test
-  SOURCES view/view_model_test.cpp view/playback_test.cpp view/scenario_list_test.cpp
-          view/tick_source_test.cpp view/viewed_robot_test.cpp
-  LIBS omni::view omni::sim_node omni::config)
+# omni_add_gtest's, with the tests named view.<Suite>.<test>, so that ctest -R view runs all of
+# omni-view's tests (the library's and viewer.screenshot).
+add_executable(view_test view/view_model_test.cpp view/playback_test.cpp view/scenario_list_test.cpp
+                         view/tick_source_test.cpp view/viewed_robot_test.cpp)
+target_link_libraries(view_test PRIVATE omni::view omni::sim_node omni::config GTest::gtest_main
+                                        GTest::gmock omni::warnings)
+gtest_discover_tests(view_test DISCOVERY_MODE PRE_TEST TEST_PREFIX view. PROPERTIES LABELS unit)
 
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.

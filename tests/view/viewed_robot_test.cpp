@@ -36,7 +36,7 @@ link::SimNode::Options node_options(bool lockstep) {
   return o;
 }
 
-TEST(ConfigOfTest, TheConfigurationTheRobotSendsIsTheOneKnown) {
+TEST(ViewedRobotTest, TheConfigurationTheRobotSendsIsTheOneKnown) {
   link::RobotInfo info;
   info.config_yaml = config::to_yaml(robot_with_gains(0.25, 0.75));
   info.config_source = "omni-sim --robot-config mine.yaml";
@@ -47,7 +47,7 @@ TEST(ConfigOfTest, TheConfigurationTheRobotSendsIsTheOneKnown) {
   EXPECT_EQ(dut.source, "omni-sim --robot-config mine.yaml");
 }
 
-TEST(ConfigOfTest, ARobotThatSendsNoConfigurationHasGainsUnknownAndTheRobotFilesGains) {
+TEST(ViewedRobotTest, ARobotThatSendsNoConfigurationHasGainsUnknownAndTheRobotFilesGains) {
   const KnownConfig dut = config_of(link::RobotInfo{}, robot_with_gains(0.1, 0.3), "robots/paper.yaml");
   EXPECT_FALSE(dut.known);
   EXPECT_DOUBLE_EQ(dut.config.firmware.kp, 0.1);
@@ -57,7 +57,7 @@ TEST(ConfigOfTest, ARobotThatSendsNoConfigurationHasGainsUnknownAndTheRobotFiles
   EXPECT_NE(dut.source.find("robots/paper.yaml"), std::string::npos) << dut.source;
 }
 
-TEST(ConfigOfTest, AConfigurationThatDoesNotReadIsUnknownAndSaysWhy) {
+TEST(ViewedRobotTest, AConfigurationThatDoesNotReadIsUnknownAndSaysWhy) {
   link::RobotInfo info;
   info.config_yaml = "firmware:\n  kp: -4\n";
   const KnownConfig dut = config_of(info, robot_with_gains(0.1, 0.3), "robots/paper.yaml");
@@ -66,7 +66,7 @@ TEST(ConfigOfTest, AConfigurationThatDoesNotReadIsUnknownAndSaysWhy) {
   EXPECT_NE(dut.source.find("firmware.kp"), std::string::npos) << dut.source;
 }
 
-TEST(SimRobotTest, TheSimulatorTakesGainsAndPeriodsInRangeAndRefusesOthers) {
+TEST(ViewedRobotTest, TheSimulatorTakesGainsAndPeriodsInRangeAndRefusesOthers) {
   ViewedRobot dut = sim_robot(plant::RobotConfig{});
   EXPECT_TRUE(dut.config.known);
   EXPECT_FALSE(dut.self_paced);
@@ -80,7 +80,7 @@ TEST(SimRobotTest, TheSimulatorTakesGainsAndPeriodsInRangeAndRefusesOthers) {
   EXPECT_DOUBLE_EQ(dut.link->info().period_s, 0.03);
 }
 
-TEST(SimCaseFactoryTest, EachCaseRunsOnTheScenariosRobotWithTheCasesSettings) {
+TEST(ViewedRobotTest, EachCaseOfAScenarioRunsOnItsRobotWithTheCasesSettings) {
   const ViewedRobotFactory dut = sim_case_factory(robot_with_gains(0.1, 0.3));
   bench::Case gentle;
   gentle.name = "gentle";
@@ -92,7 +92,7 @@ TEST(SimCaseFactoryTest, EachCaseRunsOnTheScenariosRobotWithTheCasesSettings) {
   EXPECT_EQ(robot.config.config.sim.seed, 7u);
 }
 
-TEST(LcmRobotTest, ALockstepRobotIsSteppedByTheViewAndTakesItsPeriod) {
+TEST(ViewedRobotTest, ALockstepRobotOnTheBusIsSteppedByTheViewAndTakesItsPeriod) {
   auto bus = std::make_shared<lcm::LCM>("memq://");
   link::SimNode node(*bus, robot_with_gains(0.2, 0.6), node_options(true));
   ViewedRobot dut = lcm_robot(bus, "r", kTimeoutS, robot_with_gains(0.1, 0.3), "robots/paper.yaml");
@@ -114,7 +114,7 @@ TEST(LcmRobotTest, ALockstepRobotIsSteppedByTheViewAndTakesItsPeriod) {
   EXPECT_EQ(dut.controls.resets_followed(), 0);
 }
 
-TEST(LcmRobotTest, ARealTimeRobotKeepsItsOwnTime) {
+TEST(ViewedRobotTest, ARealTimeRobotOnTheBusKeepsItsOwnTime) {
   auto bus = std::make_shared<lcm::LCM>("memq://");
   link::SimNode node(*bus, plant::RobotConfig{}, node_options(false));
   const ViewedRobot dut = lcm_robot(bus, "r", kTimeoutS, plant::RobotConfig{}, "robots/paper.yaml");
@@ -123,7 +123,7 @@ TEST(LcmRobotTest, ARealTimeRobotKeepsItsOwnTime) {
   EXPECT_EQ(dut.origin, "on the bus as 'r' (test, real time)");
 }
 
-TEST(LcmRobotTest, NoRobotOnTheBusIsARuntimeErrorAfterTheTimeout) {
+TEST(ViewedRobotTest, NoRobotOnTheBusIsARuntimeErrorAfterTheTimeout) {
   auto bus = std::make_shared<lcm::LCM>("memq://");
   const auto start = std::chrono::steady_clock::now();
   EXPECT_THROW((void)lcm_robot(bus, "nobody", 0.1, plant::RobotConfig{}, "robots/paper.yaml"),
@@ -166,7 +166,7 @@ std::string record(int ticks, const std::string& config_yaml) {
   return path;
 }
 
-TEST(LogRobotTest, ARecordingEndsWithItsLastTickAndKnowsTheRobotsConfiguration) {
+TEST(ViewedRobotTest, ARecordingEndsWithItsLastTickAndKnowsTheRobotsConfiguration) {
   const std::string path = record(5, config::to_yaml(robot_with_gains(0.3, 0.9)));
   ViewedRobot dut = log_robot(path, "r", robot_with_gains(0.1, 0.3), "robots/paper.yaml");
   EXPECT_TRUE(dut.end_when_lost);
