@@ -65,9 +65,13 @@ omni_add_gtest(NAME rig_test
   SOURCES rig/rig_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
 
-omni_add_gtest(NAME view_test
-  SOURCES view/view_model_test.cpp
-  LIBS omni::core omni::link)
+# omni_add_gtest's, with the tests named view.<Suite>.<test>, so that ctest -R view runs all of
+# omni-view's tests (the library's and viewer.screenshot).
+add_executable(view_test view/view_model_test.cpp view/playback_test.cpp view/scenario_list_test.cpp
+                         view/tick_source_test.cpp view/viewed_robot_test.cpp)
+target_link_libraries(view_test PRIVATE omni::view omni::sim_node omni::config GTest::gtest_main
+                                        GTest::gmock omni::warnings)
+gtest_discover_tests(view_test DISCOVERY_MODE PRE_TEST TEST_PREFIX view. PROPERTIES LABELS unit)
 
 # The layering of DESIGN.md's table on every include of include/ and src/ (and a self-test that a bench
 # file including a plant header is caught).
