@@ -83,9 +83,9 @@ void BM_LockstepTick(benchmark::State& state) {
   std::atomic<bool> stop{false};
   std::thread robot([&] { serve(robot_bus, stop); });
   {
-    omni::link::LcmLink link(bench_bus, {"bench", true, 2.0, std::nullopt});
+    omni::link::LcmLink link(bench_bus, {"bench", true, 2.0, std::nullopt, 0, false});
     (void)link.send(omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0, 1));
-    omni::link::Telemetry t;
+    omni::link::TickSample t;
     for (auto _ : state) {
       if (link.next(t) != omni::link::LinkStatus::kOk) {
         state.SkipWithError("link lost");

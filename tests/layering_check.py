@@ -9,7 +9,7 @@ import sys
 # The unit a file belongs to: include/omni/<part>/<name> or src/<part>/<name>; link is split into
 # the targets CMakeLists.txt builds from it.
 LINK_UNITS = {
-    "robot_link": "link", "pacer": "link",
+    "robot_link": "link", "pacer": "link", "odometry_tracker": "link",
     "sim_link": "sim_link",
     "lcm_codec": "lcm_link", "lcm_link": "lcm_link", "log_replay": "lcm_link",
     "robot_server": "lcm_link", "lcm_bus": "lcm_link",

@@ -210,26 +210,19 @@ link::LinkStatus CsvReplayLink::send(const link::Command& command) {
   return link::LinkStatus::kOk;
 }
 
-link::LinkStatus CsvReplayLink::next(link::Telemetry& telemetry) {
+link::LinkStatus CsvReplayLink::next(link::TickSample& tick) {
   if (next_ >= rows_.size()) {
     return link::LinkStatus::kLost;
   }
-  telemetry = rows_[next_].telemetry;
+  const Row& row = rows_[next_++];
+  tick.telemetry = row.telemetry;
   // The first row is the tick that showed the run's first command in force.
-  telemetry.command_sequence = started_ ? command_sequence_ : 1;
+  tick.telemetry.command_sequence = started_ ? command_sequence_ : 1;
   started_ = true;
-  ++next_;
+  tick.utime_us = static_cast<std::uint64_t>(
+      std::llround(static_cast<double>(row.tick) * info_.period_s * 1e6));
+  tick.truth = row.truth;
   return link::LinkStatus::kOk;
-}
-
-std::uint64_t CsvReplayLink::time_us() const {
-  return next_ == 0 ? 0
-                    : static_cast<std::uint64_t>(
-                          std::llround(static_cast<double>(rows_[next_ - 1].tick) * info_.period_s * 1e6));
-}
-
-std::optional<link::TruthSample> CsvReplayLink::ground_truth() const {
-  return next_ == 0 ? std::nullopt : rows_[next_ - 1].truth;
 }
 
 std::string read_csv_file(const std::string& path) {

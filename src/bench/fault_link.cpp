@@ -24,7 +24,7 @@ bool FaultLink::chance(double pct) {
 }
 
 double FaultLink::now_s() const {
-  const std::uint64_t t = inner_->time_us();
+  const std::uint64_t t = inner_us_;
   return start_us_ && t >= *start_us_ ? static_cast<double>(t - *start_us_) * 1e-6 : 0.0;
 }
 
@@ -80,7 +80,7 @@ bool FaultLink::set_conditions(const link::Conditions& conditions) {
   return true;
 }
 
-link::LinkStatus FaultLink::fetch(Sample& out) {
+link::LinkStatus FaultLink::fetch(link::TickSample& out) {
   const double last_delivered = now_s();
   for (;;) {
     // The commands whose time has come reach the robot before its next tick.
@@ -89,13 +89,14 @@ link::LinkStatus FaultLink::fetch(Sample& out) {
       (void)inner_->send(queue_.front().command);
       queue_.pop_front();
     }
-    link::Telemetry t;
+    link::TickSample t;
     const link::LinkStatus status = inner_->next(t);
     if (status != link::LinkStatus::kOk) {
       return status;
     }
+    inner_us_ = t.utime_us;
     if (!start_us_) {
-      start_us_ = inner_->time_us();
+      start_us_ = t.utime_us;
     }
     const double now = now_s();
     apply_robot_faults(now);
@@ -106,19 +107,18 @@ link::LinkStatus FaultLink::fetch(Sample& out) {
       }
       continue;
     }
-    out = {t, inner_->time_us(), inner_->ground_truth()};
+    out = t;
     return link::LinkStatus::kOk;
   }
 }
 
-link::LinkStatus FaultLink::next(link::Telemetry& telemetry) {
+link::LinkStatus FaultLink::next(link::TickSample& tick) {
   if (held_) {
-    delivered_ = *held_;
+    tick = *held_;
     held_.reset();
-    telemetry = delivered_.telemetry;
     return link::LinkStatus::kOk;
   }
-  Sample s;
+  link::TickSample s;
   if (const link::LinkStatus status = fetch(s); status != link::LinkStatus::kOk) {
     return status;
   }
@@ -126,15 +126,14 @@ link::LinkStatus FaultLink::next(link::Telemetry& telemetry) {
     held_ = s;  // the same message once more
     ++counts_.telemetry_duplicated;
   } else if (chance(faults_.reorder_pct)) {
-    Sample later;
+    link::TickSample later;
     if (fetch(later) == link::LinkStatus::kOk) {
       held_ = s;  // the older one comes second
       s = later;
       ++counts_.telemetry_reordered;
     }
   }
-  delivered_ = s;
-  telemetry = s.telemetry;
+  tick = s;
   return link::LinkStatus::kOk;
 }
 

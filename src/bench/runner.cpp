@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "omni/core/odometry.hpp"
+#include "omni/link/odometry_tracker.hpp"
 #include "omni/core/random.hpp"
 #include "omni/firmware/portable.hpp"
 
@@ -95,7 +95,7 @@ class CaseRunner {
         scenario_(scenario),
         seed_(seed),
         options_(options),
-        odometry_(OmniKinematics(link.info().geometry), link.info().counts_per_rev) {
+        odometry_(link.info()) {
     run_.case_name = c.name;
     run_.info = link.info();
     run_.seed = seed;
@@ -171,11 +171,11 @@ class CaseRunner {
     const std::uint32_t first_command = ++sequence_number_;
     for (int tries = 0;; ++tries) {
       (void)link_.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
-      if (link_.next(telemetry_) != link::LinkStatus::kOk) {
+      if (link_.next(tick_) != link::LinkStatus::kOk) {
         lose(IncompleteCause::kNoTelemetry, "no telemetry from the robot before the first segment");
         return false;
       }
-      if (telemetry_.command_sequence == first_command) {
+      if (tick_.telemetry.command_sequence == first_command) {
         break;
       }
       if (tries >= kMaxTicksToAcknowledge) {
@@ -184,17 +184,11 @@ class CaseRunner {
         return false;
       }
     }
-    for (int i = 0; i < 3; ++i) {
-      last_counts_[i] = telemetry_.counts[i];
-    }
-    first_sequence_ = telemetry_.sequence;
-    last_sequence_ = telemetry_.sequence;
     TickRecord first;
-    first.telemetry = telemetry_;
-    first.truth = link_.ground_truth();
-    if (first.truth) {
-      odometry_.reset(first.truth->X_WB);  // start the estimate where the robot is
-    }
+    first.telemetry = tick_.telemetry;
+    first.truth = tick_.truth;
+    // The estimate starts where the robot is, when a simulator says.
+    odometry_.start(tick_.telemetry, first.truth ? std::optional<Pose2>(first.truth->X_WB) : std::nullopt);
     first.odometry = odometry_.pose();
     run_start_ = first.odometry;
     record(first);
@@ -224,22 +218,26 @@ class CaseRunner {
         end_span(span);
         return false;
       }
-      if (link_.next(telemetry_) != link::LinkStatus::kOk) {
+      if (link_.next(tick_) != link::LinkStatus::kOk) {
         lose(IncompleteCause::kLost, "the robot stopped sending telemetry");
         end_span(span);
         return false;
       }
-      if (!take_telemetry()) {
+      // A duplicate or a late one is counted and never used (the odometry would take its count
+      // delta twice); a skipped one is counted as a gap.
+      if (!odometry_.update(tick_.telemetry)) {
+        run_.telemetry_stale = odometry_.stale();
         continue;
       }
+      run_.telemetry_gaps = odometry_.gaps();
       TickRecord rec;
       rec.cycle = cycle;
       rec.segment = span.segment;
-      rec.tick = static_cast<std::int64_t>(telemetry_.sequence - first_sequence_);
+      rec.tick = odometry_.ticks_since_start();
       rec.t_s = static_cast<double>(rec.tick) * run_.info.period_s;
-      rec.telemetry = telemetry_;
+      rec.telemetry = tick_.telemetry;
       rec.odometry = odometry_.pose();
-      rec.truth = link_.ground_truth();
+      rec.truth = tick_.truth;
       rec.command = seg.command;
       rec.command_values = values;
       if (first_tick) {
@@ -256,26 +254,6 @@ class CaseRunner {
       }
     }
     end_span(span);
-    return true;
-  }
-
-  // Checks the telemetry's sequence number (wrap-safe) and moves the odometry: a duplicate or a
-  // late one is counted and never used, so the odometry cannot take a count delta twice; a skipped
-  // one is counted as a gap. False for a telemetry to ignore.
-  bool take_telemetry() {
-    const auto ahead = static_cast<std::int32_t>(telemetry_.sequence - last_sequence_);
-    if (ahead <= 0) {
-      ++run_.telemetry_stale;
-      return false;
-    }
-    run_.telemetry_gaps += ahead - 1;
-    last_sequence_ = telemetry_.sequence;
-    CountDeltas delta{};
-    for (int i = 0; i < 3; ++i) {
-      delta[static_cast<std::size_t>(i)] = firmware::count_delta(telemetry_.counts[i], last_counts_[i]);
-      last_counts_[i] = telemetry_.counts[i];
-    }
-    odometry_.update(delta);
     return true;
   }
 
@@ -308,14 +286,11 @@ class CaseRunner {
   const Scenario& scenario_;
   std::uint64_t seed_;
   const RunOptions& options_;
-  Odometry odometry_;
+  link::OdometryTracker odometry_;
   CaseRun run_;
   std::size_t expected_ticks_ = 0;
-  link::Telemetry telemetry_;
+  link::TickSample tick_;
   std::uint32_t sequence_number_ = 0;
-  std::int32_t last_counts_[3] = {0, 0, 0};
-  std::uint32_t first_sequence_ = 0;
-  std::uint32_t last_sequence_ = 0;
   Pose2 run_start_;
 };
 

@@ -67,6 +67,9 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
 }
 
 void LcmLink::check_identity_after_handshake() {
+  if (options_.watch) {
+    options_.lockstep = info_.lockstep;  // a watcher runs the robot as it is
+  }
   const std::string robot = "the robot on " + channels_.status + " ('" + info_.name + "', " +
                             (info_.source.empty() ? std::string("?") : info_.source) + ")";
   if (info_.lockstep && !options_.lockstep) {
@@ -113,7 +116,7 @@ LinkStatus LcmLink::send(const Command& command) {
   return conflict_.empty() ? LinkStatus::kOk : LinkStatus::kLost;
 }
 
-LinkStatus LcmLink::next(Telemetry& telemetry) {
+LinkStatus LcmLink::next(TickSample& tick) {
   const auto deadline = after(options_.timeout_s);
   const auto lost_or_conflict = [this] { return !conflict_.empty(); };
   if (!conflict_.empty()) {
@@ -135,25 +138,20 @@ LinkStatus LcmLink::next(Telemetry& telemetry) {
              !conflict_.empty()) {
     return LinkStatus::kLost;
   }
-  telemetry = *fresh_;
-  time_us_ = static_cast<std::uint64_t>(fresh_utime_);
+  tick.telemetry = *fresh_;
+  tick.utime_us = static_cast<std::uint64_t>(fresh_utime_);
   delivered_sequence_ = static_cast<std::int32_t>(fresh_->sequence);
   fresh_.reset();
   if (!options_.lockstep && info_.simulated) {
     // A simulator publishes a tick's ground truth right after its telemetry and before the next
     // tick's: wait for it until the next telemetry shows (then it was lost) or the deadline. (A
     // fixed 20 ms wait lost the truth of a tick on a loaded machine under ASan.)
-    const std::int32_t tick = delivered_sequence_;
-    (void)wait([this, tick] { return truth_sequence_ >= tick || fresh_.has_value(); }, deadline);
+    const std::int32_t sequence = delivered_sequence_;
+    (void)wait([this, sequence] { return truth_sequence_ >= sequence || fresh_.has_value(); },
+               deadline);
   }
+  tick.truth = truth_ && truth_sequence_ == delivered_sequence_ ? truth_ : std::nullopt;
   return LinkStatus::kOk;
-}
-
-std::optional<TruthSample> LcmLink::ground_truth() const {
-  if (truth_ && truth_sequence_ == delivered_sequence_) {
-    return truth_;
-  }
-  return std::nullopt;
 }
 
 bool LcmLink::set_conditions(const Conditions& conditions) {
@@ -172,12 +170,21 @@ bool LcmLink::set_conditions(const Conditions& conditions) {
   return true;
 }
 
-void LcmLink::set_gains(double kp, double ki) {
+bool LcmLink::set_gains(double kp, double ki) {
   omni::params_t m = params_message();
   m.set_gains = true;
   m.kp = kp;
   m.ki = ki;
   bus_.publish(channels_.params, &m);
+  return true;
+}
+
+bool LcmLink::set_period(double period_s) {
+  omni::params_t m = params_message();
+  m.set_period = true;
+  m.period_s = period_s;
+  bus_.publish(channels_.params, &m);
+  return true;
 }
 
 void LcmLink::on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -225,7 +232,13 @@ void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
     }
     return;
   }
-  if (m.epoch != epoch_ && conflict_.empty() && !options_.watch) {
+  if (options_.watch) {
+    if (m.epoch >= epoch_) {
+      info_ = decode_info(m);  // a reset may have brought another period or configuration
+    }
+    return;
+  }
+  if (m.epoch != epoch_ && conflict_.empty()) {
     conflict_ = "the robot on " + channels_.status + " was reset by another client (" +
                 hex(m.params_client) + ") during the run: is another bench using it?";
   }

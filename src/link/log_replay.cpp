@@ -135,10 +135,10 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
       }
       if (ticks_.empty() && m.command_sequence == 1) {
         epoch = m.epoch;
-        ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
+        ticks_.push_back({decode_telemetry(m), static_cast<std::uint64_t>(m.utime), std::nullopt});
       } else if (!ticks_.empty() && m.epoch == epoch &&
                  m.sequence > static_cast<std::int32_t>(ticks_.back().telemetry.sequence)) {
-        ticks_.push_back({decode_telemetry(m), m.utime, std::nullopt});
+        ticks_.push_back({decode_telemetry(m), static_cast<std::uint64_t>(m.utime), std::nullopt});
       }
     }
   }
@@ -161,7 +161,7 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
                                " (a logger too slow for the bus?): it cannot reproduce the run");
     }
   }
-  for (Tick& t : ticks_) {
+  for (TickSample& t : ticks_) {
     const auto it = truth_by_tick.find({epoch, static_cast<std::int32_t>(t.telemetry.sequence)});
     if (it != truth_by_tick.end()) {
       t.truth = it->second;
@@ -169,21 +169,12 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
   }
 }
 
-LinkStatus LogReplayLink::next(Telemetry& telemetry) {
+LinkStatus LogReplayLink::next(TickSample& tick) {
   if (next_ >= ticks_.size()) {
     return LinkStatus::kLost;
   }
-  telemetry = ticks_[next_].telemetry;
-  time_us_ = static_cast<std::uint64_t>(ticks_[next_].utime);
-  ++next_;
+  tick = ticks_[next_++];
   return LinkStatus::kOk;
-}
-
-std::optional<TruthSample> LogReplayLink::ground_truth() const {
-  if (next_ == 0) {
-    return std::nullopt;
-  }
-  return ticks_[next_ - 1].truth;
 }
 
 }  // namespace omni::link

@@ -44,13 +44,19 @@ LinkStatus SimLink::send(const Command& command) {
   return LinkStatus::kOk;
 }
 
-LinkStatus SimLink::next(Telemetry& telemetry) {
+void SimLink::advance() noexcept { robot_->advance_tick(); }
+
+LinkStatus SimLink::next(TickSample& tick) {
   robot_->advance_tick();
-  telemetry = robot_->telemetry();
+  tick.telemetry = robot_->telemetry();
+  tick.utime_us = robot_->time_us();
+  tick.truth = robot_->ground_truth();
   return LinkStatus::kOk;
 }
 
-bool SimLink::set_period(double period_s) noexcept {
+bool SimLink::set_gains(double kp, double ki) { return robot_->set_gains(kp, ki); }
+
+bool SimLink::set_period(double period_s) {
   if (!robot_->set_period(period_s)) {
     return false;
   }
@@ -60,7 +66,7 @@ bool SimLink::set_period(double period_s) noexcept {
 
 std::uint64_t SimLink::time_us() const { return robot_->time_us(); }
 
-std::optional<TruthSample> SimLink::ground_truth() const { return robot_->ground_truth(); }
+TruthSample SimLink::ground_truth() const { return robot_->ground_truth(); }
 
 bool SimLink::set_conditions(const Conditions& conditions) {
   robot_->plant().set_battery_voltage(conditions.battery_v);

@@ -53,9 +53,9 @@ SimNode::SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options option
 }
 
 void SimNode::tick() {
-  Telemetry telemetry;
-  (void)robot_->next(telemetry);
-  server_.publish_tick(telemetry, utime(), robot_->ground_truth());
+  TickSample tick;
+  (void)robot_->next(tick);
+  server_.publish_tick(tick.telemetry, static_cast<std::int64_t>(tick.utime_us), tick.truth);
 }
 
 void SimNode::run(const std::atomic<bool>& stop, double duration_s) {

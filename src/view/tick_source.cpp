@@ -21,11 +21,9 @@ class TickSource::PacedLink final : public link::RobotLink {
   }
   [[nodiscard]] const link::RobotInfo& info() const override { return robot_.link->info(); }
   link::LinkStatus send(const link::Command& c) override { return robot_.link->send(c); }
-  link::LinkStatus next(link::Telemetry& t) override { return owner_.paced_next(robot_, run_, resets_, t); }
-  [[nodiscard]] std::uint64_t time_us() const override { return robot_.link->time_us(); }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
-    return robot_.link->ground_truth();
-  }
+  link::LinkStatus next(link::TickSample& t) override { return owner_.paced_next(robot_, run_, resets_, t); }
+  bool set_gains(double kp, double ki) override { return robot_.link->set_gains(kp, ki); }
+  bool set_period(double period_s) override { return robot_.link->set_period(period_s); }
   bool set_conditions(const link::Conditions& c) override { return robot_.link->set_conditions(c); }
   [[nodiscard]] std::string why_lost() const override { return robot_.link->why_lost(); }
   [[nodiscard]] const ViewedRobot& robot() const noexcept { return robot_; }
@@ -89,7 +87,7 @@ void TickSource::drive(std::unique_ptr<PacedLink> paced) {
       (void)paced->send(firmware::make_command(firmware::Mode::kBodyTwist, twist[0], twist[1],
                                                twist[2], ++sequence));
     }
-    link::Telemetry t;
+    link::TickSample t;
     if (paced->next(t) == link::LinkStatus::kOk || stop_) {
       continue;
     }
@@ -157,7 +155,7 @@ void TickSource::apply_settings(ViewedRobot& robot) {
 }
 
 link::LinkStatus TickSource::paced_next(ViewedRobot& robot, std::shared_ptr<const RunInfo>& run,
-                                        std::int32_t& resets, link::Telemetry& telemetry) {
+                                        std::int32_t& resets, link::TickSample& sample) {
   apply_settings(robot);
   {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -166,7 +164,7 @@ link::LinkStatus TickSource::paced_next(ViewedRobot& robot, std::shared_ptr<cons
       return link::LinkStatus::kLost;
     }
   }
-  const link::LinkStatus status = robot.link->next(telemetry);
+  const link::LinkStatus status = robot.link->next(sample);
   if (status != link::LinkStatus::kOk) {
     return status;
   }
@@ -176,10 +174,10 @@ link::LinkStatus TickSource::paced_next(ViewedRobot& robot, std::shared_ptr<cons
       run = begin_run(robot, run->label);  // the robot starts afresh: a new run
     }
   }
-  Tick tick{telemetry, robot.link->ground_truth(), run};
+  Tick tick{sample.telemetry, sample.truth, run};
   std::unique_lock<std::mutex> lock(mutex_);
   if (!robot.self_paced) {
-    const auto due = playback_.on_tick(robot.link->time_us(), Playback::Clock::now());
+    const auto due = playback_.on_tick(sample.utime_us, Playback::Clock::now());
     wake_.wait_until(lock, due, [this] { return stop_.load(); });
   }
   ticks_.push_back(std::move(tick));

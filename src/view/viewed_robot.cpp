@@ -11,16 +11,11 @@
 #include "omni/link/lcm_link.hpp"
 #include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
-#include "omni/params_t.hpp"
 #include "omni/plant/sim_robot.hpp"
 #include "omni/rig/rig.hpp"
 
 namespace omni::view {
 namespace {
-
-// params_t sequences of the view's own period updates: far above those LcmLink numbers its own
-// updates with, so that a status echoing one is never taken for the answer to the other's.
-constexpr std::int32_t kFirstPeriodSequence = 1 << 30;
 
 KnownConfig unknown(const plant::RobotConfig& fallback, const std::string& fallback_file,
                     const std::string& why) {
@@ -68,14 +63,8 @@ ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name, do
   options.name = name;
   options.timeout_s = timeout_s;
   options.watch = true;
-  std::unique_ptr<link::LcmLink> lcm_link;
-  try {
-    lcm_link = std::make_unique<link::LcmLink>(*bus, options);
-  } catch (const link::LinkSetupError&) {
-    // The robot runs in lockstep (a watcher has no preference: it follows the robot's mode).
-    options.lockstep = true;
-    lcm_link = std::make_unique<link::LcmLink>(*bus, options);
-  }
+  // A watcher runs the robot as it is: stepped a tick per next() if it is a lockstep robot.
+  auto lcm_link = std::make_unique<link::LcmLink>(*bus, options);
   link::LcmLink* raw = lcm_link.get();
   ViewedRobot out;
   out.self_paced = !raw->info().lockstep;
@@ -83,24 +72,9 @@ ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name, do
   out.config = config_of(raw->info(), fallback, fallback_file);
   out.origin = "on the bus as '" + name + "' (" + (raw->info().source.empty() ? "?" : raw->info().source) +
                (out.self_paced ? ", real time)" : ", lockstep)");
-  out.controls.set_gains = [raw](double kp, double ki) {
-    raw->set_gains(kp, ki);
-    return true;  // the robot counts a refusal; the view cannot tell
-  };
-  // LcmLink has no period update of its own: the view sends the params_t omni-bench would.
-  const std::string params_channel = link::channels_for(name).params;
-  out.controls.set_period = [bus = bus.get(), raw, params_channel,
-                             sequence = kFirstPeriodSequence](double period_s) mutable {
-    omni::params_t m{};
-    m.utime = link::wall_utime();
-    m.client = raw->client();
-    m.sequence = sequence++;
-    m.lifted = -1;
-    m.set_period = true;
-    m.period_s = period_s;
-    bus->publish(params_channel, &m);
-    return true;
-  };
+  // The robot counts a refusal in its status; the view cannot tell.
+  out.controls.set_gains = [raw](double kp, double ki) { return raw->set_gains(kp, ki); };
+  out.controls.set_period = [raw](double period_s) { return raw->set_period(period_s); };
   out.controls.resets_followed = [raw] { return raw->resets_followed(); };
   out.link = std::move(lcm_link);
   out.keep_alive = std::move(bus);

@@ -13,6 +13,7 @@
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/link/sim_link.hpp"
+#include "../support/stub_link.hpp"
 
 namespace omni::bench {
 namespace {
@@ -55,12 +56,12 @@ TEST(RunnerTest, DurationSegmentsLastTheirWholeTicks) {
 TEST(SimLinkTest, TimeAdvancesOnePeriodPerTick) {
   link::SimLink dut{plant::RobotConfig{}};
   EXPECT_EQ(dut.time_us(), 0u);
-  link::Telemetry t;
+  link::TickSample t;
   ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);
   ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);
-  EXPECT_EQ(dut.time_us(), 30000u);
-  EXPECT_EQ(t.time_us, 30000u);
-  EXPECT_EQ(dut.ground_truth()->time_us, 30000u);
+  EXPECT_EQ(t.utime_us, 30000u);
+  EXPECT_EQ(t.telemetry.time_us, 30000u);
+  EXPECT_EQ(t.truth->time_us, 30000u);
   EXPECT_TRUE(dut.info().simulated);
   EXPECT_EQ(dut.info().counts_per_rev, 550.0);
 }
@@ -216,44 +217,24 @@ TEST(RunnerTest, SameSeedSameNumbersAndVariationFollowsTheSeed) {
 }
 
 // A robot that goes silent after a few ticks.
-class DyingLink final : public link::RobotLink {
- public:
-  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-  link::LinkStatus send(const link::Command& c) override {
-    sequence_ = c.sequence;
-    return link::LinkStatus::kOk;
+class DyingLink final : public testing::StubLink {
+ protected:
+  std::optional<link::TickSample> make_tick(int call) override {
+    if (call >= 5) {
+      return std::nullopt;
+    }
+    link::TickSample tick;
+    tick.telemetry.command_sequence = last_command();
+    tick.telemetry.sequence = static_cast<std::uint32_t>(call);  // a firmware numbers its ticks
+    tick.utime_us = 15000ULL * static_cast<unsigned>(call + 1);
+    return tick;
   }
-  link::LinkStatus next(link::Telemetry& t) override {
-    t = {};
-    t.command_sequence = sequence_;
-    t.sequence = static_cast<std::uint32_t>(ticks_);  // a firmware numbers its ticks
-    return ++ticks_ > 5 ? link::LinkStatus::kLost : link::LinkStatus::kOk;
-  }
-  [[nodiscard]] std::uint64_t time_us() const override { return 15000ULL * static_cast<unsigned>(ticks_); }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
-  bool set_conditions(const link::Conditions&) override { return false; }
-
- private:
-  link::RobotInfo info_;
-  int ticks_ = 0;
-  std::uint32_t sequence_ = 0;
 };
 
 // A robot that answers but never takes a command.
-class DeafLink final : public link::RobotLink {
- public:
-  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
-  link::LinkStatus next(link::Telemetry& t) override {
-    t = {};
-    return link::LinkStatus::kOk;
-  }
-  [[nodiscard]] std::uint64_t time_us() const override { return 0; }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
-  bool set_conditions(const link::Conditions&) override { return false; }
-
- private:
-  link::RobotInfo info_;
+class DeafLink final : public testing::StubLink {
+ protected:
+  std::optional<link::TickSample> make_tick(int) override { return link::TickSample{}; }
 };
 
 TEST(RunnerTest, ARobotThatIgnoresCommandsEndsTheRunIncomplete) {
@@ -327,50 +308,32 @@ TEST(RunnerTest, TheTickCallbackSeesEveryTickInOrderWhetherTheRunKeepsThemOrNot)
 }
 
 // A robot that answers to its name and never sends a tick.
-class SilentLink final : public link::RobotLink {
+class SilentLink final : public testing::StubLink {
  public:
-  explicit SilentLink(link::RobotInfo info) : info_(std::move(info)) {}
-  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
-  link::LinkStatus next(link::Telemetry&) override { return link::LinkStatus::kLost; }
-  [[nodiscard]] std::uint64_t time_us() const override { return 0; }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return {}; }
-  bool set_conditions(const link::Conditions&) override { return info_.simulated; }
+  explicit SilentLink(link::RobotInfo info) : StubLink(std::move(info)) {}
 
- private:
-  link::RobotInfo info_;
+ protected:
+  std::optional<link::TickSample> make_tick(int) override { return std::nullopt; }
 };
 
 // A simulated robot that shows the run's first command in force, with its ground truth, and is
 // never heard of again.
-class OneTickLink final : public link::RobotLink {
+class OneTickLink final : public testing::StubLink {
  public:
-  explicit OneTickLink(link::RobotInfo info) : info_(std::move(info)) {}
-  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-  link::LinkStatus send(const link::Command& c) override {
-    sequence_ = c.sequence;
-    return link::LinkStatus::kOk;
-  }
-  link::LinkStatus next(link::Telemetry& t) override {
-    if (ticks_++ > 0) {
-      return link::LinkStatus::kLost;
-    }
-    t = {};
-    t.sequence = 41;
-    t.command_sequence = sequence_;
-    t.battery_v = 12.0;
-    return link::LinkStatus::kOk;
-  }
-  [[nodiscard]] std::uint64_t time_us() const override { return 0; }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
-    return ticks_ > 0 ? std::optional<link::TruthSample>(link::TruthSample{}) : std::nullopt;
-  }
-  bool set_conditions(const link::Conditions&) override { return true; }
+  explicit OneTickLink(link::RobotInfo info) : StubLink(std::move(info)) {}
 
- private:
-  link::RobotInfo info_;
-  int ticks_ = 0;
-  std::uint32_t sequence_ = 0;
+ protected:
+  std::optional<link::TickSample> make_tick(int call) override {
+    if (call > 0) {
+      return std::nullopt;
+    }
+    link::TickSample tick;
+    tick.telemetry.sequence = 41;
+    tick.telemetry.command_sequence = last_command();
+    tick.telemetry.battery_v = 12.0;
+    tick.truth = link::TruthSample{};
+    return tick;
+  }
 };
 
 // Values that are numbers in any run: counts (of ticks, of messages, of commands, in seconds of

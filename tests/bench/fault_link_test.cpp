@@ -95,9 +95,12 @@ struct Probe {
   }
   link::LinkStatus tick(link::Telemetry& t) {
     (void)link->send(firmware::make_command(firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0, ++seq));
-    return link->next(t);
+    const link::LinkStatus status = link->next(last);
+    t = last.telemetry;
+    return status;
   }
   std::uint32_t seq = 0;
+  link::TickSample last;  ///< the last tick delivered
 };
 
 TEST(FaultLinkTest, ACutShorterThanTheWatchdogLeavesTheLastCommandInForce) {
@@ -107,15 +110,15 @@ TEST(FaultLinkTest, ACutShorterThanTheWatchdogLeavesTheLastCommandInForce) {
   Probe p(f, 2.0);
   link::Telemetry t;
   double last_before_cut = 0;
-  while (p.link->time_us() < 1'000'000) {
+  while (p.last.utime_us < 1'000'000) {
     ASSERT_EQ(p.tick(t), link::LinkStatus::kOk);
-    last_before_cut = static_cast<double>(p.link->time_us());
+    last_before_cut = static_cast<double>(p.last.utime_us);
   }
   ASSERT_EQ(p.tick(t), link::LinkStatus::kOk);  // the first tick after the cut
-  EXPECT_GE(static_cast<double>(p.link->time_us()) - last_before_cut, 0.3e6);
+  EXPECT_GE(static_cast<double>(p.last.utime_us) - last_before_cut, 0.3e6);
   EXPECT_FALSE(t.watchdog_tripped);
   EXPECT_NE(t.pwm[1], 0);                 // still driving on the last command
-  EXPECT_GT(p.link->ground_truth()->twist_B.vx * -1.0, 0.4);  // "forward" is -x here
+  EXPECT_GT(p.last.truth->twist_B.vx * -1.0, 0.4);  // "forward" is -x here
 }
 
 TEST(FaultLinkTest, ACutLongerThanTheWatchdogStopsTheRobot) {
@@ -124,14 +127,14 @@ TEST(FaultLinkTest, ACutLongerThanTheWatchdogStopsTheRobot) {
   f.cut_s = 1.5;
   Probe p(f, 3.0);  // a patient bench: the link timeout is longer than the cut
   link::Telemetry t;
-  while (p.link->time_us() < 1'000'000) {
+  while (p.last.utime_us < 1'000'000) {
     ASSERT_EQ(p.tick(t), link::LinkStatus::kOk);
   }
   ASSERT_EQ(p.tick(t), link::LinkStatus::kOk);  // after the cut
   EXPECT_TRUE(t.watchdog_tripped);
   EXPECT_EQ(t.pwm[1], 0);
   EXPECT_EQ(t.pwm[2], 0);
-  EXPECT_LT(std::hypot(p.link->ground_truth()->twist_B.vx, p.link->ground_truth()->twist_B.vy), 0.02);
+  EXPECT_LT(std::hypot(p.last.truth->twist_B.vx, p.last.truth->twist_B.vy), 0.02);
   // The next command gets it going again.
   for (int k = 0; k < 3; ++k) {
     ASSERT_EQ(p.tick(t), link::LinkStatus::kOk);

@@ -202,11 +202,11 @@ TEST(TelemetryCsvTest, ATickWithoutItsGroundTruthLeavesItsTrueFieldsEmpty) {
   EXPECT_EQ(last_row,
             "0.015000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,,,,,0,0,,,,,,,,,,,\n");
   CsvReplayLink dut(csv, "t.csv", link::robot_info(plant::RobotConfig{}));
-  link::Telemetry t;
+  link::TickSample t;
   ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);
-  EXPECT_TRUE(dut.ground_truth().has_value());
+  EXPECT_TRUE(t.truth.has_value());
   ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);
-  EXPECT_FALSE(dut.ground_truth().has_value());
+  EXPECT_FALSE(t.truth.has_value());
 }
 
 TEST(MetricsJsonTest, AnIncompleteRunSaysWhyAndWhyEachMissingNumberIsMissing) {

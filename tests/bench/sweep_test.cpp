@@ -84,16 +84,14 @@ class InterruptingLink final : public link::RobotLink {
       : sim_(config), interrupted_(interrupted) {}
   [[nodiscard]] const link::RobotInfo& info() const override { return sim_.info(); }
   link::LinkStatus send(const link::Command& c) override { return sim_.send(c); }
-  link::LinkStatus next(link::Telemetry& t) override {
+  link::LinkStatus next(link::TickSample& t) override {
     if (++ticks_ == 30) {
       interrupted_ = true;
     }
     return sim_.next(t);
   }
-  [[nodiscard]] std::uint64_t time_us() const override { return sim_.time_us(); }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
-    return sim_.ground_truth();
-  }
+  bool set_gains(double kp, double ki) override { return sim_.set_gains(kp, ki); }
+  bool set_period(double period_s) override { return sim_.set_period(period_s); }
   bool set_conditions(const link::Conditions& c) override { return sim_.set_conditions(c); }
 
  private:

@@ -25,11 +25,9 @@ class LoopbackLink final : public RobotLink {
   }
   [[nodiscard]] const RobotInfo& info() const override { return link_->info(); }
   LinkStatus send(const Command& c) override { return link_->send(c); }
-  LinkStatus next(Telemetry& t) override { return link_->next(t); }
-  [[nodiscard]] std::uint64_t time_us() const override { return link_->time_us(); }
-  [[nodiscard]] std::optional<TruthSample> ground_truth() const override {
-    return link_->ground_truth();
-  }
+  LinkStatus next(TickSample& t) override { return link_->next(t); }
+  bool set_gains(double kp, double ki) override { return link_->set_gains(kp, ki); }
+  bool set_period(double period_s) override { return link_->set_period(period_s); }
   bool set_conditions(const Conditions& c) override { return link_->set_conditions(c); }
   SimNode& node() { return node_; }
   LcmLink& link() { return *link_; }
@@ -112,7 +110,7 @@ TEST(LcmLinkTest, SilentRobotIsReportedLost) {
   // A real-time robot that never ticks: next() gives up after the link timeout, never hangs.
   plant::RobotConfig robot;
   LoopbackLink dut(robot, false);
-  Telemetry t;
+  TickSample t;
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);
 }
 
@@ -136,13 +134,13 @@ TEST(LcmLinkTest, GainsGoOverParams) {
   plant::RobotConfig robot;
   LoopbackLink dut(robot, true);
   dut.link().set_gains(0.2, 0.4);
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   EXPECT_EQ(dut.node().robot().robot().config().firmware.ki, 0.3);  // the config is as built...
   // ...but the firmware runs the new gains: a 10 rad/s step gives u1 = (0.2 + 0.4) 10 = 6.
   (void)dut.send(firmware::make_command(firmware::Mode::kWheelSpeeds, 10.0, 0.0, 0.0, 1));
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  EXPECT_EQ(t.pwm[0], 6);
+  EXPECT_EQ(t.telemetry.pwm[0], 6);
 }
 
 TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
@@ -237,17 +235,17 @@ TEST(LcmLinkTest, WatchdogStopsTheRobotWhenTheBenchFallsSilent) {
   plant::RobotConfig robot;  // command_timeout_s 0.5 s = 34 ticks of 15 ms
   LoopbackLink dut(robot, true);
   (void)dut.send(firmware::make_command(firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0, 1));
-  Telemetry t;
+  TickSample t;
   int last_driven_tick = -1;
   for (int k = 0; k < 60; ++k) {
     ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-    if (t.pwm[1] != 0 && !t.watchdog_tripped) {
+    if (t.telemetry.pwm[1] != 0 && !t.telemetry.watchdog_tripped) {
       last_driven_tick = k;
     }
   }
-  EXPECT_TRUE(t.watchdog_tripped);
-  EXPECT_EQ(t.pwm[1], 0);
-  EXPECT_EQ(t.pwm[2], 0);
+  EXPECT_TRUE(t.telemetry.watchdog_tripped);
+  EXPECT_EQ(t.telemetry.pwm[1], 0);
+  EXPECT_EQ(t.telemetry.pwm[2], 0);
   // Driven until the timeout, not before: 0.5 s / 15 ms = 33.3 ticks.
   EXPECT_GE(last_driven_tick, 30);
   EXPECT_LE(last_driven_tick, 35);
@@ -255,7 +253,7 @@ TEST(LcmLinkTest, WatchdogStopsTheRobotWhenTheBenchFallsSilent) {
   for (int k = 0; k < 100; ++k) {
     ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   }
-  EXPECT_LT(std::abs(dut.ground_truth()->twist_B.vx) + std::abs(dut.ground_truth()->twist_B.vy), 1e-3);
+  EXPECT_LT(std::abs(t.truth->twist_B.vx) + std::abs(t.truth->twist_B.vy), 1e-3);
 }
 
 TEST(LcmLinkTest, TheFaultLayerActsOverLcmAsInProcess) {
@@ -369,18 +367,18 @@ TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNo
   Spy spy(bus, "r/TELEMETRY");
   {
     LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
-    Telemetry t;
+    TickSample t;
     for (int k = 0; k < 67; ++k) {
       ASSERT_EQ(first.next(t), LinkStatus::kOk);
     }
-    EXPECT_EQ(t.sequence, 68u);  // 1 at t = 0, then 67 steps
+    EXPECT_EQ(t.telemetry.sequence, 68u);  // 1 at t = 0, then 67 steps
   }
   const std::vector<std::uint8_t> late = spy.last();
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
   bus.publish("r/TELEMETRY", late.data(), static_cast<unsigned>(late.size()));
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  EXPECT_EQ(t.sequence, 2u);  // the reset robot's first step after its tick at t = 0
+  EXPECT_EQ(t.telemetry.sequence, 2u);  // the reset robot's first step after its tick at t = 0
   EXPECT_EQ(dut.epoch(), 2);  // two resets so far
   EXPECT_GE(dut.foreign_telemetry(), 1);
 }
@@ -427,7 +425,7 @@ TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
   SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 111});
   LcmLink other(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 222});
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   (void)other.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1));
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);
@@ -439,7 +437,7 @@ TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
   lcm::LCM bus("memq://");
   SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   LcmLink other(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);
@@ -453,14 +451,14 @@ TEST(LcmLinkTest, AWatchingLinkFollowsTheRobotThroughAResetAndMindsNoOtherBench)
   watching.watch = true;
   LcmLink dut(bus, watching);
   EXPECT_EQ(node.resets(), 0);  // a watcher sends no reset
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   LcmLink bench(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});  // resets the robot
   (void)bench.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1));
   ASSERT_EQ(dut.next(t), LinkStatus::kOk) << dut.why_lost();
   EXPECT_EQ(dut.epoch(), 1);
   EXPECT_EQ(dut.resets_followed(), 1);
-  EXPECT_EQ(t.sequence, 2u);  // the reset robot's first step after its tick at t = 0
+  EXPECT_EQ(t.telemetry.sequence, 2u);  // the reset robot's first step after its tick at t = 0
 }
 
 TEST(LcmLinkTest, TheStatusSaysWhoTheRobotIs) {

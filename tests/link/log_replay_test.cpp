@@ -109,10 +109,10 @@ TEST(LogReplayLinkTest, ARecordingCutOffMidEventKeepsTheEventsBeforeIt) {
   spit(path, good.substr(0, good.size() - 5));  // into tick 6's GROUND_TRUTH
   LogReplayLink dut(path, "r");
   ASSERT_EQ(dut.size(), 3u);
-  Telemetry t;
+  TickSample t;
   for (int k = 0; k < 3; ++k) {
     ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-    EXPECT_EQ(dut.ground_truth().has_value(), k < 2) << "tick " << t.sequence;
+    EXPECT_EQ(t.truth.has_value(), k < 2) << "tick " << t.telemetry.sequence;
   }
 }
 
@@ -120,12 +120,12 @@ TEST(LogReplayLinkTest, ServesTheRunsTicksWithTheirTruth) {
   LogReplayLink dut(record({4, 5, 6}), "r");
   EXPECT_EQ(dut.size(), 3u);
   EXPECT_TRUE(dut.info().simulated);
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  EXPECT_EQ(t.sequence, 4u);
-  EXPECT_EQ(t.counts[0], 40);
-  EXPECT_EQ(dut.ground_truth()->X_WB.x, 4.0);
-  EXPECT_EQ(dut.time_us(), 60000u);
+  EXPECT_EQ(t.telemetry.sequence, 4u);
+  EXPECT_EQ(t.telemetry.counts[0], 40);
+  EXPECT_EQ(t.truth->X_WB.x, 4.0);
+  EXPECT_EQ(t.utime_us, 60000u);
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);  // the end of the recording
@@ -134,12 +134,12 @@ TEST(LogReplayLinkTest, ServesTheRunsTicksWithTheirTruth) {
 TEST(LogReplayLinkTest, ATickOfAnotherEpochIsNotTheRunsNorIsItsTruth) {
   LogReplayLink dut(record({4, 5, 6}, 4), "r");
   ASSERT_EQ(dut.size(), 3u);  // not refused as a gap, and the stale tick not served
-  Telemetry t;
+  TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  EXPECT_EQ(t.sequence, 4u);
-  EXPECT_EQ(dut.ground_truth()->X_WB.x, 4.0);  // not the old epoch's truth for sequence 4
+  EXPECT_EQ(t.telemetry.sequence, 4u);
+  EXPECT_EQ(t.truth->X_WB.x, 4.0);  // not the old epoch's truth for sequence 4
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  EXPECT_EQ(t.sequence, 5u);
+  EXPECT_EQ(t.telemetry.sequence, 5u);
 }
 
 TEST(LogReplayLinkTest, RefusesARecordingWithLostTicks) {

@@ -2,6 +2,7 @@
 // or through the bench's runner; over SimLink, a lockstep robot on memq:// and a stand-in link.
 
 #include "omni/view/tick_source.hpp"
+#include "../support/stub_link.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -47,22 +48,14 @@ std::function<bool(const std::vector<Tick>&)> at_least(std::size_t n) {
 }
 
 // A robot that ticks whenever asked, its clock 15 ms a tick, its resets followed from outside.
-class CountingLink final : public link::RobotLink {
- public:
-  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-  link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
-  link::LinkStatus next(link::Telemetry& t) override {
-    ++ticks_;
-    t.sequence = static_cast<std::uint32_t>(ticks_);
-    return link::LinkStatus::kOk;
+class CountingLink final : public testing::StubLink {
+ protected:
+  std::optional<link::TickSample> make_tick(int call) override {
+    link::TickSample t;
+    t.telemetry.sequence = static_cast<std::uint32_t>(call + 1);
+    t.utime_us = static_cast<std::uint64_t>(call + 1) * 15000;
+    return t;
   }
-  [[nodiscard]] std::uint64_t time_us() const override { return static_cast<std::uint64_t>(ticks_) * 15000; }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return std::nullopt; }
-  bool set_conditions(const link::Conditions&) override { return false; }
-
- private:
-  link::RobotInfo info_;
-  std::int64_t ticks_ = 0;
 };
 
 ViewedRobot counting_robot(const std::shared_ptr<std::atomic<int>>& resets) {
@@ -246,18 +239,16 @@ TEST(TickSourceTest, ARealTimeRobotThatFallsSilentIsShownAsNoTelemetryAndCannotB
 TEST(TickSourceTest, ARecordingEndsTheSource) {
   // A log replayed by the same loop: its end is the source's, every tick shown first.
   ViewedRobot robot = counting_robot(std::make_shared<std::atomic<int>>(0));
-  struct ShortLink final : link::RobotLink {
-    link::RobotInfo info_;
-    int left = 4;
-    [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
-    link::LinkStatus send(const link::Command&) override { return link::LinkStatus::kOk; }
-    link::LinkStatus next(link::Telemetry& t) override {
-      t.sequence = static_cast<std::uint32_t>(5 - left);
-      return left-- > 0 ? link::LinkStatus::kOk : link::LinkStatus::kLost;
+  struct ShortLink final : testing::StubLink {
+    std::optional<link::TickSample> make_tick(int call) override {
+      if (call >= 4) {
+        return std::nullopt;
+      }
+      link::TickSample t;
+      t.telemetry.sequence = static_cast<std::uint32_t>(call + 1);
+      t.utime_us = static_cast<std::uint64_t>(call + 2) * 15000;
+      return t;
     }
-    [[nodiscard]] std::uint64_t time_us() const override { return static_cast<std::uint64_t>(5 - left) * 15000; }
-    [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override { return std::nullopt; }
-    bool set_conditions(const link::Conditions&) override { return false; }
   };
   robot.link = std::make_unique<ShortLink>();
   robot.end_when_lost = true;

@@ -70,6 +70,7 @@ TEST(ViewModelTest, StateIntegratesOdometryAndKeepsBoundedHistory) {
   // Wheels 2 and 3 turn equal and opposite: "forward", -x in the body frame.
   tick.truth.reset();
   for (int k = 1; k <= 30; ++k) {
+    tick.telemetry.sequence = static_cast<std::uint32_t>(k);  // a tick number, +1 every tick
     tick.telemetry.counts[1] = 10 * k;
     tick.telemetry.counts[2] = -10 * k;
     tick.telemetry.pwm[1] = 100;
@@ -91,6 +92,7 @@ TEST(ViewModelTest, ATickOfAnotherRunEmptiesTheStateForThatRunsRobot) {
   tick.truth->X_WB = {1.0, 0.0, 0.0};
   dut.on_tick(tick);
   tick.truth->X_WB = {1.5, 0.0, 0.0};
+  tick.telemetry.sequence = 1;
   dut.on_tick(tick);
   ASSERT_EQ(dut.truth_trace().size(), 2u);
   // A fresh robot at the origin (a scenario's next case): its traces start afresh.
@@ -108,6 +110,23 @@ TEST(ViewModelTest, ATickOfAnotherRunEmptiesTheStateForThatRunsRobot) {
   EXPECT_DOUBLE_EQ(dut.info().geometry.base_radius_m, 0.2);
 }
 
+TEST(ViewModelTest, ADuplicateTickIsShownOnceAndItsCountsNeverTakenTwice) {
+  // The view's odometry is the runner's own tracker: a duplicate (a reordered or repeated
+  // telemetry over LCM) moved the old view's estimate twice.
+  const auto run = run_number(1);
+  ViewState dut(run);
+  Tick tick{link::Telemetry{}, std::nullopt, run};
+  dut.on_tick(tick);
+  tick.telemetry.sequence = 1;
+  tick.telemetry.counts[1] = 100;
+  tick.telemetry.counts[2] = -100;
+  dut.on_tick(tick);
+  const double once = dut.odometry_pose().x;
+  dut.on_tick(tick);  // the same telemetry again
+  EXPECT_EQ(dut.odometry_pose().x, once);
+  EXPECT_EQ(dut.ticks(), 2);
+}
+
 TEST(ViewModelTest, ACopyIntegratesOnItsOwn) {
   // The odometry holds its own copy of the kinematics: a copied state needs nothing of the
   // original's (the viewer assigns a fresh state in place at every new run).
@@ -116,6 +135,7 @@ TEST(ViewModelTest, ACopyIntegratesOnItsOwn) {
   Tick tick{link::Telemetry{}, std::nullopt, run};
   original.on_tick(tick);
   ViewState dut = original;
+  tick.telemetry.sequence = 1;
   tick.telemetry.counts[1] = 100;
   tick.telemetry.counts[2] = -100;
   dut.on_tick(tick);
@@ -134,6 +154,7 @@ TEST(ViewModelTest, PlotsKeepTheTrueWheelSpeedsWhereSimulated) {
   EXPECT_FALSE(dut.plots().back().has_truth);
   tick.truth = link::TruthSample{};
   tick.truth->wheel_speed_rad_s[0] = 4.5;
+  tick.telemetry.sequence = 1;
   dut.on_tick(tick);
   EXPECT_TRUE(dut.plots().back().has_truth);
   EXPECT_FLOAT_EQ(dut.plots().back().truth[0], 4.5F);

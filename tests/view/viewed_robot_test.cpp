@@ -75,7 +75,7 @@ TEST(ViewedRobotTest, TheSimulatorTakesGainsAndPeriodsInRangeAndRefusesOthers) {
   EXPECT_FALSE(dut.controls.set_gains(2000.0, 0.4));  // beyond [0, 1000]
   EXPECT_TRUE(dut.controls.set_period(0.03));
   EXPECT_FALSE(dut.controls.set_period(0.0155));  // 15.5 physics steps of 1 ms
-  link::Telemetry t;
+  link::TickSample t;
   ASSERT_EQ(dut.link->next(t), link::LinkStatus::kOk);
   EXPECT_DOUBLE_EQ(dut.link->info().period_s, 0.03);
 }
@@ -105,7 +105,7 @@ TEST(ViewedRobotTest, ALockstepRobotOnTheBusIsSteppedByTheViewAndTakesItsPeriod)
   EXPECT_DOUBLE_EQ(dut.config.config.firmware.kp, 0.2);  // the robot's own gains, not the file's
   EXPECT_DOUBLE_EQ(dut.config.config.firmware.ki, 0.6);
   const std::int64_t before = node.ticks();
-  link::Telemetry t;
+  link::TickSample t;
   ASSERT_EQ(dut.link->next(t), link::LinkStatus::kOk);
   EXPECT_EQ(node.ticks(), before + 1);
   EXPECT_TRUE(dut.controls.set_period(0.03));
@@ -173,7 +173,7 @@ TEST(ViewedRobotTest, ARecordingEndsWithItsLastTickAndKnowsTheRobotsConfiguratio
   EXPECT_FALSE(dut.controls.set_gains);  // a recording obeys no one
   EXPECT_TRUE(dut.config.known);
   EXPECT_DOUBLE_EQ(dut.config.config.firmware.kp, 0.3);
-  link::Telemetry t;
+  link::TickSample t;
   int taken = 0;
   while (dut.link->next(t) == link::LinkStatus::kOk) {
     ++taken;

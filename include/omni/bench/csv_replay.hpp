@@ -26,9 +26,9 @@ class CsvReplayLink final : public link::RobotLink {
   /// A recording obeys no one, but it echoes the command's sequence as the robot did.
   link::LinkStatus send(const link::Command& command) override;
   /// The next row; kLost after the last.
-  link::LinkStatus next(link::Telemetry& telemetry) override;
-  [[nodiscard]] std::uint64_t time_us() const override;
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override;
+  link::LinkStatus next(link::TickSample& tick) override;
+  bool set_gains(double, double) override { return false; }  // a recording obeys no one
+  bool set_period(double) override { return false; }
   bool set_conditions(const link::Conditions&) override { return info_.simulated; }
 
   [[nodiscard]] std::size_t size() const noexcept { return rows_.size(); }

@@ -24,11 +24,9 @@ class FaultLink final : public link::RobotLink {
 
   [[nodiscard]] const link::RobotInfo& info() const override { return inner_->info(); }
   link::LinkStatus send(const link::Command& command) override;
-  link::LinkStatus next(link::Telemetry& telemetry) override;
-  [[nodiscard]] std::uint64_t time_us() const override { return delivered_.time_us; }
-  [[nodiscard]] std::optional<link::TruthSample> ground_truth() const override {
-    return delivered_.truth;
-  }
+  link::LinkStatus next(link::TickSample& tick) override;
+  bool set_gains(double kp, double ki) override { return inner_->set_gains(kp, ki); }
+  bool set_period(double period_s) override { return inner_->set_period(period_s); }
   /// The runner's conditions, with the fault's motor, encoder and battery on top.
   bool set_conditions(const link::Conditions& conditions) override;
 
@@ -42,11 +40,6 @@ class FaultLink final : public link::RobotLink {
   [[nodiscard]] const Counts& counts() const noexcept { return counts_; }
 
  private:
-  struct Sample {
-    link::Telemetry telemetry;
-    std::uint64_t time_us = 0;
-    std::optional<link::TruthSample> truth;
-  };
   struct Queued {
     double release_s;
     link::Command command;
@@ -55,7 +48,7 @@ class FaultLink final : public link::RobotLink {
   [[nodiscard]] bool chance(double pct);
   [[nodiscard]] double now_s() const;
   [[nodiscard]] bool in_cut(double t_s) const;
-  link::LinkStatus fetch(Sample& out);  // the next tick that gets through
+  link::LinkStatus fetch(link::TickSample& out);  // the next tick that gets through
   void apply_robot_faults(double t_s);
 
   std::unique_ptr<link::RobotLink> inner_;
@@ -63,8 +56,8 @@ class FaultLink final : public link::RobotLink {
   double timeout_s_;
   std::mt19937_64 rng_;
   std::deque<Queued> queue_;
-  std::optional<Sample> held_;     // a duplicate or the older of a reordered pair, next to deliver
-  Sample delivered_;
+  std::optional<link::TickSample> held_;  // a duplicate or the older of a reordered pair, next
+  std::uint64_t inner_us_ = 0;            // the robot's time at its last tick
   std::optional<std::uint64_t> start_us_;
   link::Conditions base_;          // as the runner last set them
   link::Conditions applied_;

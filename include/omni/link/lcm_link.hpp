@@ -36,7 +36,9 @@ class LcmLink final : public RobotLink {
     std::optional<RobotSetup> reset; ///< sent with the first parameter update
     std::int64_t client = 0;         ///< this bench's id on the bus; 0: the process's, drawn once
     /// Watch the robot rather than run it (omni-view): no reset is sent, other clients' commands are
-    /// no conflict, and when the robot is reset (a new epoch) the link follows it into the new one.
+    /// no conflict, lockstep is as the robot runs (a lockstep robot is stepped a tick per next()),
+    /// and when the robot is reset (a new epoch) the link follows it into the new one, its info()
+    /// from the new epoch's status.
     bool watch = false;
   };
 
@@ -52,13 +54,14 @@ class LcmLink final : public RobotLink {
 
   [[nodiscard]] const RobotInfo& info() const override { return info_; }
   LinkStatus send(const Command& command) override;
-  LinkStatus next(Telemetry& telemetry) override;
-  [[nodiscard]] std::uint64_t time_us() const override { return time_us_; }
-  [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
+  LinkStatus next(TickSample& tick) override;
+  /// New PI gains for the robot (params_t), from its next tick on; true once sent (the robot
+  /// counts a refusal in its status).
+  bool set_gains(double kp, double ki) override;
+  /// A new firmware period (params_t set_period), from the robot's next tick on; true once sent.
+  bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;
   [[nodiscard]] std::string why_lost() const override { return conflict_; }
-  /// New PI gains for the robot (params_t), from its next tick on.
-  void set_gains(double kp, double ki);
 
   /// Telemetry that arrived with a sequence already seen or out of order (duplicates, reordering).
   [[nodiscard]] std::int64_t stale_telemetry() const noexcept { return stale_; }
@@ -95,7 +98,6 @@ class LcmLink final : public RobotLink {
   std::optional<Telemetry> fresh_;       // newest telemetry not yet returned by next()
   std::optional<std::int64_t> last_sequence_;
   std::int64_t fresh_utime_ = 0;
-  std::uint64_t time_us_ = 0;
   std::optional<TruthSample> truth_;
   std::int32_t truth_sequence_ = -1;
   std::int32_t delivered_sequence_ = -1;  ///< of the telemetry next() returned last

@@ -24,24 +24,18 @@ class LogReplayLink final : public RobotLink {
   [[nodiscard]] const RobotInfo& info() const override { return info_; }
   LinkStatus send(const Command&) override { return LinkStatus::kOk; }  // a recording obeys no one
   /// The next recorded tick; kLost at the end of the recording.
-  LinkStatus next(Telemetry& telemetry) override;
-  [[nodiscard]] std::uint64_t time_us() const override { return time_us_; }
-  [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
+  LinkStatus next(TickSample& tick) override;
+  bool set_gains(double, double) override { return false; }  // a recording obeys no one
+  bool set_period(double) override { return false; }
   bool set_conditions(const Conditions&) override { return info_.simulated; }
 
   /// Ticks in the recording from the start of the run.
   [[nodiscard]] std::size_t size() const noexcept { return ticks_.size(); }
 
  private:
-  struct Tick {
-    Telemetry telemetry;
-    std::int64_t utime = 0;
-    std::optional<TruthSample> truth;
-  };
   RobotInfo info_;
-  std::vector<Tick> ticks_;
+  std::vector<TickSample> ticks_;
   std::size_t next_ = 0;
-  std::uint64_t time_us_ = 0;
 };
 
 }  // namespace omni::link

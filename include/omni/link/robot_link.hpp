@@ -80,6 +80,16 @@ enum class LinkStatus {
   kLost,  ///< no telemetry within the link's timeout: the run cannot go on
 };
 
+/// One firmware tick as a link delivers it: what the robot reported, when, and (from a simulated
+/// robot) what was true at that instant.
+struct TickSample {
+  Telemetry telemetry;
+  /// The robot's time at the tick, us since it started (the simulator's step count x dt, or the
+  /// utime the robot stamped on its telemetry); unlike Telemetry::time_us it does not wrap.
+  std::uint64_t utime_us = 0;
+  std::optional<TruthSample> truth;  ///< empty for a real robot
+};
+
 class RobotLink {
  public:
   virtual ~RobotLink() = default;
@@ -87,13 +97,14 @@ class RobotLink {
   [[nodiscard]] virtual const RobotInfo& info() const = 0;
   /// Hands a command to the robot; it takes effect at the robot's next tick.
   virtual LinkStatus send(const Command& command) = 0;
-  /// Waits for (or, in lockstep, advances to) the robot's next tick and returns its telemetry.
-  virtual LinkStatus next(Telemetry& telemetry) = 0;
-  /// The robot's time at its last tick, us since it started (the simulator's step count x dt, or
-  /// the utime the robot stamped on its last telemetry); unlike Telemetry::time_us it does not wrap.
-  [[nodiscard]] virtual std::uint64_t time_us() const = 0;
-  /// Ground truth at the instant of the last telemetry; empty for a real robot.
-  [[nodiscard]] virtual std::optional<TruthSample> ground_truth() const = 0;
+  /// Waits for (or, in lockstep, advances to) the robot's next tick and fills tick with it.
+  virtual LinkStatus next(TickSample& tick) = 0;
+  /// New PI gains from the robot's next tick on (bumpless); false if the robot refuses them or
+  /// cannot take them (a recording).
+  virtual bool set_gains(double kp, double ki) = 0;
+  /// A new firmware period from the robot's next tick on; info() follows where the link knows it.
+  /// False if refused or impossible.
+  virtual bool set_period(double period_s) = 0;
   /// Applies conditions from the next tick on; false (and nothing changes) for a real robot.
   virtual bool set_conditions(const Conditions& conditions) = 0;
   /// Why next() reported the link lost, when the link knows more than "nothing arrived" (another

@@ -30,14 +30,20 @@ class SimLink final : public RobotLink {
 
   [[nodiscard]] const RobotInfo& info() const override { return info_; }
   LinkStatus send(const Command& command) override;
-  LinkStatus next(Telemetry& telemetry) override;
-  [[nodiscard]] std::uint64_t time_us() const override;
-  [[nodiscard]] std::optional<TruthSample> ground_truth() const override;
+  LinkStatus next(TickSample& tick) override;
+  bool set_gains(double kp, double ki) override;
+  /// A new firmware period from the next tick on (SimRobot::set_period); info() follows.
+  bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;
 
+  /// Advances one tick without copying it out (for a caller that reads the robot itself).
+  void advance() noexcept;
+  /// The robot's time now, us since it started.
+  [[nodiscard]] std::uint64_t time_us() const;
+  /// Ground truth now.
+  [[nodiscard]] TruthSample ground_truth() const;
+
   [[nodiscard]] plant::SimRobot& robot() noexcept { return *robot_; }
-  /// A new firmware period from the next tick on (SimRobot::set_period); info() follows.
-  bool set_period(double period_s) noexcept;
 
  private:
   std::unique_ptr<plant::SimRobot> robot_;

@@ -90,7 +90,7 @@ class TickSource {
   // One tick of robot: applies pending settings, waits while paused, advances the link, waits for
   // the tick's time to show it, then queues it. kLost when the link is or stop_ was set.
   link::LinkStatus paced_next(ViewedRobot& robot, std::shared_ptr<const RunInfo>& run,
-                              std::int32_t& resets, link::Telemetry& telemetry);
+                              std::int32_t& resets, link::TickSample& sample);
   void apply_settings(ViewedRobot& robot);
   void stop_worker();
 

@@ -17,7 +17,7 @@
 #include <utility>
 
 #include "omni/core/kinematics.hpp"
-#include "omni/core/odometry.hpp"
+#include "omni/link/odometry_tracker.hpp"
 #include "omni/firmware/portable.hpp"
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
@@ -146,14 +146,14 @@ struct PlotSample {
   bool has_truth = false;
 };
 
-/// The state the view draws, fed one tick at a time by a TickSource. Copyable: the odometry holds
-/// its own copy of the kinematics' matrix (Odometry's constructor copies it), so a fresh robot is
+/// The state the view draws, fed one tick at a time by a TickSource. Copyable: the odometry (the
+/// runner's own OdometryTracker) holds its own copy of the kinematics' matrix, so a fresh robot is
 /// a fresh ViewState assigned in place.
 class ViewState {
  public:
   /// An empty state for the robot of run (not null); history: ticks the plots keep.
   explicit ViewState(std::shared_ptr<const RunInfo> run, std::size_t history = 600)
-      : run_(std::move(run)), odometry_(OmniKinematics(run_->info.geometry), run_->info.counts_per_rev),
+      : run_(std::move(run)), odometry_(run_->info),
         history_(history) {}
 
   /// Takes one tick. A tick of another run than the state's (a fresh robot: a scenario's next case,
@@ -166,14 +166,11 @@ class ViewState {
     }
     const link::Telemetry& t = tick.telemetry;
     const auto& truth = tick.truth;
-    if (last_) {
-      CountDeltas d{};
-      for (int i = 0; i < 3; ++i) {
-        d[static_cast<std::size_t>(i)] = firmware::count_delta(t.counts[i], last_->counts[i]);
-      }
-      odometry_.update(d);
-    } else if (truth) {
-      odometry_.reset(truth->X_WB);  // start the estimate where the robot is
+    if (!odometry_.started()) {
+      // The estimate starts where the robot is, when a simulator says.
+      odometry_.start(t, truth ? std::optional<Pose2>(truth->X_WB) : std::nullopt);
+    } else if (!odometry_.update(t)) {
+      return;  // a duplicate or a late one: shown once, its counts never taken twice
     }
     last_ = t;
     truth_ = truth;
@@ -229,7 +226,7 @@ class ViewState {
   }
 
   std::shared_ptr<const RunInfo> run_;
-  Odometry odometry_;
+  link::OdometryTracker odometry_;  ///< the runner's own tracker: the view shows what it measures
   std::size_t history_;
   std::optional<link::Telemetry> last_;
   std::optional<link::TruthSample> truth_;
