@@ -9,6 +9,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -56,6 +57,40 @@ class Reader {
         }
         fail(item.first.Mark(), join(path, key), "unknown key; allowed here: " + list);
       }
+    }
+  }
+
+  // Refuses a key that appears twice in one map, anywhere under node: yaml-cpp's map iteration
+  // gives both pairs, but a lookup (node[key]) only the first, so the second would be dropped
+  // without a word. Each map and list is walked once (seen holds their positions), so an alias
+  // cycle (&a [*a]) or a tree of aliases costs no more than the text.
+  void expect_unique_keys(const YAML::Node& node, const std::string& path,
+                          std::set<std::size_t>& seen) const {
+    if (!(node.IsMap() || node.IsSequence()) || !seen.insert(static_cast<std::size_t>(node.Mark().pos)).second) {
+      return;
+    }
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        expect_unique_keys(node[i], path + "[" + std::to_string(i) + "]", seen);
+      }
+      return;
+    }
+    std::map<std::string, YAML::Mark> first;
+    for (const auto& item : node) {
+      const std::string key = item.first.IsScalar() ? item.first.Scalar() : std::string();
+      const std::string here = join(path, key);
+      if (item.first.IsScalar()) {
+        const auto [at, fresh] = first.emplace(key, item.first.Mark());
+        if (!fresh) {
+          const YAML::Mark& m = at->second;
+          std::string where = "line " + std::to_string(m.line + 1);
+          if (m.line == item.first.Mark().line) {
+            where += ", column " + std::to_string(m.column + 1);
+          }
+          fail(item.first.Mark(), here, "duplicate key (first at " + where + ")");
+        }
+      }
+      expect_unique_keys(item.second, here, seen);
     }
   }
 
@@ -273,6 +308,8 @@ T parse_document(const std::string& yaml_text, const std::string& source, bool e
   } catch (const YAML::Exception& e) {
     reader.fail(e.mark, "(syntax)", e.msg);
   }
+  std::set<std::size_t> seen;
+  reader.expect_unique_keys(root, "", seen);
   T out{};
   if (root.IsNull() && empty_ok) {
     return out;

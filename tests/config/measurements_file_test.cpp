@@ -57,6 +57,11 @@ TEST(MeasurementsFileTest, RefusesBadFilesWithLineAndKey) {
   EXPECT_THAT(refusal("- 1\n"), HasSubstr("expected a map"));
 }
 
+TEST(MeasurementsFileTest, RefusesADuplicateId) {
+  EXPECT_THAT(refusal("values:\n  fig9.drift_y_m: 0.1\n  fig9.drift_y_m: 0.2\n"),
+              StartsWith("m.yaml:3:3: values.fig9.drift_y_m: duplicate key (first at line 2)"));
+}
+
 TEST(MeasurementsFileTest, MeasuredValuesAreJudgedByTheBand) {
   std::vector<bench::ReportRow> rows(3);
   rows[0].id = "table2.mean_error_cm";

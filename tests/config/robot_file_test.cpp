@@ -134,6 +134,23 @@ TEST(RobotFileTest, RefusesABadFirmwareGainInTheFirmwaresWords) {
                     HasSubstr("firmware.ki = 2000: must be finite and in [0, 1000]")));
 }
 
+TEST(RobotFileTest, RefusesADuplicateKeyAtAnyDepthNamingBothLines) {
+  // yaml-cpp keeps the first of two equal keys without a word: a second motor block or a second
+  // kp would be dropped silently.
+  EXPECT_THAT(refusal("motor:\n  gear_ratio: 50\nsim: {seed: 2}\nmotor:\n  gear_ratio: 30\n"),
+              StartsWith("bad.yaml:4:1: motor: duplicate key (first at line 1)"));
+  EXPECT_THAT(refusal("name: a\nfirmware: {kp: 0.1, kp: 5}\n"),
+              StartsWith("bad.yaml:2:21: firmware.kp: duplicate key (first at line 2, column 12)"));
+  EXPECT_THAT(refusal("arena:\n  boxes:\n    - {x_m: 1, y_m: 2, x_m: 3}\n"),
+              StartsWith("bad.yaml:3:24: arena.boxes[0].x_m: duplicate key (first at line 3, column 8)"));
+}
+
+// A guard for the duplicate-key walk, which visits every node: an alias that contains itself must
+// end in a refusal, not an endless walk (it passed before the walk existed too).
+TEST(RobotFileTest, AnAliasCycleIsRefusedNotWalkedForever) {
+  EXPECT_THAT(refusal("arena: &a {boxes: [*a]}\n"), StartsWith("bad.yaml:"));
+}
+
 TEST(RobotFileTest, RefusesSyntaxErrorsWithTheirLine) {
   EXPECT_THAT(refusal("motor:\n  resistance_ohm: [8\n"), StartsWith("bad.yaml:"));
 }

@@ -93,6 +93,14 @@ TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
               HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
 }
 
+TEST(ScenarioFileTest, RefusesADuplicateKeyAtAnyDepth) {
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, duration_s: 5}}\n"),
+              StartsWith("s.yaml:3:44: sequence[0].until.duration_s: duplicate key (first at line 3, "
+                         "column 29)"));
+  EXPECT_THAT(refusal("name: x\nseed: 1\nseed: 2\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              StartsWith("s.yaml:3:1: seed: duplicate key (first at line 2)"));
+}
+
 TEST(ScenarioFileTest, ReadsAndChecksFaults) {
   const bench::Scenario s = parse_scenario(
       "name: x\n"
