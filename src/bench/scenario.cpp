@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "omni/core/checks.hpp"
+#include "omni/firmware/firmware_core.hpp"
 
 namespace omni::bench {
 namespace {
@@ -100,16 +101,16 @@ void validate(const Scenario& s) {
       }
     }
     check_sequence(here + ".sequence", c.sequence);
-    // The same ranges the firmware takes (FirmwareCore::check), named as the scenario file has them.
-    if (c.overrides.kp) {
-      check_in_range(here + ".kp", *c.overrides.kp, 0.0, 1000.0, "PWM counts per rad/s");
-    }
-    if (c.overrides.ki) {
-      check_in_range(here + ".ki", *c.overrides.ki, 0.0, 1000.0, "PWM counts per rad/s per sample");
-    }
-    if (c.overrides.period_s) {
-      check_in_range(here + ".period_s", *c.overrides.period_s, 0.0005, 1.0, "s");
-    }
+    // The firmware's own rules, named as the scenario file has them.
+    const auto check_rule = [&here](const char* key, const std::optional<double>& value,
+                                    const firmware::FieldRule& rule) {
+      if (value) {
+        check_in_range(here + "." + key, *value, rule.lo, rule.hi, rule.unit, rule.lo_open);
+      }
+    };
+    check_rule("kp", c.overrides.kp, firmware::kKpRule);
+    check_rule("ki", c.overrides.ki, firmware::kKiRule);
+    check_rule("period_s", c.overrides.period_s, firmware::kPeriodRule);
   }
   if (s.metrics.step_response) {
     check_in_range("metrics.step_response.wheel", s.metrics.step_response->wheel, 1.0, 3.0, "");

@@ -1,7 +1,8 @@
 #include "firmware_bridge.hpp"
 
-#include <cstring>
+#include <charconv>
 #include <string>
+#include <system_error>
 
 #include "omni/core/checks.hpp"
 
@@ -15,6 +16,16 @@ struct NoHal {
   uint32_t micros() { return 0; }
   double battery_v() { return 0.0; }
 };
+
+// A bound as the firmware's rules were always written: 0.0005, not 5e-04.
+std::string bound_text(double value) {
+  char text[32];
+  const auto fixed = std::to_chars(text, text + sizeof text, value, std::chars_format::fixed);
+  if (fixed.ec == std::errc() && fixed.ptr - text <= 6) {
+    return std::string(text, fixed.ptr);
+  }
+  return format_value(value);
+}
 
 }  // namespace
 
@@ -38,20 +49,36 @@ firmware::FirmwareConfig<double> make_firmware_config(const RobotConfig& c,
   return fw;
 }
 
+std::string allowed_by(const firmware::FieldRule& rule) {
+  if (rule.kind == firmware::RuleKind::kOther) {
+    return rule.note;
+  }
+  std::string text = rule.kind == firmware::RuleKind::kWholeNumber ? "must be a whole number in "
+                                                                   : "must be finite and in ";
+  text += rule.lo_open ? "(" : "[";
+  text += bound_text(rule.lo) + ", " + bound_text(rule.hi) + "]";
+  if (*rule.unit != '\0') {
+    text += std::string(" ") + rule.unit;
+  }
+  if (*rule.note != '\0') {
+    text += std::string(" (") + rule.note + ")";
+  }
+  return text;
+}
+
 void check_firmware_config(const firmware::FirmwareConfig<double>& fw,
                            const FirmwareSettings& s) {
   using E = firmware::FirmwareConfigError;
-  const E error = firmware::FirmwareCore<double, NoHal>::check(fw);
-  if (error == E::kNone && s.pwm_limit >= 1 && s.pwm_limit <= 32767) {
+  // FirmwareConfig holds the limit as int16_t: the robot's int is checked before it is narrowed.
+  E error = firmware::obeys(firmware::kPwmLimitRule, static_cast<double>(s.pwm_limit))
+                ? firmware::FirmwareCore<double, NoHal>::check(fw)
+                : E::kPwmLimit;
+  if (error == E::kNone) {
     return;
   }
-  // describe() reads "firmware.<field> must be ...": keep the rule, put the value beside the field.
-  const char* rule = firmware::describe(error == E::kNone ? E::kPwmLimit : error);
-  const char* space = std::strchr(rule, ' ');
-  const std::string field(rule, space);
-  const std::string allowed(space + 1);
+  const firmware::FieldRule rule = firmware::rule_of(error);
   double value = 0.0;
-  switch (error == E::kNone ? E::kPwmLimit : error) {
+  switch (error) {
     case E::kPeriod:
       value = s.period_s;
       break;
@@ -75,9 +102,9 @@ void check_firmware_config(const firmware::FirmwareConfig<double>& fw,
       break;
     case E::kTwistMap:
     case E::kNone:
-      refuse(field, allowed);
+      refuse(rule.field, allowed_by(rule));
   }
-  refuse(field, value, allowed);
+  refuse(rule.field, value, allowed_by(rule));
 }
 
 }  // namespace omni::plant

@@ -236,8 +236,56 @@ TEST(FirmwareCoreTest, CheckRefusesEachBadField) {
     Core::Config c = paper_config();
     k.spoil(c);
     EXPECT_EQ(Core::check(c), k.error) << k.field;
-    EXPECT_EQ(std::string(describe(Core::check(c))).rfind(k.field, 0), 0u);
+    EXPECT_STREQ(rule_of(Core::check(c)).field, k.field);
   }
+}
+
+// Each rule's numbers are the range check() enforces: its bounds are accepted (unless open) and the
+// next double beyond either is refused. set_period and set_gains keep the same rules.
+TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
+  struct Case {
+    FieldRule rule;
+    FirmwareConfigError error;
+    void (*set)(Core::Config&, double);
+  };
+  const Case cases[] = {
+      {kPeriodRule, FirmwareConfigError::kPeriod, [](Core::Config& c, double v) { c.period_s = v; }},
+      {kKpRule, FirmwareConfigError::kKp, [](Core::Config& c, double v) { c.kp = v; }},
+      {kKiRule, FirmwareConfigError::kKi, [](Core::Config& c, double v) { c.ki = v; }},
+      {kCountsPerRevRule, FirmwareConfigError::kCountsPerRev,
+       [](Core::Config& c, double v) { c.counts_per_rev = v; }},
+      {kCommandTimeoutRule, FirmwareConfigError::kCommandTimeout,
+       [](Core::Config& c, double v) { c.command_timeout_s = v; }},
+      {kMaxWheelSpeedRule, FirmwareConfigError::kMaxWheelSpeed,
+       [](Core::Config& c, double v) { c.max_wheel_speed_rad_s = v; }},
+  };
+  const auto check_with = [](const Case& k, double v) {
+    Core::Config c = paper_config();
+    k.set(c, v);
+    return Core::check(c);
+  };
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.rule.field);
+    EXPECT_EQ(rule_of(k.error).field, k.rule.field);
+    EXPECT_EQ(check_with(k, k.rule.lo),
+              k.rule.lo_open ? k.error : FirmwareConfigError::kNone);
+    EXPECT_EQ(check_with(k, std::nextafter(k.rule.lo, -INFINITY)), k.error);
+    EXPECT_EQ(check_with(k, k.rule.hi), FirmwareConfigError::kNone);
+    EXPECT_EQ(check_with(k, std::nextafter(k.rule.hi, INFINITY)), k.error);
+  }
+  Core::Config c = paper_config();
+  c.pwm_limit = static_cast<int16_t>(kPwmLimitRule.lo);
+  EXPECT_EQ(Core::check(c), FirmwareConfigError::kNone);
+  c.pwm_limit = static_cast<int16_t>(kPwmLimitRule.lo - 1.0);
+  EXPECT_EQ(Core::check(c), FirmwareConfigError::kPwmLimit);
+  EXPECT_EQ(kPwmLimitRule.hi, 32767.0);  // the largest int16_t: FirmwareConfig cannot hold more
+
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  EXPECT_TRUE(dut.set_period(kPeriodRule.hi));
+  EXPECT_FALSE(dut.set_period(std::nextafter(kPeriodRule.hi, INFINITY)));
+  EXPECT_TRUE(dut.set_gains(kKpRule.hi, kKiRule.hi));
+  EXPECT_FALSE(dut.set_gains(kKpRule.hi, std::nextafter(kKiRule.hi, INFINITY)));
 }
 
 TEST(FirmwareCoreTest, ANewPeriodTakesEffectAndAnAbsurdOneIsRefused) {

@@ -76,6 +76,8 @@ std::vector<Rule> rules() {
       {"firmware.pwm_limit", [](RobotConfig& c) { c.firmware.pwm_limit = 40000; }, "[1, 32767]"},
       {"firmware.command_timeout_s", [](RobotConfig& c) { c.firmware.command_timeout_s = 61.0; }, "[0, 60] s"},
       {"firmware.max_wheel_speed_rad_s", [](RobotConfig& c) { c.firmware.max_wheel_speed_rad_s = 0.0; }, "(0, 1000]"},
+      {"firmware.command_timeout_s", [](RobotConfig& c) { c.firmware.command_timeout_s = -1.0; }, "must be finite and in [0, 60] s (0 disables the watchdog)"},
+      {"firmware.counts_per_rev", [](RobotConfig& c) { c.encoder.pulses_per_motor_rev = 10000; c.motor.gear_ratio = 1000.0; c.encoder.quadrature = true; }, "must be finite and in [1, 1e+07] counts"},
   };
 }
 

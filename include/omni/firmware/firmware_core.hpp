@@ -34,29 +34,72 @@ enum class FirmwareConfigError : uint8_t {
   kTwistMap,
 };
 
-/// One line naming the field and its allowed range.
-inline const char* describe(FirmwareConfigError error) {
+/// What a rule allows: a finite number, a whole number, or something else said in words.
+enum class RuleKind : uint8_t { kNumber, kWholeNumber, kOther };
+
+/// One rule of the firmware's configuration as plain numbers, for host code to build a message
+/// from (and a file loader to show in the file's units): the value is finite and in [lo, hi]
+/// ((lo, hi] when lo_open). A kOther rule says itself in note.
+struct FieldRule {
+  const char* field;  ///< dotted name as a robot file spells it, "firmware.period_s"
+  RuleKind kind;
+  double lo;
+  double hi;
+  bool lo_open;
+  const char* unit;   ///< "" when the value has none
+  const char* note;   ///< what the rule adds in words, or ""
+};
+
+/// The firmware's rules, stated once: check(), set_period() and set_gains() use them, and so do the
+/// host's robot validation and its scenario overrides.
+constexpr FieldRule kPeriodRule = {"firmware.period_s", RuleKind::kNumber, 0.0005, 1.0, false,
+                                   "s", ""};
+constexpr FieldRule kKpRule = {"firmware.kp", RuleKind::kNumber, 0.0, 1000.0, false,
+                               "PWM counts per rad/s", ""};
+constexpr FieldRule kKiRule = {"firmware.ki", RuleKind::kNumber, 0.0, 1000.0, false,
+                               "PWM counts per rad/s per sample", ""};
+constexpr FieldRule kPwmLimitRule = {"firmware.pwm_limit", RuleKind::kWholeNumber, 1.0, 32767.0,
+                                     false, "counts", ""};
+constexpr FieldRule kCountsPerRevRule = {"firmware.counts_per_rev", RuleKind::kNumber, 1.0, 1e7,
+                                         false, "counts", ""};
+constexpr FieldRule kCommandTimeoutRule = {"firmware.command_timeout_s", RuleKind::kNumber, 0.0,
+                                           60.0, false, "s", "0 disables the watchdog"};
+constexpr FieldRule kMaxWheelSpeedRule = {"firmware.max_wheel_speed_rad_s", RuleKind::kNumber, 0.0,
+                                          1000.0, true, "rad/s", ""};
+constexpr FieldRule kTwistMapRule = {"firmware.twist_map", RuleKind::kOther, 0.0, 0.0, false, "",
+                                     "must hold nine finite numbers"};
+
+/// True when value keeps a kNumber or kWholeNumber rule's range (and is finite).
+template <typename Scalar>
+inline bool obeys(const FieldRule& rule, Scalar value) {
+  return is_finite(value) && (rule.lo_open ? value > Scalar(rule.lo) : !(value < Scalar(rule.lo))) &&
+         !(value > Scalar(rule.hi));
+}
+
+/// The rule an error broke; for kNone a kOther rule with an empty field and the note "valid".
+inline FieldRule rule_of(FirmwareConfigError error) {
   switch (error) {
     case FirmwareConfigError::kNone:
-      return "valid";
+      break;
     case FirmwareConfigError::kPeriod:
-      return "firmware.period_s must be finite and in [0.0005, 1] s";
+      return kPeriodRule;
     case FirmwareConfigError::kKp:
-      return "firmware.kp must be finite and in [0, 1000] PWM counts per rad/s";
+      return kKpRule;
     case FirmwareConfigError::kKi:
-      return "firmware.ki must be finite and in [0, 1000] PWM counts per rad/s per sample";
+      return kKiRule;
     case FirmwareConfigError::kPwmLimit:
-      return "firmware.pwm_limit must be in [1, 32767] counts";
+      return kPwmLimitRule;
     case FirmwareConfigError::kCountsPerRev:
-      return "firmware.counts_per_rev must be finite and in [1, 1e7] counts";
+      return kCountsPerRevRule;
     case FirmwareConfigError::kCommandTimeout:
-      return "firmware.command_timeout_s must be finite and in [0, 60] s (0 disables the watchdog)";
+      return kCommandTimeoutRule;
     case FirmwareConfigError::kMaxWheelSpeed:
-      return "firmware.max_wheel_speed_rad_s must be finite and in (0, 1000] rad/s";
+      return kMaxWheelSpeedRule;
     case FirmwareConfigError::kTwistMap:
-      return "firmware.twist_map must hold nine finite numbers";
+      return kTwistMapRule;
   }
-  return "unknown";
+  const FieldRule valid = {"", RuleKind::kOther, 0.0, 0.0, false, "", "valid"};
+  return valid;
 }
 
 /// Everything the firmware needs, as plain numbers.
@@ -81,28 +124,25 @@ class FirmwareCore {
 
   /// kNone when config is valid, else the first field out of range.
   static FirmwareConfigError check(const Config& c) {
-    if (!is_finite(c.period_s) || c.period_s < Scalar(0.0005) || c.period_s > Scalar(1)) {
+    if (!obeys(kPeriodRule, c.period_s)) {
       return FirmwareConfigError::kPeriod;
     }
-    if (!is_finite(c.kp) || c.kp < Scalar(0) || c.kp > Scalar(1000)) {
+    if (!obeys(kKpRule, c.kp)) {
       return FirmwareConfigError::kKp;
     }
-    if (!is_finite(c.ki) || c.ki < Scalar(0) || c.ki > Scalar(1000)) {
+    if (!obeys(kKiRule, c.ki)) {
       return FirmwareConfigError::kKi;
     }
-    if (c.pwm_limit < 1) {
+    if (!obeys(kPwmLimitRule, static_cast<Scalar>(c.pwm_limit))) {
       return FirmwareConfigError::kPwmLimit;
     }
-    if (!is_finite(c.counts_per_rev) || c.counts_per_rev < Scalar(1) ||
-        c.counts_per_rev > Scalar(1e7)) {
+    if (!obeys(kCountsPerRevRule, c.counts_per_rev)) {
       return FirmwareConfigError::kCountsPerRev;
     }
-    if (!is_finite(c.command_timeout_s) || c.command_timeout_s < Scalar(0) ||
-        c.command_timeout_s > Scalar(60)) {
+    if (!obeys(kCommandTimeoutRule, c.command_timeout_s)) {
       return FirmwareConfigError::kCommandTimeout;
     }
-    if (!is_finite(c.max_wheel_speed_rad_s) || !(c.max_wheel_speed_rad_s > Scalar(0)) ||
-        c.max_wheel_speed_rad_s > Scalar(1000)) {
+    if (!obeys(kMaxWheelSpeedRule, c.max_wheel_speed_rad_s)) {
       return FirmwareConfigError::kMaxWheelSpeed;
     }
     for (int i = 0; i < kWheels; ++i) {
@@ -241,13 +281,11 @@ class FirmwareCore {
     telemetry_.command_sequence = command_.sequence;
   }
 
-  /// Changes the PI gains of all wheels between ticks (bumpless). Returns false, changing nothing,
-  /// for gains outside [0, 1000] or not finite.
-  /// A new sample period T from the next tick on, in [0.0005, 1] s (false, changing nothing,
+  /// A new sample period T from the next tick on, within kPeriodRule (false, changing nothing,
   /// outside): the speed estimators restart from the present counts and the PI controllers from
   /// rest, since their state belongs to the old period.
   bool set_period(Scalar period_s) noexcept {
-    if (!is_finite(period_s) || period_s < Scalar(0.0005) || period_s > Scalar(1)) {
+    if (!obeys(kPeriodRule, period_s)) {
       return false;
     }
     config_.period_s = period_s;
@@ -261,9 +299,10 @@ class FirmwareCore {
     return true;
   }
 
+  /// Changes the PI gains of all wheels between ticks (bumpless). Returns false, changing nothing,
+  /// for gains outside kKpRule / kKiRule.
   bool set_gains(Scalar kp, Scalar ki) noexcept {
-    if (!is_finite(kp) || !is_finite(ki) || kp < Scalar(0) || ki < Scalar(0) ||
-        kp > Scalar(1000) || ki > Scalar(1000)) {
+    if (!obeys(kKpRule, kp) || !obeys(kKiRule, ki)) {
       return false;
     }
     config_.kp = kp;
