@@ -14,8 +14,6 @@
 namespace omni {
 namespace {
 
-constexpr double kMaxWheelRadiusM = 1.0;
-constexpr double kMaxBaseRadiusM = 10.0;
 constexpr double kMaxMountOffsetRad = 10.0 * std::numbers::pi / 180.0;
 constexpr double kMinAngleSeparationRad = 1.0 * std::numbers::pi / 180.0;
 
@@ -54,8 +52,8 @@ void validate(const OmniGeometry& g) {
                      true);
     }
     // One turn either way: beyond it an angle is a typo (and sin/cos lose digits).
-    check_in_range(field("wheel_angles_rad", i), g.wheel_angles_rad[k], -2.0 * std::numbers::pi,
-                   2.0 * std::numbers::pi, "rad");
+    check_in_range(field("wheel_angles_rad", i), g.wheel_angles_rad[k], -kMaxWheelAngleRad,
+                   kMaxWheelAngleRad, "rad");
     const double offset = g.mount_offsets_rad[k];
     if (!std::isfinite(offset) || std::abs(offset) > kMaxMountOffsetRad) {
       refuse(field("mount_offsets_rad", i), offset, "must be in [-0.1745, 0.1745] rad (10 deg)");

@@ -3,27 +3,74 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include <Eigen/LU>
 
 #include "omni/core/checks.hpp"
 #include "omni/core/random.hpp"
 #include "omni/firmware/firmware_core.hpp"
+#include "omni/plant/robot_config_fields.hpp"
 #include "firmware_bridge.hpp"
 
 namespace omni::plant {
 namespace {
 
-std::string indexed(const char* name, std::size_t i) {
+std::string indexed(const std::string& name, std::size_t i) {
   std::ostringstream text;
   text << name << '[' << i << ']';
   return text.str();
 }
 
-void check_per_wheel(const char* name, const PerWheel& values, double lo, double hi,
-                     const char* unit) {
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    check_in_range(indexed(name, i), values[i], lo, hi, unit);
+template <typename T>
+struct IsVector : std::false_type {};
+template <typename T>
+struct IsVector<std::vector<T>> : std::true_type {};
+
+template <typename S>
+void check_fields(const std::string& path, const S& s);
+
+// One member's range from its table line (a nested map or list: its own table).
+template <typename S, typename T>
+void check_member(const std::string& name, const RobotField<S>& f, const T& value) {
+  if constexpr (std::is_same_v<T, Pose2>) {
+    check_fields(name, value);
+  } else if constexpr (IsVector<T>::value) {
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      check_fields(indexed(name, i), value[i]);
+    }
+  } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, int> ||
+                       std::is_same_v<T, std::optional<double>> ||
+                       std::is_same_v<T, PerWheel> || std::is_same_v<T, std::array<double, 2>>) {
+    if (!f.bounds || f.checked_by != CheckedBy::kTable) {
+      return;
+    }
+    const Bounds& b = *f.bounds;
+    const auto check = [&](const std::string& at, double v) {
+      check_in_range(at, v, b.lo, b.hi, f.unit, b.lo_open);
+    };
+    if constexpr (std::is_same_v<T, std::optional<double>>) {
+      if (value) {
+        check(name, *value);
+      }
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      check(name, static_cast<double>(value));
+    } else {
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        check(indexed(name, i), value[i]);
+      }
+    }
+  }
+}
+
+// Every range of a struct's table, its members named path.<member>.
+template <typename S>
+void check_fields(const std::string& path, const S& s) {
+  for (const RobotField<S>& f : fields_of<S>()) {
+    const std::string name = path + "." + f.member_name();
+    std::visit([&](auto member) { check_member(name, f, s.*member); }, f.member);
   }
 }
 
@@ -49,76 +96,17 @@ int RobotConfig::steps_per_tick() const noexcept {
 }
 
 void validate(const RobotConfig& c) {
-  validate(c.geometry);
+  validate(c.geometry);  // core's rules, which the geometry table states
+  for_each_section([&c](const auto& section) { check_fields(section.key, c.*section.member); });
 
-  check_in_range("chassis.mass_kg", c.chassis.mass_kg, 0.0, 100.0, "kg", true);
-  check_in_range("chassis.yaw_inertia_kg_m2", c.chassis.yaw_inertia_kg_m2, 0.0, 100.0, "kg m^2",
-                 true);
-  check_in_range("chassis.com_offset_m[0]", c.chassis.com_offset_m[0], -c.geometry.base_radius_m,
-                 c.geometry.base_radius_m, "m");
-  check_in_range("chassis.com_offset_m[1]", c.chassis.com_offset_m[1], -c.geometry.base_radius_m,
-                 c.geometry.base_radius_m, "m");
-  check_in_range("chassis.collision_radius_m", c.chassis.collision_radius_m, 0.0, 2.0, "m", true);
-
-  const MotorConfig& m = c.motor;
-  check_in_range("motor.torque_constant_nm_per_a", m.torque_constant_nm_per_a, 0.0, 100.0,
-                 "N m/A", true);
-  check_in_range("motor.resistance_ohm", m.resistance_ohm, 0.0, 1000.0, "ohm", true);
-  check_in_range("motor.gear_ratio", m.gear_ratio, 1.0, 1000.0, "");
-  check_in_range("motor.efficiency", m.efficiency, 0.0, 1.0, "", true);
-  check_in_range("motor.coulomb_friction_nm", m.coulomb_friction_nm, 0.0, 10.0, "N m");
-  check_in_range("motor.viscous_friction_nm_s", m.viscous_friction_nm_s, 0.0, 10.0, "N m s/rad");
-  check_in_range("motor.wheel_inertia_kg_m2", m.wheel_inertia_kg_m2, 0.0, 1.0, "kg m^2", true);
-  check_in_range("motor.current_limit_a", m.current_limit_a, 0.0, 100.0, "A", true);
-  check_in_range("motor.driver_drop_v", m.driver_drop_v, 0.0, 10.0, "V");
-  check_in_range("motor.pwm_full_scale", m.pwm_full_scale, 1.0, 65535.0, "counts");
-
-  check_in_range("traction.mu", c.traction.mu, 0.0, 2.0, "", true);
-  check_in_range("traction.rolling_resistance", c.traction.rolling_resistance, 0.0, 1.0, "");
-  check_in_range("traction.roller_resistance", c.traction.roller_resistance, 0.0, 1.0, "");
-
-  check_in_range("encoder.pulses_per_motor_rev", c.encoder.pulses_per_motor_rev, 1.0, 10000.0,
-                 "edges");
-  check_in_range("encoder.missed_edge_probability", c.encoder.missed_edge_probability, 0.0, 1.0,
-                 "");
-  check_in_range("encoder.spurious_edge_probability", c.encoder.spurious_edge_probability, 0.0,
-                 1.0, "");
-
-  const ToleranceConfig& t = c.tolerances;
-  check_per_wheel("tolerances.wheel_radius_scale", t.wheel_radius_scale, 0.8, 1.2, "");
-  check_per_wheel("tolerances.motor_constant_scale", t.motor_constant_scale, 0.5, 1.5, "");
-  check_per_wheel("tolerances.resistance_scale", t.resistance_scale, 0.5, 1.5, "");
-  check_per_wheel("tolerances.mount_offset_rad", t.mount_offset_rad, -0.1745, 0.1745, "rad");
-  check_in_range("tolerances.wheel_radius_sd", t.wheel_radius_sd, 0.0, 0.05, "");
-  check_in_range("tolerances.motor_constant_sd", t.motor_constant_sd, 0.0, 0.2, "");
-  check_in_range("tolerances.resistance_sd", t.resistance_sd, 0.0, 0.2, "");
-  check_in_range("tolerances.mount_offset_sd_rad", t.mount_offset_sd_rad, 0.0, 0.05, "rad");
-
-  check_in_range("sim.physics_dt_s", c.sim.physics_dt_s, 1e-4, 1e-2, "s");
+  // Rules across fields.
+  for (std::size_t i = 0; i < c.chassis.com_offset_m.size(); ++i) {
+    check_in_range(indexed("chassis.com_offset_m", i), c.chassis.com_offset_m[i],
+                   -c.geometry.base_radius_m, c.geometry.base_radius_m, "m");
+  }
   const double dt_us = c.sim.physics_dt_s * 1e6;
   if (std::abs(dt_us - std::round(dt_us)) > 1e-6) {
     refuse("sim.physics_dt_s", c.sim.physics_dt_s, "must be a whole number of microseconds");
-  }
-  check_in_range("sim.battery_v", c.sim.battery_v, 0.0, 50.0, "V", true);
-  check_in_range("sim.start_pose.x", c.sim.start_pose.x, -1e4, 1e4, "m");
-  check_in_range("sim.start_pose.y", c.sim.start_pose.y, -1e4, 1e4, "m");
-  check_in_range("sim.start_pose.theta", c.sim.start_pose.theta, -1e3, 1e3, "rad");
-
-  for (std::size_t i = 0; i < c.arena.boxes.size(); ++i) {
-    const StaticBox& b = c.arena.boxes[i];
-    const std::string at = indexed("arena.boxes", i);
-    check_in_range(at + ".x_m", b.x_m, -1e4, 1e4, "m");
-    check_in_range(at + ".y_m", b.y_m, -1e4, 1e4, "m");
-    check_in_range(at + ".half_width_m", b.half_width_m, 0.0, 100.0, "m", true);
-    check_in_range(at + ".half_height_m", b.half_height_m, 0.0, 100.0, "m", true);
-    check_in_range(at + ".angle_rad", b.angle_rad, -1e3, 1e3, "rad");
-  }
-  for (std::size_t i = 0; i < c.arena.circles.size(); ++i) {
-    const StaticCircle& s = c.arena.circles[i];
-    const std::string at = indexed("arena.circles", i);
-    check_in_range(at + ".x_m", s.x_m, -1e4, 1e4, "m");
-    check_in_range(at + ".y_m", s.y_m, -1e4, 1e4, "m");
-    check_in_range(at + ".radius_m", s.radius_m, 0.0, 100.0, "m", true);
   }
 
   // The firmware's own rules, in the firmware's words.

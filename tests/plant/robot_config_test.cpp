@@ -3,6 +3,9 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <type_traits>
+#include <variant>
 #include <string>
 #include <vector>
 
@@ -10,12 +13,15 @@
 #include <gtest/gtest.h>
 
 #include "omni/core/checks.hpp"
+#include "omni/plant/robot_config_fields.hpp"
 #include "omni/plant/sim_robot.hpp"
 
 namespace omni::plant {
 namespace {
 
 using ::testing::AllOf;
+using ::testing::AnyOf;
+using ::testing::Not;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -101,6 +107,91 @@ TEST(RobotConfigTest, EveryRuleRefusesItsBadInputNamingFieldAndRange) {
     }
     EXPECT_THROW(SimRobot{c}, ConfigError);
   }
+}
+
+// Walks a struct's table: for each member with bounds, calls probe(name, set) where set(c, v) puts v
+// into that member (the first element of a list; a list of boxes gets one default box first).
+// reach is type-erased so that the recursion over nested tables instantiates each struct once.
+template <typename S, typename Probe>
+void each_bounded(const std::string& path, const std::function<S&(RobotConfig&)>& reach,
+                  Probe& probe) {
+  for (const RobotField<S>& f : fields_of<S>()) {
+    const std::string name = path + "." + f.member_name();
+    std::visit(
+        [&](auto member) {
+          using T = std::remove_reference_t<decltype(std::declval<S&>().*member)>;
+          const std::function<T&(RobotConfig&)> at = [reach, member](RobotConfig& c) -> T& {
+            return reach(c).*member;
+          };
+          if constexpr (std::is_same_v<T, Pose2>) {
+            each_bounded<Pose2>(name, at, probe);
+          } else if constexpr (std::is_same_v<T, std::vector<StaticBox>> ||
+                               std::is_same_v<T, std::vector<StaticCircle>>) {
+            using Item = typename T::value_type;
+            const std::function<Item&(RobotConfig&)> item = [at](RobotConfig& c) -> Item& {
+              if (at(c).empty()) {
+                at(c).emplace_back();
+              }
+              return at(c)[0];
+            };
+            each_bounded<Item>(name + "[0]", item, probe);
+          } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, int>) {
+            if (f.bounds) {
+              probe(name, *f.bounds, std::is_same_v<T, int>,
+                    [at](RobotConfig& c, double v) { at(c) = static_cast<T>(v); });
+            }
+          } else if constexpr (std::is_same_v<T, PerWheel> ||
+                               std::is_same_v<T, std::array<double, 2>>) {
+            if (f.bounds) {
+              probe(name + "[0]", *f.bounds, false, [at](RobotConfig& c, double v) { at(c)[0] = v; });
+            }
+          }
+        },
+        f.member);
+  }
+}
+
+// Every range a table states is the range validate() enforces, whoever checks it (the table's own
+// loop, core's geometry, the firmware's rules): the next value beyond either bound is refused
+// naming the member, and the bound itself is not refused as out of range.
+TEST(RobotConfigTest, EveryTableRangeIsTheOneValidateEnforces) {
+  int probed = 0;
+  auto probe = [&probed](const std::string& name, const Bounds& b, bool whole,
+                         const std::function<void(RobotConfig&, double)>& set) {
+    SCOPED_TRACE(name);
+    ++probed;
+    const auto refusal = [&set](double v) -> std::optional<ConfigError> {
+      RobotConfig c;
+      set(c, v);
+      try {
+        validate(c);
+      } catch (const ConfigError& e) {
+        return e;
+      }
+      return std::nullopt;
+    };
+    const double below = b.lo_open ? b.lo : (whole ? b.lo - 1.0 : std::nextafter(b.lo, -INFINITY));
+    const double beyond = whole ? b.hi + 1.0 : std::nextafter(b.hi, INFINITY);
+    for (double bad : {below, beyond}) {
+      const auto e = refusal(bad);
+      ASSERT_TRUE(e.has_value()) << "accepted " << bad;
+      EXPECT_EQ(e->field(), name) << e->what();
+    }
+    for (double edge : {b.hi, b.lo_open ? std::nextafter(b.lo, INFINITY) : b.lo}) {
+      if (const auto e = refusal(edge); e && e->field() == name) {
+        EXPECT_THAT(e->what(), Not(AnyOf(HasSubstr(" in ["), HasSubstr(" in (")))) << edge;
+      }
+    }
+  };
+  for_each_section([&probe](const auto& section) {
+    using S = std::remove_reference_t<decltype(std::declval<RobotConfig&>().*section.member)>;
+    const auto member = section.member;
+    each_bounded<S>(section.key, std::function<S&(RobotConfig&)>([member](RobotConfig& c) -> S& {
+                      return c.*member;
+                    }),
+                    probe);
+  });
+  EXPECT_GE(probed, 40);
 }
 
 TEST(RobotConfigTest, QuadratureCountsFourEdges) {

@@ -49,6 +49,11 @@ struct OmniGeometry {
 
 /// Largest allowed condition number of the unit-free wheel matrix (rows d_i, cos(delta_i)).
 inline constexpr double kMaxGeometryConditionNumber = 100.0;
+/// Largest wheel radius (nominal and per wheel) and base radius validate() allows, m: (0, max].
+inline constexpr double kMaxWheelRadiusM = 1.0;
+inline constexpr double kMaxBaseRadiusM = 10.0;
+/// Wheel angles are in [-max, max] rad: one turn either way (beyond it an angle is a typo).
+inline constexpr double kMaxWheelAngleRad = 2.0 * std::numbers::pi;
 
 /// Checks every rule of OmniGeometry.
 /// @throws std::invalid_argument naming the field, its value and the allowed range.
