@@ -3,6 +3,7 @@
 // wrong types with file:line:column, and remembers where each value came from so that a rule
 // broken later (in a validate()) can be reported with its line too.
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -39,25 +41,25 @@ class Reader {
 
   // Checks that node is a map whose keys are all in allowed.
   void expect_map(const YAML::Node& node, const std::string& path,
-                  std::initializer_list<const char*> allowed) const {
+                  const std::vector<std::string>& allowed) const {
     if (!node.IsMap()) {
       fail(node.Mark(), path.empty() ? "(top level)" : path, "expected a map of keys");
     }
     for (const auto& item : node) {
       const std::string key = item.first.Scalar();
-      bool known = false;
-      for (const char* name : allowed) {
-        known = known || key == name;
-      }
-      if (!known) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
-        for (const char* name : allowed) {
+        for (const std::string& name : allowed) {
           list += list.empty() ? "" : ", ";
           list += name;
         }
         fail(item.first.Mark(), join(path, key), "unknown key; allowed here: " + list);
       }
     }
+  }
+  void expect_map(const YAML::Node& node, const std::string& path,
+                  std::initializer_list<const char*> allowed) const {
+    expect_map(node, path, std::vector<std::string>(allowed.begin(), allowed.end()));
   }
 
   // Refuses a key that appears twice in one map, anywhere under node: yaml-cpp's map iteration

@@ -91,6 +91,20 @@ PerWheel normal_loads(const OmniGeometry& g, const ChassisConfig& chassis) {
 
 }  // namespace
 
+const char* to_string(ZeroPwm mode) noexcept {
+  return mode == ZeroPwm::kCoast ? "coast" : "brake";
+}
+
+bool parse_zero_pwm(const std::string& text, ZeroPwm& out) noexcept {
+  for (ZeroPwm mode : {ZeroPwm::kBrake, ZeroPwm::kCoast}) {
+    if (text == to_string(mode)) {
+      out = mode;
+      return true;
+    }
+  }
+  return false;
+}
+
 int RobotConfig::steps_per_tick() const noexcept {
   return static_cast<int>(std::lround(firmware.period_s / sim.physics_dt_s));
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -153,6 +154,22 @@ TEST(RobotFileTest, AnAliasCycleIsRefusedNotWalkedForever) {
 
 TEST(RobotFileTest, RefusesSyntaxErrorsWithTheirLine) {
   EXPECT_THAT(refusal("motor:\n  resistance_ohm: [8\n"), StartsWith("bad.yaml:"));
+}
+
+// The key table of docs/robot-config.md is the one the field tables give: keys, units, defaults,
+// ranges and doc lines. When they differ the test prints the table to paste between the markers.
+TEST(RobotFileTest, TheDocsKeyTableIsTheFieldTable) {
+  std::ifstream in(std::string(OMNI_SOURCE_DIR) + "/docs/robot-config.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::size_t open = doc.find("<!-- keys:");
+  const std::size_t close = doc.find("<!-- end keys -->");
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  const std::size_t from = doc.find("-->", open) + 4;
+  EXPECT_EQ(doc.substr(from, close - from), robot_keys_markdown())
+      << "paste this between the markers of docs/robot-config.md:\n" << robot_keys_markdown();
 }
 
 TEST(RobotFileTest, UnreadableFileIsAFileError) {

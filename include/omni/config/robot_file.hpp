@@ -32,4 +32,8 @@ class FileError : public std::runtime_error {
 /// parse_robot_config reads back to the same values.
 [[nodiscard]] std::string to_yaml(const plant::RobotConfig& config);
 
+/// The key table of docs/robot-config.md, rendered from the field tables
+/// (omni/plant/robot_config_fields.hpp): "| key | unit | default | allowed | what it is |".
+[[nodiscard]] std::string robot_keys_markdown();
+
 }  // namespace omni::config

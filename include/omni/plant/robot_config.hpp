@@ -32,6 +32,11 @@ enum class ZeroPwm {
   kCoast,  ///< leaves it open (PWM on an L298N's enable pin): the wheel runs free
 };
 
+/// "brake" or "coast", as robot files spell it.
+[[nodiscard]] const char* to_string(ZeroPwm mode) noexcept;
+/// Sets out from "brake" or "coast"; false, leaving out alone, for any other text.
+[[nodiscard]] bool parse_zero_pwm(const std::string& text, ZeroPwm& out) noexcept;
+
 /// One DC gear motor with its driver, referred to the wheel shaft (after the gearbox).
 struct MotorConfig {
   double torque_constant_nm_per_a = 0.54;  ///< K = back-EMF constant, V s/rad; (0, 100]

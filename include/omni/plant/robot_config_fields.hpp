@@ -165,8 +165,8 @@ inline constexpr RobotField<StaticCircle> kCircleFields[] = {
 };
 
 inline constexpr RobotField<ArenaConfig> kArenaFields[] = {
-    {"boxes", &ArenaConfig::boxes, "", std::nullopt, "walls: a list of maps with the keys below"},
-    {"circles", &ArenaConfig::circles, "", std::nullopt, "posts: a list of maps with the keys below"},
+    {"boxes", &ArenaConfig::boxes, "", std::nullopt, "walls"},
+    {"circles", &ArenaConfig::circles, "", std::nullopt, "posts (round obstacles)"},
 };
 // clang-format on
 
