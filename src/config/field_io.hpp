@@ -39,6 +39,13 @@ struct IsArray<std::array<double, N>> : std::true_type {};
 template <typename S, typename M>
 using MemberType = std::remove_reference_t<decltype(std::declval<S&>().*std::declval<M>())>;
 
+/// Whether a field's member is a T.
+template <typename T, typename S, typename M>
+bool holds(const Field<S, M>& f) {
+  return std::visit([](auto member) { return std::is_same_v<MemberType<S, decltype(member)>, T>; },
+                    f.member);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Text of values, as files hold them.
 

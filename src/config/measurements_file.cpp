@@ -83,7 +83,7 @@ void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m
 
 bench::Measurements parse_measurements(const std::string& yaml_text, const std::string& source) {
   bench::Measurements m = detail::parse_document<bench::Measurements>(
-      yaml_text, source, false, read_measurements, [](const bench::Measurements&) {});
+      yaml_text, source, false, bench::Measurements{}, read_measurements, [](const bench::Measurements&) {});
   m.file = source;
   return m;
 }

@@ -1,7 +1,10 @@
 #include "omni/config/robot_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <span>
 #include <sstream>
 #include <string>
@@ -26,12 +29,18 @@ std::span<const plant::RobotField<S>> table(const plant::Section<S>& /*section*/
   return plant::fields_of<S>();
 }
 
-void read_config(Reader& r, const YAML::Node& root, RobotConfig& c,
-                 std::vector<std::string>* defaulted) {
+void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
+  RobotConfig& c = file.config;
+  std::vector<std::string>* defaulted = &file.defaulted_keys;
   std::vector<std::string> top = {"name"};
   plant::for_each_section([&top](const auto& section) { top.emplace_back(section.key); });
   r.expect_map(root, "", top);
-  r.text(root, "", "name", c.name);
+  if (root["name"]) {
+    r.text(root, "", "name", c.name);
+  } else if (const std::string stem = std::filesystem::path(file.source).stem().string();
+             !stem.empty()) {
+    c.name = stem;
+  }
   plant::for_each_section([&](const auto& section) {
     if (const YAML::Node n = root[section.key]) {
       detail::read_fields(r, n, section.key, c.*section.member, table(section), defaulted);
@@ -48,33 +57,115 @@ void read_config(Reader& r, const YAML::Node& root, RobotConfig& c,
   }
 }
 
-}  // namespace
-
-plant::RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source) {
-  return detail::parse_document<RobotConfig>(
-      yaml_text, source, true,
-      [](Reader& r, const YAML::Node& root, RobotConfig& c) { read_config(r, root, c, nullptr); },
-      [](const RobotConfig& c) { plant::validate(c); });
+// Every key of a robot file, as record_defaults lists them.
+void record_all_defaults(std::vector<std::string>& keys) {
+  plant::for_each_section(
+      [&keys](const auto& section) { detail::record_defaults(section.key, table(section), &keys); });
 }
 
-plant::RobotConfig load_robot_config(const std::string& path) {
-  return parse_robot_config(detail::read_text_file(path, "robot file"), path);
-}
-
-plant::RobotConfig load_robot_or_default(const std::string& path) {
-  return path.empty() ? RobotConfig{} : load_robot_config(path);
-}
-
-std::string to_yaml(const plant::RobotConfig& c) {
+std::string write_robot(const RobotConfig& c, const std::set<std::string>& defaulted) {
   const RobotConfig defaults;
   std::ostringstream y;
   y << "name: " << YAML::Node(c.name) << "\n";
   plant::for_each_section([&](const auto& section) {
     y << section.key << ":\n";
     detail::write_fields(y, c.*section.member, defaults.*section.member, table(section),
-                         section.key, "  ", {});
+                         section.key, "  ", defaulted);
   });
   return y.str();
+}
+
+}  // namespace
+
+RobotFile parse_robot_file(const std::string& yaml_text, const std::string& source) {
+  RobotFile file;
+  file.source = source;
+  return detail::parse_document<RobotFile>(
+      yaml_text, source, true, file, read_config,
+      [](const RobotFile& f) { plant::validate(f.config); });
+}
+
+RobotFile load_robot_file(const std::string& path) {
+  return parse_robot_file(detail::read_text_file(path, "robot file"), path);
+}
+
+RobotFile load_robot_file_or_default(const std::string& path) {
+  if (!path.empty()) {
+    return load_robot_file(path);
+  }
+  RobotFile file;
+  record_all_defaults(file.defaulted_keys);
+  return file;
+}
+
+plant::RobotConfig load_robot_config(const std::string& path) {
+  return load_robot_file(path).config;
+}
+
+plant::RobotConfig load_robot_or_default(const std::string& path) {
+  return load_robot_file_or_default(path).config;
+}
+
+plant::RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source) {
+  return parse_robot_file(yaml_text, source).config;
+}
+
+std::string to_yaml(const plant::RobotConfig& config) { return write_robot(config, {}); }
+
+std::string to_yaml(const RobotFile& file) {
+  return write_robot(file.config, {file.defaulted_keys.begin(), file.defaulted_keys.end()});
+}
+
+std::vector<std::string> defaults_used(const RobotFile& file) {
+  const std::set<std::string> left_out(file.defaulted_keys.begin(), file.defaulted_keys.end());
+  std::vector<std::string> out;
+  std::set<std::string> grouped;  // keys already said as part of a group
+  // A group is every key record_defaults lists under one prefix.
+  const auto group = [&](const std::string& prefix, const std::vector<std::string>& keys) {
+    if (keys.empty() ||
+        !std::all_of(keys.begin(), keys.end(), [&](const auto& k) { return left_out.count(k); })) {
+      return false;
+    }
+    out.push_back(prefix + " (all keys)");
+    grouped.insert(keys.begin(), keys.end());
+    return true;
+  };
+  plant::for_each_section([&](const auto& section) {
+    std::vector<std::string> keys;
+    detail::record_defaults(section.key, table(section), &keys);
+    if (group(section.key, keys)) {
+      return;
+    }
+    for (const auto& f : table(section)) {
+      if (detail::holds<Pose2>(f)) {
+        std::vector<std::string> nested;
+        const std::string prefix = std::string(section.key) + "." + f.key;
+        detail::record_defaults(prefix, plant::fields_of<Pose2>(), &nested);
+        group(prefix, nested);
+      }
+    }
+  });
+  for (const std::string& key : file.defaulted_keys) {
+    if (grouped.count(key) == 0) {
+      out.push_back(key);
+    }
+  }
+  return out;
+}
+
+std::string defaults_line(const RobotFile& file) {
+  if (file.source.empty()) {
+    return "robot: built-in defaults (no robot file)";
+  }
+  const std::vector<std::string> used = defaults_used(file);
+  if (used.empty()) {
+    return "";
+  }
+  std::string line = "robot " + file.source + ": defaults used for ";
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    line += (i ? ", " : "") + used[i];
+  }
+  return line;
 }
 
 std::string robot_keys_markdown() {
@@ -82,7 +173,9 @@ std::string robot_keys_markdown() {
   std::ostringstream out;
   out << "| key | unit | default | allowed | what it is |\n"
       << "| --- | --- | --- | --- | --- |\n"
-      << "| `name` | | `" << defaults.name << "` | text | a label for reports |\n";
+      << "| `name` | | the file's name without folder and .yaml | text | a label for reports; the "
+         "built-in defaults are named `"
+      << defaults.name << "` |\n";
   plant::for_each_section([&](const auto& section) {
     out << "| **" << section.key << "** | | | | " << section.doc << " |\n";
     detail::doc_rows(out, section.key, defaults.*section.member, table(section));

@@ -261,7 +261,7 @@ bool exists(const std::string& path) {
 
 bench::Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
   return detail::parse_document<bench::Scenario>(
-      yaml_text, source, false, read_scenario,
+      yaml_text, source, false, bench::Scenario{}, read_scenario,
       [](const bench::Scenario& s) { bench::validate(s); });
 }
 

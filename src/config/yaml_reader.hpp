@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -297,12 +298,12 @@ class Reader {
 };
 
 
-/// Loads yaml_text, hands the root to read(reader, root, out), then runs validate(out); a rule that
-/// validate() breaks is reported at the line its field came from. An empty document gives out as
-/// default-constructed (and validated) when empty_ok, else an error.
+/// Loads yaml_text, hands the root to read(reader, root, out) with out starting as initial, then
+/// runs validate(out); a rule that validate() breaks is reported at the line its field came from.
+/// An empty document is read as an empty map when empty_ok, else refused.
 template <typename T, typename Read, typename Validate>
-T parse_document(const std::string& yaml_text, const std::string& source, bool empty_ok, Read read,
-                 Validate validate) {
+T parse_document(const std::string& yaml_text, const std::string& source, bool empty_ok,
+                 T initial, Read read, Validate validate) {
   Reader reader(source);
   YAML::Node root;
   try {
@@ -312,9 +313,9 @@ T parse_document(const std::string& yaml_text, const std::string& source, bool e
   }
   std::set<std::size_t> seen;
   reader.expect_unique_keys(root, "", seen);
-  T out{};
+  T out = std::move(initial);
   if (root.IsNull() && empty_ok) {
-    return out;
+    root = YAML::Node(YAML::NodeType::Map);
   }
   if (!root.IsMap()) {
     reader.fail(root.Mark(), "(top level)", "expected a map of keys");

@@ -1,5 +1,6 @@
 #include "omni/config/robot_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -36,6 +37,69 @@ TEST(RobotFileTest, EmptyFileGivesTheDefaults) {
   EXPECT_EQ(c.geometry.wheel_radius_m, 0.051);
   EXPECT_EQ(c.firmware.period_s, 0.015);
   EXPECT_EQ(c.counts_per_rev(), 550.0);
+}
+
+TEST(RobotFileTest, TheBuiltInDefaultsAreNotARobotNamedPaper) {
+  EXPECT_EQ(plant::RobotConfig{}.name, "built-in defaults");
+  EXPECT_EQ(parse_robot_config("", "robots/mine.yaml").name, "mine");  // named after its file
+  EXPECT_EQ(parse_robot_config("name: bot 2\n", "robots/mine.yaml").name, "bot 2");
+}
+
+TEST(RobotFileTest, RecordsWhichKeysCameFromTheDefaults) {
+  // A 6 V robot that forgot nothing but the motor and sim.physics_dt_s... and everything else.
+  const RobotFile dut = parse_robot_file(
+      "sim: {battery_v: 6, lifted: true, seed: 3, start_pose: {x_m: 1}}\n"
+      "arena: {boxes: [{x_m: 2}]}\n",
+      "mine.yaml");
+  const auto& keys = dut.defaulted_keys;
+  const auto has = [&keys](const char* k) {
+    return std::find(keys.begin(), keys.end(), k) != keys.end();
+  };
+  EXPECT_TRUE(has("motor.resistance_ohm"));
+  EXPECT_TRUE(has("sim.physics_dt_s"));
+  EXPECT_TRUE(has("sim.start_pose.theta_deg"));
+  EXPECT_TRUE(has("arena.circles"));
+  EXPECT_TRUE(has("arena.boxes[0].half_width_m"));
+  EXPECT_FALSE(has("sim.battery_v"));
+  EXPECT_FALSE(has("sim.start_pose.x_m"));
+  EXPECT_FALSE(has("arena.boxes"));
+  EXPECT_EQ(dut.config.sim.battery_v, 6.0);
+  EXPECT_EQ(defaults_line(dut),
+            "robot mine.yaml: defaults used for geometry (all keys), chassis (all keys), motor (all "
+            "keys), traction (all keys), encoder (all keys), firmware (all keys), tolerances (all "
+            "keys), sim.physics_dt_s, sim.start_pose.y_m, sim.start_pose.theta_deg, "
+            "arena.boxes[0].y_m, arena.boxes[0].half_width_m, arena.boxes[0].half_height_m, "
+            "arena.boxes[0].angle_deg, arena.circles");
+}
+
+TEST(RobotFileTest, TheShippedPaperRobotGivesEveryKey) {
+  const RobotFile dut = load_robot_file(OMNI_SOURCE_DIR "/robots/paper.yaml");
+  EXPECT_THAT(dut.defaulted_keys, ::testing::IsEmpty());
+  EXPECT_EQ(defaults_line(dut), "");
+  EXPECT_EQ(to_yaml(dut).find("# default"), std::string::npos);
+}
+
+TEST(RobotFileTest, NoFileMeansEveryKeyIsADefault) {
+  const RobotFile dut = load_robot_file_or_default("");
+  EXPECT_EQ(dut.config.name, "built-in defaults");
+  EXPECT_EQ(defaults_line(dut), "robot: built-in defaults (no robot file)");
+  EXPECT_THAT(defaults_used(dut), ::testing::Contains("sim (all keys)"));
+}
+
+TEST(RobotFileTest, TheWrittenFileMarksEveryDefaultAndReadsBackTheSame) {
+  RobotFile dut = parse_robot_file(
+      "sim: {battery_v: 6, start_pose: {x_m: 1}}\narena: {boxes: [{x_m: 2}]}\n", "mine.yaml");
+  dut.config.sim.seed = 7;  // set after reading (a run's seed): no longer the default's
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("\n  battery_v: 6\n"));
+  EXPECT_THAT(text, HasSubstr("\n  physics_dt_s: 0.001  # default\n"));
+  EXPECT_THAT(text, HasSubstr("\n  seed: 7\n"));
+  EXPECT_THAT(text, HasSubstr("\n  resistance_ohm: 8  # default\n"));
+  EXPECT_THAT(text, HasSubstr("start_pose: {x_m: 1, y_m: 0, theta_deg: 0}  # default: y_m, theta_deg\n"));
+  EXPECT_THAT(text, HasSubstr("    - {x_m: 2, y_m: 0, half_width_m: 0.5, half_height_m: 0.05, "
+                              "angle_deg: 0}  # default: y_m, half_width_m, half_height_m, angle_deg\n"));
+  EXPECT_THAT(text, HasSubstr("  circles: []  # default\n"));
+  EXPECT_EQ(to_yaml(parse_robot_config(text, "again.yaml")), to_yaml(dut.config));
 }
 
 TEST(RobotFileTest, ShippedPaperRobotLoads) {
@@ -169,7 +233,8 @@ TEST(RobotFileTest, TheDocsKeyTableIsTheFieldTable) {
   ASSERT_NE(close, std::string::npos);
   const std::size_t from = doc.find("-->", open) + 4;
   EXPECT_EQ(doc.substr(from, close - from), robot_keys_markdown())
-      << "paste this between the markers of docs/robot-config.md:\n" << robot_keys_markdown();
+      << "paste the second table (robot_keys_markdown()) between the markers of "
+         "docs/robot-config.md";
 }
 
 TEST(RobotFileTest, UnreadableFileIsAFileError) {

@@ -1,9 +1,10 @@
 #pragma once
 // Configuration of one simulated robot: geometry, chassis, motors, traction, encoders, firmware,
 // manufacturing tolerances, simulation settings and the arena. Plain aggregates with defaulted
-// members: the defaults are the calibrated paper robot with perfect wheels (robots/paper.yaml is the
-// same robot as built, with its per-wheel deviations). Every field, its unit and its range:
-// docs/robot-config.md. No Box2D here: file loaders and apps include this header alone.
+// members: the defaults are the calibrated paper robot with perfect wheels, named "built-in
+// defaults" (robots/paper.yaml is the same robot as built, with its per-wheel deviations). Every
+// field, its unit and its range: robot_config_fields.hpp and docs/robot-config.md. No Box2D here:
+// file loaders and apps include this header alone.
 
 #include <array>
 #include <cstdint>
@@ -124,7 +125,9 @@ struct ArenaConfig {
 
 /// Everything about one simulated robot.
 struct RobotConfig {
-  std::string name = "paper";
+  /// A label for reports. The built-in defaults are not a robot anyone built: their name says so
+  /// (robots/paper.yaml is the paper's robot as built, named paper).
+  std::string name = "built-in defaults";
   OmniGeometry geometry;  ///< nominal: what the firmware and the odometry believe
   ChassisConfig chassis;
   MotorConfig motor;
