@@ -263,14 +263,19 @@ std::string default_mark(const S& value, const S& dflt, std::span<const Field<S,
   return out;
 }
 
-/// Writes value's members, one "<indent><key>: <value>" line each, in table order. A key listed
-/// in defaulted whose value is still dflt's gets a trailing "# default".
+/// Writes value's members, one "<indent><key>: <value>" line each, in table order, but for the
+/// keys in skip (a member that another replaces). A key listed in defaulted whose value is still
+/// dflt's gets a trailing "# default".
 template <typename S, typename M>
 void write_fields(std::ostream& y, const S& value, const S& dflt,
                   std::span<const Field<S, M>> fields, const std::string& path,
-                  const std::string& indent, const std::set<std::string>& defaulted) {
+                  const std::string& indent, const std::set<std::string>& defaulted,
+                  const std::set<std::string>& skip = {}) {
   for (const Field<S, M>& f : fields) {
     const std::string key = Reader::join(path, f.key);
+    if (skip.count(key) != 0) {
+      continue;
+    }
     std::visit(
         [&](auto member) {
           using T = MemberType<S, decltype(member)>;

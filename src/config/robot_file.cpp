@@ -29,6 +29,33 @@ std::span<const plant::RobotField<S>> table(const plant::Section<S>& /*section*/
   return plant::fields_of<S>();
 }
 
+// Keys that encoder.counts_per_rev replaces.
+constexpr const char* kCountKeys[] = {"pulses_per_motor_rev", "quadrature"};
+
+// encoder.counts_per_rev, given directly, or pulses x gear ratio (x4): one or the other.
+void read_counts_per_rev(Reader& r, const YAML::Node& encoder, RobotFile& file) {
+  if (!encoder) {
+    return;
+  }
+  const YAML::Node direct = encoder["counts_per_rev"];
+  const YAML::Node pulses = encoder["pulses_per_motor_rev"];
+  // The firmware's counts-per-revolution rule is reported where the counts are set.
+  r.remember("firmware.counts_per_rev", (direct ? direct : pulses ? pulses : encoder).Mark());
+  if (!direct) {
+    return;
+  }
+  for (const char* key : kCountKeys) {
+    if (encoder[key]) {
+      r.fail(Reader::key_mark(encoder, key), std::string("encoder.") + key,
+             std::string("give encoder.counts_per_rev or ") + key +
+                 ", not both: keep counts_per_rev (counts per wheel turn, as the datasheet gives "
+                 "them), or drop it and keep pulses_per_motor_rev (x gear_ratio, x4 with "
+                 "quadrature)");
+    }
+    std::erase(file.defaulted_keys, std::string("encoder.") + key);  // replaced, not defaulted
+  }
+}
+
 void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
   RobotConfig& c = file.config;
   std::vector<std::string>* defaulted = &file.defaulted_keys;
@@ -48,13 +75,7 @@ void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
       detail::record_defaults(section.key, table(section), defaulted);
     }
   });
-  // The firmware's counts-per-revolution rule is reported where the encoder's counts are set.
-  const YAML::Node encoder = root["encoder"];
-  if (encoder && encoder["pulses_per_motor_rev"]) {
-    r.remember("firmware.counts_per_rev", encoder["pulses_per_motor_rev"].Mark());
-  } else if (encoder) {
-    r.remember("firmware.counts_per_rev", encoder.Mark());
-  }
+  read_counts_per_rev(r, root["encoder"], file);
 }
 
 // Every key of a robot file, as record_defaults lists them.
@@ -65,12 +86,18 @@ void record_all_defaults(std::vector<std::string>& keys) {
 
 std::string write_robot(const RobotConfig& c, const std::set<std::string>& defaulted) {
   const RobotConfig defaults;
+  std::set<std::string> replaced;  // keys a file may not give beside what c gives
+  if (c.encoder.counts_per_rev) {
+    for (const char* key : kCountKeys) {
+      replaced.insert(std::string("encoder.") + key);
+    }
+  }
   std::ostringstream y;
   y << "name: " << YAML::Node(c.name) << "\n";
   plant::for_each_section([&](const auto& section) {
     y << section.key << ":\n";
     detail::write_fields(y, c.*section.member, defaults.*section.member, table(section),
-                         section.key, "  ", defaulted);
+                         section.key, "  ", defaulted, replaced);
   });
   return y.str();
 }

@@ -63,6 +63,16 @@ class Reader {
     expect_map(node, path, std::vector<std::string>(allowed.begin(), allowed.end()));
   }
 
+  // Where key itself (not its value) stands in map; the map's mark when it is not there.
+  [[nodiscard]] static YAML::Mark key_mark(const YAML::Node& map, const std::string& key) {
+    for (const auto& item : map) {
+      if (item.first.IsScalar() && item.first.Scalar() == key) {
+        return item.first.Mark();
+      }
+    }
+    return map.Mark();
+  }
+
   // Refuses a key that appears twice in one map, anywhere under node: yaml-cpp's map iteration
   // gives both pairs, but a lookup (node[key]) only the first, so the second would be dropped
   // without a word. Each map and list is walked once (seen holds their positions), so an alias

@@ -18,6 +18,7 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 constexpr double kExactTol = 1e-12;
@@ -100,6 +101,32 @@ TEST(RobotFileTest, TheWrittenFileMarksEveryDefaultAndReadsBackTheSame) {
                               "angle_deg: 0}  # default: y_m, half_width_m, half_height_m, angle_deg\n"));
   EXPECT_THAT(text, HasSubstr("  circles: []  # default\n"));
   EXPECT_EQ(to_yaml(parse_robot_config(text, "again.yaml")), to_yaml(dut.config));
+}
+
+TEST(RobotFileTest, CountsPerRevCanBeGivenAsTheDatasheetStatesThem) {
+  const RobotFile dut = parse_robot_file("encoder: {counts_per_rev: 1440}\n", "mine.yaml");
+  EXPECT_EQ(dut.config.counts_per_rev(), 1440.0);  // not 11 x 50
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("\n  counts_per_rev: 1440\n"));
+  EXPECT_EQ(text.find("pulses_per_motor_rev"), std::string::npos);  // it replaces them
+  EXPECT_EQ(text.find("quadrature"), std::string::npos);
+  const plant::RobotConfig back = parse_robot_config(text, "robot.yaml");
+  EXPECT_EQ(back.counts_per_rev(), 1440.0);
+  EXPECT_EQ(to_yaml(back), to_yaml(dut.config));
+  EXPECT_THAT(defaults_line(dut), Not(HasSubstr("pulses_per_motor_rev")));
+}
+
+TEST(RobotFileTest, RefusesCountsPerRevBesidePulsesOrQuadrature) {
+  EXPECT_THAT(refusal("encoder:\n  counts_per_rev: 1440\n  pulses_per_motor_rev: 12\n"),
+              AllOf(StartsWith("bad.yaml:3:3: encoder.pulses_per_motor_rev: give "
+                               "encoder.counts_per_rev or pulses_per_motor_rev, not both"),
+                    HasSubstr("keep counts_per_rev")));
+  EXPECT_THAT(refusal("encoder: {quadrature: true, counts_per_rev: 1440}\n"),
+              StartsWith("bad.yaml:1:11: encoder.quadrature: give encoder.counts_per_rev or "
+                         "quadrature, not both"));
+  EXPECT_THAT(refusal("encoder: {counts_per_rev: 0.5}\n"),
+              StartsWith("bad.yaml:1:27: encoder.counts_per_rev: encoder.counts_per_rev = 0.5: "
+                         "must be in [1, 1e+07] counts"));
 }
 
 TEST(RobotFileTest, ShippedPaperRobotLoads) {

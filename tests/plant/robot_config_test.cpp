@@ -200,6 +200,20 @@ TEST(RobotConfigTest, QuadratureCountsFourEdges) {
   EXPECT_EQ(c.counts_per_rev(), 2200.0);
 }
 
+TEST(RobotConfigTest, CountsPerRevGivenDirectlyReplacesPulsesTimesGearRatio) {
+  RobotConfig c;
+  c.encoder.counts_per_rev = 1440.0;
+  EXPECT_EQ(c.counts_per_rev(), 1440.0);
+  EXPECT_NO_THROW(validate(c));
+  c.encoder.counts_per_rev = 0.0;
+  try {
+    validate(c);
+    ADD_FAILURE() << "accepted 0 counts per rev";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "encoder.counts_per_rev");
+  }
+}
+
 TEST(RobotConfigTest, InstanceAppliesScalesAndSeededVariation) {
   RobotConfig c;
   c.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};

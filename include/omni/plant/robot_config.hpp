@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,9 @@ struct TractionConfig {
 struct EncoderConfig {
   int pulses_per_motor_rev = 11;         ///< edges counted per motor turn, one channel; [1, 10000]
   bool quadrature = false;               ///< count all four edges of two channels (x4)
+  /// Counts per wheel turn given directly, as a datasheet states them (e.g. 1440); when set it
+  /// replaces pulses x gear ratio (x4), which a robot file may then not give. [1, 1e7]
+  std::optional<double> counts_per_rev;
   double missed_edge_probability = 0.0;  ///< chance an edge is not counted; [0, 1]
   double spurious_edge_probability = 0.0;  ///< chance an edge is counted twice; [0, 1]
 };
@@ -138,9 +142,11 @@ struct RobotConfig {
   SimSettings sim;
   ArenaConfig arena;
 
-  /// Encoder counts per wheel revolution: pulses x gear ratio (x4 with quadrature).
+  /// Encoder counts per wheel revolution: encoder.counts_per_rev when given, else pulses x gear
+  /// ratio (x4 with quadrature).
   [[nodiscard]] double counts_per_rev() const noexcept {
-    return encoder.pulses_per_motor_rev * motor.gear_ratio * (encoder.quadrature ? 4.0 : 1.0);
+    return encoder.counts_per_rev.value_or(encoder.pulses_per_motor_rev * motor.gear_ratio *
+                                           (encoder.quadrature ? 4.0 : 1.0));
   }
   /// Physics steps per firmware period (valid after validate()).
   [[nodiscard]] int steps_per_tick() const noexcept;

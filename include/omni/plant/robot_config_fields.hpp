@@ -90,6 +90,10 @@ inline constexpr RobotField<TractionConfig> kTractionFields[] = {
 inline constexpr RobotField<EncoderConfig> kEncoderFields[] = {
     {"pulses_per_motor_rev", &EncoderConfig::pulses_per_motor_rev, "edges", closed(1, 10000), "edges counted per motor turn on one channel"},
     {"quadrature", &EncoderConfig::quadrature, "", std::nullopt, "count four edges of two channels (x4)"},
+    {.key = "counts_per_rev", .member = &EncoderConfig::counts_per_rev, .unit = "counts",
+     .bounds = bounds_of(firmware::kCountsPerRevRule),
+     .doc = "counts per wheel turn as a datasheet gives them (e.g. 1440), in place of pulses x gear ratio (x4)",
+     .rule = "not with `pulses_per_motor_rev` or `quadrature`"},
     {"missed_edge_probability", &EncoderConfig::missed_edge_probability, "", closed(0, 1), "chance that an edge is not counted"},
     {"spurious_edge_probability", &EncoderConfig::spurious_edge_probability, "", closed(0, 1), "chance that an edge is counted twice"},
 };
