@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <set>
 #include <span>
@@ -147,6 +148,9 @@ template <typename S, typename M>
 void read_fields(Reader& r, const YAML::Node& node, const std::string& path, S& out,
                  std::span<const Field<S, M>> fields, std::vector<std::string>* defaulted,
                  const std::vector<std::string>& extra_keys = {});
+template <typename S, typename M>
+void read_present(Reader& r, const YAML::Node& node, const std::string& path, S& out,
+                  std::span<const Field<S, M>> fields, std::vector<std::string>* defaulted);
 
 /// Reads one member present in node (the map at path). Values are remembered under the member's
 /// name, as validate() names it, and shown under the file's key and unit when that differs.
@@ -209,6 +213,14 @@ void read_fields(Reader& r, const YAML::Node& node, const std::string& path, S& 
   allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
   r.expect_map(node, path, allowed);
   r.remember(path, node.Mark());
+  read_present(r, node, path, out, fields, defaulted);
+}
+
+/// The part of read_fields after the key check: the members node gives are read, the others
+/// listed in *defaulted.
+template <typename S, typename M>
+void read_present(Reader& r, const YAML::Node& node, const std::string& path, S& out,
+                  std::span<const Field<S, M>> fields, std::vector<std::string>* defaulted) {
   for (const Field<S, M>& f : fields) {
     if (!node[f.key]) {
       record_defaults(path, std::span<const Field<S, M>>(&f, 1), defaulted);
@@ -265,12 +277,13 @@ std::string default_mark(const S& value, const S& dflt, std::span<const Field<S,
 
 /// Writes value's members, one "<indent><key>: <value>" line each, in table order, but for the
 /// keys in skip (a member that another replaces). A key listed in defaulted whose value is still
-/// dflt's gets a trailing "# default".
+/// dflt's gets a trailing "# default"; a key in notes that note as a comment.
 template <typename S, typename M>
 void write_fields(std::ostream& y, const S& value, const S& dflt,
                   std::span<const Field<S, M>> fields, const std::string& path,
                   const std::string& indent, const std::set<std::string>& defaulted,
-                  const std::set<std::string>& skip = {}) {
+                  const std::set<std::string>& skip = {},
+                  const std::map<std::string, std::string>& notes = {}) {
   for (const Field<S, M>& f : fields) {
     const std::string key = Reader::join(path, f.key);
     if (skip.count(key) != 0) {
@@ -300,8 +313,9 @@ void write_fields(std::ostream& y, const S& value, const S& dflt,
             y << indent << f.key << ": " << flow_map(v, plant::fields_of<T>())
               << default_mark(v, d, plant::fields_of<T>(), key, defaulted) << "\n";
           } else {
+            const auto note = notes.find(key);
             y << indent << f.key << ": " << text_of(f, v) << (is_default ? "  # default" : "")
-              << "\n";
+              << (note == notes.end() ? "" : "  # " + note->second) << "\n";
           }
         },
         f.member);

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <set>
 #include <span>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -56,6 +59,53 @@ void read_counts_per_rev(Reader& r, const YAML::Node& encoder, RobotFile& file) 
   }
 }
 
+// K and R, which datasheet numbers replace.
+constexpr const char* kMotorConstantKeys[] = {"torque_constant_nm_per_a", "resistance_ohm"};
+
+// The motor's datasheet numbers, when the file gives them in place of K and R: K and R resolved
+// from them (plant::motor_constants) and kept on record.
+void read_datasheet(Reader& r, const YAML::Node& motor, RobotFile& file) {
+  const auto datasheet_fields = plant::fields_of<plant::MotorDatasheet>();
+  const auto given = std::find_if(datasheet_fields.begin(), datasheet_fields.end(),
+                                  [&motor](const auto& f) { return motor[f.key].IsDefined(); });
+  if (given == datasheet_fields.end()) {
+    return;
+  }
+  for (const char* key : kMotorConstantKeys) {
+    if (motor[key]) {
+      r.fail(Reader::key_mark(motor, key), std::string("motor.") + key,
+             std::string("give ") + key + " or the datasheet numbers (here motor." + given->key +
+                 "), not both: the datasheet numbers set torque_constant_nm_per_a and "
+                 "resistance_ohm");
+    }
+    std::erase(file.defaulted_keys, std::string("motor.") + key);  // derived, not defaulted
+  }
+  plant::MotorDatasheet d;
+  detail::read_present(r, motor, "motor", d, datasheet_fields, nullptr);
+  // A derived value out of range is shown where the numbers it came from stand.
+  r.remember("motor.torque_constant_nm_per_a", motor["no_load_speed_rad_s"]
+                                                   ? motor["no_load_speed_rad_s"].Mark()
+                                                   : motor.Mark());
+  r.remember("motor.resistance_ohm", motor["stall_current_a"] ? motor["stall_current_a"].Mark()
+                                     : motor["stall_torque_nm"] ? motor["stall_torque_nm"].Mark()
+                                                                : motor.Mark());
+  try {
+    const plant::MotorConstants k = plant::motor_constants(d, file.config.motor.efficiency);
+    file.config.motor.torque_constant_nm_per_a = k.torque_constant_nm_per_a;
+    file.config.motor.resistance_ohm = k.resistance_ohm;
+  } catch (const ConfigError& e) {
+    const std::string field = e.field();
+    if (field == "motor.torque_constant_nm_per_a" || field == "motor.resistance_ohm") {
+      const char* from = field == "motor.torque_constant_nm_per_a"
+                             ? "motor.no_load_speed_rad_s"
+                             : (d.stall_current_a ? "motor.stall_current_a" : "motor.stall_torque_nm");
+      r.fail(r.where(field), from, std::string(e.what()) + " (derived from the datasheet numbers)");
+    }
+    r.fail_config(e);
+  }
+  file.motor_datasheet = d;
+}
+
 void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
   RobotConfig& c = file.config;
   std::vector<std::string>* defaulted = &file.defaulted_keys;
@@ -68,13 +118,20 @@ void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
              !stem.empty()) {
     c.name = stem;
   }
+  const std::vector<std::string> datasheet_keys =
+      detail::keys_of(plant::fields_of<plant::MotorDatasheet>());
   plant::for_each_section([&](const auto& section) {
+    const bool motor = std::string_view(section.key) == "motor";
     if (const YAML::Node n = root[section.key]) {
-      detail::read_fields(r, n, section.key, c.*section.member, table(section), defaulted);
+      detail::read_fields(r, n, section.key, c.*section.member, table(section), defaulted,
+                          motor ? datasheet_keys : std::vector<std::string>{});
     } else {
       detail::record_defaults(section.key, table(section), defaulted);
     }
   });
+  if (const YAML::Node motor = root["motor"]) {
+    read_datasheet(r, motor, file);
+  }
   read_counts_per_rev(r, root["encoder"], file);
 }
 
@@ -84,7 +141,20 @@ void record_all_defaults(std::vector<std::string>& keys) {
       [&keys](const auto& section) { detail::record_defaults(section.key, table(section), &keys); });
 }
 
-std::string write_robot(const RobotConfig& c, const std::set<std::string>& defaulted) {
+std::string write_robot(const RobotConfig& c, const std::set<std::string>& defaulted,
+                        const std::optional<plant::MotorDatasheet>& datasheet = std::nullopt) {
+  std::map<std::string, std::string> notes;
+  if (datasheet) {
+    notes["motor.torque_constant_nm_per_a"] =
+        "from the datasheet: " + detail::num(*datasheet->rated_voltage_v) + " V / " +
+        detail::num(*datasheet->no_load_speed_rad_s) + " rad/s no-load";
+    notes["motor.resistance_ohm"] =
+        datasheet->stall_current_a
+            ? "from the datasheet: " + detail::num(*datasheet->rated_voltage_v) + " V / " +
+                  detail::num(*datasheet->stall_current_a) + " A stall"
+            : "from the datasheet: efficiency x K x " + detail::num(*datasheet->rated_voltage_v) +
+                  " V / " + detail::num(*datasheet->stall_torque_nm) + " N m stall";
+  }
   const RobotConfig defaults;
   std::set<std::string> replaced;  // keys a file may not give beside what c gives
   if (c.encoder.counts_per_rev) {
@@ -97,7 +167,7 @@ std::string write_robot(const RobotConfig& c, const std::set<std::string>& defau
   plant::for_each_section([&](const auto& section) {
     y << section.key << ":\n";
     detail::write_fields(y, c.*section.member, defaults.*section.member, table(section),
-                         section.key, "  ", defaulted, replaced);
+                         section.key, "  ", defaulted, replaced, notes);
   });
   return y.str();
 }
@@ -140,7 +210,8 @@ plant::RobotConfig parse_robot_config(const std::string& yaml_text, const std::s
 std::string to_yaml(const plant::RobotConfig& config) { return write_robot(config, {}); }
 
 std::string to_yaml(const RobotFile& file) {
-  return write_robot(file.config, {file.defaulted_keys.begin(), file.defaulted_keys.end()});
+  return write_robot(file.config, {file.defaulted_keys.begin(), file.defaulted_keys.end()},
+                     file.motor_datasheet);
 }
 
 std::vector<std::string> defaults_used(const RobotFile& file) {
@@ -206,6 +277,10 @@ std::string robot_keys_markdown() {
   plant::for_each_section([&](const auto& section) {
     out << "| **" << section.key << "** | | | | " << section.doc << " |\n";
     detail::doc_rows(out, section.key, defaults.*section.member, table(section));
+    if (std::string_view(section.key) == "motor") {
+      detail::doc_rows(out, "motor", plant::MotorDatasheet{},
+                       plant::fields_of<plant::MotorDatasheet>());
+    }
   });
   return out.str();
 }

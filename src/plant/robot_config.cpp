@@ -4,6 +4,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -142,6 +143,38 @@ void validate(const RobotConfig& c) {
              "carry no load)");
     }
   }
+}
+
+void validate(const MotorDatasheet& d) {
+  check_fields("motor", d);
+  std::string missing;
+  for (const auto& [key, given] : {std::pair{"rated_voltage_v", d.rated_voltage_v.has_value()},
+                                   std::pair{"no_load_speed_rad_s", d.no_load_speed_rad_s.has_value()},
+                                   std::pair{"stall_current_a or stall_torque_nm",
+                                             d.stall_current_a || d.stall_torque_nm}}) {
+    if (!given) {
+      missing += (missing.empty() ? "" : ", ") + std::string(key);
+    }
+  }
+  if (!missing.empty()) {
+    refuse("motor",
+           "the datasheet numbers need rated_voltage_v, no_load_speed_rad_s and one of "
+           "stall_current_a or stall_torque_nm; missing: " + missing);
+  }
+  if (d.stall_current_a && d.stall_torque_nm) {
+    refuse("motor.stall_torque_nm", "give stall_current_a or stall_torque_nm, not both");
+  }
+}
+
+MotorConstants motor_constants(const MotorDatasheet& d, double efficiency) {
+  validate(d);
+  const double v = *d.rated_voltage_v;
+  MotorConfig m;
+  m.torque_constant_nm_per_a = v / *d.no_load_speed_rad_s;
+  m.resistance_ohm = d.stall_current_a ? v / *d.stall_current_a
+                                       : efficiency * m.torque_constant_nm_per_a * v / *d.stall_torque_nm;
+  check_fields("motor", m);  // the rest of m is the defaults, which are valid
+  return {m.torque_constant_nm_per_a, m.resistance_ohm};
 }
 
 RobotInstance resolve_instance(const RobotConfig& c) {

@@ -129,6 +129,46 @@ TEST(RobotFileTest, RefusesCountsPerRevBesidePulsesOrQuadrature) {
                          "must be in [1, 1e+07] counts"));
 }
 
+constexpr const char* kDatasheetMotor =
+    "motor:\n"
+    "  rated_voltage_v: 12\n"
+    "  no_load_speed_rad_s: 20.4\n"
+    "  stall_current_a: 1.5\n";
+
+TEST(RobotFileTest, AMotorCanBeGivenByItsDatasheet) {
+  const RobotFile dut = parse_robot_file(kDatasheetMotor, "mine.yaml");
+  EXPECT_DOUBLE_EQ(dut.config.motor.torque_constant_nm_per_a, 12.0 / 20.4);
+  EXPECT_DOUBLE_EQ(dut.config.motor.resistance_ohm, 8.0);
+  ASSERT_TRUE(dut.motor_datasheet.has_value());
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("torque_constant_nm_per_a: 0.5882352941176471  # from the datasheet: "
+                              "12 V / 20.4 rad/s no-load\n"));
+  EXPECT_THAT(text, HasSubstr("resistance_ohm: 8  # from the datasheet: 12 V / 1.5 A stall\n"));
+  EXPECT_EQ(text.find("rated_voltage_v"), std::string::npos);  // K and R as resolved
+  EXPECT_EQ(to_yaml(parse_robot_config(text, "robot.yaml")), to_yaml(dut.config));
+  EXPECT_THAT(defaults_line(dut), Not(HasSubstr("torque_constant")));
+  EXPECT_THAT(defaults_line(dut), HasSubstr("motor.gear_ratio"));
+}
+
+TEST(RobotFileTest, RefusesADatasheetMixedWithKAndROrIncomplete) {
+  EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  resistance_ohm: 8\n"),
+              StartsWith("bad.yaml:5:3: motor.resistance_ohm: give resistance_ohm or the datasheet "
+                         "numbers (here motor.rated_voltage_v), not both"));
+  EXPECT_THAT(refusal("motor:\n  rated_voltage_v: 12\n  stall_torque_nm: 0.5\n"),
+              StartsWith("bad.yaml:2:3: motor: motor: the datasheet numbers need rated_voltage_v, "
+                         "no_load_speed_rad_s and one of stall_current_a or stall_torque_nm; "
+                         "missing: no_load_speed_rad_s"));
+  EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  stall_torque_nm: 0.5\n"),
+              StartsWith("bad.yaml:5:20: motor.stall_torque_nm: motor.stall_torque_nm: give stall_current_a or "
+                         "stall_torque_nm, not both"));
+  EXPECT_THAT(refusal("motor: {rated_voltage_v: 12, no_load_speed_rad_s: 0.1, stall_current_a: 1}\n"),
+              StartsWith("bad.yaml:1:51: motor.no_load_speed_rad_s: motor.torque_constant_nm_per_a = "
+                         "120: must be in (0, 100] N m/A (derived from the datasheet numbers)"));
+  EXPECT_THAT(refusal("motor: {rated_voltage_v: -12, no_load_speed_rad_s: 20, stall_current_a: 1}\n"),
+              StartsWith("bad.yaml:1:26: motor.rated_voltage_v: motor.rated_voltage_v = -12: must be "
+                         "in (0, 50] V"));
+}
+
 TEST(RobotFileTest, ShippedPaperRobotLoads) {
   const plant::RobotConfig c = load_robot_config(OMNI_SOURCE_DIR "/robots/paper.yaml");
   EXPECT_EQ(c.name, "paper");

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "omni/core/checks.hpp"
+#include "omni/plant/dc_motor.hpp"
 #include "omni/plant/robot_config_fields.hpp"
 #include "omni/plant/sim_robot.hpp"
 
@@ -211,6 +212,67 @@ TEST(RobotConfigTest, CountsPerRevGivenDirectlyReplacesPulsesTimesGearRatio) {
     ADD_FAILURE() << "accepted 0 counts per rev";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "encoder.counts_per_rev");
+  }
+}
+
+// The paper's motor as a datasheet would state it: 12 V, 20.4 rad/s no-load at the wheel, 1.5 A
+// stall.
+MotorDatasheet paper_datasheet() {
+  MotorDatasheet d;
+  d.rated_voltage_v = 12.0;
+  d.no_load_speed_rad_s = 20.4;
+  d.stall_current_a = 1.5;
+  return d;
+}
+
+TEST(RobotConfigTest, MotorConstantsFromTheDatasheet) {
+  constexpr double kTol = 1e-12;
+  const MotorConstants dut = motor_constants(paper_datasheet(), 0.7);
+  EXPECT_NEAR(dut.torque_constant_nm_per_a, 12.0 / 20.4, kTol);  // 0.588235 V s/rad
+  EXPECT_NEAR(dut.resistance_ohm, 8.0, kTol);                     // 12 V / 1.5 A
+  MotorDatasheet by_torque = paper_datasheet();
+  by_torque.stall_current_a.reset();
+  by_torque.stall_torque_nm = 0.567;  // eta K I at stall with the shipped K: 0.7 x 0.54 x 1.5
+  // R = eta K V / T = 0.7 x (12 / 20.4) x 12 / 0.567 = 8.7146 ohm
+  EXPECT_NEAR(motor_constants(by_torque, 0.7).resistance_ohm, 0.7 * (12.0 / 20.4) * 12.0 / 0.567,
+              kTol);
+}
+
+TEST(RobotConfigTest, DatasheetKIsTheFrictionlessNoLoadSpeedAndFrictionSlowsIt) {
+  constexpr double kSpeedTol = 1e-3;  // rad/s
+  const MotorConstants k = motor_constants(paper_datasheet(), 0.7);
+  const DcMotorParams datasheet_motor{k.torque_constant_nm_per_a, k.resistance_ohm, 0.7, 2.0};
+  // Without friction the datasheet's no-load speed comes back: V / K.
+  EXPECT_NEAR(free_speed(datasheet_motor, 12.0, 0.0, 0.0), 20.4, kSpeedTol);
+  // With the paper robot's gearbox friction (0.02 N m, 0.0013 N m s/rad) it runs slower:
+  // w = (eta K V / R - c) / (eta K^2 / R + b) = (0.617647 - 0.02) / (0.030277 + 0.0013) = 18.927.
+  EXPECT_NEAR(free_speed(datasheet_motor, 12.0, 0.02, 0.0013), 18.927, kSpeedTol);
+  // The shipped K = 0.54 was calibrated so that the motor with that friction reaches 20.4 rad/s.
+  const DcMotorParams shipped{0.54, 8.0, 0.7, 2.0};
+  EXPECT_NEAR(free_speed(shipped, 12.0, 0.02, 0.0013), 20.399, kSpeedTol);
+}
+
+TEST(RobotConfigTest, AnIncompleteOrDoubledDatasheetIsRefusedNamingTheKeys) {
+  MotorDatasheet d = paper_datasheet();
+  d.no_load_speed_rad_s.reset();
+  d.stall_current_a.reset();
+  try {
+    validate(d);
+    ADD_FAILURE() << "accepted an incomplete datasheet";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "motor");
+    EXPECT_THAT(e.what(), HasSubstr("missing: no_load_speed_rad_s, stall_current_a or stall_torque_nm"));
+  }
+  d = paper_datasheet();
+  d.stall_torque_nm = 0.5;
+  EXPECT_THROW(validate(d), ConfigError);
+  d = paper_datasheet();
+  d.no_load_speed_rad_s = 0.1;  // K = 120 V s/rad: beyond (0, 100]
+  try {
+    (void)motor_constants(d, 0.7);
+    ADD_FAILURE() << "accepted K = 120";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "motor.torque_constant_nm_per_a");
   }
 }
 

@@ -2,6 +2,7 @@
 // Robot configuration files (YAML): reading with errors that say where, and writing back.
 // The format, every key, its unit and range: docs/robot-config.md.
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ struct RobotFile {
   /// Dotted keys the file left out, in file order: "sim.battery_v", "sim.start_pose.x_m",
   /// "arena.boxes" (a list as a whole), "arena.boxes[0].angle_deg" (a key of one list item).
   std::vector<std::string> defaulted_keys;
+  /// The datasheet numbers the motor's K and R were derived from, when the file gave them
+  /// (motor.rated_voltage_v, ...) in place of K and R.
+  std::optional<plant::MotorDatasheet> motor_datasheet;
 };
 
 /// Reads a robot file. Keys left out keep the built-in defaults (RobotConfig{}) and are listed in
@@ -56,7 +60,8 @@ struct RobotFile {
 
 /// The same, with a trailing "# default" on each line whose value came from the built-in defaults
 /// (a key in defaulted_keys whose value is still the default's: a seed set afterwards is not
-/// marked). A flow map or list item names its defaulted keys: "# default: half_width_m".
+/// marked). A flow map or list item names its defaulted keys: "# default: half_width_m". K and R
+/// derived from datasheet numbers are written as resolved, with a comment that says so.
 [[nodiscard]] std::string to_yaml(const RobotFile& file);
 
 /// defaulted_keys grouped for a person: a section or nested map whose every key was left out is

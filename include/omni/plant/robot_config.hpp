@@ -54,6 +54,37 @@ struct MotorConfig {
   ZeroPwm zero_pwm = ZeroPwm::kBrake;      ///< the bridge at zero duty
 };
 
+/// A motor as its datasheet states it, referred to the wheel shaft (after the gearbox): a robot
+/// file may give these in place of torque_constant_nm_per_a and resistance_ohm. Each is optional
+/// here so that a loader can say which are missing; motor_constants() needs the rated voltage, the
+/// no-load speed and one of the stall current or the stall torque.
+struct MotorDatasheet {
+  std::optional<double> rated_voltage_v;      ///< (0, 50] V
+  std::optional<double> no_load_speed_rad_s;  ///< at the wheel, at rated voltage; (0, 1000] rad/s
+  std::optional<double> stall_current_a;      ///< at rated voltage; (0, 1000] A
+  std::optional<double> stall_torque_nm;      ///< at the wheel, at rated voltage; (0, 1000] N m
+};
+
+/// K and R of a motor, wheel side.
+struct MotorConstants {
+  double torque_constant_nm_per_a = 0.0;
+  double resistance_ohm = 0.0;
+};
+
+/// Checks a datasheet's ranges and that it is complete: rated voltage, no-load speed, and exactly
+/// one of stall current or stall torque. Fields are named "motor.<key>".
+/// @throws omni::ConfigError naming the field (or "motor" for a missing one) and what is allowed.
+void validate(const MotorDatasheet& datasheet);
+
+/// K and R from a validated datasheet:
+///   K = V / w0             friction neglected at no load (the whole rated voltage is back-EMF),
+///   R = V / I_stall        or, from the stall torque,
+///   R = eta K V / T_stall  the datasheet's torque is at the output shaft, after the gearbox, where
+///                          the motor model gives eta K I (eta = efficiency, the gearbox's).
+/// @throws omni::ConfigError naming motor.torque_constant_nm_per_a or motor.resistance_ohm when
+/// the result leaves its range.
+[[nodiscard]] MotorConstants motor_constants(const MotorDatasheet& datasheet, double efficiency);
+
 /// Contact between each omni wheel and the floor.
 struct TractionConfig {
   double mu = 0.5;                   ///< friction coefficient along the drive direction; (0, 2]

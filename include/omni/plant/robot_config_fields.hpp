@@ -81,6 +81,19 @@ inline constexpr RobotField<MotorConfig> kMotorFields[] = {
     {"zero_pwm", &MotorConfig::zero_pwm, "", std::nullopt, "the bridge at zero duty: `brake` shorts the motor (slow decay, PWM on the direction pins), `coast` leaves it open (PWM on an L298N's enable pin)"},
 };
 
+// In the motor section of a file, in place of torque_constant_nm_per_a and resistance_ohm.
+inline constexpr RobotField<MotorDatasheet> kMotorDatasheetFields[] = {
+    {.key = "rated_voltage_v", .member = &MotorDatasheet::rated_voltage_v, .unit = "V", .bounds = above(0, 50),
+     .doc = "datasheet: the voltage its numbers are given at; K = rated_voltage_v / no_load_speed_rad_s",
+     .rule = "with no_load_speed_rad_s and one of stall_current_a, stall_torque_nm; not with torque_constant_nm_per_a or resistance_ohm"},
+    {.key = "no_load_speed_rad_s", .member = &MotorDatasheet::no_load_speed_rad_s, .unit = "rad/s", .bounds = above(0, 1000),
+     .doc = "datasheet: no-load speed at the wheel (after the gearbox)"},
+    {.key = "stall_current_a", .member = &MotorDatasheet::stall_current_a, .unit = "A", .bounds = above(0, 1000),
+     .doc = "datasheet: stall current; R = rated_voltage_v / stall_current_a", .rule = "or stall_torque_nm, not both"},
+    {.key = "stall_torque_nm", .member = &MotorDatasheet::stall_torque_nm, .unit = "N m", .bounds = above(0, 1000),
+     .doc = "datasheet: stall torque at the wheel; R = efficiency K rated_voltage_v / stall_torque_nm", .rule = "or stall_current_a, not both"},
+};
+
 inline constexpr RobotField<TractionConfig> kTractionFields[] = {
     {"mu", &TractionConfig::mu, "", above(0, 2), "friction along the drive direction: the force is capped at mu N"},
     {"rolling_resistance", &TractionConfig::rolling_resistance, "", closed(0, 1), "drive-direction rolling resistance, as a fraction of N, on the wheel spin"},
@@ -183,6 +196,8 @@ template <>
 constexpr std::span<const RobotField<ChassisConfig>> fields_of() { return kChassisFields; }
 template <>
 constexpr std::span<const RobotField<MotorConfig>> fields_of() { return kMotorFields; }
+template <>
+constexpr std::span<const RobotField<MotorDatasheet>> fields_of() { return kMotorDatasheetFields; }
 template <>
 constexpr std::span<const RobotField<TractionConfig>> fields_of() { return kTractionFields; }
 template <>
