@@ -64,7 +64,8 @@ target_include_directories(omni_firmware INTERFACE
 find_package(box2d 2.4 REQUIRED CONFIG)
 omni_part(NAME plant
   SOURCES src/plant/dc_motor.cpp src/plant/firmware_bridge.cpp src/plant/hall_encoder.cpp
-          src/plant/omni_plant.cpp src/plant/robot_config.cpp src/plant/sim_robot.cpp
+          src/plant/omni_plant.cpp src/plant/robot_config.cpp src/plant/robot_warnings.cpp
+          src/plant/sim_robot.cpp
   PUBLIC omni::core omni::firmware
   PRIVATE box2d::box2d)
 
@@ -170,6 +171,7 @@ omni_part(NAME sim_node
 find_package(yaml-cpp REQUIRED CONFIG)
 omni_part(NAME config
   SOURCES src/config/robot_file.cpp src/config/scenario_file.cpp src/config/measurements_file.cpp
+          src/config/scenario_warnings.cpp
   PUBLIC omni::plant omni::bench
   PRIVATE yaml-cpp)
 # Shipped robots/ and scenarios/ are found here unless $OMNI_DATA_DIR says otherwise.

@@ -25,7 +25,7 @@ omni_add_gtest(NAME firmware_test
 
 omni_add_gtest(NAME plant_test
   SOURCES plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
-          plant/robot_config_test.cpp
+          plant/robot_config_test.cpp plant/robot_warnings_test.cpp
   LIBS omni::plant)
 
 omni_add_gtest(NAME link_test
@@ -34,6 +34,7 @@ omni_add_gtest(NAME link_test
 
 omni_add_gtest(NAME config_test
   SOURCES config/robot_file_test.cpp config/scenario_file_test.cpp config/measurements_file_test.cpp
+          config/scenario_warnings_test.cpp
   LIBS omni::config)
 target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

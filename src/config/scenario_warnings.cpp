@@ -1,0 +1,82 @@
+#include "omni/config/scenario_warnings.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "omni/core/kinematics.hpp"
+
+namespace omni::config {
+namespace {
+
+std::string shown(double value) {
+  std::ostringstream text;
+  text.precision(4);
+  text << value;
+  return text.str();
+}
+
+// |phi_dot_i| asked of each wheel by a segment; for a world twist the most over all headings: the
+// body twist is (R(-theta) v, omega), so row i gives |(m_i0, m_i1) . R(-theta) v + m_i2 omega|,
+// largest at |(m_i0, m_i1)| |v| + |m_i2 omega|.
+WheelVector asked(const bench::Segment& s, const OmniKinematics& kinematics) {
+  const Twist2 twist{s.values[0], s.values[1], s.values[2]};
+  switch (s.command) {
+    case bench::CommandKind::kWheelSpeeds:
+      return WheelVector(s.values[0], s.values[1], s.values[2]).cwiseAbs();
+    case bench::CommandKind::kBodyTwist:
+      return kinematics.wheel_speeds(twist).cwiseAbs();
+    case bench::CommandKind::kWorldTwist: {
+      const Eigen::Matrix3d& m = kinematics.inverse_matrix();
+      const double speed = std::hypot(twist.vx, twist.vy);
+      WheelVector out;
+      for (int i = 0; i < kNumWheels; ++i) {
+        out(i) = std::hypot(m(i, 0), m(i, 1)) * speed + std::abs(m(i, 2) * twist.omega);
+      }
+      return out;
+    }
+    case bench::CommandKind::kStop:
+    case bench::CommandKind::kRawPwm:
+      break;
+  }
+  return WheelVector::Zero();
+}
+
+void check_sequence(const std::string& path, const std::vector<bench::Segment>& sequence,
+                    const OmniKinematics& kinematics, double max_rad_s,
+                    std::vector<plant::ConfigWarning>& out) {
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    const bench::Segment& s = sequence[i];
+    const WheelVector speeds = asked(s, kinematics);
+    int wheel = 0;
+    const double peak = speeds.maxCoeff(&wheel);
+    if (!(peak > max_rad_s)) {
+      continue;
+    }
+    std::string what = bench::to_string(s.command);
+    what += " (" + shown(s.values[0]) + ", " + shown(s.values[1]) + ", " + shown(s.values[2]) + ")";
+    out.push_back(
+        {path + "[" + std::to_string(i) + "].values",
+         what + " asks wheel " + std::to_string(wheel + 1) + " for " + shown(peak) + " rad/s" +
+             (s.command == bench::CommandKind::kWorldTwist ? " at the worst heading" : "") +
+             ", beyond the robot's firmware.max_wheel_speed_rad_s = " + shown(max_rad_s) +
+             ": the firmware scales all three back by " + shown(max_rad_s / peak)});
+  }
+}
+
+}  // namespace
+
+std::vector<plant::ConfigWarning> scenario_warnings(const bench::Scenario& scenario,
+                                                    const plant::RobotConfig& robot) {
+  const OmniKinematics kinematics(robot.geometry);
+  const double max_rad_s = robot.firmware.max_wheel_speed_rad_s;
+  std::vector<plant::ConfigWarning> out;
+  check_sequence("sequence", scenario.sequence, kinematics, max_rad_s, out);
+  for (std::size_t i = 0; i < scenario.cases.size(); ++i) {
+    check_sequence("cases[" + std::to_string(i) + "].sequence", scenario.cases[i].sequence,
+                   kinematics, max_rad_s, out);
+  }
+  return out;
+}
+
+}  // namespace omni::config

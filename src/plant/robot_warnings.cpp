@@ -1,0 +1,84 @@
+#include "omni/plant/robot_warnings.hpp"
+
+#include <algorithm>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "omni/core/checks.hpp"
+#include "omni/plant/dc_motor.hpp"
+
+namespace omni::plant {
+namespace {
+
+// A number in a warning: four significant digits are what a person compares.
+std::string shown(double value) {
+  std::ostringstream text;
+  text.precision(4);
+  text << value;
+  return text.str();
+}
+
+}  // namespace
+
+std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
+  std::vector<ConfigWarning> out;
+  if (c.geometry.base_radius_m > c.chassis.collision_radius_m) {
+    out.push_back({"geometry.base_radius_m",
+                   "the wheel contacts (" + shown(c.geometry.base_radius_m) +
+                       " m from the centre) lie outside chassis.collision_radius_m = " +
+                       shown(c.chassis.collision_radius_m) +
+                       " m: walls reach the wheels before the collision circle touches them"});
+  }
+
+  const MotorConfig& m = c.motor;
+  const DcMotorParams motor{m.torque_constant_nm_per_a, m.resistance_ohm, m.efficiency,
+                            m.current_limit_a};
+  const double full_v = terminal_voltage(1.0, c.sim.battery_v, m.driver_drop_v);
+  const double stall_nm = motor_torque(motor, motor_current(motor, full_v, 0.0));
+  const RobotInstance instance = resolve_instance(c);
+  double friction_nm = 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double rolling =
+        c.sim.lifted ? 0.0
+                     : c.traction.rolling_resistance *
+                           instance.normal_load_n[static_cast<std::size_t>(i)] *
+                           c.geometry.radius_of(i);
+    friction_nm = std::max(friction_nm, m.coulomb_friction_nm + rolling);
+  }
+  if (!(stall_nm > friction_nm)) {
+    out.push_back({"motor", "at full PWM the stall torque " + shown(stall_nm) +
+                                " N m does not beat the friction of " + shown(friction_nm) +
+                                " N m (gearbox" + (c.sim.lifted ? "" : " and rolling resistance") +
+                                "): the wheels cannot start"});
+  }
+
+  const double top_rad_s = free_speed(motor, full_v, m.coulomb_friction_nm, m.viscous_friction_nm_s);
+  const double counts_per_period =
+      top_rad_s * c.firmware.period_s * c.counts_per_rev() / (2.0 * std::numbers::pi);
+  if (top_rad_s > 0.0 && counts_per_period < kMinCountsPerPeriodAtTopSpeed) {
+    out.push_back({"encoder", "at the motor's top speed (" + shown(top_rad_s) + " rad/s) the encoder "
+                              "gives " + shown(counts_per_period) + " counts per firmware period (" +
+                              shown(c.counts_per_rev()) +
+                              " per wheel turn): the PI sees speed in steps of " +
+                              shown(2.0 * std::numbers::pi / (c.counts_per_rev() * c.firmware.period_s)) +
+                              " rad/s. Is the gear ratio in the counts?"});
+  }
+
+  if (c.firmware.pwm_limit > m.pwm_full_scale) {
+    out.push_back({"firmware.pwm_limit",
+                   "firmware.pwm_limit = " + std::to_string(c.firmware.pwm_limit) +
+                       " is beyond motor.pwm_full_scale = " + shown(m.pwm_full_scale) +
+                       ": PWM above full scale is full duty too, so the top of the PI's range does "
+                       "nothing"});
+  }
+  if (c.firmware.command_timeout_s > 0.0 && c.firmware.command_timeout_s < c.firmware.period_s) {
+    out.push_back({"firmware.command_timeout_s",
+                   "the watchdog (" + shown(c.firmware.command_timeout_s) +
+                       " s) is shorter than one firmware period (" + shown(c.firmware.period_s) +
+                       " s): it trips between commands sent once a period"});
+  }
+  return out;
+}
+
+}  // namespace omni::plant

@@ -1,0 +1,75 @@
+#include "omni/config/scenario_warnings.hpp"
+
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
+
+namespace omni::config {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+
+std::vector<std::string> fields_of(const std::vector<plant::ConfigWarning>& warnings) {
+  std::vector<std::string> out;
+  for (const plant::ConfigWarning& w : warnings) {
+    out.push_back(w.field);
+  }
+  return out;
+}
+
+TEST(ScenarioWarningsTest, TheShippedScenariosAskNothingTheirRobotsCannotDo) {
+  for (const std::string& name : shipped_scenarios()) {
+    SCOPED_TRACE(name);
+    const std::string path = resolve_scenario_path(name);
+    const bench::Scenario s = load_scenario(path);
+    const plant::RobotConfig robot = load_robot_config(resolve_robot_path(s.robot, path));
+    EXPECT_THAT(fields_of(scenario_warnings(s, robot)), IsEmpty());
+    EXPECT_THAT(fields_of(plant::plausibility_warnings(robot)), IsEmpty());
+  }
+}
+
+TEST(ScenarioWarningsTest, SegmentsBeyondTheFirmwaresWheelSpeedLimit) {
+  const bench::Scenario s = parse_scenario(R"(
+name: fast
+sequence:
+  - {command: body_twist, values: [1, 0, 0], until: {duration_s: 1}}
+  - {command: body_twist, values: [2, 0, 0], until: {duration_s: 1}}
+  - {command: wheel_speeds, values: [0, -31, 5], until: {duration_s: 1}}
+  - {command: world_twist, values: [1.5, 0, 0], until: {duration_s: 1}}
+  - {command: raw_pwm, values: [255, 255, 255], until: {duration_s: 1}}
+cases:
+  - name: own
+    sequence: [{command: body_twist, values: [0, 0, 12], until: {duration_s: 1}}]
+)",
+                                           "fast.yaml");
+  const auto dut = scenario_warnings(s, plant::RobotConfig{});  // r 0.051 m, R 0.13 m, 30 rad/s
+  // [0]: wheel 2 at 1 m/s: sin(120 deg) / 0.051 = 16.98 rad/s, within 30.
+  // [1]: 33.96 rad/s. [2]: 31 rad/s. [3]: at the worst heading 1.5 / 0.051 = 29.41, within.
+  // The case's spin: R omega / r = 0.13 x 12 / 0.051 = 30.59 rad/s on every wheel.
+  EXPECT_THAT(fields_of(dut), ElementsAre("sequence[1].values", "sequence[2].values",
+                                          "cases[0].sequence[0].values"));
+  EXPECT_THAT(dut[0].text, HasSubstr("body_twist (2, 0, 0) asks wheel 2 for 33.96 rad/s"));
+  EXPECT_THAT(dut[0].text, HasSubstr("scales all three back by 0.8833"));
+}
+
+TEST(ScenarioWarningsTest, AWorldTwistIsJudgedAtItsWorstHeading) {
+  bench::Scenario s;
+  s.name = "w";
+  bench::Segment seg;
+  seg.command = bench::CommandKind::kWorldTwist;
+  seg.values = {1.6, 0.0, 0.0};  // 1.6 / 0.051 = 31.37 rad/s for the wheel driving along x
+  s.sequence = {seg};
+  EXPECT_THAT(fields_of(scenario_warnings(s, plant::RobotConfig{})), ElementsAre("sequence[0].values"));
+  seg.command = bench::CommandKind::kBodyTwist;  // at heading 0 the largest is sin 120 deg of that
+  s.sequence = {seg};
+  EXPECT_THAT(fields_of(scenario_warnings(s, plant::RobotConfig{})), IsEmpty());
+}
+
+}  // namespace
+}  // namespace omni::config
