@@ -14,8 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const omni::plant::RobotConfig config = omni::config::parse_robot_config(text, "fuzz.yaml");
     const omni::plant::RobotConfig again =
         omni::config::parse_robot_config(omni::config::to_yaml(config), "again.yaml");
-    if (again.firmware.period_s != config.firmware.period_s ||
-        again.chassis.mass_kg != config.chassis.mass_kg) {
+    if (omni::config::to_yaml(again) != omni::config::to_yaml(config)) {
       std::abort();  // an accepted file must read back to the same robot
     }
   } catch (const omni::config::FileError& e) {

@@ -1,8 +1,13 @@
 #include "omni/bench/scenario.hpp"
 
 #include <cmath>
+#include <span>
 #include <sstream>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
+#include "omni/bench/scenario_fields.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/firmware/firmware_core.hpp"
 
@@ -13,6 +18,21 @@ std::string at(const std::string& base, std::size_t i) {
   std::ostringstream text;
   text << base << '[' << i << ']';
   return text.str();
+}
+
+// Every range of a table (numbers only: a scenario table holds numbers, flags and text).
+template <typename S>
+void check_fields(const std::string& path, const S& s, std::span<const ScenarioField<S>> fields) {
+  for (const ScenarioField<S>& f : fields) {
+    std::visit(
+        [&](auto member) {
+          const auto& value = s.*member;
+          if constexpr (std::is_arithmetic_v<std::remove_cvref_t<decltype(value)>>) {
+            check_bounds(path.empty() ? f.key : path + "." + f.key, static_cast<double>(value), f);
+          }
+        },
+        f.member);
+  }
 }
 
 void check_sequence(const std::string& path, const std::vector<Segment>& sequence) {
@@ -52,33 +72,19 @@ void validate(const Scenario& s) {
   if (s.name.empty()) {
     refuse("name", "must not be empty");
   }
-  check_in_range("cycles", s.cycles, 1.0, 10000.0, "");
-  check_in_range("variation.battery_sd_v", s.variation.battery_sd_v, 0.0, 2.0, "V");
-  check_in_range("variation.rolling_resistance_sd", s.variation.rolling_resistance_sd, 0.0, 0.5,
-                 "");
+  check_fields("", s, table(kScenarioFields));
+  check_fields("variation", s.variation, table(kVariationFields));
   const Faults& f = s.faults;
-  for (const auto& [name, value] :
-       {std::pair{"faults.command_loss_pct", f.command_loss_pct},
-        std::pair{"faults.telemetry_loss_pct", f.telemetry_loss_pct},
-        std::pair{"faults.duplicate_pct", f.duplicate_pct},
-        std::pair{"faults.reorder_pct", f.reorder_pct}}) {
-    check_in_range(name, value, 0.0, 100.0, "%");
-  }
-  check_in_range("faults.delay_s", f.delay_s, 0.0, 10.0, "s");
-  check_in_range("faults.jitter_s", f.jitter_s, 0.0, 10.0, "s");
-  check_in_range("faults.cut.at_s", f.cut_at_s, 0.0, 86400.0, "s");
-  check_in_range("faults.cut.duration_s", f.cut_s, 0.0, 86400.0, "s");
-  for (const auto& [name, w] : {std::pair{"faults.motor_open.wheel", f.motor_open.wheel},
-                                std::pair{"faults.encoder_stuck.wheel", f.encoder_stuck.wheel}}) {
-    if (w < 0 || w > 3) {
-      refuse(name, w, "must be 1, 2 or 3 (0 or absent: no fault)");
+  check_fields("faults", f, table(kFaultFields));
+  check_fields("faults.cut", f, table(kCutFields));
+  for (const auto& [name, w] : {std::pair{"faults.motor_open", f.motor_open},
+                                std::pair{"faults.encoder_stuck", f.encoder_stuck}}) {
+    if (w.wheel < 0 || w.wheel > 3) {
+      refuse(std::string(name) + ".wheel", w.wheel, "must be 1, 2 or 3 (0 or absent: no fault)");
     }
+    check_fields(name, w, table(kWheelFaultFields));
   }
-  check_in_range("faults.motor_open.at_s", f.motor_open.at_s, 0.0, 86400.0, "s");
-  check_in_range("faults.encoder_stuck.at_s", f.encoder_stuck.at_s, 0.0, 86400.0, "s");
-  check_in_range("faults.battery_sag.at_s", f.battery_sag_at_s, 0.0, 86400.0, "s");
-  check_in_range("faults.battery_sag.volts_per_s", f.battery_sag_v_per_s, 0.0, 100.0, "V/s");
-  check_in_range("faults.battery_sag.min_v", f.battery_min_v, 0.0, 50.0, "V");
+  check_fields("faults.battery_sag", f, table(kBatterySagFields));
   if (!s.kinematics_check && s.sequence.empty()) {
     bool all_have_own = !s.cases.empty();
     for (const Case& c : s.cases) {
@@ -113,23 +119,16 @@ void validate(const Scenario& s) {
     check_rule("period_s", c.overrides.period_s, firmware::kPeriodRule);
   }
   if (s.metrics.step_response) {
-    check_in_range("metrics.step_response.wheel", s.metrics.step_response->wheel, 1.0, 3.0, "");
-    check_in_range("metrics.step_response.settle_band_pct",
-                   s.metrics.step_response->settle_band_pct, 0.0, 100.0, "%", true);
+    check_fields("metrics.step_response", *s.metrics.step_response, table(kStepResponseFields));
   }
   if (s.metrics.drift) {
-    check_in_range("metrics.drift.at_distance_m", s.metrics.drift->at_distance_m, 0.0, 1e4, "m",
-                   true);
+    check_fields("metrics.drift", *s.metrics.drift, table(kDriftFields));
   }
   if (s.metrics.direction) {
-    check_in_range("metrics.direction.at_x_m", s.metrics.direction->at_x_m, -1e4, 1e4, "m");
+    check_fields("metrics.direction", *s.metrics.direction, table(kDirectionFields));
   }
   if (s.kinematics_check) {
-    check_in_range("kinematics_check.vx", s.kinematics_check->vx, -100.0, 100.0, "m/s");
-    check_in_range("kinematics_check.vy", s.kinematics_check->vy, -100.0, 100.0, "m/s");
-    check_in_range("kinematics_check.omega", s.kinematics_check->omega, -1000.0, 1000.0, "rad/s");
-    check_in_range("kinematics_check.theta_deg", s.kinematics_check->theta_deg, -3600.0, 3600.0,
-                   "deg");
+    check_fields("kinematics_check", *s.kinematics_check, table(kKinematicsCheckFields));
   }
 }
 

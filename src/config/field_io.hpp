@@ -73,6 +73,13 @@ std::string list(const std::array<double, N>& values, bool in_degrees) {
 template <typename S, typename M>
 std::string flow_map(const S& value, std::span<const Field<S, M>> fields);
 
+/// Text in double quotes with YAML's escapes: any string reads back as itself.
+inline std::string quoted(const std::string& text) {
+  YAML::Emitter out;
+  out << YAML::DoubleQuoted << text;
+  return out.c_str();
+}
+
 /// A leaf or nested member's value as a file writes it on one line.
 template <typename S, typename M, typename T>
 std::string text_of(const Field<S, M>& f, const T& value) {
@@ -88,6 +95,8 @@ std::string text_of(const Field<S, M>& f, const T& value) {
     return list(value, f.in_degrees);
   } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
     return plant::to_string(value);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return quoted(value);
   } else if constexpr (IsVector<T>::value) {
     return value.empty() ? "[]" : "[...]";
   } else {
@@ -178,6 +187,8 @@ void read_value(Reader& r, const YAML::Node& node, const std::string& path, cons
     r.boolean(node, path, f.key, value);
   } else if constexpr (std::is_same_v<T, std::uint64_t>) {
     r.seed(node, path, f.key, value);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    r.text(node, path, f.key, value);
   } else if constexpr (IsArray<T>::value) {
     r.numbers(node, path, f.key, value, member, f.in_degrees ? deg_to_rad(1.0) : 1.0);
   } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
@@ -351,7 +362,7 @@ std::string allowed_text(const Field<S, M>& f) {
             ", " + doc_number(f.bounds->hi, f.in_degrees) + "]";
   }
   if constexpr (std::is_same_v<T, int>) {
-    range = "whole, " + range;
+    range = range.empty() ? "whole" : "whole, " + range;
   } else if constexpr (IsArray<T>::value) {
     range = range.empty() ? "" : "each " + range;
   } else if constexpr (std::is_same_v<T, bool>) {
@@ -360,6 +371,8 @@ std::string allowed_text(const Field<S, M>& f) {
     range = "whole, [0, 2^64 - 1]";
   } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
     range = "`brake`, `coast`";
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    range = "text";
   } else if constexpr (std::is_same_v<T, Pose2>) {
     range = "a map of the keys below";
   } else if constexpr (IsVector<T>::value) {
@@ -386,6 +399,8 @@ void doc_rows(std::ostream& out, const std::string& path, const S& dflt,
             shown = "-";
           } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
             shown = "`" + shown + "`";
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            shown = d.empty() ? "-" : "`" + d + "`";
           }
           const std::string unit = f.in_degrees ? "deg" : f.unit;
           out << "| `" << key << "` |" << (unit.empty() ? "" : " " + unit) << " | " << shown

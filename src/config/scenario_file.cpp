@@ -5,9 +5,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <span>
+#include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
+#include "omni/bench/scenario_fields.hpp"
 #include "omni/core/checks.hpp"
+
+#include "field_io.hpp"
 #include "yaml_reader.hpp"
 
 namespace omni::config {
@@ -80,13 +88,15 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
       r.fail(n.Mark(), here + ".command", "missing: every segment needs a command");
     }
     seg.command = command_kind(r, n["command"], here + ".command");
-    const bool polar = n["speed_mps"] || n["direction_deg"];
+    const bool polar = n["speed_mps"] || n["direction_deg"] || n["omega_rad_s"];
     if (polar) {
       if (seg.command != CommandKind::kBodyTwist && seg.command != CommandKind::kWorldTwist) {
-        r.fail(n.Mark(), here, "speed_mps and direction_deg go with body_twist or world_twist");
+        r.fail(n.Mark(), here,
+               "speed_mps, direction_deg and omega_rad_s go with body_twist or world_twist");
       }
       if (n["values"]) {
-        r.fail(n["values"].Mark(), here + ".values", "give values or speed_mps/direction_deg, not both");
+        r.fail(n["values"].Mark(), here + ".values",
+               "give values or speed_mps/direction_deg/omega_rad_s, not both");
       }
       double speed = 0.0;
       double direction = 0.0;
@@ -107,7 +117,11 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
       r.remember(here + ".values", n["speed_mps"] ? n["speed_mps"].Mark() : n.Mark());
       const double a = deg_to_rad(direction);
       seg.values = {speed * std::cos(a), speed * std::sin(a), omega};
-    } else if (seg.command != CommandKind::kStop) {
+    } else if (seg.command == CommandKind::kStop) {
+      if (n["values"]) {
+        r.fail(Reader::key_mark(n, "values"), here + ".values", "stop takes no values");
+      }
+    } else {
       if (!n["values"]) {
         r.fail(n.Mark(), here + ".values", "missing: a list of 3 numbers");
       }
@@ -125,55 +139,47 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
 void read_wheel_fault(Reader& r, const YAML::Node& parent, const char* key, bench::WheelFault& w) {
   if (const YAML::Node n = parent[key]) {
     const std::string here = std::string("faults.") + key;
-    r.expect_map(n, here, {"wheel", "at_s"});
-    if (!n["wheel"]) {
+    if (n.IsMap() && !n["wheel"]) {
       r.fail(n.Mark(), here + ".wheel", "missing: which wheel, 1, 2 or 3");
     }
-    r.integer(n, here, "wheel", w.wheel);
-    r.number(n, here, "at_s", w.at_s);
+    detail::read_fields(r, n, here, w, bench::table(bench::kWheelFaultFields), nullptr);
   }
 }
 
 void read_faults(Reader& r, const YAML::Node& f, bench::Faults& faults) {
-  r.expect_map(f, "faults",
-               {"command_loss_pct", "telemetry_loss_pct", "duplicate_pct", "reorder_pct", "delay_s",
-                "jitter_s", "cut", "motor_open", "encoder_stuck", "battery_sag"});
-  r.number(f, "faults", "command_loss_pct", faults.command_loss_pct);
-  r.number(f, "faults", "telemetry_loss_pct", faults.telemetry_loss_pct);
-  r.number(f, "faults", "duplicate_pct", faults.duplicate_pct);
-  r.number(f, "faults", "reorder_pct", faults.reorder_pct);
-  r.number(f, "faults", "delay_s", faults.delay_s);
-  r.number(f, "faults", "jitter_s", faults.jitter_s);
+  detail::read_fields(r, f, "faults", faults, bench::table(bench::kFaultFields), nullptr,
+                      {"cut", "motor_open", "encoder_stuck", "battery_sag"});
   if (const YAML::Node cut = f["cut"]) {
-    r.expect_map(cut, "faults.cut", {"at_s", "duration_s"});
-    r.number(cut, "faults.cut", "at_s", faults.cut_at_s);
-    r.number(cut, "faults.cut", "duration_s", faults.cut_s);
+    detail::read_fields(r, cut, "faults.cut", faults, bench::table(bench::kCutFields), nullptr);
   }
   read_wheel_fault(r, f, "motor_open", faults.motor_open);
   read_wheel_fault(r, f, "encoder_stuck", faults.encoder_stuck);
   if (const YAML::Node sag = f["battery_sag"]) {
-    r.expect_map(sag, "faults.battery_sag", {"at_s", "volts_per_s", "min_v"});
-    r.number(sag, "faults.battery_sag", "at_s", faults.battery_sag_at_s);
-    r.number(sag, "faults.battery_sag", "volts_per_s", faults.battery_sag_v_per_s);
-    r.number(sag, "faults.battery_sag", "min_v", faults.battery_min_v);
+    detail::read_fields(r, sag, "faults.battery_sag", faults, bench::table(bench::kBatterySagFields),
+                        nullptr);
+  }
+}
+
+// An optional spec, read by its table when the file gives it.
+template <typename T>
+void read_spec(Reader& r, const YAML::Node& parent, const char* key, const std::string& path,
+               std::span<const bench::ScenarioField<T>> fields, std::optional<T>& out) {
+  if (const YAML::Node n = parent[key]) {
+    T spec;
+    detail::read_fields(r, n, path, spec, fields, nullptr);
+    out = spec;
   }
 }
 
 void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
-  r.expect_map(root, "",
-               {"name", "description", "notes", "robot", "seed", "cycles", "variation", "faults",
-                "cases", "sequence", "metrics", "kinematics_check"});
-  r.text(root, "", "name", s.name);
+  std::vector<std::string> top = detail::keys_of(bench::table(bench::kScenarioFields));
+  top.insert(top.end(),
+             {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check"});
+  r.expect_map(root, "", top);
+  detail::read_present(r, root, "", s, bench::table(bench::kScenarioFields), nullptr);
   r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
-  r.text(root, "", "description", s.description);
-  r.text(root, "", "notes", s.notes);
-  r.text(root, "", "robot", s.robot);
-  r.seed(root, "", "seed", s.seed);
-  r.integer(root, "", "cycles", s.cycles);
   if (const YAML::Node v = root["variation"]) {
-    r.expect_map(v, "variation", {"battery_sd_v", "rolling_resistance_sd"});
-    r.number(v, "variation", "battery_sd_v", s.variation.battery_sd_v);
-    r.number(v, "variation", "rolling_resistance_sd", s.variation.rolling_resistance_sd);
+    detail::read_fields(r, v, "variation", s.variation, bench::table(bench::kVariationFields), nullptr);
   }
   if (const YAML::Node f = root["faults"]) {
     read_faults(r, f, s.faults);
@@ -219,36 +225,50 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   }
   if (const YAML::Node m = root["metrics"]) {
     r.expect_map(m, "metrics", {"step_response", "cycle_error", "drift", "direction", "speed_limits"});
-    if (const YAML::Node n = m["step_response"]) {
-      r.expect_map(n, "metrics.step_response", {"wheel", "settle_band_pct"});
-      bench::StepResponseSpec spec;
-      r.integer(n, "metrics.step_response", "wheel", spec.wheel);
-      r.number(n, "metrics.step_response", "settle_band_pct", spec.settle_band_pct);
-      s.metrics.step_response = spec;
-    }
+    read_spec(r, m, "step_response", "metrics.step_response", bench::table(bench::kStepResponseFields),
+              s.metrics.step_response);
     r.boolean(m, "metrics", "cycle_error", s.metrics.cycle_error);
-    if (const YAML::Node n = m["drift"]) {
-      r.expect_map(n, "metrics.drift", {"at_distance_m"});
-      bench::DriftSpec spec;
-      r.number(n, "metrics.drift", "at_distance_m", spec.at_distance_m);
-      s.metrics.drift = spec;
-    }
-    if (const YAML::Node n = m["direction"]) {
-      r.expect_map(n, "metrics.direction", {"at_x_m"});
-      bench::DirectionSpec spec;
-      r.number(n, "metrics.direction", "at_x_m", spec.at_x_m);
-      s.metrics.direction = spec;
-    }
+    read_spec(r, m, "drift", "metrics.drift", bench::table(bench::kDriftFields), s.metrics.drift);
+    read_spec(r, m, "direction", "metrics.direction", bench::table(bench::kDirectionFields),
+              s.metrics.direction);
     r.boolean(m, "metrics", "speed_limits", s.metrics.speed_limits);
   }
-  if (const YAML::Node n = root["kinematics_check"]) {
-    r.expect_map(n, "kinematics_check", {"vx", "vy", "omega", "theta_deg"});
-    bench::KinematicsCheckSpec spec;
-    r.number(n, "kinematics_check", "vx", spec.vx);
-    r.number(n, "kinematics_check", "vy", spec.vy);
-    r.number(n, "kinematics_check", "omega", spec.omega);
-    r.number(n, "kinematics_check", "theta_deg", spec.theta_deg);
-    s.kinematics_check = spec;
+  read_spec(r, root, "kinematics_check", "kinematics_check",
+            bench::table(bench::kKinematicsCheckFields), s.kinematics_check);
+}
+
+// Writing: every field, in the order a person reads a scenario.
+
+using detail::num;
+
+template <typename T>
+std::string flow(const T& spec, std::span<const bench::ScenarioField<T>> fields) {
+  return detail::flow_map(spec, fields);
+}
+
+std::string until_text(const bench::EndCondition& u) {
+  std::string out = "{";
+  if (u.kind == EndKind::kSettled) {
+    out += "settled: {settle_band_pct: " + num(u.settle_band_pct) + ", hold_s: " + num(u.hold_s) + "}";
+  } else {
+    out += std::string(bench::to_string(u.kind)) + ": " + num(u.value);
+  }
+  return out + ", timeout_s: " + num(u.timeout_s) + "}";
+}
+
+void write_sequence(std::ostream& y, const std::vector<bench::Segment>& sequence,
+                    const std::string& indent) {
+  for (const bench::Segment& seg : sequence) {
+    const std::string more = indent + "  ";
+    y << indent << "- ";
+    if (!seg.name.empty()) {
+      y << "name: " << detail::quoted(seg.name) << "\n" << more;
+    }
+    y << "command: " << bench::to_string(seg.command) << "\n";
+    if (seg.command != CommandKind::kStop) {
+      y << more << "values: " << detail::list(seg.values, false) << "\n";
+    }
+    y << more << "until: " << until_text(seg.until) << "\n";
   }
 }
 
@@ -263,6 +283,95 @@ bench::Scenario parse_scenario(const std::string& yaml_text, const std::string& 
   return detail::parse_document<bench::Scenario>(
       yaml_text, source, false, bench::Scenario{}, read_scenario,
       [](const bench::Scenario& s) { bench::validate(s); });
+}
+
+std::string to_yaml(const bench::Scenario& s) {
+  std::ostringstream y;
+  const bench::Scenario defaults;
+  const std::set<std::string> none;
+  detail::write_fields(y, s, defaults, bench::table(bench::kScenarioFields), "", "", none);
+  y << "variation:\n";
+  detail::write_fields(y, s.variation, defaults.variation, bench::table(bench::kVariationFields),
+                       "variation", "  ", none);
+  y << "faults:\n";
+  detail::write_fields(y, s.faults, defaults.faults, bench::table(bench::kFaultFields), "faults", "  ",
+                       none);
+  y << "  cut: " << flow(s.faults, bench::table(bench::kCutFields)) << "\n"
+    << "  motor_open: " << flow(s.faults.motor_open, bench::table(bench::kWheelFaultFields)) << "\n"
+    << "  encoder_stuck: " << flow(s.faults.encoder_stuck, bench::table(bench::kWheelFaultFields))
+    << "\n"
+    << "  battery_sag: " << flow(s.faults, bench::table(bench::kBatterySagFields)) << "\n";
+  if (!s.cases.empty()) {
+    y << "cases:\n";
+  }
+  for (const bench::Case& c : s.cases) {
+    y << "  - name: " << detail::quoted(c.name) << "\n";
+    for (const auto& [key, value] : {std::pair{"kp", c.overrides.kp}, std::pair{"ki", c.overrides.ki},
+                                     std::pair{"period_s", c.overrides.period_s}}) {
+      if (value) {
+        y << "    " << key << ": " << num(*value) << "\n";
+      }
+    }
+    if (c.overrides.lifted) {
+      y << "    lifted: " << (*c.overrides.lifted ? "true" : "false") << "\n";
+    }
+    if (!c.sequence.empty()) {
+      y << "    sequence:\n";
+      write_sequence(y, c.sequence, "      ");
+    }
+  }
+  y << "sequence:" << (s.sequence.empty() ? " []" : "") << "\n";
+  write_sequence(y, s.sequence, "  ");
+  const bench::MetricsSpec& m = s.metrics;
+  y << "metrics:\n";
+  if (m.step_response) {
+    y << "  step_response: " << flow(*m.step_response, bench::table(bench::kStepResponseFields)) << "\n";
+  }
+  y << "  cycle_error: " << (m.cycle_error ? "true" : "false") << "\n";
+  if (m.drift) {
+    y << "  drift: " << flow(*m.drift, bench::table(bench::kDriftFields)) << "\n";
+  }
+  if (m.direction) {
+    y << "  direction: " << flow(*m.direction, bench::table(bench::kDirectionFields)) << "\n";
+  }
+  y << "  speed_limits: " << (m.speed_limits ? "true" : "false") << "\n";
+  if (s.kinematics_check) {
+    y << "kinematics_check: " << flow(*s.kinematics_check, bench::table(bench::kKinematicsCheckFields))
+      << "\n";
+  }
+  return y.str();
+}
+
+std::string scenario_keys_markdown() {
+  const bench::Scenario defaults;
+  std::ostringstream out;
+  out << "| key | unit | default | allowed | what it is |\n"
+      << "| --- | --- | --- | --- | --- |\n";
+  const auto section = [&out](const char* key, const char* doc) {
+    out << "| **" << key << "** | | | | " << doc << " |\n";
+  };
+  detail::doc_rows(out, "", defaults, bench::table(bench::kScenarioFields));
+  section("variation", "simulated robots only; drawn from the seed");
+  detail::doc_rows(out, "variation", defaults.variation, bench::table(bench::kVariationFields));
+  section("faults", "the fault layer between bench and robot (docs/reliability.md)");
+  detail::doc_rows(out, "faults", defaults.faults, bench::table(bench::kFaultFields));
+  detail::doc_rows(out, "faults.cut", defaults.faults, bench::table(bench::kCutFields));
+  detail::doc_rows(out, "faults.motor_open", bench::WheelFault{},
+                   bench::table(bench::kWheelFaultFields));
+  detail::doc_rows(out, "faults.encoder_stuck", bench::WheelFault{},
+                   bench::table(bench::kWheelFaultFields));
+  detail::doc_rows(out, "faults.battery_sag", defaults.faults,
+                   bench::table(bench::kBatterySagFields));
+  section("metrics", "what to compute; each spec is optional");
+  detail::doc_rows(out, "metrics.step_response", bench::StepResponseSpec{},
+                   bench::table(bench::kStepResponseFields));
+  detail::doc_rows(out, "metrics.drift", bench::DriftSpec{}, bench::table(bench::kDriftFields));
+  detail::doc_rows(out, "metrics.direction", bench::DirectionSpec{},
+                   bench::table(bench::kDirectionFields));
+  section("kinematics_check", "the section 4.2 check: no robot needed");
+  detail::doc_rows(out, "kinematics_check", bench::KinematicsCheckSpec{},
+                   bench::table(bench::kKinematicsCheckFields));
+  return out.str();
 }
 
 bench::Scenario load_scenario(const std::string& path) {

@@ -45,13 +45,7 @@ void check_member(const std::string& name, const RobotField<S>& f, const T& valu
   } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, int> ||
                        std::is_same_v<T, std::optional<double>> ||
                        std::is_same_v<T, PerWheel> || std::is_same_v<T, std::array<double, 2>>) {
-    if (!f.bounds || f.checked_by != CheckedBy::kTable) {
-      return;
-    }
-    const Bounds& b = *f.bounds;
-    const auto check = [&](const std::string& at, double v) {
-      check_in_range(at, v, b.lo, b.hi, f.unit, b.lo_open);
-    };
+    const auto check = [&f](const std::string& at, double v) { check_bounds(at, v, f); };
     if constexpr (std::is_same_v<T, std::optional<double>>) {
       if (value) {
         check(name, *value);

@@ -1,13 +1,18 @@
 #include "omni/config/scenario_file.hpp"
 
+#include <array>
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
-#include "omni/core/checks.hpp"
 #include <gtest/gtest.h>
-#include <vector>
+
+#include "omni/core/checks.hpp"
 
 #include "value_lines.hpp"
 
@@ -223,6 +228,151 @@ metrics:
     at_distance_m: 2.5
   direction:
     at_x_m: 4.0)";
+
+TEST(ScenarioFileTest, AStopTakesNoValuesAndASpinNeedsNoSpeed) {
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, values: [1, 2, 3], until: {duration_s: 1}}\n"),
+              StartsWith("s.yaml:3:21: sequence[0].values: stop takes no values"));
+  // omega_rad_s alone was dropped without a word beside values; alone it is the polar form.
+  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: body_twist, values: [1, 0, 0], omega_rad_s: 2, "
+                      "until: {duration_s: 1}}\n"),
+              HasSubstr("give values or speed_mps/direction_deg/omega_rad_s, not both"));
+  const bench::Scenario spin = parse_scenario(
+      "name: x\nsequence: [{command: body_twist, omega_rad_s: 2, until: {duration_s: 1}}]\n", "s.yaml");
+  EXPECT_EQ(spin.sequence[0].values, (std::array<double, 3>{0.0, 0.0, 2.0}));
+}
+
+// parse_scenario(to_yaml(s)) == s: the shipped scenarios, the file with every field, and seeded
+// random scenarios over every field a file can hold.
+TEST(ScenarioFileTest, TheWrittenScenarioReadsBackTheSame) {
+  for (const std::string& name : shipped_scenarios()) {
+    SCOPED_TRACE(name);
+    const bench::Scenario s = load_scenario(resolve_scenario_path(name));
+    const std::string text = to_yaml(s);
+    EXPECT_EQ(parse_scenario(text, "again.yaml"), s) << text;
+  }
+  const bench::Scenario every = parse_scenario(kEveryField, "s.yaml");
+  EXPECT_EQ(parse_scenario(to_yaml(every), "again.yaml"), every) << to_yaml(every);
+}
+
+bench::Scenario random_scenario(std::mt19937_64& rng) {
+  const auto real = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const auto chance = [&rng](double p) { return std::bernoulli_distribution(p)(rng); };
+  const auto whole = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const auto text = [&](bool may_be_empty) {
+    static const std::vector<std::string> pieces = {"a", "Z", " ", ":", "#", "'", "\"", "\\", "\n",
+                                                    "\t", "- ", "[", "{", "é", "0.5", "yes", "~"};
+    std::string out = may_be_empty ? "" : "n";
+    for (int i = whole(0, 6); i > 0; --i) {
+      out += pieces[static_cast<std::size_t>(whole(0, static_cast<int>(pieces.size()) - 1))];
+    }
+    return out;
+  };
+  const auto segment = [&]() {
+    bench::Segment seg;
+    seg.name = chance(0.5) ? text(true) : "";
+    seg.command = static_cast<bench::CommandKind>(whole(0, 4));
+    if (seg.command != bench::CommandKind::kStop) {
+      const double limit = seg.command == bench::CommandKind::kRawPwm ? 32767.0 : 1000.0;
+      seg.values = {real(-limit, limit), real(-limit, limit), chance(0.3) ? 0.0 : real(-limit, limit)};
+    }
+    seg.until.kind = static_cast<bench::EndKind>(whole(0, 4));
+    seg.until.timeout_s = real(1e-3, 86400.0);
+    switch (seg.until.kind) {
+      case bench::EndKind::kDuration:
+        seg.until.value = real(0.0, 86400.0);
+        break;
+      case bench::EndKind::kDistance:
+        seg.until.value = real(1e-6, 1e5);
+        break;
+      case bench::EndKind::kPositionX:
+      case bench::EndKind::kPositionY:
+        seg.until.value = real(-1e5, 1e5);
+        break;
+      case bench::EndKind::kSettled:
+        seg.until.settle_band_pct = real(1e-3, 100.0);
+        seg.until.hold_s = real(0.0, 3600.0);
+        break;
+    }
+    return seg;
+  };
+  bench::Scenario s;
+  s.name = text(false);
+  s.description = text(true);
+  s.notes = text(true);
+  s.robot = chance(0.5) ? "paper" : text(false) + ".yaml";
+  s.seed = rng();
+  s.cycles = whole(1, 10000);
+  s.variation = {real(0, 2), real(0, 0.5)};
+  s.faults.command_loss_pct = real(0, 100);
+  s.faults.telemetry_loss_pct = chance(0.5) ? 0.0 : real(0, 100);
+  s.faults.duplicate_pct = real(0, 100);
+  s.faults.reorder_pct = real(0, 100);
+  s.faults.delay_s = real(0, 10);
+  s.faults.jitter_s = real(0, 10);
+  s.faults.cut_at_s = real(0, 86400);
+  s.faults.cut_s = real(0, 86400);
+  s.faults.motor_open = {whole(0, 3), real(0, 86400)};
+  s.faults.encoder_stuck = {whole(0, 3), real(0, 86400)};
+  s.faults.battery_sag_at_s = real(0, 86400);
+  s.faults.battery_sag_v_per_s = real(0, 100);
+  s.faults.battery_min_v = real(0, 50);
+  for (int i = whole(1, 4); i > 0; --i) {
+    s.sequence.push_back(segment());
+  }
+  for (int i = whole(0, 3); i > 0; --i) {
+    bench::Case c;
+    c.name = text(false) + std::to_string(i);
+    if (chance(0.5)) c.overrides.kp = real(0, 1000);
+    if (chance(0.5)) c.overrides.ki = real(0, 1000);
+    if (chance(0.5)) c.overrides.period_s = real(0.0005, 1);
+    if (chance(0.5)) c.overrides.lifted = chance(0.5);
+    for (int k = chance(0.5) ? whole(1, 3) : 0; k > 0; --k) {
+      c.sequence.push_back(segment());
+    }
+    s.cases.push_back(c);
+  }
+  if (chance(0.5)) s.metrics.step_response = bench::StepResponseSpec{whole(1, 3), real(1e-3, 100)};
+  s.metrics.cycle_error = chance(0.5);
+  if (chance(0.5)) s.metrics.drift = bench::DriftSpec{real(1e-3, 1e4)};
+  if (chance(0.5)) s.metrics.direction = bench::DirectionSpec{real(-1e4, 1e4)};
+  s.metrics.speed_limits = chance(0.5);
+  if (chance(0.5)) {
+    s.kinematics_check = bench::KinematicsCheckSpec{real(-100, 100), real(-100, 100),
+                                                    real(-1000, 1000), real(-3600, 3600)};
+  }
+  return s;
+}
+
+TEST(ScenarioFileTest, SeededRandomScenariosReadBackTheSame) {
+  std::mt19937_64 rng(20261213);
+  constexpr int kCases = 2000;
+  for (int i = 0; i < kCases; ++i) {
+    const bench::Scenario s = random_scenario(rng);
+    ASSERT_NO_THROW(bench::validate(s)) << "case " << i << " is not a valid scenario";
+    const std::string text = to_yaml(s);
+    bench::Scenario back;
+    ASSERT_NO_THROW(back = parse_scenario(text, "random.yaml")) << text;
+    ASSERT_EQ(back, s) << "case " << i << ":\n" << text;
+  }
+}
+
+// The key table of docs/scenarios.md is the one the scenario field tables give.
+TEST(ScenarioFileTest, TheDocsKeyTableIsTheFieldTable) {
+  std::ifstream in(std::string(OMNI_SOURCE_DIR) + "/docs/scenarios.md");
+  std::stringstream doc_text;
+  doc_text << in.rdbuf();
+  const std::string doc = doc_text.str();
+  const std::size_t open = doc.find("<!-- keys:");
+  const std::size_t close = doc.find("<!-- end keys -->");
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  const std::size_t from = doc.find("-->", open) + 4;
+  EXPECT_EQ(doc.substr(from, close - from), scenario_keys_markdown())
+      << "paste the second table (scenario_keys_markdown()) between the markers of "
+         "docs/scenarios.md";
+}
 
 TEST(ScenarioFileTest, EveryNumberOfEveryFieldIsCheckedWhereItStands) {
   std::vector<std::string> lines;

@@ -37,6 +37,7 @@ struct EndCondition {
   double timeout_s = 60.0;       ///< a segment never runs longer (counted as timed out)
   double settle_band_pct = 5.0;  ///< kSettled only
   double hold_s = 0.5;           ///< kSettled only
+  friend bool operator==(const EndCondition&, const EndCondition&) = default;
 };
 
 struct Segment {
@@ -44,6 +45,7 @@ struct Segment {
   CommandKind command = CommandKind::kStop;
   std::array<double, 3> values{0.0, 0.0, 0.0};
   EndCondition until;
+  friend bool operator==(const Segment&, const Segment&) = default;
 };
 
 /// Robot settings a case changes (the rest comes from the robot file).
@@ -52,6 +54,7 @@ struct CaseOverrides {
   std::optional<double> ki;
   std::optional<double> period_s;
   std::optional<bool> lifted;
+  friend bool operator==(const CaseOverrides&, const CaseOverrides&) = default;
 };
 
 /// One run of the sequence, for `cycles` cycles.
@@ -59,28 +62,33 @@ struct Case {
   std::string name;
   CaseOverrides overrides;
   std::vector<Segment> sequence;  ///< empty: the scenario's sequence
+  friend bool operator==(const Case&, const Case&) = default;
 };
 
 /// Seeded variation of the conditions: battery per cycle, rolling resistance per wheel per segment.
 struct Variation {
   double battery_sd_v = 0.0;           ///< per cycle, about the robot's battery_v; [0, 2] V
   double rolling_resistance_sd = 0.0;  ///< relative, per wheel per segment; [0, 0.5]
+  friend bool operator==(const Variation&, const Variation&) = default;
 };
 
 /// Step response of one wheel to the first non-zero wheel setpoint of the sequence.
 struct StepResponseSpec {
   int wheel = 1;               ///< 1-based
   double settle_band_pct = 5;  ///< the settling band, % of the setpoint
+  friend bool operator==(const StepResponseSpec&, const StepResponseSpec&) = default;
 };
 
 /// Lateral drift when the distance along the first segment's direction of travel reaches a value.
 struct DriftSpec {
   double at_distance_m = 2.5;
+  friend bool operator==(const DriftSpec&, const DriftSpec&) = default;
 };
 
 /// Actual direction of travel of the run from its start to where world x reaches a value.
 struct DirectionSpec {
   double at_x_m = 4.0;
+  friend bool operator==(const DirectionSpec&, const DirectionSpec&) = default;
 };
 
 struct MetricsSpec {
@@ -89,6 +97,7 @@ struct MetricsSpec {
   std::optional<DriftSpec> drift;
   std::optional<DirectionSpec> direction;
   bool speed_limits = false;  ///< top linear and angular speed, and acceleration, per case
+  friend bool operator==(const MetricsSpec&, const MetricsSpec&) = default;
 };
 
 /// The section 4.2 kinematics check: no robot needed.
@@ -97,12 +106,14 @@ struct KinematicsCheckSpec {
   double vy = 0.0;
   double omega = 0.0;
   double theta_deg = 0.0;
+  friend bool operator==(const KinematicsCheckSpec&, const KinematicsCheckSpec&) = default;
 };
 
 /// A wheel fault that starts at a time of the run and lasts to its end.
 struct WheelFault {
   int wheel = 0;        ///< 1..3; 0: none
   double at_s = 0.0;    ///< from the run's start; [0, 86400]
+  friend bool operator==(const WheelFault&, const WheelFault&) = default;
 };
 
 /// Faults the bench injects between itself and the robot (docs/reliability.md). Chances are per
@@ -128,6 +139,7 @@ struct Faults {
            jitter_s > 0 || cut_s > 0 || motor_open.wheel != 0 || encoder_stuck.wheel != 0 ||
            battery_sag_v_per_s > 0;
   }
+  friend bool operator==(const Faults&, const Faults&) = default;
 };
 
 struct Scenario {
@@ -143,6 +155,7 @@ struct Scenario {
   MetricsSpec metrics;
   std::optional<KinematicsCheckSpec> kinematics_check;
   std::string notes;              ///< what the scenario chose where the paper is silent
+  friend bool operator==(const Scenario&, const Scenario&) = default;
 };
 
 /// Checks every rule. @throws omni::ConfigError naming the field and the allowed range.

@@ -16,6 +16,17 @@ namespace omni::config {
 /// The same from text; source names it in messages.
 [[nodiscard]] bench::Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
 
+/// The whole scenario as a scenario file, every field written (a segment given by speed and
+/// direction as its values; settle_band_pct and hold_s only for a settled end, the only one that
+/// has them), so that parse_scenario(to_yaml(s)) == s for any scenario a file can hold. Text is
+/// double-quoted with YAML's escapes. A run folder's scenario.yaml: set robot and seed to what
+/// ran, then write.
+[[nodiscard]] std::string to_yaml(const bench::Scenario& scenario);
+
+/// The key table of docs/scenarios.md for the parts a field table covers
+/// (omni/bench/scenario_fields.hpp): "| key | unit | default | allowed | what it is |".
+[[nodiscard]] std::string scenario_keys_markdown();
+
 /// Where shipped files live: $OMNI_DATA_DIR if set, else the source tree this was built from.
 [[nodiscard]] std::string data_dir();
 

@@ -7,6 +7,9 @@
 // the part's own choice: Member is a std::variant of pointers to members of S.
 
 #include <optional>
+#include <string_view>
+
+#include "omni/core/checks.hpp"
 
 namespace omni {
 
@@ -46,5 +49,14 @@ struct Field {
   /// The name validate() gives the member: name, or the key.
   [[nodiscard]] constexpr const char* member_name() const noexcept { return name ? name : key; }
 };
+
+/// Refuses value when f's table checks its bounds and value leaves them (check_in_range, named
+/// name, in f's unit). Fields without bounds, or checked elsewhere, pass.
+template <typename S, typename Member>
+void check_bounds(std::string_view name, double value, const Field<S, Member>& f) {
+  if (f.bounds && f.checked_by == CheckedBy::kTable) {
+    check_in_range(name, value, f.bounds->lo, f.bounds->hi, f.unit, f.bounds->lo_open);
+  }
+}
 
 }  // namespace omni
