@@ -4,6 +4,7 @@
 // documented here, once; the tables themselves live with their structs (robot_config_fields.hpp).
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>

@@ -1,9 +1,7 @@
 #include "omni/config/robot_file.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
