@@ -3,14 +3,18 @@
 // wrong types with file:line:column, and remembers where each value came from so that a rule
 // broken later (in a validate()) can be reported with its line too.
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdint>
 #include <fstream>
 #include <initializer_list>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -38,24 +42,68 @@ class Reader {
 
   // Checks that node is a map whose keys are all in allowed.
   void expect_map(const YAML::Node& node, const std::string& path,
-                  std::initializer_list<const char*> allowed) const {
+                  const std::vector<std::string>& allowed) const {
     if (!node.IsMap()) {
       fail(node.Mark(), path.empty() ? "(top level)" : path, "expected a map of keys");
     }
     for (const auto& item : node) {
       const std::string key = item.first.Scalar();
-      bool known = false;
-      for (const char* name : allowed) {
-        known = known || key == name;
-      }
-      if (!known) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
-        for (const char* name : allowed) {
+        for (const std::string& name : allowed) {
           list += list.empty() ? "" : ", ";
           list += name;
         }
         fail(item.first.Mark(), join(path, key), "unknown key; allowed here: " + list);
       }
+    }
+  }
+  void expect_map(const YAML::Node& node, const std::string& path,
+                  std::initializer_list<const char*> allowed) const {
+    expect_map(node, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+  }
+
+  // Where key itself (not its value) stands in map; the map's mark when it is not there.
+  [[nodiscard]] static YAML::Mark key_mark(const YAML::Node& map, const std::string& key) {
+    for (const auto& item : map) {
+      if (item.first.IsScalar() && item.first.Scalar() == key) {
+        return item.first.Mark();
+      }
+    }
+    return map.Mark();
+  }
+
+  // Refuses a key that appears twice in one map, anywhere under node: yaml-cpp's map iteration
+  // gives both pairs, but a lookup (node[key]) only the first, so the second would be dropped
+  // without a word. Each map and list is walked once (seen holds their positions), so an alias
+  // cycle (&a [*a]) or a tree of aliases costs no more than the text.
+  void expect_unique_keys(const YAML::Node& node, const std::string& path,
+                          std::set<std::size_t>& seen) const {
+    if (!(node.IsMap() || node.IsSequence()) || !seen.insert(static_cast<std::size_t>(node.Mark().pos)).second) {
+      return;
+    }
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        expect_unique_keys(node[i], path + "[" + std::to_string(i) + "]", seen);
+      }
+      return;
+    }
+    std::map<std::string, YAML::Mark> first;
+    for (const auto& item : node) {
+      const std::string key = item.first.IsScalar() ? item.first.Scalar() : std::string();
+      const std::string here = join(path, key);
+      if (item.first.IsScalar()) {
+        const auto [at, fresh] = first.emplace(key, item.first.Mark());
+        if (!fresh) {
+          const YAML::Mark& m = at->second;
+          std::string where = "line " + std::to_string(m.line + 1);
+          if (m.line == item.first.Mark().line) {
+            where += ", column " + std::to_string(m.column + 1);
+          }
+          fail(item.first.Mark(), here, "duplicate key (first at " + where + ")");
+        }
+      }
+      expect_unique_keys(item.second, here, seen);
     }
   }
 
@@ -260,12 +308,12 @@ class Reader {
 };
 
 
-/// Loads yaml_text, hands the root to read(reader, root, out), then runs validate(out); a rule that
-/// validate() breaks is reported at the line its field came from. An empty document gives out as
-/// default-constructed (and validated) when empty_ok, else an error.
+/// Loads yaml_text, hands the root to read(reader, root, out) with out starting as initial, then
+/// runs validate(out); a rule that validate() breaks is reported at the line its field came from.
+/// An empty document is read as an empty map when empty_ok, else refused.
 template <typename T, typename Read, typename Validate>
-T parse_document(const std::string& yaml_text, const std::string& source, bool empty_ok, Read read,
-                 Validate validate) {
+T parse_document(const std::string& yaml_text, const std::string& source, bool empty_ok,
+                 T initial, Read read, Validate validate) {
   Reader reader(source);
   YAML::Node root;
   try {
@@ -273,9 +321,11 @@ T parse_document(const std::string& yaml_text, const std::string& source, bool e
   } catch (const YAML::Exception& e) {
     reader.fail(e.mark, "(syntax)", e.msg);
   }
-  T out{};
+  std::set<std::size_t> seen;
+  reader.expect_unique_keys(root, "", seen);
+  T out = std::move(initial);
   if (root.IsNull() && empty_ok) {
-    return out;
+    root = YAML::Node(YAML::NodeType::Map);
   }
   if (!root.IsMap()) {
     reader.fail(root.Mark(), "(top level)", "expected a map of keys");

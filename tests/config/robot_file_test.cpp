@@ -1,8 +1,10 @@
 #include "omni/config/robot_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,7 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 constexpr double kExactTol = 1e-12;
@@ -35,6 +38,135 @@ TEST(RobotFileTest, EmptyFileGivesTheDefaults) {
   EXPECT_EQ(c.geometry.wheel_radius_m, 0.051);
   EXPECT_EQ(c.firmware.period_s, 0.015);
   EXPECT_EQ(c.counts_per_rev(), 550.0);
+}
+
+TEST(RobotFileTest, TheBuiltInDefaultsAreNotARobotNamedPaper) {
+  EXPECT_EQ(plant::RobotConfig{}.name, "built-in defaults");
+  EXPECT_EQ(parse_robot_config("", "robots/mine.yaml").name, "mine");  // named after its file
+  EXPECT_EQ(parse_robot_config("name: bot 2\n", "robots/mine.yaml").name, "bot 2");
+}
+
+TEST(RobotFileTest, RecordsWhichKeysCameFromTheDefaults) {
+  // A 6 V robot that forgot nothing but the motor and sim.physics_dt_s... and everything else.
+  const RobotFile dut = parse_robot_file(
+      "sim: {battery_v: 6, lifted: true, seed: 3, start_pose: {x_m: 1}}\n"
+      "arena: {boxes: [{x_m: 2}]}\n",
+      "mine.yaml");
+  const auto& keys = dut.defaulted_keys;
+  const auto has = [&keys](const char* k) {
+    return std::find(keys.begin(), keys.end(), k) != keys.end();
+  };
+  EXPECT_TRUE(has("motor.resistance_ohm"));
+  EXPECT_TRUE(has("sim.physics_dt_s"));
+  EXPECT_TRUE(has("sim.start_pose.theta_deg"));
+  EXPECT_TRUE(has("arena.circles"));
+  EXPECT_TRUE(has("arena.boxes[0].half_width_m"));
+  EXPECT_FALSE(has("sim.battery_v"));
+  EXPECT_FALSE(has("sim.start_pose.x_m"));
+  EXPECT_FALSE(has("arena.boxes"));
+  EXPECT_EQ(dut.config.sim.battery_v, 6.0);
+  EXPECT_EQ(defaults_line(dut),
+            "robot mine.yaml: defaults used for geometry (all keys), chassis (all keys), motor (all "
+            "keys), traction (all keys), encoder (all keys), firmware (all keys), tolerances (all "
+            "keys), sim.physics_dt_s, sim.start_pose.y_m, sim.start_pose.theta_deg, "
+            "arena.boxes[0].y_m, arena.boxes[0].half_width_m, arena.boxes[0].half_height_m, "
+            "arena.boxes[0].angle_deg, arena.circles");
+}
+
+TEST(RobotFileTest, TheShippedPaperRobotGivesEveryKey) {
+  const RobotFile dut = load_robot_file(OMNI_SOURCE_DIR "/robots/paper.yaml");
+  EXPECT_THAT(dut.defaulted_keys, ::testing::IsEmpty());
+  EXPECT_EQ(defaults_line(dut), "");
+  EXPECT_EQ(to_yaml(dut).find("# default"), std::string::npos);
+}
+
+TEST(RobotFileTest, NoFileMeansEveryKeyIsADefault) {
+  const RobotFile dut = load_robot_file_or_default("");
+  EXPECT_EQ(dut.config.name, "built-in defaults");
+  EXPECT_EQ(defaults_line(dut), "robot: built-in defaults (no robot file)");
+  EXPECT_THAT(defaults_used(dut), ::testing::Contains("sim (all keys)"));
+}
+
+TEST(RobotFileTest, TheWrittenFileMarksEveryDefaultAndReadsBackTheSame) {
+  RobotFile dut = parse_robot_file(
+      "sim: {battery_v: 6, start_pose: {x_m: 1}}\narena: {boxes: [{x_m: 2}]}\n", "mine.yaml");
+  dut.config.sim.seed = 7;  // set after reading (a run's seed): no longer the default's
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("\n  battery_v: 6\n"));
+  EXPECT_THAT(text, HasSubstr("\n  physics_dt_s: 0.001  # default\n"));
+  EXPECT_THAT(text, HasSubstr("\n  seed: 7\n"));
+  EXPECT_THAT(text, HasSubstr("\n  resistance_ohm: 8  # default\n"));
+  EXPECT_THAT(text, HasSubstr("start_pose: {x_m: 1, y_m: 0, theta_deg: 0}  # default: y_m, theta_deg\n"));
+  EXPECT_THAT(text, HasSubstr("    - {x_m: 2, y_m: 0, half_width_m: 0.5, half_height_m: 0.05, "
+                              "angle_deg: 0}  # default: y_m, half_width_m, half_height_m, angle_deg\n"));
+  EXPECT_THAT(text, HasSubstr("  circles: []  # default\n"));
+  EXPECT_EQ(to_yaml(parse_robot_config(text, "again.yaml")), to_yaml(dut.config));
+}
+
+TEST(RobotFileTest, CountsPerRevCanBeGivenAsTheDatasheetStatesThem) {
+  const RobotFile dut = parse_robot_file("encoder: {counts_per_rev: 1440}\n", "mine.yaml");
+  EXPECT_EQ(dut.config.counts_per_rev(), 1440.0);  // not 11 x 50
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("\n  counts_per_rev: 1440\n"));
+  EXPECT_EQ(text.find("pulses_per_motor_rev"), std::string::npos);  // it replaces them
+  EXPECT_EQ(text.find("quadrature"), std::string::npos);
+  const plant::RobotConfig back = parse_robot_config(text, "robot.yaml");
+  EXPECT_EQ(back.counts_per_rev(), 1440.0);
+  EXPECT_EQ(to_yaml(back), to_yaml(dut.config));
+  EXPECT_THAT(defaults_line(dut), Not(HasSubstr("pulses_per_motor_rev")));
+}
+
+TEST(RobotFileTest, RefusesCountsPerRevBesidePulsesOrQuadrature) {
+  EXPECT_THAT(refusal("encoder:\n  counts_per_rev: 1440\n  pulses_per_motor_rev: 12\n"),
+              AllOf(StartsWith("bad.yaml:3:3: encoder.pulses_per_motor_rev: give "
+                               "encoder.counts_per_rev or pulses_per_motor_rev, not both"),
+                    HasSubstr("keep counts_per_rev")));
+  EXPECT_THAT(refusal("encoder: {quadrature: true, counts_per_rev: 1440}\n"),
+              StartsWith("bad.yaml:1:11: encoder.quadrature: give encoder.counts_per_rev or "
+                         "quadrature, not both"));
+  EXPECT_THAT(refusal("encoder: {counts_per_rev: 0.5}\n"),
+              StartsWith("bad.yaml:1:27: encoder.counts_per_rev: encoder.counts_per_rev = 0.5: "
+                         "must be in [1, 1e+07] counts"));
+}
+
+constexpr const char* kDatasheetMotor =
+    "motor:\n"
+    "  rated_voltage_v: 12\n"
+    "  no_load_speed_rad_s: 20.4\n"
+    "  stall_current_a: 1.5\n";
+
+TEST(RobotFileTest, AMotorCanBeGivenByItsDatasheet) {
+  const RobotFile dut = parse_robot_file(kDatasheetMotor, "mine.yaml");
+  EXPECT_DOUBLE_EQ(dut.config.motor.torque_constant_nm_per_a, 12.0 / 20.4);
+  EXPECT_DOUBLE_EQ(dut.config.motor.resistance_ohm, 8.0);
+  ASSERT_TRUE(dut.motor_datasheet.has_value());
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("torque_constant_nm_per_a: 0.5882352941176471  # from the datasheet: "
+                              "12 V / 20.4 rad/s no-load\n"));
+  EXPECT_THAT(text, HasSubstr("resistance_ohm: 8  # from the datasheet: 12 V / 1.5 A stall\n"));
+  EXPECT_EQ(text.find("rated_voltage_v"), std::string::npos);  // K and R as resolved
+  EXPECT_EQ(to_yaml(parse_robot_config(text, "robot.yaml")), to_yaml(dut.config));
+  EXPECT_THAT(defaults_line(dut), Not(HasSubstr("torque_constant")));
+  EXPECT_THAT(defaults_line(dut), HasSubstr("motor.gear_ratio"));
+}
+
+TEST(RobotFileTest, RefusesADatasheetMixedWithKAndROrIncomplete) {
+  EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  resistance_ohm: 8\n"),
+              StartsWith("bad.yaml:5:3: motor.resistance_ohm: give resistance_ohm or the datasheet "
+                         "numbers (here motor.rated_voltage_v), not both"));
+  EXPECT_THAT(refusal("motor:\n  rated_voltage_v: 12\n  stall_torque_nm: 0.5\n"),
+              StartsWith("bad.yaml:2:3: motor: motor: the datasheet numbers need rated_voltage_v, "
+                         "no_load_speed_rad_s and one of stall_current_a or stall_torque_nm; "
+                         "missing: no_load_speed_rad_s"));
+  EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  stall_torque_nm: 0.5\n"),
+              StartsWith("bad.yaml:5:20: motor.stall_torque_nm: motor.stall_torque_nm: give stall_current_a or "
+                         "stall_torque_nm, not both"));
+  EXPECT_THAT(refusal("motor: {rated_voltage_v: 12, no_load_speed_rad_s: 0.1, stall_current_a: 1}\n"),
+              StartsWith("bad.yaml:1:51: motor.no_load_speed_rad_s: motor.torque_constant_nm_per_a = "
+                         "120: must be in (0, 100] N m/A (derived from the datasheet numbers)"));
+  EXPECT_THAT(refusal("motor: {rated_voltage_v: -12, no_load_speed_rad_s: 20, stall_current_a: 1}\n"),
+              StartsWith("bad.yaml:1:26: motor.rated_voltage_v: motor.rated_voltage_v = -12: must be "
+                         "in (0, 50] V"));
 }
 
 TEST(RobotFileTest, ShippedPaperRobotLoads) {
@@ -134,8 +266,42 @@ TEST(RobotFileTest, RefusesABadFirmwareGainInTheFirmwaresWords) {
                     HasSubstr("firmware.ki = 2000: must be finite and in [0, 1000]")));
 }
 
+TEST(RobotFileTest, RefusesADuplicateKeyAtAnyDepthNamingBothLines) {
+  // yaml-cpp keeps the first of two equal keys without a word: a second motor block or a second
+  // kp would be dropped silently.
+  EXPECT_THAT(refusal("motor:\n  gear_ratio: 50\nsim: {seed: 2}\nmotor:\n  gear_ratio: 30\n"),
+              StartsWith("bad.yaml:4:1: motor: duplicate key (first at line 1)"));
+  EXPECT_THAT(refusal("name: a\nfirmware: {kp: 0.1, kp: 5}\n"),
+              StartsWith("bad.yaml:2:21: firmware.kp: duplicate key (first at line 2, column 12)"));
+  EXPECT_THAT(refusal("arena:\n  boxes:\n    - {x_m: 1, y_m: 2, x_m: 3}\n"),
+              StartsWith("bad.yaml:3:24: arena.boxes[0].x_m: duplicate key (first at line 3, column 8)"));
+}
+
+// A guard for the duplicate-key walk, which visits every node: an alias that contains itself must
+// end in a refusal, not an endless walk (it passed before the walk existed too).
+TEST(RobotFileTest, AnAliasCycleIsRefusedNotWalkedForever) {
+  EXPECT_THAT(refusal("arena: &a {boxes: [*a]}\n"), StartsWith("bad.yaml:"));
+}
+
 TEST(RobotFileTest, RefusesSyntaxErrorsWithTheirLine) {
   EXPECT_THAT(refusal("motor:\n  resistance_ohm: [8\n"), StartsWith("bad.yaml:"));
+}
+
+// The key table of docs/robot-config.md is the one the field tables give: keys, units, defaults,
+// ranges and doc lines. When they differ the test prints the table to paste between the markers.
+TEST(RobotFileTest, TheDocsKeyTableIsTheFieldTable) {
+  std::ifstream in(std::string(OMNI_SOURCE_DIR) + "/docs/robot-config.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::size_t open = doc.find("<!-- keys:");
+  const std::size_t close = doc.find("<!-- end keys -->");
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  const std::size_t from = doc.find("-->", open) + 4;
+  EXPECT_EQ(doc.substr(from, close - from), robot_keys_markdown())
+      << "paste the second table (robot_keys_markdown()) between the markers of "
+         "docs/robot-config.md";
 }
 
 TEST(RobotFileTest, UnreadableFileIsAFileError) {

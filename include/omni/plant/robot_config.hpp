@@ -1,12 +1,14 @@
 #pragma once
 // Configuration of one simulated robot: geometry, chassis, motors, traction, encoders, firmware,
 // manufacturing tolerances, simulation settings and the arena. Plain aggregates with defaulted
-// members: the defaults are the calibrated paper robot with perfect wheels (robots/paper.yaml is the
-// same robot as built, with its per-wheel deviations). Every field, its unit and its range:
-// docs/robot-config.md. No Box2D here: file loaders and apps include this header alone.
+// members: the defaults are the calibrated paper robot with perfect wheels, named "built-in
+// defaults" (robots/paper.yaml is the same robot as built, with its per-wheel deviations). Every
+// field, its unit and its range: robot_config_fields.hpp and docs/robot-config.md. No Box2D here:
+// file loaders and apps include this header alone.
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,11 @@ enum class ZeroPwm {
   kCoast,  ///< leaves it open (PWM on an L298N's enable pin): the wheel runs free
 };
 
+/// "brake" or "coast", as robot files spell it.
+[[nodiscard]] const char* to_string(ZeroPwm mode) noexcept;
+/// Sets out from "brake" or "coast"; false, leaving out alone, for any other text.
+[[nodiscard]] bool parse_zero_pwm(const std::string& text, ZeroPwm& out) noexcept;
+
 /// One DC gear motor with its driver, referred to the wheel shaft (after the gearbox).
 struct MotorConfig {
   double torque_constant_nm_per_a = 0.54;  ///< K = back-EMF constant, V s/rad; (0, 100]
@@ -47,6 +54,37 @@ struct MotorConfig {
   ZeroPwm zero_pwm = ZeroPwm::kBrake;      ///< the bridge at zero duty
 };
 
+/// A motor as its datasheet states it, referred to the wheel shaft (after the gearbox): a robot
+/// file may give these in place of torque_constant_nm_per_a and resistance_ohm. Each is optional
+/// here so that a loader can say which are missing; motor_constants() needs the rated voltage, the
+/// no-load speed and one of the stall current or the stall torque.
+struct MotorDatasheet {
+  std::optional<double> rated_voltage_v;      ///< (0, 50] V
+  std::optional<double> no_load_speed_rad_s;  ///< at the wheel, at rated voltage; (0, 1000] rad/s
+  std::optional<double> stall_current_a;      ///< at rated voltage; (0, 1000] A
+  std::optional<double> stall_torque_nm;      ///< at the wheel, at rated voltage; (0, 1000] N m
+};
+
+/// K and R of a motor, wheel side.
+struct MotorConstants {
+  double torque_constant_nm_per_a = 0.0;
+  double resistance_ohm = 0.0;
+};
+
+/// Checks a datasheet's ranges and that it is complete: rated voltage, no-load speed, and exactly
+/// one of stall current or stall torque. Fields are named "motor.<key>".
+/// @throws omni::ConfigError naming the field (or "motor" for a missing one) and what is allowed.
+void validate(const MotorDatasheet& datasheet);
+
+/// K and R from a validated datasheet:
+///   K = V / w0             friction neglected at no load (the whole rated voltage is back-EMF),
+///   R = V / I_stall        or, from the stall torque,
+///   R = eta K V / T_stall  the datasheet's torque is at the output shaft, after the gearbox, where
+///                          the motor model gives eta K I (eta = efficiency, the gearbox's).
+/// @throws omni::ConfigError naming motor.torque_constant_nm_per_a or motor.resistance_ohm when
+/// the result leaves its range.
+[[nodiscard]] MotorConstants motor_constants(const MotorDatasheet& datasheet, double efficiency);
+
 /// Contact between each omni wheel and the floor.
 struct TractionConfig {
   double mu = 0.5;                   ///< friction coefficient along the drive direction; (0, 2]
@@ -58,6 +96,9 @@ struct TractionConfig {
 struct EncoderConfig {
   int pulses_per_motor_rev = 11;         ///< edges counted per motor turn, one channel; [1, 10000]
   bool quadrature = false;               ///< count all four edges of two channels (x4)
+  /// Counts per wheel turn given directly, as a datasheet states them (e.g. 1440); when set it
+  /// replaces pulses x gear ratio (x4), which a robot file may then not give. [1, 1e7]
+  std::optional<double> counts_per_rev;
   double missed_edge_probability = 0.0;  ///< chance an edge is not counted; [0, 1]
   double spurious_edge_probability = 0.0;  ///< chance an edge is counted twice; [0, 1]
 };
@@ -119,7 +160,9 @@ struct ArenaConfig {
 
 /// Everything about one simulated robot.
 struct RobotConfig {
-  std::string name = "paper";
+  /// A label for reports. The built-in defaults are not a robot anyone built: their name says so
+  /// (robots/paper.yaml is the paper's robot as built, named paper).
+  std::string name = "built-in defaults";
   OmniGeometry geometry;  ///< nominal: what the firmware and the odometry believe
   ChassisConfig chassis;
   MotorConfig motor;
@@ -130,9 +173,11 @@ struct RobotConfig {
   SimSettings sim;
   ArenaConfig arena;
 
-  /// Encoder counts per wheel revolution: pulses x gear ratio (x4 with quadrature).
+  /// Encoder counts per wheel revolution: encoder.counts_per_rev when given, else pulses x gear
+  /// ratio (x4 with quadrature).
   [[nodiscard]] double counts_per_rev() const noexcept {
-    return encoder.pulses_per_motor_rev * motor.gear_ratio * (encoder.quadrature ? 4.0 : 1.0);
+    return encoder.counts_per_rev.value_or(encoder.pulses_per_motor_rev * motor.gear_ratio *
+                                           (encoder.quadrature ? 4.0 : 1.0));
   }
   /// Physics steps per firmware period (valid after validate()).
   [[nodiscard]] int steps_per_tick() const noexcept;
