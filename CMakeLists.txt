@@ -187,8 +187,7 @@ target_compile_definitions(omni_config PRIVATE OMNI_DEFAULT_DATA_DIR="${PROJECT_
 # wiring the apps share.
 omni_part(NAME rig
   SOURCES src/rig/rig.cpp
-  PUBLIC omni::bench omni::sim_link omni::lcm_link
-  PRIVATE omni::config)
+  PUBLIC omni::bench omni::sim_link omni::lcm_link omni::config)
 
 # view: what omni-view draws and drives, without a display: the tick source that drives any robot
 # for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.

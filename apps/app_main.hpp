@@ -15,6 +15,7 @@
 
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
+#include "omni/plant/robot_warnings.hpp"
 
 namespace omni::apps {
 
@@ -54,6 +55,19 @@ inline constexpr int kExitBadInput = 2;
 /// as built), the one default robot of every app.
 [[nodiscard]] inline std::string robot_file_or_default(const std::string& given) {
   return given.empty() ? omni::config::resolve_robot_path("paper", "") : given;
+}
+
+/// Reads the robot an app runs (robot_file_or_default) and says on stderr which keys the file left
+/// to the built-in defaults and what in it is legal but unlikely. @throws config::FileError.
+[[nodiscard]] inline omni::config::RobotFile load_robot_saying(const char* app, const std::string& given) {
+  omni::config::RobotFile file = omni::config::load_robot_file(robot_file_or_default(given));
+  if (const std::string line = omni::config::defaults_line(file); !line.empty()) {
+    std::cerr << app << ": " << line << '\n';
+  }
+  for (const omni::plant::ConfigWarning& w : omni::plant::plausibility_warnings(file.config)) {
+    std::cerr << app << ": warning: " << file.source << ": " << w.field << ": " << w.text << '\n';
+  }
+  return file;
 }
 
 }  // namespace omni::apps

@@ -23,6 +23,8 @@
 #include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
+#include "omni/config/scenario_warnings.hpp"
+#include "omni/plant/robot_warnings.hpp"
 #include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
 
@@ -36,6 +38,7 @@ struct Loaded {
   std::string path;
   bench::Scenario scenario;
   std::string robot_path;
+  config::RobotFile robot_file;  ///< as read: which keys came from the defaults
   plant::RobotConfig robot;
 };
 
@@ -45,21 +48,40 @@ Loaded load(const std::string& name_or_path, const std::string& robot_override) 
   l.scenario = config::load_scenario(l.path);
   l.robot_path = robot_override.empty() ? config::resolve_robot_path(l.scenario.robot, l.path)
                                         : robot_override;
-  l.robot = config::load_robot_config(l.robot_path);
+  l.robot_file = config::load_robot_file(l.robot_path);
+  l.robot = l.robot_file.config;
   return l;
+}
+
+// What is legal but unlikely, and what the file left to the defaults: said once, on stderr, before
+// the run (a 6 V robot without sim.battery_v once ran at 12 V without a word).
+void say_what_was_assumed(const Loaded& l) {
+  if (const std::string line = config::defaults_line(l.robot_file); !line.empty()) {
+    std::fprintf(stderr, "omni-bench: %s\n", line.c_str());
+  }
+  for (const plant::ConfigWarning& w : plant::plausibility_warnings(l.robot)) {
+    std::fprintf(stderr, "omni-bench: warning: %s: %s: %s\n", l.robot_path.c_str(), w.field.c_str(),
+                 w.text.c_str());
+  }
+  for (const plant::ConfigWarning& w : config::scenario_warnings(l.scenario, l.robot)) {
+    std::fprintf(stderr, "omni-bench: warning: %s: %s: %s\n", l.path.c_str(), w.field.c_str(),
+                 w.text.c_str());
+  }
 }
 
 std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
   rig::LinkSpec spec = link.spec;
   spec.kind = link.kind == "lcm" ? rig::LinkSpec::Kind::kLcm : rig::LinkSpec::Kind::kSim;
-  return std::make_unique<rig::Rig>(spec, l.robot, l.robot_path);
+  return std::make_unique<rig::Rig>(spec, l.robot_file);
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+// The scenario as it ran, for the run folder: its robot the folder's robot.yaml, its seed the
+// run's, so that `omni-bench run DIR/scenario.yaml` runs it again to the same metrics.
+std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
+  bench::Scenario s = l.scenario;
+  s.robot = "robot.yaml";
+  s.seed = seed;
+  return config::to_yaml(s);
 }
 
 // Runs a loaded scenario on its rig, its telemetry streamed into out_dir's run folder (when given)
@@ -91,7 +113,7 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
     }
     const rig::RobotRecord robot = rig.record(result);
     bench::write_run_folder(out_dir, result,
-                            {robot.yaml, robot.source, robot.case_yaml, read_text(l.path)});
+                            {robot.yaml, robot.source, robot.case_yaml, scenario_as_run(l, seed)});
   }
   return result;
 }
@@ -121,6 +143,7 @@ int list_command() {
 
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   const Loaded loaded = load(args.scenario, args.robot_config);
+  say_what_was_assumed(loaded);
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
@@ -138,6 +161,7 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
 
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   const Loaded loaded = load(args.scenario, args.robot_config);
+  say_what_was_assumed(loaded);
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
@@ -188,6 +212,9 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   std::vector<Loaded> loaded;
   for (const std::string& name : bench::paper_scenarios()) {
     loaded.push_back(load(name, args.robot_config));
+    if (loaded.size() == 1) {
+      say_what_was_assumed(loaded.back());
+    }
     const auto rig = make_rig(loaded.back(), link);
     const std::string dir = args.out_dir.empty() ? std::string() : (fs::path(args.out_dir) / name).string();
     results.push_back(execute(loaded.back(), *rig, loaded.back().scenario.seed, dir, interrupted));

@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
     return *status;
   }
   return omni::apps::run("omni-bridge", [&] {
-    const std::string file = omni::apps::robot_file_or_default(robot_file);
-    const omni::plant::RobotConfig robot = omni::config::load_robot_config(file);
+    const omni::config::RobotFile robot_file_read = omni::apps::load_robot_saying("omni-bridge", robot_file);
+    const std::string& file = robot_file_read.source;
+    const omni::plant::RobotConfig& robot = robot_file_read.config;
     lcm::LCM bus(url);
     if (!bus.good()) {
       throw std::invalid_argument("--lcm-url " + url + ": cannot open this LCM provider");

@@ -59,8 +59,9 @@ int main(int argc, char** argv) {
     return *status;
   }
   return omni::apps::run("omni-fake-firmware", [&] {
-    const std::string file = omni::apps::robot_file_or_default(robot_file);
-    omni::plant::SimRobot robot(omni::config::load_robot_config(file));
+    const omni::config::RobotFile robot_read = omni::apps::load_robot_saying("omni-fake-firmware", robot_file);
+    const std::string& file = robot_read.source;
+    omni::plant::SimRobot robot(robot_read.config);
     RobotTarget target{robot};
 
     const int master = posix_openpt(O_RDWR | O_NOCTTY);

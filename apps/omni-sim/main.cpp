@@ -48,8 +48,9 @@ int main(int argc, char** argv) {
     return *status;
   }
   return omni::apps::run("omni-sim", [&] {
-    const std::string file = omni::apps::robot_file_or_default(robot_file);
-    omni::plant::RobotConfig config = omni::config::load_robot_config(file);
+    const omni::config::RobotFile robot = omni::apps::load_robot_saying("omni-sim", robot_file);
+    const std::string& file = robot.source;
+    omni::plant::RobotConfig config = robot.config;
     if (seed_given) {
       config.sim.seed = seed;
     }

@@ -420,26 +420,6 @@ std::string resolve_robot_path(const std::string& robot, const std::string& scen
   return path;
 }
 
-plant::RobotConfig robot_for_case(const plant::RobotConfig& base, const bench::Case& c,
-                                  std::uint64_t seed) {
-  plant::RobotConfig config = base;
-  config.sim.seed = seed;
-  if (c.overrides.kp) {
-    config.firmware.kp = *c.overrides.kp;
-  }
-  if (c.overrides.ki) {
-    config.firmware.ki = *c.overrides.ki;
-  }
-  if (c.overrides.period_s) {
-    config.firmware.period_s = *c.overrides.period_s;
-  }
-  if (c.overrides.lifted) {
-    config.sim.lifted = *c.overrides.lifted;
-  }
-  plant::validate(config);
-  return config;
-}
-
 std::vector<std::string> shipped_scenarios() {
   std::vector<std::string> names;
   std::error_code ec;

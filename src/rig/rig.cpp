@@ -163,6 +163,11 @@ Rig::Rig(LinkSpec spec, plant::RobotConfig base, std::string robot_file,
   }
 }
 
+Rig::Rig(LinkSpec spec, config::RobotFile file, std::shared_ptr<lcm::LCM> bus)
+    : Rig(std::move(spec), file.config, file.source, std::move(bus)) {
+  file_ = std::move(file);
+}
+
 Rig::~Rig() = default;
 
 link::RobotInfo Rig::expected(const bench::Case& c, std::uint64_t seed) const {
@@ -233,7 +238,13 @@ RobotRecord Rig::record(const bench::ScenarioResult& result) const {
   plant::RobotConfig as_run = base_;
   as_run.sim.seed = result.seed;
   RobotRecord out;
-  out.yaml = yaml_for(as_run);
+  if (file_) {
+    config::RobotFile marked = *file_;
+    marked.config = as_run;
+    out.yaml = config::to_yaml(marked);  // the values from the built-in defaults marked
+  } else {
+    out.yaml = yaml_for(as_run);
+  }
   if (spec_.kind == LinkSpec::Kind::kSim) {
     out.source = "the robot that ran, in process: " + robot_file_ + " with the run's seed";
     return out;

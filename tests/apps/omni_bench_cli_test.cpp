@@ -374,6 +374,37 @@ TEST(OmniBenchCliTest, AnalyzeFindsTheRunFoldersScenarioRobotAndSeed) {
   EXPECT_THAT(top.err, HasSubstr("give the telemetry.csv of a case folder"));
 }
 
+TEST(OmniBenchCliTest, ARunFolderStandsAloneAndRerunsToTheSameMetrics) {
+  // Found by a user: the folder's scenario.yaml kept the scenario's relative robot path, so
+  // `run DIR/scenario.yaml` failed. It names the folder's robot.yaml and the seed that ran.
+  const std::string dir = fresh_dir("rerun");
+  const CliRun first = run_cli("run table2-repeatability --seed 4 --json --out " + dir);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string moved = dir + "-moved";
+  std::system(("rm -rf '" + moved + "' && mv '" + dir + "' '" + moved + "'").c_str());
+  const CliRun again = run_cli("run " + moved + "/scenario.yaml --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(first.out, again.out);  // bit for bit, from the moved folder alone
+  const CliRun analysed = run_cli("analyze " + moved + "/telemetry.csv --json");
+  ASSERT_EQ(analysed.exit_code, 0) << analysed.err;
+  EXPECT_EQ(first.out, analysed.out);
+}
+
+TEST(OmniBenchCliTest, ARobotFileThatLeavesKeysOutSaysWhichCameFromTheDefaults) {
+  // Found by a user: a 6 V robot without sim.battery_v ran at 12 V without a word.
+  const std::string dir = fresh_dir("defaults");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  {
+    std::ofstream f(dir + "/six.yaml");
+    f << "name: six\nmotor: {torque_constant_nm_per_a: 0.27, resistance_ohm: 4}\n";
+  }
+  const CliRun r = run_cli("run fig9-forward --robot-config " + dir + "/six.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("defaults used for"));
+  EXPECT_THAT(r.err, HasSubstr("sim"));
+  EXPECT_THAT(slurp(dir + "/out/robot.yaml"), HasSubstr("battery_v: 12  # default"));
+}
+
 TEST(OmniBenchCliTest, LongPerCycleSeriesPrintSummarised) {
   const std::string dir = fresh_dir("series");
   std::system(("mkdir -p '" + dir + "'").c_str());

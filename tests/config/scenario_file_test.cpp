@@ -151,18 +151,6 @@ TEST(ScenarioFileTest, UnknownScenarioNameListsTheShippedOnes) {
   }
 }
 
-TEST(ScenarioFileTest, CaseOverridesAreAppliedAndChecked) {
-  bench::Case c;
-  c.overrides.ki = 0.5;
-  c.overrides.lifted = true;
-  const plant::RobotConfig r = robot_for_case(plant::RobotConfig{}, c, 42);
-  EXPECT_EQ(r.firmware.ki, 0.5);
-  EXPECT_TRUE(r.sim.lifted);
-  EXPECT_EQ(r.sim.seed, 42u);
-  c.overrides.period_s = 0.0155;  // not a whole number of 1 ms steps
-  EXPECT_THROW((void)robot_for_case(plant::RobotConfig{}, c, 42), omni::ConfigError);
-}
-
 // A scenario with every field there is, each number in turn made nan, -1e9 and 1e9: every one is
 // refused at its line, naming the key as the file spells it, on one line.
 constexpr const char* kEveryField = R"(name: every-field

@@ -12,6 +12,8 @@
 
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
+#include "omni/core/checks.hpp"
+#include "omni/link/sim_link.hpp"
 #include "omni/link/sim_node.hpp"
 
 namespace omni::rig {
@@ -119,6 +121,20 @@ TEST(RigTest, OverLcmTheRunEqualsTheInProcessRun) {
   EXPECT_EQ(a.cases[0].run.ticks.back().truth->X_WB.x, b.cases[0].run.ticks.back().truth->X_WB.x);
   EXPECT_EQ(pair.node->config().firmware.kp, 0.2);
   EXPECT_EQ(pair.node->config().firmware.ki, robot.firmware.ki);
+}
+
+TEST(RigTest, ACasesSettingsReachItsRobotThroughOnePathAndAreChecked) {
+  bench::Case c;
+  c.overrides.ki = 0.5;
+  c.overrides.lifted = true;
+  const plant::RobotConfig base;
+  const plant::RobotConfig r = link::configured(base, setup_for_case(c, 42, base));
+  EXPECT_EQ(r.firmware.ki, 0.5);
+  EXPECT_EQ(r.firmware.kp, base.firmware.kp);
+  EXPECT_TRUE(r.sim.lifted);
+  EXPECT_EQ(r.sim.seed, 42u);
+  c.overrides.period_s = 0.0155;  // not a whole number of 1 ms steps
+  EXPECT_THROW((void)link::configured(base, setup_for_case(c, 42, base)), omni::ConfigError);
 }
 
 TEST(RigTest, ACaseGivingOneGainTakesTheOtherFromTheRobot) {

@@ -38,11 +38,6 @@ namespace omni::config {
 /// (relative paths are taken from the scenario file's folder).
 [[nodiscard]] std::string resolve_robot_path(const std::string& robot, const std::string& scenario_path);
 
-/// The robot configuration of one case: base with the case's overrides and the seed applied.
-/// @throws omni::ConfigError if an override breaks a rule.
-[[nodiscard]] plant::RobotConfig robot_for_case(const plant::RobotConfig& base, const bench::Case& c,
-                                                std::uint64_t seed);
-
 /// Names of the shipped scenarios, sorted.
 [[nodiscard]] std::vector<std::string> shipped_scenarios();
 

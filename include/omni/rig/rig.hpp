@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/config/robot_file.hpp"
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
 
@@ -69,6 +71,9 @@ class Rig {
   /// @throws std::invalid_argument when the LCM provider cannot be opened.
   Rig(LinkSpec spec, plant::RobotConfig base, std::string robot_file,
       std::shared_ptr<lcm::LCM> bus = nullptr);
+  /// The same from a robot file as read: the run folder's robot.yaml then marks the values that
+  /// came from the built-in defaults, as config::to_yaml(RobotFile) does.
+  Rig(LinkSpec spec, config::RobotFile file, std::shared_ptr<lcm::LCM> bus = nullptr);
   ~Rig();
   Rig(const Rig&) = delete;
   Rig& operator=(const Rig&) = delete;
@@ -94,6 +99,7 @@ class Rig {
   LinkSpec spec_;
   plant::RobotConfig base_;
   std::string robot_file_;
+  std::optional<config::RobotFile> file_;  // as read, when the rig was given one
   std::shared_ptr<lcm::LCM> bus_;  // over LCM: opened once, shared by every case's link
 };
 
