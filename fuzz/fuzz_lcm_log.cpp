@@ -26,10 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     omni::link::LogReplayLink replay(path, "r");
-    omni::link::Telemetry t;
+    omni::link::TickSample t;
     std::size_t ticks = 0;
     while (replay.next(t) == omni::link::LinkStatus::kOk) {
-      (void)replay.ground_truth();
       ++ticks;
     }
     if (ticks != replay.size()) {

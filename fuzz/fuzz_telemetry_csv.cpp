@@ -14,12 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   omni::link::RobotInfo info;  // the paper's robot
   try {
     omni::bench::CsvReplayLink replay(text, "fuzz.csv", info);
-    omni::link::Telemetry t;
+    omni::link::TickSample t;
     std::size_t rows = 0;
     (void)replay.send(omni::firmware::make_command(omni::firmware::Mode::kStop, 0.0, 0.0, 0.0, 1u));
     while (replay.next(t) == omni::link::LinkStatus::kOk) {
-      (void)replay.ground_truth();
-      (void)replay.time_us();
       ++rows;
     }
     if (rows != replay.size() || rows == 0) {

@@ -113,12 +113,12 @@ int main(int argc, char** argv) {
     put("r/COMMAND", omni::link::encode_command(command, 0, 7));
     (void)robot.send(command);
     for (int k = 0; k < 20; ++k) {
-      omni::link::Telemetry t;
+      omni::link::TickSample t;
       (void)robot.next(t);
       const omni::telemetry_t m =
-          omni::link::encode_telemetry(t, static_cast<std::int64_t>(robot.time_us()), 0);
+          omni::link::encode_telemetry(t.telemetry, static_cast<std::int64_t>(t.utime_us), 0);
       put("r/TELEMETRY", m);
-      put("r/GROUND_TRUTH", omni::link::encode_ground_truth(*robot.ground_truth(), 0, m.sequence));
+      put("r/GROUND_TRUTH", omni::link::encode_ground_truth(*t.truth, 0, m.sequence));
     }
   }
   std::printf("seeds written under %s\n", dir.c_str());
