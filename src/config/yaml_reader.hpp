@@ -195,7 +195,57 @@ class Reader {
     if (!node.IsScalar()) {
       fail(node.Mark(), join(path, key), "expected a string");
     }
+    if (const std::size_t bad = first_invalid_utf8(node.Scalar()); bad != std::string::npos) {
+      char what[96];
+      std::snprintf(what, sizeof what, "expected UTF-8 text; byte 0x%02X at character %zu is not",
+                    static_cast<unsigned>(static_cast<unsigned char>(node.Scalar()[bad])), bad + 1);
+      fail(node.Mark(), join(path, key), what);
+    }
     out = node.Scalar();
+  }
+
+  // Where text stops being UTF-8 (a byte that starts no character, a sequence cut short, an
+  // overlong form, a surrogate or beyond U+10FFFF), or npos. YAML is Unicode, and a file's text
+  // must read back as itself when written (found by fuzz_scenario_file: a stray byte in a
+  // description did not).
+  static std::size_t first_invalid_utf8(const std::string& text) {
+    std::size_t i = 0;
+    while (i < text.size()) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      int more = 0;
+      std::uint32_t code = 0;
+      if (c < 0x80) {
+        ++i;
+        continue;
+      } else if (c >= 0xC2 && c <= 0xDF) {
+        more = 1;
+        code = c & 0x1Fu;
+      } else if (c >= 0xE0 && c <= 0xEF) {
+        more = 2;
+        code = c & 0x0Fu;
+      } else if (c >= 0xF0 && c <= 0xF4) {
+        more = 3;
+        code = c & 0x07u;
+      } else {
+        return i;
+      }
+      if (i + static_cast<std::size_t>(more) >= text.size()) {
+        return i;  // cut short by the end of the text
+      }
+      for (int k = 1; k <= more; ++k) {
+        const auto next = static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]);
+        if ((next & 0xC0u) != 0x80u) {
+          return i;
+        }
+        code = (code << 6) | (next & 0x3Fu);
+      }
+      const bool overlong = (more == 2 && code < 0x800) || (more == 3 && code < 0x10000);
+      if (overlong || (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF) {
+        return i;
+      }
+      i += static_cast<std::size_t>(more) + 1;
+    }
+    return std::string::npos;
   }
 
   // A list of exactly N numbers; each element is remembered as field[i] (scaled by factor, e.g. deg

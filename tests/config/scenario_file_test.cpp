@@ -98,6 +98,20 @@ TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
               HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
 }
 
+TEST(ScenarioFileTest, TextThatIsNotUtf8IsRefusedAtItsKey) {
+  // Found by fuzz_scenario_file: a stray byte in a description did not read back as itself once
+  // written (the run folder's scenario.yaml).
+  const std::string head = "name: t\nsequence:\n  - {command: stop, until: {duration_s: 1}}\n";
+  EXPECT_THAT(refusal(head + "description: \"ar\xE9 the\"\n"),
+              HasSubstr("s.yaml:4:14: description: expected UTF-8 text; byte 0xE9 at character 3 is not"));
+  EXPECT_THAT(refusal(head + "description: \"cut \xE2\x82\"\n"), HasSubstr("byte 0xE2 at character 5"));
+  EXPECT_THAT(refusal(head + "description: \"overlong \xC0\xAF\"\n"), HasSubstr("byte 0xC0"));
+  // Real UTF-8 (an en dash, a degree sign, an emoji) reads as it is.
+  const bench::Scenario s = parse_scenario(head + "description: \"1\xE2\x80\x93" "2 m at 65\xC2\xB0 \xF0\x9F\x9A\x80\"\n", "s.yaml");
+  EXPECT_EQ(s.description, "1\xE2\x80\x93" "2 m at 65\xC2\xB0 \xF0\x9F\x9A\x80");
+  EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s);
+}
+
 TEST(ScenarioFileTest, RefusesADuplicateKeyAtAnyDepth) {
   EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, duration_s: 5}}\n"),
               StartsWith("s.yaml:3:44: sequence[0].until.duration_s: duplicate key (first at line 3, "
