@@ -1,5 +1,5 @@
 // libFuzzer: any text as a telemetry.csv for `omni-bench analyze`. It is replayed to its end or
-// refused with an invalid_argument naming the file first; nothing else may happen.
+// refused with a FileError naming the file first; nothing else may happen.
 
 #include <cstddef>
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "omni/bench/csv_replay.hpp"
+#include "omni/core/checks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -23,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (rows != replay.size() || rows == 0) {
       std::abort();
     }
-  } catch (const std::invalid_argument& e) {
+  } catch (const omni::FileError& e) {
     if (std::string(e.what()).rfind("fuzz.csv", 0) != 0) {
       std::abort();
     }

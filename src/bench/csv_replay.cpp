@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "omni/bench/run_output.hpp"
+#include "omni/core/checks.hpp"
 
 namespace omni::bench {
 namespace {
@@ -66,7 +67,7 @@ CsvReplayLink::CsvReplayLink(const std::string& csv_text, const std::string& sou
   std::size_t pos = 0;
   int line_no = 0;
   const auto fail = [&source, &line_no](const std::string& column, const std::string& what) {
-    throw std::invalid_argument(source + ":" + std::to_string(line_no) + ": " + column + ": " + what);
+    throw FileError(source + ":" + std::to_string(line_no) + ": " + column + ": " + what);
   };
   bool open_quote = false;
   if (csv_text.empty()) {
@@ -228,7 +229,7 @@ link::LinkStatus CsvReplayLink::next(link::TickSample& tick) {
 std::string read_csv_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    throw std::invalid_argument(path + ": cannot open the telemetry file for reading");
+    throw FileError(path + ": cannot open the telemetry file for reading");
   }
   std::stringstream text;
   text << in.rdbuf();

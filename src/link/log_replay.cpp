@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "omni/core/checks.hpp"
 #include "omni/link/lcm_codec.hpp"
 
 namespace omni::link {
@@ -99,7 +100,7 @@ class LogReader {
 LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
   LogReader log(path);
   if (!log.good()) {
-    throw std::runtime_error(path + ": cannot read this LCM log");
+    throw FileError(path + ": cannot read this LCM log");
   }
   const Channels channels = channels_for(name);
   std::map<std::pair<std::int32_t, std::int32_t>, TruthSample> truth_by_tick;  // (epoch, sequence)
@@ -143,19 +144,19 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
     }
   }
   if (ticks_.empty()) {
-    throw std::runtime_error(path + ": no telemetry on " + channels.telemetry +
+    throw FileError(path + ": no telemetry on " + channels.telemetry +
                              " after a run's first command (sequence 1) on " + channels.command +
                              ": was the recording started after the run?");
   }
   if (!have_status) {
-    throw std::runtime_error(path + ": no status on " + channels.status +
+    throw FileError(path + ": no status on " + channels.status +
                              " (the robot's geometry and encoder are needed)");
   }
   // A recording that lost ticks cannot give the run's numbers: say so rather than compute others.
   for (std::size_t k = 1; k < ticks_.size(); ++k) {
     const std::uint32_t gap = ticks_[k].telemetry.sequence - ticks_[k - 1].telemetry.sequence;
     if (gap != 1) {
-      throw std::runtime_error(path + ": the recording lost " + std::to_string(gap - 1) +
+      throw FileError(path + ": the recording lost " + std::to_string(gap - 1) +
                                " tick(s) after tick " +
                                std::to_string(ticks_[k - 1].telemetry.sequence) +
                                " (a logger too slow for the bus?): it cannot reproduce the run");

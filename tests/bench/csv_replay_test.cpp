@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/refusal.hpp"
+
 #include "omni/bench/experiment.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/link/sim_link.hpp"
@@ -176,13 +178,8 @@ TEST(CsvReplayTest, AFileOfTheOldColumnsStillGivesItsRunsMetrics) {
 }
 
 std::string refusal(const std::string& csv) {
-  try {
-    CsvReplayLink link(csv, "t.csv", info_of(plant::RobotConfig{}));
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted:\n" << csv;
-  return {};
+  return omni::testing::refusal_of(
+      [](const std::string& text) { (void)CsvReplayLink(text, "t.csv", info_of(plant::RobotConfig{})); }, csv);
 }
 
 TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {

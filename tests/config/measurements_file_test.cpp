@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/refusal.hpp"
+
 #include "omni/config/robot_file.hpp"
 
 namespace omni::config {
@@ -17,13 +19,8 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 std::string refusal(const std::string& yaml) {
-  try {
-    (void)parse_measurements(yaml, "m.yaml");
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted:\n" << yaml;
-  return {};
+  return omni::testing::refusal_of(
+      [](const std::string& text) { (void)parse_measurements(text, "m.yaml"); }, yaml);
 }
 
 TEST(MeasurementsFileTest, ReadsValuesAndSeries) {

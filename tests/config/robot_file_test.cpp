@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/refusal.hpp"
+
 #include "value_lines.hpp"
 
 namespace omni::config {
@@ -24,13 +26,8 @@ using ::testing::StartsWith;
 constexpr double kExactTol = 1e-12;
 
 std::string refusal(const std::string& yaml) {
-  try {
-    (void)parse_robot_config(yaml, "bad.yaml");
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted:\n" << yaml;
-  return {};
+  return omni::testing::refusal_of(
+      [](const std::string& text) { (void)parse_robot_config(text, "bad.yaml"); }, yaml);
 }
 
 TEST(RobotFileTest, EmptyFileGivesTheDefaults) {

@@ -12,6 +12,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/refusal.hpp"
+
 #include "omni/core/checks.hpp"
 
 #include "value_lines.hpp"
@@ -24,13 +26,8 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 std::string refusal(const std::string& yaml) {
-  try {
-    (void)parse_scenario(yaml, "s.yaml");
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted:\n" << yaml;
-  return {};
+  return omni::testing::refusal_of(
+      [](const std::string& text) { (void)parse_scenario(text, "s.yaml"); }, yaml);
 }
 
 TEST(ScenarioFileTest, EveryShippedScenarioLoads) {

@@ -19,7 +19,7 @@ class CsvReplayLink final : public link::RobotLink {
   /// firmware counters and true slip, current and voltage, which then read as 0); source names it
   /// in messages. info describes the robot that ran (from the run's robot.yaml); simulated is set
   /// when the file has true columns. A row whose true fields are all empty has no ground truth.
-  /// @throws std::invalid_argument "<source>:<line>: <column>: <what>" for a malformed file.
+  /// @throws omni::FileError "<source>:<line>: <column>: <what>" for a malformed file.
   CsvReplayLink(const std::string& csv_text, const std::string& source, link::RobotInfo info);
 
   [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
@@ -46,7 +46,7 @@ class CsvReplayLink final : public link::RobotLink {
   bool started_ = false;
 };
 
-/// The text of a file, for CsvReplayLink. @throws std::invalid_argument naming the path.
+/// The text of a file, for CsvReplayLink. @throws omni::FileError naming the path.
 [[nodiscard]] std::string read_csv_file(const std::string& path);
 
 }  // namespace omni::bench

@@ -7,16 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "omni/core/checks.hpp"
 #include "omni/plant/robot_config.hpp"
 
 namespace omni::config {
 
 /// A bad configuration file: the message starts "<file>:<line>:<column>: <key>: " and says what is
-/// wrong and what is allowed.
-class FileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// wrong and what is allowed (omni::FileError, which every file reader of omnibench throws).
+using FileError = omni::FileError;
 
 /// A robot file as read: the configuration, and which of its keys the file left out (so that they
 /// came from the built-in defaults). Kept beside RobotConfig, not in it: the plant never sees

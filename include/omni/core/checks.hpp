@@ -10,6 +10,14 @@
 
 namespace omni {
 
+/// A file that cannot be read as what it should be (a robot, scenario or measurements file, a
+/// telemetry.csv, an LCM log): the message starts "<file>" (and, where known,
+/// ":<line>:<column>: <key>: ") and says what is wrong and what is allowed. Bad input: the apps exit 2.
+class FileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A configuration value out of range. field() is the dotted path of the value ("motor.resistance_ohm",
 /// "geometry.wheel_radii_m[1]"), so that a file loader can add where in the file it stands.
 class ConfigError : public std::invalid_argument {

@@ -44,10 +44,12 @@ inline Command<Scalar> make_command(Mode mode, Scalar a, Scalar b, Scalar c,
   return command;
 }
 
-/// How the firmware took a command.
+/// How the firmware took a command. A command beyond a limit (a wheel speed over
+/// max_wheel_speed_rad_s, a PWM over pwm_limit) is accepted: each tick scales or clamps it into
+/// range and counts that in Telemetry::commands_clamped, since whether a body twist exceeds a wheel's
+/// limit is known only when the tick maps it onto the wheels.
 enum class CommandStatus : uint8_t {
   kAccepted = 0,
-  kClamped = 1,   ///< beyond a limit: scaled or clamped into range, then applied (counted)
   kRejected = 2,  ///< a non-finite value or an unknown mode: ignored, the last command holds (counted)
 };
 

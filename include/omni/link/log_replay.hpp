@@ -18,7 +18,7 @@ class LogReplayLink final : public RobotLink {
   /// The replay starts, as the runner does, at the first telemetry after the bench's first command
   /// of a run (COMMAND with sequence 1) that shows that command in force (command_sequence 1). A recording started later, or one with a gap
   /// in the telemetry sequence (lost packets), is refused.
-  /// @throws std::runtime_error naming the file when it cannot be read or holds no telemetry.
+  /// @throws omni::FileError naming the file when it cannot be read or holds no telemetry.
   LogReplayLink(const std::string& path, const std::string& name);
 
   [[nodiscard]] const RobotInfo& info() const override { return info_; }
