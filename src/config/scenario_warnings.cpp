@@ -9,13 +9,6 @@
 namespace omni::config {
 namespace {
 
-std::string shown(double value) {
-  std::ostringstream text;
-  text.precision(4);
-  text << value;
-  return text.str();
-}
-
 // |phi_dot_i| asked of each wheel by a segment; for a world twist the most over all headings: the
 // body twist is (R(-theta) v, omega), so row i gives |(m_i0, m_i1) . R(-theta) v + m_i2 omega|,
 // largest at |(m_i0, m_i1)| |v| + |m_i2 omega|.
@@ -54,13 +47,13 @@ void check_sequence(const std::string& path, const std::vector<bench::Segment>& 
       continue;
     }
     std::string what = bench::to_string(s.command);
-    what += " (" + shown(s.values[0]) + ", " + shown(s.values[1]) + ", " + shown(s.values[2]) + ")";
+    what += " (" + plant::warning_number(s.values[0]) + ", " + plant::warning_number(s.values[1]) + ", " + plant::warning_number(s.values[2]) + ")";
     out.push_back(
         {path + "[" + std::to_string(i) + "].values",
-         what + " asks wheel " + std::to_string(wheel + 1) + " for " + shown(peak) + " rad/s" +
+         what + " asks wheel " + std::to_string(wheel + 1) + " for " + plant::warning_number(peak) + " rad/s" +
              (s.command == bench::CommandKind::kWorldTwist ? " at the worst heading" : "") +
-             ", beyond the robot's firmware.max_wheel_speed_rad_s = " + shown(max_rad_s) +
-             ": the firmware scales all three back by " + shown(max_rad_s / peak)});
+             ", beyond the robot's firmware.max_wheel_speed_rad_s = " + plant::warning_number(max_rad_s) +
+             ": the firmware scales all three back by " + plant::warning_number(max_rad_s / peak)});
   }
 }
 

@@ -11,13 +11,6 @@
 namespace omni::plant {
 namespace {
 
-// A number in a warning: four significant digits are what a person compares.
-std::string shown(double value) {
-  std::ostringstream text;
-  text.precision(4);
-  text << value;
-  return text.str();
-}
 
 }  // namespace
 
@@ -25,9 +18,9 @@ std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
   std::vector<ConfigWarning> out;
   if (c.geometry.base_radius_m > c.chassis.collision_radius_m) {
     out.push_back({"geometry.base_radius_m",
-                   "the wheel contacts (" + shown(c.geometry.base_radius_m) +
+                   "the wheel contacts (" + warning_number(c.geometry.base_radius_m) +
                        " m from the centre) lie outside chassis.collision_radius_m = " +
-                       shown(c.chassis.collision_radius_m) +
+                       warning_number(c.chassis.collision_radius_m) +
                        " m: walls reach the wheels before the collision circle touches them"});
   }
 
@@ -47,8 +40,8 @@ std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
     friction_nm = std::max(friction_nm, m.coulomb_friction_nm + rolling);
   }
   if (!(stall_nm > friction_nm)) {
-    out.push_back({"motor", "at full PWM the stall torque " + shown(stall_nm) +
-                                " N m does not beat the friction of " + shown(friction_nm) +
+    out.push_back({"motor", "at full PWM the stall torque " + warning_number(stall_nm) +
+                                " N m does not beat the friction of " + warning_number(friction_nm) +
                                 " N m (gearbox" + (c.sim.lifted ? "" : " and rolling resistance") +
                                 "): the wheels cannot start"});
   }
@@ -57,28 +50,35 @@ std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
   const double counts_per_period =
       top_rad_s * c.firmware.period_s * c.counts_per_rev() / (2.0 * std::numbers::pi);
   if (top_rad_s > 0.0 && counts_per_period < kMinCountsPerPeriodAtTopSpeed) {
-    out.push_back({"encoder", "at the motor's top speed (" + shown(top_rad_s) + " rad/s) the encoder "
-                              "gives " + shown(counts_per_period) + " counts per firmware period (" +
-                              shown(c.counts_per_rev()) +
+    out.push_back({"encoder", "at the motor's top speed (" + warning_number(top_rad_s) + " rad/s) the encoder "
+                              "gives " + warning_number(counts_per_period) + " counts per firmware period (" +
+                              warning_number(c.counts_per_rev()) +
                               " per wheel turn): the PI sees speed in steps of " +
-                              shown(2.0 * std::numbers::pi / (c.counts_per_rev() * c.firmware.period_s)) +
+                              warning_number(2.0 * std::numbers::pi / (c.counts_per_rev() * c.firmware.period_s)) +
                               " rad/s. Is the gear ratio in the counts?"});
   }
 
   if (c.firmware.pwm_limit > m.pwm_full_scale) {
     out.push_back({"firmware.pwm_limit",
                    "firmware.pwm_limit = " + std::to_string(c.firmware.pwm_limit) +
-                       " is beyond motor.pwm_full_scale = " + shown(m.pwm_full_scale) +
+                       " is beyond motor.pwm_full_scale = " + warning_number(m.pwm_full_scale) +
                        ": PWM above full scale is full duty too, so the top of the PI's range does "
                        "nothing"});
   }
   if (c.firmware.command_timeout_s > 0.0 && c.firmware.command_timeout_s < c.firmware.period_s) {
     out.push_back({"firmware.command_timeout_s",
-                   "the watchdog (" + shown(c.firmware.command_timeout_s) +
-                       " s) is shorter than one firmware period (" + shown(c.firmware.period_s) +
+                   "the watchdog (" + warning_number(c.firmware.command_timeout_s) +
+                       " s) is shorter than one firmware period (" + warning_number(c.firmware.period_s) +
                        " s): it trips between commands sent once a period"});
   }
   return out;
+}
+
+std::string warning_number(double value) {
+  std::ostringstream text;
+  text.precision(4);
+  text << value;
+  return text.str();
 }
 
 }  // namespace omni::plant

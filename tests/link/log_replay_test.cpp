@@ -11,22 +11,14 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/lcm_log.hpp"
+
 #include "omni/link/lcm_codec.hpp"
 
 namespace omni::link {
 namespace {
 
-template <typename Message>
-void write(lcm::LogFile& log, const std::string& channel, const Message& m, std::int64_t t) {
-  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(m.getEncodedSize()));
-  m.encode(buffer.data(), 0, static_cast<int>(buffer.size()));
-  lcm::LogEvent event{};
-  event.timestamp = t;
-  event.channel = channel;
-  event.datalen = static_cast<std::int32_t>(buffer.size());
-  event.data = buffer.data();
-  log.writeEvent(&event);
-}
+using omni::testing::write;
 
 // A recording: status, some telemetry from before the run, the run's first command, its ticks (in
 // epoch 1, as after a reset); with late_after, a telemetry and truth of the epoch before the reset

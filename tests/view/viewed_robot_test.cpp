@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/lcm_log.hpp"
+
 #include "omni/config/robot_file.hpp"
 #include "omni/link/lcm_codec.hpp"
 #include "omni/link/sim_link.hpp"
@@ -131,17 +133,7 @@ TEST(ViewedRobotTest, NoRobotOnTheBusIsARuntimeErrorAfterTheTimeout) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
 }
 
-template <typename Message>
-void write(lcm::LogFile& log, const std::string& channel, const Message& m, std::int64_t t) {
-  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(m.getEncodedSize()));
-  m.encode(buffer.data(), 0, static_cast<int>(buffer.size()));
-  lcm::LogEvent event{};
-  event.timestamp = t;
-  event.channel = channel;
-  event.datalen = static_cast<std::int32_t>(buffer.size());
-  event.data = buffer.data();
-  log.writeEvent(&event);
-}
+using omni::testing::write;
 
 // A recording of robot "r" whose status carries config_yaml: its first command and ticks 1..n.
 std::string record(int ticks, const std::string& config_yaml) {

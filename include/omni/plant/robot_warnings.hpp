@@ -33,4 +33,7 @@ inline constexpr double kMinCountsPerPeriodAtTopSpeed = 3.0;
 ///   firmware.command_timeout_s    shorter than one firmware period (0, off, is not warned).
 [[nodiscard]] std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& config);
 
+/// A number as a warning shows it: four significant digits are what a person compares.
+[[nodiscard]] std::string warning_number(double value);
+
 }  // namespace omni::plant
