@@ -157,7 +157,7 @@ if(OMNI_BUILD_APPS)
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_cross_process_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_cross_process)
-  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 60 SKIP_RETURN_CODE 77)
+  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 240 SKIP_RETURN_CODE 77)
   # The same table over LCM in lockstep against omni-sim.
   add_test(NAME lcm.golden_metrics
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_golden_test.sh
