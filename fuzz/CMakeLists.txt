@@ -13,6 +13,7 @@ omni_fuzzer(fuzz_serial_codec omni::plant)
 omni_fuzzer(fuzz_lcm_command omni::sim_node)
 omni_fuzzer(fuzz_lcm_log omni::lcm_link)
 omni_fuzzer(fuzz_telemetry_csv omni::bench)
+omni_fuzzer(fuzz_lcm_session omni::rig omni::config)
 
 # Writes the binary seeds (serial frames, LCM messages, a short LCM log) into a folder; its output
 # is committed as fuzz/corpus/, rerun it when a message format changes.
