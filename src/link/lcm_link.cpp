@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include "omni/params_t.hpp"
 #include "omni/step_reply_t.hpp"
@@ -50,20 +51,52 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
   subscriptions_.add(channels_.step_reply, &LcmLink::on_step_reply, this);
   subscriptions_.add(channels_.command, &LcmLink::on_command, this);
   subscriptions_.add(channels_.step, &LcmLink::on_step, this);
-  // Any parameter update is answered with a status: an empty one asks who is there.
-  omni::params_t hello = params_message();
-  if (options_.reset && !options_.watch) {
-    encode_setup(*options_.reset, hello);
+  // Any parameter update is answered with a status: an empty one asks who is there, and changes
+  // nothing, so that a robot another bench drives is not reset under it.
+  ask(params_message(), "no robot answered");
+  const auto busy = [this] {
+    return !options_.watch && driver_client_ != 0 && driver_client_ != options_.client &&
+           driver_idle_s_ >= 0.0 && driver_idle_s_ < kBusyS;
+  };
+  if (busy()) {  // perhaps a bench that ended without a word: once its commands are a second old
+    std::this_thread::sleep_for(std::chrono::duration<double>(kBusyS - driver_idle_s_ + 0.05));
+    ask(params_message(), "no robot answered");
   }
-  hello_sequence_ = hello.sequence;
-  bus_.publish(channels_.params, &hello);
-  if (!wait([this] { return answered_; }, after(options_.timeout_s))) {
-    throw std::runtime_error("no robot answered on " + channels_.status + " within " +
-                             std::to_string(options_.timeout_s) + " s");
+  if (busy()) {
+    throw LinkSetupError("the robot on " + channels_.status + " ('" + info_.name +
+                         "') is being driven by another bench (client " + hex(driver_client_) +
+                         ", its last command " + std::to_string(driver_idle_s_).substr(0, 5) +
+                         " s ago): two benches cannot drive one robot; give each its own robot "
+                         "(omni-sim --name) and --name, or wait for the other run to end");
+  }
+  if (options_.reset && !options_.watch) {
+    omni::params_t reset = params_message();
+    encode_setup(*options_.reset, reset);
+    ask(reset, "the robot did not answer its reset");
   }
   check_identity_after_handshake();
   fresh_.reset();  // telemetry from before the first command is not the run's
   started_ = true;
+}
+
+LcmLink::~LcmLink() {
+  if (started_ && !options_.watch) {
+    omni::params_t bye = params_message();
+    bye.release = true;
+    bus_.publish(channels_.params, &bye);
+  }
+}
+
+void LcmLink::ask(omni::params_t m, const char* what) {
+  answered_ = false;
+  hello_sequence_ = m.sequence;
+  bus_.publish(channels_.params, &m);
+  if (!wait([this] { return answered_; }, after(options_.timeout_s))) {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%g", options_.timeout_s);
+    throw std::runtime_error(std::string(what) + " on " + channels_.status + " within " + seconds +
+                             " s (--link-timeout)");
+  }
 }
 
 void LcmLink::check_identity_after_handshake() {
@@ -81,8 +114,8 @@ void LcmLink::check_identity_after_handshake() {
   }
   if (const auto& r = options_.reset; r && !info_.simulated) {
     if (r->lifted || r->period_s) {  // hardware ignores resets
-      throw std::runtime_error(robot + " is not simulated: it cannot be lifted or given another "
-                                       "period from the bench");
+      throw LinkSetupError(robot + " is not simulated: it cannot be lifted or given another "
+                                   "period from the bench (a case's lifted or period_s)");
     }
   }
 }
@@ -228,6 +261,8 @@ void LcmLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
     if (m.params_client == options_.client && m.params_sequence == hello_sequence_) {
       info_ = decode_info(m);
       epoch_ = m.epoch;
+      driver_client_ = m.driver_client;
+      driver_idle_s_ = m.driver_idle_s;
       answered_ = true;
     }
     return;

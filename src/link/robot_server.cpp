@@ -51,6 +51,8 @@ void RobotServer::publish_status(std::int64_t utime) {
   s.ticks = ticks_;
   s.commands_received = commands_received_;
   s.messages_dropped = dropped_;
+  s.driver_client = driver_client_;
+  s.driver_idle_s = driver_client_ == 0 ? -1.0 : static_cast<double>(wall_utime() - driver_wall_us_) * 1e-6;
   s.params_client = params_client_;
   s.params_sequence = params_sequence_;
   bus_.publish(channels_.status, &s);
@@ -64,6 +66,8 @@ void RobotServer::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& 
     return;
   }
   ++commands_received_;
+  driver_client_ = m.client;
+  driver_wall_us_ = wall_utime();
   backend_.command(command);
 }
 
@@ -75,6 +79,9 @@ void RobotServer::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /
   }
   params_client_ = m.client;
   params_sequence_ = m.sequence;
+  if (m.release && m.client == driver_client_) {
+    driver_client_ = 0;  // free for another bench
+  }
   if (m.reset) {
     if (backend_.reset(decode_setup(m))) {
       new_epoch();
@@ -112,6 +119,8 @@ void RobotServer::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*c
     ++dropped_;
     return;
   }
+  driver_client_ = m.client;
+  driver_wall_us_ = wall_utime();
   for (std::int32_t k = 0; k < m.ticks; ++k) {
     backend_.step_tick();
   }

@@ -128,8 +128,8 @@ sleep 0.5
 second=$?
 wait "$first"
 first=$?
-check "two benches on one robot: both stop (exit $first, $second)" bash -c "test $first -eq 1 && test $second -eq 1"
-check "and say why" bash -c "grep -q 'another bench' '$work/two-a.err' && grep -q 'another bench' '$work/two-b.err'"
+check "two benches on one robot: the second is refused, the first runs on (exit $first, $second)" bash -c "test $first -eq 0 && test $second -eq 2"
+check "and the second is told why" grep -q "is being driven by another bench" "$work/two-b.err"
 
 # 2b. Real time follows the robot's period: a case at 30 ms against a robot started at 15 ms plays
 # its 3 s of robot time in 3 s of wall time (the pace was once fixed at start-up: 2x too fast).

@@ -3,13 +3,17 @@
 
 #include "omni/link/lcm_link.hpp"
 
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <thread>
 
 #include <gtest/gtest.h>
 
 #include "omni/bench/experiment.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/link/sim_node.hpp"
+#include "omni/params_t.hpp"
 #include "omni/step_request_t.hpp"
 #include "omni/plant/sim_robot.hpp"
 
@@ -420,14 +424,58 @@ TEST(LcmLinkTest, ARealTimeBenchAgainstALockstepRobotIsToldToPassLockstep) {
   }
 }
 
+TEST(LcmLinkTest, ASecondBenchIsRefusedBeforeItTouchesARobotInUse) {
+  // Found by a user: a second bench on the same name reset the robot and wiped out the first's run.
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  // The first bench, driving the robot: a command every 10 ms from its own thread (publishing
+  // only; the robot handles them here, in the second bench's waits).
+  std::atomic<bool> stop{false};
+  std::thread first([&bus, &stop] {
+    for (std::uint32_t k = 1; !stop; ++k) {
+      const omni::command_t m =
+          encode_command(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, k), 0, 111);
+      bus.publish("r/COMMAND", &m);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  std::string refused;
+  try {
+    LcmLink other(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});
+  } catch (const LinkSetupError& e) {
+    refused = e.what();
+  }
+  stop = true;
+  first.join();
+  EXPECT_NE(refused.find("is being driven by another bench"), std::string::npos) << refused;
+  EXPECT_EQ(node.resets(), 0);  // the robot in use was not reset
+}
+
+TEST(LcmLinkTest, ARobotLeftAloneForASecondIsFreeAgain) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  {
+    LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
+    TickSample t;
+    ASSERT_EQ(first.next(t), LinkStatus::kOk);
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(LcmLink::kBusyS + 0.1));
+  LcmLink second(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});  // not refused
+  TickSample t;
+  EXPECT_EQ(second.next(t), LinkStatus::kOk);
+}
+
 TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
+  // A client that commands without asking first (or that started within the same instant).
   lcm::LCM bus("memq://");
   SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 111});
-  LcmLink other(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 222});
   TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  (void)other.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1));
+  const omni::command_t other =
+      encode_command(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, 1), 0, 222);
+  bus.publish("r/COMMAND", &other);
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);
   EXPECT_NE(dut.why_lost().find("another bench"), std::string::npos) << dut.why_lost();
   EXPECT_NE(dut.why_lost().find("r/COMMAND"), std::string::npos) << dut.why_lost();
@@ -439,7 +487,11 @@ TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
   TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  LcmLink other(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 222});
+  omni::params_t reset{};  // another client resets the robot without asking first
+  reset.client = 222;
+  reset.sequence = 1;
+  encode_setup(RobotSetup{}, reset);
+  bus.publish("r/PARAMS", &reset);
   EXPECT_EQ(dut.next(t), LinkStatus::kLost);
   EXPECT_NE(dut.why_lost().find("was reset by another client"), std::string::npos) << dut.why_lost();
 }

@@ -29,6 +29,9 @@ class LinkSetupError : public std::invalid_argument {
 
 class LcmLink final : public RobotLink {
  public:
+  /// A robot whose last command or step from another client is younger than this is in use.
+  static constexpr double kBusyS = 1.0;
+
   struct Options {
     std::string name;                ///< the robot's channel prefix
     bool lockstep = false;           ///< advance the robot with step requests
@@ -42,13 +45,17 @@ class LcmLink final : public RobotLink {
     bool watch = false;
   };
 
-  /// Subscribes on bus (which must outlive the link), asks who is there (a params_t, which every
-  /// robot answers with its status; it carries the reset, if any) and waits up to timeout_s for the
-  /// status that answers it, which tells the robot's identity, geometry, encoder, period and epoch.
-  /// @throws LinkSetupError when the robot runs in lockstep and the link not, or the other way round.
-  /// @throws std::runtime_error when no status arrives in time, or when a reset that asks for a
-  /// lifted robot or another period reaches a robot that is not simulated.
+  /// Subscribes on bus (which must outlive the link), asks who is there (an empty params_t, which
+  /// every robot answers with its status) and waits up to timeout_s for the answer; refuses a robot
+  /// another client drove less than kBusyS ago, before anything changes it; then sends the reset,
+  /// if any, and takes the robot's identity, geometry, encoder, period and epoch from its answer.
+  /// @throws LinkSetupError when the robot runs in lockstep and the link not, or the other way round,
+  /// or when another bench is driving it.
+  /// @throws LinkSetupError when a reset that asks for a lifted robot or another period reaches a
+  /// robot that is not simulated. @throws std::runtime_error when no status arrives in time.
   LcmLink(lcm::LCM& bus, Options options);
+  /// Tells the robot this bench is done with it (params_t release), unless watching.
+  ~LcmLink() override;
   LcmLink(const LcmLink&) = delete;
   LcmLink& operator=(const LcmLink&) = delete;
 
@@ -84,6 +91,7 @@ class LcmLink final : public RobotLink {
   template <typename Done>
   bool wait(Done done, std::chrono::steady_clock::time_point deadline);
   omni::params_t params_message();
+  void ask(omni::params_t m, const char* what);
   void check_identity_after_handshake();
 
   lcm::LCM& bus_;
@@ -93,6 +101,8 @@ class LcmLink final : public RobotLink {
   bool started_ = false;                 ///< the handshake is over
   std::int32_t hello_sequence_ = 0;
   bool answered_ = false;                ///< the status answering the hello came
+  std::int64_t driver_client_ = 0;       ///< from that status: who drove the robot last
+  double driver_idle_s_ = -1.0;          ///< and how long ago
   std::int32_t epoch_ = -1;              ///< -1 until the answer tells it
   std::string conflict_;                 ///< another client on this robot, in words
   std::optional<Telemetry> fresh_;       // newest telemetry not yet returned by next()

@@ -94,6 +94,8 @@ class RobotServer {
   std::int32_t commands_received_ = 0;
   std::int32_t dropped_ = 0;
   std::int32_t resets_ = 0;
+  std::int64_t driver_client_ = 0;    ///< of the last command or step request
+  std::int64_t driver_wall_us_ = 0;   ///< when it came, wall clock
   std::int64_t params_client_ = 0;    ///< of the last params_t answered
   std::int32_t params_sequence_ = 0;
   Subscriptions subscriptions_;
