@@ -336,7 +336,8 @@ class StepFamily {
 // tick): two poses per cycle.
 class CycleFamily {
  public:
-  void begin_span(const RunSoFar& run, int cycle) {
+  void begin_span(const RunSoFar& run, int cycle, int segment) {
+    segment_ = segment;
     if (open_ && open_->cycle == cycle) {
       return;
     }
@@ -353,11 +354,23 @@ class CycleFamily {
     }
   }
 
+  // The segment begun last is over: when it is the sequence's last, its cycle ran to its end.
+  void end_span(const RunSoFar& run) {
+    if (open_ && segment_ + 1 == static_cast<int>(run.sequence.size())) {
+      open_->finished = true;
+    }
+  }
+
   void put(const RunSoFar& run, const Why& why, Metrics& out) const {
     std::vector<double> odometry_cm = odometry_cm_;
     std::vector<double> true_cm = true_cm_;
-    append_open(odometry_cm, true_cm);  // the cycle in progress (the last one)
-    const std::string none = run.ticks == 0 ? why.no_ticks : "no cycle ran" + why.early;
+    append_open(odometry_cm, true_cm);  // the last cycle, if it ran to its end
+    if (open_ && open_->has_tick && !open_->finished) {
+      // An interrupted or lost run's last cycle ended early: its "error" is where the robot was
+      // stopped, not where a cycle left it, and is not counted.
+      out.set("cycle_error.cycles_cut_off", 1.0);
+    }
+    const std::string none = run.ticks == 0 ? why.no_ticks : "no cycle ran to its end" + why.early;
     put_one("cycle_error.odometry", odometry_cm, none, out);
     if (run.lists_truth()) {
       put_one("cycle_error.true", true_cm,
@@ -375,6 +388,7 @@ class CycleFamily {
     Mark start;
     Mark end;
     bool has_tick = false;  // a cycle the run ended in before its first tick is no cycle
+    bool finished = false;  // its last segment ended (not cut off by a lost or interrupted run)
   };
 
   static Mark mark_of(const TickRecord& r) {
@@ -383,7 +397,7 @@ class CycleFamily {
 
   // Adds the open cycle's error to the lists.
   void append_open(std::vector<double>& odometry_cm, std::vector<double>& true_cm) const {
-    if (!open_ || !open_->has_tick) {
+    if (!open_ || !open_->has_tick || !open_->finished) {
       return;
     }
     odometry_cm.push_back(100.0 * distance(open_->start.odometry, open_->end.odometry));
@@ -414,6 +428,7 @@ class CycleFamily {
   }
 
   std::optional<Open> open_;
+  int segment_ = 0;  // of the span begun last
   std::vector<double> odometry_cm_;
   std::vector<double> true_cm_;
 };
@@ -819,7 +834,7 @@ void MetricsAccumulator::begin_span(int cycle, int segment) {
     m.step->begin_span(m.run);
   }
   if (m.cycle) {
-    m.cycle->begin_span(m.run, cycle);
+    m.cycle->begin_span(m.run, cycle, segment);
   }
   if (m.limits) {
     m.limits->begin_span(m.run, segment);
@@ -855,6 +870,9 @@ void MetricsAccumulator::add(const TickRecord& tick) {
 
 void MetricsAccumulator::end_span(bool timed_out) {
   Impl& m = *impl_;
+  if (m.cycle) {
+    m.cycle->end_span(m.run);
+  }
   if (m.step) {
     m.step->end_span();
   }

@@ -144,17 +144,38 @@ sequence:
 YAML
 "$bin/omni-sim" --realtime --name pace --lcm-url "$url" 2>"$work/sim-pace.log" &
 pids+=($!)
-sleep 0.3
-start=$(date +%s.%N)
+# lcm-logger stamps every telemetry with the wall clock as it arrives: the pace is the span of the
+# run's ticks in wall time against their span in robot time, whatever the start-up cost.
+lcm-logger --lcm-url="$url" -c 'pace/TELEMETRY' -f "$work/pace.lcmlog" 2>"$work/pace-logger.log" &
+pace_logger=$!
+pids+=($pace_logger)
+sleep 1.0
 "$bin/omni-bench" run "$work/pace30.yaml" --json --link lcm --name pace --lcm-url "$url" \
   --link-timeout 1 > "$work/pace.json" 2>"$work/pace.err"
 status=$?
-wall=$(echo "$(date +%s.%N) - $start" | bc)
-robot=$(/usr/bin/python3 -c "import json; print(json.load(open('$work/pace.json'))['cases'][0]['metrics']['duration_s'])")
+sleep 0.2
+kill -INT "$pace_logger"; wait "$pace_logger" 2>/dev/null
 check "the 30 ms real-time run exits 0" test "$status" -eq 0
-# Within 5 % of robot time, plus 0.2 s for the bench's start-up and handshake.
-check "3 s at 30 ms take 3 s of wall time (robot ${robot} s, wall ${wall} s)" bash -c \
-  "echo '$wall >= 0.95 * $robot && $wall <= 1.05 * $robot + 0.2' | bc | grep -q 1"
+pace=$(/usr/bin/python3 - "$work/pace.json" "$work/pace.lcmlog" <<'PY'
+import json, struct, sys
+ticks = round(json.load(open(sys.argv[1]))["cases"][0]["metrics"]["duration_s"] / 0.03) + 1
+data = open(sys.argv[2], "rb").read()
+stamps, pos = [], 0
+while pos + 28 <= len(data):  # lcm-logger's events: sync, number, utime, channel and data lengths
+    sync, _, utime, clen, dlen = struct.unpack(">IqqII", data[pos:pos + 28])
+    if sync != 0xEDA1DA01:
+        break
+    stamps.append(utime)
+    pos += 28 + clen + dlen
+run = stamps[-ticks:]  # the run's ticks are the last ones; those before the reset came at 15 ms
+wall = (run[-1] - run[0]) * 1e-6
+robot = (len(run) - 1) * 0.03
+print(f"{wall / robot:.4f} {wall:.3f} {robot:.3f}")
+PY
+)
+read -r ratio pace_wall pace_robot <<< "$pace"
+check "3 s at 30 ms take 3 s of wall time within 5 % (robot ${pace_robot} s, wall ${pace_wall} s)" \
+  bash -c "echo '$ratio >= 0.95 && $ratio <= 1.05' | bc | grep -q 1"
 
 # 3. Ctrl-C: the bench stops the robot, writes what ran with the INCOMPLETE mark, exits 1.
 "$bin/omni-sim" --realtime --name ci --lcm-url "$url" 2>"$work/sim-ci.log" &
