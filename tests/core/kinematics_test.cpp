@@ -136,6 +136,7 @@ TEST(PaperPrintedTest, MatchesTheCorrectFormAtHeadingZero) {
                     .isApprox(correct.wheel_speeds_from_world(t, 0.0), kExactTol));
   }
   const WheelVector w = paper_printed::wheel_speeds(g, {0.5, 0.0, 0.0}, 0.0);
+  // The paper's section 4.2 numbers: -/+ sin(120 deg) 0.5 / 0.051 = -/+8.4904 rad/s.
   EXPECT_NEAR(w(1), -8.49, kPaperTol);
   EXPECT_NEAR(w(2), 8.49, kPaperTol);
   const Twist2 back = paper_printed::body_twist(g, w);
@@ -153,7 +154,7 @@ TEST(PaperPrintedTest, DiffersFromTheCorrectFormAtNinetyDegrees) {
   EXPECT_NEAR(printed.norm(), 0.0, kExactTol);
   // The correct form: body twist (0, -0.5, 0), phi1 = cos(0)(-0.5)/r = -9.80 rad/s.
   EXPECT_NEAR(right(0), -0.5 / 0.051, kExactTol);
-  EXPECT_GT((printed - right).norm(), 10.0);
+  EXPECT_GT((printed - right).norm(), 10.0);  // |right| = (0.5 / 0.051) sqrt(1 + 2 x 0.25) = 12.01
 }
 
 TEST(PaperPrintedTest, EquationFiveHasTheOppositeSign) {

@@ -79,8 +79,8 @@ TEST(OdometryTest, StraightLineErrorIsWithinQuantisation) {
   EXPECT_NEAR(dut.pose().x, truth.x, 2.5 * heading_wobble_rad + 2.0 * one_count_m);
   EXPECT_NEAR(dut.pose().y, truth.y, 2.0 * one_count_m + 2.5 * heading_wobble_rad *
                                                             heading_wobble_rad);
-  EXPECT_NEAR(truth.y, -2.4975, 1e-12);
-  EXPECT_NEAR(dut.path_length_m(), 2.4975, 0.01);
+  EXPECT_NEAR(truth.y, -2.4975, 1e-12);  // -0.5 m/s x 333 x 0.015 s
+  EXPECT_NEAR(dut.path_length_m(), 2.4975, 0.01);  // observed 9e-6 m off (2026-12-16): 0.01 is loose
 }
 
 TEST(OdometryTest, CircleIsTrackedOnSe2) {
@@ -88,6 +88,7 @@ TEST(OdometryTest, CircleIsTrackedOnSe2) {
   Odometry dut(kin, kCpr, {});
   const Pose2 truth = drive(dut, kin, {0.4, 0.0, 0.8}, 7.5, 0.015);  // more than a half turn
   // Heading errors of a count's worth (r dphi / R ~ 4.5 mm over R) bend the path slightly.
+  // regression guard: observed 2.0 mrad, 0.14 mm, 0.09 mm (2026-12-16), bounds loose for quantisation
   EXPECT_NEAR(dut.pose().theta, truth.theta, 0.01);
   EXPECT_NEAR(dut.pose().x, truth.x, 0.005);
   EXPECT_NEAR(dut.pose().y, truth.y, 0.005);

@@ -35,11 +35,11 @@ Pose2 arc_end(const Pose2& X0, const Twist2& v, double t) {
 }
 
 TEST(Se2Test, WrapAngleMapsIntoHalfOpenInterval) {
-  EXPECT_NEAR(wrap_angle(3.0 * kPi / 2.0), -kPi / 2.0, kExactTol);
-  EXPECT_NEAR(wrap_angle(-3.0 * kPi / 2.0), kPi / 2.0, kExactTol);
+  EXPECT_NEAR(wrap_angle(3.0 * kPi / 2.0), -kPi / 2.0, kExactTol);   // 3 pi/2 - 2 pi
+  EXPECT_NEAR(wrap_angle(-3.0 * kPi / 2.0), kPi / 2.0, kExactTol);   // -3 pi/2 + 2 pi
   EXPECT_DOUBLE_EQ(wrap_angle(kPi), kPi);    // pi stays pi
   EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);   // -pi maps to +pi
-  EXPECT_NEAR(wrap_angle(10.0 * kPi + 0.25), 0.25, 1e-12);
+  EXPECT_NEAR(wrap_angle(10.0 * kPi + 0.25), 0.25, 1e-12);  // five whole turns off
 }
 
 TEST(Se2Test, BodyToWorldAtQuarterTurnRotatesForwardOntoY) {
