@@ -15,6 +15,7 @@ TEST(ArduinoRobotTest, MatrixIsTheCoreInverseKinematics) {
   const auto c = robot::firmware_config();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
+      // The sketch prints 8 significant digits as floats: ulp(19.6f) = 1.9e-6, within 1e-5.
       EXPECT_NEAR(c.twist_map.m[i][j], kin.inverse_matrix()(i, j), 1e-5) << i << "," << j;
     }
   }

@@ -67,7 +67,7 @@ TEST(FirmwareCoreTest, StartsStoppedWithZeroPwm) {
   EXPECT_EQ(dut.telemetry().mode, Mode::kStop);
   EXPECT_EQ(hal.pwm[0], 0);
   EXPECT_EQ(dut.telemetry().sequence, 1u);
-  EXPECT_EQ(dut.period_us(), 15000u);
+  EXPECT_EQ(dut.period_us(), 15000u);  // period_s 0.015 s
 }
 
 TEST(FirmwareCoreTest, WheelSpeedModeRunsThePiOnMeasuredCounts) {
@@ -291,7 +291,7 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
 TEST(FirmwareCoreTest, ANewPeriodTakesEffectAndAnAbsurdOneIsRefused) {
   FakeHal hal;
   Core dut(paper_config(), hal);
-  EXPECT_EQ(dut.period_us(), 15000u);
+  EXPECT_EQ(dut.period_us(), 15000u);  // period_s 0.015 s
   EXPECT_FALSE(dut.set_period(0.0));
   EXPECT_FALSE(dut.set_period(2.0));
   EXPECT_FALSE(dut.set_period(std::numeric_limits<double>::quiet_NaN()));

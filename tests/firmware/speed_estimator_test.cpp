@@ -58,6 +58,7 @@ TEST(SpeedEstimatorTest, IsRightAcrossInt32Wrap) {
 TEST(SpeedEstimatorTest, IsRightAcrossInt16Wrap) {
   // The Arduino may keep 16-bit counters so that an interrupt cannot tear a read.
   SpeedEstimator<float, int16_t> dut(550.0f, 0.015f, static_cast<int16_t>(32760));
+  // -32766 - 32760 = -65526 = +10 mod 2^16.
   EXPECT_NEAR(dut.update(static_cast<int16_t>(-32766)), 10.0f * kOneCountRadS, 1e-4);
   EXPECT_EQ(dut.last_delta(), 10);
 }

@@ -87,10 +87,10 @@ TEST(VelocityPiTest, NonFiniteInputsHoldTheOutputAndAreCounted) {
   Pi dut(paper_gains());
   (void)dut.step(15.0, 0.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NEAR(dut.step(nan, 0.0), 6.0, kExactTol);
+  EXPECT_NEAR(dut.step(nan, 0.0), 6.0, kExactTol);  // held: u1 = 0.1 * 15 + 0.3 * 15 = 6
   EXPECT_NEAR(dut.step(15.0, std::numeric_limits<double>::infinity()), 6.0, kExactTol);
   EXPECT_EQ(dut.rejected_inputs(), 2u);
-  EXPECT_NEAR(dut.last_error(), 15.0, kExactTol);
+  EXPECT_NEAR(dut.last_error(), 15.0, kExactTol);  // e1 = 15 - 0, from the one accepted sample
 }
 
 TEST(VelocityPiTest, SetGainsIsBumpless) {
@@ -115,6 +115,7 @@ TEST(VelocityPiTest, ClosedLoopWithFirstOrderPlantSettlesOnTheSetpoint) {
     omega = a * omega + (1.0 - a) * gain * u;
     peak = std::max(peak, omega);
   }
+  // Poles 0.962, 0.940 (real): the error is ~0.962^2000, round-off only; no overshoot (peak 15.0).
   EXPECT_NEAR(omega, 15.0, 1e-9);
   EXPECT_LT(peak, 15.0 * 1.2);  // a well-damped loop at the paper's gains
 }
