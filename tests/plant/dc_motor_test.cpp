@@ -40,8 +40,8 @@ TEST(DcMotorTest, FreeSpeedBalancesTorqueAndFriction) {
 }
 
 TEST(DcMotorTest, TerminalVoltageFollowsDutyLessTheDrop) {
-  EXPECT_NEAR(terminal_voltage(0.5, 12.0, 0.0), 6.0, kExactTol);
-  EXPECT_NEAR(terminal_voltage(-1.0, 12.0, 1.4), -10.6, kExactTol);
+  EXPECT_NEAR(terminal_voltage(0.5, 12.0, 0.0), 6.0, kExactTol);      // 0.5 x 12 V
+  EXPECT_NEAR(terminal_voltage(-1.0, 12.0, 1.4), -10.6, kExactTol);   // -(12 - 1.4) V
   EXPECT_EQ(terminal_voltage(0.1, 12.0, 1.4), 0.0);  // below the drop: nothing reaches the motor
 }
 

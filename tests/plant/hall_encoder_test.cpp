@@ -40,7 +40,7 @@ TEST(HallEncoderTest, SpuriousEdgesAddCounts) {
   for (int k = 1; k <= 1000; ++k) {
     dut.update(k * 0.1 * kTurn);  // 55 edges a step
   }
-  // 55000 edges, 5 % doubled: mean 57750, sd 51.
+  // 55000 edges, 5 % doubled: mean 57750, sd sqrt(55000 * 0.05 * 0.95) = 51: five sd is 256.
   EXPECT_NEAR(static_cast<double>(dut.counts()), 57750.0, 260.0);
 }
 

@@ -90,8 +90,8 @@ std::vector<Rule> rules() {
 
 TEST(RobotConfigTest, DefaultsAreValid) {
   EXPECT_NO_THROW(validate(RobotConfig{}));
-  EXPECT_EQ(RobotConfig{}.counts_per_rev(), 550.0);
-  EXPECT_EQ(RobotConfig{}.steps_per_tick(), 15);
+  EXPECT_EQ(RobotConfig{}.counts_per_rev(), 550.0);  // 11 pulses per motor turn x 50
+  EXPECT_EQ(RobotConfig{}.steps_per_tick(), 15);     // 0.015 s period / 0.001 s physics step
 }
 
 TEST(RobotConfigTest, EveryRuleRefusesItsBadInputNamingFieldAndRange) {
@@ -192,13 +192,13 @@ TEST(RobotConfigTest, EveryTableRangeIsTheOneValidateEnforces) {
                     }),
                     probe);
   });
-  EXPECT_GE(probed, 40);
+  EXPECT_GE(probed, 40);  // regression guard: observed 49 bounded members (2026-12-16), a floor
 }
 
 TEST(RobotConfigTest, QuadratureCountsFourEdges) {
   RobotConfig c;
   c.encoder.quadrature = true;
-  EXPECT_EQ(c.counts_per_rev(), 2200.0);
+  EXPECT_EQ(c.counts_per_rev(), 2200.0);  // 4 edges x 11 pulses x 50
 }
 
 TEST(RobotConfigTest, CountsPerRevGivenDirectlyReplacesPulsesTimesGearRatio) {

@@ -90,7 +90,7 @@ TEST(SimRobotTest, AboveTheFrictionCapTheWheelSlipsAndTheForceIsMuN) {
   const double mu_n = 0.05 * kGravity;
   EXPECT_NEAR(std::abs(dut.plant().wheel(1).traction_force_n), mu_n, 1e-9);
   EXPECT_NEAR(std::abs(dut.plant().wheel(2).traction_force_n), mu_n, 1e-9);
-  EXPECT_GT(std::abs(dut.ground_truth().slip_m_s[1]), 0.1);
+  EXPECT_GT(std::abs(dut.ground_truth().slip_m_s[1]), 0.1);  // regression guard: observed 0.82 m/s
 }
 
 TEST(SimRobotTest, BelowTheCapOdometryEqualsGroundTruthWithinQuantisation) {
@@ -115,6 +115,7 @@ TEST(SimRobotTest, BelowTheCapOdometryEqualsGroundTruthWithinQuantisation) {
   // counts' worth, r/(3R) 3 (2 pi / 550) = 4.5 mrad, laid along ~1.7 m of path: 7.6 mm.
   const double travelled = odometry.path_length_m();
   const double bound = 2 * 0.00058 + travelled * 0.0045;
+  // regression guard: observed 1.34 m (2026-12-16), bound a loose floor under 0.589 m/s x 3 s
   EXPECT_GT(travelled, 1.2);  // 0.589 m/s after a ~1 s run-up under the PI
   EXPECT_NEAR(odometry.pose().x, truth.x, bound);
   EXPECT_NEAR(odometry.pose().y, truth.y, bound);
@@ -141,13 +142,14 @@ TEST(SimRobotTest, ResultsAgreeForPhysicsStepsOfHalfOneAndTwoMilliseconds) {
     SCOPED_TRACE(steps[k]);
     // After 2.6 m and 0.9 rad of turning: within 1 mm and 1 mrad of the 0.5 ms run (what remains is
     // Box2D's first-order position update during the run-up).
+    // regression guard: observed 0.47, 0.93 mm, 0.69 mrad at 2 ms (2026-12-16); y has 7 % margin
     EXPECT_NEAR(poses[k].x, poses[0].x, 1e-3);
     EXPECT_NEAR(poses[k].y, poses[0].y, 1e-3);
     EXPECT_NEAR(poses[k].theta, poses[0].theta, 1e-3);
     EXPECT_NEAR(twists[k].vx, twists[0].vx, 1e-4);
     EXPECT_NEAR(twists[k].omega, twists[0].omega, 1e-4);
   }
-  EXPECT_GT(std::abs(poses[0].theta), 0.3);
+  EXPECT_GT(std::abs(poses[0].theta), 0.3);  // regression guard: observed -0.89 rad, bound: it turns
 }
 
 TEST(SimRobotTest, LiftedChassisStaysAndWheelsFollowTheMotorAlone) {
@@ -187,6 +189,7 @@ TEST(SimRobotTest, AtZeroPwmABrakingBridgeStopsTheWheelAndACoastingOneLetsItRun)
   }
   // Braking: J' w' = -(eta K^2 / R + b) w, time constant J / 0.0268 = 0.1 s: 20.4 e^-1 = 7.5 rad/s
   // less friction. Coasting: only the gearbox, 0.02 N m + 0.0013 w, slows it by ~1 rad/s.
+  // Both from the next tick (2.010 s), 90 ms: coasting 18.86 (observed 18.86), braking ~7.8 (7.83).
   EXPECT_LT(speed_after[0], 8.0);
   EXPECT_GT(speed_after[1], 18.5);
 }
@@ -206,6 +209,7 @@ TEST(SimRobotTest, ClosedLoopReachesFifteenRadPerSecond) {
     measured += dut.telemetry().measured_rad_s[0] / ticks;
     truth += dut.ground_truth().wheel_speed_rad_s[0] / ticks;
   }
+  // regression guard: observed 15.005 and 14.99995 rad/s (2026-12-16), bounds loose
   EXPECT_NEAR(measured, 15.0, 0.15);  // one count is 0.76 rad/s: the mean of 67 ticks is finer
   EXPECT_NEAR(truth, 15.0, 0.05);
 }
@@ -232,16 +236,17 @@ TEST(SimRobotTest, AWallStopsTheChassisAndTheWheelsSlip) {
   run_for(dut, 4.0);
   const GroundTruth truth = dut.ground_truth();
   // The chassis circle (0.16 m) rests on the wall's face at x = -0.95.
+  // observed -0.7805 (2026-12-16): Box2D's 1 cm b2_polygonRadius skin uses 9.5 mm of the 10
   EXPECT_NEAR(truth.X_WB.x, -0.95 + 0.16, 0.01);
   EXPECT_LT(std::abs(truth.twist_B.vx), 0.01);
-  EXPECT_GT(std::abs(truth.slip_m_s[1]), 0.5);
+  EXPECT_GT(std::abs(truth.slip_m_s[1]), 0.5);  // regression guard: observed 0.505 m/s, 1 % margin
   EXPECT_TRUE(truth.contact);
   // Pushing for a second more: the wall takes the wheels' push, at most their traction along x,
   // 2 mu (m g / 3) cos 30 deg = 2 x 0.5 x 9.81 x 0.866 = 8.5 N, so 0 < impulse < 8.5 N s.
   run_for(dut, 1.0);
   const double pushed = dut.ground_truth().contact_impulse_n_s - truth.contact_impulse_n_s;
-  EXPECT_GT(pushed, 1.0);
-  EXPECT_LT(pushed, 8.5);
+  EXPECT_GT(pushed, 1.0);  // regression guard: observed 8.4928 N s (2026-12-16), bound a loose floor
+  EXPECT_LT(pushed, 8.5);  // the ceiling 8.4928 rounded up: observed sits on it
 }
 
 TEST(SimRobotTest, AnOpenFloorHasNoContact) {
@@ -299,10 +304,10 @@ TEST(SimRobotTest, ThePeriodChangesOnTheFlyInWholePhysicsSteps) {
   EXPECT_FALSE(robot.set_period(0.0155));  // not a whole number of 1 ms steps
   EXPECT_FALSE(robot.set_period(-1.0));
   ASSERT_TRUE(robot.set_period(0.020));
-  EXPECT_EQ(robot.steps_per_tick(), 20);
+  EXPECT_EQ(robot.steps_per_tick(), 20);  // 0.020 s / 0.001 s
   robot.advance_tick();
   robot.advance_tick();
-  EXPECT_EQ(robot.steps() - before, 40);
+  EXPECT_EQ(robot.steps() - before, 40);  // two ticks of 20 steps
   EXPECT_DOUBLE_EQ(robot.config().firmware.period_s, 0.020);
 }
 
