@@ -34,7 +34,7 @@ TEST(RobotFileTest, EmptyFileGivesTheDefaults) {
   const plant::RobotConfig c = parse_robot_config("", "empty.yaml");
   EXPECT_EQ(c.geometry.wheel_radius_m, 0.051);
   EXPECT_EQ(c.firmware.period_s, 0.015);
-  EXPECT_EQ(c.counts_per_rev(), 550.0);
+  EXPECT_EQ(c.counts_per_rev(), 550.0);  // 11 pulses x 50
 }
 
 TEST(RobotFileTest, TheBuiltInDefaultsAreNotARobotNamedPaper) {
@@ -313,12 +313,12 @@ TEST(RobotFileTest, EveryNumberInTheShippedRobotIsCheckedWhereItStands) {
   for (std::string line; std::getline(in, line);) {
     lines.push_back(line);
   }
-  ASSERT_GT(lines.size(), 40u);
+  ASSERT_GT(lines.size(), 40u);  // the file was read: observed 71 lines (2026-12-16)
   // The seed is any whole number: tested on its own.
   const int fields = testing::expect_every_value_refused(
       lines, "bad.yaml", [](const std::string& t) { return refusal(t); },
       [](const std::string& key) { return key == "seed"; });
-  EXPECT_GE(fields, 35);
+  EXPECT_GE(fields, 35);  // regression guard: observed 39 values (2026-12-16), a floor
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ std::string refusal(const std::string& yaml) {
 
 TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
   const auto names = shipped_scenarios();
-  EXPECT_EQ(names.size(), 6u);
+  EXPECT_EQ(names.size(), 6u);  // the paper's six experiments in scenarios/
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const bench::Scenario s = load_scenario(resolve_scenario_path(name));
@@ -385,7 +385,7 @@ TEST(ScenarioFileTest, EveryNumberOfEveryFieldIsCheckedWhereItStands) {
   const int fields = testing::expect_every_value_refused(
       lines, "s.yaml", [](const std::string& t) { return refusal(t); },
       [](const std::string&) { return false; });
-  EXPECT_GE(fields, 38);
+  EXPECT_GE(fields, 38);  // regression guard: observed 38 (2026-12-16), no slack: one lost fails
 }
 
 }  // namespace
