@@ -87,7 +87,7 @@ TEST(CsvReplayTest, GapsFromLostTelemetryReplayAsGaps) {
             new CsvReplayLink(csv, "t.csv", info_of(plant::RobotConfig{})));
       },
       3);
-  EXPECT_GT(live.cases.front().metrics.get("link.telemetry_gaps"), 10.0);
+  EXPECT_GT(live.cases.front().metrics.get("link.telemetry_gaps"), 10.0);  // guard: observed 82
   EXPECT_EQ(live.cases.front().metrics.get("link.telemetry_gaps"),
             again.cases.front().metrics.get("link.telemetry_gaps"));
   EXPECT_EQ(live.cases.front().metrics.get("cycle_error.true.mean_cm"),

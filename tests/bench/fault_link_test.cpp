@@ -43,6 +43,7 @@ TEST(FaultLinkTest, DuplicatedAndReorderedTelemetryIsCountedNotDoubleCounted) {
   const ScenarioResult b = run_scenario(faulty, sim_factory(), 4);
   ASSERT_TRUE(b.complete());
   const Metrics& m = b.cases.front().metrics;
+  // 201 ticks x 10 %: ~20 each expected; observed 18 and 15 (2026-12-16).
   EXPECT_GT(m.get("faults.telemetry_duplicated"), 5.0);
   EXPECT_GT(m.get("faults.telemetry_reordered"), 5.0);
   // Every duplicate, and the older of every reordered pair, is refused by its sequence number (one
@@ -66,7 +67,7 @@ TEST(FaultLinkTest, DuplicatedAndReorderedTelemetryIsCountedNotDoubleCounted) {
       }
     }
   }
-  EXPECT_GT(compared, 150u);
+  EXPECT_GT(compared, 150u);  // regression guard: observed 186 of 201 (2026-12-16), a floor
   EXPECT_EQ(a.cases.front().metrics.get("link.telemetry_stale"), 0.0);
 }
 
@@ -83,6 +84,7 @@ TEST(FaultLinkTest, TheSameSeedGivesTheSameFaults) {
   EXPECT_EQ(last(a).truth->X_WB.y, last(b).truth->X_WB.y);
   EXPECT_NE(a.cases.front().metrics.get("faults.commands_lost"),
             c.cases.front().metrics.get("faults.commands_lost"));
+  // 134 ticks x 20 % loss: ~27 expected; observed 27 (2026-12-16).
   EXPECT_GT(a.cases.front().metrics.get("link.telemetry_gaps"), 10.0);  // losses show as gaps
 }
 
@@ -118,6 +120,7 @@ TEST(FaultLinkTest, ACutShorterThanTheWatchdogLeavesTheLastCommandInForce) {
   EXPECT_GE(static_cast<double>(p.last.utime_us) - last_before_cut, 0.3e6);
   EXPECT_FALSE(t.watchdog_tripped);
   EXPECT_NE(t.pwm[1], 0);                 // still driving on the last command
+  // 0.051 x 20 / sqrt(3) = 0.589 m/s commanded; observed 0.549 (2026-12-16).
   EXPECT_GT(p.last.truth->twist_B.vx * -1.0, 0.4);  // "forward" is -x here
 }
 
@@ -166,7 +169,8 @@ TEST(FaultLinkTest, AFailedMotorOrEncoderShowsInTheMetrics) {
   const ScenarioResult b = run_scenario(motor, sim_factory(), 2);
   ASSERT_TRUE(b.complete());
   // Wheel 2 dead from 1 s: its PI saturates against a wheel that only the others drag along.
-  EXPECT_GT(std::abs(last(b).telemetry.pwm[1]), 250);
+  EXPECT_GT(std::abs(last(b).telemetry.pwm[1]), 250);  // pwm_limit 255: observed 255
+  // regression guard: observed 2.01 rad (2026-12-16), a floor
   EXPECT_GT(std::abs(last(a).truth->X_WB.theta - last(b).truth->X_WB.theta), 0.5);  // it turns
   for (std::size_t k = 0; k < b.cases.front().run.ticks.size(); ++k) {
     const auto& truth = b.cases.front().run.ticks[k].truth;
@@ -180,6 +184,7 @@ TEST(FaultLinkTest, AFailedMotorOrEncoderShowsInTheMetrics) {
   const ScenarioResult c = run_scenario(encoder, sim_factory(), 2);
   ASSERT_TRUE(c.complete());
   const Metrics& m = c.cases.front().metrics;
+  // At most the 2 s from the fault to the end; regression guard: observed 1.71 s and 17.7 rad/s.
   EXPECT_GT(m.get("health.unresponsive_wheel_s"), 1.0);  // full PWM, no counts
   EXPECT_EQ(last(c).telemetry.measured_rad_s[2], 0.0);
   EXPECT_GT(std::abs(last(c).truth->wheel_speed_rad_s[2]), 15.0);  // the wheel races on
@@ -202,6 +207,8 @@ TEST(FaultLinkTest, BatterySagLowersTheSupplyAndTheSpeed) {
   EXPECT_NEAR(last(b).telemetry.battery_v, 9.0, 0.1);  // 12 - 2 V/s x 2 s = 8, floored at 9
   const double va = std::hypot(last(a).truth->twist_B.vx, last(a).truth->twist_B.vy);
   const double vb = std::hypot(last(b).truth->twist_B.vx, last(b).truth->twist_B.vy);
+  // With friction the steady ratio is 0.372 / 0.514 = 0.724 (sim_robot_test's force balance);
+  // observed 0.734 (2026-12-16): at 4 s it is still slowing from the sag that ended at 3.5 s.
   EXPECT_NEAR(vb / va, 9.0 / 12.0, 0.05);  // top speed follows the supply
 }
 

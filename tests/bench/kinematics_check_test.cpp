@@ -12,6 +12,7 @@ constexpr double kExactTol = 1e-12;
 TEST(KinematicsCheckTest, PapersCaseRoundTrips) {
   const OmniKinematics kin;
   const KinematicsCheck dut = check_kinematics(kin, {0.5, 0.0, 0.0}, 0.0);
+  // The paper's section 4.2: -/+ sin(120 deg) 0.5 / 0.051 = -/+8.4904 rad/s, printed to 0.01.
   EXPECT_NEAR(dut.wheel_speeds_rad_s(1), -8.49, 0.01);
   EXPECT_NEAR(dut.wheel_speeds_rad_s(2), 8.49, 0.01);
   EXPECT_NEAR(dut.twist_recovered_W.vx, 0.5, kExactTol);

@@ -58,6 +58,7 @@ TEST(StepResponseTest, UnderdampedSecondOrderOvershootsByTheFormula) {
   const StepResponse dut = step_response(t, y, 2.0, 2.0);
   EXPECT_NEAR(dut.overshoot_pct,
               100.0 * std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta)), 0.05);
+  // Last exit from the 2 % band of the samples: 2.246 s by hand; the envelope bound is 2.64 s.
   EXPECT_GT(dut.settling_time_s, 2.0);
   EXPECT_LT(dut.settling_time_s, 2.8);
 }
@@ -289,7 +290,7 @@ TEST(MetricsAccumulatorTest, ARunWithNoTicksHasEveryMeasureMissingWithAReason) {
       ++missing;
     }
   }
-  EXPECT_GT(missing, 40);  // every family, odometry and truth
+  EXPECT_GT(missing, 40);  // every family, odometry and truth (regression guard: observed 53)
   EXPECT_TRUE(m.series.empty());
 }
 
@@ -335,6 +336,7 @@ TEST(MetricsAccumulatorTest, ASpeedWindowReachesBackBeforeTheSegmentsFirstTick) 
   // 0.01 m per 0.015 s at every tick of the segment: 0.6667 m/s, reached at its first tick, which is
   // 0.015 s after the command.
   EXPECT_NEAR(m.get("limits.odometry.linear_speed_mps"), 0.01 / 0.015, kExactTol);
+  // 0.9 v_top / t_90 (docs/metrics.md), t_90 = 0.015 s.
   EXPECT_NEAR(m.get("limits.odometry.linear_accel_mps2"), 0.9 * (0.01 / 0.015) / 0.015, 1e-9);
 }
 
@@ -373,11 +375,12 @@ TEST(MetricsAccumulatorTest, AWallInTheWayShowsAsTimeAndImpulseOfContact) {
   const ScenarioResult blocked = run_with(true);
   const Metrics& m = blocked.cases[0].metrics;
   const TickRecord& last = blocked.cases[0].run.ticks.back();
+  // observed 0.4204 (2026-12-16): Box2D's 1 cm b2_polygonRadius skin uses 9.6 mm of the 10
   EXPECT_NEAR(last.truth->X_WB.x, 0.43, 0.01);     // stopped at the wall...
-  EXPECT_GT(last.odometry.x, 0.9);                  // ...while the odometry ran on
-  EXPECT_GT(m.get("contact.time_s"), 0.5);
+  EXPECT_GT(last.odometry.x, 0.9);                  // ...while the odometry ran on to 1.0 m
+  EXPECT_GT(m.get("contact.time_s"), 0.5);  // regression guard: observed 1.77 s (2026-12-16)
   EXPECT_TRUE(last.truth->contact);
-  EXPECT_GT(m.get("contact.impulse_n_s"), 0.1);
+  EXPECT_GT(m.get("contact.impulse_n_s"), 0.1);  // regression guard: observed 16.5 N s, a floor
 }
 
 }  // namespace

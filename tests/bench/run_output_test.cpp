@@ -170,8 +170,8 @@ TEST(TelemetryCsvTest, TheAddedColumnsComeAfterTheOldOnesInTheirOrder) {
                 "true_slip_3_m_s,true_current_1_a,true_current_2_a,true_current_3_a,"
                 "true_voltage_1_v,true_voltage_2_v,true_voltage_3_v,true_contact,"
                 "true_contact_impulse_n_s");
-  EXPECT_EQ(telemetry_csv_columns(true).size(), 44u);
-  EXPECT_EQ(telemetry_csv_columns(false).size(), 23u);
+  EXPECT_EQ(telemetry_csv_columns(true).size(), 44u);   // the 30 + 14 names above
+  EXPECT_EQ(telemetry_csv_columns(false).size(), 23u);  // less the 20 true_* and energy_j
   // The leg's 30th tick: a moving wheel draws current from a voltage.
   const TickRecord& t = r.cases[0].run.ticks[30];
   EXPECT_NE(t.truth->current_a[1], 0.0);
