@@ -114,6 +114,7 @@ TEST(LogReplayLinkTest, ServesTheRunsTicksWithTheirTruth) {
   EXPECT_TRUE(dut.info().simulated);
   TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  // What record() wrote for sequence s = 4: counts 10 s, x = s m, utime s x 15 ms.
   EXPECT_EQ(t.telemetry.sequence, 4u);
   EXPECT_EQ(t.telemetry.counts[0], 40);
   EXPECT_EQ(t.truth->X_WB.x, 4.0);
