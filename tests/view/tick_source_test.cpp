@@ -145,7 +145,7 @@ TEST(TickSourceTest, AScenarioRunsThroughTheBenchsRunnerAsARunOfItsOwnAndEnds) {
   ASSERT_FALSE(ticks.empty());
   EXPECT_GT(ticks.back().run->number, 1u);  // not the teleop's robot
   EXPECT_EQ(ticks.back().run->label, "short");
-  EXPECT_GT(ticks.back().telemetry.setpoint_rad_s[1], 4.9);  // the runner's command in force
+  EXPECT_GT(ticks.back().telemetry.setpoint_rad_s[1], 4.9);  // the runner's command (5 rad/s) in force
   // 0.3 s of 15 ms ticks and the runner's first tick: 21 at least.
   std::size_t scenario_ticks = 0;
   for (const Tick& t : ticks) {

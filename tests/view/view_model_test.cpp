@@ -19,12 +19,12 @@ TEST(ProjectionTest, FloorAndScreenRoundTripWithYUp) {
   p.region_w_px = 800.0;
   p.region_h_px = 600.0;
   const auto c = p.to_screen(1.0, -2.0);
-  EXPECT_DOUBLE_EQ(c[0], 410.0);  // the centre is in the middle of the region
-  EXPECT_DOUBLE_EQ(c[1], 300.0);
+  EXPECT_DOUBLE_EQ(c[0], 410.0);  // the centre is in the middle of the region: 10 + 800 / 2
+  EXPECT_DOUBLE_EQ(c[1], 300.0);  // 600 / 2
   const auto up = p.to_screen(1.0, -1.0);
-  EXPECT_DOUBLE_EQ(up[1], 200.0);  // +y is up the screen
+  EXPECT_DOUBLE_EQ(up[1], 200.0);  // +y is up the screen: 300 - 1 m x 100 px/m
   const auto right = p.to_screen(1.5, -2.0);
-  EXPECT_DOUBLE_EQ(right[0], 460.0);
+  EXPECT_DOUBLE_EQ(right[0], 460.0);  // 410 + 0.5 m x 100 px/m
   const auto back = p.to_floor(123.0, 456.0);
   const auto again = p.to_screen(back[0], back[1]);
   EXPECT_NEAR(again[0], 123.0, 1e-9);
@@ -35,12 +35,12 @@ TEST(ProjectionTest, ZoomKeepsThePointUnderTheCursor) {
   Projection p;
   const auto before = p.to_floor(600.0, 100.0);
   p.zoom_about(2.0, 600.0, 100.0);
-  EXPECT_DOUBLE_EQ(p.pixels_per_m, 400.0);
+  EXPECT_DOUBLE_EQ(p.pixels_per_m, 400.0);  // 2 x the default 200
   const auto after = p.to_floor(600.0, 100.0);
   EXPECT_NEAR(before[0], after[0], 1e-12);
   EXPECT_NEAR(before[1], after[1], 1e-12);
   p.zoom_about(1e9, 0.0, 0.0);
-  EXPECT_DOUBLE_EQ(p.pixels_per_m, 5000.0);  // clamped
+  EXPECT_DOUBLE_EQ(p.pixels_per_m, 5000.0);  // clamped to [5, 5000] px/m
 }
 
 TEST(ViewModelTest, PwmColourGoesRedForwardAndBlueBackward) {
@@ -48,10 +48,10 @@ TEST(ViewModelTest, PwmColourGoesRedForwardAndBlueBackward) {
   EXPECT_EQ(rest.r, rest.b);
   const Rgb fwd = pwm_colour(255.0);
   EXPECT_EQ(fwd.r, 255);
-  EXPECT_LT(fwd.b, 60);
+  EXPECT_LT(fwd.b, 60);  // full scale mixes 150 to 40
   const Rgb back = pwm_colour(-400.0);  // beyond full scale: clamped
   EXPECT_EQ(back.b, 255);
-  EXPECT_LT(back.r, 60);
+  EXPECT_LT(back.r, 60);  // full scale mixes 150 to 40
 }
 
 std::shared_ptr<const RunInfo> run_number(std::uint32_t number) {
@@ -76,11 +76,12 @@ TEST(ViewModelTest, StateIntegratesOdometryAndKeepsBoundedHistory) {
     tick.telemetry.pwm[1] = 100;
     dut.on_tick(tick);
   }
+  // 30 ticks x 0.051 x 2 x (10 x 2 pi / 550) / sqrt(3) = 0.202 m along -x.
   EXPECT_LT(dut.odometry_pose().x, 0.5 - 0.1);
   EXPECT_NEAR(dut.odometry_pose().y, 0.25, 1e-9);
   EXPECT_EQ(dut.plots().size(), 10u);  // the newest ten
   EXPECT_FLOAT_EQ(dut.plots().back().pwm[1], 100.0F);
-  EXPECT_GT(dut.odometry_trace().size(), 5u);
+  EXPECT_GT(dut.odometry_trace().size(), 5u);  // 6.7 mm a tick, over the 5 mm spacing: 31 points
   EXPECT_EQ(dut.truth_trace().size(), 1u);
   EXPECT_EQ(dut.ticks(), 31);
   EXPECT_DOUBLE_EQ(dut.robot_pose().x, dut.odometry_pose().x);  // no truth now: the estimate is drawn
@@ -139,7 +140,7 @@ TEST(ViewModelTest, ACopyIntegratesOnItsOwn) {
   tick.telemetry.counts[1] = 100;
   tick.telemetry.counts[2] = -100;
   dut.on_tick(tick);
-  EXPECT_LT(dut.odometry_pose().x, -0.01);
+  EXPECT_LT(dut.odometry_pose().x, -0.01);  // 0.051 x 2 x (100 x 2 pi / 550) / sqrt(3) = 0.067 m
   EXPECT_DOUBLE_EQ(original.odometry_pose().x, 0.0);
   EXPECT_EQ(original.ticks(), 1);
 }
