@@ -240,7 +240,7 @@ TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   const CliRun r = run_cli("paper --check --out " + dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;  // the default robot is within every band (the gate below)
   const nlohmann::json report = nlohmann::json::parse(slurp(dir + "/report.json"));
-  EXPECT_GE(report["experiments"].size(), 30u);
+  EXPECT_GE(report["experiments"].size(), 30u);  // regression guard: observed 32 rows (2026-12-16)
   EXPECT_EQ(report["robot"]["name"], "paper");
   EXPECT_THAT(slurp(dir + "/report.md"), HasSubstr("| table2.mean_error_cm |"));
   std::ifstream telemetry(dir + "/table1-pi-tuning/0.1-0.3.ground/telemetry.csv");
