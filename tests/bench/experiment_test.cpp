@@ -120,8 +120,8 @@ Scenario triangle(CommandKind kind) {
 // robot, and the triangle closes to a centimetre or two.
 TEST(TrianglePhysicsTest, PerfectWheelsInTheRobotsFrameCloseTheTriangle) {
   const Metrics m = run_scenario(triangle(CommandKind::kBodyTwist), sim_factory(), 1).cases[0].metrics;
-  // regression guard: observed 0.09 cm (2026-12-16, not the 2.7 cm beside it), bound under 4.5 cm
-  EXPECT_LT(m.get("cycle_error.true.max_cm"), 4.0);  // 2.7 cm here, in the first cycle
+  // regression guard: observed 0.09 cm (2026-12-16), bound under the paper's 4.5 cm
+  EXPECT_LT(m.get("cycle_error.true.max_cm"), 4.0);
 }
 
 // The same perfect robot with each leg's direction turned through its odometry heading: at the

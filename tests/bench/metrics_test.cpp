@@ -361,7 +361,8 @@ TEST(MetricsAccumulatorTest, AWallInTheWayShowsAsTimeAndImpulseOfContact) {
   const auto run_with = [&s](bool wall) {
     plant::RobotConfig robot;
     if (wall) {
-      robot.arena.boxes.push_back({0.43 + 0.16 + 0.05, 0.0, 0.05, 1.0, 0.0});  // face at x = 0.59
+      // The wall's face at 0.43 + 0.16 (the chassis circle) + 0.01 (Box2D's polygon skin) = 0.60.
+      robot.arena.boxes.push_back({0.43 + 0.16 + 0.01 + 0.05, 0.0, 0.05, 1.0, 0.0});
     }
     return run_scenario(s, [robot](const Case&, std::uint64_t seed) {
       plant::RobotConfig c = robot;
@@ -375,8 +376,7 @@ TEST(MetricsAccumulatorTest, AWallInTheWayShowsAsTimeAndImpulseOfContact) {
   const ScenarioResult blocked = run_with(true);
   const Metrics& m = blocked.cases[0].metrics;
   const TickRecord& last = blocked.cases[0].run.ticks.back();
-  // observed 0.4204 (2026-12-16): Box2D's 1 cm b2_polygonRadius skin uses 9.6 mm of the 10
-  EXPECT_NEAR(last.truth->X_WB.x, 0.43, 0.01);     // stopped at the wall...
+  EXPECT_NEAR(last.truth->X_WB.x, 0.43, 0.005);    // stopped at the wall...
   EXPECT_GT(last.odometry.x, 0.9);                  // ...while the odometry ran on to 1.0 m
   EXPECT_GT(m.get("contact.time_s"), 0.5);  // regression guard: observed 1.77 s (2026-12-16)
   EXPECT_TRUE(last.truth->contact);

@@ -112,7 +112,7 @@ TEST(SimRobotTest, BelowTheCapOdometryEqualsGroundTruthWithinQuantisation) {
   }
   const Pose2 truth = dut.ground_truth().X_WB;
   // One count of wheel travel is r 2 pi / 550 = 0.58 mm; the heading estimate wobbles by up to three
-  // counts' worth, r/(3R) 3 (2 pi / 550) = 4.5 mrad, laid along ~1.7 m of path: 7.6 mm.
+  // counts' worth, r/(3R) 3 (2 pi / 550) = 4.5 mrad, laid along the path (1.34 m here): 6 mm.
   const double travelled = odometry.path_length_m();
   const double bound = 2 * 0.00058 + travelled * 0.0045;
   // regression guard: observed 1.34 m (2026-12-16), bound a loose floor under 0.589 m/s x 3 s
@@ -228,6 +228,9 @@ TEST(SimRobotTest, WatchdogStopsTheRobotWhenCommandsStop) {
   EXPECT_LT(std::hypot(v.vx, v.vy), 1e-3);
 }
 
+// Box2D 2.4 keeps a polygon's surface b2_polygonRadius = 2 b2_linearSlop = 1 cm outside its edges.
+constexpr double kBox2dSkinM = 0.01;
+
 TEST(SimRobotTest, AWallStopsTheChassisAndTheWheelsSlip) {
   RobotConfig c = no_watchdog();
   c.arena.boxes.push_back({-1.0, 0.0, 0.05, 2.0, 0.0});  // a wall across x = -1
@@ -235,18 +238,18 @@ TEST(SimRobotTest, AWallStopsTheChassisAndTheWheelsSlip) {
   (void)dut.send(command(Mode::kRawPwm, 0, 255, -255));  // full speed along -x
   run_for(dut, 4.0);
   const GroundTruth truth = dut.ground_truth();
-  // The chassis circle (0.16 m) rests on the wall's face at x = -0.95.
-  // observed -0.7805 (2026-12-16): Box2D's 1 cm b2_polygonRadius skin uses 9.5 mm of the 10
-  EXPECT_NEAR(truth.X_WB.x, -0.95 + 0.16, 0.01);
+  // The chassis circle (0.16 m) rests on the wall's face at x = -0.95, plus Box2D 2.4's polygon
+  // skin (b2_polygonRadius = 2 b2_linearSlop = 1 cm): -0.95 + 0.16 + 0.01 = -0.78.
+  EXPECT_NEAR(truth.X_WB.x, -0.95 + 0.16 + kBox2dSkinM, 0.005);
   EXPECT_LT(std::abs(truth.twist_B.vx), 0.01);
   EXPECT_GT(std::abs(truth.slip_m_s[1]), 0.5);  // regression guard: observed 0.505 m/s, 1 % margin
   EXPECT_TRUE(truth.contact);
-  // Pushing for a second more: the wall takes the wheels' push, at most their traction along x,
-  // 2 mu (m g / 3) cos 30 deg = 2 x 0.5 x 9.81 x 0.866 = 8.5 N, so 0 < impulse < 8.5 N s.
+  // Pushing for a second more, both driven wheels skid at their traction cap, so the wall takes
+  // 2 mu (m g / 3) cos 30 deg = 2 x 0.5 x (3 x 9.80665 / 3) x 0.8660 = 8.4928 N for 1 s.
   run_for(dut, 1.0);
   const double pushed = dut.ground_truth().contact_impulse_n_s - truth.contact_impulse_n_s;
-  EXPECT_GT(pushed, 1.0);  // regression guard: observed 8.4928 N s (2026-12-16), bound a loose floor
-  EXPECT_LT(pushed, 8.5);  // the ceiling 8.4928 rounded up: observed sits on it
+  const double cap_n_s = 2.0 * 0.5 * 9.80665 * std::cos(std::numbers::pi / 6.0);
+  EXPECT_NEAR(pushed, cap_n_s, 0.02 * cap_n_s);  // Box2D's impulses are float: 2 % of the cap
 }
 
 TEST(SimRobotTest, AnOpenFloorHasNoContact) {
