@@ -176,7 +176,7 @@ omni_part(NAME sim_node
 # config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
 find_package(yaml-cpp REQUIRED CONFIG)
 omni_part(NAME config
-  SOURCES src/config/robot_file.cpp src/config/scenario_file.cpp src/config/measurements_file.cpp
+  SOURCES src/config/robot_file.cpp src/config/scenario_file.cpp src/config/measurements_file.cpp src/config/robot_file_warnings.cpp
           src/config/scenario_warnings.cpp
   PUBLIC omni::plant omni::bench
   PRIVATE yaml-cpp)

@@ -15,7 +15,7 @@
 
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
-#include "omni/plant/robot_warnings.hpp"
+#include "omni/config/robot_file_warnings.hpp"
 
 namespace omni::apps {
 
@@ -64,7 +64,7 @@ inline constexpr int kExitBadInput = 2;
   if (const std::string line = omni::config::defaults_line(file); !line.empty()) {
     std::cerr << app << ": " << line << '\n';
   }
-  for (const omni::plant::ConfigWarning& w : omni::plant::plausibility_warnings(file.config)) {
+  for (const omni::plant::ConfigWarning& w : omni::config::robot_file_warnings(file)) {
     std::cerr << app << ": warning: " << file.source << ": " << w.field << ": " << w.text << '\n';
   }
   return file;

@@ -52,6 +52,7 @@ omni_add_gtest(NAME link_test
 
 omni_add_gtest(NAME config_test
   SOURCES config/robot_file_test.cpp config/scenario_file_test.cpp config/measurements_file_test.cpp
+          config/robot_file_warnings_test.cpp
           config/scenario_warnings_test.cpp
   LIBS omni::config)
 target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -24,7 +24,7 @@
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/config/scenario_warnings.hpp"
-#include "omni/plant/robot_warnings.hpp"
+#include "omni/config/robot_file_warnings.hpp"
 #include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
 
@@ -59,7 +59,7 @@ void say_what_was_assumed(const Loaded& l) {
   if (const std::string line = config::defaults_line(l.robot_file); !line.empty()) {
     std::fprintf(stderr, "omni-bench: %s\n", line.c_str());
   }
-  for (const plant::ConfigWarning& w : plant::plausibility_warnings(l.robot)) {
+  for (const plant::ConfigWarning& w : config::robot_file_warnings(l.robot_file)) {
     std::fprintf(stderr, "omni-bench: warning: %s: %s: %s\n", l.robot_path.c_str(), w.field.c_str(),
                  w.text.c_str());
   }
