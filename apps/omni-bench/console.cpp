@@ -126,10 +126,11 @@ void print_sweep(const bench::SweepResult& r) {
                 u.reason.c_str());
   }
   if (r.incomplete_runs > 0) {
-    std::printf("%d runs incomplete\n", r.incomplete_runs);
+    std::printf("%d run%s incomplete\n", r.incomplete_runs, r.incomplete_runs == 1 ? "" : "s");
   }
   if (r.runs_not_started > 0) {
-    std::printf("%d runs not started (interrupted)\n", r.runs_not_started);
+    std::printf("%d run%s not started (interrupted)\n", r.runs_not_started,
+                r.runs_not_started == 1 ? "" : "s");
   }
 }
 

@@ -287,7 +287,13 @@ class Reader {
   [[noreturn]] void fail_config(const ConfigError& e) const {
     const auto it = aliases_.find(e.field());
     if (it == aliases_.end()) {
-      fail(where(e.field()), e.field(), e.what());
+      // A rule's message repeats its field ("name: must not be empty"): said once after the key.
+      std::string what = e.what();
+      const std::string lead = e.field() + ": ";
+      if (what.rfind(lead, 0) == 0) {
+        what.erase(0, lead.size());
+      }
+      fail(where(e.field()), e.field(), what);
     }
     const Alias& a = it->second;
     // A value converted back to the file's unit, without the last bits of the round trip.

@@ -199,10 +199,12 @@ bench::LinkFactory Rig::factory() const {
       for (std::size_t i = 0; i < check.refusals.size(); ++i) {
         text += (i ? ", " : "") + check.refusals[i];
       }
+      const std::string server =
+          lcm_link->info().source.empty() ? std::string("omni-sim") : lcm_link->info().source;
       throw std::invalid_argument(
           text + ": it is not the scenario's robot (" + robot_file_ +
-          ") and its telemetry would be read as another's. Start the robot with that robot file "
-          "(omni-sim --robot-config), or give the bench the robot's own (--robot-config)");
+          ") and its telemetry would be read as another's. Start the robot with that robot file (" +
+          server + " --robot-config), or give the bench the robot's own (--robot-config)");
     }
     return lcm_link;
   };

@@ -152,11 +152,11 @@ TEST(RobotFileTest, RefusesADatasheetMixedWithKAndROrIncomplete) {
               StartsWith("bad.yaml:5:3: motor.resistance_ohm: give resistance_ohm or the datasheet "
                          "numbers (here motor.rated_voltage_v), not both"));
   EXPECT_THAT(refusal("motor:\n  rated_voltage_v: 12\n  stall_torque_nm: 0.5\n"),
-              StartsWith("bad.yaml:2:3: motor: motor: the datasheet numbers need rated_voltage_v, "
+              StartsWith("bad.yaml:2:3: motor: the datasheet numbers need rated_voltage_v, "
                          "no_load_speed_rad_s and one of stall_current_a or stall_torque_nm; "
                          "missing: no_load_speed_rad_s"));
   EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  stall_torque_nm: 0.5\n"),
-              StartsWith("bad.yaml:5:20: motor.stall_torque_nm: motor.stall_torque_nm: give stall_current_a or "
+              StartsWith("bad.yaml:5:20: motor.stall_torque_nm: give stall_current_a or "
                          "stall_torque_nm, not both"));
   EXPECT_THAT(refusal("motor: {rated_voltage_v: 12, no_load_speed_rad_s: 0.1, stall_current_a: 1}\n"),
               StartsWith("bad.yaml:1:51: motor.no_load_speed_rad_s: motor.torque_constant_nm_per_a = "
