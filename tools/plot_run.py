@@ -149,21 +149,41 @@ def title_of(folder, root):
     return title
 
 
+# A trajectory smaller than this across is drawn in a window this wide about its centre: a robot on
+# a stand (Table 1's lifted cases) or one that barely moved shows as a dot, not as encoder noise
+# blown up to fill the figure.
+MIN_SPAN_M = 0.5
+
+
 def plot_trajectory(cols, out, title, folder):
     fig, ax = plt.subplots(figsize=(6, 6))
     draw_arena(ax, folder)
+    xs_all, ys_all = [], []
     if "true_x_m" in cols:
         ax.plot(cols["true_x_m"], cols["true_y_m"], color="tab:blue", label="ground truth")
+        xs_all += cols["true_x_m"]
+        ys_all += cols["true_y_m"]
     ax.plot(cols["odom_x_m"], cols["odom_y_m"], color="tab:orange", linestyle="--",
             label="odometry (encoders)")
+    xs_all += cols["odom_x_m"]
+    ys_all += cols["odom_y_m"]
     # Cycle ends: the last tick of each cycle (Fig. 7's marks on the floor).
     ends = cols["_cycle_ends"]
     if len(ends) > 1:
         ax.scatter([e[0] for e in ends], [e[1] for e in ends], color="tab:red", zorder=3, s=14,
                    label="end of each cycle")
+    span = max(max(xs_all) - min(xs_all), max(ys_all) - min(ys_all))
+    if span < MIN_SPAN_M:
+        cx = (max(xs_all) + min(xs_all)) / 2
+        cy = (max(ys_all) + min(ys_all)) / 2
+        ax.set_xlim(cx - MIN_SPAN_M / 2, cx + MIN_SPAN_M / 2)
+        ax.set_ylim(cy - MIN_SPAN_M / 2, cy + MIN_SPAN_M / 2)
+        ax.text(0.5, 0.06, f"the robot moved {span * 1000:.1f} mm in all (on a stand?)",
+                transform=ax.transAxes, ha="center", fontsize=8, color="0.3")
+    ax.ticklabel_format(useOffset=False, style="plain")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_aspect("equal", adjustable="datalim" if span >= MIN_SPAN_M else "box")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(title)
@@ -173,7 +193,7 @@ def plot_trajectory(cols, out, title, folder):
 
 
 def plot_wheels(cols, out, title, folder):
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9.5, 6), sharex=True)
     t = cols["time_s"]
     colours = ["tab:blue", "tab:orange", "tab:green"]
     for i in range(3):
@@ -183,14 +203,20 @@ def plot_wheels(cols, out, title, folder):
                  linewidth=0.9)
         bottom.plot(t, cols[f"pwm_{i + 1}"], color=colours[i], linewidth=0.9,
                     label=f"wheel {i + 1}")
+    # Where each segment starts (a change of the segment index): light lines across both plots.
+    segments = cols["segment"]
+    for k in range(1, len(segments)):
+        if segments[k] != segments[k - 1] or cols["cycle"][k] != cols["cycle"][k - 1]:
+            for axis in (top, bottom):
+                axis.axvline(t[k], color="0.8", linewidth=0.6, zorder=0)
     top.set_ylabel("wheel speed [rad/s] (dotted: set)")
     top.grid(True, alpha=0.3)
-    top.legend(loc="best", fontsize=8)
+    top.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)
     top.set_title(title)
     bottom.set_ylabel("PWM [counts]")
-    bottom.set_xlabel("time [s]")
+    bottom.set_xlabel("time [s] (grey lines: a segment starts)")
     bottom.grid(True, alpha=0.3)
-    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.09, top=0.94, hspace=0.08)
+    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.09, top=0.94, hspace=0.08)
     save(fig, out)
     plt.close(fig)
 
