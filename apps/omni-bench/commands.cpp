@@ -288,12 +288,11 @@ int analyze_command(const AnalyzeArgs& args) {
       throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
     }
     const plant::RobotConfig base = config::load_robot_config(robot_file);
-    // CsvReplayLink sets `simulated` from the file: true columns or not.
-    const auto text = std::make_shared<std::string>(bench::read_csv_file(log));
-    replay = [text, log, base](const bench::Case& c, std::uint64_t case_seed) {
+    // CsvReplayLink sets `simulated` from the file: true columns or not. It streams the file.
+    replay = [log, base](const bench::Case& c, std::uint64_t case_seed) {
       const link::RobotInfo info =
           link::robot_info(link::configured(base, rig::setup_for_case(c, case_seed, base)));
-      return std::unique_ptr<link::RobotLink>(new bench::CsvReplayLink(*text, log, info));
+      return std::unique_ptr<link::RobotLink>(bench::CsvReplayLink::open(log, info));
     };
   } else {
     const std::string name = args.name;
@@ -302,7 +301,9 @@ int analyze_command(const AnalyzeArgs& args) {
     };
   }
   const std::uint64_t seed = args.seed ? *args.seed : folder.seed.value_or(scenario.seed);
-  const bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed);
+  bench::ScenarioOptions options;
+  options.keep_ticks = false;  // a record of hours is measured in the memory of a minute
+  const bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed, options);
   if (args.json) {
     std::cout << bench::metrics_json(result);
   } else {

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A long simulated run in constant memory: `omni-bench run --out` of HOURS of robot time (a square
-of twists, forward and back) and `omni-bench plot` of it, each a child process whose peak resident
-memory (getrusage) must stay under LIMIT_MB. A run once held every tick: 383 MB for 1 h, 1.55 GB
+of twists, forward and back), `omni-bench analyze` and `omni-bench plot` of it, each a child
+process whose peak resident memory (getrusage: the largest child's so far, an upper bound for each)
+must stay under LIMIT_MB. A run once held every tick: 383 MB for 1 h, 1.55 GB
 for 5 h. Usage: memory_test.py BIN_DIR WORK_DIR HOURS LIMIT_MB"""
 import os
 import resource
@@ -42,6 +43,11 @@ print(f"{'ok' if ok else 'FAILED'}: run of {hours} h ({rows} ticks): peak {run_m
 failed += 0 if ok else 1
 ok = rows >= hours * 3600 / 0.015
 print(f"{'ok' if ok else 'FAILED'}: every tick is in telemetry.csv ({rows})")
+failed += 0 if ok else 1
+analyze_mb = peak_mb_of([os.path.join(bin_dir, "omni-bench"), "analyze",
+                         os.path.join(out, "telemetry.csv")])
+ok = analyze_mb < limit_mb
+print(f"{'ok' if ok else 'FAILED'}: analyze of it: peak {analyze_mb:.1f} MB (it once held every row: 516 MB for 1 h)")
 failed += 0 if ok else 1
 plot_mb = peak_mb_of([os.path.join(bin_dir, "omni-bench"), "plot", out])
 ok = plot_mb < max(limit_mb, 250.0)  # matplotlib itself takes ~100 MB

@@ -4,6 +4,8 @@
 // elsewhere). The file is checked as it is read: a bad one is refused with its line and column.
 
 #include <cstdint>
+#include <istream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,15 +14,22 @@
 
 namespace omni::bench {
 
-/// A telemetry.csv as a robot: its rows are the ticks, its true columns the ground truth.
+/// A telemetry.csv as a robot: its rows are the ticks, its true columns the ground truth. The file
+/// is read twice and held never: once through when the link is made (every row checked, so that a
+/// bad file is refused before a run starts), then a row per next(). A log of hours replays in the
+/// memory of a row.
 class CsvReplayLink final : public link::RobotLink {
  public:
-  /// Parses csv_text (as telemetry_csv writes it, or the older file without the segment name,
+  /// Reads csv_text (as telemetry_csv writes it, or the older file without the segment name,
   /// firmware counters and true slip, current and voltage, which then read as 0); source names it
   /// in messages. info describes the robot that ran (from the run's robot.yaml); simulated is set
   /// when the file has true columns. A row whose true fields are all empty has no ground truth.
   /// @throws omni::FileError "<source>:<line>: <column>: <what>" for a malformed file.
   CsvReplayLink(const std::string& csv_text, const std::string& source, link::RobotInfo info);
+  /// The same from a file. @throws omni::FileError naming it when it cannot be read or is malformed.
+  [[nodiscard]] static std::unique_ptr<CsvReplayLink> open(const std::string& path,
+                                                           link::RobotInfo info);
+  ~CsvReplayLink() override;
 
   [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
   /// A recording obeys no one, but it echoes the command's sequence as the robot did.
@@ -31,7 +40,8 @@ class CsvReplayLink final : public link::RobotLink {
   bool set_period(double) override { return false; }
   bool set_conditions(const link::Conditions&) override { return info_.simulated; }
 
-  [[nodiscard]] std::size_t size() const noexcept { return rows_.size(); }
+  /// Rows (ticks) in the file.
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
 
  private:
   struct Row {
@@ -39,14 +49,26 @@ class CsvReplayLink final : public link::RobotLink {
     std::int64_t tick = 0;
     std::optional<link::TruthSample> truth;
   };
+  CsvReplayLink(std::unique_ptr<std::istream> in, std::string source, link::RobotInfo info);
+  [[noreturn]] void fail(const std::string& column, const std::string& what) const;
+  // The next record's fields; false at the end of the file.
+  bool read_fields(std::vector<std::string>& fields);
+  // The next row, checked; false at the end of the file.
+  bool read_row(Row& row);
+  [[nodiscard]] std::size_t column(const char* name) const;
+
   link::RobotInfo info_;
-  std::vector<Row> rows_;
-  std::size_t next_ = 0;
+  std::unique_ptr<std::istream> in_;
+  std::string source_;
+  std::vector<std::string> header_;
+  bool truth_ = false;
+  bool counters_ = false;
+  int line_no_ = 0;             // of the last line read
+  std::int64_t last_tick_ = -1;
+  std::streampos data_start_;   // where the rows begin
+  std::size_t size_ = 0;
   std::uint32_t command_sequence_ = 0;
   bool started_ = false;
 };
-
-/// The text of a file, for CsvReplayLink. @throws omni::FileError naming the path.
-[[nodiscard]] std::string read_csv_file(const std::string& path);
 
 }  // namespace omni::bench
