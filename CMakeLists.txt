@@ -27,7 +27,10 @@ target_compile_options(omni_warnings INTERFACE
   $<$<BOOL:${OMNI_WARNINGS_AS_ERRORS}>:-Werror>
   # g++ 12 at -O2/-O3 reports impossible overlapping memcpy inside std::string's operator+ (GCC bug
   # 105329, fixed in 13): a false positive that -Werror would turn into a build failure.
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
+  # g++ 12 with the sanitizers reports std::optional<double>'s payload as maybe uninitialized when
+  # value_or() is inlined (GCC bug 80635, the optional's engaged flag not followed): a false positive.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
 
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
