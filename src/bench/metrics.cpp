@@ -759,7 +759,19 @@ StepResponse step_response(std::span<const double> t, std::span<const double> y_
   return out;
 }
 
+void Metrics::set(std::string name, double value) {
+  set(std::move(name), value, {});
+}
+
 void Metrics::set(std::string name, double value, std::string reason_if_nan) {
+  if (std::isinf(value)) {
+    value = NAN;
+    reason_if_nan = "not finite: the run's telemetry or ground truth held a non-finite value";
+  } else if (std::isnan(value) && reason_if_nan.empty()) {
+    reason_if_nan =
+        "not a number: a measure that could not be taken, or a non-finite value in the run's "
+        "telemetry or ground truth";
+  }
   if (std::isnan(value)) {
     reasons.emplace_back(name, std::move(reason_if_nan));
   }

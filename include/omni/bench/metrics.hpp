@@ -41,8 +41,10 @@ struct Metrics {
   std::vector<std::pair<std::string, std::string>> reasons;  ///< (name, why it is NaN)
 
   /// Adds a value.
-  void set(std::string name, double value) { values.emplace_back(std::move(name), value); }
-  /// Adds a value and, if it is NaN, why.
+  /// Adds a value. One that is not finite (a run whose telemetry or ground truth held NaN or an
+  /// infinity) is kept as NaN with that reason: a metric is a number, or NaN with its reason.
+  void set(std::string name, double value);
+  /// Adds a value and, if it is NaN, why (an infinite one becomes NaN, as above).
   void set(std::string name, double value, std::string reason_if_nan);
   /// Adds a NaN and why there is no number.
   void set_missing(std::string name, std::string reason);

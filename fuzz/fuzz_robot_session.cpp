@@ -1,0 +1,191 @@
+// libFuzzer: the robot side of the bus under a fuzzer-chosen session: commands (any mode, values,
+// client), step requests (any count), parameter updates (gains, period, conditions, resets, a
+// release; in or out of range) and raw bytes, in any order, to a simulated robot (SimNode) on
+// memq://. Invariants: it never steps more than it was asked (its ticks are the t = 0 tick of each
+// start plus the ticks of the steps it took); it answers every parameter update that decodes with a
+// status; its telemetry stays in sequence (from 1, +1 a tick, within each epoch; an epoch only
+// grows, by one a reset); the PWM stays within its limit.
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "omni/link/lcm_bus.hpp"
+#include "omni/link/lcm_codec.hpp"
+#include "omni/link/sim_node.hpp"
+#include "omni/params_t.hpp"
+#include "omni/plant/sim_robot.hpp"
+#include "omni/step_request_t.hpp"
+
+namespace {
+
+[[noreturn]] void broken(const char* promise) {
+  std::fprintf(stderr, "broken promise: %s\n", promise);
+  std::abort();
+}
+
+class Bytes {
+ public:
+  Bytes(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  [[nodiscard]] bool done() const { return pos_ >= size_; }
+  std::uint8_t u8() { return pos_ < size_ ? data_[pos_++] : 0; }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() << 8 | u8()); }
+  // A value from a small table of the interesting (0, limits, beyond them, NaN) or a scaled byte.
+  double value() {
+    static const double kSpecial[] = {0.0, 1.0, -1.0, 15.0, 1000.0, 1e9, -1e9, NAN, INFINITY, 0.015,
+                                      0.03, 0.0155, 255.0, 32767.0};
+    const std::uint8_t pick = u8();
+    if (pick < 2 * sizeof kSpecial / sizeof kSpecial[0]) {
+      return kSpecial[pick / 2];
+    }
+    return (static_cast<double>(u8()) - 128.0) / 8.0;
+  }
+  std::string raw(std::size_t n) {
+    std::string out;
+    while (n-- > 0 && !done()) {
+      out += static_cast<char>(u8());
+    }
+    return out;
+  }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t pos_ = 0;
+};
+
+// Watches the robot's telemetry and statuses.
+class Watch {
+ public:
+  explicit Watch(lcm::LCM& bus) : subscriptions_(bus) {
+    subscriptions_.add("f/TELEMETRY", &Watch::on_telemetry, this);
+    subscriptions_.add("f/STATUS", &Watch::on_status, this);
+  }
+  int statuses = 0;
+
+ private:
+  void on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    omni::telemetry_t m{};
+    if (!omni::link::decode_bytes(rbuf->data, rbuf->data_size, m)) {
+      broken("the robot's telemetry decodes");
+    }
+    if (m.epoch != epoch_) {
+      if (m.epoch != epoch_ + 1 || m.sequence != 1) {
+        broken("a reset starts the next epoch at sequence 1");
+      }
+      epoch_ = m.epoch;
+    } else if (m.sequence != sequence_ + 1) {
+      broken("telemetry in sequence: +1 a tick");
+    }
+    sequence_ = m.sequence;
+  }
+  void on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    omni::status_t m{};
+    if (!omni::link::decode_bytes(rbuf->data, rbuf->data_size, m)) {
+      broken("the robot's status decodes");
+    }
+    ++statuses;
+  }
+  std::int32_t epoch_ = 0;
+  std::int32_t sequence_ = 0;
+  omni::link::Subscriptions subscriptions_;
+};
+
+void drain(lcm::LCM& bus) {
+  while (bus.handleTimeout(0) > 0) {
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes in(data, size);
+  lcm::LCM bus("memq://");
+  Watch watch(bus);  // before the node: it hears the tick at t = 0
+  const omni::plant::RobotConfig config;
+  omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}});
+  std::int64_t asked = 0;    // ticks asked by valid step requests
+  int params_sent = 0;       // parameter updates that decode
+  std::int32_t seq = 0;
+  for (int op = 0; op < 64 && !in.done(); ++op) {
+    switch (in.u8() % 5) {
+      case 0: {  // a command
+        omni::command_t m{};
+        m.client = in.u8() % 3;
+        m.sequence = ++seq;
+        m.mode = static_cast<std::int8_t>(in.u8() % 6) - 1;
+        for (double& v : m.values) {
+          v = in.value();
+        }
+        bus.publish("f/COMMAND", &m);
+        break;
+      }
+      case 1: {  // a step request
+        omni::step_request_t m{};
+        m.sequence = ++seq;
+        m.ticks = static_cast<std::int16_t>(in.u16()) / 20;  // -1638 .. 1638: out of range too
+        if (m.ticks >= 1 && m.ticks <= 1000) {
+          asked += m.ticks;
+        }
+        bus.publish("f/STEP", &m);
+        break;
+      }
+      case 2: {  // a parameter update
+        omni::params_t m{};
+        m.client = in.u8() % 3;
+        m.sequence = ++seq;
+        const std::uint8_t flags = in.u8();
+        m.set_gains = (flags & 1) != 0;
+        m.kp = in.value();
+        m.ki = in.value();
+        m.set_conditions = (flags & 2) != 0;
+        m.battery_v = in.value();
+        for (int i = 0; i < 3; ++i) {
+          m.rolling_resistance_scale[i] = in.value();
+          m.motor_open[i] = (in.u8() & 1) != 0;
+          m.encoder_stuck[i] = (in.u8() & 1) != 0;
+        }
+        m.reset = (flags & 4) != 0;
+        m.seed = static_cast<std::int64_t>(in.u16());
+        m.lifted = static_cast<std::int8_t>(in.u8() % 3) - 1;
+        m.period_s = in.value();
+        m.set_period = (flags & 8) != 0;
+        m.release = (flags & 16) != 0;
+        ++params_sent;
+        bus.publish("f/PARAMS", &m);
+        break;
+      }
+      case 3: {  // raw bytes on one of the robot's channels
+        static const char* const kChannels[] = {"f/COMMAND", "f/PARAMS", "f/STEP"};
+        const std::string bytes = in.raw(in.u8() % 64);
+        bus.publish(kChannels[in.u8() % 3], bytes.data(), static_cast<unsigned>(bytes.size()));
+        break;
+      }
+      default:  // let it all arrive
+        break;
+    }
+    drain(bus);
+    const auto& t = node.robot().robot().telemetry();
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(t.pwm[i]) > node.robot().robot().config().firmware.pwm_limit) {
+        broken("the PWM within its limit");
+      }
+    }
+  }
+  drain(bus);
+  if (node.ticks() != 1 + node.resets() + asked) {
+    std::fprintf(stderr, "ticks %lld, resets %d, asked %lld\n", static_cast<long long>(node.ticks()),
+                 node.resets(), static_cast<long long>(asked));
+    broken("never steps more than asked");
+  }
+  if (watch.statuses != params_sent) {
+    broken("every parameter update answered with a status");
+  }
+  return 0;
+}
