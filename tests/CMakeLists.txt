@@ -136,15 +136,19 @@ if(OMNI_BUILD_APPS)
   set_tests_properties(cli.plot_run PROPERTIES LABELS cli TIMEOUT 120)
 
   # A long run in constant memory: half an hour in the default suite, five hours under the soak
-  # label (ctest --preset soak).
-  add_test(NAME cli.memory_half_hour
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/memory_test.py
-            $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_BINARY_DIR}/memory_half_hour 0.5 100)
-  set_tests_properties(cli.memory_half_hour PROPERTIES LABELS cli TIMEOUT 300)
-  add_test(NAME soak.memory_five_hours
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/memory_test.py
-            $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_BINARY_DIR}/memory_five_hours 5 100)
-  set_tests_properties(soak.memory_five_hours PROPERTIES LABELS soak TIMEOUT 1800)
+  # label (ctest --preset soak). Not in a sanitizer build, where the shadow memory and ASan's
+  # quarantine are most of a process's peak (200 MB for what takes 11 MB): the bound is a release
+  # build's.
+  if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    add_test(NAME cli.memory_half_hour
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/memory_test.py
+              $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_BINARY_DIR}/memory_half_hour 0.5 100)
+    set_tests_properties(cli.memory_half_hour PROPERTIES LABELS cli TIMEOUT 300)
+    add_test(NAME soak.memory_five_hours
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/memory_test.py
+              $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_BINARY_DIR}/memory_five_hours 5 100)
+    set_tests_properties(soak.memory_five_hours PROPERTIES LABELS soak TIMEOUT 1800)
+  endif()
 
   # Every shipped scenario's metrics against the stored table (tests/golden/run_all.sh).
   add_test(NAME cli.golden_metrics
