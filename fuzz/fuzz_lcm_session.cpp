@@ -10,6 +10,7 @@
 // tick of another epoch is never taken; every metric is a number or NaN with its reason; no call
 // waits past the link's timeout.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -296,8 +297,27 @@ omni::bench::Scenario short_scenario() {
 const std::vector<omni::bench::Scenario>& scenarios() {
   static const std::vector<omni::bench::Scenario> all = [] {
     std::vector<omni::bench::Scenario> out;
+    // The shipped scenarios, shortened (one cycle, two cases, segments of at most 0.3 s or 5 cm)
+    // so that an input costs milliseconds: their shapes (cases, end conditions, metrics) are the
+    // point here, not their length.
     for (const std::string& name : omni::config::shipped_scenarios()) {
-      out.push_back(omni::config::load_scenario(omni::config::resolve_scenario_path(name)));
+      omni::bench::Scenario s = omni::config::load_scenario(omni::config::resolve_scenario_path(name));
+      s.cycles = 1;
+      if (s.cases.size() > 2) {
+        s.cases.resize(2);
+      }
+      const auto shorten = [](std::vector<omni::bench::Segment>& sequence) {
+        for (omni::bench::Segment& seg : sequence) {
+          seg.until.timeout_s = std::min(seg.until.timeout_s, 0.6);
+          seg.until.value = std::min(seg.until.value, seg.until.kind == omni::bench::EndKind::kDuration ? 0.3 : 0.05);
+          seg.until.hold_s = std::min(seg.until.hold_s, 0.1);
+        }
+      };
+      shorten(s.sequence);
+      for (omni::bench::Case& c : s.cases) {
+        shorten(c.sequence);
+      }
+      out.push_back(s);
     }
     out.push_back(short_scenario());
     return out;
@@ -339,15 +359,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   Script script(data, size);
   const auto& all = scenarios();
-  // The shipped scenarios are long (seconds of robot time each): one input in eight runs one.
   const std::uint8_t pick = script.byte();
-  const omni::bench::Scenario& scenario = pick % 8 == 0 ? all[(pick / 8) % all.size()] : all.back();
+  const omni::bench::Scenario& scenario = all[pick % all.size()];
   const std::uint8_t mode = script.byte();
   const bool robot_lockstep = mode % 2 == 0;
   const bool link_lockstep = mode % 13 == 5 ? !robot_lockstep : robot_lockstep;  // now and then wrong
   const std::uint8_t identity = script.byte();
 
-  auto bus = std::make_shared<lcm::LCM>("memq://");
+  // One bus for every input (as fuzz_robot_session: LCM's own allocations would otherwise make
+  // libFuzzer's leak check scan after every input).
+  static const auto bus = std::make_shared<lcm::LCM>("memq://");
+  while (bus->handleTimeout(0) > 0) {
+  }
   ScriptedRobot robot(*bus, script, robot_lockstep, identity);
   omni::rig::LinkSpec spec;
   spec.kind = omni::rig::LinkSpec::Kind::kLcm;

@@ -106,14 +106,17 @@ void drain(lcm::LCM& bus) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
-  lcm::LCM bus("memq://");
+  // One bus for every input: LCM keeps allocations of its own across a bus's life, which would make
+  // libFuzzer's leak check scan after every input (ten times the cost of the input).
+  static lcm::LCM bus("memq://");
+  drain(bus);
   Watch watch(bus);  // before the node: it hears the tick at t = 0
   const omni::plant::RobotConfig config;
   omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}});
   std::int64_t asked = 0;    // ticks asked by valid step requests
   int params_sent = 0;       // parameter updates that decode
   std::int32_t seq = 0;
-  for (int op = 0; op < 64 && !in.done(); ++op) {
+  for (int op = 0; op < 48 && !in.done(); ++op) {
     switch (in.u8() % 5) {
       case 0: {  // a command
         omni::command_t m{};
@@ -129,7 +132,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 1: {  // a step request
         omni::step_request_t m{};
         m.sequence = ++seq;
-        m.ticks = static_cast<std::int16_t>(in.u16()) / 20;  // -1638 .. 1638: out of range too
+        // Mostly short (-128 .. 127: out of range below 1), now and then at or past the limit.
+        const std::uint8_t size_pick = in.u8();
+        m.ticks = size_pick == 255 ? 1000 : size_pick == 254 ? 1001 : static_cast<std::int8_t>(in.u8());
         if (m.ticks >= 1 && m.ticks <= 1000) {
           asked += m.ticks;
         }

@@ -11,7 +11,7 @@ shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(fuzz_robot_file fuzz_scenario_file fuzz_serial_codec fuzz_lcm_command fuzz_lcm_log
-           fuzz_telemetry_csv)
+           fuzz_telemetry_csv fuzz_lcm_session fuzz_robot_session fuzz_metrics)
 fi
 bash scripts/build.sh fuzz
 out=build/fuzz/findings
