@@ -186,11 +186,57 @@ omni_part(NAME config
 # Shipped robots/ and scenarios/ are found here unless $OMNI_DATA_DIR says otherwise.
 target_compile_definitions(omni_config PRIVATE OMNI_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
+# The sketch built for the Mega 2560 (firmware/arduino/), as the Arduino IDE builds it, with
+# Debian's avr-gcc and Arduino core: the ELF the avr part runs. Built when avr-g++ is here.
+find_program(OMNI_AVR_GXX_PROGRAM avr-g++)
+set(OMNI_SKETCH_ELF "")
+if(OMNI_AVR_GXX_PROGRAM AND EXISTS /usr/share/arduino/hardware/arduino/avr/cores/arduino)
+  set(OMNI_SKETCH_DIR ${PROJECT_BINARY_DIR}/sketch)
+  set(OMNI_SKETCH_ELF ${OMNI_SKETCH_DIR}/omni_firmware.elf)
+  file(GLOB OMNI_SKETCH_SOURCES CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware/*
+       ${PROJECT_SOURCE_DIR}/include/omni/firmware/*.hpp)
+  add_custom_command(
+    OUTPUT ${OMNI_SKETCH_ELF}
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/firmware/arduino_build.sh ${PROJECT_SOURCE_DIR}
+            ${OMNI_SKETCH_DIR} > ${PROJECT_BINARY_DIR}/sketch-build.log
+    DEPENDS ${OMNI_SKETCH_SOURCES} ${PROJECT_SOURCE_DIR}/tests/firmware/arduino_build.sh
+    COMMENT "avr-g++: the sketch for the Mega 2560 (sketch/omni_firmware.elf)"
+    VERBATIM)
+  add_custom_target(omni_sketch_elf ALL DEPENDS ${OMNI_SKETCH_ELF})
+endif()
+
+# avr: the sketch's own ELF on simavr's ATmega2560, joined to the plant (firmware-in-the-loop).
+# Debian's libsimavr-dev (static, with libelf); off where it is missing.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SIMAVR QUIET IMPORTED_TARGET simavr)
+option(OMNI_BUILD_AVR "Build the firmware-in-the-loop part (needs libsimavr-dev)" ${SIMAVR_FOUND})
+if(OMNI_BUILD_AVR)
+  if(NOT SIMAVR_FOUND)
+    message(FATAL_ERROR "OMNI_BUILD_AVR is on but simavr was not found (Debian: libsimavr-dev libelf-dev)")
+  endif()
+  omni_part(NAME avr
+    SOURCES src/avr/avr_board.cpp src/avr/avr_robot.cpp src/avr/avr_link.cpp
+    PUBLIC omni::link omni::plant omni::sim_link
+    PRIVATE PkgConfig::SIMAVR)
+  # robot.hpp is included from the sketch folder, and it includes the firmware core as the sketch
+  # folder holds it (src/omni/firmware/): a link makes that path resolve to include/.
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/sketch_include)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/sketch_include/src SYMBOLIC)
+  target_include_directories(omni_avr PRIVATE ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware
+                             ${PROJECT_BINARY_DIR}/sketch_include)
+  target_compile_definitions(omni_avr PRIVATE OMNI_SKETCH_ELF="${OMNI_SKETCH_ELF}")
+endif()
+
 # rig: how a bench reaches its robot (in process or over LCM) and records the robot that ran; the
 # wiring the apps share.
 omni_part(NAME rig
   SOURCES src/rig/rig.cpp
   PUBLIC omni::bench omni::sim_link omni::lcm_link omni::config)
+if(OMNI_BUILD_AVR)
+  target_link_libraries(omni_rig PRIVATE omni::avr)
+  target_compile_definitions(omni_rig PRIVATE OMNI_HAVE_AVR)
+endif()
 
 # view: what omni-view draws and drives, without a display: the tick source that drives any robot
 # for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.

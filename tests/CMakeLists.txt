@@ -101,6 +101,23 @@ omni_add_gtest(NAME arduino_robot_test
 target_include_directories(arduino_robot_test PRIVATE
   ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
 
+# The sketch's own ELF on simavr's ATmega2560, joined to the plant (label avr, in the default suite).
+if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
+  omni_add_gtest(NAME avr_test
+    SOURCES avr/avr_link_test.cpp
+    LIBS omni::avr
+    LABELS avr)
+  target_include_directories(avr_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/avr/stub
+                             ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware)
+  add_dependencies(avr_test omni_sketch_elf)
+elseif(OMNI_REQUIRE_TEST_TOOLS)
+  message(FATAL_ERROR "simavr or avr-g++ is missing (bash scripts/setup.sh installs them)")
+else()
+  add_test(NAME avr.simavr_missing COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/skip_missing.sh
+           "simavr (libsimavr-dev, libelf-dev) or avr-g++")
+  set_tests_properties(avr.simavr_missing PROPERTIES LABELS avr SKIP_RETURN_CODE 77)
+endif()
+
 # The sketch built for the ATmega2560 with Debian's avr-gcc and Arduino core.
 omni_tool(OMNI_AVR_GXX avr-g++)
 if(OMNI_AVR_GXX_FOUND)

@@ -31,13 +31,15 @@ ALLOWED = {
     "sim_node": BASE | {"link", "lcm_link", "sim_link", "plant", "lcmtypes"},
     "bench": BASE | {"link", "bench"},
     "config": BASE | {"link", "plant", "bench", "config"},
-    "rig": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "lcmtypes"},
+    "avr": BASE | {"link", "sim_link", "plant", "avr"},
+    "rig": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "lcmtypes", "avr"},
     "view": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "view",
                     "lcmtypes"},
 }
 # Third-party headers, and the units that may include them.
 SYSTEM = {
     "box2d/": {"plant"},
+    "simavr/": {"avr"},
     "lcm/": {"lcm_link", "serial_bridge", "sim_node", "rig", "view"},
     "yaml-cpp/": {"config"},
     "Eigen/": {"core", "plant", "link", "bench", "config", "rig", "view", "sim_link", "lcm_link",

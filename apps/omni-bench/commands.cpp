@@ -71,7 +71,12 @@ void say_what_was_assumed(const Loaded& l) {
 
 std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
   rig::LinkSpec spec = link.spec;
-  spec.kind = link.kind == "lcm" ? rig::LinkSpec::Kind::kLcm : rig::LinkSpec::Kind::kSim;
+  spec.kind = link.kind == "lcm"   ? rig::LinkSpec::Kind::kLcm
+              : link.kind == "avr" ? rig::LinkSpec::Kind::kAvr
+                                   : rig::LinkSpec::Kind::kSim;
+  if (spec.kind != rig::LinkSpec::Kind::kAvr && !spec.elf.empty()) {
+    throw std::invalid_argument("--elf " + spec.elf + ": only with --link avr");
+  }
   return std::make_unique<rig::Rig>(spec, l.robot_file);
 }
 

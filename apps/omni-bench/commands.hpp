@@ -13,7 +13,7 @@ namespace omni::apps {
 
 /// --link and the LCM options of run, sweep and paper.
 struct LinkArgs {
-  std::string kind = "sim";  ///< sim | lcm
+  std::string kind = "sim";  ///< sim | lcm | avr
   rig::LinkSpec spec;        ///< its kind is set from `kind`
 };
 

@@ -22,9 +22,14 @@ using omni::apps::finite_in;
 using omni::apps::seed_value;
 
 void add_link_options(CLI::App* cmd, omni::apps::LinkArgs& link) {
-  cmd->add_option("--link", link.kind, "sim: the built-in simulator; lcm: whatever robot answers on the bus")
-      ->check(CLI::IsMember({"sim", "lcm"}))
+  cmd->add_option("--link", link.kind,
+                  "sim: the built-in simulator; lcm: whatever robot answers on the bus; avr: the "
+                  "sketch's own Mega 2560 binary on an emulated board, driving the simulator")
+      ->check(CLI::IsMember({"sim", "lcm", "avr"}))
       ->capture_default_str();
+  cmd->add_option("--elf", link.spec.elf,
+                  "with --link avr: the sketch's ELF (default: the one this build made)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--name", link.spec.name, "with --link lcm: the robot's name (channel prefix)");
   cmd->add_option("--lcm-url", link.spec.url, "with --link lcm: the LCM provider")
       ->check(omni::apps::lcm_url())

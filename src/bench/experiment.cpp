@@ -72,6 +72,9 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
     CaseResult out;
     out.run = run_case(*link, scenario, c, seed, run_options);
     out.metrics = metrics.finish(out.run);
+    for (const auto& [name, value] : link->measurements()) {
+      out.metrics.set(name, value);
+    }
     if (faults != nullptr) {
       const FaultLink::Counts& n = faults->counts();
       out.metrics.set("faults.commands_lost", static_cast<double>(n.commands_lost));

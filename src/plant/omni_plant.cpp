@@ -166,9 +166,36 @@ void OmniPlant::update_drive_mass() noexcept {
   }
 }
 
+GroundTruth OmniPlant::ground_truth(std::uint64_t time_us) const noexcept {
+  GroundTruth truth;
+  truth.time_us = time_us;
+  truth.X_WB = pose();
+  truth.twist_B = twist_B();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const WheelState& w = wheel(i);
+    const auto k = static_cast<std::size_t>(i);
+    truth.wheel_speed_rad_s[k] = w.omega_rad_s;
+    truth.slip_m_s[k] = w.slip_m_s;
+    truth.current_a[k] = w.current_a;
+    truth.voltage_v[k] = w.voltage_v;
+  }
+  truth.energy_j = energy_j_;
+  truth.contact = in_contact_;
+  truth.contact_impulse_n_s = contact_impulse_n_s_;
+  return truth;
+}
+
 void OmniPlant::set_pwm(const std::array<std::int16_t, kNumWheels>& pwm) noexcept {
   for (std::size_t i = 0; i < pwm.size(); ++i) {
+    bridge_open_[i] = false;
     duty_[i] = std::clamp(static_cast<double>(pwm[i]) / pwm_full_scale_, -1.0, 1.0);
+  }
+}
+
+void OmniPlant::set_duty(const std::array<double, kNumWheels>& duty) noexcept {
+  for (std::size_t i = 0; i < duty.size(); ++i) {
+    bridge_open_[i] = std::isnan(duty[i]);
+    duty_[i] = bridge_open_[i] ? 0.0 : std::clamp(duty[i], -1.0, 1.0);
   }
 }
 
@@ -207,7 +234,8 @@ void OmniPlant::step() noexcept {
     double current = (v - k * omega) / p.motor.resistance_ohm;
     // A bridge that coasts at zero duty leaves the motor open: no current, no back-EMF braking.
     // A failed motor (motor_open_) is open whatever the duty.
-    const bool open = motor_open_[i] || (coast_at_zero_pwm_ && duty_[i] == 0.0);
+    const bool open =
+        motor_open_[i] || bridge_open_[i] || (coast_at_zero_pwm_ && duty_[i] == 0.0);
     const bool limited = open || std::abs(current) > p.motor.current_limit_a;
     if (limited) {
       current = open ? 0.0 : sign(current) * p.motor.current_limit_a;

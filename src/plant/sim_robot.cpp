@@ -69,24 +69,7 @@ std::uint64_t SimRobot::time_us() const noexcept {
 
 const SimRobot::Telemetry& SimRobot::telemetry() const noexcept { return firmware_->telemetry(); }
 
-GroundTruth SimRobot::ground_truth() const noexcept {
-  GroundTruth truth;
-  truth.time_us = time_us();
-  truth.X_WB = plant_->pose();
-  truth.twist_B = plant_->twist_B();
-  for (int i = 0; i < kNumWheels; ++i) {
-    const WheelState& w = plant_->wheel(i);
-    const auto k = static_cast<std::size_t>(i);
-    truth.wheel_speed_rad_s[k] = w.omega_rad_s;
-    truth.slip_m_s[k] = w.slip_m_s;
-    truth.current_a[k] = w.current_a;
-    truth.voltage_v[k] = w.voltage_v;
-  }
-  truth.energy_j = plant_->energy_j();
-  truth.contact = plant_->in_contact();
-  truth.contact_impulse_n_s = plant_->contact_impulse_n_s();
-  return truth;
-}
+GroundTruth SimRobot::ground_truth() const noexcept { return plant_->ground_truth(time_us()); }
 
 void SimRobot::Hal::read_counts(int32_t counts[3]) noexcept {
   for (int i = 0; i < 3; ++i) {

@@ -1,5 +1,9 @@
 #include "omni/rig/rig.hpp"
 
+#ifdef OMNI_HAVE_AVR
+#include "omni/avr/avr_link.hpp"
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -178,6 +182,18 @@ link::RobotInfo Rig::expected(const bench::Case& c, std::uint64_t seed) const {
 }
 
 bench::LinkFactory Rig::factory() const {
+  if (spec_.kind == LinkSpec::Kind::kAvr) {
+#ifdef OMNI_HAVE_AVR
+    return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
+      return std::make_unique<avr::AvrLink>(link::configured(base_, setup_for_case(c, seed, base_)),
+                                            elf_path());
+    };
+#else
+    throw std::invalid_argument(
+        "--link avr: this build has no firmware-in-the-loop part (it needs simavr: bash "
+        "scripts/setup.sh installs libsimavr-dev and libelf-dev; then configure again)");
+#endif
+  }
   if (spec_.kind == LinkSpec::Kind::kSim) {
     return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
       return std::make_unique<link::SimLink>(link::configured(base_, setup_for_case(c, seed, base_)));
@@ -210,9 +226,22 @@ bench::LinkFactory Rig::factory() const {
   };
 }
 
+std::string Rig::elf_path() const {
+#ifdef OMNI_HAVE_AVR
+  const std::string path = spec_.elf.empty() ? avr::built_sketch_elf() : spec_.elf;
+  if (path.empty()) {
+    throw std::invalid_argument("--link avr: this build made no sketch ELF (no avr-g++): give one "
+                                "with --elf PATH");
+  }
+  return path;
+#else
+  return spec_.elf;
+#endif
+}
+
 std::vector<std::string> Rig::warnings(const bench::ScenarioResult& result) const {
   std::vector<std::string> out;
-  if (spec_.kind == LinkSpec::Kind::kSim) {
+  if (spec_.kind != LinkSpec::Kind::kLcm) {
     return out;
   }
   const std::vector<bench::Case> cases = bench::cases_of(result.scenario);
@@ -249,6 +278,11 @@ RobotRecord Rig::record(const bench::ScenarioResult& result) const {
   }
   if (spec_.kind == LinkSpec::Kind::kSim) {
     out.source = "the robot that ran, in process: " + robot_file_ + " with the run's seed";
+    return out;
+  }
+  if (spec_.kind == LinkSpec::Kind::kAvr) {
+    out.source = "the robot that ran, in process, its firmware the sketch's ELF " + elf_path() +
+                 " on an emulated ATmega2560: " + robot_file_ + " with the run's seed";
     return out;
   }
   const bool matched = warnings(result).empty();

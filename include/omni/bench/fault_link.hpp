@@ -29,6 +29,10 @@ class FaultLink final : public link::RobotLink {
   bool set_period(double period_s) override { return inner_->set_period(period_s); }
   /// The runner's conditions, with the fault's motor, encoder and battery on top.
   bool set_conditions(const link::Conditions& conditions) override;
+  [[nodiscard]] std::string why_lost() const override { return inner_->why_lost(); }
+  [[nodiscard]] std::vector<std::pair<std::string, double>> measurements() const override {
+    return inner_->measurements();
+  }
 
   struct Counts {
     std::int64_t commands_lost = 0;

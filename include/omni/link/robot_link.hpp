@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "omni/core/ground_truth.hpp"
 #include "omni/core/kinematics.hpp"
@@ -110,6 +112,9 @@ class RobotLink {
   /// Why next() reported the link lost, when the link knows more than "nothing arrived" (another
   /// bench driving the same robot, a reset from elsewhere); empty otherwise.
   [[nodiscard]] virtual std::string why_lost() const { return {}; }
+  /// What the link measured of its robot beyond the telemetry, as named numbers that join each
+  /// case's metrics (an emulated board's cycles per tick, its stack depth); empty for most links.
+  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> measurements() const { return {}; }
 };
 
 }  // namespace omni::link

@@ -23,6 +23,8 @@ class HallEncoder {
 
   /// The counter the firmware reads.
   [[nodiscard]] std::int64_t counts() const noexcept { return counts_; }
+  /// Where the first edge sits, in counts, [0, 1).
+  [[nodiscard]] double phase() const noexcept { return phase_; }
   /// Edges an ideal encoder would have counted.
   [[nodiscard]] std::int64_t ideal_counts() const noexcept { return ideal_ - origin_; }
 

@@ -21,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+#include "omni/core/ground_truth.hpp"
 #include "omni/core/se2.hpp"
 #include "omni/plant/dc_motor.hpp"
 #include "omni/plant/hall_encoder.hpp"
@@ -52,6 +53,10 @@ class OmniPlant {
 
   /// The PWM counts that hold from now on, per wheel (duty = pwm / pwm_full_scale, clamped to +-1).
   void set_pwm(const std::array<std::int16_t, kNumWheels>& pwm) noexcept;
+  /// The duty that holds from now on, per wheel, in [-1, 1] (clamped): what a board's pins give
+  /// when it is not a PWM count (an emulated microcontroller's timers). A NaN duty leaves that
+  /// wheel's bridge open (disabled): no current, whatever the zero-PWM setting.
+  void set_duty(const std::array<double, kNumWheels>& duty) noexcept;
   /// The battery voltage from now on, V.
   void set_battery_voltage(double battery_v) noexcept { battery_v_ = battery_v; }
   /// Scales wheel i's rolling resistance from now on (a patch of floor, a worn wheel).
@@ -78,6 +83,10 @@ class OmniPlant {
     const auto w = static_cast<std::size_t>(i);
     return encoder_stuck_[w] ? stuck_counts_[w] : encoders_[w].counts() - encoder_lost_[w];
   }
+  /// Where wheel i's first encoder edge sits, in counts, [0, 1): its Hall ring's phase.
+  [[nodiscard]] double encoder_phase(int i) const noexcept {
+    return encoders_[static_cast<std::size_t>(i)].phase();
+  }
   [[nodiscard]] double battery_v() const noexcept { return battery_v_; }
   /// Electrical energy drawn by the three motors since the start, J (sum of V I h; regeneration
   /// counts negative).
@@ -86,6 +95,8 @@ class OmniPlant {
   [[nodiscard]] bool in_contact() const noexcept { return in_contact_; }
   /// Normal impulse of the chassis's contacts with walls and obstacles since the start, N s.
   [[nodiscard]] double contact_impulse_n_s() const noexcept { return contact_impulse_n_s_; }
+  /// What only a simulator knows, now, stamped time_us: pose, twist, wheels, energy, contact.
+  [[nodiscard]] GroundTruth ground_truth(std::uint64_t time_us) const noexcept;
   /// Steps whose contacts needed the iterative solver (a wheel skidding at its traction limit).
   [[nodiscard]] std::int64_t iterative_solves() const noexcept { return iterative_solves_; }
 
@@ -124,6 +135,7 @@ class OmniPlant {
   std::array<WheelParams, kNumWheels> params_;
   std::array<double, kNumWheels> rolling_scale_{1.0, 1.0, 1.0};
   std::array<bool, kNumWheels> motor_open_{false, false, false};
+  std::array<bool, kNumWheels> bridge_open_{false, false, false};  // set_duty's NaN
   std::array<bool, kNumWheels> encoder_stuck_{false, false, false};
   std::array<std::int64_t, kNumWheels> stuck_counts_{0, 0, 0};   // held while stuck
   std::array<std::int64_t, kNumWheels> encoder_lost_{0, 0, 0};   // counts missed while stuck

@@ -23,8 +23,11 @@ namespace omni::rig {
 
 /// How the bench reaches its robot.
 struct LinkSpec {
-  enum class Kind { kSim, kLcm };
+  /// kSim: the built-in simulator; kLcm: a robot on the bus; kAvr: the sketch's own ELF on an
+  /// emulated Mega 2560 joined to the simulator (omni::avr), in process.
+  enum class Kind { kSim, kLcm, kAvr };
   Kind kind = Kind::kSim;
+  std::string elf;                                   ///< with kAvr: the sketch's ELF (empty: the build's)
   std::string name;                                  ///< over LCM: the robot's channel prefix
   std::string url = "udpm://239.255.76.67:7667?ttl=0";  ///< over LCM: the provider
   bool lockstep = false;                             ///< over LCM: step the robot tick by tick
@@ -78,7 +81,8 @@ class Rig {
   Rig(const Rig&) = delete;
   Rig& operator=(const Rig&) = delete;
 
-  /// Makes each case's link: in process a SimLink on link::configured(base, setup); over LCM an
+  /// Makes each case's link: in process a SimLink on link::configured(base, setup) (an AvrLink on
+  /// it for kAvr: a fresh board a case, booted from reset); over LCM an
   /// LcmLink whose first parameter update resets the robot to the case's setup.
   /// The factory throws std::invalid_argument (naming both values) when the robot on the bus has
   /// another period, geometry or encoder than the scenario's robot, and LinkSetupError (an
@@ -94,6 +98,9 @@ class Rig {
   [[nodiscard]] const std::string& robot_file() const noexcept { return robot_file_; }
   /// What the scenario's robot is expected to be for a case: its RobotInfo with config_yaml.
   [[nodiscard]] link::RobotInfo expected(const bench::Case& c, std::uint64_t seed) const;
+  /// With kAvr: the ELF the cases run (spec().elf, or the build's own sketch).
+  /// @throws std::invalid_argument when there is none.
+  [[nodiscard]] std::string elf_path() const;
 
  private:
   LinkSpec spec_;

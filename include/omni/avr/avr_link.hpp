@@ -1,0 +1,66 @@
+#pragma once
+// The bench's link to the sketch's own binary in the loop (AvrRobot): the bench speaks the serial
+// protocol of docs/serial-protocol.md to the emulated board's UART0, as omni-bridge speaks it to
+// the real one, and the plant gives the ground truth. In lockstep by nature: next() runs the
+// emulation and the physics until the board's next telemetry frame has left its UART.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "omni/avr/avr_robot.hpp"
+#include "omni/firmware/serial_codec.hpp"
+#include "omni/link/robot_link.hpp"
+#include "omni/plant/robot_config.hpp"
+
+namespace omni::avr {
+
+class AvrLink final : public link::RobotLink {
+ public:
+  /// Boots the board on the configuration (link::configured for a case) until its first telemetry
+  /// frame, then sends the configuration's gains and period where they are not the sketch's own.
+  /// @throws as AvrRobot; std::invalid_argument when the board sends no telemetry within 2 s.
+  AvrLink(const plant::RobotConfig& config, const std::string& elf_path, Wiring wiring = {});
+  ~AvrLink() override;
+
+  [[nodiscard]] const link::RobotInfo& info() const override { return info_; }
+  link::LinkStatus send(const link::Command& command) override;
+  /// kLost when the firmware crashed or sent no telemetry for 2 s of emulated time (why_lost says).
+  link::LinkStatus next(link::TickSample& tick) override;
+  bool set_gains(double kp, double ki) override;
+  bool set_period(double period_s) override;
+  bool set_conditions(const link::Conditions& conditions) override;
+  [[nodiscard]] std::string why_lost() const override { return why_lost_; }
+
+  /// What the emulated board measured of the firmware, as named numbers (board.*: cycles per tick,
+  /// CPU load at the period, encoder interrupt latency, stack and RAM, serial bytes).
+  [[nodiscard]] std::vector<std::pair<std::string, double>> measurements() const override;
+  [[nodiscard]] AvrRobot& robot() noexcept { return *robot_; }
+
+ private:
+  // Runs steps until a telemetry frame arrives; false when lost.
+  bool await_telemetry(link::Telemetry& telemetry);
+  void write_frame(const std::uint8_t* frame, int n);
+
+  std::unique_ptr<AvrRobot> robot_;
+  link::RobotInfo info_;
+  firmware::serial::FrameDecoder decoder_;
+  std::vector<std::uint8_t> bytes_;
+  std::size_t next_byte_ = 0;
+  std::string why_lost_;
+  std::uint32_t last_time_us_ = 0;
+  std::uint64_t wraps_ = 0;
+  bool have_time_ = false;
+  std::uint64_t first_tick_us_ = 0;
+  std::uint64_t last_tick_us_ = 0;
+  std::uint64_t tick_interval_max_us_ = 0;
+  std::uint64_t frames_ = 0;
+};
+
+/// The ELF the build made of the sketch (the same build as ctest's firmware.arduino_mega_build),
+/// or empty when this build has no AVR compiler.
+[[nodiscard]] std::string built_sketch_elf();
+
+}  // namespace omni::avr

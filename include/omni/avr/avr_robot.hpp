@@ -1,0 +1,76 @@
+#pragma once
+// The sketch's own binary on an emulated Mega 2560 (AvrBoard) joined to the simulated floor robot
+// (OmniPlant): firmware-in-the-loop. One physics step of length h is 16 MHz x h cycles of the
+// board: the board runs them with the encoders' Hall edges at the cycle each happens, and the
+// bridge inputs' duty over those same cycles drives the motors for the step. The edges come from
+// the wheel angle predicted over the step from its spin at the start (the plant steps after the
+// board); the path of the predicted angle starts each step where the last one ended, so every edge
+// of the true angle is raised once, at most one step's prediction error late or early (a fraction
+// of a count). Deterministic: the same ELF, configuration and seed give the same run, bit for bit.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "omni/avr/avr_board.hpp"
+#include "omni/core/ground_truth.hpp"
+#include "omni/plant/omni_plant.hpp"
+#include "omni/plant/robot_config.hpp"
+
+namespace omni::avr {
+
+/// Where the robot file's firmware differs from what the sketch compiles in
+/// (firmware/arduino/omni_firmware/robot.hpp: counts per turn, the twist map from the nominal
+/// geometry, the PWM limit, the zero-setpoint cut, the watchdog, the wheel-speed limit), each
+/// naming the field and both values. The period and the gains are not among them: the bench sets
+/// those over the serial link, as on the real robot.
+[[nodiscard]] std::vector<std::string> sketch_differences(const plant::RobotConfig& config);
+
+class AvrRobot {
+ public:
+  /// Loads the ELF, builds the plant from the configuration (validated) and boots the board.
+  /// @throws omni::ConfigError when the configuration cannot run on the sketch (sketch_differences,
+  /// a physics step that is not a whole number of cycles, a quadrature or faulty encoder the board's
+  /// single Hall channel cannot show); std::invalid_argument naming the ELF when it cannot load.
+  AvrRobot(const plant::RobotConfig& config, const std::string& elf_path, Wiring wiring = {});
+  ~AvrRobot();
+  AvrRobot(const AvrRobot&) = delete;
+  AvrRobot& operator=(const AvrRobot&) = delete;
+
+  /// Advances one physics step (board first, then the plant). False, changing nothing more, once
+  /// the firmware has crashed.
+  bool step();
+
+  [[nodiscard]] std::int64_t steps() const noexcept { return steps_; }
+  [[nodiscard]] std::uint64_t time_us() const noexcept;
+  [[nodiscard]] GroundTruth ground_truth() const noexcept { return plant_->ground_truth(time_us()); }
+
+  /// The battery from now on: the plant's supply and the voltage on the board's battery pin.
+  void set_battery_v(double battery_v);
+  /// Fault: wheel i's Hall sensor holds its level from now on (a dead sensor); false lets it follow
+  /// the wheel again, the edges in between lost.
+  void set_encoder_stuck(int wheel, bool stuck);
+
+  [[nodiscard]] AvrBoard& board() noexcept { return *board_; }
+  [[nodiscard]] const AvrBoard& board() const noexcept { return *board_; }
+  [[nodiscard]] plant::OmniPlant& plant() noexcept { return *plant_; }
+  [[nodiscard]] const plant::RobotConfig& config() const noexcept { return config_; }
+
+ private:
+  void schedule_edges(std::size_t wheel, double x_to, std::uint64_t from, std::uint64_t to);
+
+  plant::RobotConfig config_;
+  std::unique_ptr<plant::OmniPlant> plant_;
+  std::unique_ptr<AvrBoard> board_;
+  std::uint64_t cycles_per_step_ = 0;
+  std::uint64_t dt_us_ = 0;
+  double counts_per_rad_ = 0.0;
+  std::int64_t steps_ = 0;
+  bool crashed_ = false;
+  std::array<double, 3> hall_x_{};  // the predicted path's position, counts + phase
+  std::array<bool, 3> stuck_{};
+};
+
+}  // namespace omni::avr

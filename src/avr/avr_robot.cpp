@@ -1,0 +1,173 @@
+#include "omni/avr/avr_robot.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "mega2560.hpp"
+#include "omni/core/checks.hpp"
+#include "omni/core/kinematics.hpp"
+// The sketch's own numbers (robot.hpp includes the firmware core the way the sketch folder holds
+// it, src/omni/firmware/...: the build gives that path).
+#include "robot.hpp"
+
+namespace omni::avr {
+namespace {
+
+// Float constants in robot.hpp against the host's doubles: a relative tolerance of a few float ulps.
+constexpr double kFloatTol = 1e-5;
+
+bool near(double a, double b) { return std::abs(a - b) <= kFloatTol * std::max(1.0, std::abs(b)); }
+
+std::string number(double v) { return format_value(v); }
+
+}  // namespace
+
+std::vector<std::string> sketch_differences(const plant::RobotConfig& config) {
+  const firmware::FirmwareConfig<float> sketch = robot::firmware_config();
+  std::vector<std::string> out;
+  const auto differ = [&out](const std::string& field, double file, double compiled) {
+    out.push_back(field + " " + number(file) + " (the sketch's robot.hpp: " + number(compiled) + ")");
+  };
+  if (!near(config.counts_per_rev(), sketch.counts_per_rev)) {
+    differ("encoder counts per wheel turn", config.counts_per_rev(), sketch.counts_per_rev);
+  }
+  if (config.firmware.pwm_limit != sketch.pwm_limit) {
+    differ("firmware.pwm_limit", config.firmware.pwm_limit, sketch.pwm_limit);
+  }
+  if (config.firmware.cut_at_zero_setpoint != sketch.cut_at_zero_setpoint) {
+    differ("firmware.cut_at_zero_setpoint", config.firmware.cut_at_zero_setpoint ? 1 : 0,
+           sketch.cut_at_zero_setpoint ? 1 : 0);
+  }
+  if (!near(config.firmware.command_timeout_s, sketch.command_timeout_s)) {
+    differ("firmware.command_timeout_s", config.firmware.command_timeout_s, sketch.command_timeout_s);
+  }
+  if (!near(config.firmware.max_wheel_speed_rad_s, sketch.max_wheel_speed_rad_s)) {
+    differ("firmware.max_wheel_speed_rad_s", config.firmware.max_wheel_speed_rad_s,
+           sketch.max_wheel_speed_rad_s);
+  }
+  const OmniKinematics nominal(config.geometry);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double file = nominal.inverse_matrix()(i, j);
+      const double compiled = sketch.twist_map.m[i][j];
+      if (std::abs(file - compiled) > kFloatTol * std::max(1.0, std::abs(file))) {
+        differ("the twist map from geometry (row " + std::to_string(i) + ", column " +
+                   std::to_string(j) + ")",
+               file, compiled);
+        return out;  // one entry says it: the geometry differs
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+plant::RobotConfig checked(const plant::RobotConfig& config) {
+  plant::validate(config);
+  const std::vector<std::string> differences = sketch_differences(config);
+  if (!differences.empty()) {
+    std::string text = "the robot file's firmware is not the sketch's:";
+    for (const std::string& d : differences) {
+      text += " " + d + ";";
+    }
+    text += " build the sketch with this robot's numbers (firmware/arduino/omni_firmware/robot.hpp)";
+    refuse("firmware", text);
+  }
+  const double cycles = config.sim.physics_dt_s * mega2560::kClockHz;
+  if (std::abs(cycles - std::round(cycles)) > 1e-6) {
+    refuse("sim.physics_dt_s", config.sim.physics_dt_s,
+           "must be a whole number of the board's 16 MHz cycles");
+  }
+  if (config.encoder.quadrature) {
+    refuse("encoder.quadrature", "must be false on the emulated board: the sketch's wiring "
+                                 "(pins.hpp) has one Hall channel a motor");
+  }
+  if (config.encoder.missed_edge_probability > 0.0 || config.encoder.spurious_edge_probability > 0.0) {
+    refuse("encoder.missed_edge_probability",
+           "must be 0 (and encoder.spurious_edge_probability too) on the emulated board: it sees "
+           "the sensor's edges, not a counter the plant can miscount");
+  }
+  return config;
+}
+
+}  // namespace
+
+AvrRobot::AvrRobot(const plant::RobotConfig& config, const std::string& elf_path, Wiring wiring)
+    : config_(checked(config)),
+      plant_(std::make_unique<plant::OmniPlant>(config_, plant::resolve_instance(config_))),
+      board_(std::make_unique<AvrBoard>(elf_path, wiring)),
+      cycles_per_step_(static_cast<std::uint64_t>(std::llround(config_.sim.physics_dt_s * mega2560::kClockHz))),
+      dt_us_(static_cast<std::uint64_t>(std::llround(config_.sim.physics_dt_s * 1e6))),
+      counts_per_rad_(config_.counts_per_rev() / (2.0 * std::numbers::pi)) {
+  set_battery_v(config_.sim.battery_v);
+  for (std::size_t w = 0; w < 3; ++w) {
+    hall_x_[w] = plant_->wheel(static_cast<int>(w)).angle_rad * counts_per_rad_ +
+                 plant_->encoder_phase(static_cast<int>(w));
+    const double frac = hall_x_[w] - std::floor(hall_x_[w]);
+    board_->set_encoder_level(static_cast<int>(w), frac < 0.5);
+  }
+}
+
+AvrRobot::~AvrRobot() = default;
+
+std::uint64_t AvrRobot::time_us() const noexcept { return static_cast<std::uint64_t>(steps_) * dt_us_; }
+
+void AvrRobot::set_battery_v(double battery_v) {
+  plant_->set_battery_voltage(battery_v);
+  board_->set_battery_v(battery_v);
+}
+
+void AvrRobot::set_encoder_stuck(int wheel, bool stuck) {
+  stuck_[static_cast<std::size_t>(wheel)] = stuck;
+}
+
+// The Hall level is high while the fractional count is below one half: a rising edge at each whole
+// count going forward and at each half count going back, as one channel of a magnet ring shows.
+// The transitions of the path from hall_x_ to x_to, linear in time over [from, to).
+void AvrRobot::schedule_edges(std::size_t w, double x_to, std::uint64_t from, std::uint64_t to) {
+  const double x_from = hall_x_[w];
+  hall_x_[w] = x_to;
+  if (stuck_[w] || x_to == x_from) {
+    return;
+  }
+  const auto n_from = static_cast<std::int64_t>(std::floor(2.0 * x_from));
+  const auto n_to = static_cast<std::int64_t>(std::floor(2.0 * x_to));
+  const double span = static_cast<double>(to - from);
+  const auto at = [&](double crossing) {
+    const double f = (crossing - x_from) / (x_to - x_from);
+    return from + static_cast<std::uint64_t>(std::clamp(f, 0.0, 1.0) * span);
+  };
+  for (std::int64_t j = n_from + 1; j <= n_to; ++j) {  // forward across j / 2
+    board_->schedule_encoder(static_cast<int>(w), j % 2 == 0, at(0.5 * static_cast<double>(j)));
+  }
+  for (std::int64_t j = n_from; j > n_to; --j) {  // back across j / 2
+    board_->schedule_encoder(static_cast<int>(w), (j - 1) % 2 == 0, at(0.5 * static_cast<double>(j)));
+  }
+}
+
+bool AvrRobot::step() {
+  if (crashed_) {
+    return false;
+  }
+  const std::uint64_t from = static_cast<std::uint64_t>(steps_) * cycles_per_step_;
+  const std::uint64_t to = from + cycles_per_step_;
+  const double h = config_.sim.physics_dt_s;
+  for (std::size_t w = 0; w < 3; ++w) {
+    const plant::WheelState& s = plant_->wheel(static_cast<int>(w));
+    const double x_now = s.angle_rad * counts_per_rad_ + plant_->encoder_phase(static_cast<int>(w));
+    // The path so far ends where the last prediction did; this step's goes on to the present
+    // angle carried forward one step: it absorbs the last step's prediction error.
+    schedule_edges(w, x_now + s.omega_rad_s * h * counts_per_rad_, from, to);
+  }
+  if (!board_->run_until(to)) {
+    crashed_ = true;
+    return false;
+  }
+  plant_->set_duty(board_->take_duty());
+  plant_->step();
+  ++steps_;
+  return true;
+}
+
+}  // namespace omni::avr

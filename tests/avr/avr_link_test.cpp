@@ -1,0 +1,198 @@
+// The sketch's own Mega 2560 binary on simavr, joined to the plant: it boots and talks, its wheels
+// follow a step, it runs deterministically, and the numbers only the emulated board can tell.
+#include "omni/avr/avr_link.hpp"
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "omni/core/checks.hpp"
+#include "omni/firmware/messages.hpp"
+#include "omni/link/sim_link.hpp"
+#include "pins.hpp"
+
+namespace omni::avr {
+namespace {
+
+using firmware::Mode;
+
+const std::string& elf() {
+  static const std::string path = built_sketch_elf();
+  return path;
+}
+
+plant::RobotConfig paper_robot(bool lifted) {
+  plant::RobotConfig config;
+  config.sim.lifted = lifted;
+  return config;
+}
+
+link::Command command(Mode mode, double a, double b, double c, std::uint32_t sequence) {
+  return firmware::make_command(mode, a, b, c, sequence);
+}
+
+TEST(AvrWiringTest, TheDefaultsAreTheSketchsPins) {
+  const Wiring dut;
+  for (int i = 0; i < 3; ++i) {
+    const auto w = static_cast<std::size_t>(i);
+    EXPECT_EQ(dut.encoder_a[w], pins::kEncoderA[i]);
+    EXPECT_EQ(pins::kEncoderB[i], 0xFF) << "the join drives one Hall channel a motor";
+    EXPECT_EQ(dut.in1[w], pins::kIn1[i]);
+    EXPECT_EQ(dut.in2[w], pins::kIn2[i]);
+    EXPECT_EQ(dut.enable[w], pins::kEnable[i]);
+  }
+  EXPECT_EQ(dut.battery, pins::kBattery);
+  EXPECT_EQ(dut.baud, static_cast<long>(pins::kBaud));
+  // kBatteryScale = 5 V / 1023 counts x divider.
+  EXPECT_NEAR(dut.battery_divider, pins::kBatteryScale * 1023.0 / 5.0, 1e-6);
+}
+
+TEST(AvrLinkTest, TheSketchBootsAndSendsTelemetryEveryPeriod) {
+  AvrLink dut(paper_robot(true), elf());
+  link::TickSample tick;
+  ASSERT_EQ(dut.next(tick), link::LinkStatus::kOk);
+  const std::uint32_t first = tick.telemetry.sequence;
+  const std::uint64_t first_us = tick.utime_us;
+  std::uint64_t last_us = tick.utime_us;
+  constexpr double kPollJitterUs = 100.0;  // the loop notices the period within a pass or two
+  for (int k = 1; k <= 5; ++k) {
+    ASSERT_EQ(dut.next(tick), link::LinkStatus::kOk);
+    EXPECT_EQ(tick.telemetry.sequence, first + static_cast<std::uint32_t>(k));
+    EXPECT_NEAR(static_cast<double>(tick.utime_us - last_us), 15000.0, kPollJitterUs);
+    last_us = tick.utime_us;
+    // 12 V through the 3:1 divider, read by the 10-bit ADC against 5 V: within one count.
+    EXPECT_NEAR(tick.telemetry.battery_v, 12.0, 3 * 5.0 / 1023.0);
+    ASSERT_TRUE(tick.truth.has_value());
+  }
+  // The schedule does not drift: the next tick is due a period after the last was due.
+  EXPECT_NEAR(static_cast<double>(tick.utime_us - first_us), 5 * 15000.0, kPollJitterUs);
+}
+
+TEST(AvrLinkTest, ALiftedWheelReachesItsSetpoint) {
+  AvrLink dut(paper_robot(true), elf());
+  link::TickSample tick;
+  const double setpoint = 10.0;  // rad/s, half the wheel's no-load speed
+  for (int k = 0; k < 200; ++k) {  // 3 s
+    (void)dut.send(command(Mode::kWheelSpeeds, setpoint, 0.0, -setpoint, 1));
+    ASSERT_EQ(dut.next(tick), link::LinkStatus::kOk);
+  }
+  EXPECT_EQ(tick.telemetry.command_sequence, 1u);
+  EXPECT_DOUBLE_EQ(tick.telemetry.setpoint_rad_s[0], setpoint);  // 10 is exact in float
+  // The PI holds the measured speed within a count a period (2 pi / 550 / 0.015 s = 0.76 rad/s).
+  EXPECT_NEAR(tick.telemetry.measured_rad_s[0], setpoint, 0.8);
+  EXPECT_NEAR(tick.telemetry.measured_rad_s[2], -setpoint, 0.8);
+  EXPECT_NEAR(tick.telemetry.measured_rad_s[1], 0.0, 1e-9);
+  // The plant's wheel turns as the firmware thinks: the sketch's counts follow the true angle.
+  EXPECT_NEAR(tick.truth->wheel_speed_rad_s[0], setpoint, 1.0);
+  EXPECT_NEAR(tick.truth->wheel_speed_rad_s[2], -setpoint, 1.0);
+  EXPECT_GT(tick.telemetry.pwm[0], 0);
+  EXPECT_LT(tick.telemetry.pwm[2], 0);
+}
+
+TEST(AvrLinkTest, TheSameSeedGivesTheSameRunBitForBit) {
+  const auto run = [] {
+    AvrLink dut(paper_robot(false), elf());
+    link::TickSample tick;
+    for (int k = 0; k < 60; ++k) {
+      (void)dut.send(command(Mode::kBodyTwist, 0.3, 0.1, 0.5, 7));
+      EXPECT_EQ(dut.next(tick), link::LinkStatus::kOk);
+    }
+    return tick;
+  };
+  const link::TickSample a = run();
+  const link::TickSample b = run();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.telemetry.counts[i], b.telemetry.counts[i]);
+    EXPECT_EQ(a.telemetry.pwm[i], b.telemetry.pwm[i]);
+  }
+  EXPECT_EQ(a.utime_us, b.utime_us);
+  EXPECT_EQ(a.truth->X_WB.x, b.truth->X_WB.x);
+  EXPECT_EQ(a.truth->X_WB.theta, b.truth->X_WB.theta);
+  EXPECT_GT(a.truth->X_WB.x, 0.02) << "the robot drove (the PI starts from rest: 4.6 cm in 0.9 s)";
+}
+
+// The binary in the loop against the host build of the same firmware core on the same plant: the
+// AVR's floats, its PWM timers (pin 4's fast PWM gives (u + 1) / 256, the others u / 255), the tick
+// a poll late and the encoder edges on the sensor's own phase are all the difference there is.
+TEST(AvrLinkTest, ItDrivesAsTheHostBuildOfTheFirmwareDoes) {
+  AvrLink avr(paper_robot(false), elf());
+  link::SimLink host(paper_robot(false));
+  link::TickSample a;
+  link::TickSample h;
+  for (int k = 0; k < 400; ++k) {  // 6 s
+    const link::Command c = command(Mode::kBodyTwist, 0.3, 0.1, 0.5, 7);
+    (void)avr.send(c);
+    (void)host.send(c);
+    ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+    ASSERT_EQ(host.next(h), link::LinkStatus::kOk);
+  }
+  EXPECT_EQ(a.telemetry.sequence, h.telemetry.sequence);
+  const double travelled = std::hypot(h.truth->X_WB.x, h.truth->X_WB.y);
+  EXPECT_GT(travelled, 0.05);
+  // Regression guard: measured 0.3 mm apart after 15 s (0.1 % of the path); 2 % is allowed.
+  EXPECT_NEAR(a.truth->X_WB.x, h.truth->X_WB.x, 0.02 * travelled);
+  EXPECT_NEAR(a.truth->X_WB.y, h.truth->X_WB.y, 0.02 * travelled);
+  EXPECT_NEAR(a.truth->X_WB.theta, h.truth->X_WB.theta, 0.02 * std::abs(h.truth->X_WB.theta) + 0.01);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(a.telemetry.setpoint_rad_s[i], h.telemetry.setpoint_rad_s[i], 1e-4);
+  }
+}
+
+TEST(AvrLinkTest, TheBoardReportsTheTicksCostAndItsMemory) {
+  AvrLink dut(paper_robot(false), elf());
+  link::TickSample tick;
+  for (int k = 0; k < 100; ++k) {
+    (void)dut.send(command(Mode::kBodyTwist, 0.5, 0.0, 0.0, 3));
+    ASSERT_EQ(dut.next(tick), link::LinkStatus::kOk);
+  }
+  std::map<std::string, double> m;
+  for (const auto& [name, value] : dut.measurements()) {
+    m[name] = value;
+  }
+  // A tick is float math on an 8-bit CPU: thousands of cycles, well under the 240 000 of a period.
+  EXPECT_GT(m["board.tick_cycles_max"], 1000.0);
+  EXPECT_LT(m["board.tick_cycles_max"], 240000.0);
+  EXPECT_GT(m["board.tick_load"], 0.0);
+  EXPECT_LT(m["board.tick_load"], 1.0);
+  // Edges arrive (the robot drove 1.5 s at 0.5 m/s: some 2 000 counts a wheel), each handled within
+  // tens of microseconds.
+  EXPECT_GT(m["board.edges"], 1000.0);
+  EXPECT_GT(m["board.edge_latency_max_us"], 0.0);
+  EXPECT_LT(m["board.edge_latency_max_us"], 200.0);
+  EXPECT_EQ(m["board.edges_missed"], 0.0);
+  EXPECT_GT(m["board.stack_bytes_max"], 16.0);
+  EXPECT_GT(m["board.static_ram_bytes"], 500.0);
+  EXPECT_GT(m["board.ram_free_bytes"], 1024.0);
+  // 70 bytes of telemetry every 15 ms at 115 200 baud: 40 % of the line.
+  EXPECT_NEAR(m["board.serial_load"], 70.0 * 10.0 / 115200.0 / 0.015, 0.03);
+  EXPECT_EQ(m["board.serial_crc_errors"], 0.0);
+}
+
+TEST(AvrLinkTest, ARobotFileTheSketchWasNotBuiltForIsRefused) {
+  plant::RobotConfig other = paper_robot(false);
+  other.encoder.counts_per_rev = 1440.0;
+  try {
+    AvrLink dut(other, elf());
+    FAIL() << "a 1440-count robot ran on the 550-count sketch";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("counts per wheel turn 1440"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("robot.hpp: 550"), std::string::npos) << e.what();
+  }
+  plant::RobotConfig wider = paper_robot(false);
+  wider.geometry.wheel_radius_m = 0.03;
+  EXPECT_THROW(AvrLink(wider, elf()), ConfigError);
+}
+
+TEST(AvrLinkTest, AFileThatIsNotAnElfIsRefusedByName) {
+  try {
+    AvrLink dut(paper_robot(false), "/etc/hostname");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/etc/hostname"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace omni::avr
