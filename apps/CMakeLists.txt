@@ -7,6 +7,10 @@ set_target_properties(omni-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_B
 
 add_executable(omni-sim omni-sim/main.cpp)
 target_link_libraries(omni-sim PRIVATE omni::sim_node omni::config CLI11::CLI11 omni::warnings)
+if(OMNI_BUILD_AVR)
+  target_link_libraries(omni-sim PRIVATE omni::avr)
+  target_compile_definitions(omni-sim PRIVATE OMNI_HAVE_AVR)
+endif()
 set_target_properties(omni-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(omni-bridge omni-bridge/main.cpp)
@@ -15,6 +19,10 @@ set_target_properties(omni-bridge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 
 add_executable(omni-fake-firmware omni-fake-firmware/main.cpp)
 target_link_libraries(omni-fake-firmware PRIVATE omni::plant omni::config CLI11::CLI11 omni::warnings)
+if(OMNI_BUILD_AVR)
+  target_link_libraries(omni-fake-firmware PRIVATE omni::avr)
+  target_compile_definitions(omni-fake-firmware PRIVATE OMNI_HAVE_AVR)
+endif()
 set_target_properties(omni-fake-firmware PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # omni-view: optional, on when Dear ImGui (with its GLFW and OpenGL 3 backends, in Debian's

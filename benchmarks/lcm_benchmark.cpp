@@ -79,7 +79,7 @@ void BM_LockstepTick(benchmark::State& state) {
   lcm::LCM bench_bus(url());
   omni::plant::RobotConfig config;
   config.firmware.command_timeout_s = 0.0;
-  omni::link::SimNode node(robot_bus, config, {"bench", true, "benchmark", {}});
+  omni::link::SimNode node(robot_bus, config, {"bench", true, "benchmark", {}, {}});
   std::atomic<bool> stop{false};
   std::thread robot([&] { serve(robot_bus, stop); });
   {
@@ -111,7 +111,7 @@ void BM_RealtimeJitter(benchmark::State& state) {
   lcm::LCM robot_bus(url());
   lcm::LCM listen_bus(url());
   omni::plant::RobotConfig config;
-  omni::link::SimNode node(robot_bus, config, {"rt", false, "benchmark", {}});
+  omni::link::SimNode node(robot_bus, config, {"rt", false, "benchmark", {}, {}});
   Arrivals arrivals;
   listen_bus.subscribe("rt/TELEMETRY", &Arrivals::on, &arrivals)->setQueueCapacity(1000);
   std::atomic<bool> stop{false};

@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   static lcm::LCM bus("memq://");
   static const omni::plant::RobotConfig config;
-  omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}});
+  omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}, {}});
   static const char* const channels[] = {"f/COMMAND", "f/PARAMS", "f/STEP"};
   const char* channel = channels[data[0] % 3];
   bus.publish(channel, data + 1, static_cast<unsigned int>(size - 1));
@@ -28,9 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int k = 0; k < 3; ++k) {
     node.tick();
   }
-  const auto& t = node.robot().robot().telemetry();
+  const omni::link::Telemetry t = node.current().telemetry;
   for (int i = 0; i < 3; ++i) {
-    if (std::abs(t.pwm[i]) > node.robot().robot().config().firmware.pwm_limit) {
+    if (std::abs(t.pwm[i]) > node.config().firmware.pwm_limit) {
       std::abort();
     }
     if (node.commands_received() == 0 && t.pwm[i] != 0) {

@@ -112,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   drain(bus);
   Watch watch(bus);  // before the node: it hears the tick at t = 0
   const omni::plant::RobotConfig config;
-  omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}});
+  omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}, {}});
   std::int64_t asked = 0;    // ticks asked by valid step requests
   int params_sent = 0;       // parameter updates that decode
   std::int32_t seq = 0;
@@ -176,9 +176,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
     }
     drain(bus);
-    const auto& t = node.robot().robot().telemetry();
+    const omni::link::Telemetry t = node.current().telemetry;
     for (int i = 0; i < 3; ++i) {
-      if (std::abs(t.pwm[i]) > node.robot().robot().config().firmware.pwm_limit) {
+      if (std::abs(t.pwm[i]) > node.config().firmware.pwm_limit) {
         broken("the PWM within its limit");
       }
     }

@@ -110,6 +110,22 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
   target_include_directories(avr_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/avr/stub
                              ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware)
   add_dependencies(avr_test omni_sketch_elf)
+  if(OMNI_BUILD_APPS)
+    # Every shipped scenario on the board against the host build, metric by metric.
+    add_test(NAME avr.agreement
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py $<TARGET_FILE_DIR:omni-bench>
+              sec42-kinematics table1-pi-tuning table2-repeatability table3-limits fig9-forward
+              fig10-manoeuvre)
+    set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600
+      PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+    # On the bus: omni-sim --avr in lockstep, and the hardware path through a pseudo-terminal.
+    omni_tool(OMNI_UNSHARE_AVR unshare)
+    add_test(NAME avr.bus
+      COMMAND ${OMNI_UNSHARE_AVR} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/avr/avr_bus_test.sh
+              $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/avr_bus)
+    set_tests_properties(avr.bus PROPERTIES LABELS avr TIMEOUT 180 SKIP_RETURN_CODE 77
+      PASS_REGULAR_EXPRESSION "[0-9]+ passed, 0 failed")
+  endif()
 elseif(OMNI_REQUIRE_TEST_TOOLS)
   message(FATAL_ERROR "simavr or avr-g++ is missing (bash scripts/setup.sh installs them)")
 else()

@@ -7,6 +7,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -26,6 +27,13 @@
 #include "omni/link/pacer.hpp"
 #include "omni/plant/sim_robot.hpp"
 
+#ifdef OMNI_HAVE_AVR
+#include <vector>
+
+#include "omni/avr/avr_link.hpp"
+#include "omni/avr/avr_robot.hpp"
+#endif
+
 namespace {
 
 namespace serial = omni::firmware::serial;
@@ -42,6 +50,64 @@ struct RobotTarget {
   void set_period(float period_s) { (void)robot.set_period(static_cast<double>(period_s)); }
 };
 
+// Waits up to `left` for bytes from the pseudo-terminal and hands each to take(byte).
+template <typename Take>
+void read_for(int master, std::chrono::microseconds left, Take take) {
+  fd_set fds;
+  FD_ZERO(&fds);
+  FD_SET(master, &fds);
+  timeval tv{0, static_cast<suseconds_t>(std::max<long long>(0, left.count()))};
+  if (select(master + 1, &fds, nullptr, nullptr, &tv) > 0) {
+    std::uint8_t buffer[256];
+    const long got = ::read(master, buffer, sizeof buffer);
+    for (long i = 0; i < got; ++i) {
+      take(buffer[i]);
+    }
+  }
+}
+
+#ifdef OMNI_HAVE_AVR
+// The sketch's own binary on the emulated board behind the terminal, in real time: a physics step
+// every physics_dt_s of wall time, the bytes of UART0 to and from the terminal as they come.
+int serve_board(const omni::plant::RobotConfig& config, const std::string& elf, int master,
+                double duration_s) {
+  omni::avr::AvrRobot robot(config, elf);
+  // A UART with nobody listening loses its bytes; it never stops the board.
+  (void)::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+  const auto start = Clock::now();
+  omni::link::RealTimePacer pacer(config.sim.physics_dt_s, start);
+  std::vector<std::uint8_t> out;
+  bool ok = true;
+  while (ok && !g_stop) {
+    const auto now = Clock::now();
+    if (duration_s > 0.0 && now - start >= std::chrono::duration<double>(duration_s)) {
+      break;
+    }
+    if (pacer.due(now)) {
+      // What arrived meanwhile goes in first: a loop catching up must still hear the bridge.
+      read_for(master, std::chrono::microseconds(0),
+               [&robot](std::uint8_t byte) { robot.board().uart_send(&byte, 1); });
+      if (!robot.step()) {
+        std::fprintf(stderr, "omni-fake-firmware: the firmware stopped on the emulated board\n");
+        return omni::apps::kExitFailed;
+      }
+      robot.board().take_uart_output(out);
+      if (!out.empty() && ::write(master, out.data(), out.size()) < 0 && errno != EAGAIN) {
+        ok = false;
+      }
+      pacer.ticked(config.sim.physics_dt_s);
+      continue;
+    }
+    read_for(master, std::chrono::duration_cast<std::chrono::microseconds>(pacer.next_tick() - now),
+             [&robot](std::uint8_t byte) { robot.board().uart_send(&byte, 1); });
+  }
+  const omni::avr::BoardStats& s = robot.board().stats();
+  std::fprintf(stderr, "omni-fake-firmware: %.1f s on the emulated board, %llu bytes sent\n",
+               static_cast<double>(s.cycles) / 16e6, static_cast<unsigned long long>(s.uart_bytes_out));
+  return 0;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,15 +116,27 @@ int main(int argc, char** argv) {
   std::string link_path;
   std::string robot_file;
   double duration_s = 0.0;
+  std::string elf;
   app.add_option("--link", link_path, "make this path a symlink to the pseudo-terminal")->required();
   app.add_option("--robot-config", robot_file, "robot file (default: the shipped robots/paper.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--duration", duration_s, "stop after this many seconds (0: until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));
+  app.add_option("--avr", elf,
+                 "the firmware is the sketch's own Mega 2560 ELF on an emulated board, not the host "
+                 "build of its core ('built': the one this build made)");
   if (const auto status = omni::apps::parse(app, argc, argv)) {
     return *status;
   }
   return omni::apps::run("omni-fake-firmware", [&] {
+#ifdef OMNI_HAVE_AVR
+    if (elf == "built") {
+      elf = omni::avr::built_sketch_elf();
+      if (elf.empty()) {
+        throw std::invalid_argument("--avr built: this build made no sketch ELF (no avr-g++)");
+      }
+    }
+#endif
     const omni::config::RobotFile robot_read = omni::apps::load_robot_saying("omni-fake-firmware", robot_file);
     const std::string& file = robot_read.source;
     omni::plant::SimRobot robot(robot_read.config);
@@ -83,8 +161,21 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    std::fprintf(stderr, "omni-fake-firmware: %s -> %s, robot '%s' (%s)\n", link_path.c_str(),
-                 slave_name, robot.config().name.c_str(), file.c_str());
+    std::fprintf(stderr, "omni-fake-firmware: %s -> %s, robot '%s' (%s)%s\n", link_path.c_str(),
+                 slave_name, robot.config().name.c_str(), file.c_str(),
+                 elf.empty() ? "" : (", firmware: " + elf + " on an emulated ATmega2560").c_str());
+    if (!elf.empty()) {
+#ifdef OMNI_HAVE_AVR
+      const int status = serve_board(robot_read.config, elf, master, duration_s);
+      ::unlink(link_path.c_str());
+      ::close(slave);
+      ::close(master);
+      return status;
+#else
+      throw std::invalid_argument("--avr " + elf + ": this build has no firmware-in-the-loop part "
+                                  "(it needs simavr: bash scripts/setup.sh, then configure again)");
+#endif
+    }
 
     serial::FrameDecoder decoder;
     const auto start = Clock::now();
@@ -107,20 +198,12 @@ int main(int argc, char** argv) {
         pacer.ticked(robot.config().firmware.period_s);
         continue;
       }
-      fd_set fds;
-      FD_ZERO(&fds);
-      FD_SET(master, &fds);
-      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(pacer.next_tick() - now);
-      timeval tv{0, static_cast<suseconds_t>(left.count())};
-      if (select(master + 1, &fds, nullptr, nullptr, &tv) > 0) {
-        std::uint8_t buffer[256];
-        const long got = ::read(master, buffer, sizeof buffer);
-        for (long i = 0; i < got; ++i) {
-          if (decoder.feed(buffer[i])) {
-            (void)serial::dispatch<double>(decoder, target);
-          }
-        }
-      }
+      read_for(master, std::chrono::duration_cast<std::chrono::microseconds>(pacer.next_tick() - now),
+               [&](std::uint8_t byte) {
+                 if (decoder.feed(byte)) {
+                   (void)serial::dispatch<double>(decoder, target);
+                 }
+               });
     }
     ::unlink(link_path.c_str());
     ::close(slave);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +14,10 @@
 #include "../cli_checks.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/link/sim_node.hpp"
+
+#ifdef OMNI_HAVE_AVR
+#include "omni/avr/avr_link.hpp"
+#endif
 
 namespace {
 
@@ -32,6 +37,7 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   bool realtime = false;
   double duration_s = 0.0;
+  std::string elf;
   app.add_option("--lcm-url", url, "LCM provider URL")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--name", name, "robot name: channels are prefixed NAME/ (none by default)");
   app.add_option("--robot-config", robot_file, "robot file (default: the shipped robots/paper.yaml)")
@@ -44,6 +50,9 @@ int main(int argc, char** argv) {
   ls->excludes(rt);
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: run until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));
+  app.add_option("--avr", elf,
+                 "run the sketch's own Mega 2560 ELF on an emulated board as the robot's firmware "
+                 "(firmware-in-the-loop; 'built': the one this build made)");
   if (const auto status = omni::apps::parse(app, argc, argv)) {
     return *status;
   }
@@ -62,12 +71,30 @@ int main(int argc, char** argv) {
     options.name = name;
     options.lockstep = lockstep;
     options.describe_config = [](const omni::plant::RobotConfig& c) { return omni::config::to_yaml(c); };
+    if (!elf.empty()) {
+#ifdef OMNI_HAVE_AVR
+      if (elf == "built") {
+        elf = omni::avr::built_sketch_elf();
+        if (elf.empty()) {
+          throw std::invalid_argument("--avr built: this build made no sketch ELF (no avr-g++)");
+        }
+      }
+      options.source = "omni-sim --avr " + elf;
+      options.make_robot = [elf](const omni::plant::RobotConfig& c) {
+        return std::make_unique<omni::avr::AvrLink>(c, elf);
+      };
+#else
+      throw std::invalid_argument("--avr " + elf + ": this build has no firmware-in-the-loop part "
+                                  "(it needs simavr: bash scripts/setup.sh, then configure again)");
+#endif
+    }
     omni::link::SimNode node(bus, config, options);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    std::fprintf(stderr, "omni-sim: robot '%s' (%s) on %s%s, %s\n", config.name.c_str(), file.c_str(),
+    std::fprintf(stderr, "omni-sim: robot '%s' (%s) on %s%s, %s%s\n", config.name.c_str(), file.c_str(),
                  url.c_str(), name.empty() ? "" : (" as " + name).c_str(),
-                 lockstep ? "lockstep" : "real time");
+                 lockstep ? "lockstep" : "real time",
+                 elf.empty() ? "" : (", firmware: the ELF " + elf + " on an emulated ATmega2560").c_str());
     node.run(g_stop, duration_s);
     std::fprintf(stderr, "omni-sim: stopped after %lld ticks, %d commands, %d messages dropped\n",
                  static_cast<long long>(node.ticks()), node.commands_received(),

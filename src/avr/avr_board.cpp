@@ -67,6 +67,16 @@ struct AvrBoard::Impl {
   };
   std::array<Bridge, 3> bridges{};
   std::array<avr_irq_t*, 3> encoder_irq{};
+  std::array<m::PortBit, 3> encoder_pin{};
+  // The sensors drive their pins against the pull-ups: simavr re-raises every pulled-up input to 1
+  // on any write to its port (a digitalWrite on a neighbouring pin) unless the port's "external"
+  // levels say otherwise, so the driven levels are kept there, per port, as well.
+  struct External {
+    char port = 0;
+    std::uint8_t mask = 0;
+    std::uint8_t value = 0;
+  };
+  std::array<External, 3> externals{};
   std::array<std::uint32_t, 3> vector_pc{};
   avr_irq_t* battery_irq = nullptr;
   avr_irq_t* uart_in = nullptr;
@@ -199,6 +209,24 @@ struct AvrBoard::Impl {
     }
   }
 
+  void drive_encoder(std::size_t w, bool high) {
+    const m::PortBit pb = encoder_pin[w];
+    for (External& e : externals) {
+      if (e.port != pb.port) {
+        continue;
+      }
+      const auto bit = static_cast<std::uint8_t>(1u << pb.bit);
+      e.value = static_cast<std::uint8_t>(high ? (e.value | bit) : (e.value & ~bit));
+      avr_ioport_external_t ext{};
+      ext.name = static_cast<unsigned long>(e.port) & 0x7f;
+      ext.mask = e.mask;
+      ext.value = e.value;
+      avr_ioctl(avr, static_cast<std::uint32_t>(AVR_IOCTL_IOPORT_SET_EXTERNAL(e.port)), &ext);
+      break;
+    }
+    avr_raise_irq(encoder_irq[w], high ? 1 : 0);
+  }
+
   void apply_events() {
     for (std::size_t w = 0; w < 3; ++w) {
       while (!events[w].empty() && events[w].front().at <= avr->cycle) {
@@ -211,7 +239,7 @@ struct AvrBoard::Impl {
           edge_pending[w] = true;
           edge_pending_since[w] = avr->cycle;
         }
-        avr_raise_irq(encoder_irq[w], e.high ? 1 : 0);
+        drive_encoder(w, e.high);
       }
     }
   }
@@ -337,6 +365,14 @@ AvrBoard::AvrBoard(const std::string& elf_path, Wiring wiring) : impl_(std::make
 
   for (std::size_t w = 0; w < 3; ++w) {
     const m::PortBit pb = m::kPinPort[static_cast<std::size_t>(wiring.encoder_a[w])];
+    s.encoder_pin[w] = pb;
+    for (Impl::External& e : s.externals) {
+      if (e.port == 0 || e.port == pb.port) {
+        e.port = pb.port;
+        e.mask = static_cast<std::uint8_t>(e.mask | (1u << pb.bit));
+        break;
+      }
+    }
     s.encoder_irq[w] = avr_io_getirq(s.avr, static_cast<std::uint32_t>(AVR_IOCTL_IOPORT_GETIRQ(pb.port)), pb.bit);
   }
   s.battery_irq = avr_io_getirq(s.avr, static_cast<std::uint32_t>(AVR_IOCTL_ADC_GETIRQ), ADC_IRQ_ADC0 + *channel);
@@ -405,7 +441,7 @@ bool AvrBoard::run_until(std::uint64_t until) {
 }
 
 void AvrBoard::set_encoder_level(int wheel, bool high) {
-  avr_raise_irq(impl_->encoder_irq[static_cast<std::size_t>(wheel)], high ? 1 : 0);
+  impl_->drive_encoder(static_cast<std::size_t>(wheel), high);
 }
 
 void AvrBoard::schedule_encoder(int wheel, bool high, std::uint64_t at) {

@@ -14,6 +14,9 @@ namespace fs = firmware::serial;
 // Emulated time without a telemetry frame after which the board counts as lost: the sketch sends
 // one every period (at most 1 s).
 constexpr double kSilenceS = 2.0;
+// Physics steps of ground truth kept: more than a frame's time on the wire at any baud the sketch
+// could use with its period.
+constexpr std::size_t kRecentSteps = 256;
 
 }  // namespace
 
@@ -29,8 +32,8 @@ AvrLink::AvrLink(const plant::RobotConfig& config, const std::string& elf_path, 
     : robot_(std::make_unique<AvrRobot>(config, elf_path, wiring)), info_(link::robot_info(config)) {
   info_.source = "the sketch's ELF on an emulated ATmega2560 (simavr): " + elf_path;
   info_.lockstep = true;
-  link::Telemetry boot;
-  if (!await_telemetry(boot)) {
+  link::TickSample boot;
+  if (next(boot) != link::LinkStatus::kOk) {
     throw std::invalid_argument(elf_path + ": " + why_lost_);
   }
   // The sketch compiles in its own gains and period: a case's are sent, as the bench would send
@@ -78,6 +81,10 @@ bool AvrLink::await_telemetry(link::Telemetry& telemetry) {
       why_lost_ = "the firmware stopped on the emulated board (simavr: crashed or sleeping for ever)";
       return false;
     }
+    recent_.push_back(robot_->ground_truth());
+    if (recent_.size() > kRecentSteps) {
+      recent_.pop_front();
+    }
     robot_->board().take_uart_output(bytes_);
     next_byte_ = 0;
   }
@@ -102,7 +109,19 @@ link::LinkStatus AvrLink::next(link::TickSample& tick) {
   }
   last_tick_us_ = tick.utime_us;
   ++frames_;
+  // The truth at the step end nearest the tick: the firmware's clock counts from the board's reset,
+  // the plant's from the same instant (micros() runs from init(), some microseconds later).
   tick.truth = robot_->ground_truth();
+  const std::uint64_t at = tick.utime_us;
+  for (const GroundTruth& g : recent_) {
+    const auto d = [at](const GroundTruth& x) {
+      return x.time_us > at ? x.time_us - at : at - x.time_us;
+    };
+    if (d(g) < d(*tick.truth)) {
+      tick.truth = g;
+    }
+  }
+  last_ = tick;
   return link::LinkStatus::kOk;
 }
 

@@ -64,6 +64,14 @@ bool SimLink::set_period(double period_s) {
   return true;
 }
 
+std::optional<TickSample> SimLink::current() const {
+  TickSample tick;
+  tick.telemetry = robot_->telemetry();
+  tick.utime_us = robot_->time_us();
+  tick.truth = robot_->ground_truth();
+  return tick;
+}
+
 std::uint64_t SimLink::time_us() const { return robot_->time_us(); }
 
 TruthSample SimLink::ground_truth() const { return robot_->ground_truth(); }

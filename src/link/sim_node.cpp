@@ -6,7 +6,6 @@
 #include <cerrno>
 
 #include "omni/link/pacer.hpp"
-#include "omni/plant/sim_robot.hpp"
 
 namespace omni::link {
 namespace {
@@ -40,6 +39,13 @@ void handle_until(lcm::LCM& bus, Clock::time_point until, const std::atomic<bool
   }
 }
 
+std::unique_ptr<RobotLink> build(const SimNode::Options& options, const plant::RobotConfig& config) {
+  if (options.make_robot) {
+    return options.make_robot(config);
+  }
+  return std::make_unique<SimLink>(config);
+}
+
 }  // namespace
 
 SimNode::SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options options)
@@ -47,7 +53,7 @@ SimNode::SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options option
       config_(config),
       running_(config),
       config_yaml_(options_.describe_config ? options_.describe_config(config) : std::string()),
-      robot_(std::make_unique<SimLink>(config)),
+      robot_(build(options_, config)),
       server_(bus, *this, RobotServer::Options{options_.name, options_.lockstep, options_.source}) {
   publish_current();
 }
@@ -85,7 +91,8 @@ void SimNode::run(const std::atomic<bool>& stop, double duration_s) {
 
 void SimNode::publish_current() {
   // The firmware's first tick ran at t = 0 when the robot was built: sequence 1 of the epoch.
-  server_.publish_tick(robot_->robot().telemetry(), utime(), robot_->ground_truth());
+  const TickSample now = current();
+  server_.publish_tick(now.telemetry, static_cast<std::int64_t>(now.utime_us), now.truth);
 }
 
 RobotInfo SimNode::describe() const {
@@ -99,7 +106,7 @@ RobotInfo SimNode::describe() const {
 
 void SimNode::command(const Command& command) { (void)robot_->send(command); }
 
-bool SimNode::set_gains(double kp, double ki) { return robot_->robot().set_gains(kp, ki); }
+bool SimNode::set_gains(double kp, double ki) { return robot_->set_gains(kp, ki); }
 
 bool SimNode::set_period(double period_s) { return robot_->set_period(period_s); }
 
@@ -111,7 +118,7 @@ bool SimNode::reset(const RobotSetup& setup) {
   // The robot a fresh in-process run would build: link::configured, the one path for a case.
   try {
     running_ = configured(config_, setup);
-    robot_ = std::make_unique<SimLink>(running_);
+    robot_ = build(options_, running_);
   } catch (const std::exception&) {
     server_.count_dropped();  // out of range: the robot goes on as it was
     return false;

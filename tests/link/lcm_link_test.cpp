@@ -24,7 +24,7 @@ namespace {
 class LoopbackLink final : public RobotLink {
  public:
   LoopbackLink(const plant::RobotConfig& config, bool lockstep)
-      : node_(bus_, config, SimNode::Options{"robot", lockstep, "test", {}}) {
+      : node_(bus_, config, SimNode::Options{"robot", lockstep, "test", {}, {}}) {
     link_ = std::make_unique<LcmLink>(bus_, LcmLink::Options{"robot", lockstep, 0.5, std::nullopt, 0});
   }
   [[nodiscard]] const RobotInfo& info() const override { return link_->info(); }
@@ -120,7 +120,7 @@ TEST(LcmLinkTest, SilentRobotIsReportedLost) {
 
 TEST(LcmLinkTest, GarbageOnTheCommandChannelIsDroppedAndCounted) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   const char junk[] = "definitely not a command_t";
   bus.publish("r/COMMAND", junk, sizeof junk);
   omni::command_t bad_mode{};
@@ -131,7 +131,7 @@ TEST(LcmLinkTest, GarbageOnTheCommandChannelIsDroppedAndCounted) {
   EXPECT_EQ(node.messages_dropped(), 2);
   EXPECT_EQ(node.commands_received(), 0);
   node.tick();
-  EXPECT_EQ(node.robot().robot().telemetry().pwm[0], 0);  // no motion
+  EXPECT_EQ(node.current().telemetry.pwm[0], 0);  // no motion
 }
 
 TEST(LcmLinkTest, GainsGoOverParams) {
@@ -140,7 +140,7 @@ TEST(LcmLinkTest, GainsGoOverParams) {
   dut.link().set_gains(0.2, 0.4);
   TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
-  EXPECT_EQ(dut.node().robot().robot().config().firmware.ki, 0.3);  // the config is as built...
+  EXPECT_EQ(dut.node().config().firmware.ki, 0.3);  // the config is as built...
   // ...but the firmware runs the new gains: a 10 rad/s step gives u1 = (0.2 + 0.4) 10 = 6.
   (void)dut.send(firmware::make_command(firmware::Mode::kWheelSpeeds, 10.0, 0.0, 0.0, 1));
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
@@ -188,7 +188,7 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
   plant::RobotConfig started = robot;
   started.sim.seed = 5;
   lcm::LCM bus("memq://");
-  SimNode node(bus, started, SimNode::Options{"robot", true, "test", {}});
+  SimNode node(bus, started, SimNode::Options{"robot", true, "test", {}, {}});
   const bench::ScenarioResult over_lcm = bench::run_scenario(
       s,
       [&bus](const bench::Case& c, std::uint64_t seed) {
@@ -224,7 +224,7 @@ TEST(LcmLinkTest, ResetRedrawsTheRobotForEachCaseAsInProcess) {
 
 TEST(LcmLinkTest, AnOutOfRangeResetIsCountedAndTheRobotGoesOn) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   RobotSetup bad;
   bad.period_s = -1.0;
   LcmLink link(bus, LcmLink::Options{"r", true, 0.5, bad, 0});  // still answered with a status
@@ -303,7 +303,7 @@ TEST(LcmLinkTest, TheFaultLayerActsOverLcmAsInProcess) {
 
 TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   for (const std::int32_t ticks : {0, -5, 1001, 2000000000}) {
     omni::step_request_t m{};
     m.ticks = ticks;
@@ -320,7 +320,7 @@ TEST(LcmLinkTest, AStepRequestBeyondItsLimitIsDroppedAndCounted) {
 
 TEST(LcmLinkTest, ThePeriodChangesOverParams) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   omni::params_t m{};
   m.sequence = 5;
   m.set_period = true;
@@ -333,9 +333,9 @@ TEST(LcmLinkTest, ThePeriodChangesOverParams) {
   }
   EXPECT_EQ(node.messages_dropped(), 1);
   EXPECT_DOUBLE_EQ(node.robot().info().period_s, 0.030);
-  const std::uint64_t t0 = node.robot().time_us();
+  const std::uint64_t t0 = node.current().utime_us;
   node.tick();
-  EXPECT_EQ(node.robot().time_us() - t0, 30000u);
+  EXPECT_EQ(node.current().utime_us - t0, 30000u);
 }
 
 // Listens on a channel and keeps the last message's bytes.
@@ -367,7 +367,7 @@ TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNo
   // Found from outside: the last telemetry of one case (sequence 68) arriving after the next case's
   // reset made the link drop every new tick up to 68 and report the robot lost.
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   Spy spy(bus, "r/TELEMETRY");
   {
     LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
@@ -389,7 +389,7 @@ TEST(LcmLinkTest, ATelemetryFromBeforeAResetArrivingLateIsNotTheNewRunsAndDoesNo
 
 TEST(LcmLinkTest, AResetRobotNumbersItsTelemetryFromOneInANewEpoch) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   Spy spy(bus, "r/TELEMETRY");
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 0});
   drain(bus);
@@ -402,7 +402,7 @@ TEST(LcmLinkTest, AResetRobotNumbersItsTelemetryFromOneInANewEpoch) {
 
 TEST(LcmLinkTest, ALockstepBenchAgainstARealTimeRobotIsToldWhichFlagToDrop) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", false, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", false, "test", {}, {}});
   try {
     LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 0});
     FAIL() << "a lockstep link on a real-time robot was accepted";
@@ -414,7 +414,7 @@ TEST(LcmLinkTest, ALockstepBenchAgainstARealTimeRobotIsToldWhichFlagToDrop) {
 
 TEST(LcmLinkTest, ARealTimeBenchAgainstALockstepRobotIsToldToPassLockstep) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   try {
     LcmLink dut(bus, LcmLink::Options{"r", false, 0.5, std::nullopt, 0});
     FAIL() << "a real-time link on a lockstep robot was accepted";
@@ -427,7 +427,7 @@ TEST(LcmLinkTest, ARealTimeBenchAgainstALockstepRobotIsToldToPassLockstep) {
 TEST(LcmLinkTest, ASecondBenchIsRefusedBeforeItTouchesARobotInUse) {
   // Found by a user: a second bench on the same name reset the robot and wiped out the first's run.
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   // The first bench, driving the robot: a command every 10 ms from its own thread (publishing
   // only; the robot handles them here, in the second bench's waits).
   std::atomic<bool> stop{false};
@@ -454,7 +454,7 @@ TEST(LcmLinkTest, ASecondBenchIsRefusedBeforeItTouchesARobotInUse) {
 
 TEST(LcmLinkTest, ARobotLeftAloneForASecondIsFreeAgain) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   {
     LcmLink first(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
     TickSample t;
@@ -469,7 +469,7 @@ TEST(LcmLinkTest, ARobotLeftAloneForASecondIsFreeAgain) {
 TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
   // A client that commands without asking first (or that started within the same instant).
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 111});
   TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
@@ -483,7 +483,7 @@ TEST(LcmLinkTest, TwoBenchesOnOneRobotAreToldSo) {
 
 TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, RobotSetup{}, 111});
   TickSample t;
   ASSERT_EQ(dut.next(t), LinkStatus::kOk);
@@ -498,7 +498,7 @@ TEST(LcmLinkTest, AResetFromAnotherClientDuringARunLosesItWithTheReason) {
 
 TEST(LcmLinkTest, AWatchingLinkFollowsTheRobotThroughAResetAndMindsNoOtherBench) {
   lcm::LCM bus("memq://");
-  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}});
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
   LcmLink::Options watching{"r", true, 0.5, RobotSetup{}, 111};
   watching.watch = true;
   LcmLink dut(bus, watching);
@@ -517,7 +517,7 @@ TEST(LcmLinkTest, TheStatusSaysWhoTheRobotIs) {
   lcm::LCM bus("memq://");
   plant::RobotConfig robot;
   robot.name = "mine";
-  SimNode::Options options{"r7", true, "test", {}};
+  SimNode::Options options{"r7", true, "test", {}, {}};
   options.describe_config = [](const plant::RobotConfig& c) {
     return "name: " + c.name + "\nseed: " + std::to_string(c.sim.seed) + "\n";
   };

@@ -34,7 +34,7 @@ bench::Scenario short_drive() {
 // scenario's robot `mine` on the same bus.
 struct BusPair {
   explicit BusPair(const plant::RobotConfig& robot) : bus(std::make_shared<lcm::LCM>("memq://")) {
-    link::SimNode::Options options{"r", true, "omni-sim", {}};
+    link::SimNode::Options options{"r", true, "omni-sim", {}, {}};
     options.describe_config = [](const plant::RobotConfig& c) { return config::to_yaml(c); };
     node = std::make_unique<link::SimNode>(*bus, robot, options);
   }
@@ -155,7 +155,7 @@ TEST(RigTest, ACaseGivingOneGainTakesTheOtherFromTheRobot) {
 // ticks): every shipped scenario ends incomplete, each missing number with its reason.
 TEST(RigTest, EveryShippedScenarioAgainstARobotThatNeverTicksEndsIncompleteWithReasons) {
   BusPair pair(plant::RobotConfig{});
-  link::SimNode::Options options{"quiet", false, "omni-sim", {}};
+  link::SimNode::Options options{"quiet", false, "omni-sim", {}, {}};
   link::SimNode quiet(*pair.bus, plant::RobotConfig{}, options);  // real time, never run
   LinkSpec spec = lcm_spec();
   spec.name = "quiet";

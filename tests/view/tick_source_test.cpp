@@ -207,7 +207,7 @@ TEST(TickSourceTest, TicksNobodyTakesAreBoundedToTheNewest) {
 
 TEST(TickSourceTest, ALockstepRobotOnTheBusIsSteppedAtTheWallClocksPace) {
   auto bus = std::make_shared<lcm::LCM>("memq://");
-  link::SimNode node(*bus, plant::RobotConfig{}, link::SimNode::Options{"r", true, "test", {}});
+  link::SimNode node(*bus, plant::RobotConfig{}, link::SimNode::Options{"r", true, "test", {}, {}});
   std::vector<Tick> ticks;
   double elapsed_s = 0.0;
   {
@@ -228,7 +228,7 @@ TEST(TickSourceTest, ALockstepRobotOnTheBusIsSteppedAtTheWallClocksPace) {
 
 TEST(TickSourceTest, ARealTimeRobotThatFallsSilentIsShownAsNoTelemetryAndCannotBePaused) {
   auto bus = std::make_shared<lcm::LCM>("memq://");
-  link::SimNode node(*bus, plant::RobotConfig{}, link::SimNode::Options{"r", false, "test", {}});
+  link::SimNode node(*bus, plant::RobotConfig{}, link::SimNode::Options{"r", false, "test", {}, {}});
   TickSource dut(lcm_robot(bus, "r", 0.05, plant::RobotConfig{}, "robots/paper.yaml"), TickSource::Options{1.0});
   EXPECT_FALSE(dut.can_pause());
   dut.set_paused(true);

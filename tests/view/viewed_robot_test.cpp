@@ -33,7 +33,7 @@ plant::RobotConfig robot_with_gains(double kp, double ki) {
 }
 
 link::SimNode::Options node_options(bool lockstep) {
-  link::SimNode::Options o{"r", lockstep, "test", {}};
+  link::SimNode::Options o{"r", lockstep, "test", {}, {}};
   o.describe_config = [](const plant::RobotConfig& c) { return config::to_yaml(c); };
   return o;
 }

@@ -5,7 +5,9 @@
 // emulation and the physics until the board's next telemetry frame has left its UART.
 
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +35,8 @@ class AvrLink final : public link::RobotLink {
   bool set_period(double period_s) override;
   bool set_conditions(const link::Conditions& conditions) override;
   [[nodiscard]] std::string why_lost() const override { return why_lost_; }
+  /// The last tick (the board's first, from its boot, before any next()).
+  [[nodiscard]] std::optional<link::TickSample> current() const override { return last_; }
 
   /// What the emulated board measured of the firmware, as named numbers (board.*: cycles per tick,
   /// CPU load at the period, encoder interrupt latency, stack and RAM, serial bytes).
@@ -45,11 +49,16 @@ class AvrLink final : public link::RobotLink {
   void write_frame(const std::uint8_t* frame, int n);
 
   std::unique_ptr<AvrRobot> robot_;
+  // The ground truth at the end of each recent physics step: a frame leaves the UART milliseconds
+  // after the tick it reports (70 bytes at 115 200 baud: 6 ms), and the truth beside it is the
+  // truth at the tick, as in process.
+  std::deque<GroundTruth> recent_;
   link::RobotInfo info_;
   firmware::serial::FrameDecoder decoder_;
   std::vector<std::uint8_t> bytes_;
   std::size_t next_byte_ = 0;
   std::string why_lost_;
+  std::optional<link::TickSample> last_;
   std::uint32_t last_time_us_ = 0;
   std::uint64_t wraps_ = 0;
   bool have_time_ = false;

@@ -112,6 +112,9 @@ class RobotLink {
   /// Why next() reported the link lost, when the link knows more than "nothing arrived" (another
   /// bench driving the same robot, a reset from elsewhere); empty otherwise.
   [[nodiscard]] virtual std::string why_lost() const { return {}; }
+  /// The robot's latest tick, as next() gave it or, for a robot just built, the one it ran then (a
+  /// simulated firmware's first, at t = 0); empty where the link does not keep it.
+  [[nodiscard]] virtual std::optional<TickSample> current() const { return std::nullopt; }
   /// What the link measured of its robot beyond the telemetry, as named numbers that join each
   /// case's metrics (an emulated board's cycles per tick, its stack depth); empty for most links.
   [[nodiscard]] virtual std::vector<std::pair<std::string, double>> measurements() const { return {}; }

@@ -35,6 +35,8 @@ class SimLink final : public RobotLink {
   /// A new firmware period from the next tick on (SimRobot::set_period); info() follows.
   bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;
+  /// The last tick (the first, at t = 0, before any next()).
+  [[nodiscard]] std::optional<TickSample> current() const override;
 
   /// Advances one tick without copying it out (for a caller that reads the robot itself).
   void advance() noexcept;

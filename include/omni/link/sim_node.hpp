@@ -26,10 +26,14 @@ class SimNode final : private RobotBackend {
     /// The robot's resolved configuration as a robot file (omni::config::to_yaml), sent in its
     /// status so that a bench records the robot that ran; empty: not sent.
     std::function<std::string(const plant::RobotConfig&)> describe_config;
+    /// Builds the robot for a configuration (at the start and at every reset): the built-in
+    /// simulator when empty; omni-sim --avr gives the sketch's own binary on an emulated board.
+    /// Its link must keep current() (the tick it ran when built).
+    std::function<std::unique_ptr<RobotLink>(const plant::RobotConfig&)> make_robot;
   };
 
   /// Subscribes on bus (which must outlive the node) and publishes the robot's tick at t = 0.
-  /// @throws omni::ConfigError for a bad config.
+  /// @throws omni::ConfigError for a bad config (and what make_robot throws).
   SimNode(lcm::LCM& bus, const plant::RobotConfig& config, Options options);
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;
@@ -51,7 +55,9 @@ class SimNode final : private RobotBackend {
   /// Resets (params_t.reset) applied.
   [[nodiscard]] std::int32_t resets() const noexcept { return server_.resets(); }
   [[nodiscard]] std::int32_t epoch() const noexcept { return server_.epoch(); }
-  [[nodiscard]] SimLink& robot() noexcept { return *robot_; }
+  [[nodiscard]] RobotLink& robot() noexcept { return *robot_; }
+  /// The robot's latest tick (RobotLink::current()).
+  [[nodiscard]] TickSample current() const { return robot_->current().value_or(TickSample{}); }
   /// The configuration the robot runs now (the start one with the last reset applied).
   [[nodiscard]] const plant::RobotConfig& config() const noexcept { return running_; }
   /// The firmware period now, s (a reset or a period update changes it).
@@ -66,14 +72,14 @@ class SimNode final : private RobotBackend {
   bool reset(const RobotSetup& setup) override;
   void started() override { publish_current(); }
   void step_tick() override { tick(); }
-  std::int64_t utime() const override { return static_cast<std::int64_t>(robot_->time_us()); }
+  std::int64_t utime() const override { return static_cast<std::int64_t>(current().utime_us); }
   void publish_current();
 
   Options options_;
   plant::RobotConfig config_;   ///< as started; a reset builds from it
   plant::RobotConfig running_;  ///< config_ with the last reset applied
   std::string config_yaml_;     ///< describe_config(running_)
-  std::unique_ptr<SimLink> robot_;
+  std::unique_ptr<RobotLink> robot_;
   RobotServer server_;
 };
 

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The sketch's own binary on the bus, in a private network namespace (ctest runs this under
+# `unshare -n`): omni-sim --avr in lockstep gives the in-process --link avr run's metrics exactly;
+# and the hardware path with the emulated board behind a pseudo-terminal (omni-fake-firmware --avr
+# -> omni-bridge -> LCM -> omni-bench) completes a run in real time, as the real robot would.
+# Usage: avr_bus_test.sh BIN_DIR DATA_DIR WORK_DIR
+set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../apps/check_lib.sh"
+start_bus_test "$1" "$2" "$3"
+
+"$bin/omni-sim" --lockstep --avr built --name board --lcm-url "$url" 2>"$work/sim.log" &
+sim=$!
+pids+=($sim)
+sleep 0.5
+"$bin/omni-bench" run fig9-forward --link lcm --lockstep --name board --lcm-url "$url" --seed 3 \
+  --json > "$work/lcm.json" 2>"$work/lcm.err"
+check "a lockstep run against omni-sim --avr completes" test $? -eq 0
+"$bin/omni-bench" run fig9-forward --link avr --seed 3 --json > "$work/inproc.json" 2>"$work/inproc.err"
+check "the same run in process completes" test $? -eq 0
+check "over LCM in lockstep it gives the in-process metrics exactly (the board.* ones stay in process)" \
+  python3 - "$work/lcm.json" "$work/inproc.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1]))["cases"][0]["metrics"]
+b = {k: v for k, v in json.load(open(sys.argv[2]))["cases"][0]["metrics"].items() if not k.startswith("board.")}
+bad = [(k, a.get(k), v) for k, v in b.items() if a.get(k) != v]
+print(bad[:5])
+sys.exit(1 if bad or len(b) < 10 else 0)
+PY
+check "omni-sim says which firmware it runs" grep -q "emulated ATmega2560" "$work/sim.log"
+kill "$sim"; wait "$sim" 2>/dev/null
+
+"$bin/omni-fake-firmware" --link "$work/tty" --avr built --duration 40 2>"$work/fw.log" &
+pids+=($!)
+for _ in $(seq 50); do [ -e "$work/tty" ] && break; sleep 0.05; done
+"$bin/omni-bridge" --port "$work/tty" --name hw --lcm-url "$url" 2>"$work/bridge.log" &
+bridge=$!
+pids+=($bridge)
+sleep 0.3
+"$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
+  --json > "$work/hw.json" 2>"$work/hw.err"
+check "a real-time run through the emulated board, the pseudo-terminal, the bridge and LCM completes" \
+  test $? -eq 0
+check "its odometry saw the robot drive 2.5 m forward" python3 - "$work/hw.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))["cases"][0]["metrics"]
+print(m.get("drift.at_distance_m"), m.get("drift.odometry.lateral_m"))
+sys.exit(0 if m.get("drift.at_distance_m") == 2.5 and abs(m["drift.odometry.lateral_m"]) < 0.2 else 1)
+PY
+kill -INT "$bridge"; wait "$bridge" 2>/dev/null
+check "the bridge read no bad frame from the board" grep -q " 0 bad frames\| 0 CRC" "$work/bridge.log"
+
+echo "$passed passed, $failed failed"
+test "$failed" -eq 0
