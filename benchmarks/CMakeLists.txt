@@ -7,3 +7,9 @@ target_link_libraries(sim_step_benchmark PRIVATE omni::plant box2d::box2d benchm
 
 add_executable(lcm_benchmark lcm_benchmark.cpp)
 target_link_libraries(lcm_benchmark PRIVATE omni::sim_node benchmark::benchmark omni::warnings)
+
+if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
+  add_executable(avr_benchmark avr_benchmark.cpp)
+  target_link_libraries(avr_benchmark PRIVATE omni::avr benchmark::benchmark omni::warnings)
+  add_dependencies(avr_benchmark omni_sketch_elf)
+endif()

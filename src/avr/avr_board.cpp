@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include <simavr/avr_adc.h>
+#include <simavr/avr_extint.h>
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_uart.h>
 #include <simavr/sim_avr.h>
@@ -389,6 +390,14 @@ AvrBoard::AvrBoard(const std::string& elf_path, Wiring wiring) : impl_(std::make
   flags &= ~static_cast<std::uint32_t>(AVR_UART_FLAG_STDIO);
   avr_ioctl(s.avr, static_cast<std::uint32_t>(AVR_IOCTL_UART_SET_FLAGS('0')), &flags);
 
+  // simavr polls a pin held low every cycle while its interrupt is in level mode (the reset state,
+  // before attachInterrupt) and goes on polling after the sketch switches it to an edge: a wheel at
+  // rest with its sensor low made the emulation three times slower. The sketch attaches RISING; a
+  // sketch that attached LOW would see one interrupt per falling edge here, not a stream.
+  for (std::size_t w = 0; w < 3; ++w) {
+    avr_extint_set_strict_lvl_trig(
+        s.avr, static_cast<std::uint8_t>(*m::external_interrupt(wiring.encoder_a[w])), 0);
+  }
   const std::uint32_t end = s.symbol("_end");
   s.stats.static_ram_bytes = end > kDataSpace ? static_cast<int>(end - kDataSpace - 0x200) : 0;
   set_battery_v(12.0);

@@ -27,10 +27,25 @@ print(bad[:5])
 sys.exit(1 if bad or len(b) < 10 else 0)
 PY
 check "omni-sim says which firmware it runs" grep -q "emulated ATmega2560" "$work/sim.log"
+# Four cases: four resets, each a fresh board booted from reset, as in process.
+"$bin/omni-bench" run table3-limits --link lcm --lockstep --name board --lcm-url "$url" \
+  --json > "$work/lcm3.json" 2>"$work/lcm3.err"
+"$bin/omni-bench" run table3-limits --link avr --json > "$work/inproc3.json" 2>"$work/inproc3.err"
+check "a reset over the bus starts a fresh board: table3-limits' four cases equal the in-process ones" \
+  python3 - "$work/lcm3.json" "$work/inproc3.json" <<'PY'
+import json, sys
+a = {c["name"]: c["metrics"] for c in json.load(open(sys.argv[1]))["cases"]}
+b = {c["name"]: {k: v for k, v in c["metrics"].items() if not k.startswith("board.")}
+     for c in json.load(open(sys.argv[2]))["cases"]}
+bad = [(n, k) for n in b for k, v in b[n].items() if a.get(n, {}).get(k) != v]
+print(len(b), "cases;", bad[:5])
+sys.exit(1 if bad or len(b) != 4 else 0)
+PY
 kill "$sim"; wait "$sim" 2>/dev/null
 
 "$bin/omni-fake-firmware" --link "$work/tty" --avr built --duration 40 2>"$work/fw.log" &
-pids+=($!)
+fw=$!
+pids+=($fw)
 for _ in $(seq 50); do [ -e "$work/tty" ] && break; sleep 0.05; done
 "$bin/omni-bridge" --port "$work/tty" --name hw --lcm-url "$url" 2>"$work/bridge.log" &
 bridge=$!
@@ -46,7 +61,18 @@ m = json.load(open(sys.argv[1]))["cases"][0]["metrics"]
 print(m.get("drift.at_distance_m"), m.get("drift.odometry.lateral_m"))
 sys.exit(0 if m.get("drift.at_distance_m") == 2.5 and abs(m["drift.odometry.lateral_m"]) < 0.2 else 1)
 PY
+# The board's port vanishes and comes back (a USB cable pulled, a board that resets as its port opens).
+kill "$fw"; wait "$fw" 2>/dev/null
+sleep 1.0
+check "the bridge survives the board's port vanishing" kill -0 "$bridge"
+"$bin/omni-fake-firmware" --link "$work/tty" --avr built --duration 40 2>"$work/fw2.log" &
+pids+=($!)
+sleep 1.0
+"$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
+  > "$work/hw2.out" 2>"$work/hw2.err"
+check "after the board came back (booted from reset) a run completes again" test $? -eq 0
 kill -INT "$bridge"; wait "$bridge" 2>/dev/null
+check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
 check "the bridge read no bad frame from the board" grep -q " 0 bad frames\| 0 CRC" "$work/bridge.log"
 
 echo "$passed passed, $failed failed"

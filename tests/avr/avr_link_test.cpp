@@ -140,6 +140,48 @@ TEST(AvrLinkTest, ItDrivesAsTheHostBuildOfTheFirmwareDoes) {
   }
 }
 
+// No command for command_timeout_s (0.5 s): a lost serial link. The sketch's watchdog stops the
+// wheels at the tick the host build's does.
+TEST(AvrLinkTest, ItsWatchdogStopsTheWheelsAsTheHostBuildsDoes) {
+  AvrLink avr(paper_robot(true), elf());
+  link::SimLink host(paper_robot(true));
+  const link::Command c = command(Mode::kWheelSpeeds, 10.0, 10.0, 10.0, 5);
+  (void)avr.send(c);
+  (void)host.send(c);
+  link::TickSample a;
+  link::TickSample h;
+  int tripped_avr = -1;
+  int tripped_host = -1;
+  for (int k = 0; k < 60; ++k) {  // 0.9 s, no command after the first
+    ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+    ASSERT_EQ(host.next(h), link::LinkStatus::kOk);
+    if (a.telemetry.watchdog_tripped && tripped_avr < 0) {
+      tripped_avr = k;
+    }
+    if (h.telemetry.watchdog_tripped && tripped_host < 0) {
+      tripped_host = k;
+    }
+    if (k == 20) {
+      EXPECT_GT(a.telemetry.pwm[0], 0) << "driving before the timeout";
+    }
+  }
+  ASSERT_GE(tripped_host, 0);
+  // 0.5 s / 15 ms = 33.3: the 34th tick after the command; the board's command arrives 2 ms later
+  // over the serial line, so its watchdog may trip one tick later, never earlier.
+  EXPECT_GE(tripped_avr, tripped_host);
+  EXPECT_LE(tripped_avr, tripped_host + 1);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.telemetry.pwm[i], 0);
+    EXPECT_DOUBLE_EQ(a.telemetry.setpoint_rad_s[i], 0.0);
+  }
+  // A new command brings it back.
+  (void)avr.send(command(Mode::kWheelSpeeds, 10.0, 10.0, 10.0, 6));
+  ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+  ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+  EXPECT_FALSE(a.telemetry.watchdog_tripped);
+  EXPECT_EQ(a.telemetry.command_sequence, 6u);
+}
+
 TEST(AvrLinkTest, TheBoardReportsTheTicksCostAndItsMemory) {
   AvrLink dut(paper_robot(false), elf());
   link::TickSample tick;
