@@ -80,6 +80,18 @@ std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
   return std::make_unique<rig::Rig>(spec, l.robot_file);
 }
 
+// What ran the firmware, in words: for the report's head.
+std::string firmware_of(const Loaded& l, const LinkArgs& link) {
+  if (link.kind == "avr") {
+    return "the sketch's own ELF " + make_rig(l, link)->elf_path() +
+           " on an emulated ATmega2560 (simavr)";
+  }
+  if (link.kind == "lcm") {
+    return "the robot on the bus" + (link.spec.name.empty() ? std::string() : " named " + link.spec.name);
+  }
+  return "the host build of the firmware core, in process";
+}
+
 // The scenario as it ran, for the run folder: its robot the folder's robot.yaml, its seed the
 // run's, so that `omni-bench run DIR/scenario.yaml` runs it again to the same metrics.
 std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
@@ -232,9 +244,10 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
     bench::apply_measurements(rows, *measured);
   }
   const bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path,
-                                 args.measured_file};
+                                 args.measured_file, firmware_of(loaded.front(), link)};
   std::printf("robot: %s (%s)%s\n", robot.name.c_str(), robot.file.c_str(),
               args.robot_config.empty() ? "" : "; the bands are the paper's, for the paper's robot");
+  std::printf("firmware: %s\n", robot.firmware.c_str());
   if (measured) {
     std::printf("measured: %s, compared against this robot\n", args.measured_file.c_str());
   }

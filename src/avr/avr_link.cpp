@@ -102,7 +102,9 @@ link::LinkStatus AvrLink::next(link::TickSample& tick) {
   have_time_ = true;
   last_time_us_ = t;
   tick.utime_us = (wraps_ << 32) + t;
-  if (frames_ > 0) {
+  if (frames_ > 0 && intervals_to_skip_ > 0) {
+    --intervals_to_skip_;
+  } else if (frames_ > 0) {
     tick_interval_max_us_ = std::max(tick_interval_max_us_, tick.utime_us - last_tick_us_);
   } else {
     first_tick_us_ = tick.utime_us;
@@ -141,6 +143,7 @@ bool AvrLink::set_period(double period_s) {
   std::uint8_t frame[fs::kMaxEncoded];
   write_frame(frame, fs::encode_period(static_cast<float>(period_s), frame));
   info_.period_s = period_s;
+  intervals_to_skip_ = 2;  // the frame's time on the wire, then the old period's last interval
   return true;
 }
 

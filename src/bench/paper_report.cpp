@@ -352,6 +352,9 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
         "counts as reproducing it.\n\n"
      << "Robot: " << cell(robot.name) << " (" << cell(robot.file)
      << "). The bands are the paper's, for the paper's robot.\n\n";
+  if (!robot.firmware.empty()) {
+    md << "Firmware: " << cell(robot.firmware) << ".\n\n";
+  }
   if (!robot.measured_file.empty()) {
     md << "Measured: " << cell(robot.measured_file) << ", compared against this robot.\n\n";
   }
@@ -386,7 +389,8 @@ std::string report_json(const std::vector<ReportRow>& rows, const ReportRobot& r
   nlohmann::json out;
   out["robot"] = {{"name", robot.name}, {"file", robot.file},
                   {"measured_file", robot.measured_file.empty() ? nlohmann::json()
-                                                                : nlohmann::json(robot.measured_file)}};
+                                                                : nlohmann::json(robot.measured_file)},
+                  {"firmware", robot.firmware.empty() ? nlohmann::json() : nlohmann::json(robot.firmware)}};
   out["experiments"] = nlohmann::json::array();
   const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   for (const ReportRow& r : rows) {

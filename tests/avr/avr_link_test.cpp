@@ -2,6 +2,7 @@
 // follow a step, it runs deterministically, and the numbers only the emulated board can tell.
 #include "omni/avr/avr_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -180,6 +181,41 @@ TEST(AvrLinkTest, ItsWatchdogStopsTheWheelsAsTheHostBuildsDoes) {
   ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
   EXPECT_FALSE(a.telemetry.watchdog_tripped);
   EXPECT_EQ(a.telemetry.command_sequence, 6u);
+}
+
+// 70 bytes of telemetry take 6.1 ms at 115 200 baud (8N1; simavr 1.6 sends 11 bits a byte: 6.5 ms):
+// at a 5 ms period the sketch's Serial.write blocks on its full 64-byte buffer, the ticks come at
+// the line's pace, and the speed estimate, which divides by the period, over-reads: the PI holds
+// the wheel below its setpoint. The host build, with no serial line, cannot show it.
+TEST(AvrLinkTest, TelemetryThatDoesNotFitTheLineStretchesTheTicks) {
+  plant::RobotConfig config = paper_robot(true);
+  config.firmware.period_s = 0.005;
+  AvrLink avr(config, elf());
+  link::SimLink host(config);
+  link::TickSample a;
+  link::TickSample h;
+  std::uint64_t shortest_us = 1u << 30;
+  std::uint64_t last_us = 0;
+  for (int k = 0; k < 600; ++k) {  // 600 ticks: 3 s at 5 ms, more at the line's pace
+    const link::Command c = command(Mode::kWheelSpeeds, 10.0, 10.0, 10.0, 7);
+    (void)avr.send(c);
+    (void)host.send(c);
+    ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+    ASSERT_EQ(host.next(h), link::LinkStatus::kOk);
+    if (k > 10) {
+      shortest_us = std::min(shortest_us, a.utime_us - last_us);
+    }
+    last_us = a.utime_us;
+  }
+  EXPECT_GT(shortest_us, 6000u) << "no tick sooner than its frame's time on the wire";
+  EXPECT_NEAR(h.truth->wheel_speed_rad_s[0], 10.0, 0.5);
+  EXPECT_LT(a.truth->wheel_speed_rad_s[0], 0.9 * 10.0);  // measured: 7.6 rad/s
+  std::map<std::string, double> m;
+  for (const auto& [name, value] : avr.measurements()) {
+    m[name] = value;
+  }
+  EXPECT_GT(m["board.tick_interval_max_ms"], 6.0);
+  EXPECT_GT(m["board.serial_load"], 0.85);
 }
 
 TEST(AvrLinkTest, TheBoardReportsTheTicksCostAndItsMemory) {

@@ -451,7 +451,7 @@ TEST(PaperReportTest, RowsCarryTheDocumentedIdsAndJudgeTheirBands) {
   }
   EXPECT_FALSE(all_within(rows));
   const nlohmann::json j =
-      nlohmann::json::parse(report_json(rows, ReportRobot{"mine", "robots/mine.yaml", ""}));
+      nlohmann::json::parse(report_json(rows, ReportRobot{"mine", "robots/mine.yaml", "", ""}));
   ASSERT_TRUE(j.contains("experiments"));
   EXPECT_EQ(j["robot"]["name"], "mine");  // a report on the user's robot says so
   EXPECT_EQ(j["robot"]["file"], "robots/mine.yaml");

@@ -66,6 +66,7 @@ class AvrLink final : public link::RobotLink {
   std::uint64_t last_tick_us_ = 0;
   std::uint64_t tick_interval_max_us_ = 0;
   std::uint64_t frames_ = 0;
+  int intervals_to_skip_ = 0;  // after a period change: the old period's last intervals
 };
 
 /// The ELF the build made of the sketch (the same build as ctest's firmware.arduino_mega_build),

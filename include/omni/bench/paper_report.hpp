@@ -58,6 +58,7 @@ struct ReportRobot {
   std::string name;           ///< its robot file's name
   std::string file;           ///< the robot file
   std::string measured_file;  ///< paper --measured: the file of measurements put beside it
+  std::string firmware;       ///< what ran the firmware, in words (empty: not said)
 };
 
 /// The report as Markdown: which robot, a table per experiment with the scenario notes.
@@ -65,7 +66,7 @@ struct ReportRobot {
                                           const std::vector<ScenarioResult>& results,
                                           const ReportRobot& robot);
 
-/// {"robot": {"name", "file", "measured_file"}, "experiments": [{"id", "quantity", "unit", "paper",
+/// {"robot": {"name", "file", "measured_file", "firmware"}, "experiments": [{"id", "quantity", "unit", "paper",
 /// "omnibench", "band": [lo, hi], "within", "note", "measured"}]} (null where a value is absent).
 [[nodiscard]] std::string report_json(const std::vector<ReportRow>& rows, const ReportRobot& robot);
 
