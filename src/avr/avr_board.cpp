@@ -48,6 +48,8 @@ void board_logger(avr_t* /*avr*/, const int level, const char* format, va_list a
 
 std::string pin_text(int pin) { return "pin " + std::to_string(pin); }
 
+bool bit_set(std::uint8_t byte, unsigned bit) { return ((static_cast<unsigned>(byte) >> bit) & 1u) != 0; }
+
 }  // namespace
 
 struct AvrBoard::Impl {
@@ -127,14 +129,14 @@ struct AvrBoard::Impl {
   }
 
   double pin_level(const m::PortBit& pb, std::uint16_t port) const {
-    return ((avr->data[port] >> pb.bit) & 1u) != 0 ? 1.0 : 0.0;
+    return bit_set(avr->data[port], pb.bit) ? 1.0 : 0.0;
   }
 
   // The fraction of time a bridge input is high: from its compare output's waveform while the timer
   // drives the pin (COMnX = 2 or 3), else the port bit; an input pin reads as low.
   double input_duty(const m::CompareOutput& co, const m::PortBit& pb, std::uint16_t port) const {
     const std::uint8_t* d = avr->data;
-    if (((d[port - 1] >> pb.bit) & 1u) == 0) {
+    if (!bit_set(d[port - 1], pb.bit)) {
       return 0.0;  // not an output: the bridge's pull-down
     }
     const unsigned com = (d[co.tccr_a] >> (6 - 2 * co.channel)) & 3u;
@@ -195,7 +197,7 @@ struct AvrBoard::Impl {
     last_sample = now;
     for (std::size_t i = 0; i < 3; ++i) {
       const Bridge& b = bridges[i];
-      enabled_now[i] = ((avr->data[b.enable_port - 1] >> b.enable.bit) & 1u) != 0 &&
+      enabled_now[i] = bit_set(avr->data[b.enable_port - 1], b.enable.bit) &&
                        pin_level(b.enable, b.enable_port) > 0.5;
       duty_now[i] = input_duty(b.pwm[0], b.in[0], b.in_port[0]) -
                     input_duty(b.pwm[1], b.in[1], b.in_port[1]);
