@@ -219,12 +219,6 @@ if(OMNI_BUILD_AVR)
     SOURCES src/avr/avr_board.cpp src/avr/avr_robot.cpp src/avr/avr_link.cpp
     PUBLIC omni::link omni::plant omni::sim_link
     PRIVATE PkgConfig::SIMAVR)
-  # robot.hpp is included from the sketch folder, and it includes the firmware core as the sketch
-  # folder holds it (src/omni/firmware/): a link makes that path resolve to include/.
-  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/sketch_include)
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/sketch_include/src SYMBOLIC)
-  target_include_directories(omni_avr PRIVATE ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware
-                             ${PROJECT_BINARY_DIR}/sketch_include)
   target_compile_definitions(omni_avr PRIVATE OMNI_SKETCH_ELF="${OMNI_SKETCH_ELF}")
 endif()
 

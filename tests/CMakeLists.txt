@@ -107,8 +107,11 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
     SOURCES avr/avr_link_test.cpp
     LIBS omni::avr
     LABELS avr)
+  # pins.hpp and robot.hpp from the sketch folder (robot.hpp includes the firmware core as the sketch
+  # folder holds it, src/omni/...: the arduino_include link above resolves that).
   target_include_directories(avr_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/avr/stub
-                             ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware)
+                             ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware
+                             ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
   add_dependencies(avr_test omni_sketch_elf)
   if(OMNI_BUILD_APPS)
     # Every shipped scenario on the board against the host build, metric by metric.
@@ -118,6 +121,12 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
               fig10-manoeuvre)
     set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600
       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+    # A sketch built for another robot is refused with both values (read from the board's RAM).
+    add_test(NAME avr.other_sketch
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avr/other_sketch_test.sh $<TARGET_FILE_DIR:omni-bench>
+              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/avr_other_sketch)
+    set_tests_properties(avr.other_sketch PROPERTIES LABELS avr TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "[0-9]+ passed, 0 failed")
     # On the bus: omni-sim --avr in lockstep, and the hardware path through a pseudo-terminal.
     omni_tool(OMNI_UNSHARE_AVR unshare)
     add_test(NAME avr.bus

@@ -492,6 +492,19 @@ std::array<double, 3> AvrBoard::take_duty() {
   return duty;
 }
 
+std::uint32_t AvrBoard::symbol(const std::string& name) const {
+  const std::uint32_t address = impl_->symbol(name.c_str());
+  return address >= kDataSpace ? address - kDataSpace : address;
+}
+
+std::vector<std::uint8_t> AvrBoard::read_data(std::uint32_t address, std::size_t n) const {
+  std::vector<std::uint8_t> out(n, 0);
+  for (std::size_t i = 0; i < n && address + i <= mega2560::kRamEnd; ++i) {
+    out[i] = impl_->avr->data[address + i];
+  }
+  return out;
+}
+
 const BoardStats& AvrBoard::stats() const noexcept { return impl_->stats; }
 const Wiring& AvrBoard::wiring() const noexcept { return impl_->wiring; }
 

@@ -4,7 +4,6 @@
 
 #include "mega2560.hpp"
 #include "omni/link/sim_link.hpp"
-#include "robot.hpp"
 
 namespace omni::avr {
 namespace {
@@ -37,14 +36,19 @@ AvrLink::AvrLink(const plant::RobotConfig& config, const std::string& elf_path, 
     throw std::invalid_argument(elf_path + ": " + why_lost_);
   }
   // The sketch compiles in its own gains and period: a case's are sent, as the bench would send
-  // them to the real robot. They hold from the next tick on.
-  const firmware::FirmwareConfig<float> sketch = robot::firmware_config();
+  // them to the real robot (always, when the board's own could not be read). They hold from the
+  // next tick on.
+  const std::optional<firmware::FirmwareConfig<float>>& sketch = robot_->firmware_config();
   const auto f = [](double v) { return static_cast<float>(v); };
-  if (f(config.firmware.kp) != sketch.kp || f(config.firmware.ki) != sketch.ki) {
+  if (!sketch || f(config.firmware.kp) != sketch->kp || f(config.firmware.ki) != sketch->ki) {
     (void)set_gains(config.firmware.kp, config.firmware.ki);
   }
-  if (f(config.firmware.period_s) != sketch.period_s) {
+  if (!sketch || f(config.firmware.period_s) != sketch->period_s) {
     (void)set_period(config.firmware.period_s);
+  }
+  if (!sketch) {
+    info_.config_source = elf_path + " has no g_core to read its firmware from: its counts, twist map "
+                                     "and limits are taken to be the robot file's, unchecked";
   }
   info_.period_s = config.firmware.period_s;
 }

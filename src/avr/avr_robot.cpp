@@ -1,14 +1,13 @@
 #include "omni/avr/avr_robot.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 #include <numbers>
 
 #include "mega2560.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
-// The sketch's own numbers (robot.hpp includes the firmware core the way the sketch folder holds
-// it, src/omni/firmware/...: the build gives that path).
-#include "robot.hpp"
 
 namespace omni::avr {
 namespace {
@@ -22,11 +21,11 @@ std::string number(double v) { return format_value(v); }
 
 }  // namespace
 
-std::vector<std::string> sketch_differences(const plant::RobotConfig& config) {
-  const firmware::FirmwareConfig<float> sketch = robot::firmware_config();
+std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
+                                            const firmware::FirmwareConfig<float>& sketch) {
   std::vector<std::string> out;
   const auto differ = [&out](const std::string& field, double file, double compiled) {
-    out.push_back(field + " " + number(file) + " (the sketch's robot.hpp: " + number(compiled) + ")");
+    out.push_back(field + " " + number(file) + " (the sketch's: " + number(compiled) + ")");
   };
   if (!near(config.counts_per_rev(), sketch.counts_per_rev)) {
     differ("encoder counts per wheel turn", config.counts_per_rev(), sketch.counts_per_rev);
@@ -61,19 +60,50 @@ std::vector<std::string> sketch_differences(const plant::RobotConfig& config) {
   return out;
 }
 
+std::optional<firmware::FirmwareConfig<float>> read_firmware_config(const AvrBoard& board) {
+  const std::uint32_t pointer = board.symbol("_ZN12_GLOBAL__N_16g_coreE");
+  if (pointer == 0) {
+    return std::nullopt;
+  }
+  const std::vector<std::uint8_t> p = board.read_data(pointer, 2);
+  const auto core = static_cast<std::uint32_t>(p[0] | (p[1] << 8));
+  if (core == 0) {
+    return std::nullopt;
+  }
+  // FirmwareConfig<float> as avr-gcc lays it out: byte-aligned, little-endian.
+  const std::vector<std::uint8_t> b = board.read_data(core, 63);
+  std::size_t at = 0;
+  const auto f32 = [&b, &at] {
+    float v = 0.0f;
+    std::memcpy(&v, &b[at], 4);
+    at += 4;
+    return v;
+  };
+  firmware::FirmwareConfig<float> c;
+  c.period_s = f32();
+  c.kp = f32();
+  c.ki = f32();
+  c.cut_at_zero_setpoint = b[at++] != 0;
+  c.pwm_limit = static_cast<std::int16_t>(b[at] | (b[at + 1] << 8));
+  at += 2;
+  c.counts_per_rev = f32();
+  c.command_timeout_s = f32();
+  c.max_wheel_speed_rad_s = f32();
+  for (auto& row : c.twist_map.m) {
+    for (float& v : row) {
+      v = f32();
+    }
+  }
+  return c;
+}
+
 namespace {
+
+// Physics steps the board may take to run setup() (0.4 ms for the shipped sketch).
+constexpr int kBootSteps = 200;
 
 plant::RobotConfig checked(const plant::RobotConfig& config) {
   plant::validate(config);
-  const std::vector<std::string> differences = sketch_differences(config);
-  if (!differences.empty()) {
-    std::string text = "the robot file's firmware is not the sketch's:";
-    for (const std::string& d : differences) {
-      text += " " + d + ";";
-    }
-    text += " build the sketch with this robot's numbers (firmware/arduino/omni_firmware/robot.hpp)";
-    refuse("firmware", text);
-  }
   const double cycles = config.sim.physics_dt_s * mega2560::kClockHz;
   if (std::abs(cycles - std::round(cycles)) > 1e-6) {
     refuse("sim.physics_dt_s", config.sim.physics_dt_s,
@@ -106,6 +136,25 @@ AvrRobot::AvrRobot(const plant::RobotConfig& config, const std::string& elf_path
                  plant_->encoder_phase(static_cast<int>(w));
     const double frac = hall_x_[w] - std::floor(hall_x_[w]);
     board_->set_encoder_level(static_cast<int>(w), frac < 0.5);
+  }
+  // Boot: the sketch's setup() builds its firmware core; then the robot file must describe it.
+  const bool readable = board_->symbol("_ZN12_GLOBAL__N_16g_coreE") != 0;
+  for (int k = 0; k < kBootSteps && readable && !firmware_config_; ++k) {
+    if (!step()) {
+      throw std::invalid_argument(elf_path + ": the firmware stopped while booting on the emulated board");
+    }
+    firmware_config_ = read_firmware_config(*board_);
+  }
+  if (firmware_config_) {
+    const std::vector<std::string> differences = sketch_differences(config_, *firmware_config_);
+    if (!differences.empty()) {
+      std::string text = "the robot file's firmware is not the one the sketch " + elf_path + " runs:";
+      for (const std::string& d : differences) {
+        text += " " + d + ";";
+      }
+      text += " build the sketch with this robot's numbers (its robot.hpp), or give the robot file it was built for";
+      refuse("firmware", text);
+    }
   }
 }
 

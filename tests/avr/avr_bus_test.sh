@@ -73,7 +73,9 @@ sleep 1.0
 check "after the board came back (booted from reset) a run completes again" test $? -eq 0
 kill -INT "$bridge"; wait "$bridge" 2>/dev/null
 check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
-check "the bridge read no bad frame from the board" grep -q " 0 bad frames\| 0 CRC" "$work/bridge.log"
+# The frame in flight when the port vanished may be cut; no other.
+check "the bridge read no bad frame from the board but the one the pulled port cut" \
+  grep -Eq " [01] bad frames" "$work/bridge.log"
 
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0

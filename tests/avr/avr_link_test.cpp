@@ -12,7 +12,9 @@
 #include "omni/core/checks.hpp"
 #include "omni/firmware/messages.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/avr/avr_robot.hpp"
 #include "pins.hpp"
+#include "robot.hpp"
 
 namespace omni::avr {
 namespace {
@@ -48,6 +50,29 @@ TEST(AvrWiringTest, TheDefaultsAreTheSketchsPins) {
   EXPECT_EQ(dut.baud, static_cast<long>(pins::kBaud));
   // kBatteryScale = 5 V / 1023 counts x divider.
   EXPECT_NEAR(dut.battery_divider, pins::kBatteryScale * 1023.0 / 5.0, 1e-6);
+}
+
+// The firmware configuration read from the booted board's RAM is robot.hpp's, field by field: the
+// layout the reader assumes is avr-gcc's.
+TEST(AvrRobotTest, ItReadsTheSketchsFirmwareFromTheBoard) {
+  AvrRobot dut(paper_robot(true), elf());
+  ASSERT_TRUE(dut.firmware_config().has_value());
+  const firmware::FirmwareConfig<float> want = robot::firmware_config();
+  const firmware::FirmwareConfig<float>& got = *dut.firmware_config();
+  EXPECT_EQ(got.period_s, want.period_s);
+  EXPECT_EQ(got.kp, want.kp);
+  EXPECT_EQ(got.ki, want.ki);
+  EXPECT_EQ(got.cut_at_zero_setpoint, want.cut_at_zero_setpoint);
+  EXPECT_EQ(got.pwm_limit, want.pwm_limit);
+  EXPECT_EQ(got.counts_per_rev, want.counts_per_rev);
+  EXPECT_EQ(got.command_timeout_s, want.command_timeout_s);
+  EXPECT_EQ(got.max_wheel_speed_rad_s, want.max_wheel_speed_rad_s);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(got.twist_map.m[i][j], want.twist_map.m[i][j]) << i << "," << j;
+    }
+  }
+  EXPECT_TRUE(sketch_differences(paper_robot(true), got).empty());
 }
 
 TEST(AvrLinkTest, TheSketchBootsAndSendsTelemetryEveryPeriod) {
@@ -256,7 +281,7 @@ TEST(AvrLinkTest, ARobotFileTheSketchWasNotBuiltForIsRefused) {
     FAIL() << "a 1440-count robot ran on the 550-count sketch";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("counts per wheel turn 1440"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("robot.hpp: 550"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(the sketch's: 550)"), std::string::npos) << e.what();
   }
   plant::RobotConfig wider = paper_robot(false);
   wider.geometry.wheel_radius_m = 0.03;

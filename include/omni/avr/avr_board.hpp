@@ -81,6 +81,11 @@ class AvrBoard {
   /// pin's port bit while it does not. Bridges whose enable pin was low count as open (nan).
   [[nodiscard]] std::array<double, 3> take_duty();
 
+  /// The address of an ELF symbol (RAM symbols in the data space, 0x800000 removed); 0 if none.
+  [[nodiscard]] std::uint32_t symbol(const std::string& name) const;
+  /// n bytes of the data space (registers and RAM) from address, as the CPU sees them now.
+  [[nodiscard]] std::vector<std::uint8_t> read_data(std::uint32_t address, std::size_t n) const;
+
   [[nodiscard]] const BoardStats& stats() const noexcept;
   [[nodiscard]] const Wiring& wiring() const noexcept;
 

@@ -11,29 +11,39 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "omni/avr/avr_board.hpp"
 #include "omni/core/ground_truth.hpp"
+#include "omni/firmware/firmware_core.hpp"
 #include "omni/plant/omni_plant.hpp"
 #include "omni/plant/robot_config.hpp"
 
 namespace omni::avr {
 
-/// Where the robot file's firmware differs from what the sketch compiles in
-/// (firmware/arduino/omni_firmware/robot.hpp: counts per turn, the twist map from the nominal
-/// geometry, the PWM limit, the zero-setpoint cut, the watchdog, the wheel-speed limit), each
-/// naming the field and both values. The period and the gains are not among them: the bench sets
-/// those over the serial link, as on the real robot.
-[[nodiscard]] std::vector<std::string> sketch_differences(const plant::RobotConfig& config);
+/// Where the robot file's firmware differs from the one the sketch runs (its robot.hpp, compiled in:
+/// counts per turn, the twist map from the nominal geometry, the PWM limit, the zero-setpoint cut,
+/// the watchdog, the wheel-speed limit), each naming the field and both values. The period and the
+/// gains are not among them: the bench sets those over the serial link, as on the real robot.
+[[nodiscard]] std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
+                                                          const firmware::FirmwareConfig<float>& sketch);
+
+/// The firmware configuration a sketch runs, read from the board's data space: the FirmwareCore the
+/// sketch's `g_core` points to (omni_firmware.ino keeps it so, in an anonymous namespace), whose first
+/// member is its configuration, laid out as avr-gcc lays it (no padding). Empty when the ELF has no
+/// `g_core` or it is still null (before setup()).
+[[nodiscard]] std::optional<firmware::FirmwareConfig<float>> read_firmware_config(const AvrBoard& board);
 
 class AvrRobot {
  public:
-  /// Loads the ELF, builds the plant from the configuration (validated) and boots the board.
-  /// @throws omni::ConfigError when the configuration cannot run on the sketch (sketch_differences,
-  /// a physics step that is not a whole number of cycles, a quadrature or faulty encoder the board's
-  /// single Hall channel cannot show); std::invalid_argument naming the ELF when it cannot load.
+  /// Loads the ELF, builds the plant from the configuration (validated) and boots the board through
+  /// the sketch's setup() (the first steps of the run), then checks the firmware it runs.
+  /// @throws omni::ConfigError when the configuration cannot run on the sketch (sketch_differences
+  /// against the configuration read from the board, a physics step that is not a whole number of
+  /// cycles, a quadrature or faulty encoder the board's single Hall channel cannot show);
+  /// std::invalid_argument naming the ELF when it cannot load or crashes while booting.
   AvrRobot(const plant::RobotConfig& config, const std::string& elf_path, Wiring wiring = {});
   ~AvrRobot();
   AvrRobot(const AvrRobot&) = delete;
@@ -57,6 +67,11 @@ class AvrRobot {
   [[nodiscard]] const AvrBoard& board() const noexcept { return *board_; }
   [[nodiscard]] plant::OmniPlant& plant() noexcept { return *plant_; }
   [[nodiscard]] const plant::RobotConfig& config() const noexcept { return config_; }
+  /// What read_firmware_config found after setup(): empty when the ELF's firmware cannot be read,
+  /// and the robot file's firmware settings could not be checked.
+  [[nodiscard]] const std::optional<firmware::FirmwareConfig<float>>& firmware_config() const noexcept {
+    return firmware_config_;
+  }
 
  private:
   void schedule_edges(std::size_t wheel, double x_to, std::uint64_t from, std::uint64_t to);
@@ -71,6 +86,7 @@ class AvrRobot {
   bool crashed_ = false;
   std::array<double, 3> hall_x_{};  // the predicted path's position, counts + phase
   std::array<bool, 3> stuck_{};
+  std::optional<firmware::FirmwareConfig<float>> firmware_config_;
 };
 
 }  // namespace omni::avr
