@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cruising.hpp"
 #include "omni/avr/avr_board.hpp"
 #include "omni/avr/avr_link.hpp"
 #include "omni/avr/avr_robot.hpp"
@@ -24,7 +25,7 @@
 
 namespace {
 
-constexpr double kDtS = 0.001;
+using omni::benchmarks::kDtS;
 
 omni::plant::RobotConfig cruising_robot() {
   omni::plant::RobotConfig config;
@@ -78,16 +79,7 @@ BENCHMARK(BM_AvrBoardOnly);
 
 void BM_HostStep(benchmark::State& state) {
   omni::plant::SimRobot robot(cruising_robot());
-  (void)robot.send(kCommand);
-  for (int k = 0; k < 2000; ++k) {
-    robot.step();
-  }
-  for (auto _ : state) {
-    robot.step();
-    benchmark::DoNotOptimize(robot.telemetry());
-  }
-  state.counters["real_time_factor"] =
-      benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  omni::benchmarks::step_cruising(state, robot, kCommand);
 }
 BENCHMARK(BM_HostStep);
 

@@ -12,11 +12,12 @@
 #include <benchmark/benchmark.h>
 #include <box2d/box2d.h>
 
+#include "cruising.hpp"
 #include "omni/plant/sim_robot.hpp"
 
 namespace {
 
-constexpr double kDtS = 0.001;
+using omni::benchmarks::kDtS;
 
 void BM_Box2dStep(benchmark::State& state) {
   b2World world(b2Vec2(0.0f, 0.0f));
@@ -46,16 +47,8 @@ void BM_SimRobotStep(benchmark::State& state) {
   config.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};
   config.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
   omni::plant::SimRobot robot(config);
-  (void)robot.send(omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
-  for (int k = 0; k < 2000; ++k) {  // past the run-up: measure cruising
-    robot.step();
-  }
-  for (auto _ : state) {
-    robot.step();
-    benchmark::DoNotOptimize(robot.telemetry());
-  }
-  state.counters["real_time_factor"] =
-      benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  omni::benchmarks::step_cruising(
+      state, robot, omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
 }
 BENCHMARK(BM_SimRobotStep);
 

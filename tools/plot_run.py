@@ -203,12 +203,14 @@ def plot_wheels(cols, out, title, folder):
                  linewidth=0.9)
         bottom.plot(t, cols[f"pwm_{i + 1}"], color=colours[i], linewidth=0.9,
                     label=f"wheel {i + 1}")
-    # Where each segment starts (a change of the segment index): light lines across both plots.
+    # Where each segment starts (a change of the segment index): light lines across both plots, one
+    # collection an axis (a line artist per start took 150 MB for the 6 000 segments of 5 h).
     segments = cols["segment"]
-    for k in range(1, len(segments)):
-        if segments[k] != segments[k - 1] or cols["cycle"][k] != cols["cycle"][k - 1]:
-            for axis in (top, bottom):
-                axis.axvline(t[k], color="0.8", linewidth=0.6, zorder=0)
+    starts = [t[k] for k in range(1, len(segments))
+              if segments[k] != segments[k - 1] or cols["cycle"][k] != cols["cycle"][k - 1]]
+    for axis in (top, bottom):
+        axis.vlines(starts, 0, 1, transform=axis.get_xaxis_transform(), colors="0.8",
+                    linewidth=0.6, zorder=0)
     top.set_ylabel("wheel speed [rad/s] (dotted: set)")
     top.grid(True, alpha=0.3)
     top.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)

@@ -23,3 +23,22 @@ start_bus_test() {
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
 trap cleanup EXIT
+# The hardware path's port vanishes and comes back: pull_port FW_PID BRIDGE_PID FIRMWARE_ARGS...
+# kills the firmware behind the port, checks the bridge survives, starts the firmware again with
+# FIRMWARE_ARGS (omni-fake-firmware's), runs fig9-forward through the bridge (robot name hw), checks
+# it completes, stops the bridge and checks it counted the reconnect.
+pull_port() {
+  local fw=$1 bridge=$2
+  shift 2
+  kill "$fw"; wait "$fw" 2>/dev/null
+  sleep 1.0
+  check "the bridge survives the port vanishing" kill -0 "$bridge"
+  "$bin/omni-fake-firmware" --link "$work/tty" "$@" 2>"$work/fw2.log" &
+  pids+=($!)
+  sleep 1.0
+  "$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
+    > "$work/run2.out" 2>"$work/run2.err"
+  check "after the port came back a run completes again" test $? -eq 0
+  kill -INT "$bridge"; wait "$bridge" 2>/dev/null
+  check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
+}

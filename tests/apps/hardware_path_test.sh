@@ -27,17 +27,7 @@ check "the robot drove forward: about 2.5 m of odometry" bash -c \
   "grep -q '\"drift.odometry.time_s\"' '$work/run1.json'"
 
 # The port vanishes (the firmware restarts) and comes back.
-kill "$fw"; wait "$fw" 2>/dev/null
-sleep 1.0
-check "the bridge survives the port vanishing" kill -0 "$bridge"
-"$bin/omni-fake-firmware" --link "$work/tty" --robot-config "$data/robots/paper.yaml" 2>"$work/fw2.log" &
-pids+=($!)
-sleep 1.0
-"$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
-  > "$work/run2.out" 2>"$work/run2.err"
-check "after the port came back a run completes again" test $? -eq 0
-kill -INT "$bridge"; wait "$bridge" 2>/dev/null
-check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
+pull_port "$fw" "$bridge" --robot-config "$data/robots/paper.yaml"
 
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0

@@ -61,18 +61,9 @@ m = json.load(open(sys.argv[1]))["cases"][0]["metrics"]
 print(m.get("drift.at_distance_m"), m.get("drift.odometry.lateral_m"))
 sys.exit(0 if m.get("drift.at_distance_m") == 2.5 and abs(m["drift.odometry.lateral_m"]) < 0.2 else 1)
 PY
-# The board's port vanishes and comes back (a USB cable pulled, a board that resets as its port opens).
-kill "$fw"; wait "$fw" 2>/dev/null
-sleep 1.0
-check "the bridge survives the board's port vanishing" kill -0 "$bridge"
-"$bin/omni-fake-firmware" --link "$work/tty" --avr built --duration 40 2>"$work/fw2.log" &
-pids+=($!)
-sleep 1.0
-"$bin/omni-bench" run fig9-forward --link lcm --name hw --lcm-url "$url" --link-timeout 1 \
-  > "$work/hw2.out" 2>"$work/hw2.err"
-check "after the board came back (booted from reset) a run completes again" test $? -eq 0
-kill -INT "$bridge"; wait "$bridge" 2>/dev/null
-check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
+# The board's port vanishes and comes back (a USB cable pulled, a board that resets as its port
+# opens): the new board boots from reset.
+pull_port "$fw" "$bridge" --avr built --duration 40
 # The frame in flight when the port vanished may be cut; no other.
 check "the bridge read no bad frame from the board but the one the pulled port cut" \
   grep -Eq " [01] bad frames" "$work/bridge.log"
