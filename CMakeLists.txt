@@ -63,6 +63,13 @@ add_library(omni::firmware ALIAS omni_firmware)
 target_include_directories(omni_firmware INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 
+# motion: time-optimal trajectories and their tracking; header-only under the firmware's rules, so
+# that the firmware, the simulator and the bench run the same code.
+add_library(omni_motion INTERFACE)
+add_library(omni::motion ALIAS omni_motion)
+target_include_directories(omni_motion INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+
 # plant: the simulated robot (the only part that links Box2D).
 find_package(box2d 2.4 REQUIRED CONFIG)
 omni_part(NAME plant

@@ -13,3 +13,6 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
   target_link_libraries(avr_benchmark PRIVATE omni::avr benchmark::benchmark omni::warnings)
   add_dependencies(avr_benchmark omni_sketch_elf)
 endif()
+
+add_executable(motion_benchmark motion_benchmark.cpp)
+target_link_libraries(motion_benchmark PRIVATE omni::motion benchmark::benchmark omni::warnings)

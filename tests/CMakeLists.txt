@@ -41,6 +41,10 @@ omni_add_gtest(NAME firmware_test
           firmware/twist_map_test.cpp firmware/firmware_core_test.cpp firmware/serial_codec_test.cpp
   LIBS omni::firmware omni::core)
 
+omni_add_gtest(NAME motion_test
+  SOURCES motion/bang_bang_test.cpp
+  LIBS omni::motion)
+
 omni_add_gtest(NAME plant_test
   SOURCES plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
           plant/robot_config_test.cpp plant/robot_warnings_test.cpp
@@ -84,7 +88,7 @@ set_tests_properties(unit.layering PROPERTIES LABELS unit)
 # The firmware headers as the Arduino build sees them: C++11, no exceptions, no RTTI, and no C++
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.
 add_executable(firmware_portable_check firmware/portable_cxx11_check.cpp)
-target_link_libraries(firmware_portable_check PRIVATE omni::firmware omni::warnings)
+target_link_libraries(firmware_portable_check PRIVATE omni::firmware omni::motion omni::warnings)
 set_target_properties(firmware_portable_check PROPERTIES
   CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_compile_options(firmware_portable_check PRIVATE -fno-exceptions -fno-rtti -nostdinc++)

@@ -12,6 +12,7 @@
 #include "omni/firmware/speed_estimator.hpp"
 #include "omni/firmware/twist_map.hpp"
 #include "omni/firmware/velocity_pi.hpp"
+#include "omni/motion/bang_bang.hpp"
 
 namespace fw = omni::firmware;
 
@@ -82,5 +83,13 @@ int main() {
       back.values[0] != 15.0f) {
     ++failures;
   }
+  // omni::motion under the same rules, in float: 1 m from rest at v 1, a 0.8 is a triangle of
+  // 2 sqrt(1 / 0.8) = 2.236 s; the diagonal of the same length takes as long.
+  const omni::motion::BangBang1D<float> line = omni::motion::BangBang1D<float>::plan(0.0f, 0.0f, 1.0f, 1.0f, 0.8f);
+  expect_near(line.duration(), 2.2360680f, 1e-5f);
+  expect_near(line.position(line.duration()), 1.0f, 1e-5f);
+  const omni::motion::BangBang2D<float> diagonal =
+      omni::motion::BangBang2D<float>::plan(0.0f, 0.0f, 0.0f, 0.0f, 0.70710678f, 0.70710678f, 1.0f, 0.8f);
+  expect_near(diagonal.duration(), 2.2360680f, 1e-4f);
   return failures == 0 ? 0 : 2;
 }
