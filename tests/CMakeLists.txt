@@ -42,8 +42,8 @@ omni_add_gtest(NAME firmware_test
   LIBS omni::firmware omni::core)
 
 omni_add_gtest(NAME motion_test
-  SOURCES motion/bang_bang_test.cpp
-  LIBS omni::motion)
+  SOURCES motion/bang_bang_test.cpp motion/pose_trajectory_test.cpp
+  LIBS omni::motion omni::core)
 
 omni_add_gtest(NAME plant_test
   SOURCES plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
