@@ -131,6 +131,12 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/avr_other_sketch)
     set_tests_properties(avr.other_sketch PROPERTIES LABELS avr TIMEOUT 300
       PASS_REGULAR_EXPRESSION "[0-9]+ passed, 0 failed")
+    # A run folder keeps the firmware that ran and reruns from it.
+    add_test(NAME avr.run_folder
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avr/run_folder_test.sh $<TARGET_FILE_DIR:omni-bench>
+              ${CMAKE_CURRENT_BINARY_DIR}/avr_run_folder)
+    set_tests_properties(avr.run_folder PROPERTIES LABELS avr TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "[0-9]+ passed, 0 failed")
     # On the bus: omni-sim --avr in lockstep, and the hardware path through a pseudo-terminal.
     omni_tool(OMNI_UNSHARE_AVR unshare)
     add_test(NAME avr.bus

@@ -81,13 +81,22 @@ std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
 }
 
 // What ran the firmware, in words: for the report's head.
-std::string firmware_of(const Loaded& l, const LinkArgs& link) {
-  if (link.kind == "avr") {
-    return "the sketch's own ELF " + make_rig(l, link)->elf_path() +
-           " on an emulated ATmega2560 (simavr)";
-  }
-  if (link.kind == "lcm") {
-    return "the robot on the bus" + (link.spec.name.empty() ? std::string() : " named " + link.spec.name);
+std::string firmware_of(const rig::Rig& rig, const bench::ScenarioResult* result) {
+  switch (rig.spec().kind) {
+    case rig::LinkSpec::Kind::kAvr:
+      return "the sketch's own ELF " + rig.elf_path() + " on an emulated ATmega2560 (simavr)";
+    case rig::LinkSpec::Kind::kLcm: {
+      std::string text = "the robot on the bus";
+      if (!rig.spec().name.empty()) {
+        text += " named " + rig.spec().name;
+      }
+      if (result != nullptr && !result->cases.empty() && !result->cases.front().run.info.source.empty()) {
+        text += ", served by " + result->cases.front().run.info.source;
+      }
+      return text;
+    }
+    case rig::LinkSpec::Kind::kSim:
+      break;
   }
   return "the host build of the firmware core, in process";
 }
@@ -121,6 +130,7 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
   }
   bench::ScenarioResult result = bench::run_scenario(l.scenario, rig.factory(), seed, options);
   result.warnings = rig.warnings(result);
+  result.firmware = firmware_of(rig, &result);
   for (const std::string& w : result.warnings) {
     std::fprintf(stderr, "omni-bench: warning: %s\n", w.c_str());
   }
@@ -129,8 +139,10 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
       w->finish();
     }
     const rig::RobotRecord robot = rig.record(result);
+    const bool board = rig.spec().kind == rig::LinkSpec::Kind::kAvr;
     bench::write_run_folder(out_dir, result,
-                            {robot.yaml, robot.source, robot.case_yaml, scenario_as_run(l, seed)});
+                            {robot.yaml, robot.source, robot.case_yaml, scenario_as_run(l, seed),
+                             board ? fs::path(rig.elf_path()) : fs::path()});
   }
   return result;
 }
@@ -161,6 +173,16 @@ int list_command() {
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
+  // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
+  // would give other numbers without a word.
+  const fs::path kept_elf = fs::path(loaded.path).parent_path() / "firmware.elf";
+  if (fs::exists(kept_elf) && link.kind != "avr") {
+    std::fprintf(stderr,
+                 "omni-bench: warning: %s: this run folder's run was on the emulated board; "
+                 "`--link avr --elf %s` reruns it, this run is on %s\n",
+                 loaded.path.c_str(), kept_elf.c_str(),
+                 link.kind == "lcm" ? "the robot on the bus" : "the built-in simulator");
+  }
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
@@ -244,7 +266,7 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
     bench::apply_measurements(rows, *measured);
   }
   const bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path,
-                                 args.measured_file, firmware_of(loaded.front(), link)};
+                                 args.measured_file, results.empty() ? std::string() : results.front().firmware};
   std::printf("robot: %s (%s)%s\n", robot.name.c_str(), robot.file.c_str(),
               args.robot_config.empty() ? "" : "; the bands are the paper's, for the paper's robot");
   std::printf("firmware: %s\n", robot.firmware.c_str());
@@ -321,7 +343,8 @@ int analyze_command(const AnalyzeArgs& args) {
   const std::uint64_t seed = args.seed ? *args.seed : folder.seed.value_or(scenario.seed);
   bench::ScenarioOptions options;
   options.keep_ticks = false;  // a record of hours is measured in the memory of a minute
-  const bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed, options);
+  bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed, options);
+  result.firmware = folder.firmware;  // the record's, as its run folder says
   if (args.json) {
     std::cout << bench::metrics_json(result);
   } else {

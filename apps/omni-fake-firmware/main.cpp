@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -69,9 +70,8 @@ void read_for(int master, std::chrono::microseconds left, Take take) {
 #ifdef OMNI_HAVE_AVR
 // The sketch's own binary on the emulated board behind the terminal, in real time: a physics step
 // every physics_dt_s of wall time, the bytes of UART0 to and from the terminal as they come.
-int serve_board(const omni::plant::RobotConfig& config, const std::string& elf, int master,
-                double duration_s) {
-  omni::avr::AvrRobot robot(config, elf);
+int serve_board(omni::avr::AvrRobot& robot, int master, double duration_s) {
+  const omni::plant::RobotConfig& config = robot.config();
   // A UART with nobody listening loses its bytes; it never stops the board.
   (void)::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
   const auto start = Clock::now();
@@ -140,6 +140,14 @@ int main(int argc, char** argv) {
     const omni::config::RobotFile robot_read = omni::apps::load_robot_saying("omni-fake-firmware", robot_file);
     const std::string& file = robot_read.source;
     omni::plant::SimRobot robot(robot_read.config);
+#ifdef OMNI_HAVE_AVR
+    // The board is built (its ELF read, booted, its firmware checked against the robot file) before
+    // the terminal exists: a refusal leaves no link behind.
+    std::unique_ptr<omni::avr::AvrRobot> board;
+    if (!elf.empty()) {
+      board = std::make_unique<omni::avr::AvrRobot>(robot_read.config, elf);
+    }
+#endif
     RobotTarget target{robot};
 
     const int master = posix_openpt(O_RDWR | O_NOCTTY);
@@ -166,7 +174,7 @@ int main(int argc, char** argv) {
                  elf.empty() ? "" : (", firmware: " + elf + " on an emulated ATmega2560").c_str());
     if (!elf.empty()) {
 #ifdef OMNI_HAVE_AVR
-      const int status = serve_board(robot_read.config, elf, master, duration_s);
+      const int status = serve_board(*board, master, duration_s);
       ::unlink(link_path.c_str());
       ::close(slave);
       ::close(master);

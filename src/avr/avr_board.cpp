@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <cerrno>
 #include <cstring>
 #include <deque>
 #include <limits>
@@ -47,6 +48,30 @@ void board_logger(avr_t* /*avr*/, const int level, const char* format, va_list a
 }
 
 std::string pin_text(int pin) { return "pin " + std::to_string(pin); }
+
+// What is wrong with the file as an AVR ELF, before simavr reads it (it crashes on an x86 ELF and
+// prints the C library's errno for a file that is not an ELF at all); empty when it is one.
+std::string not_an_avr_elf(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return std::string("cannot be opened: ") + std::strerror(errno);
+  }
+  unsigned char header[20] = {};
+  const std::size_t got = std::fread(header, 1, sizeof header, f);
+  std::fclose(f);
+  if (got < sizeof header || header[0] != 0x7f || header[1] != 'E' || header[2] != 'L' || header[3] != 'F') {
+    return "is not an ELF file (the sketch built for the Mega 2560 is one: omni_firmware.elf)";
+  }
+  constexpr unsigned kElfClass32 = 1;
+  constexpr unsigned kLittleEndian = 1;
+  constexpr unsigned kMachineAvr = 83;  // EM_AVR
+  const unsigned machine = header[18] | (header[19] << 8);
+  if (header[4] != kElfClass32 || header[5] != kLittleEndian || machine != kMachineAvr) {
+    return "is an ELF file for another processor (machine " + std::to_string(machine) +
+           "), not for the AVR (83): build the sketch with avr-gcc for the Mega 2560";
+  }
+  return {};
+}
 
 bool bit_set(std::uint8_t byte, unsigned bit) { return ((static_cast<unsigned>(byte) >> bit) & 1u) != 0; }
 
@@ -305,6 +330,9 @@ AvrBoard::AvrBoard(const std::string& elf_path, Wiring wiring) : impl_(std::make
   Impl& s = *impl_;
   s.wiring = wiring;
   s.elf_path = elf_path;
+  if (const std::string wrong = not_an_avr_elf(elf_path); !wrong.empty()) {
+    s.refuse(wrong);
+  }
   avr_global_logger_set(board_logger);
   t_log = &s.log;
   if (elf_read_firmware(elf_path.c_str(), &s.firmware) != 0 || s.firmware.flashsize == 0) {
@@ -315,7 +343,9 @@ AvrBoard::AvrBoard(const std::string& elf_path, Wiring wiring) : impl_(std::make
   s.loop_pc = s.symbol("loop");
   s.write_pc = s.symbol("_ZN14HardwareSerial5writeEh");
   if (s.loop_pc == 0 || s.write_pc == 0) {
-    s.refuse("has no loop() or HardwareSerial::write(uint8_t): not an Arduino sketch that uses Serial");
+    s.refuse("has no symbol loop() or HardwareSerial::write(uint8_t): an Arduino sketch that uses "
+             "Serial, with its symbols (not stripped: the join finds loop, the serial writes and the "
+             "interrupt handlers by name)");
   }
   for (std::size_t w = 0; w < 3; ++w) {
     const int pin = wiring.encoder_a[w];

@@ -224,6 +224,9 @@ std::string metrics_json(const ScenarioResult& result) {
   if (!result.warnings.empty()) {
     out["warnings"] = result.warnings;
   }
+  if (!result.firmware.empty()) {
+    out["firmware"] = result.firmware;
+  }
   out["cases"] = nlohmann::json::array();
   for (const CaseResult& c : result.cases) {
     nlohmann::json j;
@@ -310,6 +313,14 @@ void write_run_folder(const std::filesystem::path& dir, const ScenarioResult& re
     write_file_atomic(folder / "robot.yaml", "# case " + case_name + " as the robot ran it\n" + yaml);
   }
   write_file_atomic(dir / "scenario.yaml", files.scenario_yaml);
+  if (!files.firmware_elf.empty()) {
+    std::ifstream in(files.firmware_elf, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) {
+      throw std::runtime_error(files.firmware_elf.string() + ": cannot read the firmware to keep it");
+    }
+    write_file_atomic(dir / "firmware.elf", bytes);
+  }
   write_file_atomic(dir / "metrics.json", metrics_json(result));
   if (!result.complete()) {
     std::string why;
@@ -344,6 +355,9 @@ RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv) {
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
     if (j.is_object() && j.contains("seed") && j["seed"].is_number_unsigned()) {
       r.seed = j["seed"].get<std::uint64_t>();
+    }
+    if (j.is_object() && j.contains("firmware") && j["firmware"].is_string()) {
+      r.firmware = j["firmware"].get<std::string>();
     }
   }
   return r;

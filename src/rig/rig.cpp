@@ -282,12 +282,17 @@ RobotRecord Rig::record(const bench::ScenarioResult& result) const {
   }
   if (spec_.kind == LinkSpec::Kind::kAvr) {
     out.source = "the robot that ran, in process, its firmware the sketch's ELF " + elf_path() +
-                 " on an emulated ATmega2560: " + robot_file_ + " with the run's seed";
+                 " (kept beside as firmware.elf) on an emulated ATmega2560: " + robot_file_ +
+                 " with the run's seed";
     return out;
   }
   const bool matched = warnings(result).empty();
   if (result.cases.empty() || matched) {
-    out.source = "the robot that ran on the bus matched " + robot_file_ +
+    const std::string served =
+        result.cases.empty() || result.cases.front().run.info.source.empty()
+            ? std::string()
+            : " (" + result.cases.front().run.info.source + ")";
+    out.source = "the robot that ran on the bus" + served + " matched " + robot_file_ +
                  " case by case (configuration hash); this is that file with the run's seed";
     return out;
   }

@@ -294,6 +294,14 @@ TEST(AvrLinkTest, AFileThatIsNotAnElfIsRefusedByName) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("/etc/hostname"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not an ELF file"), std::string::npos) << e.what();
+  }
+  // An ELF for the host (this test itself): simavr would crash on it; it is refused first.
+  try {
+    AvrLink dut(paper_robot(false), "/proc/self/exe");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("another processor"), std::string::npos) << e.what();
   }
 }
 

@@ -32,6 +32,9 @@ struct ScenarioResult {
   /// What the bench noticed about the robot that ran (another configuration than the scenario's, a
   /// robot that did not say which it was): printed, and in metrics.json.
   std::vector<std::string> warnings;
+  /// What ran the firmware, in words (the host build in process, the sketch's ELF on an emulated
+  /// board, the robot on the bus); metrics.json's "firmware" when given.
+  std::string firmware;
   /// Every case ran to its end.
   [[nodiscard]] bool complete() const;
   /// Why the first incomplete case ended early; kNone when complete.

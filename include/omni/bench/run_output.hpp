@@ -96,14 +96,18 @@ struct RunFolderFiles {
   std::string robot_source;  ///< one line: where robot_yaml comes from
   std::vector<std::pair<std::string, std::string>> case_robot_yaml;  ///< (case, robot file)
   std::string scenario_yaml;
+  /// The firmware binary that ran (the sketch's ELF on the emulated board), copied into the folder
+  /// as firmware.elf so that the folder reruns without the build that made it; empty: none.
+  std::filesystem::path firmware_elf;
 };
 
 /// Refuses (std::invalid_argument naming `option` and dir) a folder that holds an earlier run's
 /// results unless force; creates it.
 void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option);
 
-/// Writes metrics.json, robot.yaml, scenario.yaml, the cases' robot files and, for a run that ended
-/// early, INCOMPLETE; every file complete or not at all. The telemetry is written as the run goes.
+/// Writes metrics.json, robot.yaml, scenario.yaml, the cases' robot files, firmware.elf where a
+/// firmware binary ran and, for a run that ended early, INCOMPLETE; every file complete or not at
+/// all. @throws std::runtime_error naming a file that cannot be read or written. The telemetry is written as the run goes.
 void write_run_folder(const std::filesystem::path& dir, const ScenarioResult& result,
                       const RunFolderFiles& files);
 
@@ -114,6 +118,7 @@ struct RunFolderRecord {
   std::filesystem::path robot;     ///< robot.yaml (a case's own, where it has one)
   std::optional<std::uint64_t> seed;  ///< from metrics.json
   std::string case_name;           ///< the folder's name when one folder up (DIR/CASE)
+  std::string firmware;            ///< what ran the firmware, from metrics.json
 };
 [[nodiscard]] RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv);
 
