@@ -382,6 +382,68 @@ int plot_command(const std::string& dir) {
   return code == 0 ? 0 : (code == 2 ? kExitBadInput : kExitFailed);
 }
 
+namespace {
+
+// The shortest float literal that reads back to the same float (6 to 9 significant digits), with a
+// point and an f.
+std::string float_literal(double value) {
+  const float f = static_cast<float>(value);
+  char text[40];
+  for (int digits = 6; digits <= 9; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(f));
+    if (std::strtof(text, nullptr) == f) {
+      break;
+    }
+  }
+  std::string out = text;
+  if (out.find_first_of(".en") == std::string::npos) {
+    out += ".0";
+  }
+  return out + "f";
+}
+
+}  // namespace
+
+int sketch_config_command(const SketchConfigArgs& args) {
+  const std::string path = robot_file_or_default(args.robot_config);
+  const plant::RobotConfig c = config::load_robot_config(path);
+  const OmniKinematics nominal(c.geometry);
+  std::string h;
+  h += "#pragma once\n";
+  h += "// The robot's numbers for the firmware, written by `omni-bench sketch-config` from\n// " +
+       fs::path(path).filename().string() + " (robot '" + c.name + "'). The 3x3 matrix is\n";
+  h += "// omni::OmniKinematics::inverse_matrix() of its nominal geometry: row i = (1/r_i)(-sin a_i,\n";
+  h += "// cos a_i, R_i). omni-bench --link avr reads these back from the board and checks them.\n\n";
+  h += "#include \"src/omni/firmware/firmware_core.hpp\"\n\nnamespace robot {\n\n";
+  h += "inline omni::firmware::FirmwareConfig<float> firmware_config() {\n";
+  h += "  omni::firmware::FirmwareConfig<float> c;\n";
+  h += "  c.period_s = " + float_literal(c.firmware.period_s) + ";\n";
+  h += "  c.kp = " + float_literal(c.firmware.kp) + ";\n";
+  h += "  c.ki = " + float_literal(c.firmware.ki) + ";\n";
+  h += std::string("  c.cut_at_zero_setpoint = ") + (c.firmware.cut_at_zero_setpoint ? "true" : "false") + ";\n";
+  h += "  c.pwm_limit = " + std::to_string(c.firmware.pwm_limit) + ";\n";
+  h += "  c.counts_per_rev = " + float_literal(c.counts_per_rev()) + ";\n";
+  h += "  c.command_timeout_s = " + float_literal(c.firmware.command_timeout_s) + ";\n";
+  h += "  c.max_wheel_speed_rad_s = " + float_literal(c.firmware.max_wheel_speed_rad_s) + ";\n";
+  h += "  const float m[3][3] = {";
+  for (int i = 0; i < 3; ++i) {
+    h += i == 0 ? "{" : ",\n                         {";
+    for (int j = 0; j < 3; ++j) {
+      h += (j == 0 ? "" : ", ") + float_literal(nominal.inverse_matrix()(i, j));
+    }
+    h += "}";
+  }
+  h += "};\n";
+  h += "  for (int i = 0; i < 3; ++i) {\n    for (int j = 0; j < 3; ++j) {\n";
+  h += "      c.twist_map.m[i][j] = m[i][j];\n    }\n  }\n  return c;\n}\n\n}  // namespace robot\n";
+  if (args.out.empty()) {
+    std::cout << h;
+  } else {
+    bench::write_file_atomic(args.out, h);
+  }
+  return 0;
+}
+
 int kinematics_command(const KinematicsArgs& args) {
   const OmniGeometry geometry =
       config::load_robot_config(robot_file_or_default(args.robot_config)).geometry;

@@ -75,4 +75,12 @@ int analyze_command(const AnalyzeArgs& args);
 int plot_command(const std::string& dir);
 int kinematics_command(const KinematicsArgs& args);
 
+struct SketchConfigArgs {
+  std::string robot_config;
+  std::string out;  ///< empty: stdout
+};
+/// The sketch's robot.hpp for a robot file: its firmware settings and the twist map of its nominal
+/// geometry, in the sketch's own floats.
+int sketch_config_command(const SketchConfigArgs& args);
+
 }  // namespace omni::apps

@@ -76,6 +76,16 @@ int main(int argc, char** argv) {
   check->add_flag("--json", kin.json,
                   "print JSON: {\"wheel_speeds_rad_s\": [3], \"twist_recovered\": [vx, vy, omega], ...}");
 
+  omni::apps::SketchConfigArgs sketch_args;
+  CLI::App* sketch = app.add_subcommand(
+      "sketch-config",
+      "Write the Arduino sketch's robot.hpp for a robot file: its firmware settings and the twist "
+      "map of its nominal geometry (scripts/build-sketch.sh builds the sketch with it; docs/arduino.md).");
+  sketch->add_option("--robot-config", sketch_args.robot_config,
+                     "the robot (default: the shipped robots/paper.yaml)")
+      ->check(CLI::ExistingFile);
+  sketch->add_option("--out", sketch_args.out, "write here instead of standard output");
+
   CLI::App* list = app.add_subcommand("list", "List the shipped scenarios.");
 
   omni::apps::RunArgs run_args;
@@ -179,6 +189,9 @@ int main(int argc, char** argv) {
     }
     if (paper->parsed()) {
       return omni::apps::paper_command(paper_args, paper_link, g_interrupted);
+    }
+    if (sketch->parsed()) {
+      return omni::apps::sketch_config_command(sketch_args);
     }
     return check->parsed() ? omni::apps::kinematics_command(kin) : 0;
   });

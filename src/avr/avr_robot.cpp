@@ -152,7 +152,8 @@ AvrRobot::AvrRobot(const plant::RobotConfig& config, const std::string& elf_path
       for (const std::string& d : differences) {
         text += " " + d + ";";
       }
-      text += " build the sketch with this robot's numbers (its robot.hpp), or give the robot file it was built for";
+      text += " build the sketch for this robot (scripts/build-sketch.sh ROBOT.yaml DIR writes its "
+              "robot.hpp from the robot file), or give the robot file it was built for";
       refuse("firmware", text);
     }
   }

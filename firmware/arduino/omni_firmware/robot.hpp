@@ -1,7 +1,7 @@
 #pragma once
 // The paper robot's numbers for the firmware (robots/paper.yaml). The 3x3 matrix is
 // omni::OmniKinematics::inverse_matrix() for r = 0.051 m, R = 0.13 m, wheels at 0, 120, 240 deg:
-// row i = (1/r) (-sin a_i, cos a_i, R). tests/firmware/arduino_sketch_test checks these numbers
+// row i = (1/r) (-sin a_i, cos a_i, R). tests/firmware/arduino_robot_test checks these numbers
 // against the core library, so they cannot drift from it.
 
 #include "src/omni/firmware/firmware_core.hpp"
