@@ -204,7 +204,8 @@ def plot_wheels(cols, out, title, folder):
         bottom.plot(t, cols[f"pwm_{i + 1}"], color=colours[i], linewidth=0.9,
                     label=f"wheel {i + 1}")
     # Where each segment starts (a change of the segment index): light lines across both plots, one
-    # collection an axis (a line artist per start took 150 MB for the 6 000 segments of 5 h).
+    # collection an axis (a line artist a start: the plot of 5 h, 6 000 segments, peaked at 328 MB;
+    # one collection: 199 MB).
     segments = cols["segment"]
     starts = [t[k] for k in range(1, len(segments))
               if segments[k] != segments[k - 1] or cols["cycle"][k] != cols["cycle"][k - 1]]
