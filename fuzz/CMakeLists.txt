@@ -15,6 +15,7 @@ omni_fuzzer(fuzz_lcm_log omni::lcm_link)
 omni_fuzzer(fuzz_telemetry_csv omni::bench)
 omni_fuzzer(fuzz_lcm_session omni::rig omni::config)
 omni_fuzzer(fuzz_robot_session omni::sim_node)
+omni_fuzzer(fuzz_bridge_session omni::serial_bridge)
 omni_fuzzer(fuzz_metrics omni::bench)
 
 # Writes the binary seeds (serial frames, LCM messages, a short LCM log) into a folder; its output

@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
 done
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(fuzz_robot_file fuzz_scenario_file fuzz_serial_codec fuzz_lcm_command fuzz_lcm_log
-           fuzz_telemetry_csv fuzz_lcm_session fuzz_robot_session fuzz_metrics)
+           fuzz_telemetry_csv fuzz_lcm_session fuzz_robot_session fuzz_bridge_session fuzz_metrics)
 fi
 if [ -n "$budget" ]; then
   # Two at a time: each target gets 2 x budget / targets of wall time.

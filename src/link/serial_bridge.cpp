@@ -5,6 +5,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 
@@ -63,57 +64,61 @@ void SerialBridge::close_port() {
 }
 
 void SerialBridge::run(const std::atomic<bool>& stop) {
+  while (!stop && poll(0.05)) {
+  }
+}
+
+bool SerialBridge::poll(double timeout_s) {
   using Clock = std::chrono::steady_clock;
-  auto next_status = Clock::now();
-  auto next_open = Clock::now();
-  bool ever_open = false;
   lcm::LCM& bus = server_.bus();
   const int lcm_fd = bus.getFileno();
-  while (!stop) {
-    const auto now = Clock::now();
-    if (fd_ < 0 && now >= next_open) {
-      if (open_port()) {
-        reconnects_ += ever_open ? 1 : 0;
-        ever_open = true;
-      } else {
-        next_open = now + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(options_.reopen_s));
-      }
-    }
-    if (now >= next_status) {
-      server_.publish_status(wall_utime());
-      next_status += std::chrono::seconds(1);
-    }
-    fd_set fds;
-    FD_ZERO(&fds);
-    FD_SET(lcm_fd, &fds);
-    int top = lcm_fd;
-    if (fd_ >= 0) {
-      FD_SET(fd_, &fds);
-      top = std::max(top, fd_);
-    }
-    timeval tv{0, 50000};
-    const int ready = select(top + 1, &fds, nullptr, nullptr, &tv);
-    if (ready < 0) {
-      if (errno == EINTR) {
-        continue;
-      }
-      break;
-    }
-    if (FD_ISSET(lcm_fd, &fds)) {
-      bus.handle();
-    }
-    if (fd_ >= 0 && FD_ISSET(fd_, &fds)) {
-      std::uint8_t buffer[512];
-      const long n = ::read(fd_, buffer, sizeof buffer);
-      if (n > 0) {
-        on_bytes(buffer, n);
-      } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
-        close_port();  // the port vanished: reopen it later
-        next_open = Clock::now();
-      }
+  const auto now = Clock::now();
+  if (fd_ < 0 && now >= next_open_) {
+    if (open_port()) {
+      reconnects_ += ever_open_ ? 1 : 0;
+      ever_open_ = true;
+    } else {
+      next_open_ = now + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(options_.reopen_s));
     }
   }
+  if (now >= next_status_) {
+    server_.publish_status(wall_utime());
+    next_status_ += std::chrono::seconds(1);
+  }
+  fd_set fds;
+  FD_ZERO(&fds);
+  int top = -1;
+  if (lcm_fd >= 0) {
+    FD_SET(lcm_fd, &fds);
+    top = lcm_fd;
+  }
+  if (fd_ >= 0) {
+    FD_SET(fd_, &fds);
+    top = std::max(top, fd_);
+  }
+  const auto us = static_cast<long>(timeout_s * 1e6);
+  timeval tv{us / 1000000, static_cast<suseconds_t>(us % 1000000)};
+  const int ready = select(top + 1, &fds, nullptr, nullptr, &tv);
+  if (ready < 0) {
+    return errno == EINTR;
+  }
+  if (lcm_fd >= 0 && FD_ISSET(lcm_fd, &fds)) {
+    bus.handle();
+  } else if (lcm_fd < 0) {
+    (void)bus.handleTimeout(0);  // a provider without a descriptor (memq://)
+  }
+  if (fd_ >= 0 && FD_ISSET(fd_, &fds)) {
+    std::uint8_t buffer[512];
+    const long n = ::read(fd_, buffer, sizeof buffer);
+    if (n > 0) {
+      on_bytes(buffer, n);
+    } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
+      close_port();  // the port vanished: reopen it later
+      next_open_ = Clock::now();
+    }
+  }
+  return true;
 }
 
 void SerialBridge::on_bytes(const std::uint8_t* data, long n) {

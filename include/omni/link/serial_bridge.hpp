@@ -3,6 +3,7 @@
 // messages of docs/lcm.md. It survives the port vanishing (a USB cable pulled) and reopens it.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -31,6 +32,9 @@ class SerialBridge final : private RobotBackend {
 
   /// Moves bytes and messages until stop becomes true; status once a second.
   void run(const std::atomic<bool>& stop);
+  /// One pass of run(): opens the port when it is due, publishes the status when it is due, and
+  /// carries what arrives within timeout_s on the bus and the port. False when waiting failed.
+  bool poll(double timeout_s);
 
   [[nodiscard]] std::uint32_t frames() const noexcept { return decoder_.frames(); }
   /// Frames that failed COBS, length or CRC.
@@ -61,6 +65,9 @@ class SerialBridge final : private RobotBackend {
   std::uint32_t last_sequence_ = 0;
   std::int64_t wraps_ = 0;
   std::int32_t reconnects_ = 0;
+  bool ever_open_ = false;
+  std::chrono::steady_clock::time_point next_status_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point next_open_ = std::chrono::steady_clock::now();
   RobotServer server_;
 };
 
