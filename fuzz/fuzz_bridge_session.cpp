@@ -23,6 +23,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "fuzz_support.hpp"
+
 #include "omni/firmware/serial_codec.hpp"
 #include "omni/link/lcm_bus.hpp"
 #include "omni/link/lcm_codec.hpp"
@@ -31,46 +33,11 @@
 
 namespace {
 
+using omni::fuzz::broken;
+using omni::fuzz::Bytes;
+using omni::fuzz::drain;
+
 namespace fs = omni::firmware::serial;
-
-[[noreturn]] void broken(const char* promise) {
-  std::fprintf(stderr, "broken promise: %s\n", promise);
-  std::abort();
-}
-
-class Bytes {
- public:
-  Bytes(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  [[nodiscard]] bool done() const { return pos_ >= size_; }
-  std::uint8_t u8() { return pos_ < size_ ? data_[pos_++] : 0; }
-  std::uint32_t u32() {
-    std::uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) {
-      v = (v << 8) | u8();
-    }
-    return v;
-  }
-  double value() {
-    static const double kSpecial[] = {0.0, 1.0, -1.0, 0.3, 1000.0, 1e9, NAN, INFINITY, 0.015, 0.0004};
-    const std::uint8_t pick = u8();
-    if (pick < 2 * sizeof kSpecial / sizeof kSpecial[0]) {
-      return kSpecial[pick / 2];
-    }
-    return (static_cast<double>(u8()) - 128.0) / 8.0;
-  }
-  std::string raw(std::size_t n) {
-    std::string out;
-    while (n-- > 0 && !done()) {
-      out += static_cast<char>(u8());
-    }
-    return out;
-  }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_;
-  std::size_t pos_ = 0;
-};
 
 // What the bridge should publish for a telemetry frame written to the port.
 struct Expected {
@@ -122,11 +89,6 @@ class Watch {
   }
   omni::link::Subscriptions subscriptions_;
 };
-
-void drain(lcm::LCM& bus) {
-  while (bus.handleTimeout(0) > 0) {
-  }
-}
 
 // Reads what the bridge wrote to the port: every frame must decode and be bound for the firmware.
 void check_port(int master, fs::FrameDecoder& decoder) {

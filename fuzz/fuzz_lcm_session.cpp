@@ -24,6 +24,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "fuzz_support.hpp"
+
 #include "omni/bench/experiment.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/link/lcm_bus.hpp"
@@ -36,6 +38,8 @@
 
 namespace {
 
+using omni::fuzz::broken;
+
 using omni::link::Channels;
 
 // The link's timeout here, and how far past it a call may return on a loaded machine.
@@ -43,11 +47,6 @@ constexpr double kTimeoutS = 0.004;
 constexpr double kSlackS = 1.0;
 // A tick of another epoch carries this battery voltage: a run that takes one has used it.
 constexpr double kForeignMark = 666.0;
-
-[[noreturn]] void broken(const char* promise) {
-  std::fprintf(stderr, "broken promise: %s\n", promise);
-  std::abort();
-}
 
 // The input, a byte at a time; zeros once it is used up (and then the robot behaves).
 class Script {

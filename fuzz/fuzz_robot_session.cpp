@@ -16,6 +16,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "fuzz_support.hpp"
+
 #include "omni/link/lcm_bus.hpp"
 #include "omni/link/lcm_codec.hpp"
 #include "omni/link/sim_node.hpp"
@@ -25,40 +27,9 @@
 
 namespace {
 
-[[noreturn]] void broken(const char* promise) {
-  std::fprintf(stderr, "broken promise: %s\n", promise);
-  std::abort();
-}
-
-class Bytes {
- public:
-  Bytes(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  [[nodiscard]] bool done() const { return pos_ >= size_; }
-  std::uint8_t u8() { return pos_ < size_ ? data_[pos_++] : 0; }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() << 8 | u8()); }
-  // A value from a small table of the interesting (0, limits, beyond them, NaN) or a scaled byte.
-  double value() {
-    static const double kSpecial[] = {0.0, 1.0, -1.0, 15.0, 1000.0, 1e9, -1e9, NAN, INFINITY, 0.015,
-                                      0.03, 0.0155, 255.0, 32767.0};
-    const std::uint8_t pick = u8();
-    if (pick < 2 * sizeof kSpecial / sizeof kSpecial[0]) {
-      return kSpecial[pick / 2];
-    }
-    return (static_cast<double>(u8()) - 128.0) / 8.0;
-  }
-  std::string raw(std::size_t n) {
-    std::string out;
-    while (n-- > 0 && !done()) {
-      out += static_cast<char>(u8());
-    }
-    return out;
-  }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_;
-  std::size_t pos_ = 0;
-};
+using omni::fuzz::broken;
+using omni::fuzz::Bytes;
+using omni::fuzz::drain;
 
 // Watches the robot's telemetry and statuses.
 class Watch {
@@ -96,11 +67,6 @@ class Watch {
   std::int32_t sequence_ = 0;
   omni::link::Subscriptions subscriptions_;
 };
-
-void drain(lcm::LCM& bus) {
-  while (bus.handleTimeout(0) > 0) {
-  }
-}
 
 }  // namespace
 

@@ -65,7 +65,7 @@ std::string not_an_avr_elf(const std::string& path) {
   constexpr unsigned kElfClass32 = 1;
   constexpr unsigned kLittleEndian = 1;
   constexpr unsigned kMachineAvr = 83;  // EM_AVR
-  const unsigned machine = header[18] | (header[19] << 8);
+  const unsigned machine = static_cast<unsigned>(header[18] | (header[19] << 8));
   if (header[4] != kElfClass32 || header[5] != kLittleEndian || machine != kMachineAvr) {
     return "is an ELF file for another processor (machine " + std::to_string(machine) +
            "), not for the AVR (83): build the sketch with avr-gcc for the Mega 2560";

@@ -42,3 +42,14 @@ pull_port() {
   kill -INT "$bridge"; wait "$bridge" 2>/dev/null
   check "the bridge counted a reconnect" grep -q "1 reconnects" "$work/bridge.log"
 }
+# same_metrics A.json B.json: the two metrics.json are equal but for "firmware" (what ran it, which
+# is meant to differ between a run in process and over LCM, or a run and its recording).
+same_metrics() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for d in (a, b):
+    d.pop("firmware", None)
+sys.exit(0 if a == b else 1)
+PY
+}

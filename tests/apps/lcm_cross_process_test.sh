@@ -20,7 +20,7 @@ pids+=($!)
 "$bin/omni-bench" run fig9-forward --json --link lcm --name t --lockstep --lcm-url "$url" \
   --link-timeout 3 --out "$work/lcm-run" > "$work/lcm.json" 2>"$work/lcm.err"
 check "lockstep run exits 0" test $? -eq 0
-check "lockstep metrics equal the in-process metrics" cmp -s "$work/direct.json" "$work/lcm.json"
+check "lockstep metrics equal the in-process metrics" same_metrics "$work/direct.json" "$work/lcm.json"
 check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
 # Every case resets the robot to the case's seed, condition, period and gains: a scenario of six
 # cases (lifted and on the floor, three gain pairs) and a sweep over seeds match in-process too.
@@ -28,7 +28,7 @@ check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
 "$bin/omni-bench" run table1-pi-tuning --json --link lcm --name t --lockstep --lcm-url "$url" \
   --link-timeout 3 > "$work/lcm-t1.json" 2>"$work/lcm-t1.err"
 check "multi-case lockstep run exits 0" test $? -eq 0
-check "multi-case lockstep metrics equal the in-process metrics" cmp -s "$work/direct-t1.json" "$work/lcm-t1.json"
+check "multi-case lockstep metrics equal the in-process metrics" same_metrics "$work/direct-t1.json" "$work/lcm-t1.json"
 "$bin/omni-bench" sweep fig9-forward --runs 3 --json > "$work/direct-sweep.json" 2>/dev/null
 "$bin/omni-bench" sweep fig9-forward --runs 3 --json --link lcm --name t --lockstep \
   --lcm-url "$url" --link-timeout 3 > "$work/lcm-sweep.json" 2>"$work/lcm-sweep.err"
@@ -56,7 +56,7 @@ kill -INT "$logger"; wait "$logger" 2>/dev/null
 "$bin/omni-bench" analyze "$work/run.lcmlog" --scenario fig9-forward --name rec --json \
   > "$work/replay.json" 2>"$work/replay.err"
 check "analyze of the lcm-logger recording exits 0" test $? -eq 0
-check "analyze gives the live run's metrics" cmp -s "$work/live.json" "$work/replay.json"
+check "analyze gives the live run's metrics" same_metrics "$work/live.json" "$work/replay.json"
 check "a log without a run's start is refused" bash -c \
   "! '$bin/omni-bench' analyze '$work/run.lcmlog' --scenario fig9-forward --name nobody 2>'$work/nobody-log.err' && grep -q 'after a run' '$work/nobody-log.err'"
 
