@@ -85,13 +85,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int op = 0; op < 48 && !in.done(); ++op) {
     switch (in.u8() % 5) {
       case 0: {  // a command
-        omni::command_t m{};
-        m.client = in.u8() % 3;
-        m.sequence = ++seq;
-        m.mode = static_cast<std::int8_t>(in.u8() % 6) - 1;
-        for (double& v : m.values) {
-          v = in.value();
-        }
+        const omni::command_t m = omni::fuzz::command_from(in, ++seq);
         bus.publish("f/COMMAND", &m);
         break;
       }
@@ -134,8 +128,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       case 3: {  // raw bytes on one of the robot's channels
         static const char* const kChannels[] = {"f/COMMAND", "f/PARAMS", "f/STEP"};
-        const std::string bytes = in.raw(in.u8() % 64);
-        bus.publish(kChannels[in.u8() % 3], bytes.data(), static_cast<unsigned>(bytes.size()));
+        omni::fuzz::publish_raw(bus, in, kChannels);
         break;
       }
       default:  // let it all arrive

@@ -11,6 +11,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "omni/command_t.hpp"
+
 namespace omni::fuzz {
 
 /// Reports the promise a run broke and aborts, so that libFuzzer keeps the input.
@@ -59,6 +61,25 @@ class Bytes {
   std::size_t size_;
   std::size_t pos_ = 0;
 };
+
+/// A command as the input says: any client of three, any mode (valid or one past either end), any
+/// values.
+inline omni::command_t command_from(Bytes& in, std::int32_t sequence) {
+  omni::command_t m{};
+  m.client = in.u8() % 3;
+  m.sequence = sequence;
+  m.mode = static_cast<std::int8_t>(in.u8() % 6) - 1;
+  for (double& v : m.values) {
+    v = in.value();
+  }
+  return m;
+}
+
+/// Publishes up to 63 raw bytes on one of three channels, as the input says.
+inline void publish_raw(lcm::LCM& bus, Bytes& in, const char* const (&channels)[3]) {
+  const std::string bytes = in.raw(in.u8() % 64);
+  bus.publish(channels[in.u8() % 3], bytes.data(), static_cast<unsigned>(bytes.size()));
+}
 
 /// Handles every message pending on bus.
 inline void drain(lcm::LCM& bus) {

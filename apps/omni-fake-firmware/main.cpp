@@ -139,7 +139,6 @@ int main(int argc, char** argv) {
 #endif
     const omni::config::RobotFile robot_read = omni::apps::load_robot_saying("omni-fake-firmware", robot_file);
     const std::string& file = robot_read.source;
-    omni::plant::SimRobot robot(robot_read.config);
 #ifdef OMNI_HAVE_AVR
     // The board is built (its ELF read, booted, its firmware checked against the robot file) before
     // the terminal exists: a refusal leaves no link behind.
@@ -148,7 +147,6 @@ int main(int argc, char** argv) {
       board = std::make_unique<omni::avr::AvrRobot>(robot_read.config, elf);
     }
 #endif
-    RobotTarget target{robot};
 
     const int master = posix_openpt(O_RDWR | O_NOCTTY);
     if (master < 0 || grantpt(master) != 0 || unlockpt(master) != 0) {
@@ -170,7 +168,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     std::fprintf(stderr, "omni-fake-firmware: %s -> %s, robot '%s' (%s)%s\n", link_path.c_str(),
-                 slave_name, robot.config().name.c_str(), file.c_str(),
+                 slave_name, robot_read.config.name.c_str(), file.c_str(),
                  elf.empty() ? "" : (", firmware: " + elf + " on an emulated ATmega2560").c_str());
     if (!elf.empty()) {
 #ifdef OMNI_HAVE_AVR
@@ -185,6 +183,9 @@ int main(int argc, char** argv) {
 #endif
     }
 
+    // The host build of the firmware core on the simulated robot.
+    omni::plant::SimRobot robot(robot_read.config);
+    RobotTarget target{robot};
     serial::FrameDecoder decoder;
     const auto start = Clock::now();
     // The pace follows the period in force: a period frame changes it from the next tick on.

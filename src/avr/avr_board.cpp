@@ -456,14 +456,17 @@ bool AvrBoard::run_until(std::uint64_t until) {
   avr_t* avr = s.avr;
   t_log = &s.log;
   bool ok = true;
+  // The next cycle at which a pin changes or the duty is sampled: the queues only change between
+  // calls, so it is recomputed when it comes, not every instruction.
+  std::uint64_t due = std::min(s.next_event(), s.next_sample);
   while (avr->cycle < until) {
-    const std::uint64_t next = std::min(s.next_event(), s.next_sample);
-    if (avr->cycle >= next) {
+    if (avr->cycle >= due) {
       s.apply_events();
       if (avr->cycle >= s.next_sample) {
         s.sample_duty();
         s.next_sample = avr->cycle + kDutySampleCycles;
       }
+      due = std::min(s.next_event(), s.next_sample);
     }
     s.feed_uart();
     const int state = avr_run(avr);

@@ -110,22 +110,24 @@ link::LinkStatus AvrLink::next(link::TickSample& tick) {
     --intervals_to_skip_;
   } else if (frames_ > 0) {
     tick_interval_max_us_ = std::max(tick_interval_max_us_, tick.utime_us - last_tick_us_);
-  } else {
-    first_tick_us_ = tick.utime_us;
   }
   last_tick_us_ = tick.utime_us;
   ++frames_;
   // The truth at the step end nearest the tick: the firmware's clock counts from the board's reset,
   // the plant's from the same instant (micros() runs from init(), some microseconds later).
-  tick.truth = robot_->ground_truth();
-  const std::uint64_t at = tick.utime_us;
-  for (const GroundTruth& g : recent_) {
-    const auto d = [at](const GroundTruth& x) {
-      return x.time_us > at ? x.time_us - at : at - x.time_us;
-    };
-    if (d(g) < d(*tick.truth)) {
-      tick.truth = g;
+  // recent_ holds consecutive step ends, dt apart: the nearest is found by division (the earlier
+  // of two as near).
+  tick.truth = recent_.empty() ? robot_->ground_truth() : recent_.back();
+  if (!recent_.empty()) {
+    const std::uint64_t t0 = recent_.front().time_us;
+    const std::uint64_t dt = recent_.size() > 1 ? recent_[1].time_us - t0 : 1;
+    const std::uint64_t at = tick.utime_us;
+    std::size_t k = 0;
+    if (at > t0) {
+      const std::uint64_t from = at - t0;
+      k = static_cast<std::size_t>(from / dt + (dt - from % dt < from % dt ? 1 : 0));
     }
+    tick.truth = recent_[std::min(k, recent_.size() - 1)];
   }
   last_ = tick;
   return link::LinkStatus::kOk;

@@ -17,15 +17,13 @@ constexpr double kFloatTol = 1e-5;
 
 bool near(double a, double b) { return std::abs(a - b) <= kFloatTol * std::max(1.0, std::abs(b)); }
 
-std::string number(double v) { return format_value(v); }
-
 }  // namespace
 
 std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
                                             const firmware::FirmwareConfig<float>& sketch) {
   std::vector<std::string> out;
   const auto differ = [&out](const std::string& field, double file, double compiled) {
-    out.push_back(field + " " + number(file) + " (the sketch's: " + number(compiled) + ")");
+    out.push_back(field + " " + format_value(file) + " (the sketch's: " + format_value(compiled) + ")");
   };
   if (!near(config.counts_per_rev(), sketch.counts_per_rev)) {
     differ("encoder counts per wheel turn", config.counts_per_rev(), sketch.counts_per_rev);
@@ -49,7 +47,7 @@ std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
     for (int j = 0; j < 3; ++j) {
       const double file = nominal.inverse_matrix()(i, j);
       const double compiled = sketch.twist_map.m[i][j];
-      if (std::abs(file - compiled) > kFloatTol * std::max(1.0, std::abs(file))) {
+      if (!near(compiled, file)) {
         differ("the twist map from geometry (row " + std::to_string(i) + ", column " +
                    std::to_string(j) + ")",
                file, compiled);

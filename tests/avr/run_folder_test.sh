@@ -27,5 +27,16 @@ check "rerun on the built-in simulator, it says the run was on the board and how
 "$bin/omni-fake-firmware" --link "$work/tty" --avr /proc/self/exe 2>"$work/fw.err"
 check "omni-fake-firmware refuses a firmware that is not the AVR's (exit 2)" test $? -eq 2
 check "and leaves no link behind" test ! -e "$work/tty"
+# Bad input, each a clear refusal with exit 2.
+"$bin/omni-bench" run fig9-forward --elf "$work/run/firmware.elf" > /dev/null 2>"$work/elf_alone.err"
+check "--elf without --link avr is refused (exit 2)" test $? -eq 2
+check "and says it goes with --link avr" grep -q "only with --link avr" "$work/elf_alone.err"
+"$bin/omni-sim" --lockstep --avr /proc/self/exe --duration 1 2>"$work/sim_bad.err"
+check "omni-sim --avr refuses a host ELF (exit 2)" test $? -eq 2
+check "naming the processor it was built for" grep -q "another processor" "$work/sim_bad.err"
+printf 'name: bad\nfirmware: {pwm_limit: 0}\n' > "$work/bad.yaml"
+"$bin/omni-bench" sketch-config --robot-config "$work/bad.yaml" > "$work/bad.hpp" 2>"$work/bad.err"
+check "sketch-config refuses a robot file the firmware cannot run (exit 2)" test $? -eq 2
+check "naming the field" grep -q "pwm_limit" "$work/bad.err"
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0

@@ -62,7 +62,6 @@ class AvrLink final : public link::RobotLink {
   std::uint32_t last_time_us_ = 0;
   std::uint64_t wraps_ = 0;
   bool have_time_ = false;
-  std::uint64_t first_tick_us_ = 0;
   std::uint64_t last_tick_us_ = 0;
   std::uint64_t tick_interval_max_us_ = 0;
   std::uint64_t frames_ = 0;
