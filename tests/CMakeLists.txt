@@ -105,6 +105,9 @@ omni_add_gtest(NAME arduino_robot_test
 target_include_directories(arduino_robot_test PRIVATE
   ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
 
+# The tests that keep wall-clock time (real-time robots, lcm-logger's queue) and the one that keeps
+# both cores busy (avr.agreement) hold RESOURCE_LOCK wall_clock, so ctest --parallel never runs them
+# together: a real-time run starved by the emulation lost its first tick in one CI run of three.
 # The sketch's own ELF on simavr's ATmega2560, joined to the plant (label avr, in the default suite).
 if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
   omni_add_gtest(NAME avr_test
@@ -123,7 +126,7 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py $<TARGET_FILE_DIR:omni-bench>
               sec42-kinematics table1-pi-tuning table2-repeatability table3-limits fig9-forward
               fig10-manoeuvre)
-    set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600
+    set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600 RESOURCE_LOCK wall_clock
       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
     # A sketch built for another robot is refused with both values (read from the board's RAM).
     add_test(NAME avr.other_sketch
@@ -142,7 +145,7 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
     add_test(NAME avr.bus
       COMMAND ${OMNI_UNSHARE_AVR} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/avr/avr_bus_test.sh
               $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/avr_bus)
-    set_tests_properties(avr.bus PROPERTIES LABELS avr TIMEOUT 180 SKIP_RETURN_CODE 77
+    set_tests_properties(avr.bus PROPERTIES LABELS avr TIMEOUT 180 SKIP_RETURN_CODE 77 RESOURCE_LOCK wall_clock
       PASS_REGULAR_EXPRESSION "[0-9]+ passed, 0 failed")
   endif()
 elseif(OMNI_REQUIRE_TEST_TOOLS)
@@ -214,7 +217,8 @@ if(OMNI_BUILD_APPS)
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_cross_process_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_cross_process)
-  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 240 SKIP_RETURN_CODE 77)
+  set_tests_properties(lcm.cross_process PROPERTIES LABELS lcm TIMEOUT 240 SKIP_RETURN_CODE 77
+    RESOURCE_LOCK wall_clock)
   # The same table over LCM in lockstep against omni-sim.
   add_test(NAME lcm.golden_metrics
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_golden_test.sh
@@ -224,7 +228,8 @@ if(OMNI_BUILD_APPS)
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/hardware_path_test.sh
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/hardware_path)
-  set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90 SKIP_RETURN_CODE 77)
+  set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90 SKIP_RETURN_CODE 77
+    RESOURCE_LOCK wall_clock)
   # Ten minutes; outside the default set (the test presets exclude the label): ctest --preset soak.
   add_test(NAME soak.lcm_lockstep_loss
     COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh
