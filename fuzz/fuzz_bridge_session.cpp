@@ -182,7 +182,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           std::uint8_t frame[fs::kMaxEncoded];
           const int n = fs::encode_telemetry(t, frame);
           const auto whole = static_cast<std::size_t>(n);
-          const std::size_t cut = (in.u8() & 0x0f) == 0 ? static_cast<std::size_t>(in.u8()) % whole : whole;
+          // Cut short: at most whole - 2 bytes, so that a data byte is missing as well as the
+          // delimiter (a frame cut just before its delimiter is whole once one follows).
+          const std::size_t cut = (in.u8() & 0x0f) == 0 ? static_cast<std::size_t>(in.u8()) % (whole - 1) : whole;
           if (::write(master, frame, cut) != static_cast<long>(cut)) {
             std::abort();
           }
