@@ -48,7 +48,7 @@ if(OMNI_BUILD_VIEWER)
   # The backends' headers sit in backends/ beside imgui.h.
   find_path(OMNI_IMGUI_BACKENDS imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
   target_include_directories(omni-view SYSTEM PRIVATE ${OMNI_IMGUI_BACKENDS})
-  target_link_libraries(omni-view PRIVATE omni::view omni::bench omni::config omni::sim_link omni::lcm_link
+  target_link_libraries(omni-view PRIVATE omni::view omni::bench omni::config omni::rig omni::sim_link omni::lcm_link
                                           PkgConfig::IMGUI glfw OpenGL::GL ${OMNI_STB_LIBRARY}
                                           CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
                                           omni::warnings)

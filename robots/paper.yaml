@@ -69,3 +69,14 @@ sim:
 arena:                           # an open floor
   boxes: []
   circles: []
+
+motion:                          # what the bench's tracker keeps to (docs/motion.md)
+  top_speed_mps: 1.13            # Table 3, first method
+  top_acceleration_mps2: 0.869
+  top_turn_rate_rad_s: 7.5
+  top_angular_acceleration_rad_s2: 6.63
+  margin: 0.3                    # plans use 70 % of each: headroom for corrections
+  k_position_per_s: 1            # the wheels' PI (Table 1) rises in about 1 s: a gentle loop
+  k_heading_per_s: 1
+  lead_s: 0.6                    # feedforward taken this far ahead, for the PI's lag
+  replan_threshold_m: 0.3

@@ -42,7 +42,7 @@ omni_add_gtest(NAME firmware_test
   LIBS omni::firmware omni::core)
 
 omni_add_gtest(NAME motion_test
-  SOURCES motion/bang_bang_test.cpp motion/pose_trajectory_test.cpp
+  SOURCES motion/bang_bang_test.cpp motion/pose_trajectory_test.cpp motion/path_test.cpp
   LIBS omni::motion omni::core)
 
 omni_add_gtest(NAME plant_test
@@ -64,7 +64,7 @@ target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE
 omni_add_gtest(NAME bench_test
   SOURCES bench/kinematics_check_test.cpp bench/metrics_test.cpp bench/experiment_test.cpp
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
-          bench/run_output_test.cpp
+          bench/run_output_test.cpp bench/motion_reference_test.cpp
   LIBS omni::bench omni::sim_link omni::config)
 
 omni_add_gtest(NAME rig_test

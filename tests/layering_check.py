@@ -18,7 +18,7 @@ LINK_UNITS = {
 }
 
 # What each unit may include (itself always). The generated LCM types are "lcmtypes".
-BASE = {"core", "firmware"}
+BASE = {"core", "firmware", "motion"}
 ALLOWED = {
     "core": {"core"},
     "firmware": {"firmware"},

@@ -120,6 +120,7 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
   options.progress = progress.callback();
   options.cancel = &interrupted;
   options.keep_ticks = false;  // the metrics are taken as the run goes; the CSV streams
+  options.motion = rig::motion_setup(l.robot);
   if (!out_dir.empty()) {
     options.tick_callback_for = [&](const bench::Case& c) {
       const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
@@ -223,7 +224,7 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   const auto rig = make_rig(loaded, link);
   const bench::SweepResult result = bench::sweep(loaded.scenario, rig->factory(), args.seed,
                                                  args.runs, over_lcm ? 1 : args.jobs, progress,
-                                                 &interrupted);
+                                                 &interrupted, rig::motion_setup(loaded.robot));
   if (interrupted) {
     std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the runs that finished\n");
   }
@@ -322,12 +323,16 @@ int analyze_command(const AnalyzeArgs& args) {
     scenario.cases = {*it};
   }
   bench::LinkFactory replay;
+  // The tracker of motion segments ran on the robot file's motion settings: the folder's robot.yaml
+  // (or --robot-config) for a CSV, the scenario's robot for an LCM log (the bench's side of the run).
+  std::optional<bench::MotionSetup> motion;
   if (csv) {
     const std::string robot_file = !args.robot_config.empty() ? args.robot_config : folder.robot.string();
     if (robot_file.empty()) {
       throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
     }
     const plant::RobotConfig base = config::load_robot_config(robot_file);
+    motion = rig::motion_setup(base);
     // CsvReplayLink sets `simulated` from the file: true columns or not. It streams the file.
     replay = [log, base](const bench::Case& c, std::uint64_t case_seed) {
       const link::RobotInfo info =
@@ -336,6 +341,8 @@ int analyze_command(const AnalyzeArgs& args) {
     };
   } else {
     const std::string name = args.name;
+    motion = rig::motion_setup(
+        config::load_robot_config(config::resolve_robot_path(scenario.robot, scenario_path)));
     replay = [log, name](const bench::Case&, std::uint64_t) {
       return std::unique_ptr<link::RobotLink>(new link::LogReplayLink(log, name));
     };
@@ -343,6 +350,7 @@ int analyze_command(const AnalyzeArgs& args) {
   const std::uint64_t seed = args.seed ? *args.seed : folder.seed.value_or(scenario.seed);
   bench::ScenarioOptions options;
   options.keep_ticks = false;  // a record of hours is measured in the memory of a minute
+  options.motion = motion;
   bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed, options);
   result.firmware = folder.firmware;  // the record's, as its run folder says
   if (args.json) {

@@ -14,6 +14,7 @@
 #include "draw.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
+#include "omni/rig/rig.hpp"
 
 namespace {
 
@@ -27,7 +28,8 @@ void run_scenario_file(omni::view::TickSource& source, omni::view::ScenarioList&
   const omni::bench::Scenario scenario = omni::config::load_scenario(path);
   const std::string robot =
       robot_override.empty() ? omni::config::resolve_robot_path(scenario.robot, path) : robot_override;
-  source.run(scenario, omni::view::sim_case_factory(omni::config::load_robot_config(robot)), scenario.seed);
+  const omni::plant::RobotConfig config = omni::config::load_robot_config(robot);
+  source.run(scenario, omni::view::sim_case_factory(config), scenario.seed, omni::rig::motion_setup(config));
   list.select_file(path, label);
 }
 

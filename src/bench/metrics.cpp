@@ -86,6 +86,11 @@ double commanded_direction(const link::RobotInfo& info, const Segment& seg, doub
       body = kin.body_twist(WheelVector(seg.values[0], seg.values[1], seg.values[2]));
       break;
     case CommandKind::kStop:
+    case CommandKind::kGoto:  // planned by the bench: no one direction from the segment alone
+    case CommandKind::kPath:
+    case CommandKind::kCircle:
+    case CommandKind::kFigureEight:
+    case CommandKind::kIntercept:
       break;
   }
   return std::atan2(body.vy, body.vx) + theta0;
@@ -726,6 +731,190 @@ class LimitsFamily {
   Samples truth_;
 };
 
+// How a motion segment's pose followed its reference (docs/metrics.md, "Tracking"): the truth's
+// (where simulated) and the estimate's distance to the reference path, heading error, and where
+// each segment ended. Keeps the positions of the motion segment in progress.
+class TrackingFamily {
+ public:
+  void begin_span(const RunSoFar& run, int segment) {
+    const Segment& seg = run.sequence[static_cast<std::size_t>(segment)];
+    inside_ = is_motion(seg.command);
+    kind_ = seg.command;
+    span_ = {};
+    if (inside_) {
+      ++segments_;
+      t0_ = run.last ? run.last->t_s : 0.0;
+    }
+  }
+
+  void add(const TickRecord& r) {
+    if (!inside_ || !r.motion) {
+      return;
+    }
+    const MotionSample& m = *r.motion;
+    if (span_.reference.empty()) {
+      plan_time_s_ += m.plan_time_s;
+      span_.start = m.reference;
+    }
+    span_.reference.push_back({m.reference.x, m.reference.y});
+    span_.estimate.push_back(r.odometry);
+    if (r.truth) {
+      span_.truth.push_back(r.truth->X_WB);
+    } else {
+      truth_complete_ = false;
+    }
+    span_.reference_theta.push_back(m.reference.theta);
+    span_.last = m;
+    span_.t_end = r.t_s;
+    pwm_limit_ticks_ += m.at_pwm_limit ? 1 : 0;
+  }
+
+  void end_span() {
+    if (!inside_) {
+      return;
+    }
+    inside_ = false;
+    if (span_.reference.empty()) {
+      return;
+    }
+    time_s_ += span_.t_end - t0_;
+    replans_ += span_.last.replans;
+    measure(span_.estimate, estimate_);
+    if (span_.truth.size() == span_.reference.size()) {
+      measure(span_.truth, truth_);
+    }
+    if (kind_ == CommandKind::kIntercept) {
+      ++intercepts_;
+      intercept_time_s_ += span_.t_end - t0_;
+    }
+  }
+
+  void put(const RunSoFar& run, const Why& why, Metrics& out) const {
+    if (segments_ == 0) {
+      return;
+    }
+    const std::string none = run.ticks == 0 ? why.no_ticks : "no motion segment had a tick" + why.early;
+    if (estimate_.samples == 0) {
+      if (run.lists_truth()) {
+        put_errors("tracking.", truth_, none, out);
+      }
+      put_errors("tracking.estimate.", estimate_, none, out);
+      return;
+    }
+    if (run.lists_truth()) {
+      put_errors("tracking.", truth_, truth_complete_ ? std::string() : why.no_truth, out);
+      out.set("tracking.overshoot_m", truth_.gotos > 0 ? truth_.overshoot_m : NAN,
+              truth_.gotos > 0 ? why.no_truth : "no goto segment");
+    }
+    put_errors("tracking.estimate.", estimate_, {}, out);
+    out.set("tracking.time_s", time_s_);
+    out.set("tracking.plan_time_s", plan_time_s_, "a motion segment had no plan (an intercept with no meeting point)");
+    out.set("tracking.pwm_limit_time_s", static_cast<double>(pwm_limit_ticks_) * run.info.period_s);
+    out.set("tracking.replans", replans_);
+    if (intercepts_ > 0) {
+      out.set("tracking.intercept_time_s", intercept_time_s_);
+    }
+  }
+
+ private:
+  struct Span {
+    Pose2 start;
+    std::vector<std::array<double, 2>> reference;
+    std::vector<double> reference_theta;
+    std::vector<Pose2> estimate;
+    std::vector<Pose2> truth;
+    MotionSample last;
+    double t_end = 0.0;
+  };
+
+  struct Errors {
+    std::size_t samples = 0;
+    double sum_sq_displacement = 0.0;
+    double max_displacement_m = 0.0;
+    double sum_sq_heading = 0.0;
+    double final_position_m = 0.0;
+    double final_heading_rad = 0.0;
+    double overshoot_m = 0.0;
+    int gotos = 0;
+  };
+
+  // Distance from p to the polyline of points.
+  static double to_path(const Pose2& p, const std::vector<std::array<double, 2>>& points) {
+    double best = std::hypot(p.x - points[0][0], p.y - points[0][1]);
+    for (std::size_t k = 1; k < points.size(); ++k) {
+      const double ax = points[k - 1][0];
+      const double ay = points[k - 1][1];
+      const double dx = points[k][0] - ax;
+      const double dy = points[k][1] - ay;
+      const double len_sq = dx * dx + dy * dy;
+      const double f = len_sq > 0.0 ? std::clamp(((p.x - ax) * dx + (p.y - ay) * dy) / len_sq, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(p.x - (ax + f * dx), p.y - (ay + f * dy)));
+    }
+    return best;
+  }
+
+  void measure(const std::vector<Pose2>& poses, Errors& e) const {
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const double d = to_path(poses[k], span_.reference);
+      e.sum_sq_displacement += d * d;
+      e.max_displacement_m = std::max(e.max_displacement_m, d);
+      const double h = wrap_angle(poses[k].theta - span_.reference_theta[k]);
+      e.sum_sq_heading += h * h;
+    }
+    e.samples += poses.size();
+    const Pose2& end = poses.back();
+    const MotionSample& m = span_.last;
+    const double position = m.target ? std::hypot(end.x - (*m.target)[0], end.y - (*m.target)[1])
+                                     : std::hypot(end.x - m.goal.x, end.y - m.goal.y);
+    e.final_position_m = std::max(e.final_position_m, position);
+    if (!m.target) {
+      e.final_heading_rad = std::max(e.final_heading_rad, std::abs(wrap_angle(end.theta - m.goal.theta)));
+    }
+    if (kind_ == CommandKind::kGoto) {
+      ++e.gotos;
+      const double ux = m.goal.x - span_.start.x;
+      const double uy = m.goal.y - span_.start.y;
+      const double len = std::hypot(ux, uy);
+      if (len > 0.0) {
+        for (const Pose2& p : poses) {
+          e.overshoot_m = std::max(e.overshoot_m, ((p.x - m.goal.x) * ux + (p.y - m.goal.y) * uy) / len);
+        }
+      }
+    }
+  }
+
+  static void put_errors(const std::string& prefix, const Errors& e, const std::string& missing, Metrics& out) {
+    if (e.samples == 0 || !missing.empty()) {
+      for (const char* name : {"rms_displacement_m", "max_displacement_m", "rms_heading_error_deg",
+                               "final_position_error_m", "final_heading_error_deg"}) {
+        out.set_missing(prefix + name, missing);
+      }
+      return;
+    }
+    const auto n = static_cast<double>(e.samples);
+    out.set(prefix + "rms_displacement_m", std::sqrt(e.sum_sq_displacement / n));
+    out.set(prefix + "max_displacement_m", e.max_displacement_m);
+    out.set(prefix + "rms_heading_error_deg", rad_to_deg(std::sqrt(e.sum_sq_heading / n)));
+    out.set(prefix + "final_position_error_m", e.final_position_m);
+    out.set(prefix + "final_heading_error_deg", rad_to_deg(e.final_heading_rad));
+  }
+
+  bool inside_ = false;
+  CommandKind kind_ = CommandKind::kStop;
+  Span span_;
+  double t0_ = 0.0;
+  int segments_ = 0;
+  int intercepts_ = 0;
+  double intercept_time_s_ = 0.0;
+  double time_s_ = 0.0;
+  double plan_time_s_ = 0.0;
+  int replans_ = 0;
+  std::int64_t pwm_limit_ticks_ = 0;
+  bool truth_complete_ = true;
+  Errors estimate_;
+  Errors truth_;
+};
+
 }  // namespace
 
 StepResponse step_response(std::span<const double> t, std::span<const double> y_in,
@@ -819,6 +1008,11 @@ struct MetricsAccumulator::Impl {
     if (spec.speed_limits) {
       limits.emplace();
     }
+    for (const Segment& seg : run.sequence) {
+      if (is_motion(seg.command) && !tracking) {
+        tracking.emplace();
+      }
+    }
   }
 
   RunSoFar run;
@@ -829,6 +1023,7 @@ struct MetricsAccumulator::Impl {
   std::optional<DriftFamily> drift;
   std::optional<DirectionFamily> direction;
   std::optional<LimitsFamily> limits;
+  std::optional<TrackingFamily> tracking;
   int timed_out = 0;
 };
 
@@ -850,6 +1045,9 @@ void MetricsAccumulator::begin_span(int cycle, int segment) {
   }
   if (m.limits) {
     m.limits->begin_span(m.run, segment);
+  }
+  if (m.tracking) {
+    m.tracking->begin_span(m.run, segment);
   }
   m.run.in_span = true;
 }
@@ -876,6 +1074,9 @@ void MetricsAccumulator::add(const TickRecord& tick) {
   if (m.limits) {
     m.limits->add(m.run, tick);
   }
+  if (m.tracking) {
+    m.tracking->add(tick);
+  }
   m.run.last = tick;
   ++m.run.ticks;
 }
@@ -890,6 +1091,9 @@ void MetricsAccumulator::end_span(bool timed_out) {
   }
   if (m.limits) {
     m.limits->end_span();
+  }
+  if (m.tracking) {
+    m.tracking->end_span();
   }
   m.timed_out += timed_out ? 1 : 0;
   m.run.in_span = false;
@@ -920,6 +1124,9 @@ Metrics MetricsAccumulator::finish(const CaseRun& counters) const {
   }
   if (m.limits) {
     m.limits->put(m.run, why, out);
+  }
+  if (m.tracking) {
+    m.tracking->put(m.run, why, out);
   }
   out.set("segments_timed_out", m.timed_out);
   m.contact.put(m.run, why, out);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "omni/link/odometry_tracker.hpp"
 #include "omni/core/random.hpp"
@@ -25,6 +26,11 @@ firmware::Mode mode_of(CommandKind kind) {
       return firmware::Mode::kWheelSpeeds;
     case CommandKind::kBodyTwist:
     case CommandKind::kWorldTwist:
+    case CommandKind::kGoto:
+    case CommandKind::kPath:
+    case CommandKind::kCircle:
+    case CommandKind::kFigureEight:
+    case CommandKind::kIntercept:
       return firmware::Mode::kBodyTwist;
     case CommandKind::kRawPwm:
       return firmware::Mode::kRawPwm;
@@ -37,6 +43,8 @@ struct SegmentStart {
   Pose2 run_start;           // the odometry at the run's first tick
   std::int64_t first_tick = 0;  // the tick number of the segment's first tick
   double path_m = 0.0;       // the odometry's path length when the segment began
+  double turned_rad = 0.0;   // the odometry's heading change since the segment began
+  const MotionReference* reference = nullptr;  // a motion segment's
 };
 
 // Seconds from the segment's first tick to the end of tick `now` (whole ticks).
@@ -61,6 +69,12 @@ bool segment_done(const Segment& seg, const TickRecord& now, const SegmentStart&
       const double y0 = start.run_start.y;
       return u.value >= y0 ? now.odometry.y >= u.value : now.odometry.y <= u.value;
     }
+    case EndKind::kTurned:
+      return u.value > 0.0 ? start.turned_rad >= deg_to_rad(u.value) - kTimeSlackS
+                           : start.turned_rad <= deg_to_rad(u.value) + kTimeSlackS;
+    case EndKind::kReached:
+      return start.reference != nullptr &&
+             start.reference->reached(elapsed_s(now, start, period_s), now.odometry);
     case EndKind::kSettled: {
       bool inside = true;
       for (int i = 0; i < 3; ++i) {
@@ -101,6 +115,14 @@ class CaseRunner {
     run_.seed = seed;
     run_.sequence = sequence_of(scenario, c);
     expected_ticks_ = expected_ticks();
+    for (const Segment& seg : run_.sequence) {
+      if (is_motion(seg.command) && !options.motion) {
+        throw std::invalid_argument(
+            "segment " + seg.name + " (" + to_string(seg.command) +
+            ") needs the robot's motion settings (its robot file's motion: section), which the "
+            "bench was not given");
+      }
+    }
   }
 
   CaseRun run() && {
@@ -206,11 +228,27 @@ class CaseRunner {
       options_.sink->begin_span(cycle, span.segment);
     }
     SegmentStart start{run_start_, 0, odometry_.path_length_m()};
+    // A motion segment plans from the estimate now; its time counts in ticks from here.
+    std::optional<MotionReference> reference;
+    const std::int64_t origin_tick = odometry_.ticks_since_start();
+    const double period_s = run_.info.period_s;
+    if (is_motion(seg.command)) {
+      reference.emplace(seg, odometry_.pose(), *options_.motion, period_s);
+      start.reference = &*reference;
+    }
+    double last_theta = odometry_.pose().theta;
     bool first_tick = true;
     int settled_ticks = 0;
     bool running = true;
     while (running) {
-      const std::array<double, 3> values = values_to_send(seg, odometry_.pose().theta);
+      std::array<double, 3> values{};
+      if (reference) {
+        const double t_s = static_cast<double>(odometry_.ticks_since_start() - origin_tick) * period_s;
+        const Twist2 twist_B = reference->command(t_s, odometry_.pose());
+        values = {twist_B.vx, twist_B.vy, twist_B.omega};
+      } else {
+        values = values_to_send(seg, odometry_.pose().theta);
+      }
       (void)link_.send(firmware::make_command(mode_of(seg.command), values[0], values[1],
                                               values[2], ++sequence_number_));
       if (options_.cancel != nullptr && options_.cancel->load()) {
@@ -240,6 +278,14 @@ class CaseRunner {
       rec.truth = tick_.truth;
       rec.command = seg.command;
       rec.command_values = values;
+      if (reference) {
+        rec.motion = reference->sample(static_cast<double>(rec.tick - origin_tick) * period_s);
+        for (const std::int16_t pwm : rec.telemetry.pwm) {
+          rec.motion->at_pwm_limit = rec.motion->at_pwm_limit || std::abs(pwm) >= options_.motion->pwm_limit;
+        }
+      }
+      start.turned_rad += wrap_angle(rec.odometry.theta - last_theta);
+      last_theta = rec.odometry.theta;
       if (first_tick) {
         start.first_tick = rec.tick;
         first_tick = false;

@@ -35,6 +35,56 @@ void check_fields(const std::string& path, const S& s, std::span<const ScenarioF
   }
 }
 
+// The fields of what the motion command asks, and the rules across them.
+void check_motion(const std::string& here, CommandKind command, const MotionSpec& m) {
+  check_fields(here + ".tolerance", m.tolerance, table(kToleranceFields));
+  const std::string key = here + "." + to_string(command);
+  switch (command) {
+    case CommandKind::kGoto:
+      check_fields(key, m, table(kGotoFields));
+      break;
+    case CommandKind::kPath: {
+      const auto n = static_cast<double>(m.waypoints.size());
+      if (m.waypoints.empty() || m.waypoints.size() > static_cast<std::size_t>(kMaxWaypoints)) {
+        refuse(key + ".waypoints", n,
+               "must hold 1 to " + std::to_string(kMaxWaypoints) + " points [x_m, y_m]");
+      }
+      for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
+        for (std::size_t k = 0; k < 2; ++k) {
+          check_in_range(at(at(key + ".waypoints", i), k), m.waypoints[i][k], -1e4, 1e4, "m");
+        }
+      }
+      check_fields(key, m, table(kPathFields));
+      if (m.corner_speed_mps > m.speed_mps) {
+        refuse(key + ".corner_speed_mps", m.corner_speed_mps,
+               "must be at most speed_mps = " + format_value(m.speed_mps) + " m/s");
+      }
+      break;
+    }
+    case CommandKind::kCircle:
+      check_fields(key, m, table(kCircleFields));
+      break;
+    case CommandKind::kFigureEight:
+      check_fields(key, m, table(kFigureEightFields));
+      break;
+    case CommandKind::kIntercept: {
+      const TargetSpec& t = m.target;
+      check_fields(key + ".target", t, table(kTargetFields));
+      if (t.bounded) {
+        const std::string b = key + ".target.bounds";
+        check_fields(b, t, table(kTargetBoundsFields));
+        check_in_range(b + ".x_max_m", t.x_max_m, t.x_min_m, 1e4, "m", true);
+        check_in_range(b + ".y_max_m", t.y_max_m, t.y_min_m, 1e4, "m", true);
+        check_in_range(key + ".target.x_m", t.x_m, t.x_min_m, t.x_max_m, "m");
+        check_in_range(key + ".target.y_m", t.y_m, t.y_min_m, t.y_max_m, "m");
+      }
+      break;
+    }
+    default:
+      break;
+  }
+}
+
 void check_sequence(const std::string& path, const std::vector<Segment>& sequence) {
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     const Segment& s = sequence[i];
@@ -62,6 +112,22 @@ void check_sequence(const std::string& path, const std::vector<Segment>& sequenc
         check_in_range(here + ".until.settle_band_pct", u.settle_band_pct, 0.0, 100.0, "%", true);
         check_in_range(here + ".until.hold_s", u.hold_s, 0.0, 3600.0, "s");
         break;
+      case EndKind::kTurned:
+        check_in_range(here + ".until.theta_deg", u.value, -36000.0, 36000.0, "deg");
+        if (u.value == 0.0) {
+          refuse(here + ".until.theta_deg", u.value, "must not be 0 (its sign is the direction of the turn)");
+        }
+        break;
+      case EndKind::kReached:
+        if (!is_motion(s.command)) {
+          refuse(here + ".until",
+                 "must give one of duration_s, distance_m, x_m, y_m, settled, theta_deg (only a motion "
+                 "command ends by itself, when it reaches its goal)");
+        }
+        break;
+    }
+    if (is_motion(s.command)) {
+      check_motion(here, s.command, s.motion);
     }
   }
 }
@@ -155,6 +221,16 @@ const char* to_string(CommandKind kind) noexcept {
       return "world_twist";
     case CommandKind::kRawPwm:
       return "raw_pwm";
+    case CommandKind::kGoto:
+      return "goto";
+    case CommandKind::kPath:
+      return "path";
+    case CommandKind::kCircle:
+      return "circle";
+    case CommandKind::kFigureEight:
+      return "figure8";
+    case CommandKind::kIntercept:
+      return "intercept";
   }
   return "unknown";
 }
@@ -171,6 +247,10 @@ const char* to_string(EndKind kind) noexcept {
       return "y_m";
     case EndKind::kSettled:
       return "settled";
+    case EndKind::kTurned:
+      return "theta_deg";
+    case EndKind::kReached:
+      return "reached";
   }
   return "unknown";
 }

@@ -27,7 +27,7 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
                   int runs, int jobs, const SweepProgress& progress,
-                  const std::atomic<bool>* interrupted) {
+                  const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion) {
   SweepResult out;
   out.seeds.resize(static_cast<std::size_t>(runs));
   out.metrics.resize(static_cast<std::size_t>(runs));
@@ -49,6 +49,7 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
       ScenarioOptions options;
       options.cancel = interrupted;
       options.keep_ticks = false;  // only the metrics stay
+      options.motion = motion;
       ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i], options);
       for (CaseResult& c : r.cases) {
         out.metrics[i].push_back(std::move(c.metrics));

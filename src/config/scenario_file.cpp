@@ -25,28 +25,119 @@ using bench::CommandKind;
 using bench::EndKind;
 using detail::Reader;
 
+constexpr CommandKind kCommands[] = {
+    CommandKind::kStop,   CommandKind::kWheelSpeeds, CommandKind::kBodyTwist,
+    CommandKind::kWorldTwist, CommandKind::kRawPwm, CommandKind::kGoto,
+    CommandKind::kPath,   CommandKind::kCircle,      CommandKind::kFigureEight,
+    CommandKind::kIntercept};
+constexpr const char* kMotionKeys[] = {"goto", "path", "circle", "figure8", "intercept"};
+
 CommandKind command_kind(Reader& r, const YAML::Node& node, const std::string& name) {
   const std::string text = node.IsScalar() ? node.Scalar() : std::string();
-  for (CommandKind k : {CommandKind::kStop, CommandKind::kWheelSpeeds, CommandKind::kBodyTwist,
-                        CommandKind::kWorldTwist, CommandKind::kRawPwm}) {
+  for (CommandKind k : kCommands) {
     if (text == bench::to_string(k)) {
       return k;
     }
   }
   r.fail(node.Mark(), name,
-         "'" + text + "' is not a command; allowed: stop, wheel_speeds, body_twist, world_twist, raw_pwm");
+         "'" + text + "' is not a command; allowed: stop, wheel_speeds, body_twist, world_twist, raw_pwm, "
+         "goto, path, circle, figure8, intercept");
 }
 
-void read_until(Reader& r, const YAML::Node& node, const std::string& path, bench::EndCondition& u) {
-  r.expect_map(node, path, {"duration_s", "distance_m", "x_m", "y_m", "settled", "timeout_s"});
+// A motion command's own key (goto, path, ...), read with its table; the waypoints and the target
+// by hand.
+void read_motion(Reader& r, const YAML::Node& n, const std::string& here, bench::Segment& seg) {
+  bench::MotionSpec& m = seg.motion;
+  const std::string key = bench::to_string(seg.command);
+  const std::string path = here + "." + key;
+  const YAML::Node spec = n[key];
+  if (!spec) {
+    r.fail(n.Mark(), path, "missing: a " + key + " segment says what to do under " + key + ": {...}");
+  }
+  switch (seg.command) {
+    case CommandKind::kGoto:
+      detail::read_fields(r, spec, path, m, bench::table(bench::kGotoFields), nullptr);
+      break;
+    case CommandKind::kPath: {
+      detail::read_fields(r, spec, path, m, bench::table(bench::kPathFields), nullptr, {"waypoints"});
+      const YAML::Node points = spec["waypoints"];
+      if (!points || !points.IsSequence()) {
+        r.fail(points ? points.Mark() : spec.Mark(), path + ".waypoints",
+               "expected a list of points [x_m, y_m]");
+      }
+      r.remember(path + ".waypoints", points.Mark());
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        std::array<double, 2> xy{};
+        const std::string item = path + ".waypoints[" + std::to_string(i) + "]";
+        if (!points[i].IsSequence() || points[i].size() != 2) {
+          r.fail(points[i].Mark(), item, "expected a point [x_m, y_m]");
+        }
+        for (std::size_t k = 0; k < 2; ++k) {
+          const YAML::Node v = points[i][k];
+          double value = 0.0;
+          if (!v.IsScalar() || !YAML::convert<double>::decode(v, value)) {
+            r.fail(v.Mark(), item + "[" + std::to_string(k) + "]", "expected a number");
+          }
+          xy[k] = value;
+          r.remember(item + "[" + std::to_string(k) + "]", v.Mark());
+        }
+        m.waypoints.push_back(xy);
+      }
+      break;
+    }
+    case CommandKind::kCircle:
+      detail::read_fields(r, spec, path, m, bench::table(bench::kCircleFields), nullptr);
+      break;
+    case CommandKind::kFigureEight:
+      detail::read_fields(r, spec, path, m, bench::table(bench::kFigureEightFields), nullptr);
+      break;
+    case CommandKind::kIntercept: {
+      r.expect_map(spec, path, {"target"});
+      const YAML::Node target = spec["target"];
+      if (!target) {
+        r.fail(spec.Mark(), path + ".target", "missing: the target {x_m, y_m, vx_mps, vy_mps}");
+      }
+      detail::read_fields(r, target, path + ".target", m.target, bench::table(bench::kTargetFields),
+                          nullptr, {"bounds"});
+      if (const YAML::Node bounds = target["bounds"]) {
+        m.target.bounded = true;
+        detail::read_fields(r, bounds, path + ".target.bounds", m.target,
+                            bench::table(bench::kTargetBoundsFields), nullptr);
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  if (const YAML::Node tol = n["tolerance"]) {
+    detail::read_fields(r, tol, here + ".tolerance", m.tolerance, bench::table(bench::kToleranceFields),
+                        nullptr);
+  }
+}
+
+// A motion command may give only timeout_s (or no until at all): it then ends when it has reached
+// its goal.
+void read_until(Reader& r, const YAML::Node& node, const std::string& path, bool motion,
+                bench::EndCondition& u) {
+  if (!node.IsMap()) {
+    r.fail(node.Mark(), path, "expected a map: when the segment ends");
+  }
+  r.expect_map(node, path, {"duration_s", "distance_m", "x_m", "y_m", "settled", "theta_deg", "timeout_s"});
   int given = 0;
-  for (const char* key : {"duration_s", "distance_m", "x_m", "y_m", "settled"}) {
+  for (const char* key : {"duration_s", "distance_m", "x_m", "y_m", "settled", "theta_deg"}) {
     given += node[key] ? 1 : 0;
   }
-  if (given != 1) {
-    r.fail(node.Mark(), path, "give exactly one of duration_s, distance_m, x_m, y_m, settled");
+  if (given > 1 || (given == 0 && !motion)) {
+    r.fail(node.Mark(), path,
+           std::string("give exactly one of duration_s, distance_m, x_m, y_m, settled, theta_deg") +
+               (motion ? " (or none: a motion command ends when it reaches its goal)" : ""));
   }
-  if (node["duration_s"]) {
+  if (given == 0) {
+    u.kind = EndKind::kReached;
+  } else if (node["theta_deg"]) {
+    u.kind = EndKind::kTurned;
+    r.number(node, path, "theta_deg", u.value);
+  } else if (node["duration_s"]) {
     u.kind = EndKind::kDuration;
     r.number(node, path, "duration_s", u.value);
   } else if (node["distance_m"]) {
@@ -80,14 +171,57 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node n = node[i];
     const std::string here = path + "[" + std::to_string(i) + "]";
-    r.expect_map(n, here,
-                 {"name", "command", "values", "speed_mps", "direction_deg", "omega_rad_s", "until"});
+    std::vector<std::string> keys = {"name", "command", "values", "speed_mps", "direction_deg",
+                                     "omega_rad_s", "until", "tolerance"};
+    keys.insert(keys.end(), std::begin(kMotionKeys), std::end(kMotionKeys));
+    r.expect_map(n, here, keys);
     bench::Segment seg;
     r.text(n, here, "name", seg.name);
-    if (!n["command"]) {
+    // A motion key names its command: `goto: {...}` alone is `command: goto` with it.
+    const char* motion_key = nullptr;
+    for (const char* key : kMotionKeys) {
+      if (n[key]) {
+        if (motion_key != nullptr) {
+          r.fail(Reader::key_mark(n, key), here + "." + key,
+                 std::string("a segment does one thing: ") + motion_key + " or " + key + ", not both");
+        }
+        motion_key = key;
+      }
+    }
+    if (n["command"]) {
+      seg.command = command_kind(r, n["command"], here + ".command");
+      if (motion_key != nullptr && motion_key != std::string(bench::to_string(seg.command))) {
+        r.fail(Reader::key_mark(n, motion_key), here + "." + motion_key,
+               std::string("goes with command: ") + motion_key + ", not " + bench::to_string(seg.command));
+      }
+    } else if (motion_key != nullptr) {
+      for (CommandKind k : kCommands) {
+        if (motion_key == std::string(bench::to_string(k))) {
+          seg.command = k;
+        }
+      }
+    } else {
       r.fail(n.Mark(), here + ".command", "missing: every segment needs a command");
     }
-    seg.command = command_kind(r, n["command"], here + ".command");
+    if (bench::is_motion(seg.command)) {
+      if (n["values"] || n["speed_mps"] || n["direction_deg"] || n["omega_rad_s"]) {
+        r.fail(n.Mark(), here,
+               std::string("a ") + bench::to_string(seg.command) +
+                   " segment takes no values, speed_mps, direction_deg or omega_rad_s: the bench "
+                   "computes the twist from its plan");
+      }
+      read_motion(r, n, here, seg);
+      if (n["until"]) {
+        read_until(r, n["until"], here + ".until", true, seg.until);
+      } else {
+        seg.until.kind = EndKind::kReached;
+      }
+      out.push_back(seg);
+      continue;
+    }
+    if (n["tolerance"]) {
+      r.fail(Reader::key_mark(n, "tolerance"), here + ".tolerance", "goes with a motion command only");
+    }
     const bool polar = n["speed_mps"] || n["direction_deg"] || n["omega_rad_s"];
     if (polar) {
       if (seg.command != CommandKind::kBodyTwist && seg.command != CommandKind::kWorldTwist) {
@@ -130,7 +264,7 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
     if (!n["until"]) {
       r.fail(n.Mark(), here + ".until", "missing: when the segment ends");
     }
-    read_until(r, n["until"], here + ".until", seg.until);
+    read_until(r, n["until"], here + ".until", false, seg.until);
     out.push_back(seg);
   }
   return out;
@@ -248,12 +382,53 @@ std::string flow(const T& spec, std::span<const bench::ScenarioField<T>> fields)
 
 std::string until_text(const bench::EndCondition& u) {
   std::string out = "{";
+  if (u.kind == EndKind::kReached) {
+    return out + "timeout_s: " + num(u.timeout_s) + "}";
+  }
   if (u.kind == EndKind::kSettled) {
     out += "settled: {settle_band_pct: " + num(u.settle_band_pct) + ", hold_s: " + num(u.hold_s) + "}";
   } else {
     out += std::string(bench::to_string(u.kind)) + ": " + num(u.value);
   }
   return out + ", timeout_s: " + num(u.timeout_s) + "}";
+}
+
+// A motion command's key and tolerance, every field of its table written.
+void write_motion(std::ostream& y, const bench::Segment& seg, const std::string& indent) {
+  const bench::MotionSpec& m = seg.motion;
+  y << indent << bench::to_string(seg.command) << ": ";
+  switch (seg.command) {
+    case CommandKind::kGoto:
+      y << flow(m, bench::table(bench::kGotoFields));
+      break;
+    case CommandKind::kPath: {
+      std::string points;
+      for (const std::array<double, 2>& p : m.waypoints) {
+        points += (points.empty() ? "" : ", ") + detail::list(p, false);
+      }
+      const std::string rest = flow(m, bench::table(bench::kPathFields));
+      y << "{waypoints: [" << points << "], " << rest.substr(1);
+      break;
+    }
+    case CommandKind::kCircle:
+      y << flow(m, bench::table(bench::kCircleFields));
+      break;
+    case CommandKind::kFigureEight:
+      y << flow(m, bench::table(bench::kFigureEightFields));
+      break;
+    case CommandKind::kIntercept: {
+      std::string target = flow(m.target, bench::table(bench::kTargetFields));
+      if (m.target.bounded) {
+        target.pop_back();
+        target += ", bounds: " + flow(m.target, bench::table(bench::kTargetBoundsFields)) + "}";
+      }
+      y << "{target: " << target << "}";
+      break;
+    }
+    default:
+      break;
+  }
+  y << "\n" << indent << "tolerance: " << flow(m.tolerance, bench::table(bench::kToleranceFields)) << "\n";
 }
 
 void write_sequence(std::ostream& y, const std::vector<bench::Segment>& sequence,
@@ -265,7 +440,9 @@ void write_sequence(std::ostream& y, const std::vector<bench::Segment>& sequence
       y << "name: " << detail::quoted(seg.name) << "\n" << more;
     }
     y << "command: " << bench::to_string(seg.command) << "\n";
-    if (seg.command != CommandKind::kStop) {
+    if (bench::is_motion(seg.command)) {
+      write_motion(y, seg, more);
+    } else if (seg.command != CommandKind::kStop) {
       y << more << "values: " << detail::list(seg.values, false) << "\n";
     }
     y << more << "until: " << until_text(seg.until) << "\n";
@@ -371,6 +548,15 @@ std::string scenario_keys_markdown() {
   section("kinematics_check", "the section 4.2 check: no robot needed");
   detail::doc_rows(out, "kinematics_check", bench::KinematicsCheckSpec{},
                    bench::table(bench::kKinematicsCheckFields));
+  section("sequence[]: motion keys", "a motion segment's own key (docs/motion.md); positions world frame");
+  const bench::MotionSpec motion;
+  detail::doc_rows(out, "goto", motion, bench::table(bench::kGotoFields));
+  detail::doc_rows(out, "path", motion, bench::table(bench::kPathFields));
+  detail::doc_rows(out, "circle", motion, bench::table(bench::kCircleFields));
+  detail::doc_rows(out, "figure8", motion, bench::table(bench::kFigureEightFields));
+  detail::doc_rows(out, "intercept.target", motion.target, bench::table(bench::kTargetFields));
+  detail::doc_rows(out, "intercept.target.bounds", motion.target, bench::table(bench::kTargetBoundsFields));
+  detail::doc_rows(out, "tolerance", motion.tolerance, bench::table(bench::kToleranceFields));
   return out.str();
 }
 

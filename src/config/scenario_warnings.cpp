@@ -30,16 +30,29 @@ WheelVector asked(const bench::Segment& s, const OmniKinematics& kinematics) {
     }
     case bench::CommandKind::kStop:
     case bench::CommandKind::kRawPwm:
+    case bench::CommandKind::kGoto:  // the plan keeps to the motion limits (below)
+    case bench::CommandKind::kPath:
+    case bench::CommandKind::kCircle:
+    case bench::CommandKind::kFigureEight:
+    case bench::CommandKind::kIntercept:
       break;
   }
   return WheelVector::Zero();
 }
 
 void check_sequence(const std::string& path, const std::vector<bench::Segment>& sequence,
-                    const OmniKinematics& kinematics, double max_rad_s,
+                    const OmniKinematics& kinematics, double max_rad_s, const motion::Settings& motion,
                     std::vector<plant::ConfigWarning>& out) {
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     const bench::Segment& s = sequence[i];
+    const bool has_speed = s.command == bench::CommandKind::kPath || s.command == bench::CommandKind::kCircle ||
+                           s.command == bench::CommandKind::kFigureEight;
+    const double v_max = motion.limits().v_max;
+    if (has_speed && s.motion.speed_mps > v_max) {
+      out.push_back({path + "[" + std::to_string(i) + "]." + bench::to_string(s.command) + ".speed_mps",
+                     plant::warning_number(s.motion.speed_mps) + " m/s is above what the robot's plans keep to, (1 - motion.margin) x motion.top_speed_mps = " +
+                         plant::warning_number(v_max) + " m/s: the reference runs at " + plant::warning_number(v_max) + " m/s"});
+    }
     const WheelVector speeds = asked(s, kinematics);
     int wheel = 0;
     const double peak = speeds.maxCoeff(&wheel);
@@ -64,10 +77,10 @@ std::vector<plant::ConfigWarning> scenario_warnings(const bench::Scenario& scena
   const OmniKinematics kinematics(robot.geometry);
   const double max_rad_s = robot.firmware.max_wheel_speed_rad_s;
   std::vector<plant::ConfigWarning> out;
-  check_sequence("sequence", scenario.sequence, kinematics, max_rad_s, out);
+  check_sequence("sequence", scenario.sequence, kinematics, max_rad_s, robot.motion, out);
   for (std::size_t i = 0; i < scenario.cases.size(); ++i) {
     check_sequence("cases[" + std::to_string(i) + "].sequence", scenario.cases[i].sequence,
-                   kinematics, max_rad_s, out);
+                   kinematics, max_rad_s, robot.motion, out);
   }
   return out;
 }

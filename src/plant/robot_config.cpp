@@ -129,6 +129,16 @@ void validate(const RobotConfig& c) {
     refuse("firmware.period_s", c.firmware.period_s, why.str());
   }
 
+  for (const auto& [key, gain] : {std::pair{"motion.k_position_per_s", c.motion.k_position_per_s},
+                                  std::pair{"motion.k_heading_per_s", c.motion.k_heading_per_s}}) {
+    if (gain * c.firmware.period_s > 1.0) {
+      refuse(key, gain,
+             "times firmware.period_s = " + format_value(c.firmware.period_s) +
+                 " s must be at most 1 (a larger gain overcorrects within one tick), so at most " +
+                 format_value(1.0 / c.firmware.period_s) + " 1/s");
+    }
+  }
+
   const PerWheel loads = normal_loads(c.geometry, c.chassis);
   for (double n : loads) {
     if (!(n > 0.0)) {

@@ -109,6 +109,10 @@ link::RobotSetup setup_for_case(const bench::Case& c, std::uint64_t seed,
   return setup;
 }
 
+bench::MotionSetup motion_setup(const plant::RobotConfig& robot) {
+  return {robot.motion, robot.firmware.pwm_limit};
+}
+
 IdentityCheck compare_robots(const link::RobotInfo& expected, const link::RobotInfo& actual,
                              const std::string& robot_file) {
   IdentityCheck out;

@@ -101,7 +101,8 @@ void TickSource::drive(std::unique_ptr<PacedLink> paced) {
   }
 }
 
-void TickSource::run(const bench::Scenario& scenario, ViewedRobotFactory factory, std::uint64_t seed) {
+void TickSource::run(const bench::Scenario& scenario, ViewedRobotFactory factory, std::uint64_t seed,
+                     std::optional<bench::MotionSetup> motion) {
   stop_worker();
   {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -110,12 +111,13 @@ void TickSource::run(const bench::Scenario& scenario, ViewedRobotFactory factory
     activity_ = scenario.name + " (starting)";
   }
   stop_ = false;
-  worker_ = std::thread([this, scenario, f = std::move(factory), seed]() mutable {
-    run_worker(std::move(scenario), std::move(f), seed);
+  worker_ = std::thread([this, scenario, f = std::move(factory), seed, motion]() mutable {
+    run_worker(std::move(scenario), std::move(f), seed, motion);
   });
 }
 
-void TickSource::run_worker(bench::Scenario scenario, ViewedRobotFactory factory, std::uint64_t seed) {
+void TickSource::run_worker(bench::Scenario scenario, ViewedRobotFactory factory, std::uint64_t seed,
+                            std::optional<bench::MotionSetup> motion) {
   std::string outcome;
   try {
     const bench::LinkFactory make = [&](const bench::Case& c, std::uint64_t case_seed) {
@@ -123,7 +125,10 @@ void TickSource::run_worker(bench::Scenario scenario, ViewedRobotFactory factory
       const std::string label = scenario.cases.empty() ? scenario.name : scenario.name + ": " + c.name;
       return std::unique_ptr<link::RobotLink>(new PacedLink(*this, factory(c, case_seed), label));
     };
-    const auto result = bench::run_scenario(scenario, make, seed, {}, &stop_);
+    bench::ScenarioOptions options;
+    options.cancel = &stop_;
+    options.motion = motion;
+    const auto result = bench::run_scenario(scenario, make, seed, options);
     outcome = result.complete() ? " (done)" : " (stopped)";
   } catch (const std::exception& e) {  // a case the robot cannot take (a setting out of range)
     outcome = std::string(" (refused: ") + e.what() + ")";

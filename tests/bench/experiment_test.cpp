@@ -362,10 +362,12 @@ void expect_every_shipped_scenario_ends_incomplete(MakeLink make, IncompleteCaus
     SCOPED_TRACE(name);
     const std::string path = config::resolve_scenario_path(name);
     const Scenario s = config::load_scenario(path);
-    const link::RobotInfo info =
-        link::robot_info(config::load_robot_config(config::resolve_robot_path(s.robot, path)));
+    const plant::RobotConfig robot = config::load_robot_config(config::resolve_robot_path(s.robot, path));
+    const link::RobotInfo info = link::robot_info(robot);
+    ScenarioOptions options;
+    options.motion = MotionSetup{robot.motion, robot.firmware.pwm_limit};
     const ScenarioResult r = run_scenario(
-        s, [&info, &make](const Case&, std::uint64_t) { return make(info); }, s.seed);
+        s, [&info, &make](const Case&, std::uint64_t) { return make(info); }, s.seed, options);
     if (s.kinematics_check) {
       EXPECT_TRUE(r.kinematics.has_value());  // needs no robot's telemetry
       continue;

@@ -65,7 +65,7 @@ TEST(RobotFileTest, RecordsWhichKeysCameFromTheDefaults) {
   EXPECT_EQ(defaults_line(dut),
             "robot mine.yaml: defaults used for geometry (all keys), chassis (all keys), motor (all "
             "keys), traction (all keys), encoder (all keys), firmware (all keys), tolerances (all "
-            "keys), sim.physics_dt_s, sim.start_pose.y_m, sim.start_pose.theta_deg, "
+            "keys), motion (all keys), sim.physics_dt_s, sim.start_pose.y_m, sim.start_pose.theta_deg, "
             "arena.boxes[0].y_m, arena.boxes[0].half_width_m, arena.boxes[0].half_height_m, "
             "arena.boxes[0].angle_deg, arena.circles");
 }

@@ -32,7 +32,7 @@ std::string refusal(const std::string& yaml) {
 
 TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
   const auto names = shipped_scenarios();
-  EXPECT_EQ(names.size(), 6u);  // the paper's six experiments in scenarios/
+  EXPECT_EQ(names.size(), 10u);  // the paper's six experiments and four motion ones in scenarios/
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const bench::Scenario s = load_scenario(resolve_scenario_path(name));
@@ -93,6 +93,85 @@ TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
               HasSubstr("'a' names two cases"));
   EXPECT_THAT(refusal("name: x\nmetrics: {step_response: {wheel: 4}}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
+}
+
+TEST(ScenarioFileTest, ReadsTheMotionCommands) {
+  const bench::Scenario s = parse_scenario(R"(
+name: m
+sequence:
+  - {name: a, goto: {x_m: 1, y_m: 0.5, theta_deg: 90}, tolerance: {position_m: 0.02, heading_deg: 2}}
+  - {command: path, path: {waypoints: [[1, 0], [1, 1]], speed_mps: 0.5, corner_speed_mps: 0.1}, until: {timeout_s: 9}}
+  - {circle: {radius_m: 0.5, speed_mps: 0.3, laps: 2}}
+  - {figure8: {size_m: 1.6, speed_mps: 0.3}}
+  - {intercept: {target: {x_m: 1, y_m: 0, vx_mps: 0, vy_mps: 0.2, bounds: {x_min_m: -2, x_max_m: 2, y_min_m: -1, y_max_m: 1}}}}
+  - {command: body_twist, values: [0, 0, 2], until: {theta_deg: -360}}
+)",
+                                           "s.yaml");
+  ASSERT_EQ(s.sequence.size(), 6u);
+  const bench::Segment& go = s.sequence[0];
+  EXPECT_EQ(go.command, bench::CommandKind::kGoto);
+  EXPECT_EQ(go.until.kind, bench::EndKind::kReached);  // no until: it ends when it is there
+  EXPECT_DOUBLE_EQ(go.motion.y_m, 0.5);
+  EXPECT_DOUBLE_EQ(go.motion.theta_deg, 90.0);
+  EXPECT_DOUBLE_EQ(go.motion.tolerance.position_m, 0.02);
+  const bench::Segment& path = s.sequence[1];
+  EXPECT_EQ(path.command, bench::CommandKind::kPath);
+  EXPECT_EQ(path.motion.waypoints, (std::vector<std::array<double, 2>>{{1, 0}, {1, 1}}));
+  EXPECT_DOUBLE_EQ(path.motion.corner_speed_mps, 0.1);
+  EXPECT_EQ(path.until.kind, bench::EndKind::kReached);
+  EXPECT_DOUBLE_EQ(path.until.timeout_s, 9.0);
+  EXPECT_EQ(s.sequence[2].command, bench::CommandKind::kCircle);
+  EXPECT_DOUBLE_EQ(s.sequence[2].motion.laps, 2.0);
+  EXPECT_EQ(s.sequence[3].command, bench::CommandKind::kFigureEight);
+  EXPECT_DOUBLE_EQ(s.sequence[3].motion.laps, 1.0);  // the default
+  EXPECT_TRUE(s.sequence[4].motion.target.bounded);
+  EXPECT_DOUBLE_EQ(s.sequence[4].motion.target.y_max_m, 1.0);
+  EXPECT_EQ(s.sequence[5].until.kind, bench::EndKind::kTurned);
+  EXPECT_DOUBLE_EQ(s.sequence[5].until.value, -360.0);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s) << to_yaml(s);
+}
+
+TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
+  const auto one = [](const std::string& segment) { return refusal("name: x\nsequence:\n  - " + segment + "\n"); };
+  EXPECT_THAT(one("{goto: {x_m: 1, z_m: 2}}"), AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].goto.z_m: unknown key")));
+  EXPECT_THAT(one("{command: goto}"), HasSubstr("sequence[0].goto: missing"));
+  EXPECT_THAT(one("{goto: {x_m: 1}, circle: {radius_m: 1, speed_mps: 1}}"), HasSubstr("goto or circle, not both"));
+  EXPECT_THAT(one("{command: circle, goto: {x_m: 1}}"), HasSubstr("goes with command: goto, not circle"));
+  EXPECT_THAT(one("{goto: {x_m: 1}, values: [1, 0, 0]}"), HasSubstr("takes no values"));
+  EXPECT_THAT(one("{command: stop, tolerance: {position_m: 1}, until: {duration_s: 1}}"),
+              HasSubstr("sequence[0].tolerance: goes with a motion command only"));
+  EXPECT_THAT(one("{command: stop, until: {timeout_s: 1}}"), HasSubstr("give exactly one of"));
+  EXPECT_THAT(one("{goto: {x_m: 1}, until: {timeout_s: 1, duration_s: 1, theta_deg: 3}}"), HasSubstr("give exactly one of"));
+  EXPECT_THAT(one("{goto: {x_m: 20000}}"), AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].goto.x_m = 20000: must be in [-10000, 10000] m")));
+  EXPECT_THAT(one("{goto: {x_m: 1}, tolerance: {position_m: 0}}"), HasSubstr("sequence[0].tolerance.position_m = 0: must be in (0, 10] m"));
+  EXPECT_THAT(one("{goto: {x_m: 1}, tolerance: {heading_deg: 200}}"), HasSubstr("sequence[0].tolerance.heading_deg = 200"));
+  EXPECT_THAT(one("{path: {waypoints: [], speed_mps: 1}}"), HasSubstr("sequence[0].path.waypoints = 0: must hold 1 to 32 points"));
+  EXPECT_THAT(one("{path: {speed_mps: 1}}"), HasSubstr("sequence[0].path.waypoints: expected a list of points"));
+  EXPECT_THAT(one("{path: {waypoints: [[1, 2, 3]], speed_mps: 1}}"), HasSubstr("sequence[0].path.waypoints[0]: expected a point [x_m, y_m]"));
+  EXPECT_THAT(one("{path: {waypoints: [[1, a]], speed_mps: 1}}"), HasSubstr("sequence[0].path.waypoints[0][1]: expected a number"));
+  EXPECT_THAT(one("{path: {waypoints: [[1, 2e5]], speed_mps: 1}}"), HasSubstr("sequence[0].path.waypoints[0][1] = 2e+05: must be in [-10000, 10000] m"));
+  EXPECT_THAT(one("{path: {waypoints: [[1, 0]], speed_mps: 0}}"), HasSubstr("sequence[0].path.speed_mps = 0: must be in (0, 10] m/s"));
+  EXPECT_THAT(one("{path: {waypoints: [[1, 0]], speed_mps: 0.5, corner_speed_mps: 0.6}}"),
+              HasSubstr("sequence[0].path.corner_speed_mps = 0.6: must be at most speed_mps = 0.5 m/s"));
+  std::string many = "{path: {speed_mps: 1, waypoints: [";
+  for (int i = 0; i < 33; ++i) {
+    many += std::string(i ? ", " : "") + "[" + std::to_string(i) + ", 0]";
+  }
+  EXPECT_THAT(one(many + "]}}"), HasSubstr("sequence[0].path.waypoints = 33: must hold 1 to 32 points"));
+  EXPECT_THAT(one("{circle: {radius_m: 0, speed_mps: 1}}"), HasSubstr("sequence[0].circle.radius_m = 0: must be in (0, 100] m"));
+  EXPECT_THAT(one("{circle: {radius_m: 1, speed_mps: 1, laps: 0}}"), HasSubstr("sequence[0].circle.laps = 0: must be in (0, 1000]"));
+  EXPECT_THAT(one("{figure8: {size_m: -1, speed_mps: 1}}"), HasSubstr("sequence[0].figure8.size_m = -1"));
+  EXPECT_THAT(one("{figure8: {size_m: 1, speed_mps: 11}}"), HasSubstr("sequence[0].figure8.speed_mps = 11: must be in (0, 10] m/s"));
+  EXPECT_THAT(one("{intercept: {}}"), HasSubstr("sequence[0].intercept.target: missing"));
+  EXPECT_THAT(one("{intercept: {target: {x_m: 1, vx_mps: 20}}}"), HasSubstr("sequence[0].intercept.target.vx_mps = 20: must be in [-10, 10] m/s"));
+  EXPECT_THAT(one("{intercept: {target: {x_m: 1, bounds: {x_min_m: 2, x_max_m: 1}}}}"),
+              HasSubstr("sequence[0].intercept.target.bounds.x_max_m = 1: must be in (2, 10000] m"));
+  EXPECT_THAT(one("{intercept: {target: {x_m: 3, bounds: {x_min_m: -2, x_max_m: 2}}}}"),
+              HasSubstr("sequence[0].intercept.target.x_m = 3: must be in [-2, 2] m"));
+  EXPECT_THAT(one("{command: body_twist, values: [0, 0, 1], until: {theta_deg: 0}}"),
+              HasSubstr("sequence[0].until.theta_deg = 0: must not be 0"));
+  EXPECT_THAT(one("{command: body_twist, values: [0, 0, 1], until: {theta_deg: 40000}}"),
+              HasSubstr("sequence[0].until.theta_deg = 40000: must be in [-36000, 36000] deg"));
 }
 
 TEST(ScenarioFileTest, TextThatIsNotUtf8IsRefusedAtItsKey) {
@@ -271,12 +350,52 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
   const auto segment = [&]() {
     bench::Segment seg;
     seg.name = chance(0.5) ? text(true) : "";
-    seg.command = static_cast<bench::CommandKind>(whole(0, 4));
-    if (seg.command != bench::CommandKind::kStop) {
-      const double limit = seg.command == bench::CommandKind::kRawPwm ? 32767.0 : 1000.0;
-      seg.values = {real(-limit, limit), real(-limit, limit), chance(0.3) ? 0.0 : real(-limit, limit)};
+    seg.command = static_cast<bench::CommandKind>(whole(0, 9));
+    bench::MotionSpec& m = seg.motion;
+    switch (seg.command) {
+      case bench::CommandKind::kStop:
+        break;
+      case bench::CommandKind::kGoto:
+        m.x_m = real(-1e4, 1e4);
+        m.y_m = real(-1e4, 1e4);
+        m.theta_deg = real(-3600, 3600);
+        break;
+      case bench::CommandKind::kPath:
+        for (int k = whole(1, bench::kMaxWaypoints); k > 0; --k) {
+          m.waypoints.push_back({real(-1e4, 1e4), real(-1e4, 1e4)});
+        }
+        m.speed_mps = real(1e-3, 10);
+        m.corner_speed_mps = real(0, m.speed_mps);
+        break;
+      case bench::CommandKind::kCircle:
+      case bench::CommandKind::kFigureEight:
+        (seg.command == bench::CommandKind::kCircle ? m.radius_m : m.size_m) = real(1e-3, 100);
+        m.speed_mps = real(1e-3, 10);
+        m.laps = real(1e-3, 1000);
+        break;
+      case bench::CommandKind::kIntercept:
+        m.target.bounded = chance(0.5);
+        if (m.target.bounded) {
+          m.target.x_min_m = real(-1e4, 0);
+          m.target.x_max_m = real(1, 1e4);
+          m.target.y_min_m = real(-1e4, 0);
+          m.target.y_max_m = real(1, 1e4);
+        }
+        m.target.x_m = real(-0.5, 0.5);
+        m.target.y_m = real(-0.5, 0.5);
+        m.target.vx_mps = real(-10, 10);
+        m.target.vy_mps = real(-10, 10);
+        break;
+      default: {
+        const double limit = seg.command == bench::CommandKind::kRawPwm ? 32767.0 : 1000.0;
+        seg.values = {real(-limit, limit), real(-limit, limit), chance(0.3) ? 0.0 : real(-limit, limit)};
+        break;
+      }
     }
-    seg.until.kind = static_cast<bench::EndKind>(whole(0, 4));
+    if (bench::is_motion(seg.command)) {
+      m.tolerance = {real(1e-3, 10), real(1e-3, 180)};
+    }
+    seg.until.kind = static_cast<bench::EndKind>(whole(0, bench::is_motion(seg.command) ? 6 : 5));
     seg.until.timeout_s = real(1e-3, 86400.0);
     switch (seg.until.kind) {
       case bench::EndKind::kDuration:
@@ -292,6 +411,11 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
       case bench::EndKind::kSettled:
         seg.until.settle_band_pct = real(1e-3, 100.0);
         seg.until.hold_s = real(0.0, 3600.0);
+        break;
+      case bench::EndKind::kTurned:
+        seg.until.value = chance(0.5) ? real(1e-3, 36000.0) : -real(1e-3, 36000.0);
+        break;
+      case bench::EndKind::kReached:
         break;
     }
     return seg;

@@ -13,6 +13,9 @@
 #include "omni/firmware/twist_map.hpp"
 #include "omni/firmware/velocity_pi.hpp"
 #include "omni/motion/bang_bang.hpp"
+#include "omni/motion/path.hpp"
+#include "omni/motion/pose_trajectory.hpp"
+#include "omni/motion/settings.hpp"
 
 namespace fw = omni::firmware;
 
@@ -91,5 +94,23 @@ int main() {
   const omni::motion::BangBang2D<float> diagonal =
       omni::motion::BangBang2D<float>::plan(0.0f, 0.0f, 0.0f, 0.0f, 0.70710678f, 0.70710678f, 1.0f, 0.8f);
   expect_near(diagonal.duration(), 2.2360680f, 1e-4f);
+  // The path, the curves and the intercept in float: 1 m along x from rest to rest is the same
+  // triangle; a circle of r 0.5 is pi m a lap; a standing target at (1, 0) is met when that move ends.
+  const float xy[1][2] = {{1.0f, 0.0f}};
+  const omni::motion::WaypointPath<float, 4> path =
+      omni::motion::WaypointPath<float, 4>::plan(0.0f, 0.0f, xy, 1, 1.0f, 0.2f, 0.8f);
+  expect_near(path.duration(), 2.2360680f, 1e-5f);
+  const omni::motion::ClosedCurve<float, 64> circle =
+      omni::motion::ClosedCurve<float, 64>::plan(omni::motion::kCircle, 0.5f, 1.0f, 0.3f, 0.5f, 0.0f, 0.0f, 0.0f);
+  expect_near(circle.perimeter(), 3.14159265f, 1e-4f);
+  const omni::motion::MovingTarget<float> still = {1.0f, 0.0f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
+  expect_near(omni::motion::intercept_time(0.0f, 0.0f, 0.0f, 0.0f, still, 1.0f, 0.8f, 10.0f, 0.05f),
+              2.2360680f, 1e-4f);
+  const omni::motion::Settings settings;
+  const omni::motion::PoseTrajectory<float> pose = omni::motion::PoseTrajectory<float>::plan(
+      omni::motion::State2<float>{0.0f, 0.0f, 0.0f}, omni::motion::State2<float>{0.0f, 0.0f, 0.0f},
+      omni::motion::State2<float>{1.0f, 0.0f, 0.0f},
+      omni::motion::Limits<float>{1.0f, 0.8f, static_cast<float>(settings.top_turn_rate_rad_s), 6.0f});
+  expect_near(pose.duration(), 2.2360680f, 1e-4f);
   return failures == 0 ? 0 : 2;
 }

@@ -164,7 +164,9 @@ TEST(RigTest, EveryShippedScenarioAgainstARobotThatNeverTicksEndsIncompleteWithR
   for (const std::string& name : config::shipped_scenarios()) {
     const bench::Scenario s = config::load_scenario(config::resolve_scenario_path(name));
     const Rig dut(spec, plant::RobotConfig{}, "robots/x.yaml", pair.bus);
-    const bench::ScenarioResult r = bench::run_scenario(s, dut.factory(), s.seed);
+    bench::ScenarioOptions run_options;
+    run_options.motion = motion_setup(plant::RobotConfig{});
+    const bench::ScenarioResult r = bench::run_scenario(s, dut.factory(), s.seed, run_options);
     if (s.kinematics_check) {
       continue;  // needs no telemetry
     }

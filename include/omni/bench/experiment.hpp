@@ -57,6 +57,8 @@ struct ScenarioOptions {
   /// Asked before each case runs for the callback of its ticks (e.g. a TelemetryCsvWriter's); may be
   /// empty, or return an empty callback.
   std::function<TickCallback(const Case& c)> tick_callback_for;
+  /// For motion commands: the robot's motion settings and PWM limit (see RunOptions::motion).
+  std::optional<MotionSetup> motion;
 };
 
 /// Runs every case of the scenario on a robot of its own, seeded with `seed`, its metrics taken

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "omni/bench/motion_reference.hpp"
 #include "omni/bench/scenario.hpp"
 #include "omni/core/se2.hpp"
 #include "omni/link/robot_link.hpp"
@@ -27,7 +28,9 @@ struct TickRecord {
   Pose2 odometry;                   ///< X_WB from the encoder counts (what the robot knows)
   std::optional<link::TruthSample> truth;
   CommandKind command = CommandKind::kStop;
-  std::array<double, 3> command_values{0, 0, 0};  ///< as sent (a world twist already in the body)
+  std::array<double, 3> command_values{0, 0, 0};  ///< as sent (a world twist or a motion command's
+                                                  ///< tracker output: a body twist)
+  std::optional<MotionSample> motion;  ///< a motion segment's reference at this tick
 };
 
 /// Where one segment of one cycle lies in the run's ticks (indices count every tick the run saw,
@@ -102,6 +105,10 @@ struct RunOptions {
   TickCallback on_tick;                       ///< may be empty
   bool keep_ticks = true;    ///< false: CaseRun::ticks stays empty and memory does not grow per tick
   RunSink* sink = nullptr;   ///< fed every span boundary and tick (the metrics); may be null
+  /// The robot's motion settings and PWM limit, for a sequence with motion commands (goto, path,
+  /// ...): the robot file's, which the bench's tracker keeps to. Such a sequence without them is
+  /// refused (std::invalid_argument) before anything is sent.
+  std::optional<MotionSetup> motion;
 };
 
 /// Runs the case on the link: a stop command and the first tick that shows it in force (to read the

@@ -19,7 +19,20 @@ enum class CommandKind {
   kWorldTwist,   ///< values: (vx m/s, vy m/s, omega rad/s) in the world frame, turned into the body
                  ///< frame every tick with the heading the robot's own odometry estimates
   kRawPwm,       ///< values: PWM counts per wheel, open loop
+  // Motion commands (docs/motion.md): the bench plans a reference from the robot's estimated pose
+  // at the segment's start and sends, every tick, the body twist that tracks it.
+  kGoto,         ///< motion.x_m, y_m, theta_deg: to rest at that world pose, time-optimally
+  kPath,         ///< motion.waypoints: through each at motion.corner_speed_mps, at motion.speed_mps
+  kCircle,       ///< motion.radius_m, speed_mps, laps: counterclockwise, from the start, heading held
+  kFigureEight,  ///< motion.size_m, speed_mps, laps: a figure-eight from the start, heading held
+  kIntercept,    ///< motion.target: to where the moving target will be, arriving with it
 };
+
+/// Whether the command is one of the motion commands (goto, path, circle, figure8, intercept).
+[[nodiscard]] constexpr bool is_motion(CommandKind kind) noexcept {
+  return kind == CommandKind::kGoto || kind == CommandKind::kPath || kind == CommandKind::kCircle ||
+         kind == CommandKind::kFigureEight || kind == CommandKind::kIntercept;
+}
 
 /// When a segment ends. Distances and positions are the robot's own odometry (what a real robot
 /// knows), relative to where the segment (distance) or the run (position) started.
@@ -29,6 +42,10 @@ enum class EndKind {
   kPositionX,  ///< world x has gone past value m (in the direction of travel)
   kPositionY,  ///< world y has gone past value m
   kSettled,    ///< every commanded wheel within settle_band_pct of its setpoint for hold_s
+  kTurned,     ///< the heading has turned value degrees from the segment's start (the sign of value
+               ///< the direction; counted through every wrap)
+  kReached,    ///< motion commands: the reference has ended and the estimate is within the
+               ///< segment's tolerance of its end (an intercept: of the target)
 };
 
 struct EndCondition {
@@ -40,10 +57,53 @@ struct EndCondition {
   friend bool operator==(const EndCondition&, const EndCondition&) = default;
 };
 
+/// How close a motion segment must end to its goal.
+struct Tolerance {
+  double position_m = 0.01;  ///< (0, 10] m
+  double heading_deg = 1.0;  ///< (0, 180] deg
+  friend bool operator==(const Tolerance&, const Tolerance&) = default;
+};
+
+/// A scripted moving target (a ball): from (x_m, y_m) at the segment's start at a constant
+/// velocity, or bouncing off the sides of a box when bounded.
+struct TargetSpec {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double vx_mps = 0.0;
+  double vy_mps = 0.0;
+  bool bounded = false;
+  double x_min_m = -1.0;
+  double x_max_m = 1.0;
+  double y_min_m = -1.0;
+  double y_max_m = 1.0;
+  friend bool operator==(const TargetSpec&, const TargetSpec&) = default;
+};
+
+/// What a motion command asks (the fields its command uses; the others keep their defaults).
+/// Positions are world frame, in the odometry's frame (which starts at the robot's start pose).
+struct MotionSpec {
+  double x_m = 0.0;        ///< goto
+  double y_m = 0.0;        ///< goto
+  double theta_deg = 0.0;  ///< goto: the heading at the goal
+  std::vector<std::array<double, 2>> waypoints;  ///< path: 1 to kMaxWaypoints points (x, y), m
+  double speed_mps = 0.0;         ///< path, circle, figure8: cruise speed; (0, 10] m/s
+  double corner_speed_mps = 0.0;  ///< path: speed through each inner waypoint; [0, speed]
+  double radius_m = 0.0;          ///< circle; (0, 100] m
+  double size_m = 0.0;            ///< figure8: its length (its width is half); (0, 100] m
+  double laps = 1.0;              ///< circle, figure8; (0, 1000]
+  TargetSpec target;              ///< intercept
+  Tolerance tolerance;
+  friend bool operator==(const MotionSpec&, const MotionSpec&) = default;
+};
+
+/// Waypoints a path may hold (what the firmware's fixed-size path holds too).
+inline constexpr int kMaxWaypoints = 32;
+
 struct Segment {
   std::string name;
   CommandKind command = CommandKind::kStop;
   std::array<double, 3> values{0.0, 0.0, 0.0};
+  MotionSpec motion;  ///< motion commands only
   EndCondition until;
   friend bool operator==(const Segment&, const Segment&) = default;
 };

@@ -85,6 +85,48 @@ inline constexpr ScenarioField<KinematicsCheckSpec> kKinematicsCheckFields[] = {
     {"omega", &KinematicsCheckSpec::omega, "rad/s", closed(-1000, 1000), "world twist, turn rate"},
     {"theta_deg", &KinematicsCheckSpec::theta_deg, "deg", closed(-3600, 3600), "heading"},
 };
+inline constexpr ScenarioField<MotionSpec> kGotoFields[] = {
+    {"x_m", &MotionSpec::x_m, "m", closed(-1e4, 1e4), "goal x, world frame"},
+    {"y_m", &MotionSpec::y_m, "m", closed(-1e4, 1e4), "goal y, world frame"},
+    {"theta_deg", &MotionSpec::theta_deg, "deg", closed(-3600, 3600), "heading at the goal, world frame (reached the shorter way round)"},
+};
+
+inline constexpr ScenarioField<MotionSpec> kPathFields[] = {
+    {"speed_mps", &MotionSpec::speed_mps, "m/s", above(0, 10), "cruise speed along the legs"},
+    {.key = "corner_speed_mps", .member = &MotionSpec::corner_speed_mps, .unit = "m/s", .bounds = closed(0, 10),
+     .doc = "speed through each inner waypoint (less where a leg is too short)", .rule = "at most speed_mps"},
+};
+
+inline constexpr ScenarioField<MotionSpec> kCircleFields[] = {
+    {"radius_m", &MotionSpec::radius_m, "m", above(0, 100), "counterclockwise from the start, its centre radius_m to the robot's left"},
+    {"speed_mps", &MotionSpec::speed_mps, "m/s", above(0, 10), "speed along it"},
+    {"laps", &MotionSpec::laps, "", above(0, 1000), "laps, from rest to rest"},
+};
+
+inline constexpr ScenarioField<MotionSpec> kFigureEightFields[] = {
+    {"size_m", &MotionSpec::size_m, "m", above(0, 100), "its length along the start heading (its width is half)"},
+    {"speed_mps", &MotionSpec::speed_mps, "m/s", above(0, 10), "speed along it"},
+    {"laps", &MotionSpec::laps, "", above(0, 1000), "laps, from rest to rest"},
+};
+
+inline constexpr ScenarioField<TargetSpec> kTargetFields[] = {
+    {"x_m", &TargetSpec::x_m, "m", closed(-1e4, 1e4), "where the target is when the segment starts, world frame"},
+    {"y_m", &TargetSpec::y_m, "m", closed(-1e4, 1e4), "where the target is when the segment starts, world frame"},
+    {"vx_mps", &TargetSpec::vx_mps, "m/s", closed(-10, 10), "its velocity, world frame"},
+    {"vy_mps", &TargetSpec::vy_mps, "m/s", closed(-10, 10), "its velocity, world frame"},
+};
+
+inline constexpr ScenarioField<TargetSpec> kTargetBoundsFields[] = {
+    {"x_min_m", &TargetSpec::x_min_m, "m", closed(-1e4, 1e4), "the box it bounces in (it starts inside)"},
+    {.key = "x_max_m", .member = &TargetSpec::x_max_m, .unit = "m", .bounds = closed(-1e4, 1e4), .doc = "", .rule = "more than x_min_m"},
+    {"y_min_m", &TargetSpec::y_min_m, "m", closed(-1e4, 1e4), ""},
+    {.key = "y_max_m", .member = &TargetSpec::y_max_m, .unit = "m", .bounds = closed(-1e4, 1e4), .doc = "", .rule = "more than y_min_m"},
+};
+
+inline constexpr ScenarioField<Tolerance> kToleranceFields[] = {
+    {"position_m", &Tolerance::position_m, "m", above(0, 10), "a motion segment has reached its goal within this distance ..."},
+    {"heading_deg", &Tolerance::heading_deg, "deg", above(0, 180), "... and this heading error (an intercept: within position_m of the target)"},
+};
 // clang-format on
 
 /// A table as the span the readers and checkers take.

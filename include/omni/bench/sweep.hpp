@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,11 +53,12 @@ using SweepProgress = std::function<void(int, int)>;
 /// Runs the scenario `runs` times with seeds sweep_seed(master, k) on `jobs` threads. The factory
 /// must be callable from several threads at once. Results do not depend on jobs. Only complete runs
 /// enter the summaries; once *interrupted is set no run starts (counted in runs_not_started) and
-/// the runs in progress end incomplete (incomplete_runs).
+/// the runs in progress end incomplete (incomplete_runs). motion: see ScenarioOptions::motion.
 [[nodiscard]] SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link,
                                 std::uint64_t master, int runs, int jobs,
                                 const SweepProgress& progress = {},
-                                const std::atomic<bool>* interrupted = nullptr);
+                                const std::atomic<bool>* interrupted = nullptr,
+                                const std::optional<MotionSetup>& motion = std::nullopt);
 
 /// Percentile p in [0, 100] of sorted values, linear between order statistics.
 [[nodiscard]] double percentile(const std::vector<double>& sorted, double p);

@@ -45,6 +45,26 @@ struct Phase {
   Scalar accel;
 };
 
+/// Integrates n phases of constant acceleration from (s0, v0) up to time t (clamped to the last
+/// phase's end): position s and velocity v, exactly, phase by phase.
+template <typename Scalar>
+inline void integrate_phases(const Phase<Scalar>* phases, int n, Scalar s0, Scalar v0, Scalar t,
+                             Scalar& s, Scalar& v) {
+  s = s0;
+  v = v0;
+  Scalar start = Scalar(0);
+  for (int i = 0; i < n && t > start; ++i) {
+    const Scalar end = phases[i].t_end;
+    const Scalar span = (t < end ? t : end) - start;
+    if (span > Scalar(0)) {  // a phase may round to no length
+      const Scalar a = phases[i].accel;
+      s += v * span + Scalar(0.5) * a * span * span;
+      v += a * span;
+    }
+    start = end;
+  }
+}
+
 /// A 1-D trajectory from (s0, v0) to rest at s1 in minimum time under |v| <= v_max (after any
 /// start speed above it has been braked down to it) and |a| <= a_max.
 ///
@@ -154,19 +174,7 @@ class BangBang1D {
 
   /// Position and velocity at time t, exactly integrated phase by phase.
   void state_at(Scalar t, Scalar& s, Scalar& v) const {
-    s = s0_;
-    v = v0_;
-    Scalar start = Scalar(0);
-    for (int i = 0; i < n_ && t > start; ++i) {
-      const Scalar end = phases_[i].t_end;
-      const Scalar span = (t < end ? t : end) - start;
-      if (span > Scalar(0)) {  // a phase may round to no length
-        const Scalar a = phases_[i].accel;
-        s += v * span + Scalar(0.5) * a * span * span;
-        v += a * span;
-      }
-      start = end;
-    }
+    integrate_phases(phases_, n_, s0_, v0_, t, s, v);
     if (n_ > 0 && t >= phases_[n_ - 1].t_end) {
       v = Scalar(0);  // at rest: what the last phase's rounding left is no motion
     }

@@ -1,6 +1,7 @@
 #pragma once
 // Configuration of one simulated robot: geometry, chassis, motors, traction, encoders, firmware,
-// manufacturing tolerances, simulation settings and the arena. Plain aggregates with defaulted
+// manufacturing tolerances, simulation settings, the arena and the limits and gains of its motion
+// control. Plain aggregates with defaulted
 // members: the defaults are the calibrated paper robot with perfect wheels, named "built-in
 // defaults" (robots/paper.yaml is the same robot as built, with its per-wheel deviations). Every
 // field, its unit and its range: robot_config_fields.hpp and docs/robot-config.md. No Box2D here:
@@ -14,6 +15,7 @@
 
 #include "omni/core/kinematics.hpp"
 #include "omni/core/se2.hpp"
+#include "omni/motion/settings.hpp"
 
 namespace omni::plant {
 
@@ -172,6 +174,7 @@ struct RobotConfig {
   ToleranceConfig tolerances;
   SimSettings sim;
   ArenaConfig arena;
+  motion::Settings motion;  ///< what the bench's tracker keeps to (docs/motion.md)
 
   /// Encoder counts per wheel revolution: encoder.counts_per_rev when given, else pulses x gear
   /// ratio (x4 with quadrature).

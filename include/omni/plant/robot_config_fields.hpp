@@ -185,6 +185,21 @@ inline constexpr RobotField<ArenaConfig> kArenaFields[] = {
     {"boxes", &ArenaConfig::boxes, "", std::nullopt, "walls"},
     {"circles", &ArenaConfig::circles, "", std::nullopt, "posts (round obstacles)"},
 };
+inline constexpr RobotField<motion::Settings> kMotionFields[] = {
+    {"top_speed_mps", &motion::Settings::top_speed_mps, "m/s", above(0, 100), "top linear speed (Table 3: 1.13)"},
+    {"top_acceleration_mps2", &motion::Settings::top_acceleration_mps2, "m/s^2", above(0, 100), "top linear acceleration (Table 3: 0.869)"},
+    {"top_turn_rate_rad_s", &motion::Settings::top_turn_rate_rad_s, "rad/s", above(0, 1000), "top turn rate (Table 3: 7.5)"},
+    {"top_angular_acceleration_rad_s2", &motion::Settings::top_angular_acceleration_rad_s2, "rad/s^2", above(0, 1000), "top angular acceleration (Table 3: 6.63)"},
+    {"margin", &motion::Settings::margin, "", closed(0, 0.95), "plans keep (1 - margin) of each top value, headroom for the tracker's corrections"},
+    {.key = "k_position_per_s", .member = &motion::Settings::k_position_per_s, .unit = "1/s",
+     .bounds = closed(0, 50), .doc = "tracker gain on the world-frame position error",
+     .rule = "times `firmware.period_s` at most 1"},
+    {.key = "k_heading_per_s", .member = &motion::Settings::k_heading_per_s, .unit = "1/s",
+     .bounds = closed(0, 50), .doc = "tracker gain on the heading error",
+     .rule = "times `firmware.period_s` at most 1"},
+    {"lead_s", &motion::Settings::lead_s, "s", closed(0, 5), "the feedforward velocity is the reference's this far ahead: the lag of the wheels' velocity loop"},
+    {"replan_threshold_m", &motion::Settings::replan_threshold_m, "m", above(0, 100), "a goal or an intercept is planned again from the estimate when the reference is this far from it"},
+};
 // clang-format on
 
 /// The table of a struct that robot files hold (a section, a start pose, a box, a circle).
@@ -216,6 +231,8 @@ template <>
 constexpr std::span<const RobotField<StaticCircle>> fields_of() { return kCircleFields; }
 template <>
 constexpr std::span<const RobotField<ArenaConfig>> fields_of() { return kArenaFields; }
+template <>
+constexpr std::span<const RobotField<motion::Settings>> fields_of() { return kMotionFields; }
 
 /// One section of a robot file: its key, what it is, and where RobotConfig holds it.
 template <typename S>
@@ -238,6 +255,7 @@ constexpr void for_each_section(Visit&& visit) {
   visit(Section<ToleranceConfig>{"tolerances", "the robot as built", &RobotConfig::tolerances});
   visit(Section<SimSettings>{"sim", "simulation settings", &RobotConfig::sim});
   visit(Section<ArenaConfig>{"arena", "static walls and obstacles; none by default", &RobotConfig::arena});
+  visit(Section<motion::Settings>{"motion", "the limits and gains of the bench's motion control (docs/motion.md)", &RobotConfig::motion});
 }
 
 }  // namespace omni::plant

@@ -40,6 +40,9 @@ struct LinkSpec {
 [[nodiscard]] link::RobotSetup setup_for_case(const bench::Case& c, std::uint64_t seed,
                                               const plant::RobotConfig& base);
 
+/// What the bench's tracker takes from the robot file: its motion section and its PWM limit.
+[[nodiscard]] bench::MotionSetup motion_setup(const plant::RobotConfig& robot);
+
 /// How the robot that answered differs from the one the scenario names.
 struct IdentityCheck {
   /// Differences that make the telemetry mean something else (period, nominal geometry, encoder

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "omni/bench/motion_reference.hpp"
 #include "omni/bench/scenario.hpp"
 #include "omni/view/playback.hpp"
 #include "omni/view/tick.hpp"
@@ -50,8 +51,9 @@ class TickSource {
   /// Runs scenario with seed in place of whatever runs now (the robot driven until now is let go):
   /// every case on a robot of its own from factory, through bench::run_scenario. When it ends, its
   /// last robot stays where it stopped and no more ticks come (the teleop does not come back: that
-  /// would be another robot).
-  void run(const bench::Scenario& scenario, ViewedRobotFactory factory, std::uint64_t seed);
+  /// would be another robot). motion: the robot's motion settings, for motion commands.
+  void run(const bench::Scenario& scenario, ViewedRobotFactory factory, std::uint64_t seed,
+           std::optional<bench::MotionSetup> motion = std::nullopt);
 
   /// The ticks since the last call, oldest first.
   [[nodiscard]] std::vector<Tick> take();
@@ -85,7 +87,8 @@ class TickSource {
  private:
   class PacedLink;
   void drive(std::unique_ptr<PacedLink> paced);
-  void run_worker(bench::Scenario scenario, ViewedRobotFactory factory, std::uint64_t seed);
+  void run_worker(bench::Scenario scenario, ViewedRobotFactory factory, std::uint64_t seed,
+                  std::optional<bench::MotionSetup> motion);
   std::shared_ptr<const RunInfo> begin_run(const ViewedRobot& robot, const std::string& label);
   // One tick of robot: applies pending settings, waits while paused, advances the link, waits for
   // the tick's time to show it, then queues it. kLost when the link is or stop_ was set.

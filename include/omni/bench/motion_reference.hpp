@@ -1,0 +1,84 @@
+#pragma once
+// A motion segment's reference and its tracker, as the bench runs them ("offboard", as RoboCup SSL
+// teams do): planned from the robot's estimated pose when the segment starts (omni::motion's plans,
+// path and curves), followed every tick by omni::motion::track, and for a goal or an intercept
+// planned again from the estimate when the reference has run away from it. docs/motion.md.
+
+#include <array>
+#include <optional>
+
+#include "omni/bench/scenario.hpp"
+#include "omni/core/se2.hpp"
+#include "omni/motion/path.hpp"
+#include "omni/motion/pose_trajectory.hpp"
+#include "omni/motion/settings.hpp"
+
+namespace omni::bench {
+
+/// What the bench's tracker needs of the robot besides its motion settings.
+struct MotionSetup {
+  motion::Settings settings;
+  int pwm_limit = 255;  ///< the firmware's |PWM| limit: the tracking metrics time the wheels there
+};
+
+/// Where a motion segment's reference is at a tick, as the run records it.
+struct MotionSample {
+  Pose2 reference;     ///< the reference pose at the tick (world frame)
+  Pose2 goal;          ///< where the reference ends (an intercept: the meeting point planned last)
+  std::optional<std::array<double, 2>> target;  ///< an intercept's target at the tick, m
+  double plan_time_s = 0.0;  ///< the first plan's duration (time-optimal under the limits)
+  int replans = 0;           ///< plans made again from the estimate so far
+  bool at_pwm_limit = false; ///< some wheel's |PWM| was at the firmware's limit this tick
+};
+
+class MotionReference {
+ public:
+  /// Horizon and grid of the intercept search, s.
+  static constexpr double kInterceptHorizonS = 60.0;
+  static constexpr double kInterceptStepS = 0.05;
+
+  /// Plans seg (a motion command) from the estimated pose `start` at the segment's start, under
+  /// setup's limits, for a firmware that holds each twist period_s.
+  MotionReference(const Segment& seg, const Pose2& start, const MotionSetup& setup, double period_s);
+
+  /// The body twist to send for the hold that starts t_s after the segment's start, with the
+  /// estimated pose then. A goto or an intercept whose reference is more than replan_threshold_m
+  /// from the estimate is planned again from the estimate (at the reference's velocity) first.
+  [[nodiscard]] Twist2 command(double t_s, const Pose2& estimate);
+
+  /// The reference as the run records it at t_s.
+  [[nodiscard]] MotionSample sample(double t_s) const;
+
+  /// Whether the segment has reached its goal at t_s with the estimate there: the reference has
+  /// ended and the estimate is within the tolerance of its end; an intercept as soon as the
+  /// estimate is within tolerance.position_m of the target.
+  [[nodiscard]] bool reached(double t_s, const Pose2& estimate) const;
+
+  /// False when the plan could not be made (an intercept with no meeting point within the
+  /// horizon): the reference then holds the start pose.
+  [[nodiscard]] bool planned() const noexcept { return planned_; }
+
+ private:
+  void plan_pose(const Pose2& from, const Twist2& velocity_W, double at_s);
+  bool plan_intercept(const Pose2& from, const Twist2& velocity_W, double at_s);
+  void state(double t_s, motion::State2<double>& pose, motion::State2<double>& velocity) const;
+  [[nodiscard]] std::array<double, 2> target_at(double t_s) const;
+
+  CommandKind kind_;
+  MotionSpec spec_;
+  motion::Settings settings_;
+  motion::Limits<double> limits_;
+  double period_s_;
+  Pose2 start_;
+  Pose2 goal_;
+  double origin_s_ = 0.0;  // when the current pose plan starts, from the segment's start
+  double plan_time_s_ = 0.0;
+  int replans_ = 0;
+  bool planned_ = true;
+  motion::PoseTrajectory<double> pose_plan_;
+  motion::WaypointPath<double, kMaxWaypoints> path_;
+  motion::ClosedCurve<double> curve_;
+  motion::MovingTarget<double> target_{};
+};
+
+}  // namespace omni::bench

@@ -1,0 +1,177 @@
+// Motion segments as the bench runs them: the reference and its tracker on an ideal plant (it
+// reaches every goal), then through run_scenario on the simulated robot (the segment ends when the
+// odometry is there, the tracking metrics are numbers, the same bit for bit live and replayed), a
+// turn ended by its heading, and a motion sequence without the robot's settings refused.
+#include "omni/bench/motion_reference.hpp"
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "omni/bench/experiment.hpp"
+#include "omni/link/sim_link.hpp"
+
+namespace omni::bench {
+namespace {
+
+constexpr double kTickS = 0.015;
+
+Segment motion_segment(CommandKind kind) {
+  Segment s;
+  s.name = to_string(kind);
+  s.command = kind;
+  s.until.kind = EndKind::kReached;
+  s.until.timeout_s = 30.0;
+  return s;
+}
+
+// Ticks of an ideal plant (the twist held exactly each tick) until reached, or -1.
+int ticks_to_reach(MotionReference& dut, Pose2 X_WB, double limit_s) {
+  for (int k = 0; k * kTickS < limit_s; ++k) {
+    const double t = k * kTickS;
+    if (dut.reached(t, X_WB)) {
+      return k;
+    }
+    X_WB = integrate(X_WB, dut.command(t, X_WB), kTickS);
+  }
+  return -1;
+}
+
+TEST(MotionReferenceTest, OnAnIdealPlantEveryCommandReachesItsGoal) {
+  MotionSetup setup;
+  setup.settings.lead_s = 0.0;  // the ideal plant has no lag to lead
+  Segment go = motion_segment(CommandKind::kGoto);
+  go.motion.x_m = 1.0;
+  go.motion.y_m = -0.5;
+  go.motion.theta_deg = 90.0;
+  Segment path = motion_segment(CommandKind::kPath);
+  path.motion.waypoints = {{1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}};
+  path.motion.speed_mps = 0.5;
+  path.motion.corner_speed_mps = 0.1;
+  Segment circle = motion_segment(CommandKind::kCircle);
+  circle.motion.radius_m = 0.5;
+  circle.motion.speed_mps = 0.3;
+  Segment eight = motion_segment(CommandKind::kFigureEight);
+  eight.motion.size_m = 1.6;
+  eight.motion.speed_mps = 0.3;
+  Segment ball = motion_segment(CommandKind::kIntercept);
+  ball.motion.target = {1.0, 0.5, 0.1, -0.2, false, 0, 0, 0, 0};
+  for (const Segment& seg : {go, path, circle, eight, ball}) {
+    SCOPED_TRACE(seg.name);
+    const Pose2 start{0.2, 0.1, 0.3};
+    MotionReference dut(seg, start, setup, kTickS);
+    ASSERT_TRUE(dut.planned());
+    const MotionSample first = dut.sample(0.0);
+    EXPECT_NEAR(first.reference.x, start.x, 1e-12);  // the plan starts where the robot is
+    EXPECT_NEAR(first.reference.y, start.y, 1e-12);
+    EXPECT_GT(first.plan_time_s, 0.0);
+    const int k = ticks_to_reach(dut, start, first.plan_time_s + 10.0);
+    ASSERT_GE(k, 0);
+    EXPECT_EQ(dut.sample(k * kTickS).replans, 0);  // never far from its plan
+    if (seg.command != CommandKind::kIntercept) {
+      EXPECT_GE(k * kTickS, first.plan_time_s - 1e-9);  // not before the plan has run out
+    }
+  }
+}
+
+TEST(MotionReferenceTest, AGotoFarBehindItsPlanIsPlannedAgainFromTheEstimate) {
+  MotionSetup setup;
+  Segment go = motion_segment(CommandKind::kGoto);
+  go.motion.x_m = 2.0;
+  MotionReference dut(go, {}, setup, kTickS);
+  (void)dut.command(1.5, Pose2{});  // the plan is 0.6 m ahead by then; the robot has not moved
+  EXPECT_EQ(dut.sample(1.5).replans, 1);
+  EXPECT_NEAR(dut.sample(1.5).reference.x, 0.0, 1e-12);  // the new plan starts at the estimate
+}
+
+TEST(MotionReferenceTest, ATargetThatOutrunsTheRobotHasNoPlanAndIsNeverReached) {
+  Segment ball = motion_segment(CommandKind::kIntercept);
+  ball.motion.target = {1.0, 0.0, 3.0, 0.0, false, 0, 0, 0, 0};
+  MotionReference dut(ball, {}, MotionSetup{}, kTickS);
+  EXPECT_FALSE(dut.planned());
+  EXPECT_TRUE(std::isnan(dut.sample(0.0).plan_time_s));
+  EXPECT_FALSE(dut.reached(1.0, Pose2{}));
+}
+
+LinkFactory sim_factory() {
+  return [](const Case&, std::uint64_t seed) {
+    plant::RobotConfig config;
+    config.sim.seed = seed;
+    return std::unique_ptr<link::RobotLink>(new link::SimLink(config));
+  };
+}
+
+Scenario goto_and_turn() {
+  Scenario s;
+  s.name = "m";
+  Segment go = motion_segment(CommandKind::kGoto);
+  go.motion.x_m = 0.5;
+  go.motion.y_m = 0.5;
+  go.motion.tolerance.position_m = 0.02;
+  Segment turn;
+  turn.command = CommandKind::kBodyTwist;
+  turn.values = {0.0, 0.0, 2.0};
+  turn.until.kind = EndKind::kTurned;
+  turn.until.value = 360.0;
+  s.sequence = {go, turn};
+  return s;
+}
+
+TEST(MotionRunTest, AGotoEndsWhenTheOdometryIsThereAndATurnWhenItHasTurned) {
+  ScenarioOptions options;
+  options.motion = MotionSetup{};
+  const ScenarioResult r = run_scenario(goto_and_turn(), sim_factory(), 1, options);
+  ASSERT_EQ(r.cases.size(), 1u);
+  const CaseRun& run = r.cases[0].run;
+  const Metrics& m = r.cases[0].metrics;
+  EXPECT_EQ(m.get("segments_timed_out"), 0.0);
+  ASSERT_EQ(run.spans.size(), 2u);
+  const TickRecord& end = run.ticks[run.spans[0].last];
+  EXPECT_LE(std::hypot(end.odometry.x - 0.5, end.odometry.y - 0.5), 0.02);
+  EXPECT_EQ(m.get("tracking.estimate.final_position_error_m"),
+            std::hypot(end.odometry.x - 0.5, end.odometry.y - 0.5));
+  ASSERT_TRUE(end.motion.has_value());
+  EXPECT_DOUBLE_EQ(end.motion->goal.x, 0.5);
+  for (const char* name : {"tracking.rms_displacement_m", "tracking.max_displacement_m",
+                           "tracking.rms_heading_error_deg", "tracking.final_position_error_m",
+                           "tracking.overshoot_m", "tracking.time_s", "tracking.plan_time_s",
+                           "tracking.pwm_limit_time_s", "tracking.replans"}) {
+    EXPECT_TRUE(std::isfinite(m.get(name))) << name << ": " << m.reason(name);
+  }
+  EXPECT_GT(m.get("tracking.time_s"), m.get("tracking.plan_time_s"));  // the tolerance cost time
+  // The turn: the odometry's heading turned 360 deg at its last tick, not yet at the one before.
+  const double theta0 = run.ticks[run.spans[1].first - 1].odometry.theta;
+  const double turned = run.ticks[run.spans[1].last].odometry.theta - theta0;
+  const double before = run.ticks[run.spans[1].last - 1].odometry.theta - theta0;
+  EXPECT_GE(turned, 2.0 * 3.14159265358979323846 - 1e-9);
+  EXPECT_LT(before, 2.0 * 3.14159265358979323846);
+  EXPECT_FALSE(run.ticks[run.spans[1].last].motion.has_value());  // a twist has no reference
+}
+
+TEST(MotionRunTest, TheTrackingMetricsAreTheSameLiveAndReplayedAndRunAgain) {
+  ScenarioOptions options;
+  options.motion = MotionSetup{};
+  const ScenarioResult a = run_scenario(goto_and_turn(), sim_factory(), 3, options);
+  const ScenarioResult b = run_scenario(goto_and_turn(), sim_factory(), 3, options);
+  const Metrics replayed = compute_metrics(goto_and_turn(), a.cases[0].run);
+  for (const auto& [name, value] : a.cases[0].metrics.values) {
+    if (name.rfind("tracking.", 0) == 0) {
+      EXPECT_EQ(value, b.cases[0].metrics.get(name)) << name;
+      EXPECT_EQ(value, replayed.get(name)) << name;
+    }
+  }
+}
+
+TEST(MotionRunTest, AMotionSequenceWithoutTheRobotsSettingsIsRefusedBeforeAnythingIsSent) {
+  try {
+    (void)run_scenario(goto_and_turn(), sim_factory(), 1);
+    FAIL() << "a motion sequence ran without motion settings";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs the robot's motion settings"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace omni::bench
