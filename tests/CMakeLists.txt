@@ -121,11 +121,13 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
                              ${CMAKE_CURRENT_BINARY_DIR}/arduino_include)
   add_dependencies(avr_test omni_sketch_elf)
   if(OMNI_BUILD_APPS)
-    # Every shipped scenario on the board against the host build, metric by metric.
+    # The shipped scenarios on the board against the host build, metric by metric. track-circle is
+    # not among them: at 0.6 m/s the lap's end on the floor differs (final heading 5.6 deg on the
+    # board, 1.1 deg on the host; docs/arduino.md, "Agreement").
     add_test(NAME avr.agreement
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py $<TARGET_FILE_DIR:omni-bench>
               sec42-kinematics table1-pi-tuning table2-repeatability table3-limits fig9-forward
-              fig10-manoeuvre)
+              fig10-manoeuvre goto-square track-figure8 intercept-ball)
     set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600 RESOURCE_LOCK wall_clock
       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
     # A sketch built for another robot is refused with both values (read from the board's RAM).
