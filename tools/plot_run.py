@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """Plots omnibench runs: for every telemetry.csv under a folder written by `omni-bench run --out` or
-`omni-bench paper --out`, a trajectory plot (true and odometry paths, cycle end points) and a wheel
-plot (measured and set speeds, PWM), as PNG files beside it.
+`omni-bench paper --out`, a trajectory plot (true and odometry paths, cycle end points; for motion
+segments the reference path, its goals, an intercept's target, start and heading marks), a wheel
+plot (measured and set speeds, PWM) and, for a run with motion segments, a pose plot (x, y and
+heading against time: truth, estimate, reference), as PNG files beside it.
 
 Usage: plot_run.py DIR   (omni-bench plot DIR calls this with Debian's python3 and matplotlib)
 """
 
 import csv
 import json
+import math
 import multiprocessing
 import os
 import re
@@ -58,8 +61,8 @@ def read(path):
                 cycle_ends.append((float(last[xi]), float(last[yi])))
             last = row
             if k % stride == 0 or k == rows - 1:
-                for i in keep:
-                    cols[header[i]].append(float(row[i]))
+                for i in keep:  # an empty field (a motion column off its segments) is no number
+                    cols[header[i]].append(float(row[i]) if row[i] != "" else math.nan)
         if last is not None:
             cycle_ends.append((float(last[xi]), float(last[yi])))
     cols["_cycle_ends"] = cycle_ends
@@ -155,6 +158,69 @@ def title_of(folder, root):
 MIN_SPAN_M = 0.5
 
 
+def has_motion(cols):
+    return "ref_x_m" in cols and any(not math.isnan(v) for v in cols["ref_x_m"])
+
+
+def draw_motion(ax, cols):
+    """The reference path of the motion segments (NaN between them leaves gaps), where each ends
+    (its goal), an intercept's target, the start, and the true heading every so often."""
+    if not has_motion(cols):
+        return
+    ax.plot(cols["ref_x_m"], cols["ref_y_m"], color="black", linestyle=":", linewidth=1.2,
+            label="reference")
+    seg = cols["segment"]
+    goals = [(cols["ref_x_m"][k], cols["ref_y_m"][k]) for k in range(len(seg))
+             if not math.isnan(cols["ref_x_m"][k])
+             and (k + 1 == len(seg) or seg[k + 1] != seg[k] or math.isnan(cols["ref_x_m"][k + 1]))]
+    if goals:
+        ax.scatter([g[0] for g in goals], [g[1] for g in goals], marker="x", color="black", s=30,
+                   zorder=4, label="where each reference ends")
+    if any(not math.isnan(v) for v in cols.get("target_x_m", [])):
+        ax.plot(cols["target_x_m"], cols["target_y_m"], color="tab:green", linewidth=1.0,
+                label="target")
+    x, y = (cols["true_x_m"], cols["true_y_m"]) if "true_x_m" in cols else (cols["odom_x_m"], cols["odom_y_m"])
+    theta = cols["true_theta_rad"] if "true_theta_rad" in cols else cols["odom_theta_rad"]
+    ax.scatter([x[0]], [y[0]], marker="o", facecolors="none", edgecolors="tab:green", s=60, zorder=4,
+               label="start")
+    step = max(1, len(x) // 25)
+    ax.quiver(x[::step], y[::step], [math.cos(a) for a in theta[::step]],
+              [math.sin(a) for a in theta[::step]], color="tab:blue", alpha=0.5, width=0.003,
+              scale=30, zorder=2)
+
+
+def plot_pose(cols, out, title, folder):
+    """x, y and heading against time: truth (where simulated), the tracker's estimate, the
+    reference; grey lines where a segment starts."""
+    fig, axes = plt.subplots(3, 1, figsize=(9.5, 7), sharex=True)
+    t = cols["time_s"]
+    for ax, key, label, scale in ((axes[0], "x", "x [m]", 1.0), (axes[1], "y", "y [m]", 1.0),
+                                  (axes[2], "theta", "heading [deg]", 180.0 / math.pi)):
+        unit = "rad" if key == "theta" else "m"
+        if f"true_{key}_{unit}" in cols:
+            ax.plot(t, [v * scale for v in cols[f"true_{key}_{unit}"]], color="tab:blue",
+                    linewidth=0.9, label="ground truth")
+        ax.plot(t, [v * scale for v in cols[f"est_{key}_{unit}"]], color="tab:orange",
+                linestyle="--", linewidth=0.9, label="estimate (the tracker's)")
+        ax.plot(t, [v * scale for v in cols[f"ref_{key}_{unit}"]], color="black", linestyle=":",
+                linewidth=1.1, label="reference")
+        if key != "theta" and any(not math.isnan(v) for v in cols.get(f"target_{key}_m", [])):
+            ax.plot(t, cols[f"target_{key}_m"], color="tab:green", linewidth=0.9, label="target")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    segments = cols["segment"]
+    starts = [t[k] for k in range(1, len(segments)) if segments[k] != segments[k - 1]]
+    for ax in axes:
+        ax.vlines(starts, 0, 1, transform=ax.get_xaxis_transform(), colors="0.8", linewidth=0.6,
+                  zorder=0)
+    axes[0].legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)
+    axes[0].set_title(title)
+    axes[2].set_xlabel("time [s] (grey lines: a segment starts)")
+    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.08, top=0.94, hspace=0.08)
+    save(fig, out)
+    plt.close(fig)
+
+
 def plot_trajectory(cols, out, title, folder):
     fig, ax = plt.subplots(figsize=(6, 6))
     draw_arena(ax, folder)
@@ -167,6 +233,7 @@ def plot_trajectory(cols, out, title, folder):
             label="odometry (encoders)")
     xs_all += cols["odom_x_m"]
     ys_all += cols["odom_y_m"]
+    draw_motion(ax, cols)
     # Cycle ends: the last tick of each cycle (Fig. 7's marks on the floor).
     ends = cols["_cycle_ends"]
     if len(ends) > 1:
@@ -225,19 +292,22 @@ def plot_wheels(cols, out, title, folder):
 
 
 PLOTS = (("trajectory.png", plot_trajectory), ("wheels.png", plot_wheels))
+MOTION_PLOTS = (("pose.png", plot_pose),)
 
 
 def plot_folder(job):
-    """Both plots of one run folder, each written to a temporary name and renamed."""
+    """The plots of one run folder (pose.png too with motion segments), each written to a temporary
+    name and renamed. Returns how many."""
     folder, root = job
     cols = read(os.path.join(folder, "telemetry.csv"))
     title = title_of(folder, root)
-    for name, plot in PLOTS:
+    plots = PLOTS + (MOTION_PLOTS if has_motion(cols) else ())
+    for name, plot in plots:
         final = os.path.join(folder, name)
         temp = final + ".tmp.png"
         plot(cols, temp, title, folder)
         os.replace(temp, final)
-    return len(PLOTS)
+    return len(plots)
 
 
 def main(argv):
@@ -254,15 +324,16 @@ def main(argv):
         return 2
     # One folder per process: the figures are independent, and matplotlib is single-threaded.
     workers = min(len(jobs), len(os.sched_getaffinity(0)))
-    total = len(jobs) * len(PLOTS)
     written = 0
+    folders = 0
 
     def progress(n):
-        nonlocal written
+        nonlocal written, folders
         written += n
+        folders += 1
         if len(jobs) > 1 or sys.stderr.isatty():
-            end = "\n" if not sys.stderr.isatty() or written == total else ""
-            print(f"\rplot: {written} / {total} figures", end=end, file=sys.stderr, flush=True)
+            end = "\n" if not sys.stderr.isatty() or folders == len(jobs) else ""
+            print(f"\rplot: {folders} / {len(jobs)} run folders", end=end, file=sys.stderr, flush=True)
 
     if workers > 1:
         with multiprocessing.get_context("fork").Pool(workers) as pool:

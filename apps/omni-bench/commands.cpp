@@ -250,7 +250,9 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   }
   std::vector<bench::ScenarioResult> results;
   std::vector<Loaded> loaded;
-  for (const std::string& name : bench::paper_scenarios()) {
+  std::vector<std::string> names = bench::paper_scenarios();
+  names.insert(names.end(), bench::motion_scenarios().begin(), bench::motion_scenarios().end());
+  for (const std::string& name : names) {
     loaded.push_back(load(name, args.robot_config));
     if (loaded.size() == 1) {
       say_what_was_assumed(loaded.back());
@@ -265,6 +267,9 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   auto rows = bench::paper_rows(results);
   if (measured) {
     bench::apply_measurements(rows, *measured);
+  }
+  for (bench::ReportRow& row : bench::motion_rows(results)) {
+    rows.push_back(std::move(row));
   }
   const bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path,
                                  args.measured_file, results.empty() ? std::string() : results.front().firmware};

@@ -135,7 +135,11 @@ void print_sweep(const bench::SweepResult& r) {
 }
 
 void print_report(const std::vector<bench::ReportRow>& rows) {
-  std::printf("%-44s %10s %10s %10s %-8s %-18s %s\n", "id", "paper", "omnibench", "measured",
+  int width = 44;
+  for (const bench::ReportRow& r : rows) {
+    width = std::max(width, static_cast<int>(r.id.size()));
+  }
+  std::printf("%-*s %10s %10s %10s %-8s %-18s %s\n", width, "id", "paper", "omnibench", "measured",
               "unit", "band", "within");
   for (const bench::ReportRow& r : rows) {
     char band[40] = "-";
@@ -150,7 +154,7 @@ void print_report(const std::vector<bench::ReportRow>& rows) {
     if (r.measured) {
       std::snprintf(measured, sizeof measured, "%.4g", *r.measured);
     }
-    std::printf("%-44s %10s %10.4g %10s %-8s %-18s %s\n", r.id.c_str(), paper, r.omnibench,
+    std::printf("%-*s %10s %10.4g %10s %-8s %-18s %s\n", width, r.id.c_str(), paper, r.omnibench,
                 measured, r.unit.c_str(), band, r.within ? (*r.within ? "yes" : "NO") : "-");
   }
 }

@@ -151,7 +151,8 @@ int main(int argc, char** argv) {
   omni::apps::LinkArgs paper_link;
   CLI::App* paper = app.add_subcommand(
       "paper", "Run the paper's six experiments on the built-in simulator (or a robot on the bus, "
-               "--link lcm) and print omnibench's numbers beside the paper's.");
+               "--link lcm) and print omnibench's numbers beside the paper's; then the motion "
+               "scenarios (the paper's future work), reported, not judged.");
   paper->add_option("--out", paper_args.out_dir, "write report.md, report.json and each run's files here");
   paper->add_flag("--force", paper_args.force, "write into a folder that holds an earlier report");
   paper->add_flag("--check", paper_args.check, "exit 1 when a result falls outside its band");

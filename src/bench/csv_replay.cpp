@@ -23,6 +23,14 @@ std::vector<std::string> old_columns(bool truth) {
   return out;
 }
 
+// The columns of files written before the motion columns (ref_x_m ...) were added: read the same
+// (the replay plans its motion segments again; it never reads those).
+std::vector<std::string> before_motion_columns(bool truth) {
+  std::vector<std::string> out = telemetry_csv_columns(truth);
+  out.erase(std::find(out.begin(), out.end(), "ref_x_m"), out.end());
+  return out;
+}
+
 // One record of a CSV text from pos (RFC 4180: a field in double quotes may hold commas, line
 // breaks and doubled quotes), pos moved past its line end and lines by the lines it took. An
 // unclosed quote leaves `open_quote` set.
@@ -82,9 +90,11 @@ CsvReplayLink::CsvReplayLink(std::unique_ptr<std::istream> in, std::string sourc
     line_no_ = 1;
     fail("(header)", "empty file: expected the header of a telemetry.csv");
   }
-  // The four layouts: now and before the added columns, each with the true columns or without.
+  // The six layouts: now, before the added columns and before the motion columns, each with the
+  // true columns or without.
   const std::vector<std::string> layouts[] = {telemetry_csv_columns(false), telemetry_csv_columns(true),
-                                              old_columns(false), old_columns(true)};
+                                              old_columns(false), old_columns(true),
+                                              before_motion_columns(false), before_motion_columns(true)};
   const std::vector<std::string>* layout = nullptr;
   for (const std::vector<std::string>& l : layouts) {
     layout = l.size() == header_.size() ? &l : layout;
@@ -92,17 +102,18 @@ CsvReplayLink::CsvReplayLink(std::unique_ptr<std::istream> in, std::string sourc
   if (layout == nullptr) {
     fail("(header)", "expected " + std::to_string(layouts[0].size()) + " columns, or " +
                          std::to_string(layouts[1].size()) + " with ground truth (a file of before " +
-                         "the segment name column: " + std::to_string(layouts[2].size()) + " or " +
-                         std::to_string(layouts[3].size()) + "), found " +
-                         std::to_string(header_.size()));
+                         "the motion columns: " + std::to_string(layouts[4].size()) + " or " +
+                         std::to_string(layouts[5].size()) + "; of before the segment name column: " +
+                         std::to_string(layouts[2].size()) + " or " + std::to_string(layouts[3].size()) +
+                         "), found " + std::to_string(header_.size()));
   }
   for (std::size_t c = 0; c < header_.size(); ++c) {
     if (header_[c] != (*layout)[c]) {
       fail("column " + std::to_string(c + 1), "'" + header_[c] + "', expected '" + (*layout)[c] + "'");
     }
   }
-  truth_ = layout == &layouts[1] || layout == &layouts[3];
-  counters_ = layout == &layouts[0] || layout == &layouts[1];
+  truth_ = layout == &layouts[1] || layout == &layouts[3] || layout == &layouts[5];
+  counters_ = layout != &layouts[2] && layout != &layouts[3];
   info_.simulated = truth_;
   if (!(std::isfinite(info_.period_s) && info_.period_s > 0.0)) {
     throw std::invalid_argument(source_ + ": the robot's firmware period must be positive");

@@ -757,7 +757,7 @@ class TrackingFamily {
       span_.start = m.reference;
     }
     span_.reference.push_back({m.reference.x, m.reference.y});
-    span_.estimate.push_back(r.odometry);
+    span_.estimate.push_back(m.estimate);
     if (r.truth) {
       span_.truth.push_back(r.truth->X_WB);
     } else {
@@ -836,6 +836,7 @@ class TrackingFamily {
     double final_heading_rad = 0.0;
     double overshoot_m = 0.0;
     int gotos = 0;
+    int headed = 0;  // segments with a goal heading (an intercept's end is its target, no heading)
   };
 
   // Distance from p to the polyline of points.
@@ -869,6 +870,7 @@ class TrackingFamily {
     e.final_position_m = std::max(e.final_position_m, position);
     if (!m.target) {
       e.final_heading_rad = std::max(e.final_heading_rad, std::abs(wrap_angle(end.theta - m.goal.theta)));
+      ++e.headed;
     }
     if (kind_ == CommandKind::kGoto) {
       ++e.gotos;
@@ -896,7 +898,8 @@ class TrackingFamily {
     out.set(prefix + "max_displacement_m", e.max_displacement_m);
     out.set(prefix + "rms_heading_error_deg", rad_to_deg(std::sqrt(e.sum_sq_heading / n)));
     out.set(prefix + "final_position_error_m", e.final_position_m);
-    out.set(prefix + "final_heading_error_deg", rad_to_deg(e.final_heading_rad));
+    out.set(prefix + "final_heading_error_deg", e.headed > 0 ? rad_to_deg(e.final_heading_rad) : NAN,
+            "no motion segment with a goal heading (an intercept ends on its target, in position only)");
   }
 
   bool inside_ = false;

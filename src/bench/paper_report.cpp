@@ -253,6 +253,57 @@ const std::vector<std::string>& paper_scenarios() {
   return names;
 }
 
+const std::vector<std::string>& motion_scenarios() {
+  static const std::vector<std::string> names = {"goto-square", "track-circle", "track-figure8",
+                                                 "intercept-ball"};
+  return names;
+}
+
+std::vector<ReportRow> motion_rows(const std::vector<ScenarioResult>& results) {
+  struct Quantity {
+    const char* metric;
+    const char* words;
+    const char* unit;
+  };
+  static const Quantity kQuantities[] = {
+      {"rms_displacement_m", "RMS distance from the reference path", "m"},
+      {"max_displacement_m", "largest distance from the reference path", "m"},
+      {"rms_heading_error_deg", "RMS heading error", "deg"},
+      {"final_position_error_m", "worst final position error", "m"},
+      {"final_heading_error_deg", "worst final heading error", "deg"},
+      {"time_s", "time of the motion segments", "s"},
+  };
+  std::vector<ReportRow> rows;
+  for (const std::string& name : motion_scenarios()) {
+    const ScenarioResult* r = find(results, name);
+    if (r == nullptr) {
+      continue;
+    }
+    for (const CaseResult& c : r->cases) {
+      const bool truth = std::isfinite(c.metrics.get("tracking.rms_displacement_m"));
+      const std::string from = truth ? "tracking." : "tracking.estimate.";
+      for (const Quantity& q : kQuantities) {
+        ReportRow row;
+        row.id = "motion." + name + "." + c.run.case_name + "." + q.metric;
+        row.quantity = std::string(q.words) + " (" + c.run.case_name + ")";
+        row.unit = q.unit;
+        const bool own = std::string(q.metric) == "time_s";
+        row.omnibench = c.metrics.get(own ? "tracking.time_s" : from + q.metric);
+        if (own) {
+          row.note = "the time-optimal plans took " + fmt(c.metrics.get("tracking.plan_time_s")) + " s";
+        } else if (!truth) {
+          row.note = "from the robot's own estimate (no ground truth)";
+        }
+        if (!c.run.complete) {
+          row.note += (row.note.empty() ? "" : "; ") + std::string("incomplete: ") + c.run.incomplete_reason;
+        }
+        rows.push_back(row);
+      }
+    }
+  }
+  return rows;
+}
+
 std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results) {
   std::vector<ReportRow> rows;
   if (const ScenarioResult* r = find(results, "sec42-kinematics")) {
@@ -363,7 +414,18 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int judged = 0;
   int within = 0;
+  const auto is_motion_row = [](const ReportRow& r) { return r.id.rfind("motion.", 0) == 0; };
+  bool motion_heading = false;
   for (const ReportRow& r : rows) {
+    if (is_motion_row(r) && !motion_heading) {
+      motion_heading = true;
+      md << "\n## Beyond the paper: motion\n\n"
+         << "The paper's future work, to \"follow complex trajectories\": the shipped motion "
+            "scenarios (docs/motion.md), planned and tracked by the bench on this robot, scored from "
+            "ground truth. The paper has no numbers for them, so nothing here is judged.\n\n"
+         << "| id | quantity | paper | omnibench | measured | unit | band | within | note |\n"
+         << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    }
     md << "| " << r.id << " | " << cell(r.quantity) << " | " << (r.paper ? fmt(*r.paper) : "-") << " | "
        << fmt(r.omnibench) << " | " << (r.measured ? fmt(*r.measured) : "-") << " | " << r.unit
        << " | "

@@ -63,6 +63,11 @@ const char* const kAddedTrueColumns[] = {
     "true_current_3_a", "true_voltage_1_v", "true_voltage_2_v", "true_voltage_3_v",
     "true_contact", "true_contact_impulse_n_s"};
 constexpr int kAddedTrueFields = static_cast<int>(std::size(kAddedTrueColumns));
+// A motion segment's reference, the pose its tracker had, and an intercept's target; empty on the
+// other ticks.
+const char* const kMotionColumns[] = {"ref_x_m", "ref_y_m", "ref_theta_rad", "est_x_m",
+                                      "est_y_m", "est_theta_rad", "target_x_m", "target_y_m"};
+constexpr int kMotionFields = static_cast<int>(std::size(kMotionColumns));
 constexpr int kTrueFields = static_cast<int>(std::size(kTrueColumns));
 
 std::string header(bool truth) {
@@ -128,6 +133,21 @@ void append_row(std::string& out, const CaseRun& run, const TickRecord& r, bool 
   } else if (truth) {
     put_empty(out, kAddedTrueFields);
   }
+  if (r.motion) {
+    const MotionSample& m = *r.motion;
+    for (const double v : {m.reference.x, m.reference.y, m.reference.theta, m.estimate.x,
+                           m.estimate.y, m.estimate.theta}) {
+      put(out, v);
+    }
+    if (m.target) {
+      put(out, (*m.target)[0]);
+      put(out, (*m.target)[1]);
+    } else {
+      put_empty(out, 2);
+    }
+  } else {
+    put_empty(out, kMotionFields);
+  }
   out += '\n';
 }
 
@@ -142,6 +162,7 @@ std::vector<std::string> telemetry_csv_columns(bool truth) {
   if (truth) {
     out.insert(out.end(), std::begin(kAddedTrueColumns), std::end(kAddedTrueColumns));
   }
+  out.insert(out.end(), std::begin(kMotionColumns), std::end(kMotionColumns));
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "omni/bench/pose_estimator.hpp"
 #include "omni/link/odometry_tracker.hpp"
 #include "omni/core/random.hpp"
 #include "omni/firmware/portable.hpp"
@@ -73,8 +74,8 @@ bool segment_done(const Segment& seg, const TickRecord& now, const SegmentStart&
       return u.value > 0.0 ? start.turned_rad >= deg_to_rad(u.value) - kTimeSlackS
                            : start.turned_rad <= deg_to_rad(u.value) + kTimeSlackS;
     case EndKind::kReached:
-      return start.reference != nullptr &&
-             start.reference->reached(elapsed_s(now, start, period_s), now.odometry);
+      return start.reference != nullptr && now.motion &&
+             start.reference->reached(elapsed_s(now, start, period_s), now.motion->estimate);
     case EndKind::kSettled: {
       bool inside = true;
       for (int i = 0; i < 3; ++i) {
@@ -109,7 +110,8 @@ class CaseRunner {
         scenario_(scenario),
         seed_(seed),
         options_(options),
-        odometry_(link.info()) {
+        odometry_(link.info()),
+        estimator_(c.overrides.pose_source.value_or(scenario.pose_source), scenario.camera, seed) {
     run_.case_name = c.name;
     run_.info = link.info();
     run_.seed = seed;
@@ -122,6 +124,11 @@ class CaseRunner {
             ") needs the robot's motion settings (its robot file's motion: section), which the "
             "bench was not given");
       }
+    }
+    if (estimator_.source() == PoseSource::kCamera && !run_.info.simulated) {
+      throw std::invalid_argument(
+          "case " + c.name + ": pose_source camera samples ground truth, which only a simulated robot "
+          "has (this one: " + (run_.info.source.empty() ? run_.info.name : run_.info.source) + ")");
     }
   }
 
@@ -212,6 +219,7 @@ class CaseRunner {
     // The estimate starts where the robot is, when a simulator says.
     odometry_.start(tick_.telemetry, first.truth ? std::optional<Pose2>(first.truth->X_WB) : std::nullopt);
     first.odometry = odometry_.pose();
+    estimator_.start(0.0, first.odometry, first.truth ? std::optional<Pose2>(first.truth->X_WB) : std::nullopt);
     run_start_ = first.odometry;
     record(first);
     return true;
@@ -233,7 +241,7 @@ class CaseRunner {
     const std::int64_t origin_tick = odometry_.ticks_since_start();
     const double period_s = run_.info.period_s;
     if (is_motion(seg.command)) {
-      reference.emplace(seg, odometry_.pose(), *options_.motion, period_s);
+      reference.emplace(seg, estimator_.pose(), *options_.motion, period_s);
       start.reference = &*reference;
     }
     double last_theta = odometry_.pose().theta;
@@ -244,7 +252,7 @@ class CaseRunner {
       std::array<double, 3> values{};
       if (reference) {
         const double t_s = static_cast<double>(odometry_.ticks_since_start() - origin_tick) * period_s;
-        const Twist2 twist_B = reference->command(t_s, odometry_.pose());
+        const Twist2 twist_B = reference->command(t_s, estimator_.pose());
         values = {twist_B.vx, twist_B.vy, twist_B.omega};
       } else {
         values = values_to_send(seg, odometry_.pose().theta);
@@ -276,10 +284,12 @@ class CaseRunner {
       rec.telemetry = tick_.telemetry;
       rec.odometry = odometry_.pose();
       rec.truth = tick_.truth;
+      estimator_.update(rec.t_s, rec.odometry, rec.truth ? std::optional<Pose2>(rec.truth->X_WB) : std::nullopt);
       rec.command = seg.command;
       rec.command_values = values;
       if (reference) {
         rec.motion = reference->sample(static_cast<double>(rec.tick - origin_tick) * period_s);
+        rec.motion->estimate = estimator_.pose();
         for (const std::int16_t pwm : rec.telemetry.pwm) {
           rec.motion->at_pwm_limit = rec.motion->at_pwm_limit || std::abs(pwm) >= options_.motion->pwm_limit;
         }
@@ -333,6 +343,7 @@ class CaseRunner {
   std::uint64_t seed_;
   const RunOptions& options_;
   link::OdometryTracker odometry_;
+  PoseEstimator estimator_;
   CaseRun run_;
   std::size_t expected_ticks_ = 0;
   link::TickSample tick_;

@@ -196,6 +196,7 @@ void validate(const Scenario& s) {
   if (s.kinematics_check) {
     check_fields("kinematics_check", *s.kinematics_check, table(kKinematicsCheckFields));
   }
+  check_fields("camera", s.camera, table(kCameraFields));
 }
 
 std::vector<Case> cases_of(const Scenario& s) {
@@ -233,6 +234,10 @@ const char* to_string(CommandKind kind) noexcept {
       return "intercept";
   }
   return "unknown";
+}
+
+const char* to_string(PoseSource source) noexcept {
+  return source == PoseSource::kCamera ? "camera" : "odometry";
 }
 
 const char* to_string(EndKind kind) noexcept {

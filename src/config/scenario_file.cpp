@@ -305,10 +305,23 @@ void read_spec(Reader& r, const YAML::Node& parent, const char* key, const std::
   }
 }
 
+bench::PoseSource pose_source(Reader& r, const YAML::Node& parent, const std::string& path) {
+  std::string text;
+  r.text(parent, path, "pose_source", text);
+  for (bench::PoseSource k : {bench::PoseSource::kOdometry, bench::PoseSource::kCamera}) {
+    if (text == bench::to_string(k)) {
+      return k;
+    }
+  }
+  const std::string key = path.empty() ? "pose_source" : path + ".pose_source";
+  r.fail(parent["pose_source"].Mark(), key, "'" + text + "' is not a pose source; allowed: odometry, camera");
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   std::vector<std::string> top = detail::keys_of(bench::table(bench::kScenarioFields));
   top.insert(top.end(),
-             {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check"});
+             {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check", "pose_source",
+              "camera"});
   r.expect_map(root, "", top);
   detail::read_present(r, root, "", s, bench::table(bench::kScenarioFields), nullptr);
   r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
@@ -317,6 +330,12 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   }
   if (const YAML::Node f = root["faults"]) {
     read_faults(r, f, s.faults);
+  }
+  if (root["pose_source"]) {
+    s.pose_source = pose_source(r, root, "");
+  }
+  if (const YAML::Node camera = root["camera"]) {
+    detail::read_fields(r, camera, "camera", s.camera, bench::table(bench::kCameraFields), nullptr);
   }
   if (const YAML::Node seq = root["sequence"]) {
     r.remember("sequence", seq.Mark());
@@ -329,7 +348,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const YAML::Node n = cases[i];
       const std::string here = "cases[" + std::to_string(i) + "]";
-      r.expect_map(n, here, {"name", "kp", "ki", "period_s", "lifted", "sequence"});
+      r.expect_map(n, here, {"name", "kp", "ki", "period_s", "lifted", "pose_source", "sequence"});
       bench::Case c;
       r.text(n, here, "name", c.name);
       r.remember(here + ".name", n["name"] ? n["name"].Mark() : n.Mark());
@@ -350,6 +369,9 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
         bool lifted = false;
         r.boolean(n, here, "lifted", lifted);
         c.overrides.lifted = lifted;
+      }
+      if (n["pose_source"]) {
+        c.overrides.pose_source = pose_source(r, n, here);
       }
       if (n["sequence"]) {
         c.sequence = read_sequence(r, n["sequence"], here + ".sequence");
@@ -478,6 +500,8 @@ std::string to_yaml(const bench::Scenario& s) {
     << "  encoder_stuck: " << flow(s.faults.encoder_stuck, bench::table(bench::kWheelFaultFields))
     << "\n"
     << "  battery_sag: " << flow(s.faults, bench::table(bench::kBatterySagFields)) << "\n";
+  y << "pose_source: " << bench::to_string(s.pose_source) << "\n"
+    << "camera: " << flow(s.camera, bench::table(bench::kCameraFields)) << "\n";
   if (!s.cases.empty()) {
     y << "cases:\n";
   }
@@ -491,6 +515,9 @@ std::string to_yaml(const bench::Scenario& s) {
     }
     if (c.overrides.lifted) {
       y << "    lifted: " << (*c.overrides.lifted ? "true" : "false") << "\n";
+    }
+    if (c.overrides.pose_source) {
+      y << "    pose_source: " << bench::to_string(*c.overrides.pose_source) << "\n";
     }
     if (!c.sequence.empty()) {
       y << "    sequence:\n";
@@ -545,6 +572,8 @@ std::string scenario_keys_markdown() {
   detail::doc_rows(out, "metrics.drift", bench::DriftSpec{}, bench::table(bench::kDriftFields));
   detail::doc_rows(out, "metrics.direction", bench::DirectionSpec{},
                    bench::table(bench::kDirectionFields));
+  section("camera", "the overhead camera of `pose_source: camera` (docs/motion.md; simulated robots only)");
+  detail::doc_rows(out, "camera", defaults.camera, bench::table(bench::kCameraFields));
   section("kinematics_check", "the section 4.2 check: no robot needed");
   detail::doc_rows(out, "kinematics_check", bench::KinematicsCheckSpec{},
                    bench::table(bench::kKinematicsCheckFields));

@@ -49,5 +49,23 @@ title = plot_run.title_of(work, work)
 check(f"the title says what ran ({title})", title == "square, robot walled, seed 7")
 check("both figures are drawn", plot_run.plot_folder((work, work)) == 2 and
       os.path.getsize(os.path.join(work, "trajectory.png")) > 1000)
+check("a run with no motion segment has no pose.png", not os.path.exists(os.path.join(work, "pose.png")))
+
+# A run with a motion segment between two others: its reference columns empty off it.
+motion = os.path.join(work, "motion")
+os.makedirs(motion, exist_ok=True)
+with open(os.path.join(motion, "telemetry.csv"), "w") as f:
+    f.write("time_s,cycle,segment,odom_x_m,odom_y_m,odom_theta_rad,measured_1_rad_s,setpoint_1_rad_s,"
+            "pwm_1,measured_2_rad_s,setpoint_2_rad_s,pwm_2,measured_3_rad_s,setpoint_3_rad_s,pwm_3,"
+            "ref_x_m,ref_y_m,ref_theta_rad,est_x_m,est_y_m,est_theta_rad,target_x_m,target_y_m\n")
+    for k in range(300):
+        seg = 0 if k < 50 else (1 if k < 250 else 2)
+        ref = f"{k * 0.01},0,0,{k * 0.01},0,0," if seg == 1 else ",,,,,,"
+        f.write(f"{k * 0.015},0,{seg},{k * 0.01},0,0,0,0,0,0,0,0,0,0,0,{ref},\n")
+cols = plot_run.read(os.path.join(motion, "telemetry.csv"))
+check("an empty motion field reads as no number", plot_run.math.isnan(cols["ref_x_m"][0]) and
+      cols["ref_x_m"][100] == 1.0)
+check("a run with a motion segment gets pose.png as well", plot_run.plot_folder((motion, work)) == 3 and
+      os.path.getsize(os.path.join(motion, "pose.png")) > 1000)
 print(f"{failed} failed")
 sys.exit(1 if failed else 0)

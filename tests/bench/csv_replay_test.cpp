@@ -191,8 +191,8 @@ TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {
   EXPECT_NO_THROW(CsvReplayLink(header + row, "t.csv", info_of(plant::RobotConfig{})));
   EXPECT_THAT(refusal(""), StartsWith("t.csv:1: (header): empty file"));
   EXPECT_THAT(refusal("time,cycle\n"),
-              HasSubstr("expected 23 columns, or 44 with ground truth (a file of before the segment "
-                        "name column: 20 or 30), found 2"));
+              HasSubstr("expected 31 columns, or 52 with ground truth (a file of before the motion "
+                        "columns: 23 or 44; of before the segment name column: 20 or 30), found 2"));
   EXPECT_THAT(refusal(header), StartsWith("t.csv:2: (row): no ticks"));
   std::string renamed = header;
   renamed.replace(0, 6, "time_x");

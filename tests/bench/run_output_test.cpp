@@ -169,9 +169,10 @@ TEST(TelemetryCsvTest, TheAddedColumnsComeAfterTheOldOnesInTheirOrder) {
                 ",segment_name,commands_clamped,commands_rejected,true_slip_1_m_s,true_slip_2_m_s,"
                 "true_slip_3_m_s,true_current_1_a,true_current_2_a,true_current_3_a,"
                 "true_voltage_1_v,true_voltage_2_v,true_voltage_3_v,true_contact,"
-                "true_contact_impulse_n_s");
-  EXPECT_EQ(telemetry_csv_columns(true).size(), 44u);   // the 30 + 14 names above
-  EXPECT_EQ(telemetry_csv_columns(false).size(), 23u);  // less the 20 true_* and energy_j
+                "true_contact_impulse_n_s,ref_x_m,ref_y_m,ref_theta_rad,est_x_m,est_y_m,est_theta_rad,"
+                "target_x_m,target_y_m");
+  EXPECT_EQ(telemetry_csv_columns(true).size(), 52u);   // the 30 + 22 names above
+  EXPECT_EQ(telemetry_csv_columns(false).size(), 31u);  // less the 20 true_* and energy_j
   // The leg's 30th tick: a moving wheel draws current from a voltage.
   const TickRecord& t = r.cases[0].run.ticks[30];
   EXPECT_NE(t.truth->current_a[1], 0.0);
@@ -200,7 +201,8 @@ TEST(TelemetryCsvTest, ATickWithoutItsGroundTruthLeavesItsTrueFieldsEmpty) {
   const std::string csv = telemetry_csv(run);
   const std::string last_row = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
   EXPECT_EQ(last_row,
-            "0.015000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,,,,,0,0,,,,,,,,,,,\n");
+            "0.015000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,,,,,,,,,,0,0,,,,,,,,,,,"
+            ",,,,,,,,\n");  // and the eight motion columns, empty: no motion segment
   CsvReplayLink dut(csv, "t.csv", link::robot_info(plant::RobotConfig{}));
   link::TickSample t;
   ASSERT_EQ(dut.next(t), link::LinkStatus::kOk);

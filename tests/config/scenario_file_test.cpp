@@ -441,6 +441,8 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
   s.faults.battery_sag_at_s = real(0, 86400);
   s.faults.battery_sag_v_per_s = real(0, 100);
   s.faults.battery_min_v = real(0, 50);
+  s.pose_source = chance(0.5) ? bench::PoseSource::kCamera : bench::PoseSource::kOdometry;
+  s.camera = {real(1e-3, 1000), real(0, 1), real(0, 90), real(0, 1), real(0, 100), real(1e-3, 1)};
   for (int i = whole(1, 4); i > 0; --i) {
     s.sequence.push_back(segment());
   }
@@ -451,6 +453,7 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
     if (chance(0.5)) c.overrides.ki = real(0, 1000);
     if (chance(0.5)) c.overrides.period_s = real(0.0005, 1);
     if (chance(0.5)) c.overrides.lifted = chance(0.5);
+    if (chance(0.5)) c.overrides.pose_source = chance(0.5) ? bench::PoseSource::kCamera : bench::PoseSource::kOdometry;
     for (int k = chance(0.5) ? whole(1, 3) : 0; k > 0; --k) {
       c.sequence.push_back(segment());
     }

@@ -25,6 +25,7 @@ struct MotionSetup {
 struct MotionSample {
   Pose2 reference;     ///< the reference pose at the tick (world frame)
   Pose2 goal;          ///< where the reference ends (an intercept: the meeting point planned last)
+  Pose2 estimate;      ///< the pose the tracker had at the tick (the pose source's: docs/motion.md)
   std::optional<std::array<double, 2>> target;  ///< an intercept's target at the tick, m
   double plan_time_s = 0.0;  ///< the first plan's duration (time-optimal under the limits)
   int replans = 0;           ///< plans made again from the estimate so far

@@ -15,6 +15,10 @@ namespace omni::bench {
 /// The six shipped scenarios the paper suite runs, in report order.
 [[nodiscard]] const std::vector<std::string>& paper_scenarios();
 
+/// The shipped motion scenarios the report runs after them (the paper's future work: no paper
+/// numbers, no bands), in report order.
+[[nodiscard]] const std::vector<std::string>& motion_scenarios();
+
 struct ReportRow {
   std::string id;        ///< e.g. "table1.0.1-0.3.ground.rise_time_s"
   std::string quantity;  ///< words
@@ -49,6 +53,11 @@ void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m);
 /// Rows for every experiment whose result is in results (found by scenario name).
 [[nodiscard]] std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results);
 
+/// The motion scorecard: per case of each motion scenario in results, its tracking metrics from
+/// ground truth (the odometry's where there is none), ids "motion.<scenario>.<case>.<metric>",
+/// reported, not judged.
+[[nodiscard]] std::vector<ReportRow> motion_rows(const std::vector<ScenarioResult>& results);
+
 /// True when every banded row is within its band.
 [[nodiscard]] bool all_within(const std::vector<ReportRow>& rows);
 
@@ -61,7 +70,8 @@ struct ReportRobot {
   std::string firmware;       ///< what ran the firmware, in words (empty: not said)
 };
 
-/// The report as Markdown: which robot, a table per experiment with the scenario notes.
+/// The report as Markdown: which robot, the paper's table, the motion rows (ids "motion.") in a
+/// section of their own, and the scenario notes.
 [[nodiscard]] std::string report_markdown(const std::vector<ReportRow>& rows,
                                           const std::vector<ScenarioResult>& results,
                                           const ReportRobot& robot);

@@ -108,12 +108,34 @@ struct Segment {
   friend bool operator==(const Segment&, const Segment&) = default;
 };
 
+/// Where the motion commands' pose comes from.
+enum class PoseSource {
+  kOdometry,  ///< the robot's own odometry (what the paper's robot has)
+  kCamera,    ///< an overhead camera, as RoboCup SSL vision: ground truth sampled at a frame rate
+              ///< with seeded noise, latency and dropped frames, fused with the odometry
+};
+
+/// "odometry" or "camera", as scenario files spell it.
+[[nodiscard]] const char* to_string(PoseSource source) noexcept;
+
+/// The overhead camera (simulated robots only: it samples ground truth). Defaults near SSL vision.
+struct CameraSpec {
+  double rate_hz = 60.0;         ///< frames a second; (0, 1000]
+  double position_sd_m = 0.003;  ///< noise on x and y, each; [0, 1] m
+  double heading_sd_deg = 0.5;   ///< noise on the heading; [0, 90] deg
+  double latency_s = 0.03;       ///< from capture to the bench; [0, 1] s
+  double drop_pct = 1.0;         ///< frames lost; [0, 100] %
+  double gain = 0.2;             ///< the share of a frame's disagreement with the estimate taken; (0, 1]
+  friend bool operator==(const CameraSpec&, const CameraSpec&) = default;
+};
+
 /// Robot settings a case changes (the rest comes from the robot file).
 struct CaseOverrides {
   std::optional<double> kp;
   std::optional<double> ki;
   std::optional<double> period_s;
   std::optional<bool> lifted;
+  std::optional<PoseSource> pose_source;  ///< in place of the scenario's
   friend bool operator==(const CaseOverrides&, const CaseOverrides&) = default;
 };
 
@@ -213,6 +235,8 @@ struct Scenario {
   Variation variation;
   Faults faults;
   MetricsSpec metrics;
+  PoseSource pose_source = PoseSource::kOdometry;  ///< for the motion commands
+  CameraSpec camera;                               ///< with pose_source camera
   std::optional<KinematicsCheckSpec> kinematics_check;
   std::string notes;              ///< what the scenario chose where the paper is silent
   friend bool operator==(const Scenario&, const Scenario&) = default;

@@ -123,6 +123,15 @@ inline constexpr ScenarioField<TargetSpec> kTargetBoundsFields[] = {
     {.key = "y_max_m", .member = &TargetSpec::y_max_m, .unit = "m", .bounds = closed(-1e4, 1e4), .doc = "", .rule = "more than y_min_m"},
 };
 
+inline constexpr ScenarioField<CameraSpec> kCameraFields[] = {
+    {"rate_hz", &CameraSpec::rate_hz, "Hz", above(0, 1000), "frames a second"},
+    {"position_sd_m", &CameraSpec::position_sd_m, "m", closed(0, 1), "noise on x and on y (normal, seeded)"},
+    {"heading_sd_deg", &CameraSpec::heading_sd_deg, "deg", closed(0, 90), "noise on the heading"},
+    {"latency_s", &CameraSpec::latency_s, "s", closed(0, 1), "from a frame's capture to the bench"},
+    {"drop_pct", &CameraSpec::drop_pct, "%", closed(0, 100), "frames lost"},
+    {"gain", &CameraSpec::gain, "", above(0, 1), "the share of a frame's disagreement with the estimate the filter takes"},
+};
+
 inline constexpr ScenarioField<Tolerance> kToleranceFields[] = {
     {"position_m", &Tolerance::position_m, "m", above(0, 10), "a motion segment has reached its goal within this distance ..."},
     {"heading_deg", &Tolerance::heading_deg, "deg", above(0, 180), "... and this heading error (an intercept: within position_m of the target)"},
