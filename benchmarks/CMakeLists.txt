@@ -15,4 +15,5 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
 endif()
 
 add_executable(motion_benchmark motion_benchmark.cpp)
-target_link_libraries(motion_benchmark PRIVATE omni::motion benchmark::benchmark omni::warnings)
+target_link_libraries(motion_benchmark PRIVATE omni::motion omni::bench omni::sim_link benchmark::benchmark
+                                               omni::warnings)

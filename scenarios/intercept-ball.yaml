@@ -5,7 +5,8 @@ description: >
   such time under its limits), and the segment ends when the robot's odometry is within 2 cm of it.
 notes: >
   The ball is a point with no physics. The meeting point is planned again from the odometry when
-  the robot falls 0.1 m behind its plan (motion.replan_threshold_m).
+  the robot falls motion.replan_threshold_m behind its plan (robots/paper.yaml: 0.3 m), and when its
+  plan has run out without the ball (it came late and the ball went on).
 robot: paper
 sequence:
   - name: catch

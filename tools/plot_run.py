@@ -169,6 +169,10 @@ def draw_motion(ax, cols):
         return
     ax.plot(cols["ref_x_m"], cols["ref_y_m"], color="black", linestyle=":", linewidth=1.2,
             label="reference")
+    # The tracker's pose where it is not the odometry (a camera fused with it).
+    if any(abs(e - o) > 1e-6 for e, o in zip(cols["est_x_m"], cols["odom_x_m"]) if not math.isnan(e)):
+        ax.plot(cols["est_x_m"], cols["est_y_m"], color="tab:purple", linewidth=0.9,
+                label="estimate (camera + odometry)")
     seg = cols["segment"]
     goals = [(cols["ref_x_m"][k], cols["ref_y_m"][k]) for k in range(len(seg))
              if not math.isnan(cols["ref_x_m"][k])

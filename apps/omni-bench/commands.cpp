@@ -294,7 +294,8 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   }
   const bool ok = bench::all_within(rows);
   std::printf("\n%s\n", ok ? "every judged result is within its band"
-                            : "some results are outside their bands (see the notes in report.md)");
+              : args.out_dir.empty() ? "some results are outside their bands (the notes: --out DIR writes them to report.md)"
+                                     : "some results are outside their bands (see the notes in report.md)");
   return args.check && !ok ? kExitFailed : 0;
 }
 

@@ -141,7 +141,12 @@ void print_report(const std::vector<bench::ReportRow>& rows) {
   }
   std::printf("%-*s %10s %10s %10s %-8s %-18s %s\n", width, "id", "paper", "omnibench", "measured",
               "unit", "band", "within");
+  bool motion = false;
   for (const bench::ReportRow& r : rows) {
+    if (!motion && r.id.rfind("motion.", 0) == 0) {
+      motion = true;
+      std::printf("-- beyond the paper: the motion scenarios (its future work; no paper numbers, not judged) --\n");
+    }
     char band[40] = "-";
     if (r.band) {
       std::snprintf(band, sizeof band, "[%.4g, %.4g]", r.band->first, r.band->second);

@@ -144,7 +144,8 @@ int main(int argc, char** argv) {
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
       "plot", "Plot every run under a folder written by run --out or paper --out: trajectory.png "
-              "and wheels.png beside each telemetry.csv (python3 with matplotlib).");
+              "and wheels.png beside each telemetry.csv, and pose.png for a run with motion segments "
+              "(python3 with matplotlib).");
   plot->add_option("dir", plot_dir, "the folder")->required()->check(CLI::ExistingDirectory);
 
   omni::apps::PaperArgs paper_args;

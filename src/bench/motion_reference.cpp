@@ -1,5 +1,6 @@
 #include "omni/bench/motion_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace omni::bench {
@@ -27,7 +28,11 @@ MotionReference::MotionReference(const Segment& seg, const Pose2& start, const M
       break;
     case CommandKind::kPath: {
       double xy[kMaxWaypoints][2];
-      const int n = static_cast<int>(spec_.waypoints.size());
+      const int n = static_cast<int>(std::min<std::size_t>(spec_.waypoints.size(), kMaxWaypoints));
+      if (n == 0) {  // validate() refuses it; a hand-made segment gets no plan
+        planned_ = false;
+        break;
+      }
       for (int i = 0; i < n; ++i) {
         xy[i][0] = spec_.waypoints[static_cast<std::size_t>(i)][0];
         xy[i][1] = spec_.waypoints[static_cast<std::size_t>(i)][1];
@@ -93,6 +98,18 @@ bool MotionReference::plan_intercept(const Pose2& from, const Twist2& velocity_W
 
 void MotionReference::state(double t_s, motion::State2<double>& pose,
                             motion::State2<double>& velocity) const {
+  const int plan = planned_ ? replans_ : -2 - replans_;  // a new plan, or none, is another state
+  if (t_s == cached_.t_s && plan == cached_.plan) {
+    pose = cached_.pose;
+    velocity = cached_.velocity;
+    return;
+  }
+  evaluate(t_s, pose, velocity);
+  cached_ = {t_s, plan, pose, velocity};
+}
+
+void MotionReference::evaluate(double t_s, motion::State2<double>& pose,
+                               motion::State2<double>& velocity) const {
   pose = as_state(start_);
   velocity = {0.0, 0.0, 0.0};
   if (!planned_) {
@@ -121,13 +138,18 @@ Twist2 MotionReference::command(double t_s, const Pose2& estimate) {
   motion::State2<double> velocity{};
   state(t_s, pose, velocity);
   const bool replans = planned_ && (kind_ == CommandKind::kGoto || kind_ == CommandKind::kIntercept);
-  if (replans && std::hypot(pose.x - estimate.x, pose.y - estimate.y) > settings_.replan_threshold_m) {
+  // An intercept whose plan has run out without the target (the robot came late, the ball went on)
+  // is planned again too: the meeting point has moved.
+  const bool missed = kind_ == CommandKind::kIntercept && planned_ &&
+                      t_s - origin_s_ >= pose_plan_.duration() && !reached(t_s, estimate);
+  if (replans && (missed || std::hypot(pose.x - estimate.x, pose.y - estimate.y) > settings_.replan_threshold_m)) {
     const Twist2 v_W{velocity.x, velocity.y, velocity.theta};
     if (kind_ == CommandKind::kGoto) {
       plan_pose(estimate, v_W, t_s);
     } else if (!plan_intercept(estimate, v_W, t_s)) {
       planned_ = false;
       start_ = estimate;  // no meeting point any more: hold where it is
+      cached_ = {};
     }
     ++replans_;
     state(t_s, pose, velocity);

@@ -285,14 +285,24 @@ std::vector<ReportRow> motion_rows(const std::vector<ScenarioResult>& results) {
       for (const Quantity& q : kQuantities) {
         ReportRow row;
         row.id = "motion." + name + "." + c.run.case_name + "." + q.metric;
-        row.quantity = std::string(q.words) + " (" + c.run.case_name + ")";
+        row.quantity = "case " + c.run.case_name + ": " + q.words;
         row.unit = q.unit;
         const bool own = std::string(q.metric) == "time_s";
         row.omnibench = c.metrics.get(own ? "tracking.time_s" : from + q.metric);
         if (own) {
-          row.note = "the time-optimal plans took " + fmt(c.metrics.get("tracking.plan_time_s")) + " s";
+          row.note = "its first plans' time-optimal durations: " +
+                     fmt(c.metrics.get("tracking.plan_time_s")) + " s (an intercept's ends when the "
+                     "target is met)";
+          const double timed_out = c.metrics.get("segments_timed_out");
+          if (timed_out > 0.0) {
+            row.note += "; " + fmt(timed_out) + " segment(s) timed out";
+          }
         } else if (!truth) {
           row.note = "from the robot's own estimate (no ground truth)";
+        }
+        if (!std::isfinite(row.omnibench)) {
+          const std::string why = c.metrics.reason(own ? "tracking.time_s" : from + q.metric);
+          row.note += (row.note.empty() ? "" : "; ") + why;
         }
         if (!c.run.complete) {
           row.note += (row.note.empty() ? "" : "; ") + std::string("incomplete: ") + c.run.incomplete_reason;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <optional>
 #include <span>
@@ -54,12 +55,21 @@ void read_motion(Reader& r, const YAML::Node& n, const std::string& here, bench:
   if (!spec) {
     r.fail(n.Mark(), path, "missing: a " + key + " segment says what to do under " + key + ": {...}");
   }
+  // What a command cannot do without: named as missing, not refused as a default of 0.
+  const auto required = [&r, &spec, &path](std::initializer_list<const char*> keys) {
+    for (const char* name : keys) {
+      if (spec.IsMap() && !spec[name]) {
+        r.fail(spec.Mark(), path + "." + name, "missing: required");
+      }
+    }
+  };
   switch (seg.command) {
     case CommandKind::kGoto:
       detail::read_fields(r, spec, path, m, bench::table(bench::kGotoFields), nullptr);
       break;
     case CommandKind::kPath: {
       detail::read_fields(r, spec, path, m, bench::table(bench::kPathFields), nullptr, {"waypoints"});
+      required({"speed_mps"});
       const YAML::Node points = spec["waypoints"];
       if (!points || !points.IsSequence()) {
         r.fail(points ? points.Mark() : spec.Mark(), path + ".waypoints",
@@ -87,9 +97,11 @@ void read_motion(Reader& r, const YAML::Node& n, const std::string& here, bench:
     }
     case CommandKind::kCircle:
       detail::read_fields(r, spec, path, m, bench::table(bench::kCircleFields), nullptr);
+      required({"radius_m", "speed_mps"});
       break;
     case CommandKind::kFigureEight:
       detail::read_fields(r, spec, path, m, bench::table(bench::kFigureEightFields), nullptr);
+      required({"size_m", "speed_mps"});
       break;
     case CommandKind::kIntercept: {
       r.expect_map(spec, path, {"target"});

@@ -86,6 +86,26 @@ TEST(MotionReferenceTest, AGotoFarBehindItsPlanIsPlannedAgainFromTheEstimate) {
   EXPECT_NEAR(dut.sample(1.5).reference.x, 0.0, 1e-12);  // the new plan starts at the estimate
 }
 
+// A plant that does 70 % of what it is told arrives late at the meeting point; the ball has gone
+// on, and the intercept is planned again to where the ball is going, until it is met.
+TEST(MotionReferenceTest, AnInterceptThatArrivesLateIsPlannedAgainUntilItMeetsTheTarget) {
+  Segment ball = motion_segment(CommandKind::kIntercept);
+  ball.motion.target = {1.5, 0.0, 0.0, 0.25, false, 0, 0, 0, 0};
+  MotionSetup setup;
+  setup.settings.lead_s = 0.0;
+  // The tracker corrects the lag, but only towards the meeting point it planned.
+  setup.settings.replan_threshold_m = 100.0;  // nor planned away while the plan runs
+  MotionReference dut(ball, {}, setup, kTickS);
+  Pose2 X_WB;
+  int k = 0;
+  for (; k * kTickS < 30.0 && !dut.reached(k * kTickS, X_WB); ++k) {
+    const Twist2 twist = dut.command(k * kTickS, X_WB);
+    X_WB = integrate(X_WB, {0.7 * twist.vx, 0.7 * twist.vy, 0.7 * twist.omega}, kTickS);
+  }
+  EXPECT_LT(k * kTickS, 30.0) << "never met";
+  EXPECT_GE(dut.sample(k * kTickS).replans, 1);
+}
+
 TEST(MotionReferenceTest, ATargetThatOutrunsTheRobotHasNoPlanAndIsNeverReached) {
   Segment ball = motion_segment(CommandKind::kIntercept);
   ball.motion.target = {1.0, 0.0, 3.0, 0.0, false, 0, 0, 0, 0};

@@ -159,6 +159,9 @@ TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
   }
   EXPECT_THAT(one(many + "]}}"), HasSubstr("sequence[0].path.waypoints = 33: must hold 1 to 32 points"));
   EXPECT_THAT(one("{circle: {radius_m: 0, speed_mps: 1}}"), HasSubstr("sequence[0].circle.radius_m = 0: must be in (0, 100] m"));
+  EXPECT_THAT(one("{circle: {radius_m: 1}}"), HasSubstr("sequence[0].circle.speed_mps: missing: required"));
+  EXPECT_THAT(one("{figure8: {speed_mps: 1}}"), HasSubstr("sequence[0].figure8.size_m: missing: required"));
+  EXPECT_THAT(one("{path: {waypoints: [[1, 0]]}}"), HasSubstr("sequence[0].path.speed_mps: missing: required"));
   EXPECT_THAT(one("{circle: {radius_m: 1, speed_mps: 1, laps: 0}}"), HasSubstr("sequence[0].circle.laps = 0: must be in (0, 1000]"));
   EXPECT_THAT(one("{figure8: {size_m: -1, speed_mps: 1}}"), HasSubstr("sequence[0].figure8.size_m = -1"));
   EXPECT_THAT(one("{figure8: {size_m: 1, speed_mps: 11}}"), HasSubstr("sequence[0].figure8.speed_mps = 11: must be in (0, 10] m/s"));

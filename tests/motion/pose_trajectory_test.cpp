@@ -34,6 +34,20 @@ TEST(PoseTrajectoryTest, TheHeadingTurnsTheShorterWayRound) {
   EXPECT_NEAR(wrap_angle(7.0), 7.0 - 2.0 * kPi, 1e-12);
 }
 
+TEST(PoseTrajectoryTest, AHeadingThatWouldArriveFirstIsStretchedToArriveWithThePosition) {
+  // 2 m and a quarter turn: the turn alone would take 2 sqrt((pi / 2) / 6) = 1.02 s, the move
+  // D / v + v / a = 2 / 1 + 1 / 0.8 = 3.25 s (sqrt(a D) = 1.26 > v: it cruises), so the turn is
+  // slowed to 3.25 s.
+  const auto dut = PoseTrajectory<double>::plan({0, 0, 0}, {0, 0, 0}, {2, 0, kPi / 2.0}, kLimits);
+  EXPECT_NEAR(dut.xy().duration(), 3.25, 1e-9);
+  EXPECT_NEAR(dut.heading().duration(), dut.xy().duration(), 1e-6);
+  EXPECT_NEAR(dut.pose(dut.duration()).theta, kPi / 2.0, 1e-9);
+  EXPECT_LT(std::abs(dut.velocity(0.5 * dut.duration()).theta), kLimits.omega_max);
+  // A heading that takes longer than the move keeps its own limits.
+  const auto turn = PoseTrajectory<double>::plan({0, 0, 0}, {0, 0, 0}, {0.01, 0, kPi}, kLimits);
+  EXPECT_NEAR(turn.heading().duration(), 2.0 * std::sqrt(kPi / 6.0), 1e-9);
+}
+
 // Follows the plan on the ideal plant from start (the plan's own start, or off it), then holds the
 // goal; returns the largest distance from the reference while the plan runs and the final pose.
 S follow(const PoseTrajectory<double>& plan, const S& start, double hold_s, double& max_dev_m) {

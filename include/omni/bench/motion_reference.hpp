@@ -44,7 +44,8 @@ class MotionReference {
 
   /// The body twist to send for the hold that starts t_s after the segment's start, with the
   /// estimated pose then. A goto or an intercept whose reference is more than replan_threshold_m
-  /// from the estimate is planned again from the estimate (at the reference's velocity) first.
+  /// from the estimate is planned again from the estimate (at the reference's velocity) first, and
+  /// so is an intercept whose plan has run out without the target.
   [[nodiscard]] Twist2 command(double t_s, const Pose2& estimate);
 
   /// The reference as the run records it at t_s.
@@ -63,6 +64,7 @@ class MotionReference {
   void plan_pose(const Pose2& from, const Twist2& velocity_W, double at_s);
   bool plan_intercept(const Pose2& from, const Twist2& velocity_W, double at_s);
   void state(double t_s, motion::State2<double>& pose, motion::State2<double>& velocity) const;
+  void evaluate(double t_s, motion::State2<double>& pose, motion::State2<double>& velocity) const;
   [[nodiscard]] std::array<double, 2> target_at(double t_s) const;
 
   CommandKind kind_;
@@ -80,6 +82,15 @@ class MotionReference {
   motion::WaypointPath<double, kMaxWaypoints> path_;
   motion::ClosedCurve<double> curve_;
   motion::MovingTarget<double> target_{};
+  // The last state evaluated, by time and plan: a tick's recorded sample is the next tick's
+  // reference, asked for again by command().
+  struct Cached {
+    double t_s = -1.0;
+    int plan = -1;
+    motion::State2<double> pose{};
+    motion::State2<double> velocity{};
+  };
+  mutable Cached cached_;
 };
 
 }  // namespace omni::bench

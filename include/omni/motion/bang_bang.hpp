@@ -65,6 +65,27 @@ inline void integrate_phases(const Phase<Scalar>* phases, int n, Scalar s0, Scal
   }
 }
 
+/// Up to three phases of constant acceleration, end to end from time 0: what a BangBang1D or a
+/// SpeedProfile plans.
+template <typename Scalar>
+struct Phases {
+  Phase<Scalar> phase[3];
+  int count;
+
+  Phases() : count(0) {}
+  void add(Scalar t_end, Scalar accel) {
+    phase[count].t_end = t_end;
+    phase[count].accel = accel;
+    ++count;
+  }
+  /// When the last phase ends, s (0 without phases).
+  OMNI_NODISCARD Scalar duration() const { return count == 0 ? Scalar(0) : phase[count - 1].t_end; }
+  /// Position and velocity at time t from (s0, v0): integrate_phases.
+  void state_at(Scalar s0, Scalar v0, Scalar t, Scalar& s, Scalar& v) const {
+    integrate_phases(phase, count, s0, v0, t, s, v);
+  }
+};
+
 /// A 1-D trajectory from (s0, v0) to rest at s1 in minimum time under |v| <= v_max (after any
 /// start speed above it has been braked down to it) and |a| <= a_max.
 ///
@@ -78,7 +99,7 @@ template <typename Scalar>
 class BangBang1D {
  public:
   /// An empty trajectory at rest at 0 (valid() false until planned).
-  BangBang1D() : s0_(0), v0_(0), n_(0), valid_(false) {}
+  BangBang1D() : s0_(0), v0_(0), valid_(false) {}
 
   /// Plans from (s0, v0) to rest at s1. Returns an invalid trajectory (valid() false, at rest at
   /// s0) when a limit is not finite and positive or a state is not finite.
@@ -129,24 +150,24 @@ class BangBang1D {
     Scalar at = Scalar(0);
     if (t1 > Scalar(0)) {
       at += t1;
-      out.add(at, d * a1);
+      out.phases_.add(at, d * a1);
     }
     if (t2 > Scalar(0)) {
       at += t2;
-      out.add(at, Scalar(0));
+      out.phases_.add(at, Scalar(0));
     }
     if (t3 > Scalar(0)) {
       at += t3;
-      out.add(at, -d * a);
+      out.phases_.add(at, -d * a);
     }
     return out;
   }
 
   OMNI_NODISCARD bool valid() const { return valid_; }
   /// Time to reach the goal, s.
-  OMNI_NODISCARD Scalar duration() const { return n_ == 0 ? Scalar(0) : phases_[n_ - 1].t_end; }
-  OMNI_NODISCARD int phase_count() const { return n_; }
-  OMNI_NODISCARD const Phase<Scalar>& phase(int i) const { return phases_[i]; }
+  OMNI_NODISCARD Scalar duration() const { return phases_.duration(); }
+  OMNI_NODISCARD int phase_count() const { return phases_.count; }
+  OMNI_NODISCARD const Phase<Scalar>& phase(int i) const { return phases_.phase[i]; }
 
   /// Position at time t (clamped to [0, duration()]).
   OMNI_NODISCARD Scalar position(Scalar t) const {
@@ -164,9 +185,9 @@ class BangBang1D {
   }
   /// Acceleration at time t (the phase's); 0 after the end.
   OMNI_NODISCARD Scalar acceleration(Scalar t) const {
-    for (int i = 0; i < n_; ++i) {
-      if (t < phases_[i].t_end) {
-        return phases_[i].accel;
+    for (int i = 0; i < phases_.count; ++i) {
+      if (t < phases_.phase[i].t_end) {
+        return phases_.phase[i].accel;
       }
     }
     return Scalar(0);
@@ -174,23 +195,16 @@ class BangBang1D {
 
   /// Position and velocity at time t, exactly integrated phase by phase.
   void state_at(Scalar t, Scalar& s, Scalar& v) const {
-    integrate_phases(phases_, n_, s0_, v0_, t, s, v);
-    if (n_ > 0 && t >= phases_[n_ - 1].t_end) {
+    phases_.state_at(s0_, v0_, t, s, v);
+    if (phases_.count > 0 && t >= phases_.duration()) {
       v = Scalar(0);  // at rest: what the last phase's rounding left is no motion
     }
   }
 
  private:
-  void add(Scalar t_end, Scalar accel) {
-    phases_[n_].t_end = t_end;
-    phases_[n_].accel = accel;
-    ++n_;
-  }
-
   Scalar s0_;
   Scalar v0_;
-  Phase<Scalar> phases_[3];
-  int n_;
+  Phases<Scalar> phases_;
   bool valid_;
 };
 

@@ -18,7 +18,7 @@ namespace motion {
 template <typename Scalar>
 class SpeedProfile {
  public:
-  SpeedProfile() : v0_(0), n_(0) {}
+  SpeedProfile() : v0_(0) {}
 
   static SpeedProfile plan(Scalar distance, Scalar v0, Scalar v1, Scalar v_max, Scalar a_max) {
     SpeedProfile out;
@@ -45,33 +45,26 @@ class SpeedProfile {
     Scalar at = Scalar(0);
     if (t1 > Scalar(0)) {
       at += t1;
-      out.add(at, a);
+      out.phases_.add(at, a);
     }
     if (t2 > Scalar(0)) {
       at += t2;
-      out.add(at, Scalar(0));
+      out.phases_.add(at, Scalar(0));
     }
     if (t3 > Scalar(0)) {
       at += t3;
-      out.add(at, -a);
+      out.phases_.add(at, -a);
     }
     return out;
   }
 
-  OMNI_NODISCARD Scalar duration() const { return n_ == 0 ? Scalar(0) : phases_[n_ - 1].t_end; }
+  OMNI_NODISCARD Scalar duration() const { return phases_.duration(); }
   /// Distance covered and speed at time t (clamped to [0, duration()]).
-  void state_at(Scalar t, Scalar& s, Scalar& v) const { integrate_phases(phases_, n_, Scalar(0), v0_, t, s, v); }
+  void state_at(Scalar t, Scalar& s, Scalar& v) const { phases_.state_at(Scalar(0), v0_, t, s, v); }
 
  private:
-  void add(Scalar t_end, Scalar accel) {
-    phases_[n_].t_end = t_end;
-    phases_[n_].accel = accel;
-    ++n_;
-  }
-
   Scalar v0_;
-  Phase<Scalar> phases_[3];
-  int n_;
+  Phases<Scalar> phases_;
 };
 
 /// A polyline from a start point through up to Capacity waypoints, run from rest to rest under
@@ -184,8 +177,8 @@ enum CurveShape {
 
 /// A closed curve run from rest to rest for a number of laps at a speed: the arc length along it a
 /// BangBang1D from 0 to laps x perimeter under (speed, a_max), and the curve's parameter found from
-/// the arc length through a table of Intervals steps per lap (Simpson's rule on |p'(phi)|; one
-/// Newton step between its rows). The velocity is the unit tangent times the profile's speed;
+/// the arc length through a table of Intervals steps per lap (Simpson's rule on |p'(phi)|; a cubic
+/// Hermite between its rows). The velocity is the unit tangent times the profile's speed;
 /// the acceleration across the path (v^2 / curvature radius) is not limited.
 template <typename Scalar, int Intervals = 256>
 class ClosedCurve {
@@ -193,6 +186,7 @@ class ClosedCurve {
   ClosedCurve() : shape_(kCircle), size_(0), laps_(0), x0_(0), y0_(0), c_(1), s_(0), valid_(false) {
     for (int k = 0; k <= Intervals; ++k) {
       table_[k] = Scalar(0);
+      slope_[k] = Scalar(0);
     }
   }
 
@@ -213,12 +207,16 @@ class ClosedCurve {
     const Scalar two_pi = Scalar(6.28318530717958647692);
     const Scalar h = two_pi / Scalar(Intervals);
     out.table_[0] = Scalar(0);
+    Scalar norm_lo = out.tangent_norm(Scalar(0));
     for (int k = 0; k < Intervals; ++k) {
       const Scalar phi = h * Scalar(k);
+      const Scalar norm_hi = out.tangent_norm(h * Scalar(k + 1));
       out.table_[k + 1] = out.table_[k] + h / Scalar(6) *
-                                              (out.tangent_norm(phi) + Scalar(4) * out.tangent_norm(phi + Scalar(0.5) * h) +
-                                               out.tangent_norm(phi + h));
+                                              (norm_lo + Scalar(4) * out.tangent_norm(phi + Scalar(0.5) * h) + norm_hi);
+      out.slope_[k] = norm_lo > Scalar(0) ? Scalar(1) / norm_lo : Scalar(0);
+      norm_lo = norm_hi;
     }
+    out.slope_[Intervals] = out.slope_[0];
     out.profile_ = BangBang1D<Scalar>::plan(Scalar(0), Scalar(0), laps * out.perimeter(), speed, a_max);
     out.valid_ = out.profile_.valid();
     return out;
@@ -280,8 +278,9 @@ class ClosedCurve {
     return sqrt_of(dx * dx + dy * dy);
   }
 
-  // phi of arc length arc: the whole laps, then the table row below, linear within it, one Newton
-  // step on the exact |p'|.
+  // phi of arc length arc: the whole laps, then the table row below, and within it the cubic
+  // Hermite through the row's ends with their slopes d phi / d s = 1 / |p'(phi)| (no trigonometry at
+  // query time: an error of order (row length)^4).
   Scalar parameter_at(Scalar arc) const {
     const Scalar two_pi = Scalar(6.28318530717958647692);
     const Scalar lap = perimeter();
@@ -309,17 +308,11 @@ class ClosedCurve {
     const Scalar h = two_pi / Scalar(Intervals);
     const Scalar row = table_[hi] - table_[lo];
     const Scalar f = row > Scalar(0) ? (arc - table_[lo]) / row : Scalar(0);
-    Scalar phi = h * (Scalar(lo) + f);
-    // The arc length to phi by Simpson from the row's start, then a Newton step towards arc.
-    const Scalar phi_lo = h * Scalar(lo);
-    const Scalar span = phi - phi_lo;
-    const Scalar to_phi = table_[lo] + span / Scalar(6) *
-                                           (tangent_norm(phi_lo) + Scalar(4) * tangent_norm(phi_lo + Scalar(0.5) * span) +
-                                            tangent_norm(phi));
-    const Scalar n = tangent_norm(phi);
-    if (n > Scalar(0)) {
-      phi += (arc - to_phi) / n;
-    }
+    const Scalar f2 = f * f;
+    const Scalar f3 = f2 * f;
+    const Scalar phi = h * Scalar(lo) * (Scalar(2) * f3 - Scalar(3) * f2 + Scalar(1)) +
+                       row * slope_[lo] * (f3 - Scalar(2) * f2 + f) +
+                       h * Scalar(hi) * (Scalar(3) * f2 - Scalar(2) * f3) + row * slope_[hi] * (f3 - f2);
     return whole + phi;
   }
 
@@ -330,7 +323,8 @@ class ClosedCurve {
   Scalar y0_;
   Scalar c_;
   Scalar s_;
-  Scalar table_[static_cast<unsigned>(Intervals) + 1u];
+  Scalar table_[static_cast<unsigned>(Intervals) + 1u];  // arc length at phi = k 2 pi / Intervals
+  Scalar slope_[static_cast<unsigned>(Intervals) + 1u];  // d phi / d s there
   BangBang1D<Scalar> profile_;
   bool valid_;
 };

@@ -48,13 +48,37 @@ class PoseTrajectory {
  public:
   PoseTrajectory() {}
 
-  /// From pose p0 moving at v0 (world frame) to rest at p1, heading the shorter way round.
+  /// Bisection steps of the heading's stretch: 2^-30 of its limits.
+  static const int kStretchIterations = 30;
+
+  /// From pose p0 moving at v0 (world frame) to rest at p1, heading the shorter way round. A
+  /// heading that would arrive before the position is stretched to arrive with it: its limits are
+  /// scaled down together (bisection on the scale; the duration falls as the scale grows), so that
+  /// the robot turns while it moves rather than first turning and then moving with the wheels
+  /// still catching up with the turn.
   static PoseTrajectory plan(const State2<Scalar>& p0, const State2<Scalar>& v0,
                              const State2<Scalar>& p1, const Limits<Scalar>& limits) {
     PoseTrajectory out;
     out.xy_ = BangBang2D<Scalar>::plan(p0.x, p0.y, v0.x, v0.y, p1.x, p1.y, limits.v_max, limits.a_max);
-    out.theta_ = BangBang1D<Scalar>::plan(p0.theta, v0.theta, p0.theta + wrap_angle(p1.theta - p0.theta),
-                                          limits.omega_max, limits.alpha_max);
+    const Scalar goal = p0.theta + wrap_angle(p1.theta - p0.theta);
+    out.theta_ = BangBang1D<Scalar>::plan(p0.theta, v0.theta, goal, limits.omega_max, limits.alpha_max);
+    const Scalar t_xy = out.xy_.duration();
+    if (out.theta_.valid() && out.theta_.duration() > Scalar(0) && out.theta_.duration() < t_xy) {
+      Scalar lo = Scalar(0);
+      Scalar hi = Scalar(1);
+      for (int i = 0; i < kStretchIterations; ++i) {
+        const Scalar mid = Scalar(0.5) * (lo + hi);
+        const BangBang1D<Scalar> slower = BangBang1D<Scalar>::plan(
+            p0.theta, v0.theta, goal, limits.omega_max * mid, limits.alpha_max * mid);
+        if (slower.duration() > t_xy) {
+          lo = mid;
+        } else {
+          hi = mid;
+        }
+      }
+      out.theta_ = BangBang1D<Scalar>::plan(p0.theta, v0.theta, goal, limits.omega_max * hi,
+                                            limits.alpha_max * hi);
+    }
     return out;
   }
 
