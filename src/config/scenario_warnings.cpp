@@ -48,10 +48,17 @@ void check_sequence(const std::string& path, const std::vector<bench::Segment>& 
     const bool has_speed = s.command == bench::CommandKind::kPath || s.command == bench::CommandKind::kCircle ||
                            s.command == bench::CommandKind::kFigureEight;
     const double v_max = motion.limits().v_max;
-    if (has_speed && s.motion.speed_mps > v_max) {
-      out.push_back({path + "[" + std::to_string(i) + "]." + bench::to_string(s.command) + ".speed_mps",
-                     plant::warning_number(s.motion.speed_mps) + " m/s is above what the robot's plans keep to, (1 - motion.margin) x motion.top_speed_mps = " +
+    const std::string here = path + "[" + std::to_string(i) + "]." + bench::to_string(s.command);
+    const auto too_fast = [&](const char* key, double speed) {
+      out.push_back({here + "." + key,
+                     plant::warning_number(speed) + " m/s is above what the robot's plans keep to, (1 - motion.margin) x motion.top_speed_mps = " +
                          plant::warning_number(v_max) + " m/s: the reference runs at " + plant::warning_number(v_max) + " m/s"});
+    };
+    if (has_speed && s.motion.speed_mps > v_max) {
+      too_fast("speed_mps", s.motion.speed_mps);
+    }
+    if (s.command == bench::CommandKind::kPath && s.motion.corner_speed_mps > v_max) {
+      too_fast("corner_speed_mps", s.motion.corner_speed_mps);
     }
     const WheelVector speeds = asked(s, kinematics);
     int wheel = 0;

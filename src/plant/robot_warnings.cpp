@@ -1,6 +1,7 @@
 #include "omni/plant/robot_warnings.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -70,6 +71,21 @@ std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
                    "the watchdog (" + warning_number(c.firmware.command_timeout_s) +
                        " s) is shorter than one firmware period (" + warning_number(c.firmware.period_s) +
                        " s): it trips between commands sent once a period"});
+  }
+  // The tracker's gains against the lag it leads for: on the paper's robot (lead 0.6 s) gotos were
+  // finished at 1 and 2 1/s and left unfinished at 3 1/s and more (goto-square: 1 of 5 timed out
+  // at 3, 3 at 5 and 8; docs/motion.md), k x lead from 1.8 up.
+  constexpr double kMaxGainTimesLead = 1.5;
+  const motion::Settings& ms = c.motion;
+  for (const auto& [key, gain] : {std::pair{"motion.k_position_per_s", ms.k_position_per_s},
+                                  std::pair{"motion.k_heading_per_s", ms.k_heading_per_s}}) {
+    const double lag_s = std::max(ms.lead_s, c.firmware.period_s);
+    if (gain * lag_s > kMaxGainTimesLead) {
+      out.push_back({key, std::string(key) + " = " + warning_number(gain) + " 1/s times the wheels' lag (motion.lead_s = " +
+                              warning_number(ms.lead_s) + " s) is " + warning_number(gain * lag_s) +
+                              ", above 1.5: the tracker corrects faster than the wheels follow and the robot "
+                              "oscillates (on the paper's robot, gotos timed out from 1.8 up)"});
+    }
   }
   return out;
 }

@@ -58,6 +58,24 @@ cases:
   EXPECT_THAT(dut[0].text, HasSubstr("scales all three back by 0.8833"));
 }
 
+TEST(ScenarioWarningsTest, MotionSpeedsBeyondThePlansLimits) {
+  const bench::Scenario s = parse_scenario(R"(
+name: fast
+sequence:
+  - {path: {waypoints: [[1, 0], [1, 1]], speed_mps: 1.5, corner_speed_mps: 1.0}}
+  - {circle: {radius_m: 0.5, speed_mps: 0.7}}
+  - {figure8: {size_m: 1, speed_mps: 0.8}}
+)",
+                                           "fast.yaml");
+  // The plans keep to (1 - 0.3) x 1.13 = 0.791 m/s: the path's speed and corner speed and the
+  // figure-eight's 0.8 are beyond it, the circle's 0.7 within.
+  const auto dut = scenario_warnings(s, plant::RobotConfig{});
+  EXPECT_THAT(fields_of(dut), ElementsAre("sequence[0].path.speed_mps", "sequence[0].path.corner_speed_mps",
+                                          "sequence[2].figure8.speed_mps"));
+  EXPECT_THAT(dut[0].text, HasSubstr("1.5 m/s is above what the robot's plans keep to"));
+  EXPECT_THAT(dut[0].text, HasSubstr("the reference runs at 0.791 m/s"));
+}
+
 TEST(ScenarioWarningsTest, AWorldTwistIsJudgedAtItsWorstHeading) {
   bench::Scenario s;
   s.name = "w";

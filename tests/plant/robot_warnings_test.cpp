@@ -85,5 +85,16 @@ TEST(RobotWarningsTest, AWatchdogShorterThanAPeriod) {
   EXPECT_THAT(fields_warned(c), IsEmpty());
 }
 
+TEST(RobotWarningsTest, TrackerGainsTooHighForTheWheelsLag) {
+  RobotConfig c;
+  c.motion.k_position_per_s = 2.5;  // x lead 0.6 s = 1.5: the edge, not beyond it
+  EXPECT_THAT(fields_warned(c), IsEmpty());
+  c.motion.k_position_per_s = 3.0;  // 1.8: gotos timed out on the paper's robot
+  c.motion.k_heading_per_s = 40.0;
+  EXPECT_THAT(fields_warned(c), ::testing::ElementsAre("motion.k_position_per_s", "motion.k_heading_per_s"));
+  c.motion.lead_s = 0.0;  // no lag stated: only the per-tick rule of validate() applies
+  EXPECT_THAT(fields_warned(c), IsEmpty());
+}
+
 }  // namespace
 }  // namespace omni::plant
