@@ -249,8 +249,17 @@ void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
       dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), colour(c), 0, 2.0F);
     }
   };
+  trace(s.reference_trace(), kReference);
   trace(s.odometry_trace(), kOdometryTrace);
   trace(s.truth_trace(), kTruthTrace);
+  if (s.goal()) {  // a cross where the motion segment's reference ends
+    const ImVec2 g = on_screen(p, s.goal()->x, s.goal()->y);
+    dl.AddLine(ImVec2(g.x - 7, g.y - 7), ImVec2(g.x + 7, g.y + 7), colour(kReference), 2.0F);
+    dl.AddLine(ImVec2(g.x - 7, g.y + 7), ImVec2(g.x + 7, g.y - 7), colour(kReference), 2.0F);
+  }
+  if (s.target()) {  // an intercept's ball
+    dl.AddCircleFilled(on_screen(p, (*s.target())[0], (*s.target())[1]), 6.0F, colour(kTarget), 20);
+  }
 
   // The robot: its body, a heading mark, and each wheel coloured by its PWM.
   const Pose2 pose = s.robot_pose();

@@ -128,6 +128,22 @@ void TickSource::run_worker(bench::Scenario scenario, ViewedRobotFactory factory
     bench::ScenarioOptions options;
     options.cancel = &stop_;
     options.motion = motion;
+    // The runner records a motion segment's reference just after the tick came: put it on that tick
+    // while it waits to be taken.
+    options.tick_callback_for = [this](const bench::Case&) {
+      return bench::TickCallback([this](const bench::CaseRun&, const bench::TickRecord& rec) {
+        if (!rec.motion) {
+          return;
+        }
+        const std::lock_guard<std::mutex> lock(mutex_);
+        for (auto it = ticks_.rbegin(); it != ticks_.rend(); ++it) {
+          if (it->telemetry.sequence == rec.telemetry.sequence) {
+            it->motion = rec.motion;
+            break;
+          }
+        }
+      });
+    };
     const auto result = bench::run_scenario(scenario, make, seed, options);
     outcome = result.complete() ? " (done)" : " (stopped)";
   } catch (const std::exception& e) {  // a case the robot cannot take (a setting out of range)

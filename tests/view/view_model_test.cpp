@@ -60,6 +60,32 @@ std::shared_ptr<const RunInfo> run_number(std::uint32_t number) {
   return run;
 }
 
+TEST(ViewModelTest, AMotionSegmentsReferenceGoalAndTargetAreKeptAndClearedAfterIt) {
+  const auto run = run_number(1);
+  ViewState dut(run, 10);
+  Tick tick{link::Telemetry{}, std::nullopt, run};
+  for (int k = 0; k < 5; ++k) {
+    tick.telemetry.sequence = static_cast<std::uint32_t>(k);
+    bench::MotionSample m;
+    m.reference = {0.01 * k, 0.0, 0.0};  // 1 cm apart: every one a point of the path
+    m.goal = {1.0, 0.0, 0.0};
+    m.target = std::array<double, 2>{0.5, 0.2};
+    tick.motion = m;
+    dut.on_tick(tick);
+  }
+  EXPECT_EQ(dut.reference_trace().size(), 5u);
+  ASSERT_TRUE(dut.goal().has_value());
+  EXPECT_DOUBLE_EQ(dut.goal()->x, 1.0);
+  ASSERT_TRUE(dut.target().has_value());
+  EXPECT_DOUBLE_EQ((*dut.target())[1], 0.2);
+  tick.telemetry.sequence = 5;
+  tick.motion.reset();  // a stop after it
+  dut.on_tick(tick);
+  EXPECT_FALSE(dut.goal().has_value());
+  EXPECT_FALSE(dut.target().has_value());
+  EXPECT_EQ(dut.reference_trace().size(), 5u);  // the path it followed stays drawn
+}
+
 TEST(ViewModelTest, StateIntegratesOdometryAndKeepsBoundedHistory) {
   const auto run = run_number(1);
   ViewState dut(run, 10);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "omni/bench/motion_reference.hpp"
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
 
@@ -33,6 +34,9 @@ struct Tick {
   link::Telemetry telemetry;               ///< as the robot sent it
   std::optional<link::TruthSample> truth;  ///< at the instant of the telemetry; simulated robots only
   std::shared_ptr<const RunInfo> run;      ///< never null from a TickSource
+  /// A motion segment's reference at this tick, when the view runs a scenario and the bench's
+  /// runner recorded it before the view took the tick (it is recorded just after the tick arrives).
+  std::optional<bench::MotionSample> motion = std::nullopt;
 };
 
 }  // namespace omni::view

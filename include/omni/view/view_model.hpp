@@ -41,6 +41,8 @@ inline constexpr Rgb kWall{175, 160, 140};         ///< the arena's walls and ob
 inline constexpr Rgb kSetpointLine{255, 210, 70};  ///< wheel plots: the firmware's setpoint
 inline constexpr Rgb kMeasuredLine{90, 150, 255};  ///< wheel plots: the speed the firmware measured
 inline constexpr Rgb kTrueLine{80, 220, 100};      ///< wheel plots: the true speed (simulated robots)
+inline constexpr Rgb kReference{235, 235, 235};    ///< a motion segment's reference path and goal
+inline constexpr Rgb kTarget{230, 80, 200};        ///< an intercept's target
 
 /// PWM as a colour: grey at rest, towards red forward and blue backward with |pwm| / full_scale.
 [[nodiscard]] inline Rgb pwm_colour(double pwm, double full_scale = 255.0) {
@@ -180,6 +182,14 @@ class ViewState {
     if (truth) {
       push(truth_trace_, truth->X_WB);
     }
+    if (tick.motion) {
+      push(reference_trace_, tick.motion->reference);
+      goal_ = tick.motion->goal;
+      target_ = tick.motion->target;
+    } else {
+      goal_.reset();  // a segment that is no motion command: nothing to go to
+      target_.reset();
+    }
     PlotSample s;
     s.t_s = t_s;
     for (std::size_t i = 0; i < 3; ++i) {
@@ -206,6 +216,11 @@ class ViewState {
   /// The true path so far (a point every 5 mm or more), and the odometry's.
   [[nodiscard]] const std::vector<Pose2>& truth_trace() const { return truth_trace_; }
   [[nodiscard]] const std::vector<Pose2>& odometry_trace() const { return odometry_trace_; }
+  /// The motion segments' reference path so far; the goal and an intercept's target at the last
+  /// tick (empty when that tick was no motion segment's).
+  [[nodiscard]] const std::vector<Pose2>& reference_trace() const { return reference_trace_; }
+  [[nodiscard]] const std::optional<Pose2>& goal() const { return goal_; }
+  [[nodiscard]] const std::optional<std::array<double, 2>>& target() const { return target_; }
   /// The newest history() ticks for the wheel plots, oldest first.
   [[nodiscard]] const std::deque<PlotSample>& plots() const { return plots_; }
   /// The run the state shows: its robot, its configuration (arena, gains), its label.
@@ -230,7 +245,9 @@ class ViewState {
   std::size_t history_;
   std::optional<link::Telemetry> last_;
   std::optional<link::TruthSample> truth_;
-  std::vector<Pose2> truth_trace_, odometry_trace_;
+  std::vector<Pose2> truth_trace_, odometry_trace_, reference_trace_;
+  std::optional<Pose2> goal_;
+  std::optional<std::array<double, 2>> target_;
   std::deque<PlotSample> plots_;
   std::int64_t ticks_ = 0;
 };
