@@ -7,6 +7,7 @@ namespace omni::bench {
 namespace {
 
 motion::State2<double> as_state(const Pose2& p) { return {p.x, p.y, p.theta}; }
+Pose2 as_pose(const motion::State2<double>& s) { return {s.x, s.y, s.theta}; }
 
 }  // namespace
 
@@ -14,151 +15,86 @@ MotionReference::MotionReference(const Segment& seg, const Pose2& start, const M
                                  double period_s)
     : kind_(seg.command),
       spec_(seg.motion),
-      settings_(setup.settings),
-      limits_(setup.settings.limits()),
-      period_s_(period_s),
-      start_(start),
-      goal_(start) {
+      config_(setup.settings.follower<double>(period_s)),
+      start_(start) {
   const TargetSpec& t = spec_.target;
   target_ = {t.x_m, t.y_m, t.vx_mps, t.vy_mps, t.bounded, t.x_min_m, t.x_max_m, t.y_min_m, t.y_max_m};
+  const motion::State2<double> from = as_state(start);
   switch (kind_) {
     case CommandKind::kGoto:
-      goal_ = {spec_.x_m, spec_.y_m, deg_to_rad(spec_.theta_deg)};
-      plan_pose(start, {}, 0.0);
+      follower_.start_goal(config_, from, {spec_.x_m, spec_.y_m, deg_to_rad(spec_.theta_deg)});
       break;
     case CommandKind::kPath: {
       double xy[kMaxWaypoints][2];
       const int n = static_cast<int>(std::min<std::size_t>(spec_.waypoints.size(), kMaxWaypoints));
-      if (n == 0) {  // validate() refuses it; a hand-made segment gets no plan
-        planned_ = false;
-        break;
-      }
       for (int i = 0; i < n; ++i) {
         xy[i][0] = spec_.waypoints[static_cast<std::size_t>(i)][0];
         xy[i][1] = spec_.waypoints[static_cast<std::size_t>(i)][1];
       }
-      path_ = motion::WaypointPath<double, kMaxWaypoints>::plan(
-          start.x, start.y, xy, n, std::min(spec_.speed_mps, limits_.v_max),
-          std::min(spec_.corner_speed_mps, limits_.v_max), limits_.a_max);
-      planned_ = path_.valid();
-      goal_ = {xy[n - 1][0], xy[n - 1][1], start.theta};
-      plan_time_s_ = path_.duration();
+      // No waypoints: validate() refuses it; a hand-made segment gets no plan.
+      planned_ = follower_.start_path(config_, from, xy, n, spec_.speed_mps, spec_.corner_speed_mps);
       break;
     }
     case CommandKind::kCircle:
-    case CommandKind::kFigureEight: {
-      const bool circle = kind_ == CommandKind::kCircle;
-      curve_ = motion::ClosedCurve<double>::plan(circle ? motion::kCircle : motion::kFigureEight,
-                                                 circle ? spec_.radius_m : spec_.size_m, spec_.laps,
-                                                 std::min(spec_.speed_mps, limits_.v_max),
-                                                 limits_.a_max, start.x, start.y, start.theta);
-      planned_ = curve_.valid();
-      double vx = 0.0;
-      double vy = 0.0;
-      curve_.state_at(curve_.duration(), goal_.x, goal_.y, vx, vy);
-      goal_.theta = start.theta;
-      plan_time_s_ = curve_.duration();
+      planned_ = follower_.start_curve(config_, from, motion::kCircle, spec_.radius_m, spec_.laps,
+                                       spec_.speed_mps);
       break;
-    }
+    case CommandKind::kFigureEight:
+      planned_ = follower_.start_curve(config_, from, motion::kFigureEight, spec_.size_m, spec_.laps,
+                                       spec_.speed_mps);
+      break;
     case CommandKind::kIntercept:
-      planned_ = plan_intercept(start, {}, 0.0);
+      follower_.hold(config_, from);  // until a meeting point is found
+      planned_ = plan_intercept(from, {0.0, 0.0, 0.0}, 0.0);
       break;
     default:
       planned_ = false;
+      follower_.hold(config_, from);
       break;
   }
 }
 
-void MotionReference::plan_pose(const Pose2& from, const Twist2& velocity_W, double at_s) {
-  pose_plan_ = motion::PoseTrajectory<double>::plan(as_state(from), {velocity_W.vx, velocity_W.vy, velocity_W.omega},
-                                                    as_state(goal_), limits_);
-  origin_s_ = at_s;
-  if (at_s == 0.0) {
-    plan_time_s_ = pose_plan_.duration();
-  }
-}
-
-bool MotionReference::plan_intercept(const Pose2& from, const Twist2& velocity_W, double at_s) {
+bool MotionReference::plan_intercept(const motion::State2<double>& from,
+                                     const motion::State2<double>& velocity_W, double at_s) {
   // The target from now on: its state now, moving on as before (a bounce keeps its box).
   motion::MovingTarget<double> ahead = target_;
   target_.state_at(at_s, ahead.x, ahead.y, ahead.vx, ahead.vy);
-  const double meet_s = motion::intercept_time(from.x, from.y, velocity_W.vx, velocity_W.vy, ahead,
-                                               limits_.v_max, limits_.a_max, kInterceptHorizonS,
-                                               kInterceptStepS);
+  const double meet_s = motion::intercept_time(from.x, from.y, velocity_W.x, velocity_W.y, ahead,
+                                               config_.limits.v_max, config_.limits.a_max,
+                                               kInterceptHorizonS, kInterceptStepS);
   if (meet_s < 0.0) {
     return false;
   }
+  motion::State2<double> goal{0.0, 0.0, start_.theta};
   double vx = 0.0;
   double vy = 0.0;
-  ahead.state_at(meet_s, goal_.x, goal_.y, vx, vy);
-  goal_.theta = start_.theta;
-  plan_pose(from, velocity_W, at_s);
+  ahead.state_at(meet_s, goal.x, goal.y, vx, vy);
+  follower_.plan_goal(from, velocity_W, at_s, goal);
   return true;
 }
 
-void MotionReference::state(double t_s, motion::State2<double>& pose,
-                            motion::State2<double>& velocity) const {
-  const int plan = planned_ ? replans_ : -2 - replans_;  // a new plan, or none, is another state
-  if (t_s == cached_.t_s && plan == cached_.plan) {
-    pose = cached_.pose;
-    velocity = cached_.velocity;
-    return;
-  }
-  evaluate(t_s, pose, velocity);
-  cached_ = {t_s, plan, pose, velocity};
-}
-
-void MotionReference::evaluate(double t_s, motion::State2<double>& pose,
-                               motion::State2<double>& velocity) const {
-  pose = as_state(start_);
-  velocity = {0.0, 0.0, 0.0};
-  if (!planned_) {
-    return;
-  }
-  switch (kind_) {
-    case CommandKind::kGoto:
-    case CommandKind::kIntercept:
-      pose = pose_plan_.pose(t_s - origin_s_);
-      velocity = pose_plan_.velocity(t_s - origin_s_);
-      break;
-    case CommandKind::kPath:
-      path_.state_at(t_s, pose.x, pose.y, velocity.x, velocity.y);
-      break;
-    case CommandKind::kCircle:
-    case CommandKind::kFigureEight:
-      curve_.state_at(t_s, pose.x, pose.y, velocity.x, velocity.y);
-      break;
-    default:
-      break;
-  }
-}
-
 Twist2 MotionReference::command(double t_s, const Pose2& estimate) {
-  motion::State2<double> pose{};
-  motion::State2<double> velocity{};
-  state(t_s, pose, velocity);
-  const bool replans = planned_ && (kind_ == CommandKind::kGoto || kind_ == CommandKind::kIntercept);
+  const motion::State2<double> est = as_state(estimate);
+  if (kind_ != CommandKind::kIntercept) {
+    const motion::State2<double> twist = follower_.command(t_s, est);
+    return {twist.x, twist.y, twist.theta};
+  }
   // An intercept whose plan has run out without the target (the robot came late, the ball went on)
   // is planned again too: the meeting point has moved.
-  const bool missed = kind_ == CommandKind::kIntercept && planned_ &&
-                      t_s - origin_s_ >= pose_plan_.duration() && !reached(t_s, estimate);
-  if (replans && (missed || std::hypot(pose.x - estimate.x, pose.y - estimate.y) > settings_.replan_threshold_m)) {
-    const Twist2 v_W{velocity.x, velocity.y, velocity.theta};
-    if (kind_ == CommandKind::kGoto) {
-      plan_pose(estimate, v_W, t_s);
-    } else if (!plan_intercept(estimate, v_W, t_s)) {
-      planned_ = false;
-      start_ = estimate;  // no meeting point any more: hold where it is
-      cached_ = {};
+  if (planned_) {
+    const bool missed = t_s - follower_.origin_s() >= follower_.goal_plan().duration() && !reached(t_s, estimate);
+    if (missed || follower_.behind(t_s, est)) {
+      motion::State2<double> pose{};
+      motion::State2<double> velocity{};
+      follower_.state(t_s, pose, velocity);
+      if (!plan_intercept(est, velocity, t_s)) {
+        planned_ = false;
+        follower_.stop_at(est);  // no meeting point any more: hold where it is
+      }
+      follower_.count_replan();
     }
-    ++replans_;
-    state(t_s, pose, velocity);
   }
-  motion::State2<double> ahead{};
-  motion::State2<double> velocity_mid{};
-  state(t_s + 0.5 * period_s_ + settings_.lead_s, ahead, velocity_mid);
-  const motion::State2<double> twist =
-      motion::track(pose, velocity_mid, as_state(estimate), settings_.gains(), period_s_);
+  const motion::State2<double> twist = follower_.twist(t_s, est);
   return {twist.x, twist.y, twist.theta};
 }
 
@@ -173,15 +109,15 @@ std::array<double, 2> MotionReference::target_at(double t_s) const {
 MotionSample MotionReference::sample(double t_s) const {
   motion::State2<double> pose{};
   motion::State2<double> velocity{};
-  state(t_s, pose, velocity);
+  follower_.state(t_s, pose, velocity);
   MotionSample out;
-  out.reference = {pose.x, pose.y, pose.theta};
-  out.goal = goal_;
+  out.reference = as_pose(pose);
+  out.goal = as_pose(follower_.goal());
   if (kind_ == CommandKind::kIntercept) {
     out.target = target_at(t_s);
   }
-  out.plan_time_s = planned_ || replans_ > 0 ? plan_time_s_ : NAN;
-  out.replans = replans_;
+  out.plan_time_s = planned_ || follower_.replans() > 0 ? follower_.plan_time_s() : NAN;
+  out.replans = follower_.replans();
   return out;
 }
 
@@ -191,24 +127,8 @@ bool MotionReference::reached(double t_s, const Pose2& estimate) const {
     const std::array<double, 2> t = target_at(t_s);
     return planned_ && std::hypot(t[0] - estimate.x, t[1] - estimate.y) <= tolerance_m;
   }
-  if (!planned_) {
-    return false;
-  }
-  double end_s = 0.0;
-  switch (kind_) {
-    case CommandKind::kGoto:
-      end_s = origin_s_ + pose_plan_.duration();
-      break;
-    case CommandKind::kPath:
-      end_s = path_.duration();
-      break;
-    default:
-      end_s = curve_.duration();
-      break;
-  }
-  return t_s >= end_s && std::hypot(goal_.x - estimate.x, goal_.y - estimate.y) <= tolerance_m &&
-         std::abs(motion::wrap_angle(goal_.theta - estimate.theta)) <=
-             deg_to_rad(spec_.tolerance.heading_deg);
+  return planned_ && follower_.reached(t_s, as_state(estimate), tolerance_m,
+                                       deg_to_rad(spec_.tolerance.heading_deg));
 }
 
 }  // namespace omni::bench

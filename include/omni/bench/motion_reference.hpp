@@ -9,8 +9,8 @@
 
 #include "omni/bench/scenario.hpp"
 #include "omni/core/se2.hpp"
+#include "omni/motion/follower.hpp"
 #include "omni/motion/path.hpp"
-#include "omni/motion/pose_trajectory.hpp"
 #include "omni/motion/settings.hpp"
 
 namespace omni::bench {
@@ -60,37 +60,21 @@ class MotionReference {
   /// horizon): the reference then holds the start pose.
   [[nodiscard]] bool planned() const noexcept { return planned_; }
 
+  /// The portable follower behind it (the firmware's, onboard).
+  [[nodiscard]] const motion::Follower<double, kMaxWaypoints>& follower() const noexcept { return follower_; }
+
  private:
-  void plan_pose(const Pose2& from, const Twist2& velocity_W, double at_s);
-  bool plan_intercept(const Pose2& from, const Twist2& velocity_W, double at_s);
-  void state(double t_s, motion::State2<double>& pose, motion::State2<double>& velocity) const;
-  void evaluate(double t_s, motion::State2<double>& pose, motion::State2<double>& velocity) const;
+  bool plan_intercept(const motion::State2<double>& from, const motion::State2<double>& velocity_W,
+                      double at_s);
   [[nodiscard]] std::array<double, 2> target_at(double t_s) const;
 
   CommandKind kind_;
   MotionSpec spec_;
-  motion::Settings settings_;
-  motion::Limits<double> limits_;
-  double period_s_;
+  motion::FollowerConfig<double> config_;
   Pose2 start_;
-  Pose2 goal_;
-  double origin_s_ = 0.0;  // when the current pose plan starts, from the segment's start
-  double plan_time_s_ = 0.0;
-  int replans_ = 0;
   bool planned_ = true;
-  motion::PoseTrajectory<double> pose_plan_;
-  motion::WaypointPath<double, kMaxWaypoints> path_;
-  motion::ClosedCurve<double> curve_;
+  motion::Follower<double, kMaxWaypoints> follower_;
   motion::MovingTarget<double> target_{};
-  // The last state evaluated, by time and plan: a tick's recorded sample is the next tick's
-  // reference, asked for again by command().
-  struct Cached {
-    double t_s = -1.0;
-    int plan = -1;
-    motion::State2<double> pose{};
-    motion::State2<double> velocity{};
-  };
-  mutable Cached cached_;
 };
 
 }  // namespace omni::bench

@@ -5,7 +5,7 @@
 // the tracker (pose_trajectory.hpp) to follow. Portable under the firmware's rules (C++11, no heap,
 // no exceptions, no standard library), as bang_bang.hpp.
 
-#include "omni/motion/bang_bang.hpp"
+#include "bang_bang.hpp"
 
 namespace omni {
 namespace motion {

@@ -6,7 +6,7 @@
 // turned into the body frame with the estimated heading (advanced by half the tick's turn).
 // Portable under the firmware's rules.
 
-#include "omni/motion/bang_bang.hpp"
+#include "bang_bang.hpp"
 
 namespace omni {
 namespace motion {

@@ -4,7 +4,7 @@
 // paper robot's values as defaults (Table 3's first method, and gains chosen on the simulated
 // robot: docs/motion.md).
 
-#include "omni/motion/pose_trajectory.hpp"
+#include "follower.hpp"
 
 namespace omni {
 namespace motion {
@@ -31,6 +31,22 @@ struct Settings {
   }
   TrackerGains<double> gains() const {
     const TrackerGains<double> out = {k_position_per_s, k_heading_per_s};
+    return out;
+  }
+  /// What a Follower runs with, for twists held period_s: the bench's tracker and the firmware's.
+  template <typename Scalar>
+  FollowerConfig<Scalar> follower(double period_s) const {
+    const Limits<double> l = limits();
+    FollowerConfig<Scalar> out;
+    out.limits.v_max = static_cast<Scalar>(l.v_max);
+    out.limits.a_max = static_cast<Scalar>(l.a_max);
+    out.limits.omega_max = static_cast<Scalar>(l.omega_max);
+    out.limits.alpha_max = static_cast<Scalar>(l.alpha_max);
+    out.gains.k_position = static_cast<Scalar>(k_position_per_s);
+    out.gains.k_heading = static_cast<Scalar>(k_heading_per_s);
+    out.lead_s = static_cast<Scalar>(lead_s);
+    out.replan_threshold_m = static_cast<Scalar>(replan_threshold_m);
+    out.period_s = static_cast<Scalar>(period_s);
     return out;
   }
 };
