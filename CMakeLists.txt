@@ -51,17 +51,18 @@ function(omni_part)
   target_compile_features(omni_${ARG_NAME} PUBLIC cxx_std_20)
 endfunction()
 
-# core: SE(2) and omni kinematics (Eigen only).
-omni_part(NAME core
-  SOURCES src/core/checks.cpp src/core/random.cpp src/core/se2.cpp src/core/kinematics.cpp
-          src/core/odometry.cpp
-  PUBLIC Eigen3::Eigen)
-
 # firmware: header-only, portable (C++11, no heap, no exceptions, no standard library containers).
+# core takes its odometry step from it, so that the bench and the firmware integrate alike.
 add_library(omni_firmware INTERFACE)
 add_library(omni::firmware ALIAS omni_firmware)
 target_include_directories(omni_firmware INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+
+# core: SE(2) and omni kinematics (Eigen, and the firmware's dead reckoning).
+omni_part(NAME core
+  SOURCES src/core/checks.cpp src/core/random.cpp src/core/se2.cpp src/core/kinematics.cpp
+          src/core/odometry.cpp
+  PUBLIC Eigen3::Eigen omni::firmware)
 
 # motion: time-optimal trajectories and their tracking; header-only under the firmware's rules, so
 # that the firmware, the simulator and the bench run the same code.

@@ -20,8 +20,8 @@ LINK_UNITS = {
 # What each unit may include (itself always). The generated LCM types are "lcmtypes".
 BASE = {"core", "firmware", "motion"}
 ALLOWED = {
-    "core": {"core"},
-    "firmware": {"firmware"},
+    "core": {"core", "firmware"},  # the odometry's step is the firmware's (dead_reckoning.hpp)
+    "firmware": {"firmware", "motion"},  # the motion modes run omni::motion's Follower
     "motion": {"motion"},
     "plant": BASE | {"plant"},
     "link": BASE | {"link"},

@@ -49,6 +49,15 @@ struct RobotTarget {
   void on_command(const omni::plant::SimRobot::Command& command) { (void)robot.send(command); }
   void set_gains(float kp, float ki) { (void)robot.set_gains(kp, ki); }
   void set_period(float period_s) { (void)robot.set_period(static_cast<double>(period_s)); }
+  void on_waypoints(std::uint8_t first, std::uint8_t count, const float (*xy)[2], std::uint8_t n) {
+    double points[serial::kWaypointsPerFrame][2];
+    for (int i = 0; i < n; ++i) {
+      points[i][0] = xy[i][0];
+      points[i][1] = xy[i][1];
+    }
+    (void)robot.on_waypoints(first, count, points, n);
+  }
+  void set_pose(float x, float y, float theta) { (void)robot.set_pose(x, y, theta); }
 };
 
 // Waits up to `left` for bytes from the pseudo-terminal and hands each to take(byte).

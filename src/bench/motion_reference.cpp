@@ -131,4 +131,9 @@ bool MotionReference::reached(double t_s, const Pose2& estimate) const {
                                        deg_to_rad(spec_.tolerance.heading_deg));
 }
 
+bool MotionReference::within(const Pose2& estimate) const {
+  return follower_.within(as_state(estimate), spec_.tolerance.position_m,
+                          deg_to_rad(spec_.tolerance.heading_deg));
+}
+
 }  // namespace omni::bench

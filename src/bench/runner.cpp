@@ -46,6 +46,7 @@ struct SegmentStart {
   double path_m = 0.0;       // the odometry's path length when the segment began
   double turned_rad = 0.0;   // the odometry's heading change since the segment began
   const MotionReference* reference = nullptr;  // a motion segment's
+  bool onboard = false;  // the robot tracks it: the firmware says when its reference has ended
 };
 
 // Seconds from the segment's first tick to the end of tick `now` (whole ticks).
@@ -74,8 +75,14 @@ bool segment_done(const Segment& seg, const TickRecord& now, const SegmentStart&
       return u.value > 0.0 ? start.turned_rad >= deg_to_rad(u.value) - kTimeSlackS
                            : start.turned_rad <= deg_to_rad(u.value) + kTimeSlackS;
     case EndKind::kReached:
-      return start.reference != nullptr && now.motion &&
-             start.reference->reached(elapsed_s(now, start, period_s), now.motion->estimate);
+      if (start.reference == nullptr || !now.motion) {
+        return false;
+      }
+      if (start.onboard) {
+        return now.telemetry.motion_state == firmware::MotionState::kEnded &&
+               start.reference->within(now.motion->estimate);
+      }
+      return start.reference->reached(elapsed_s(now, start, period_s), now.motion->estimate);
     case EndKind::kSettled: {
       bool inside = true;
       for (int i = 0; i < 3; ++i) {
@@ -101,6 +108,42 @@ std::array<double, 3> values_to_send(const Segment& seg, double theta) {
   return {body.vx, body.vy, body.omega};
 }
 
+// The firmware's own odometry, as its telemetry reports it.
+Pose2 reported_pose(const firmware::Telemetry<double>& t) { return {t.pose[0], t.pose[1], t.pose[2]}; }
+
+// The firmware's motion mode for a motion command the robot tracks itself.
+firmware::Mode onboard_mode(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::kGoto:
+      return firmware::Mode::kGoto;
+    case CommandKind::kPath:
+      return firmware::Mode::kPath;
+    case CommandKind::kCircle:
+      return firmware::Mode::kCircle;
+    case CommandKind::kFigureEight:
+      return firmware::Mode::kFigureEight;
+    default:
+      return firmware::Mode::kStop;  // validate() refuses an intercept on the robot
+  }
+}
+
+// Its three values (firmware::Mode).
+std::array<double, 3> onboard_values(const Segment& seg) {
+  const MotionSpec& m = seg.motion;
+  switch (seg.command) {
+    case CommandKind::kGoto:
+      return {m.x_m, m.y_m, deg_to_rad(m.theta_deg)};
+    case CommandKind::kPath:
+      return {m.speed_mps, m.corner_speed_mps, static_cast<double>(m.waypoints.size())};
+    case CommandKind::kCircle:
+      return {m.radius_m, m.speed_mps, m.laps};
+    case CommandKind::kFigureEight:
+      return {m.size_m, m.speed_mps, m.laps};
+    default:
+      return {0.0, 0.0, 0.0};
+  }
+}
+
 // One case run in progress: the link, the run it fills, the odometry and the sequence numbers.
 class CaseRunner {
  public:
@@ -111,7 +154,8 @@ class CaseRunner {
         seed_(seed),
         options_(options),
         odometry_(link.info()),
-        estimator_(c.overrides.pose_source.value_or(scenario.pose_source), scenario.camera, seed) {
+        estimator_(c.overrides.pose_source.value_or(scenario.pose_source), scenario.camera, seed),
+        onboard_(c.overrides.tracker.value_or(scenario.tracker) == Tracker::kRobot) {
     run_.case_name = c.name;
     run_.info = link.info();
     run_.seed = seed;
@@ -222,6 +266,15 @@ class CaseRunner {
     estimator_.start(0.0, first.odometry, first.truth ? std::optional<Pose2>(first.truth->X_WB) : std::nullopt);
     run_start_ = first.odometry;
     record(first);
+    // The robot tracks in its odometry's frame: the bench's, from the same counts.
+    if (onboard_ && std::any_of(run_.sequence.begin(), run_.sequence.end(),
+                                [](const Segment& s) { return is_motion(s.command); }) &&
+        !link_.set_pose(first.odometry)) {
+      lose(IncompleteCause::kRefused,
+           "the robot does not take a pose (tracker: robot needs a firmware with the motion modes)");
+      return false;
+    }
+    robot_pose_ = first.odometry;
     return true;
   }
 
@@ -240,9 +293,19 @@ class CaseRunner {
     std::optional<MotionReference> reference;
     const std::int64_t origin_tick = odometry_.ticks_since_start();
     const double period_s = run_.info.period_s;
+    const bool onboard = onboard_ && is_motion(seg.command);
     if (is_motion(seg.command)) {
-      reference.emplace(seg, estimator_.pose(), *options_.motion, period_s);
+      // Onboard, the robot plans from its own pose: the bench's copy of the plan, from the same
+      // pose, gives the goal and the plan's time.
+      reference.emplace(seg, onboard ? robot_pose_ : estimator_.pose(),
+                        *options_.motion, period_s);
       start.reference = &*reference;
+      start.onboard = onboard;
+    }
+    if (onboard && seg.command == CommandKind::kPath && !link_.send_waypoints(seg.motion.waypoints)) {
+      lose(IncompleteCause::kRefused, "the robot does not take a path's waypoints");
+      end_span(span);
+      return false;
     }
     double last_theta = odometry_.pose().theta;
     bool first_tick = true;
@@ -250,15 +313,17 @@ class CaseRunner {
     bool running = true;
     while (running) {
       std::array<double, 3> values{};
-      if (reference) {
+      if (onboard) {
+        values = onboard_values(seg);
+      } else if (reference) {
         const double t_s = static_cast<double>(odometry_.ticks_since_start() - origin_tick) * period_s;
         const Twist2 twist_B = reference->command(t_s, estimator_.pose());
         values = {twist_B.vx, twist_B.vy, twist_B.omega};
       } else {
         values = values_to_send(seg, odometry_.pose().theta);
       }
-      (void)link_.send(firmware::make_command(mode_of(seg.command), values[0], values[1],
-                                              values[2], ++sequence_number_));
+      (void)link_.send(firmware::make_command(onboard ? onboard_mode(seg.command) : mode_of(seg.command),
+                                              values[0], values[1], values[2], ++sequence_number_));
       if (options_.cancel != nullptr && options_.cancel->load()) {
         lose(IncompleteCause::kInterrupted, "interrupted (Ctrl-C)");
         end_span(span);
@@ -282,6 +347,7 @@ class CaseRunner {
       rec.tick = odometry_.ticks_since_start();
       rec.t_s = static_cast<double>(rec.tick) * run_.info.period_s;
       rec.telemetry = tick_.telemetry;
+      robot_pose_ = reported_pose(rec.telemetry);
       rec.odometry = odometry_.pose();
       rec.truth = tick_.truth;
       estimator_.update(rec.t_s, rec.odometry, rec.truth ? std::optional<Pose2>(rec.truth->X_WB) : std::nullopt);
@@ -290,6 +356,12 @@ class CaseRunner {
       if (reference) {
         rec.motion = reference->sample(static_cast<double>(rec.tick - origin_tick) * period_s);
         rec.motion->estimate = estimator_.pose();
+        if (onboard) {  // what the robot had: its reference and its own odometry
+          const firmware::Telemetry<double>& t = rec.telemetry;
+          rec.motion->reference = {t.reference[0], t.reference[1], t.reference[2]};
+          rec.motion->estimate = reported_pose(t);
+          rec.motion->replans = t.replans;
+        }
         for (const std::int16_t pwm : rec.telemetry.pwm) {
           rec.motion->at_pwm_limit = rec.motion->at_pwm_limit || std::abs(pwm) >= options_.motion->pwm_limit;
         }
@@ -347,6 +419,8 @@ class CaseRunner {
   CaseRun run_;
   std::size_t expected_ticks_ = 0;
   link::TickSample tick_;
+  bool onboard_;
+  Pose2 robot_pose_;  // the firmware's odometry at the last tick taken
   std::uint32_t sequence_number_ = 0;
   Pose2 run_start_;
 };
@@ -363,6 +437,8 @@ const char* to_string(IncompleteCause cause) noexcept {
       return "no_ack";
     case IncompleteCause::kLost:
       return "lost";
+    case IncompleteCause::kRefused:
+      return "refused";
     case IncompleteCause::kInterrupted:
       return "interrupted";
   }

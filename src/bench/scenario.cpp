@@ -132,6 +132,30 @@ void check_sequence(const std::string& path, const std::vector<Segment>& sequenc
   }
 }
 
+// A case tracked on the robot follows the firmware's odometry, and the firmware cannot see a target.
+void check_trackers(const Scenario& s) {
+  const std::vector<Case> cases = cases_of(s);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    if (c.overrides.tracker.value_or(s.tracker) != Tracker::kRobot) {
+      continue;
+    }
+    const std::string key = c.overrides.tracker ? at("cases", i) + ".tracker" : std::string("tracker");
+    if (c.overrides.pose_source.value_or(s.pose_source) == PoseSource::kCamera) {
+      refuse(key, "robot tracks on the firmware's own odometry: it needs pose_source odometry (case " +
+                      c.name + " has camera)");
+    }
+    const std::vector<Segment>& sequence = sequence_of(s, c);
+    for (std::size_t j = 0; j < sequence.size(); ++j) {
+      if (sequence[j].command == CommandKind::kIntercept) {
+        refuse(key, "robot cannot run segment " + sequence[j].name +
+                        ": an intercept needs the target, which only the bench knows (case " +
+                        c.name + ")");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void validate(const Scenario& s) {
@@ -197,6 +221,7 @@ void validate(const Scenario& s) {
     check_fields("kinematics_check", *s.kinematics_check, table(kKinematicsCheckFields));
   }
   check_fields("camera", s.camera, table(kCameraFields));
+  check_trackers(s);
 }
 
 std::vector<Case> cases_of(const Scenario& s) {
@@ -238,6 +263,10 @@ const char* to_string(CommandKind kind) noexcept {
 
 const char* to_string(PoseSource source) noexcept {
   return source == PoseSource::kCamera ? "camera" : "odometry";
+}
+
+const char* to_string(Tracker tracker) noexcept {
+  return tracker == Tracker::kRobot ? "robot" : "bench";
 }
 
 const char* to_string(EndKind kind) noexcept {

@@ -317,23 +317,38 @@ void read_spec(Reader& r, const YAML::Node& parent, const char* key, const std::
   }
 }
 
-bench::PoseSource pose_source(Reader& r, const YAML::Node& parent, const std::string& path) {
+// One of a few words, each an enum value's to_string(); `what` names the kind in the error.
+template <typename Enum>
+Enum choice(Reader& r, const YAML::Node& parent, const std::string& path, const char* key,
+            std::initializer_list<Enum> options, const char* what) {
   std::string text;
-  r.text(parent, path, "pose_source", text);
-  for (bench::PoseSource k : {bench::PoseSource::kOdometry, bench::PoseSource::kCamera}) {
+  r.text(parent, path, key, text);
+  std::string allowed;
+  for (const Enum k : options) {
     if (text == bench::to_string(k)) {
       return k;
     }
+    allowed += (allowed.empty() ? "" : ", ") + std::string(bench::to_string(k));
   }
-  const std::string key = path.empty() ? "pose_source" : path + ".pose_source";
-  r.fail(parent["pose_source"].Mark(), key, "'" + text + "' is not a pose source; allowed: odometry, camera");
+  const std::string name = path.empty() ? std::string(key) : path + "." + key;
+  r.fail(parent[key].Mark(), name, "'" + text + "' is not " + what + "; allowed: " + allowed);
+}
+
+bench::PoseSource pose_source(Reader& r, const YAML::Node& parent, const std::string& path) {
+  return choice(r, parent, path, "pose_source", {bench::PoseSource::kOdometry, bench::PoseSource::kCamera},
+                "a pose source");
+}
+
+bench::Tracker tracker(Reader& r, const YAML::Node& parent, const std::string& path) {
+  return choice(r, parent, path, "tracker", {bench::Tracker::kBench, bench::Tracker::kRobot},
+                "a tracker");
 }
 
 void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   std::vector<std::string> top = detail::keys_of(bench::table(bench::kScenarioFields));
   top.insert(top.end(),
              {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check", "pose_source",
-              "camera"});
+              "camera", "tracker"});
   r.expect_map(root, "", top);
   detail::read_present(r, root, "", s, bench::table(bench::kScenarioFields), nullptr);
   r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
@@ -345,6 +360,10 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   }
   if (root["pose_source"]) {
     s.pose_source = pose_source(r, root, "");
+  }
+  if (root["tracker"]) {
+    r.remember("tracker", root["tracker"].Mark());
+    s.tracker = tracker(r, root, "");
   }
   if (const YAML::Node camera = root["camera"]) {
     detail::read_fields(r, camera, "camera", s.camera, bench::table(bench::kCameraFields), nullptr);
@@ -360,7 +379,8 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const YAML::Node n = cases[i];
       const std::string here = "cases[" + std::to_string(i) + "]";
-      r.expect_map(n, here, {"name", "kp", "ki", "period_s", "lifted", "pose_source", "sequence"});
+      r.expect_map(n, here, {"name", "kp", "ki", "period_s", "lifted", "pose_source", "tracker",
+                          "sequence"});
       bench::Case c;
       r.text(n, here, "name", c.name);
       r.remember(here + ".name", n["name"] ? n["name"].Mark() : n.Mark());
@@ -384,6 +404,10 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
       }
       if (n["pose_source"]) {
         c.overrides.pose_source = pose_source(r, n, here);
+      }
+      if (n["tracker"]) {
+        r.remember(here + ".tracker", n["tracker"].Mark());
+        c.overrides.tracker = tracker(r, n, here);
       }
       if (n["sequence"]) {
         c.sequence = read_sequence(r, n["sequence"], here + ".sequence");
@@ -513,7 +537,8 @@ std::string to_yaml(const bench::Scenario& s) {
     << "\n"
     << "  battery_sag: " << flow(s.faults, bench::table(bench::kBatterySagFields)) << "\n";
   y << "pose_source: " << bench::to_string(s.pose_source) << "\n"
-    << "camera: " << flow(s.camera, bench::table(bench::kCameraFields)) << "\n";
+    << "camera: " << flow(s.camera, bench::table(bench::kCameraFields)) << "\n"
+    << "tracker: " << bench::to_string(s.tracker) << "\n";
   if (!s.cases.empty()) {
     y << "cases:\n";
   }
@@ -530,6 +555,9 @@ std::string to_yaml(const bench::Scenario& s) {
     }
     if (c.overrides.pose_source) {
       y << "    pose_source: " << bench::to_string(*c.overrides.pose_source) << "\n";
+    }
+    if (c.overrides.tracker) {
+      y << "    tracker: " << bench::to_string(*c.overrides.tracker) << "\n";
     }
     if (!c.sequence.empty()) {
       y << "    sequence:\n";

@@ -56,6 +56,21 @@ LinkStatus SimLink::next(TickSample& tick) {
 
 bool SimLink::set_gains(double kp, double ki) { return robot_->set_gains(kp, ki); }
 
+bool SimLink::set_pose(const Pose2& X_WB) { return robot_->set_pose(X_WB.x, X_WB.y, X_WB.theta); }
+
+bool SimLink::send_waypoints(const std::vector<std::array<double, 2>>& xy) {
+  if (xy.empty() || xy.size() > static_cast<std::size_t>(firmware::kMaxPathPoints)) {
+    return false;
+  }
+  double points[firmware::kMaxPathPoints][2];
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    points[i][0] = xy[i][0];
+    points[i][1] = xy[i][1];
+  }
+  const auto n = static_cast<std::uint8_t>(xy.size());
+  return robot_->on_waypoints(0, n, points, n);
+}
+
 bool SimLink::set_period(double period_s) {
   if (!robot_->set_period(period_s)) {
     return false;

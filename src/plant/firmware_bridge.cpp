@@ -1,6 +1,7 @@
 #include "firmware_bridge.hpp"
 
 #include <charconv>
+#include <numbers>
 #include <string>
 #include <system_error>
 
@@ -46,6 +47,14 @@ firmware::FirmwareConfig<double> make_firmware_config(const RobotConfig& c,
       fw.twist_map.m[i][j] = nominal.inverse_matrix()(i, j);
     }
   }
+  // As omni::Odometry scales its matrix, so that the firmware's odometry is the bench's.
+  const double radians_per_count = 2.0 * std::numbers::pi / fw.counts_per_rev;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      fw.odometry_map.m[i][j] = nominal.forward_matrix()(i, j) * radians_per_count;
+    }
+  }
+  fw.motion = c.motion.follower<double>(fw.period_s);
   return fw;
 }
 
@@ -101,6 +110,8 @@ void check_firmware_config(const firmware::FirmwareConfig<double>& fw,
       value = s.max_wheel_speed_rad_s;
       break;
     case E::kTwistMap:
+    case E::kOdometryMap:
+    case E::kMotion:
     case E::kNone:
       refuse(rule.field, allowed_by(rule));
   }

@@ -32,6 +32,15 @@ firmware::CommandStatus SimRobot::send(const Command& command) noexcept {
   return firmware_->on_command(command);
 }
 
+bool SimRobot::set_pose(double x_m, double y_m, double theta_rad) noexcept {
+  return firmware_->set_pose(x_m, y_m, theta_rad);
+}
+
+bool SimRobot::on_waypoints(std::uint8_t first, std::uint8_t count, const double (*xy)[2],
+                            std::uint8_t n) noexcept {
+  return firmware_->on_waypoints(first, count, xy, n);
+}
+
 bool SimRobot::set_gains(double kp, double ki) noexcept { return firmware_->set_gains(kp, ki); }
 
 bool SimRobot::set_period(double period_s) noexcept {

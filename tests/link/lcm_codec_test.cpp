@@ -304,7 +304,7 @@ TEST(LcmCodecTest, AStatusWhoseLastStringLengthLiesIsRefused) {
 TEST(LcmCodecTest, UnknownModeIsRefused) {
   omni::command_t m = encode_command(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0), 0);
   Command out = firmware::make_command(firmware::Mode::kRawPwm, 1.0, 2.0, 3.0, 5);
-  for (const std::int8_t bad : {std::int8_t{4}, std::int8_t{-1}, std::int8_t{127}}) {
+  for (const std::int8_t bad : {std::int8_t{8}, std::int8_t{-1}, std::int8_t{127}}) {
     m.mode = bad;
     EXPECT_FALSE(decode_command(m, out));
     EXPECT_EQ(out.mode, firmware::Mode::kRawPwm);  // unchanged

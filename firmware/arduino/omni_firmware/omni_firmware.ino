@@ -87,6 +87,10 @@ struct CoreTarget {
   void on_command(const fw::Command<float>& command) { (void)g_core->on_command(command); }
   void set_gains(float kp, float ki) { (void)g_core->set_gains(kp, ki); }
   void set_period(float period_s) { (void)g_core->set_period(period_s); }
+  void on_waypoints(uint8_t first, uint8_t count, const float (*xy)[2], uint8_t n) {
+    (void)g_core->on_waypoints(first, count, xy, n);
+  }
+  void set_pose(float x, float y, float theta) { (void)g_core->set_pose(x, y, theta); }
 };
 
 void loop() {

@@ -26,6 +26,10 @@ class FaultLink final : public link::RobotLink {
   link::LinkStatus send(const link::Command& command) override;
   link::LinkStatus next(link::TickSample& tick) override;
   bool set_gains(double kp, double ki) override { return inner_->set_gains(kp, ki); }
+  bool set_pose(const Pose2& X_WB) override { return inner_->set_pose(X_WB); }
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override {
+    return inner_->send_waypoints(xy);
+  }
   bool set_period(double period_s) override { return inner_->set_period(period_s); }
   /// The runner's conditions, with the fault's motor, encoder and battery on top.
   bool set_conditions(const link::Conditions& conditions) override;

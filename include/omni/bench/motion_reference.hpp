@@ -56,6 +56,10 @@ class MotionReference {
   /// estimate is within tolerance.position_m of the target.
   [[nodiscard]] bool reached(double t_s, const Pose2& estimate) const;
 
+  /// Whether the estimate is within the tolerance of the reference's end (a goal, a path's last
+  /// waypoint, a curve's end): reached() once the reference has ended.
+  [[nodiscard]] bool within(const Pose2& estimate) const;
+
   /// False when the plan could not be made (an intercept with no meeting point within the
   /// horizon): the reference then holds the start pose.
   [[nodiscard]] bool planned() const noexcept { return planned_; }

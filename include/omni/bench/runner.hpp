@@ -50,9 +50,11 @@ enum class IncompleteCause {
   kNoAck,        ///< the robot answered but never showed the run's first command in force
   kLost,         ///< the robot stopped sending telemetry during the sequence
   kInterrupted,  ///< the run was cancelled (Ctrl-C or SIGTERM in the apps)
+  kRefused,      ///< the robot cannot take what an onboard motion segment needs (a pose, waypoints)
 };
 
-/// The cause as a word for files: "none", "no_telemetry", "no_ack", "lost", "interrupted".
+/// The cause as a word for files: "none", "no_telemetry", "no_ack", "lost", "interrupted",
+/// "refused".
 [[nodiscard]] const char* to_string(IncompleteCause cause) noexcept;
 
 /// Everything one case run produced.

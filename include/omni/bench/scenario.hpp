@@ -118,6 +118,16 @@ enum class PoseSource {
 /// "odometry" or "camera", as scenario files spell it.
 [[nodiscard]] const char* to_string(PoseSource source) noexcept;
 
+/// Where the motion commands' tracker runs.
+enum class Tracker {
+  kBench,  ///< "offboard": the bench plans and tracks, and sends body twists every tick
+  kRobot,  ///< "onboard": the firmware plans and tracks on its own odometry (its motion modes); the
+           ///< bench sends the goal, path or curve and scores what the robot reports
+};
+
+/// "bench" or "robot", as scenario files spell it.
+[[nodiscard]] const char* to_string(Tracker tracker) noexcept;
+
 /// The overhead camera (simulated robots only: it samples ground truth). Defaults near SSL vision.
 struct CameraSpec {
   double rate_hz = 60.0;         ///< frames a second; (0, 1000]
@@ -136,6 +146,7 @@ struct CaseOverrides {
   std::optional<double> period_s;
   std::optional<bool> lifted;
   std::optional<PoseSource> pose_source;  ///< in place of the scenario's
+  std::optional<Tracker> tracker;         ///< in place of the scenario's
   friend bool operator==(const CaseOverrides&, const CaseOverrides&) = default;
 };
 
@@ -237,6 +248,7 @@ struct Scenario {
   MetricsSpec metrics;
   PoseSource pose_source = PoseSource::kOdometry;  ///< for the motion commands
   CameraSpec camera;                               ///< with pose_source camera
+  Tracker tracker = Tracker::kBench;               ///< where the motion commands are tracked
   std::optional<KinematicsCheckSpec> kinematics_check;
   std::string notes;              ///< what the scenario chose where the paper is silent
   friend bool operator==(const Scenario&, const Scenario&) = default;

@@ -7,6 +7,7 @@
 
 #include "omni/core/kinematics.hpp"
 #include "omni/core/se2.hpp"
+#include "omni/firmware/dead_reckoning.hpp"
 
 namespace omni {
 
@@ -41,7 +42,7 @@ class Odometry {
   [[nodiscard]] double path_length_m() const noexcept { return path_length_m_; }
 
  private:
-  Eigen::Matrix3d counts_to_displacement_;  // M^-1 * (2 pi / CPR)
+  firmware::OdometryMap<double> counts_to_displacement_;  // M^-1 * (2 pi / CPR), as the firmware's
   Pose2 X_WB_;
   Twist2 last_displacement_B_;
   double path_length_m_ = 0.0;

@@ -12,6 +12,8 @@
 //   Scalar battery_v();                   // supply voltage
 // omni::plant's simulated HAL and firmware/arduino's sketch both implement it.
 
+#include "../motion/follower.hpp"
+#include "dead_reckoning.hpp"
 #include "messages.hpp"
 #include "portable.hpp"
 #include "speed_estimator.hpp"
@@ -32,6 +34,8 @@ enum class FirmwareConfigError : uint8_t {
   kCommandTimeout,
   kMaxWheelSpeed,
   kTwistMap,
+  kOdometryMap,
+  kMotion,
 };
 
 /// What a rule allows: a finite number, a whole number, or something else said in words.
@@ -69,6 +73,13 @@ constexpr FieldRule kMaxWheelSpeedRule = {"firmware.max_wheel_speed_rad_s", Rule
 constexpr FieldRule kTwistMapRule = {"firmware.twist_map", RuleKind::kOther, 0.0, 0.0, false, "",
                                      "must hold nine finite numbers"};
 
+constexpr FieldRule kOdometryMapRule = {"firmware.odometry_map", RuleKind::kOther, 0.0, 0.0, false,
+                                        "", "must hold nine finite numbers"};
+constexpr FieldRule kMotionRule = {"motion", RuleKind::kOther, 0.0, 0.0, false, "",
+                                   "must be all zero (motion modes off), or limits above 0, gains, "
+                                   "lead and replanning threshold finite and not negative, and "
+                                   "each gain times the period at most 1"};
+
 /// True when value keeps a kNumber or kWholeNumber rule's range (and is finite).
 template <typename Scalar>
 inline bool obeys(const FieldRule& rule, Scalar value) {
@@ -97,6 +108,10 @@ inline FieldRule rule_of(FirmwareConfigError error) {
       return kMaxWheelSpeedRule;
     case FirmwareConfigError::kTwistMap:
       return kTwistMapRule;
+    case FirmwareConfigError::kOdometryMap:
+      return kOdometryMapRule;
+    case FirmwareConfigError::kMotion:
+      return kMotionRule;
   }
   const FieldRule valid = {"", RuleKind::kOther, 0.0, 0.0, false, "", "valid"};
   return valid;
@@ -114,7 +129,41 @@ struct FirmwareConfig {
   Scalar command_timeout_s = Scalar(0.5);     ///< watchdog; 0 disables it
   Scalar max_wheel_speed_rad_s = Scalar(30);  ///< setpoints beyond this are scaled back
   TwistMap<Scalar> twist_map = {{{Scalar(0)}}};  ///< wheel = m * (vx, vy, omega): core's matrix
+  /// body displacement = m * count increments: the core's forward matrix times 2 pi / counts_per_rev
+  OdometryMap<Scalar> odometry_map = {{{Scalar(0)}}};
+  /// The motion modes' limits and tracker (the robot file's motion: section); all zero: the robot
+  /// refuses motion modes.
+  motion::FollowerConfig<Scalar> motion = {{Scalar(0), Scalar(0), Scalar(0), Scalar(0)},
+                                           {Scalar(0), Scalar(0)}, Scalar(0), Scalar(0), Scalar(0)};
 };
+
+/// True when a motion config is all zero: motion modes off.
+template <typename Scalar>
+inline bool motion_off(const motion::FollowerConfig<Scalar>& m) {
+  const Scalar z = Scalar(0);
+  return m.limits.v_max == z && m.limits.a_max == z && m.limits.omega_max == z &&
+         m.limits.alpha_max == z && m.gains.k_position == z && m.gains.k_heading == z &&
+         m.lead_s == z && m.replan_threshold_m == z;
+}
+
+/// True when a motion config can be followed with twists held period_s.
+template <typename Scalar>
+inline bool motion_valid(const motion::FollowerConfig<Scalar>& m, Scalar period_s) {
+  const Scalar z = Scalar(0);
+  const Scalar limits[4] = {m.limits.v_max, m.limits.a_max, m.limits.omega_max, m.limits.alpha_max};
+  for (int i = 0; i < 4; ++i) {
+    if (!is_finite(limits[i]) || !(limits[i] > z)) {
+      return false;
+    }
+  }
+  const Scalar rest[4] = {m.gains.k_position, m.gains.k_heading, m.lead_s, m.replan_threshold_m};
+  for (int i = 0; i < 4; ++i) {
+    if (!is_finite(rest[i]) || rest[i] < z) {
+      return false;
+    }
+  }
+  return !(m.gains.k_position * period_s > Scalar(1)) && !(m.gains.k_heading * period_s > Scalar(1));
+}
 
 /// The control loop over a HAL.
 template <typename Scalar, typename Hal>
@@ -152,6 +201,16 @@ class FirmwareCore {
         }
       }
     }
+    for (int i = 0; i < kWheels; ++i) {
+      for (int j = 0; j < kWheels; ++j) {
+        if (!is_finite(c.odometry_map.m[i][j])) {
+          return FirmwareConfigError::kOdometryMap;
+        }
+      }
+    }
+    if (!motion_off(c.motion) && !motion_valid(c.motion, c.period_s)) {
+      return FirmwareConfigError::kMotion;
+    }
     return FirmwareConfigError::kNone;
   }
 
@@ -171,6 +230,8 @@ class FirmwareCore {
     for (int i = 0; i < kWheels; ++i) {
       estimator_[i].reset(counts[i]);
     }
+    odometry_ = DeadReckoning<Scalar>(config.odometry_map, counts);
+    config_.motion.period_s = config.period_s;
     next_tick_us_ = hal_.micros();
     last_command_us_ = next_tick_us_;
   }
@@ -189,14 +250,73 @@ class FirmwareCore {
         return CommandStatus::kRejected;
       }
     }
-    if (command.mode != command_.mode) {
+    const bool motion = is_motion_mode(command.mode);
+    if (motion && motion_off(config_.motion)) {
+      ++telemetry_.commands_rejected;  // this robot has no motion settings
+      return CommandStatus::kRejected;
+    }
+    if (command.mode == Mode::kPath && !path_complete(command.values[2])) {
+      ++telemetry_.commands_rejected;  // its waypoints have not all arrived
+      return CommandStatus::kRejected;
+    }
+    if (family(command.mode) != family(command_.mode)) {
       reset_controllers();
     }
+    const bool replan = motion && (!motion_running_ || command.mode != command_.mode ||
+                                   path_changed_ || command.values[0] != command_.values[0] ||
+                                   command.values[1] != command_.values[1] ||
+                                   command.values[2] != command_.values[2]);
     command_ = command;
     last_command_us_ = hal_.micros();
     telemetry_.watchdog_tripped = false;
     have_command_ = true;
+    if (!motion) {
+      motion_running_ = false;
+    } else if (replan) {
+      start_motion();
+    }
     return CommandStatus::kAccepted;
+  }
+
+  /// Takes n waypoints (x, y) of a path of count, from index first on (a path arrives in pieces on
+  /// the serial wire). A piece with first 0 starts a new path. False, changing nothing, when the
+  /// piece does not fit the path or holds a non-finite number.
+  bool on_waypoints(uint8_t first, uint8_t count, const Scalar (*xy)[2], uint8_t n) noexcept {
+    if (count < 1 || count > kMaxPathPoints || static_cast<int>(first) + n > count ||
+        (first > 0 && count != path_count_)) {
+      return false;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!is_finite(xy[i][0]) || !is_finite(xy[i][1])) {
+        return false;
+      }
+    }
+    if (first == 0) {
+      path_count_ = count;
+      path_received_ = 0;
+    }
+    for (int i = 0; i < n; ++i) {
+      path_xy_[first + i][0] = xy[i][0];
+      path_xy_[first + i][1] = xy[i][1];
+      path_received_ |= static_cast<uint32_t>(1) << (first + i);
+    }
+    path_changed_ = true;
+    return true;
+  }
+
+  /// The odometry's pose from now on (its frame: where a goal's coordinates are). False, changing
+  /// nothing, for a non-finite number.
+  bool set_pose(Scalar x, Scalar y, Scalar theta) noexcept {
+    if (!is_finite(x) || !is_finite(y) || !is_finite(theta)) {
+      return false;
+    }
+    const Pose<Scalar> pose = {x, y, theta};
+    odometry_.set_pose(pose);
+    telemetry_.pose[0] = x;
+    telemetry_.pose[1] = y;
+    telemetry_.pose[2] = theta;
+    halt_motion();  // a plan from the old frame means nothing in the new one
+    return true;
   }
 
   /// For the Arduino loop: runs tick() when a period has passed since the last one. Returns true
@@ -221,10 +341,12 @@ class FirmwareCore {
     for (int i = 0; i < kWheels; ++i) {
       measured[i] = estimator_[i].update(counts[i]);
     }
+    odometry_.update(counts);
 
     if (timeout_us_ > 0 && have_command_ && !telemetry_.watchdog_tripped &&
         static_cast<uint32_t>(now - last_command_us_) > timeout_us_) {
       telemetry_.watchdog_tripped = true;
+      halt_motion();
       reset_controllers();
     }
 
@@ -246,6 +368,15 @@ class FirmwareCore {
         case Mode::kBodyTwist:
           config_.twist_map.apply(command_.values[0], command_.values[1], command_.values[2],
                                   setpoint);
+          clamped = limit_setpoints(setpoint);
+          run_pi(setpoint, measured, pwm);
+          break;
+        case Mode::kGoto:
+        case Mode::kPath:
+        case Mode::kCircle:
+        case Mode::kFigureEight:
+          // The twist the tracker chose at the last tick (or when the command came).
+          config_.twist_map.apply(held_twist_[0], held_twist_[1], held_twist_[2], setpoint);
           clamped = limit_setpoints(setpoint);
           run_pi(setpoint, measured, pwm);
           break;
@@ -279,6 +410,18 @@ class FirmwareCore {
     telemetry_.battery_v = hal_.battery_v();
     telemetry_.mode = command_.mode;
     telemetry_.command_sequence = command_.sequence;
+    const Pose<Scalar>& pose = odometry_.pose();
+    telemetry_.pose[0] = pose.x;
+    telemetry_.pose[1] = pose.y;
+    telemetry_.pose[2] = pose.theta;
+    // After the PWM is out: the tracker's time does not delay it. Its twist holds from the next
+    // tick, as a twist the bench sends after this tick's telemetry would.
+    if (motion_running_ && !telemetry_.watchdog_tripped && is_motion_mode(command_.mode)) {
+      ++motion_ticks_;
+      follow(static_cast<Scalar>(motion_ticks_) * config_.period_s);
+    } else {
+      report_idle();
+    }
   }
 
   /// A new sample period T from the next tick on, within kPeriodRule (false, changing nothing,
@@ -289,6 +432,8 @@ class FirmwareCore {
       return false;
     }
     config_.period_s = period_s;
+    config_.motion.period_s = period_s;
+    halt_motion();  // the plan's clock counts the old period's ticks
     period_us_ = static_cast<uint32_t>(period_s * Scalar(1e6) + Scalar(0.5));
     int32_t counts[kWheels] = {0, 0, 0};
     hal_.read_counts(counts);
@@ -362,6 +507,94 @@ class FirmwareCore {
     }
   }
 
+  // Modes whose PI state carries over between them: a body twist and the motion modes (which send
+  // the PI body twists) are one family, so that a goto after a twist, or after another goto, is
+  // bumpless as the bench's twists are.
+  static uint8_t family(Mode mode) {
+    return is_motion_mode(mode) ? static_cast<uint8_t>(Mode::kBodyTwist) : static_cast<uint8_t>(mode);
+  }
+
+  bool path_complete(Scalar count) const {
+    const Scalar n = static_cast<Scalar>(path_count_);
+    const uint32_t all = path_count_ >= 32 ? 0xFFFFFFFFu
+                                           : (static_cast<uint32_t>(1) << path_count_) - 1u;
+    return path_count_ > 0 && count == n && path_received_ == all;
+  }
+
+  // Plans the command in force from the pose now, and the twist for the next tick (t = 0).
+  void start_motion() {
+    const Pose<Scalar>& p = odometry_.pose();
+    const motion::State2<Scalar> from = {p.x, p.y, p.theta};
+    const Scalar* v = command_.values;
+    bool planned = true;
+    switch (command_.mode) {
+      case Mode::kGoto: {
+        const motion::State2<Scalar> goal = {v[0], v[1], v[2]};
+        follower_.start_goal(config_.motion, from, goal);
+        break;
+      }
+      case Mode::kPath:
+        planned = follower_.start_path(config_.motion, from, path_xy_, path_count_, v[0], v[1]);
+        break;
+      case Mode::kCircle:
+        planned = follower_.start_curve(config_.motion, from, motion::kCircle, v[0], v[2], v[1]);
+        break;
+      case Mode::kFigureEight:
+        planned = follower_.start_curve(config_.motion, from, motion::kFigureEight, v[0], v[2], v[1]);
+        break;
+      default:
+        planned = false;
+        break;
+    }
+    if (!planned) {
+      follower_.hold(config_.motion, from);
+    }
+    motion_planned_ = planned;
+    motion_running_ = true;
+    path_changed_ = false;
+    motion_ticks_ = 0;
+    const motion::State2<Scalar> twist = follower_.command(Scalar(0), from);
+    held_twist_[0] = twist.x;
+    held_twist_[1] = twist.y;
+    held_twist_[2] = twist.theta;
+  }
+
+  // One tick of the tracker at t_s into the plan: the reference for telemetry, then the twist.
+  void follow(Scalar t_s) {
+    const Pose<Scalar>& p = odometry_.pose();
+    const motion::State2<Scalar> estimate = {p.x, p.y, p.theta};
+    motion::State2<Scalar> reference;
+    motion::State2<Scalar> velocity;
+    follower_.state(t_s, reference, velocity);
+    telemetry_.reference[0] = reference.x;
+    telemetry_.reference[1] = reference.y;
+    telemetry_.reference[2] = reference.theta;
+    telemetry_.motion_state = !motion_planned_           ? MotionState::kNoPlan
+                              : t_s >= follower_.end_s() ? MotionState::kEnded
+                                                         : MotionState::kFollowing;
+    telemetry_.replans = static_cast<uint16_t>(follower_.replans());
+    const motion::State2<Scalar> twist = follower_.command(t_s, estimate);
+    held_twist_[0] = twist.x;
+    held_twist_[1] = twist.y;
+    held_twist_[2] = twist.theta;
+  }
+
+  // Until the next command plans again, a motion mode holds the wheels still.
+  void halt_motion() {
+    motion_running_ = false;
+    held_twist_[0] = Scalar(0);
+    held_twist_[1] = Scalar(0);
+    held_twist_[2] = Scalar(0);
+  }
+
+  void report_idle() {
+    for (int i = 0; i < 3; ++i) {
+      telemetry_.reference[i] = telemetry_.pose[i];
+    }
+    telemetry_.motion_state = MotionState::kIdle;
+    telemetry_.replans = 0;
+  }
+
   Config config_;
   Hal& hal_;
   uint32_t period_us_;
@@ -374,6 +607,16 @@ class FirmwareCore {
   uint32_t last_command_us_ = 0;
   uint32_t last_clamped_sequence_ = 0xFFFFFFFFu;
   bool have_command_ = false;
+  DeadReckoning<Scalar> odometry_;
+  motion::Follower<Scalar, kMaxPathPoints> follower_;
+  Scalar path_xy_[kMaxPathPoints][2];
+  uint8_t path_count_ = 0;
+  uint32_t path_received_ = 0;  // bit i: waypoint i has arrived
+  bool path_changed_ = false;   // waypoints came since the last plan
+  bool motion_running_ = false;
+  bool motion_planned_ = false;
+  uint32_t motion_ticks_ = 0;   // ticks since the plan started
+  Scalar held_twist_[3] = {Scalar(0), Scalar(0), Scalar(0)};
 };
 
 }  // namespace firmware

@@ -17,10 +17,36 @@ enum class Mode : uint8_t {
   kBodyTwist = 2,    ///< values are (vx m/s, vy m/s, omega rad/s) in the body frame, through the
                      ///< inverse-kinematics matrix to wheel setpoints, then the PI
   kRawPwm = 3,       ///< values are PWM counts per wheel, open loop (the top-speed tests)
+  // Motion modes ("onboard"): the firmware plans and follows the reference itself, from its own
+  // odometry, with omni::motion::Follower (docs/motion.md). Positions are in the odometry's frame
+  // (set by a pose message); a command with the same mode and values as the one in force feeds the
+  // watchdog and changes nothing, a new one is planned from the pose now.
+  kGoto = 4,         ///< values are the goal (x m, y m, theta rad)
+  kPath = 5,         ///< values are (speed m/s, corner speed m/s, waypoint count): the waypoints
+                     ///< are those the last waypoint messages gave, all of them received
+  kCircle = 6,       ///< values are (radius m, speed m/s, laps), counterclockwise from the pose now
+  kFigureEight = 7,  ///< values are (length m, speed m/s, laps), from the pose now
 };
 
-/// True for the four modes above (a byte from the wire may hold anything).
-inline bool is_valid_mode(uint8_t mode) { return mode <= static_cast<uint8_t>(Mode::kRawPwm); }
+/// True for the eight modes above (a byte from the wire may hold anything).
+inline bool is_valid_mode(uint8_t mode) { return mode <= static_cast<uint8_t>(Mode::kFigureEight); }
+
+/// True for the modes whose reference the firmware plans and follows itself.
+inline bool is_motion_mode(Mode mode) {
+  return mode == Mode::kGoto || mode == Mode::kPath || mode == Mode::kCircle ||
+         mode == Mode::kFigureEight;
+}
+
+/// Waypoints a path command may hold.
+static const int kMaxPathPoints = 32;
+
+/// Where an onboard motion mode is, as telemetry reports it.
+enum class MotionState : uint8_t {
+  kIdle = 0,       ///< not in a motion mode
+  kFollowing = 1,  ///< the reference is running
+  kEnded = 2,      ///< the reference has ended: it holds its goal
+  kNoPlan = 3,     ///< the command could not be planned: the robot holds the pose it had
+};
 
 /// One command. It takes effect at the next firmware tick and holds until the next command or
 /// until the watchdog trips.
@@ -68,6 +94,13 @@ struct Telemetry {
   uint32_t command_sequence = 0;        ///< sequence of the command in force
   uint16_t commands_clamped = 0;        ///< running count
   uint16_t commands_rejected = 0;       ///< running count
+  /// The firmware's own odometry after the tick (x m, y m, theta rad, its frame as a pose message
+  /// set it; theta not wrapped).
+  Scalar pose[3] = {Scalar(0), Scalar(0), Scalar(0)};
+  /// A motion mode's reference at the tick (before the tick's replanning), else the pose.
+  Scalar reference[3] = {Scalar(0), Scalar(0), Scalar(0)};
+  MotionState motion_state = MotionState::kIdle;
+  uint16_t replans = 0;                 ///< the motion mode's plans made again from the pose
 };
 
 }  // namespace firmware

@@ -15,13 +15,22 @@ namespace firmware {
 namespace serial {
 
 /// Message ids.
-enum class MessageId : uint8_t { kCommand = 1, kTelemetry = 2, kParams = 3, kPeriod = 4 };
+enum class MessageId : uint8_t {
+  kCommand = 1,
+  kTelemetry = 2,
+  kParams = 3,
+  kPeriod = 4,
+  kWaypoints = 5,  ///< a piece of a path for the path mode
+  kPose = 6,       ///< the odometry's pose from now on
+};
 
 static const int kMaxPayload = 96;              ///< bytes
 static const int kMaxFrame = kMaxPayload + 4;   ///< id, length, payload, CRC
 static const int kMaxEncoded = kMaxFrame + kMaxFrame / 254 + 2;  ///< COBS overhead and delimiter
 static const int kCommandPayload = 17;          ///< mode u8, sequence u32, 3 x f32
-static const int kTelemetryPayload = 64;
+static const int kTelemetryPayload = 91;        ///< 64, then pose and reference 6 x f32, motion u8 u16
+static const int kWaypointsPerFrame = 11;       ///< waypoints a waypoints frame holds at most
+static const int kPosePayload = 12;             ///< x f32, y f32, theta f32
 static const int kParamsPayload = 8;            ///< kp f32, ki f32
 static const int kPeriodPayload = 4;            ///< period_s f32
 
@@ -194,6 +203,14 @@ inline int encode_telemetry(const Telemetry<Scalar>& t, uint8_t* out) {
   put_u32(p, t.command_sequence);
   put_u16(p, t.commands_clamped);
   put_u16(p, t.commands_rejected);
+  for (int i = 0; i < 3; ++i) {
+    put_f32(p, static_cast<float>(t.pose[i]));
+  }
+  for (int i = 0; i < 3; ++i) {
+    put_f32(p, static_cast<float>(t.reference[i]));
+  }
+  put_u8(p, static_cast<uint8_t>(t.motion_state));
+  put_u16(p, t.replans);
   return encode_frame(MessageId::kTelemetry, payload, kTelemetryPayload, out);
 }
 
@@ -224,6 +241,16 @@ inline bool decode_telemetry(const uint8_t* payload, int n, Telemetry<Scalar>& t
   t.command_sequence = get_u32(p);
   t.commands_clamped = get_u16(p);
   t.commands_rejected = get_u16(p);
+  for (int i = 0; i < 3; ++i) {
+    t.pose[i] = static_cast<Scalar>(get_f32(p));
+  }
+  for (int i = 0; i < 3; ++i) {
+    t.reference[i] = static_cast<Scalar>(get_f32(p));
+  }
+  const uint8_t state = get_u8(p);
+  t.motion_state = state <= static_cast<uint8_t>(MotionState::kNoPlan) ? static_cast<MotionState>(state)
+                                                                        : MotionState::kIdle;
+  t.replans = get_u16(p);
   return true;
 }
 
@@ -260,6 +287,67 @@ inline bool decode_period(const uint8_t* payload, int n, float& period_s) {
   }
   const uint8_t* p = payload;
   period_s = get_f32(p);
+  return true;
+}
+
+/// Waypoints payload: n (1 to kWaypointsPerFrame) waypoints of a path of count, from index first
+/// on: first u8, count u8, n u8, then n x (x f32, y f32). Returns 0 for an n out of range.
+template <typename Scalar>
+inline int encode_waypoints(uint8_t first, uint8_t count, const Scalar (*xy)[2], uint8_t n,
+                            uint8_t* out) {
+  if (n < 1 || n > kWaypointsPerFrame) {
+    return 0;
+  }
+  uint8_t payload[3 + 8 * kWaypointsPerFrame];
+  uint8_t* p = payload;
+  put_u8(p, first);
+  put_u8(p, count);
+  put_u8(p, n);
+  for (int i = 0; i < n; ++i) {
+    put_f32(p, static_cast<float>(xy[i][0]));
+    put_f32(p, static_cast<float>(xy[i][1]));
+  }
+  return encode_frame(MessageId::kWaypoints, payload, 3 + 8 * n, out);
+}
+
+/// Decodes a waypoints payload into xy (room for kWaypointsPerFrame points).
+inline bool decode_waypoints(const uint8_t* payload, int n_bytes, uint8_t& first, uint8_t& count,
+                             float (*xy)[2], uint8_t& n) {
+  if (n_bytes < 3) {
+    return false;
+  }
+  const uint8_t* p = payload;
+  first = get_u8(p);
+  count = get_u8(p);
+  n = get_u8(p);
+  if (n < 1 || n > kWaypointsPerFrame || n_bytes != 3 + 8 * n) {
+    return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    xy[i][0] = get_f32(p);
+    xy[i][1] = get_f32(p);
+  }
+  return true;
+}
+
+/// Pose payload: the odometry's pose from now on.
+inline int encode_pose(float x, float y, float theta, uint8_t* out) {
+  uint8_t payload[kPosePayload];
+  uint8_t* p = payload;
+  put_f32(p, x);
+  put_f32(p, y);
+  put_f32(p, theta);
+  return encode_frame(MessageId::kPose, payload, kPosePayload, out);
+}
+
+inline bool decode_pose(const uint8_t* payload, int n, float& x, float& y, float& theta) {
+  if (n != kPosePayload) {
+    return false;
+  }
+  const uint8_t* p = payload;
+  x = get_f32(p);
+  y = get_f32(p);
+  theta = get_f32(p);
   return true;
 }
 
@@ -319,8 +407,10 @@ class FrameDecoder {
 
 /// Carries out the robot-bound frame decoder has just completed (feed() returned true) on robot, the
 /// one dispatch of the Arduino sketch and of omni-fake-firmware. Robot has
-/// on_command(const Command<Scalar>&), set_gains(float kp, float ki) and set_period(float period_s)
-/// (what each does with a value it refuses is its own affair). Returns false for a frame it does not
+/// on_command(const Command<Scalar>&), set_gains(float kp, float ki), set_period(float period_s),
+/// on_waypoints(uint8_t first, uint8_t count, const float (*xy)[2], uint8_t n) and
+/// set_pose(float x, float y, float theta) (what each does with a value it refuses is its own
+/// affair). Returns false for a frame it does not
 /// take: one whose payload does not decode, or one that is not robot-bound (telemetry).
 template <typename Scalar, typename Robot>
 inline bool dispatch(const FrameDecoder& decoder, Robot& robot) {
@@ -350,6 +440,27 @@ inline bool dispatch(const FrameDecoder& decoder, Robot& robot) {
         return false;
       }
       robot.set_period(period_s);
+      return true;
+    }
+    case MessageId::kWaypoints: {
+      uint8_t first = 0;
+      uint8_t count = 0;
+      uint8_t points = 0;
+      float xy[kWaypointsPerFrame][2];
+      if (!decode_waypoints(payload, n, first, count, xy, points)) {
+        return false;
+      }
+      robot.on_waypoints(first, count, xy, points);
+      return true;
+    }
+    case MessageId::kPose: {
+      float x = 0.0f;
+      float y = 0.0f;
+      float theta = 0.0f;
+      if (!decode_pose(payload, n, x, y, theta)) {
+        return false;
+      }
+      robot.set_pose(x, y, theta);
       return true;
     }
     case MessageId::kTelemetry:

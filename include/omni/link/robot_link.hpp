@@ -104,6 +104,14 @@ class RobotLink {
   /// New PI gains from the robot's next tick on (bumpless); false if the robot refuses them or
   /// cannot take them (a recording).
   virtual bool set_gains(double kp, double ki) = 0;
+  /// The firmware odometry's pose from now on: the frame an onboard motion mode's goals are in
+  /// (firmware::Mode::kGoto and on). False where the robot cannot take it (a recording, an old
+  /// firmware) or refuses it.
+  virtual bool set_pose(const Pose2& /*X_WB*/) { return false; }
+  /// The waypoints of the next onboard path command (firmware::Mode::kPath): 1 to
+  /// firmware::kMaxPathPoints points (x, y) in the odometry's frame, m. False where the robot
+  /// cannot take them or refuses them.
+  virtual bool send_waypoints(const std::vector<std::array<double, 2>>& /*xy*/) { return false; }
   /// A new firmware period from the robot's next tick on; info() follows where the link knows it.
   /// False if refused or impossible.
   virtual bool set_period(double period_s) = 0;

@@ -32,6 +32,8 @@ class SimLink final : public RobotLink {
   LinkStatus send(const Command& command) override;
   LinkStatus next(TickSample& tick) override;
   bool set_gains(double kp, double ki) override;
+  bool set_pose(const Pose2& X_WB) override;
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override;
   /// A new firmware period from the next tick on (SimRobot::set_period); info() follows.
   bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;

@@ -86,7 +86,7 @@ class Follower {
       return false;
     }
     const Scalar v_max = config.limits.v_max;
-    path_ = WaypointPath<Scalar, MaxWaypoints>::plan(from.x, from.y, xy, count,
+    path_.build(from.x, from.y, xy, count,
                                                      speed < v_max ? speed : v_max,
                                                      corner_speed < v_max ? corner_speed : v_max,
                                                      config.limits.a_max);
@@ -107,8 +107,8 @@ class Follower {
                    Scalar size, Scalar laps, Scalar speed) {
     begin(config, kFollowCurve, from);
     const Scalar v_max = config.limits.v_max;
-    curve_ = ClosedCurve<Scalar>::plan(shape, size, laps, speed < v_max ? speed : v_max,
-                                       config.limits.a_max, from.x, from.y, from.theta);
+    curve_.build(shape, size, laps, speed < v_max ? speed : v_max, config.limits.a_max, from.x,
+                 from.y, from.theta);
     Scalar vx = Scalar(0);
     Scalar vy = Scalar(0);
     curve_.state_at(curve_.duration(), goal_.x, goal_.y, vx, vy);
@@ -208,9 +208,11 @@ class Follower {
   /// of its end.
   OMNI_NODISCARD bool reached(Scalar t_s, const State2<Scalar>& estimate, Scalar position_m,
                               Scalar heading_rad) const {
-    if (kind_ == kFollowNothing || t_s < end_s()) {
-      return false;
-    }
+    return kind_ != kFollowNothing && !(t_s < end_s()) && within(estimate, position_m, heading_rad);
+  }
+
+  /// Whether the estimate is within position_m and heading_rad of the reference's end.
+  OMNI_NODISCARD bool within(const State2<Scalar>& estimate, Scalar position_m, Scalar heading_rad) const {
     const Scalar dx = goal_.x - estimate.x;
     const Scalar dy = goal_.y - estimate.y;
     const Scalar dtheta = wrap_angle(goal_.theta - estimate.theta);

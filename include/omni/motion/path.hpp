@@ -83,9 +83,19 @@ class WaypointPath {
   static WaypointPath plan(Scalar x0, Scalar y0, const Scalar (*xy)[2], int count, Scalar speed,
                            Scalar corner_speed, Scalar a_max) {
     WaypointPath out;
+    out.build(x0, y0, xy, count, speed, corner_speed, a_max);
+    return out;
+  }
+
+  /// plan() in place: no copy of the path on the stack (the firmware's RAM).
+  void build(Scalar x0, Scalar y0, const Scalar (*xy)[2], int count, Scalar speed,
+             Scalar corner_speed, Scalar a_max) {
+    WaypointPath& out = *this;
+    out.legs_ = 0;
+    out.valid_ = false;
     if (count < 1 || count > Capacity || !(speed > Scalar(0)) || !(a_max > Scalar(0)) ||
         !finite(speed) || !finite(a_max) || !(corner_speed >= Scalar(0))) {
-      return out;
+      return;
     }
     out.valid_ = true;
     out.legs_ = count;
@@ -124,7 +134,6 @@ class WaypointPath {
       at += out.profile_[i].duration();
     }
     out.duration_ = at;
-    return out;
   }
 
   OMNI_NODISCARD bool valid() const { return valid_; }
@@ -194,6 +203,20 @@ class ClosedCurve {
   static ClosedCurve plan(CurveShape shape, Scalar size, Scalar laps, Scalar speed, Scalar a_max,
                           Scalar x0, Scalar y0, Scalar heading0) {
     ClosedCurve out;
+    out.build(shape, size, laps, speed, a_max, x0, y0, heading0);
+    return out;
+  }
+
+  /// plan() in place: no copy of the tables on the stack (the firmware's RAM).
+  void build(CurveShape shape, Scalar size, Scalar laps, Scalar speed, Scalar a_max, Scalar x0,
+             Scalar y0, Scalar heading0) {
+    ClosedCurve& out = *this;
+    for (int k = 0; k <= Intervals; ++k) {
+      table_[k] = Scalar(0);
+      slope_[k] = Scalar(0);
+    }
+    out.profile_ = BangBang1D<Scalar>();
+    out.valid_ = false;
     out.shape_ = shape;
     out.size_ = size;
     out.laps_ = laps;
@@ -202,7 +225,7 @@ class ClosedCurve {
     out.c_ = cos_of(heading0);
     out.s_ = sin_of(heading0);
     if (!(size > Scalar(0)) || !(laps > Scalar(0)) || !finite(size) || !finite(laps)) {
-      return out;
+      return;
     }
     const Scalar two_pi = Scalar(6.28318530717958647692);
     const Scalar h = two_pi / Scalar(Intervals);
@@ -219,7 +242,6 @@ class ClosedCurve {
     out.slope_[Intervals] = out.slope_[0];
     out.profile_ = BangBang1D<Scalar>::plan(Scalar(0), Scalar(0), laps * out.perimeter(), speed, a_max);
     out.valid_ = out.profile_.valid();
-    return out;
   }
 
   OMNI_NODISCARD bool valid() const { return valid_; }

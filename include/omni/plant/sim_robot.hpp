@@ -36,6 +36,11 @@ class SimRobot {
   /// Hands a command to the firmware; it takes effect at the next tick.
   firmware::CommandStatus send(const Command& command) noexcept;
 
+  /// The firmware odometry's pose from now on (FirmwareCore::set_pose).
+  bool set_pose(double x_m, double y_m, double theta_rad) noexcept;
+  /// A piece of a path for the firmware's path mode (FirmwareCore::on_waypoints).
+  bool on_waypoints(std::uint8_t first, std::uint8_t count, const double (*xy)[2], std::uint8_t n) noexcept;
+
   /// New PI gains from the next tick on (bumpless); false, changing nothing, outside [0, 1000].
   bool set_gains(double kp, double ki) noexcept;
   /// A new firmware period from the next tick on; false, changing nothing, unless it is a whole
