@@ -3,7 +3,9 @@ description: >
   Beyond the paper (its future work, "follow complex trajectories"): the four corners of a 1 m
   square and back to the start, each a time-optimal move to rest with the heading held at 0, planned
   and tracked by the bench, on the robot's own odometry (case odometry) and on an overhead camera
-  fused with it (case camera, as RoboCup SSL vision); then a full turn on the spot by its heading.
+  fused with it (case camera, as RoboCup SSL vision), and planned and tracked by the robot's firmware
+  itself on the same odometry (case onboard: the same numbers as case odometry); then a full turn on
+  the spot by its heading.
 notes: >
   Each goto ends when its plan has run out and the pose estimate is within 1 cm and 1 deg of the
   corner (timeout 20 s). The camera samples the floor truth at 60 Hz with 3 mm and 0.5 deg of noise,
@@ -14,6 +16,7 @@ robot: paper
 cases:
   - {name: odometry, pose_source: odometry}
   - {name: camera, pose_source: camera}
+  - {name: onboard, tracker: robot}
 camera: {rate_hz: 60, position_sd_m: 0.003, heading_sd_deg: 0.5, latency_s: 0.03, drop_pct: 1, gain: 0.2}
 sequence:
   - {name: corner 1, goto: {x_m: 1, y_m: 0, theta_deg: 0}, until: {timeout_s: 20}}

@@ -2,7 +2,8 @@ name: track-circle
 description: >
   Beyond the paper: a circle of radius 0.5 m, counterclockwise from the start with the heading held,
   one lap from rest to rest at 0.3 m/s and at 0.6 m/s, tracked by the bench on the robot's odometry
-  and (the camera cases) on an overhead camera fused with it,
+  and (the camera cases) on an overhead camera fused with it, and at 0.3 m/s by the robot's firmware
+  itself on its own odometry (case 0.3 m/s onboard),
   scored as Palacin et al. (Sensors 2021) score three-wheel omni robots: RMS and largest distance
   from the path, RMS heading error.
 notes: >
@@ -16,6 +17,10 @@ cases:
   - name: 0.6 m/s
     sequence:
       - {name: lap, circle: {radius_m: 0.5, speed_mps: 0.6, laps: 1}, until: {timeout_s: 30}}
+  - name: 0.3 m/s onboard
+    tracker: robot
+    sequence:
+      - {name: lap, circle: {radius_m: 0.5, speed_mps: 0.3, laps: 1}, until: {timeout_s: 30}}
   - name: 0.3 m/s camera
     pose_source: camera
     sequence:

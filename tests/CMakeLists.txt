@@ -39,6 +39,7 @@ omni_add_gtest(NAME core_test
 omni_add_gtest(NAME firmware_test
   SOURCES firmware/velocity_pi_test.cpp firmware/speed_estimator_test.cpp
           firmware/twist_map_test.cpp firmware/firmware_core_test.cpp firmware/serial_codec_test.cpp
+          firmware/dead_reckoning_test.cpp firmware/motion_mode_test.cpp
   LIBS omni::firmware omni::core)
 
 omni_add_gtest(NAME motion_test

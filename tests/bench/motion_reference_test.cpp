@@ -184,6 +184,76 @@ TEST(MotionRunTest, TheTrackingMetricsAreTheSameLiveAndReplayedAndRunAgain) {
   }
 }
 
+// Onboard (the firmware plans and tracks on its own odometry) equals offboard (the bench plans and
+// tracks on the same odometry, from the same counts) bit for bit: every metric and every tick's
+// wheel setpoints, for a goto started away from the origin, a path and a figure-eight.
+TEST(MotionRunTest, OnboardEqualsOffboardOnTheSameOdometry) {
+  Scenario s = goto_and_turn();
+  Segment path = motion_segment(CommandKind::kPath);
+  path.motion.waypoints = {{0.8, 0.5}, {0.8, 0.9}, {0.3, 0.9}};
+  path.motion.speed_mps = 0.4;
+  path.motion.corner_speed_mps = 0.1;
+  path.motion.tolerance.position_m = 0.03;
+  Segment eight = motion_segment(CommandKind::kFigureEight);
+  eight.motion.size_m = 0.8;
+  eight.motion.speed_mps = 0.3;
+  eight.motion.laps = 1.0;
+  eight.motion.tolerance.position_m = 0.05;
+  eight.motion.tolerance.heading_deg = 5.0;
+  s.sequence.insert(s.sequence.begin() + 1, {path, eight});
+  s.cases = {Case{"bench", {}, {}}, Case{"robot", {}, {}}};
+  s.cases[1].overrides.tracker = Tracker::kRobot;
+  ScenarioOptions options;
+  options.motion = MotionSetup{};
+  options.keep_ticks = true;
+  const ScenarioResult r = run_scenario(s, sim_factory(), 5, options);
+  ASSERT_EQ(r.cases.size(), 2u);
+  const CaseRun& bench = r.cases[0].run;
+  const CaseRun& robot = r.cases[1].run;
+  EXPECT_EQ(r.cases[0].metrics.get("segments_timed_out"), 0.0);
+  ASSERT_EQ(bench.ticks.size(), robot.ticks.size());
+  for (std::size_t k = 0; k < bench.ticks.size(); ++k) {
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(bench.ticks[k].telemetry.setpoint_rad_s[i], robot.ticks[k].telemetry.setpoint_rad_s[i])
+          << "tick " << k;
+    }
+    if (bench.ticks[k].motion) {
+      ASSERT_TRUE(robot.ticks[k].motion.has_value());
+      EXPECT_EQ(bench.ticks[k].motion->reference.x, robot.ticks[k].motion->reference.x) << "tick " << k;
+      EXPECT_EQ(bench.ticks[k].motion->estimate.theta, robot.ticks[k].motion->estimate.theta) << "tick " << k;
+    }
+  }
+  // The robot was told to go, not how: its commands are the goals, the bench's are twists.
+  EXPECT_EQ(robot.ticks[robot.spans[0].first].telemetry.mode, firmware::Mode::kGoto);
+  EXPECT_EQ(bench.ticks[bench.spans[0].first].telemetry.mode, firmware::Mode::kBodyTwist);
+  for (const auto& [name, value] : r.cases[0].metrics.values) {
+    EXPECT_EQ(value, r.cases[1].metrics.get(name)) << name;
+  }
+}
+
+TEST(MotionRunTest, ARobotThatTakesNoPoseEndsAnOnboardRunRefused) {
+  Scenario s = goto_and_turn();
+  s.tracker = Tracker::kRobot;
+  ScenarioOptions options;
+  options.motion = MotionSetup{};
+  const LinkFactory deaf = [](const Case&, std::uint64_t) {
+    // An older firmware: everything a SimLink does but the pose.
+    struct NoPose : link::RobotLink {
+      link::SimLink inner{plant::RobotConfig{}};
+      const link::RobotInfo& info() const override { return inner.info(); }
+      link::LinkStatus send(const link::Command& c) override { return inner.send(c); }
+      link::LinkStatus next(link::TickSample& t) override { return inner.next(t); }
+      bool set_gains(double kp, double ki) override { return inner.set_gains(kp, ki); }
+      bool set_period(double period_s) override { return inner.set_period(period_s); }
+      bool set_conditions(const link::Conditions& c) override { return inner.set_conditions(c); }
+    };
+    return std::unique_ptr<link::RobotLink>(new NoPose);
+  };
+  const ScenarioResult r = run_scenario(s, deaf, 1, options);
+  EXPECT_FALSE(r.cases[0].run.complete);
+  EXPECT_EQ(r.cases[0].run.incomplete_cause, IncompleteCause::kRefused);
+}
+
 TEST(MotionRunTest, AMotionSequenceWithoutTheRobotsSettingsIsRefusedBeforeAnythingIsSent) {
   try {
     (void)run_scenario(goto_and_turn(), sim_factory(), 1);

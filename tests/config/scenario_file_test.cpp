@@ -131,6 +131,20 @@ sequence:
   EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s) << to_yaml(s);
 }
 
+TEST(ScenarioFileTest, ReadsTheTrackerAndRefusesWhatTheRobotCannotTrack) {
+  const std::string go = "sequence:\n  - {goto: {x_m: 1}}\n";
+  EXPECT_THAT(refusal("name: x\ntracker: firmware\n" + go),
+              AllOf(StartsWith("s.yaml:2:"), HasSubstr("tracker: 'firmware' is not a tracker; allowed: bench, robot")));
+  EXPECT_THAT(refusal("name: x\ntracker: robot\npose_source: camera\n" + go),
+              AllOf(StartsWith("s.yaml:2:"), HasSubstr("tracker: robot tracks on the firmware's own odometry: it needs pose_source odometry")));
+  EXPECT_THAT(refusal("name: x\ntracker: robot\nsequence:\n  - {name: ball, intercept: {target: {x_m: 1}}}\n"),
+              HasSubstr("tracker: robot cannot run segment ball: an intercept needs the target"));
+  EXPECT_THAT(refusal("name: x\ncases:\n  - {name: a, pose_source: camera, tracker: robot}\n" + go),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("cases[0].tracker: robot tracks on the firmware's own odometry")));
+  EXPECT_THAT(refusal("name: x\ncases:\n  - {name: a, tracker: onboard}\n" + go),
+              HasSubstr("cases[0].tracker: 'onboard' is not a tracker; allowed: bench, robot"));
+}
+
 TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
   const auto one = [](const std::string& segment) { return refusal("name: x\nsequence:\n  - " + segment + "\n"); };
   EXPECT_THAT(one("{goto: {x_m: 1, z_m: 2}}"), AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].goto.z_m: unknown key")));
@@ -446,6 +460,7 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
   s.faults.battery_min_v = real(0, 50);
   s.pose_source = chance(0.5) ? bench::PoseSource::kCamera : bench::PoseSource::kOdometry;
   s.camera = {real(1e-3, 1000), real(0, 1), real(0, 90), real(0, 1), real(0, 100), real(1e-3, 1)};
+  s.tracker = chance(0.5) ? bench::Tracker::kRobot : bench::Tracker::kBench;
   for (int i = whole(1, 4); i > 0; --i) {
     s.sequence.push_back(segment());
   }
@@ -457,6 +472,7 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
     if (chance(0.5)) c.overrides.period_s = real(0.0005, 1);
     if (chance(0.5)) c.overrides.lifted = chance(0.5);
     if (chance(0.5)) c.overrides.pose_source = chance(0.5) ? bench::PoseSource::kCamera : bench::PoseSource::kOdometry;
+    if (chance(0.5)) c.overrides.tracker = chance(0.5) ? bench::Tracker::kRobot : bench::Tracker::kBench;
     for (int k = chance(0.5) ? whole(1, 3) : 0; k > 0; --k) {
       c.sequence.push_back(segment());
     }
@@ -470,6 +486,28 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
   if (chance(0.5)) {
     s.kinematics_check = bench::KinematicsCheckSpec{real(-100, 100), real(-100, 100),
                                                     real(-1000, 1000), real(-3600, 3600)};
+  }
+  // What the robot cannot track (the camera, an intercept) goes back to the bench, as validate() asks.
+  const auto trackable = [&s](const bench::Case& c) {
+    if (c.overrides.pose_source.value_or(s.pose_source) == bench::PoseSource::kCamera) {
+      return false;
+    }
+    for (const bench::Segment& seg : bench::sequence_of(s, c)) {
+      if (seg.command == bench::CommandKind::kIntercept) {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (bench::Case& c : s.cases) {
+    if (c.overrides.tracker == bench::Tracker::kRobot && !trackable(c)) {
+      c.overrides.tracker = bench::Tracker::kBench;
+    }
+  }
+  for (const bench::Case& c : bench::cases_of(s)) {
+    if (!c.overrides.tracker && !trackable(c)) {
+      s.tracker = bench::Tracker::kBench;
+    }
   }
   return s;
 }

@@ -1,0 +1,178 @@
+// The firmware's onboard motion modes (goto, path, circle, figure8) on a plant that turns each wheel
+// at its setpoint exactly (encoder counts quantised): the same Follower the bench runs, on the
+// firmware's own odometry.
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "omni/core/kinematics.hpp"
+#include "omni/firmware/firmware_core.hpp"
+#include "omni/motion/settings.hpp"
+
+namespace omni::firmware {
+namespace {
+
+struct IdealHal {
+  double angle[3] = {0.0, 0.0, 0.0};  // wheel angles, rad
+  int16_t pwm[3] = {0, 0, 0};
+  uint32_t now_us = 0;
+  double counts_per_rev = 550.0;
+  void read_counts(int32_t out[3]) {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = static_cast<int32_t>(std::floor(angle[i] / (2.0 * std::numbers::pi) * counts_per_rev));
+    }
+  }
+  void write_pwm(const int16_t in[3]) {
+    for (int i = 0; i < 3; ++i) {
+      pwm[i] = in[i];
+    }
+  }
+  uint32_t micros() { return now_us; }
+  double battery_v() { return 12.0; }
+};
+
+using Core = FirmwareCore<double, IdealHal>;
+
+Core::Config config(bool with_motion = true) {
+  Core::Config c;
+  const OmniKinematics kin;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      c.twist_map.m[i][j] = kin.inverse_matrix()(i, j);
+      c.odometry_map.m[i][j] = kin.forward_matrix()(i, j) * 2.0 * std::numbers::pi / c.counts_per_rev;
+    }
+  }
+  if (with_motion) {
+    // No lead: the lead makes up for the wheels' lag, which this plant does not have.
+    motion::Settings settings;
+    settings.lead_s = 0.0;
+    c.motion = settings.follower<double>(c.period_s);
+  }
+  return c;
+}
+
+// One period: the wheels turned at the setpoints of the last tick, then the firmware ticks.
+void tick(Core& dut, IdealHal& hal) {
+  const double period_s = dut.config().period_s;
+  for (int i = 0; i < 3; ++i) {
+    hal.angle[i] += dut.telemetry().setpoint_rad_s[i] * period_s;
+  }
+  hal.now_us += dut.period_us();
+  dut.tick();
+}
+
+// Ticks, sending `command` again every tick as a bench does, until the reference has ended and the
+// pose is within 1 cm and 1 deg of goal (or max_ticks).
+int run_until_there(Core& dut, IdealHal& hal, const Command<double>& command, double gx, double gy,
+                    double gtheta, int max_ticks) {
+  for (int n = 1; n <= max_ticks; ++n) {
+    EXPECT_EQ(dut.on_command(command), CommandStatus::kAccepted);
+    tick(dut, hal);
+    const Telemetry<double>& t = dut.telemetry();
+    if (t.motion_state == MotionState::kEnded && std::hypot(t.pose[0] - gx, t.pose[1] - gy) < 0.01 &&
+        std::abs(t.pose[2] - gtheta) < 1.0 * std::numbers::pi / 180.0) {
+      return n;
+    }
+  }
+  return -1;
+}
+
+TEST(MotionModeTest, IsRefusedByARobotWithoutMotionSettings) {
+  IdealHal hal;
+  Core dut(config(false), hal);
+  EXPECT_EQ(dut.on_command(make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1)), CommandStatus::kRejected);
+  EXPECT_EQ(dut.telemetry().commands_rejected, 1u);
+  tick(dut, hal);
+  EXPECT_EQ(dut.telemetry().mode, Mode::kStop);
+  EXPECT_EQ(dut.telemetry().motion_state, MotionState::kIdle);
+}
+
+TEST(MotionModeTest, AGotoOnAnIdealPlantEndsAtItsGoalInTheFrameAPoseSet) {
+  IdealHal hal;
+  Core dut(config(), hal);
+  ASSERT_TRUE(dut.set_pose(1.0, 1.0, 0.0));
+  EXPECT_FALSE(dut.set_pose(NAN, 0.0, 0.0));
+  const Command<double> go = make_command(Mode::kGoto, 1.5, 0.7, std::numbers::pi / 2.0, 1);
+  const int ticks = run_until_there(dut, hal, go, 1.5, 0.7, std::numbers::pi / 2.0, 2000);
+  ASSERT_GT(ticks, 0) << "pose " << dut.telemetry().pose[0] << ", " << dut.telemetry().pose[1];
+  // A time-optimal plan under 70 % of Table 3's limits: 0.58 m from rest to rest at 0.608 m/s^2 is
+  // 2 sqrt(0.58 / 0.608) = 1.95 s (the turn is stretched to it); the ideal plant follows it to
+  // within a few ticks of its end.
+  EXPECT_GT(ticks * 0.015, 1.9);
+  EXPECT_LT(ticks * 0.015, 2.2);
+  EXPECT_EQ(dut.telemetry().replans, 0u);
+  // Ended: the reference holds the goal.
+  EXPECT_NEAR(dut.telemetry().reference[0], 1.5, 1e-9);
+  EXPECT_NEAR(dut.telemetry().reference[1], 0.7, 1e-9);
+}
+
+TEST(MotionModeTest, TheSameCommandAgainKeepsThePlanAndANewOnePlansFromThePoseNow) {
+  IdealHal hal;
+  Core dut(config(), hal);
+  const Command<double> go = make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1);
+  ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);
+  for (int n = 0; n < 40; ++n) {
+    (void)dut.on_command(make_command(Mode::kGoto, 1.0, 0.0, 0.0, static_cast<uint32_t>(n + 2)));
+    tick(dut, hal);
+  }
+  const double x_ref = dut.telemetry().reference[0];
+  EXPECT_GT(x_ref, 0.1);  // 0.6 s into the plan, not started again each tick
+  EXPECT_EQ(dut.telemetry().motion_state, MotionState::kFollowing);
+  // Another goal: planned from the pose now, so its reference starts where the robot is.
+  (void)dut.on_command(make_command(Mode::kGoto, 0.0, 1.0, 0.0, 99));
+  tick(dut, hal);
+  EXPECT_NEAR(dut.telemetry().reference[0], dut.telemetry().pose[0], 0.01);
+  EXPECT_NEAR(dut.telemetry().reference[0], x_ref, 0.03);
+  EXPECT_EQ(dut.telemetry().replans, 0u);
+}
+
+TEST(MotionModeTest, APathNeedsAllItsWaypointsAndPassesThemAll) {
+  IdealHal hal;
+  Core dut(config(), hal);
+  const double first[2][2] = {{0.5, 0.0}, {0.5, 0.5}};
+  const double last[1][2] = {{0.0, 0.5}};
+  const Command<double> path = make_command(Mode::kPath, 0.4, 0.1, 3.0, 1);
+  EXPECT_EQ(dut.on_command(path), CommandStatus::kRejected);  // no waypoints yet
+  ASSERT_TRUE(dut.on_waypoints(0, 3, first, 2));
+  EXPECT_EQ(dut.on_command(path), CommandStatus::kRejected);  // one still missing
+  EXPECT_FALSE(dut.on_waypoints(2, 4, last, 1));  // not the path being received
+  EXPECT_FALSE(dut.on_waypoints(3, 3, last, 1));  // beyond its end
+  ASSERT_TRUE(dut.on_waypoints(2, 3, last, 1));
+  EXPECT_EQ(dut.on_command(make_command(Mode::kPath, 0.4, 0.1, 2.0, 1)), CommandStatus::kRejected);
+  EXPECT_EQ(dut.telemetry().commands_rejected, 3u);
+  const int ticks = run_until_there(dut, hal, path, 0.0, 0.5, 0.0, 2000);
+  ASSERT_GT(ticks, 0);
+}
+
+TEST(MotionModeTest, ACircleComesBackToWhereItStarted) {
+  IdealHal hal;
+  Core dut(config(), hal);
+  ASSERT_TRUE(dut.set_pose(0.2, -0.1, 0.3));
+  const int ticks = run_until_there(dut, hal, make_command(Mode::kCircle, 0.5, 0.3, 1.0, 1), 0.2, -0.1,
+                                    0.3, 4000);
+  ASSERT_GT(ticks, 0);
+  // One lap of pi m at 0.3 m/s, from rest to rest: a little over 10.5 s.
+  EXPECT_GT(ticks * 0.015, 10.4);
+}
+
+TEST(MotionModeTest, TheWatchdogStopsAMotionAndTheNextCommandPlansAgain) {
+  IdealHal hal;
+  Core dut(config(), hal);
+  const Command<double> go = make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1);
+  ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);
+  for (int n = 0; n < 60; ++n) {  // 0.9 s without a command: the watchdog (0.5 s) trips
+    tick(dut, hal);
+  }
+  EXPECT_TRUE(dut.telemetry().watchdog_tripped);
+  EXPECT_EQ(dut.telemetry().setpoint_rad_s[1], 0.0);
+  const double x_stopped = dut.telemetry().pose[0];
+  ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);  // the same goal: a fresh plan
+  tick(dut, hal);
+  EXPECT_NEAR(dut.telemetry().reference[0], x_stopped, 0.01);
+  EXPECT_EQ(dut.telemetry().motion_state, MotionState::kFollowing);
+}
+
+}  // namespace
+}  // namespace omni::firmware
