@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "omni/firmware/dead_reckoning.hpp"
 #include "omni/firmware/firmware_core.hpp"
 #include "omni/firmware/messages.hpp"
 #include "omni/firmware/portable.hpp"
@@ -13,6 +14,7 @@
 #include "omni/firmware/twist_map.hpp"
 #include "omni/firmware/velocity_pi.hpp"
 #include "omni/motion/bang_bang.hpp"
+#include "omni/motion/follower.hpp"
 #include "omni/motion/path.hpp"
 #include "omni/motion/pose_trajectory.hpp"
 #include "omni/motion/settings.hpp"
@@ -112,5 +114,18 @@ int main() {
       omni::motion::State2<float>{1.0f, 0.0f, 0.0f},
       omni::motion::Limits<float>{1.0f, 0.8f, static_cast<float>(settings.top_turn_rate_rad_s), 6.0f});
   expect_near(pose.duration(), 2.2360680f, 1e-4f);
+  // The onboard goto in float: the core takes it with motion settings, and the first tick's
+  // reference is still at the start (the pose the plan began from).
+  fc.motion = settings.follower<float>(fc.period_s);
+  fw::FirmwareCore<float, NullHal> mover(fc, hal);
+  if (!mover.set_pose(0.5f, 0.0f, 0.0f) ||
+      mover.on_command(fw::make_command(fw::Mode::kGoto, 1.5f, 0.0f, 0.0f, 1)) != fw::CommandStatus::kAccepted) {
+    return 5;
+  }
+  mover.tick();
+  if (mover.telemetry().motion_state != fw::MotionState::kFollowing) {
+    ++failures;
+  }
+  expect_near(mover.telemetry().reference[0], 0.5f, 1e-3f);
   return failures == 0 ? 0 : 2;
 }
