@@ -113,7 +113,7 @@ else()
 endif()
 find_program(OMNI_LCM_GEN lcm-gen REQUIRED)
 set(OMNI_LCM_TYPES command_t telemetry_t ground_truth_t params_t step_request_t step_reply_t
-                   status_t)
+                   status_t pose_t waypoints_t)
 set(OMNI_LCM_SOURCES "")
 set(OMNI_LCM_HEADERS "")
 foreach(type IN LISTS OMNI_LCM_TYPES)

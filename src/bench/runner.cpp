@@ -271,7 +271,8 @@ class CaseRunner {
                                 [](const Segment& s) { return is_motion(s.command); }) &&
         !link_.set_pose(first.odometry)) {
       lose(IncompleteCause::kRefused,
-           "the robot does not take a pose (tracker: robot needs a firmware with the motion modes)");
+           "the robot does not take a pose: tracker: robot needs a firmware with the motion modes "
+           "(a CSV recording cannot replay an onboard run: it has no motion state)");
       return false;
     }
     robot_pose_ = first.odometry;

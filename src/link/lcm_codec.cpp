@@ -1,11 +1,14 @@
 #include "omni/link/lcm_codec.hpp"
 
+#include <algorithm>
+
 namespace omni::link {
 
 Channels channels_for(const std::string& name) {
   const std::string prefix = name.empty() ? std::string() : name + "/";
   return {prefix + "COMMAND", prefix + "TELEMETRY", prefix + "GROUND_TRUTH", prefix + "PARAMS",
-          prefix + "STEP",    prefix + "STEP_REPLY", prefix + "STATUS"};
+          prefix + "STEP",    prefix + "STEP_REPLY", prefix + "STATUS",       prefix + "POSE",
+          prefix + "WAYPOINTS"};
 }
 
 omni::command_t encode_command(const Command& command, std::int64_t utime, std::int64_t client) {
@@ -49,6 +52,12 @@ omni::telemetry_t encode_telemetry(const Telemetry& t, std::int64_t utime, std::
   m.command_sequence = static_cast<std::int32_t>(t.command_sequence);
   m.commands_clamped = t.commands_clamped;
   m.commands_rejected = t.commands_rejected;
+  for (int i = 0; i < 3; ++i) {
+    m.pose[i] = t.pose[i];
+    m.reference[i] = t.reference[i];
+  }
+  m.motion_state = static_cast<std::int8_t>(t.motion_state);
+  m.replans = t.replans;
   return m;
 }
 
@@ -70,7 +79,55 @@ Telemetry decode_telemetry(const omni::telemetry_t& m) {
   t.command_sequence = static_cast<std::uint32_t>(m.command_sequence);
   t.commands_clamped = static_cast<std::uint16_t>(m.commands_clamped);
   t.commands_rejected = static_cast<std::uint16_t>(m.commands_rejected);
+  for (int i = 0; i < 3; ++i) {
+    t.pose[i] = m.pose[i];
+    t.reference[i] = m.reference[i];
+  }
+  t.motion_state = m.motion_state >= 0 &&
+                           m.motion_state <= static_cast<std::int8_t>(firmware::MotionState::kNoPlan)
+                       ? static_cast<firmware::MotionState>(m.motion_state)
+                       : firmware::MotionState::kIdle;
+  t.replans = static_cast<std::uint16_t>(m.replans);
   return t;
+}
+
+omni::pose_t encode_pose(const Pose2& X_WB, std::int64_t utime, std::int64_t client) {
+  omni::pose_t m{};
+  m.utime = utime;
+  m.client = client;
+  m.x_m = X_WB.x;
+  m.y_m = X_WB.y;
+  m.theta_rad = X_WB.theta;
+  return m;
+}
+
+Pose2 decode_pose(const omni::pose_t& m) { return {m.x_m, m.y_m, m.theta_rad}; }
+
+omni::waypoints_t encode_waypoints(const std::vector<std::array<double, 2>>& xy, std::int64_t utime,
+                                   std::int64_t client) {
+  omni::waypoints_t m{};
+  m.utime = utime;
+  m.client = client;
+  m.count = static_cast<std::int16_t>(xy.size());
+  m.x_m.reserve(xy.size());
+  m.y_m.reserve(xy.size());
+  for (const auto& p : xy) {
+    m.x_m.push_back(p[0]);
+    m.y_m.push_back(p[1]);
+  }
+  return m;
+}
+
+bool decode_waypoints(const omni::waypoints_t& m, std::vector<std::array<double, 2>>& out) {
+  const auto n = static_cast<std::size_t>(std::max<std::int16_t>(m.count, 0));
+  if (m.count < 1 || m.count > firmware::kMaxPathPoints || m.x_m.size() < n || m.y_m.size() < n) {
+    return false;
+  }
+  out.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k] = {m.x_m[k], m.y_m[k]};
+  }
+  return true;
 }
 
 omni::ground_truth_t encode_ground_truth(const TruthSample& g, std::int32_t epoch,

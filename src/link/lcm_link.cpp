@@ -51,6 +51,8 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
   subscriptions_.add(channels_.step_reply, &LcmLink::on_step_reply, this);
   subscriptions_.add(channels_.command, &LcmLink::on_command, this);
   subscriptions_.add(channels_.step, &LcmLink::on_step, this);
+  subscriptions_.add(channels_.pose, &LcmLink::on_pose, this);
+  subscriptions_.add(channels_.waypoints, &LcmLink::on_waypoints, this);
   // Any parameter update is answered with a status: an empty one asks who is there, and changes
   // nothing, so that a robot another bench drives is not reset under it.
   ask(params_message(), "no robot answered");
@@ -212,6 +214,23 @@ bool LcmLink::set_gains(double kp, double ki) {
   return true;
 }
 
+// Published like a command, before the step request that must see them: the robot applies them in
+// the order they were sent (RobotServer), so in lockstep the next tick runs with them.
+bool LcmLink::set_pose(const Pose2& X_WB) {
+  const omni::pose_t m = encode_pose(X_WB, wall_utime(), options_.client);
+  bus_.publish(channels_.pose, &m);
+  return true;
+}
+
+bool LcmLink::send_waypoints(const std::vector<std::array<double, 2>>& xy) {
+  if (xy.empty() || xy.size() > static_cast<std::size_t>(firmware::kMaxPathPoints)) {
+    return false;
+  }
+  const omni::waypoints_t m = encode_waypoints(xy, wall_utime(), options_.client);
+  bus_.publish(channels_.waypoints, &m);
+  return true;
+}
+
 bool LcmLink::set_period(double period_s) {
   omni::params_t m = params_message();
   m.set_period = true;
@@ -286,23 +305,39 @@ void LcmLink::on_step_reply(const lcm::ReceiveBuffer* rbuf, const std::string& /
   }
 }
 
+void LcmLink::notice(std::int64_t client, const char* doing, const std::string& channel) {
+  if (started_ && !options_.watch && client != options_.client && conflict_.empty()) {
+    conflict_ = "another bench (client " + hex(client) + ") is " + doing + " the robot on " +
+                channel + ": two benches cannot drive one robot; give each its own "
+                "robot (omni-sim --name) and --name";
+  }
+}
+
 void LcmLink::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::command_t m{};
-  if (started_ && !options_.watch && decode_bytes(rbuf->data, rbuf->data_size, m) &&
-      m.client != options_.client && conflict_.empty()) {
-    conflict_ = "another bench (client " + hex(m.client) + ") is commanding the robot on " +
-                channels_.command + ": two benches cannot drive one robot; give each its own "
-                "robot (omni-sim --name) and --name";
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
+    notice(m.client, "commanding", channels_.command);
   }
 }
 
 void LcmLink::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::step_request_t m{};
-  if (started_ && !options_.watch && decode_bytes(rbuf->data, rbuf->data_size, m) &&
-      m.client != options_.client && conflict_.empty()) {
-    conflict_ = "another bench (client " + hex(m.client) + ") is stepping the robot on " +
-                channels_.step + ": two benches cannot drive one robot; give each its own "
-                "robot (omni-sim --name) and --name";
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
+    notice(m.client, "stepping", channels_.step);
+  }
+}
+
+void LcmLink::on_pose(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  omni::pose_t m{};
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
+    notice(m.client, "setting the pose of", channels_.pose);
+  }
+}
+
+void LcmLink::on_waypoints(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  omni::waypoints_t m{};
+  if (decode_bytes(rbuf->data, rbuf->data_size, m)) {
+    notice(m.client, "sending waypoints to", channels_.waypoints);
   }
 }
 

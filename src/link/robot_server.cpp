@@ -24,6 +24,8 @@ RobotServer::RobotServer(lcm::LCM& bus, RobotBackend& backend, Options options)
       channels_(channels_for(options_.name)),
       subscriptions_(bus) {
   subscriptions_.add(channels_.command, &RobotServer::on_command, this);
+  subscriptions_.add(channels_.pose, &RobotServer::on_pose, this);
+  subscriptions_.add(channels_.waypoints, &RobotServer::on_waypoints, this);
   subscriptions_.add(channels_.params, &RobotServer::on_params, this);
   subscriptions_.add(channels_.step, &RobotServer::on_step, this);
 }
@@ -69,6 +71,37 @@ void RobotServer::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& 
   driver_client_ = m.client;
   driver_wall_us_ = wall_utime();
   backend_.command(command);
+}
+
+// A pose and waypoints are taken as commands are, from any client (a bench notices another one's on
+// its robot and stops): they make their sender the robot's driver. LCM hands a subscriber the
+// messages of one sender in the order they were published, whatever their channels, so a pose or
+// waypoints published before a step request (or a command) is applied before it.
+void RobotServer::on_pose(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  omni::pose_t m{};
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m)) {
+    ++dropped_;
+    return;
+  }
+  driver_client_ = m.client;
+  driver_wall_us_ = wall_utime();
+  if (!backend_.set_pose(decode_pose(m))) {
+    ++dropped_;
+  }
+}
+
+void RobotServer::on_waypoints(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  omni::waypoints_t m{};
+  std::vector<std::array<double, 2>> xy;
+  if (!decode_bytes(rbuf->data, rbuf->data_size, m) || !decode_waypoints(m, xy)) {
+    ++dropped_;
+    return;
+  }
+  driver_client_ = m.client;
+  driver_wall_us_ = wall_utime();
+  if (!backend_.set_waypoints(xy)) {
+    ++dropped_;
+  }
 }
 
 void RobotServer::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {

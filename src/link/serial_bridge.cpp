@@ -171,6 +171,22 @@ void SerialBridge::command(const Command& c) {
   write_frame(frame, firmware::serial::encode_command(c, frame));
 }
 
+bool SerialBridge::set_pose(const Pose2& X_WB) {
+  std::uint8_t frame[firmware::serial::kMaxEncoded];
+  write_frame(frame, firmware::serial::encode_pose(static_cast<float>(X_WB.x),
+                                                   static_cast<float>(X_WB.y),
+                                                   static_cast<float>(X_WB.theta), frame));
+  return true;  // a failed write is counted there; the firmware refuses non-finite values itself
+}
+
+bool SerialBridge::set_waypoints(const std::vector<std::array<double, 2>>& xy) {
+  const std::vector<std::vector<std::uint8_t>> frames = waypoint_frames(xy);
+  for (const auto& frame : frames) {
+    write_frame(frame.data(), static_cast<int>(frame.size()));
+  }
+  return !frames.empty();
+}
+
 bool SerialBridge::set_gains(double kp, double ki) {
   std::uint8_t frame[firmware::serial::kMaxEncoded];
   write_frame(frame, firmware::serial::encode_params(static_cast<float>(kp),

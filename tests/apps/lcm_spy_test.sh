@@ -10,7 +10,7 @@ log=$(mktemp)
 timeout 8 xvfb-run -a bash "$src/scripts/lcm-spy.sh" --lcm-url='udpm://239.255.76.67:7667?ttl=0' >"$log" 2>&1
 status=$?
 check "lcm-spy is still running after 8 s" test "$status" -eq 124
-check "it found omnibench's seven LCM types" grep -q "Found 7 LCM types" "$log"
+check "it found omnibench's nine LCM types" grep -q "Found 9 LCM types" "$log"
 cat "$log" | head -5
 rm -f "$log"
 echo "$passed passed, $failed failed"

@@ -13,6 +13,7 @@
 #include <vector>
 #include <lcm/lcm-cpp.hpp>
 
+#include "omni/link/serial_bridge.hpp"
 #include "omni/params_t.hpp"
 #include "omni/step_reply_t.hpp"
 #include "omni/step_request_t.hpp"
@@ -56,7 +57,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 TEST(LcmCodecTest, CommandRoundTripsThroughMemq) {
   std::mt19937_64 rng(1);
   for (int k = 0; k < 200; ++k) {
-    Command c = firmware::make_command(static_cast<firmware::Mode>(k % 4), odd_double(rng),
+    Command c = firmware::make_command(static_cast<firmware::Mode>(k % 8), odd_double(rng),
                                        odd_double(rng), odd_double(rng), static_cast<std::uint32_t>(k * 7919));
     const omni::command_t wire = through_lcm(encode_command(c, 123456789012LL + k));
     EXPECT_EQ(wire.utime, 123456789012LL + k);
@@ -88,6 +89,12 @@ TEST(LcmCodecTest, TelemetryRoundTripsThroughMemq) {
     t.command_sequence = static_cast<std::uint32_t>(rng());
     t.commands_clamped = static_cast<std::uint16_t>(k);
     t.commands_rejected = static_cast<std::uint16_t>(2 * k);
+    for (int i = 0; i < 3; ++i) {
+      t.pose[i] = odd_double(rng);
+      t.reference[i] = odd_double(rng);
+    }
+    t.motion_state = static_cast<firmware::MotionState>(k % 4);
+    t.replans = static_cast<std::uint16_t>(65535 - k);
     const Telemetry back = decode_telemetry(through_lcm(encode_telemetry(t, k * 15000LL)));
     EXPECT_EQ(back.time_us, t.time_us);
     EXPECT_EQ(back.sequence, t.sequence);
@@ -103,7 +110,91 @@ TEST(LcmCodecTest, TelemetryRoundTripsThroughMemq) {
     EXPECT_EQ(back.command_sequence, t.command_sequence);
     EXPECT_EQ(back.commands_clamped, t.commands_clamped);
     EXPECT_EQ(back.commands_rejected, t.commands_rejected);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(same_bits(back.pose[i], t.pose[i]));
+      EXPECT_TRUE(same_bits(back.reference[i], t.reference[i]));
+    }
+    EXPECT_EQ(back.motion_state, t.motion_state);
+    EXPECT_EQ(back.replans, t.replans);
   }
+}
+
+TEST(LcmCodecTest, AnUnknownMotionStateReadsAsIdle) {
+  Telemetry t;
+  t.motion_state = firmware::MotionState::kFollowing;
+  omni::telemetry_t m = encode_telemetry(t, 0);
+  for (const std::int8_t bad : {std::int8_t{4}, std::int8_t{-1}, std::int8_t{127}, std::int8_t{-128}}) {
+    m.motion_state = bad;
+    EXPECT_EQ(decode_telemetry(through_lcm(m)).motion_state, firmware::MotionState::kIdle) << int{bad};
+  }
+  m.motion_state = 3;
+  EXPECT_EQ(decode_telemetry(m).motion_state, firmware::MotionState::kNoPlan);
+}
+
+TEST(LcmCodecTest, PoseRoundTripsThroughMemq) {
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 200; ++k) {
+    const Pose2 X_WB{odd_double(rng), odd_double(rng), odd_double(rng)};
+    const omni::pose_t wire = through_lcm(encode_pose(X_WB, 1000LL + k, 77 + k));
+    EXPECT_EQ(wire.utime, 1000LL + k);
+    EXPECT_EQ(wire.client, 77 + k);
+    const Pose2 back = decode_pose(wire);
+    EXPECT_TRUE(same_bits(back.x, X_WB.x));
+    EXPECT_TRUE(same_bits(back.y, X_WB.y));
+    EXPECT_TRUE(same_bits(back.theta, X_WB.theta));
+  }
+}
+
+TEST(LcmCodecTest, WaypointsRoundTripThroughMemq) {
+  std::mt19937_64 rng(6);
+  for (int n = 1; n <= firmware::kMaxPathPoints; ++n) {
+    std::vector<std::array<double, 2>> xy(static_cast<std::size_t>(n));
+    for (auto& p : xy) {
+      p = {odd_double(rng), odd_double(rng)};
+    }
+    const omni::waypoints_t wire = through_lcm(encode_waypoints(xy, 42, 9));
+    EXPECT_EQ(wire.utime, 42);
+    EXPECT_EQ(wire.client, 9);
+    EXPECT_EQ(wire.count, n);
+    std::vector<std::array<double, 2>> back;
+    ASSERT_TRUE(decode_waypoints(wire, back));
+    ASSERT_EQ(back.size(), xy.size());
+    for (std::size_t k = 0; k < xy.size(); ++k) {
+      EXPECT_TRUE(same_bits(back[k][0], xy[k][0])) << n << " " << k;
+      EXPECT_TRUE(same_bits(back[k][1], xy[k][1])) << n << " " << k;
+    }
+  }
+}
+
+TEST(LcmCodecTest, WaypointsOfACountOutOfRangeAreRefused) {
+  const std::vector<std::array<double, 2>> one_point{{1.0, 2.0}};
+  std::vector<std::array<double, 2>> out{{5.0, 6.0}};
+  for (const int n : {0, firmware::kMaxPathPoints + 1}) {
+    const std::vector<std::array<double, 2>> xy(static_cast<std::size_t>(n), {0.5, 0.5});
+    EXPECT_FALSE(decode_waypoints(encode_waypoints(xy, 0), out)) << n;
+    ASSERT_EQ(out.size(), 1u);  // unchanged
+    EXPECT_EQ(out[0][0], 5.0);
+  }
+  omni::waypoints_t lying = encode_waypoints(one_point, 0);
+  lying.count = 2;  // more than the arrays hold
+  EXPECT_FALSE(decode_waypoints(lying, out));
+  lying.count = -1;
+  EXPECT_FALSE(decode_waypoints(lying, out));
+  EXPECT_EQ(out[0][0], 5.0);
+}
+
+TEST(LcmCodecTest, WaypointsBytesWithANegativeCountDoNotDecode) {
+  const omni::waypoints_t m = encode_waypoints({{1.0, 2.0}, {3.0, 4.0}}, 0);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  ASSERT_EQ(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  omni::waypoints_t back{};
+  ASSERT_TRUE(decode_bytes(bytes.data(), bytes.size(), back));
+  EXPECT_EQ(back.count, 2);
+  bytes[8 + 8 + 8] = 0xFF;  // fingerprint, utime, client, then the int16 count: make it -1...
+  bytes[8 + 8 + 8 + 1] = 0xFF;
+  EXPECT_FALSE(decode_bytes(bytes.data(), bytes.size(), back));
+  bytes[8 + 8 + 8] = 0x7F;  // ...or 32767, beyond the buffer
+  EXPECT_FALSE(decode_bytes(bytes.data(), bytes.size(), back));
 }
 
 TEST(LcmCodecTest, GroundTruthRoundTripsThroughMemq) {
@@ -316,6 +407,64 @@ TEST(LcmCodecTest, ChannelsArePrefixedByTheRobotName) {
   EXPECT_EQ(channels_for("").telemetry, "TELEMETRY");
   EXPECT_EQ(channels_for("alpha").command, "alpha/COMMAND");
   EXPECT_EQ(channels_for("alpha").step_reply, "alpha/STEP_REPLY");
+  EXPECT_EQ(channels_for("alpha").pose, "alpha/POSE");
+  EXPECT_EQ(channels_for("").waypoints, "WAYPOINTS");
+}
+
+// omni-bridge's half of the waypoints: the serial frames a waypoints_t becomes (the bridge writes
+// them in this order, at once). Here because omni::serial_bridge has no test of its own.
+struct PathPieces {
+  int frames = 0;
+  std::vector<int> firsts;
+  std::vector<int> counts;
+  float xy[firmware::kMaxPathPoints][2] = {};
+  void on_waypoints(std::uint8_t first, std::uint8_t count, const float (*piece)[2], std::uint8_t n) {
+    ++frames;
+    firsts.push_back(first);
+    counts.push_back(count);
+    for (int k = 0; k < n; ++k) {
+      xy[first + k][0] = piece[k][0];
+      xy[first + k][1] = piece[k][1];
+    }
+  }
+  void on_command(const firmware::Command<float>&) {}
+  void set_gains(float, float) {}
+  void set_period(float) {}
+  void set_pose(float, float, float) {}
+};
+
+TEST(WaypointFramesTest, TwentyFivePointsBecomeThreeFramesThatDecodeBack) {
+  std::vector<std::array<double, 2>> xy;
+  for (int k = 0; k < 25; ++k) {
+    xy.push_back({0.1 * k, -0.05 * k + 0.3});
+  }
+  const auto frames = waypoint_frames(xy);
+  ASSERT_EQ(frames.size(), 3u);  // ceil(25 / 11)
+  firmware::serial::FrameDecoder decoder;
+  PathPieces robot;
+  for (const auto& frame : frames) {
+    for (const std::uint8_t byte : frame) {
+      if (decoder.feed(byte)) {
+        EXPECT_EQ(decoder.id(), firmware::serial::MessageId::kWaypoints);
+        EXPECT_TRUE((firmware::serial::dispatch<float>(decoder, robot)));
+      }
+    }
+  }
+  EXPECT_EQ(decoder.errors(), 0u);
+  ASSERT_EQ(robot.frames, 3);
+  EXPECT_EQ(robot.firsts, (std::vector<int>{0, 11, 22}));
+  EXPECT_EQ(robot.counts, (std::vector<int>{25, 25, 25}));
+  for (std::size_t k = 0; k < xy.size(); ++k) {
+    EXPECT_EQ(robot.xy[k][0], static_cast<float>(xy[k][0])) << k;  // f32 on the wire
+    EXPECT_EQ(robot.xy[k][1], static_cast<float>(xy[k][1])) << k;
+  }
+}
+
+TEST(WaypointFramesTest, NoPointOrTooManyGiveNoFrame) {
+  EXPECT_TRUE(waypoint_frames({}).empty());
+  EXPECT_TRUE(waypoint_frames(std::vector<std::array<double, 2>>(33, {0.0, 0.0})).empty());
+  EXPECT_EQ(waypoint_frames(std::vector<std::array<double, 2>>(32, {0.0, 0.0})).size(), 3u);
+  EXPECT_EQ(waypoint_frames(std::vector<std::array<double, 2>>(11, {0.0, 0.0})).size(), 1u);
 }
 
 }  // namespace

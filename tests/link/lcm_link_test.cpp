@@ -3,10 +3,14 @@
 
 #include "omni/link/lcm_link.hpp"
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +35,10 @@ class LoopbackLink final : public RobotLink {
   LinkStatus send(const Command& c) override { return link_->send(c); }
   LinkStatus next(TickSample& t) override { return link_->next(t); }
   bool set_gains(double kp, double ki) override { return link_->set_gains(kp, ki); }
+  bool set_pose(const Pose2& X_WB) override { return link_->set_pose(X_WB); }
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override {
+    return link_->send_waypoints(xy);
+  }
   bool set_period(double period_s) override { return link_->set_period(period_s); }
   bool set_conditions(const Conditions& c) override { return link_->set_conditions(c); }
   SimNode& node() { return node_; }
@@ -98,6 +106,174 @@ TEST(LcmLinkTest, LockstepOverLcmEqualsInProcess) {
   }
   EXPECT_EQ(direct.cases[0].metrics.get("cycle_error.true.mean_cm"),
             over_lcm.cases[0].metrics.get("cycle_error.true.mean_cm"));
+}
+
+// A goto and a path that the robot tracks itself (tracker: robot), on a robot with tolerances.
+bench::Scenario onboard_goto_and_path() {
+  bench::Scenario s;
+  s.name = "onboard";
+  s.tracker = bench::Tracker::kRobot;
+  bench::Segment go;
+  go.name = "goto";
+  go.command = bench::CommandKind::kGoto;
+  go.motion.x_m = 0.4;
+  go.motion.y_m = 0.2;
+  go.motion.theta_deg = 30.0;
+  go.motion.tolerance.position_m = 0.02;
+  go.until.kind = bench::EndKind::kReached;
+  go.until.timeout_s = 10.0;
+  bench::Segment path;
+  path.name = "path";
+  path.command = bench::CommandKind::kPath;
+  path.motion.waypoints = {{0.6, 0.2}, {0.6, 0.5}, {0.3, 0.5}};
+  path.motion.speed_mps = 0.4;
+  path.motion.corner_speed_mps = 0.1;
+  path.motion.tolerance.position_m = 0.03;
+  path.until.kind = bench::EndKind::kReached;
+  path.until.timeout_s = 15.0;
+  s.sequence = {go, path};
+  return s;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(LcmLinkTest, AnOnboardGotoAndPathOverLcmInLockstepEqualInProcessBitForBit) {
+  // The pose and the waypoints go over POSE and WAYPOINTS before the step request that must see
+  // them: the robot on the bus runs the very ticks the in-process robot runs.
+  plant::RobotConfig robot;
+  robot.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
+  robot.tolerances.wheel_radius_sd = 0.01;
+  const bench::Scenario s = onboard_goto_and_path();
+  bench::ScenarioOptions options;
+  options.motion = bench::MotionSetup{robot.motion, robot.firmware.pwm_limit};
+  const bench::ScenarioResult direct = bench::run_scenario(
+      s,
+      [&robot](const bench::Case&, std::uint64_t seed) {
+        plant::RobotConfig c = robot;
+        c.sim.seed = seed;
+        return std::unique_ptr<RobotLink>(new SimLink(c));
+      },
+      13, options);
+  plant::RobotConfig started = robot;
+  started.sim.seed = 2;  // the reset draws the case's robot
+  lcm::LCM bus("memq://");
+  SimNode node(bus, started, SimNode::Options{"robot", true, "test", {}, {}});
+  const bench::ScenarioResult over_lcm = bench::run_scenario(
+      s,
+      [&bus](const bench::Case&, std::uint64_t seed) {
+        RobotSetup reset;
+        reset.seed = seed;
+        return std::unique_ptr<RobotLink>(
+            new LcmLink(bus, LcmLink::Options{"robot", true, 0.5, reset, 0}));
+      },
+      13, options);
+  ASSERT_TRUE(direct.complete());
+  ASSERT_TRUE(over_lcm.complete()) << over_lcm.cases[0].run.incomplete_reason;
+  EXPECT_EQ(node.messages_dropped(), 0);
+  const bench::Metrics& a = direct.cases[0].metrics;
+  const bench::Metrics& b = over_lcm.cases[0].metrics;
+  EXPECT_EQ(a.get("segments_timed_out"), 0.0);  // both segments reached: the robot tracked them
+  EXPECT_TRUE(std::isfinite(a.get("tracking.final_position_error_m")));
+  ASSERT_EQ(a.values.size(), b.values.size());
+  for (std::size_t k = 0; k < a.values.size(); ++k) {
+    EXPECT_EQ(a.values[k].first, b.values[k].first);
+    EXPECT_TRUE(same_bits(a.values[k].second, b.values[k].second) ||
+                (std::isnan(a.values[k].second) && std::isnan(b.values[k].second)))
+        << a.values[k].first << ": " << a.values[k].second << " vs " << b.values[k].second;
+  }
+  const bench::CaseRun& ra = direct.cases[0].run;
+  const bench::CaseRun& rb = over_lcm.cases[0].run;
+  ASSERT_EQ(ra.ticks.size(), rb.ticks.size());
+  bool followed = false;
+  for (std::size_t k = 0; k < ra.ticks.size(); ++k) {
+    const Telemetry& ta = ra.ticks[k].telemetry;
+    const Telemetry& tb = rb.ticks[k].telemetry;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(same_bits(ta.pose[i], tb.pose[i])) << "tick " << k;
+      ASSERT_TRUE(same_bits(ta.reference[i], tb.reference[i])) << "tick " << k;
+      ASSERT_EQ(ta.pwm[i], tb.pwm[i]) << "tick " << k;
+    }
+    ASSERT_EQ(ta.mode, tb.mode) << "tick " << k;
+    ASSERT_EQ(ta.motion_state, tb.motion_state) << "tick " << k;
+    ASSERT_EQ(ta.replans, tb.replans) << "tick " << k;
+    ASSERT_TRUE(same_bits(ra.ticks[k].truth->X_WB.x, rb.ticks[k].truth->X_WB.x)) << "tick " << k;
+    followed = followed || (ta.mode == firmware::Mode::kPath &&
+                            ta.motion_state == firmware::MotionState::kFollowing);
+  }
+  EXPECT_TRUE(followed);  // the path mode ran: the waypoints reached the robot
+}
+
+TEST(LcmLinkTest, APoseAndWaypointsReachTheRobotBeforeItsNextTick) {
+  plant::RobotConfig robot;
+  LoopbackLink dut(robot, true);
+  TickSample t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  ASSERT_TRUE(dut.set_pose({1.5, -0.25, 0.5}));
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  // At rest the odometry stays where it was set: the tick after the pose reports it.
+  EXPECT_EQ(t.telemetry.pose[0], 1.5);
+  EXPECT_EQ(t.telemetry.pose[1], -0.25);
+  EXPECT_EQ(t.telemetry.pose[2], 0.5);
+  ASSERT_TRUE(dut.send_waypoints({{1.8, -0.25}, {1.8, 0.0}}));
+  (void)dut.send(firmware::make_command(firmware::Mode::kPath, 0.3, 0.1, 2.0, 1));
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(t.telemetry.mode, firmware::Mode::kPath);
+  EXPECT_EQ(t.telemetry.motion_state, firmware::MotionState::kFollowing);  // all points were there
+  EXPECT_EQ(dut.node().messages_dropped(), 0);
+}
+
+TEST(LcmLinkTest, WaypointsOfNoPointOrTooManyAreNotSent) {
+  plant::RobotConfig robot;
+  LoopbackLink dut(robot, true);
+  EXPECT_FALSE(dut.send_waypoints({}));
+  EXPECT_FALSE(dut.send_waypoints(std::vector<std::array<double, 2>>(
+      static_cast<std::size_t>(firmware::kMaxPathPoints) + 1, {0.0, 0.0})));
+  EXPECT_TRUE(dut.send_waypoints(std::vector<std::array<double, 2>>(
+      static_cast<std::size_t>(firmware::kMaxPathPoints), {0.0, 0.0})));
+  TickSample t;
+  ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+  EXPECT_EQ(dut.node().messages_dropped(), 0);
+}
+
+TEST(LcmLinkTest, ARefusedPoseOrBadWaypointsAreCountedByTheRobot) {
+  lcm::LCM bus("memq://");
+  SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
+  const omni::pose_t nan_pose = encode_pose({std::nan(""), 0.0, 0.0}, 0, 5);
+  bus.publish("r/POSE", &nan_pose);
+  const omni::waypoints_t too_many = encode_waypoints(
+      std::vector<std::array<double, 2>>(static_cast<std::size_t>(firmware::kMaxPathPoints) + 1,
+                                         {0.0, 0.0}),
+      0, 5);
+  bus.publish("r/WAYPOINTS", &too_many);
+  const omni::waypoints_t not_finite = encode_waypoints({{0.0, std::nan("")}}, 0, 5);
+  bus.publish("r/WAYPOINTS", &not_finite);
+  const char junk[] = "not a pose";
+  bus.publish("r/POSE", junk, sizeof junk);
+  while (bus.handleTimeout(10) > 0) {
+  }
+  EXPECT_EQ(node.messages_dropped(), 4);
+  node.tick();
+  EXPECT_EQ(node.current().telemetry.pose[0], 0.0);  // the odometry's pose is as it was
+}
+
+TEST(LcmLinkTest, AnotherBenchSettingThePoseOrSendingWaypointsIsToldSo) {
+  for (const bool pose : {true, false}) {
+    lcm::LCM bus("memq://");
+    SimNode node(bus, plant::RobotConfig{}, SimNode::Options{"r", true, "test", {}, {}});
+    LcmLink dut(bus, LcmLink::Options{"r", true, 0.5, std::nullopt, 111});
+    TickSample t;
+    ASSERT_EQ(dut.next(t), LinkStatus::kOk);
+    if (pose) {
+      const omni::pose_t other = encode_pose({0.0, 0.0, 0.0}, 0, 222);
+      bus.publish("r/POSE", &other);
+    } else {
+      const omni::waypoints_t other = encode_waypoints({{1.0, 0.0}}, 0, 222);
+      bus.publish("r/WAYPOINTS", &other);
+    }
+    EXPECT_EQ(dut.next(t), LinkStatus::kLost);
+    EXPECT_NE(dut.why_lost().find("another bench"), std::string::npos) << dut.why_lost();
+    EXPECT_NE(dut.why_lost().find(pose ? "r/POSE" : "r/WAYPOINTS"), std::string::npos) << dut.why_lost();
+  }
 }
 
 TEST(LcmLinkTest, NoRobotOnTheBusIsAClearError) {

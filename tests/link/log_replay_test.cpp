@@ -2,7 +2,9 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -13,7 +15,10 @@
 
 #include "../support/lcm_log.hpp"
 
+#include "omni/bench/experiment.hpp"
 #include "omni/link/lcm_codec.hpp"
+#include "omni/link/lcm_link.hpp"
+#include "omni/link/sim_node.hpp"
 
 namespace omni::link {
 namespace {
@@ -141,6 +146,82 @@ TEST(LogReplayLinkTest, RefusesARecordingWithLostTicks) {
     ADD_FAILURE() << "accepted a gap";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("lost 1 tick(s) after tick 5"), std::string::npos) << e.what();
+  }
+}
+
+// What lcm-logger does, in the process: every message on the robot's channels into a log file.
+struct Recorder {
+  lcm::LogFile* log;
+  void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    lcm::LogEvent event{};
+    event.timestamp = rbuf->recv_utime;
+    event.channel = channel;
+    event.datalen = static_cast<std::int32_t>(rbuf->data_size);
+    event.data = rbuf->data;
+    log->writeEvent(&event);
+  }
+};
+
+TEST(LogReplayLinkTest, AnOnboardRunReplaysFromItsRecordingToTheLiveMetrics) {
+  // tracker: robot: the replay takes the pose the runner sets (the recording holds what the robot
+  // did with it: its pose, reference and motion state in every telemetry).
+  bench::Scenario s;
+  s.name = "onboard";
+  s.tracker = bench::Tracker::kRobot;
+  bench::Segment go;
+  go.command = bench::CommandKind::kGoto;
+  go.motion.x_m = 0.3;
+  go.motion.y_m = -0.2;
+  go.motion.tolerance.position_m = 0.02;
+  go.motion.tolerance.heading_deg = 10.0;  // it arrives 3 to 4 deg off
+  go.until.kind = bench::EndKind::kReached;
+  go.until.timeout_s = 10.0;
+  bench::Segment rest;
+  rest.until.value = 0.2;
+  s.sequence = {go, rest};
+  const plant::RobotConfig robot;
+  bench::ScenarioOptions options;
+  options.motion = bench::MotionSetup{robot.motion, robot.firmware.pwm_limit};
+  const std::string path = ::testing::TempDir() + "omni_replay_onboard.lcmlog";
+  bench::ScenarioResult live;
+  {
+    lcm::LogFile log(path, "w");
+    Recorder recorder{&log};
+    lcm::LCM bus("memq://");
+    lcm::Subscription* all = bus.subscribe("robot/.*", &Recorder::on, &recorder);
+    all->setQueueCapacity(kQueueCapacity);
+    SimNode node(bus, robot, SimNode::Options{"robot", true, "test", {}, {}});
+    live = bench::run_scenario(
+        s,
+        [&bus](const bench::Case&, std::uint64_t seed) {
+          RobotSetup reset;
+          reset.seed = seed;
+          return std::unique_ptr<RobotLink>(new LcmLink(bus, LcmLink::Options{"robot", true, 0.5, reset, 0}));
+        },
+        4, options);
+    while (bus.handleTimeout(10) > 0) {  // the last messages into the log
+    }
+    bus.unsubscribe(all);
+  }
+  ASSERT_TRUE(live.complete()) << live.cases[0].run.incomplete_reason;
+  const bench::ScenarioResult replayed = bench::run_scenario(
+      s,
+      [&path](const bench::Case&, std::uint64_t) {
+        return std::unique_ptr<RobotLink>(new LogReplayLink(path, "robot"));
+      },
+      4, options);
+  ASSERT_TRUE(replayed.complete()) << replayed.cases[0].run.incomplete_reason;
+  const bench::Metrics& a = live.cases[0].metrics;
+  const bench::Metrics& b = replayed.cases[0].metrics;
+  EXPECT_EQ(a.get("segments_timed_out"), 0.0);
+  EXPECT_TRUE(std::isfinite(a.get("tracking.final_position_error_m")));
+  ASSERT_EQ(a.values.size(), b.values.size());
+  for (std::size_t k = 0; k < a.values.size(); ++k) {
+    const double x = a.values[k].second;
+    const double y = b.values[k].second;
+    EXPECT_EQ(a.values[k].first, b.values[k].first);
+    EXPECT_TRUE(std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y)))
+        << a.values[k].first << ": " << x << " vs " << y;
   }
 }
 

@@ -3,6 +3,7 @@
 // scenario's metrics again from a run folder (after a metric changed, or from a run made
 // elsewhere). The file is checked as it is read: a bad one is refused with its line and column.
 
+#include <array>
 #include <cstdint>
 #include <istream>
 #include <memory>
@@ -39,6 +40,14 @@ class CsvReplayLink final : public link::RobotLink {
   bool set_gains(double, double) override { return false; }  // a recording obeys no one
   bool set_period(double) override { return false; }
   bool set_conditions(const link::Conditions&) override { return info_.simulated; }
+  /// Refused: an onboard run (tracker: robot) cannot be replayed from the file, which does not hold
+  /// what the robot did. It has no column for the firmware's motion state or replans (nor its own
+  /// odometry and reference as such), so an onboard segment would never see its reference end and
+  /// would run on to its timeout through the rows of the segments after it. The runner ends such a
+  /// run at its start (IncompleteCause::kRefused) rather than give other numbers; an LCM recording
+  /// (LogReplayLink) replays it.
+  bool set_pose(const Pose2&) override { return false; }
+  bool send_waypoints(const std::vector<std::array<double, 2>>&) override { return false; }
 
   /// Rows (ticks) in the file.
   [[nodiscard]] std::size_t size() const noexcept { return size_; }

@@ -3,17 +3,21 @@
 // (lcmtypes/*.lcm). Transport moves bytes; these translate. Part of omni::lcm_link: the bench never
 // includes this header.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "omni/link/robot_link.hpp"
 #include "omni/command_t.hpp"
 #include "omni/ground_truth_t.hpp"
 #include "omni/params_t.hpp"
+#include "omni/pose_t.hpp"
 #include "omni/status_t.hpp"
 #include "omni/telemetry_t.hpp"
+#include "omni/waypoints_t.hpp"
 
 namespace omni::link {
 
@@ -27,6 +31,8 @@ struct Channels {
   std::string step;
   std::string step_reply;
   std::string status;
+  std::string pose;       ///< the firmware odometry's pose (pose_t)
+  std::string waypoints;  ///< the next onboard path's points (waypoints_t)
 };
 
 /// Decodes bytes from the bus or a log into message m; false for anything that is not one. LCM
@@ -82,14 +88,30 @@ template <>
 /// Command <-> command_t. utime is the sender's clock, client its id.
 [[nodiscard]] omni::command_t encode_command(const Command& command, std::int64_t utime,
                                              std::int64_t client = 0);
-/// False (and out unchanged) when the message's mode is not one of the four; values are passed on
+/// False (and out unchanged) when the message's mode is not one of the eight; values are passed on
 /// as they are (the firmware refuses non-finite ones and counts them).
 [[nodiscard]] bool decode_command(const omni::command_t& message, Command& out);
 
 /// Telemetry <-> telemetry_t. utime is the robot's non-wrapping clock, epoch its resets so far.
+/// decode_telemetry reads a mode it does not know as kStop and a motion_state it does not know as
+/// kIdle; replans keeps its low 16 bits (the firmware's counter is 16 bits).
 [[nodiscard]] omni::telemetry_t encode_telemetry(const Telemetry& telemetry, std::int64_t utime,
                                                  std::int32_t epoch = 0);
 [[nodiscard]] Telemetry decode_telemetry(const omni::telemetry_t& message);
+
+/// The firmware odometry's pose X_WB (m, m, rad) <-> pose_t. utime is the sender's clock, client
+/// its id. Values pass as they are: the firmware refuses non-finite ones.
+[[nodiscard]] omni::pose_t encode_pose(const Pose2& X_WB, std::int64_t utime, std::int64_t client = 0);
+[[nodiscard]] Pose2 decode_pose(const omni::pose_t& message);
+
+/// An onboard path's points (x m, y m) <-> waypoints_t. Precondition of encode_waypoints: at most
+/// INT16_MAX points (LcmLink sends 1 to firmware::kMaxPathPoints). decode_waypoints is false (and
+/// out unchanged) when count is outside [1, firmware::kMaxPathPoints]; points pass as they are (the
+/// firmware refuses non-finite ones).
+[[nodiscard]] omni::waypoints_t encode_waypoints(const std::vector<std::array<double, 2>>& xy,
+                                                 std::int64_t utime, std::int64_t client = 0);
+[[nodiscard]] bool decode_waypoints(const omni::waypoints_t& message,
+                                    std::vector<std::array<double, 2>>& out);
 
 /// TruthSample <-> ground_truth_t, for the telemetry tick (epoch, sequence).
 [[nodiscard]] omni::ground_truth_t encode_ground_truth(const TruthSample& truth, std::int32_t epoch,

@@ -3,14 +3,16 @@
 // or the real robot behind omni-bridge. It never hangs: when nothing arrives for the link timeout,
 // next() reports the link lost. It takes only its own robot's telemetry: that of the epoch it
 // started in (a reset starts a new one), newer than the last it took; and it notices another bench
-// driving the same robot.
+// driving the same robot (its commands, step requests, poses or waypoints).
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -65,6 +67,14 @@ class LcmLink final : public RobotLink {
   /// New PI gains for the robot (params_t), from its next tick on; true once sent (the robot
   /// counts a refusal in its status).
   bool set_gains(double kp, double ki) override;
+  /// The firmware odometry's pose (pose_t), from the robot's next tick on; true once sent (the
+  /// robot counts a refusal in its status). Published before the next step request or command,
+  /// it reaches the robot before them (see RobotServer).
+  bool set_pose(const Pose2& X_WB) override;
+  /// The next onboard path's points (waypoints_t), for the robot's next path command; false, and
+  /// nothing sent, for no point or more than firmware::kMaxPathPoints; true once sent. Ordered as
+  /// set_pose.
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override;
   /// A new firmware period (params_t set_period), from the robot's next tick on; true once sent.
   bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;
@@ -87,6 +97,10 @@ class LcmLink final : public RobotLink {
   void on_step_reply(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_step(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_pose(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_waypoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  // Notes another client's message on one of this robot's driving channels as a conflict.
+  void notice(std::int64_t client, const char* doing, const std::string& channel);
   // Handles messages until done() or the deadline; false on the deadline.
   template <typename Done>
   bool wait(Done done, std::chrono::steady_clock::time_point deadline);

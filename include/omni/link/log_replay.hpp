@@ -3,6 +3,8 @@
 // (lcm-logger's format), served tick by tick through RobotLink, so that the bench's runner and
 // metrics turn a recording into the same numbers as the live run (omni-bench analyze).
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,6 +30,13 @@ class LogReplayLink final : public RobotLink {
   bool set_gains(double, double) override { return false; }  // a recording obeys no one
   bool set_period(double) override { return false; }
   bool set_conditions(const Conditions&) override { return info_.simulated; }
+  /// An onboard run (tracker: robot) sets the pose and sends a path's waypoints: the recording
+  /// already holds what the robot did with them (the telemetry's pose, reference, motion state and
+  /// replans), so the replay takes them, as it takes the conditions, and the runner goes on.
+  bool set_pose(const Pose2&) override { return true; }
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override {
+    return !xy.empty() && xy.size() <= static_cast<std::size_t>(firmware::kMaxPathPoints);
+  }
 
   /// Ticks in the recording from the start of the run.
   [[nodiscard]] std::size_t size() const noexcept { return ticks_.size(); }

@@ -1,13 +1,15 @@
 #pragma once
 // The robot's side of the bus, for any robot: a simulated one (SimNode) or the real one behind its
-// serial port (SerialBridge). It decodes commands, parameter updates and step requests into calls on
-// a backend, publishes the backend's ticks (telemetry and, where simulated, ground truth) and the
-// robot's status, and keeps the epoch: the count of resets, which every telemetry carries so that a
-// bench never takes a tick from before a reset for one after it.
+// serial port (SerialBridge). It decodes commands, poses, waypoints, parameter updates and step
+// requests into calls on a backend, publishes the backend's ticks (telemetry and, where simulated,
+// ground truth) and the robot's status, and keeps the epoch: the count of resets, which every
+// telemetry carries so that a bench never takes a tick from before a reset for one after it.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -27,6 +29,12 @@ class RobotBackend {
   [[nodiscard]] virtual RobotInfo describe() const = 0;
   /// A decoded command, for the robot's next tick.
   virtual void command(const Command& command) = 0;
+  /// The firmware odometry's pose from now on (a pose_t), before the robot's next tick; false if
+  /// refused (a non-finite value, a firmware without the motion modes).
+  virtual bool set_pose(const Pose2& X_WB) = 0;
+  /// The next onboard path's points (a waypoints_t: 1 to firmware::kMaxPathPoints of them, x m,
+  /// y m), before the robot's next tick; false if refused.
+  virtual bool set_waypoints(const std::vector<std::array<double, 2>>& xy) = 0;
   /// New PI gains; false if refused.
   virtual bool set_gains(double kp, double ki) = 0;
   /// A new firmware period from the next tick on; false if refused.
@@ -73,7 +81,8 @@ class RobotServer {
   /// Ticks published so far, over all epochs.
   [[nodiscard]] std::int64_t ticks() const noexcept { return ticks_; }
   [[nodiscard]] std::int32_t commands_received() const noexcept { return commands_received_; }
-  /// Messages that did not decode, were out of range or were refused.
+  /// Messages that did not decode, were out of range or were refused (a pose or waypoints the
+  /// backend refused among them).
   [[nodiscard]] std::int32_t messages_dropped() const noexcept { return dropped_; }
   /// Resets that started the robot afresh.
   [[nodiscard]] std::int32_t resets() const noexcept { return resets_; }
@@ -82,6 +91,8 @@ class RobotServer {
 
  private:
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_pose(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_waypoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_params(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_step(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
 
@@ -94,7 +105,7 @@ class RobotServer {
   std::int32_t commands_received_ = 0;
   std::int32_t dropped_ = 0;
   std::int32_t resets_ = 0;
-  std::int64_t driver_client_ = 0;    ///< of the last command or step request
+  std::int64_t driver_client_ = 0;    ///< of the last command, pose, waypoints or step request
   std::int64_t driver_wall_us_ = 0;   ///< when it came, wall clock
   std::int64_t params_client_ = 0;    ///< of the last params_t answered
   std::int32_t params_sequence_ = 0;

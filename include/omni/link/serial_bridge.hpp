@@ -2,10 +2,14 @@
 // omni-bridge's work: the firmware's serial frames (docs/serial-protocol.md) to and from the LCM
 // messages of docs/lcm.md. It survives the port vanishing (a USB cable pulled) and reopens it.
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -13,6 +17,33 @@
 #include "omni/link/robot_server.hpp"
 
 namespace omni::link {
+
+/// The serial frames that carry a path's points (x m, y m) to the firmware, in the order to write
+/// them: ceil(n / kWaypointsPerFrame) waypoints frames (docs/serial-protocol.md), the k-th with
+/// first = k kWaypointsPerFrame, count = n and the next up to kWaypointsPerFrame points (as f32).
+/// Empty for no point or more than firmware::kMaxPathPoints. Inline: a codec, no port.
+[[nodiscard]] inline std::vector<std::vector<std::uint8_t>> waypoint_frames(
+    const std::vector<std::array<double, 2>>& xy) {
+  namespace serial = firmware::serial;
+  std::vector<std::vector<std::uint8_t>> frames;
+  if (xy.empty() || xy.size() > static_cast<std::size_t>(firmware::kMaxPathPoints)) {
+    return frames;
+  }
+  const auto count = static_cast<std::uint8_t>(xy.size());
+  for (std::size_t first = 0; first < xy.size(); first += serial::kWaypointsPerFrame) {
+    const std::size_t n = std::min<std::size_t>(serial::kWaypointsPerFrame, xy.size() - first);
+    double piece[serial::kWaypointsPerFrame][2];
+    for (std::size_t k = 0; k < n; ++k) {
+      piece[k][0] = xy[first + k][0];
+      piece[k][1] = xy[first + k][1];
+    }
+    std::uint8_t frame[serial::kMaxEncoded];
+    const int length = serial::encode_waypoints(static_cast<std::uint8_t>(first), count, piece,
+                                                static_cast<std::uint8_t>(n), frame);
+    frames.emplace_back(frame, frame + length);
+  }
+  return frames;
+}
 
 class SerialBridge final : private RobotBackend {
  public:
@@ -45,6 +76,10 @@ class SerialBridge final : private RobotBackend {
  private:
   RobotInfo describe() const override;
   void command(const Command& command) override;
+  /// A pose frame, written at once: before any later command frame.
+  bool set_pose(const Pose2& X_WB) override;
+  /// waypoint_frames(xy), written at once and in order: before any later command frame.
+  bool set_waypoints(const std::vector<std::array<double, 2>>& xy) override;
   bool set_gains(double kp, double ki) override;
   bool set_period(double period_s) override;
   bool set_conditions(const Conditions&) override { return false; }  // a real robot's are real

@@ -3,11 +3,13 @@
 // runs): a RobotServer over the built-in simulator. In lockstep it advances only on step requests
 // and answers each; in real time its owner calls tick() every period (RealTimePacer).
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -66,6 +68,10 @@ class SimNode final : private RobotBackend {
  private:
   RobotInfo describe() const override;
   void command(const Command& command) override;
+  bool set_pose(const Pose2& X_WB) override { return robot_->set_pose(X_WB); }
+  bool set_waypoints(const std::vector<std::array<double, 2>>& xy) override {
+    return robot_->send_waypoints(xy);
+  }
   bool set_gains(double kp, double ki) override;
   bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;
