@@ -132,6 +132,14 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
               fig10-manoeuvre goto-square track-figure8 intercept-ball)
     set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600 RESOURCE_LOCK wall_clock
       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+    # A goto planned and tracked by the sketch itself (tracker robot, its goto mode) reaches its
+    # corners within their 2 cm on the board and in the host build, and agrees with the host build
+    # within avr.agreement's bands.
+    add_test(NAME avr.onboard_goto
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py --reach 0.02
+              $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_SOURCE_DIR}/avr/goto-onboard.yaml)
+    set_tests_properties(avr.onboard_goto PROPERTIES LABELS avr TIMEOUT 120 RESOURCE_LOCK wall_clock
+      PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
     # A sketch built for another robot is refused with both values (read from the board's RAM).
     add_test(NAME avr.other_sketch
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avr/other_sketch_test.sh $<TARGET_FILE_DIR:omni-bench>

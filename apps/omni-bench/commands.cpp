@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -425,9 +426,11 @@ int sketch_config_command(const SketchConfigArgs& args) {
   std::string h;
   h += "#pragma once\n";
   h += "// The robot's numbers for the firmware, written by `omni-bench sketch-config` from\n// " +
-       fs::path(path).filename().string() + " (robot '" + c.name + "'). The 3x3 matrix is\n";
+       fs::path(path).filename().string() + " (robot '" + c.name + "'). The twist map is\n";
   h += "// omni::OmniKinematics::inverse_matrix() of its nominal geometry: row i = (1/r_i)(-sin a_i,\n";
-  h += "// cos a_i, R_i). omni-bench --link avr reads these back from the board and checks them.\n\n";
+  h += "// cos a_i, R_i); the odometry map its forward_matrix() times 2 pi / counts_per_rev; the motion\n";
+  h += "// settings the robot file's motion: section at the period ((1 - margin) x each top value).\n";
+  h += "// omni-bench --link avr reads these back from the board and checks them.\n\n";
   h += "#include \"src/omni/firmware/firmware_core.hpp\"\n\nnamespace robot {\n\n";
   h += "inline omni::firmware::FirmwareConfig<float> firmware_config() {\n";
   h += "  omni::firmware::FirmwareConfig<float> c;\n";
@@ -439,17 +442,39 @@ int sketch_config_command(const SketchConfigArgs& args) {
   h += "  c.counts_per_rev = " + float_literal(c.counts_per_rev()) + ";\n";
   h += "  c.command_timeout_s = " + float_literal(c.firmware.command_timeout_s) + ";\n";
   h += "  c.max_wheel_speed_rad_s = " + float_literal(c.firmware.max_wheel_speed_rad_s) + ";\n";
-  h += "  const float m[3][3] = {";
-  for (int i = 0; i < 3; ++i) {
-    h += i == 0 ? "{" : ",\n                         {";
-    for (int j = 0; j < 3; ++j) {
-      h += (j == 0 ? "" : ", ") + float_literal(nominal.inverse_matrix()(i, j));
+  // A 3x3 matrix as a float array literal named `name`, rows aligned under the first.
+  const auto matrix = [&h](const char* name, const auto& entry) {
+    const std::string start = std::string("  const float ") + name + "[3][3] = {";
+    h += start;
+    for (int i = 0; i < 3; ++i) {
+      h += i == 0 ? "{" : ",\n" + std::string(start.size(), ' ') + "{";
+      for (int j = 0; j < 3; ++j) {
+        h += (j == 0 ? "" : ", ") + float_literal(entry(i, j));
+      }
+      h += "}";
     }
-    h += "}";
-  }
-  h += "};\n";
+    h += "};\n";
+  };
+  matrix("m", [&nominal](int i, int j) { return nominal.inverse_matrix()(i, j); });
+  // As make_firmware_config scales it, so that the firmware's odometry is the bench's.
+  const double radians_per_count = 2.0 * std::numbers::pi / c.counts_per_rev();
+  matrix("odo", [&nominal, radians_per_count](int i, int j) {
+    return nominal.forward_matrix()(i, j) * radians_per_count;
+  });
   h += "  for (int i = 0; i < 3; ++i) {\n    for (int j = 0; j < 3; ++j) {\n";
-  h += "      c.twist_map.m[i][j] = m[i][j];\n    }\n  }\n  return c;\n}\n\n}  // namespace robot\n";
+  h += "      c.twist_map.m[i][j] = m[i][j];\n";
+  h += "      c.odometry_map.m[i][j] = odo[i][j];\n    }\n  }\n";
+  const motion::FollowerConfig<double> f = c.motion.follower<double>(c.firmware.period_s);
+  h += "  c.motion.limits.v_max = " + float_literal(f.limits.v_max) + ";  // m/s\n";
+  h += "  c.motion.limits.a_max = " + float_literal(f.limits.a_max) + ";  // m/s^2\n";
+  h += "  c.motion.limits.omega_max = " + float_literal(f.limits.omega_max) + ";  // rad/s\n";
+  h += "  c.motion.limits.alpha_max = " + float_literal(f.limits.alpha_max) + ";  // rad/s^2\n";
+  h += "  c.motion.gains.k_position = " + float_literal(f.gains.k_position) + ";  // 1/s\n";
+  h += "  c.motion.gains.k_heading = " + float_literal(f.gains.k_heading) + ";  // 1/s\n";
+  h += "  c.motion.lead_s = " + float_literal(f.lead_s) + ";\n";
+  h += "  c.motion.replan_threshold_m = " + float_literal(f.replan_threshold_m) + ";\n";
+  h += "  c.motion.period_s = " + float_literal(f.period_s) + ";\n";
+  h += "  return c;\n}\n\n}  // namespace robot\n";
   if (args.out.empty()) {
     std::cout << h;
   } else {

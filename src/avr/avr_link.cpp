@@ -1,5 +1,7 @@
 #include "omni/avr/avr_link.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "mega2560.hpp"
@@ -139,6 +141,40 @@ bool AvrLink::set_gains(double kp, double ki) {
   }
   std::uint8_t frame[fs::kMaxEncoded];
   write_frame(frame, fs::encode_params(static_cast<float>(kp), static_cast<float>(ki), frame));
+  return true;
+}
+
+bool AvrLink::set_pose(const Pose2& X_WB) {
+  if (!std::isfinite(X_WB.x) || !std::isfinite(X_WB.y) || !std::isfinite(X_WB.theta)) {
+    return false;
+  }
+  std::uint8_t frame[fs::kMaxEncoded];
+  write_frame(frame, fs::encode_pose(static_cast<float>(X_WB.x), static_cast<float>(X_WB.y),
+                                     static_cast<float>(X_WB.theta), frame));
+  return true;
+}
+
+bool AvrLink::send_waypoints(const std::vector<std::array<double, 2>>& xy) {
+  if (xy.empty() || xy.size() > static_cast<std::size_t>(firmware::kMaxPathPoints)) {
+    return false;
+  }
+  for (const std::array<double, 2>& p : xy) {
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
+      return false;
+    }
+  }
+  const auto count = static_cast<std::uint8_t>(xy.size());
+  for (std::size_t first = 0; first < xy.size(); first += fs::kWaypointsPerFrame) {
+    const std::size_t n = std::min(xy.size() - first, static_cast<std::size_t>(fs::kWaypointsPerFrame));
+    double points[fs::kWaypointsPerFrame][2];
+    for (std::size_t i = 0; i < n; ++i) {
+      points[i][0] = xy[first + i][0];
+      points[i][1] = xy[first + i][1];
+    }
+    std::uint8_t frame[fs::kMaxEncoded];
+    write_frame(frame, fs::encode_waypoints(static_cast<std::uint8_t>(first), count, points,
+                                            static_cast<std::uint8_t>(n), frame));
+  }
   return true;
 }
 

@@ -17,6 +17,11 @@ constexpr double kFloatTol = 1e-5;
 
 bool near(double a, double b) { return std::abs(a - b) <= kFloatTol * std::max(1.0, std::abs(b)); }
 
+// sizeof(FirmwareConfig<float>) under avr-gcc (byte-aligned): six floats, a bool and an int16
+// (27 bytes), the twist map (36: 63), the odometry map (36: 99), the FollowerConfig's nine floats
+// (36: 135).
+constexpr std::size_t kConfigBytes = 6 * 4 + 1 + 2 + 9 * 4 + 9 * 4 + 9 * 4;
+
 }  // namespace
 
 std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
@@ -43,17 +48,69 @@ std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
            sketch.max_wheel_speed_rad_s);
   }
   const OmniKinematics nominal(config.geometry);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
+  bool geometry_differs = false;
+  for (int i = 0; i < 3 && !geometry_differs; ++i) {
+    for (int j = 0; j < 3 && !geometry_differs; ++j) {
       const double file = nominal.inverse_matrix()(i, j);
       const double compiled = sketch.twist_map.m[i][j];
       if (!near(compiled, file)) {
         differ("the twist map from geometry (row " + std::to_string(i) + ", column " +
                    std::to_string(j) + ")",
                file, compiled);
-        return out;  // one entry says it: the geometry differs
+        geometry_differs = true;  // one entry says it: the geometry differs
       }
     }
+  }
+  // The odometry map against the forward matrix (m per rad) times the radians of a count, within
+  // kFloatTol of the matrix's largest entry (its entries are 1e-4 m per count, one of them 0).
+  const double radians_per_count = 2.0 * std::numbers::pi / config.counts_per_rev();
+  const double scale = nominal.forward_matrix().cwiseAbs().maxCoeff() * radians_per_count;
+  bool odometry_differs = geometry_differs;  // the twist map's entry has said it
+  for (int i = 0; i < 3 && !odometry_differs; ++i) {
+    for (int j = 0; j < 3 && !odometry_differs; ++j) {
+      const double file = nominal.forward_matrix()(i, j) * radians_per_count;
+      const double compiled = sketch.odometry_map.m[i][j];
+      if (std::abs(compiled - file) > kFloatTol * scale) {
+        differ("the odometry map from geometry and counts (row " + std::to_string(i) + ", column " +
+                   std::to_string(j) + ")",
+               file, compiled);
+        odometry_differs = true;  // one entry says it, as for the twist map
+      }
+    }
+  }
+  // The motion settings: the limits the sketch holds are (1 - margin) x the file's top values;
+  // each is named by the file's key, with the value the sketch's limit stands for.
+  const motion::Settings& m = config.motion;
+  const double keep = 1.0 - m.margin;
+  const motion::FollowerConfig<float>& f = sketch.motion;
+  if (firmware::motion_off(f)) {
+    out.push_back("motion: the sketch's motion settings are all zero (motion modes off), the robot "
+                  "file's are not");
+    return out;
+  }
+  const auto top = [&](const std::string& field, double file_top, double compiled_limit) {
+    if (!near(compiled_limit, keep * file_top)) {
+      out.push_back(field + " " + format_value(file_top) + " x (1 - motion.margin " +
+                    format_value(m.margin) + ") = " + format_value(keep * file_top) +
+                    " (the sketch's limit: " + format_value(compiled_limit) + ")");
+    }
+  };
+  top("motion.top_speed_mps", m.top_speed_mps, f.limits.v_max);
+  top("motion.top_acceleration_mps2", m.top_acceleration_mps2, f.limits.a_max);
+  top("motion.top_turn_rate_rad_s", m.top_turn_rate_rad_s, f.limits.omega_max);
+  top("motion.top_angular_acceleration_rad_s2", m.top_angular_acceleration_rad_s2,
+      f.limits.alpha_max);
+  if (!near(m.k_position_per_s, f.gains.k_position)) {
+    differ("motion.k_position_per_s", m.k_position_per_s, f.gains.k_position);
+  }
+  if (!near(m.k_heading_per_s, f.gains.k_heading)) {
+    differ("motion.k_heading_per_s", m.k_heading_per_s, f.gains.k_heading);
+  }
+  if (!near(m.lead_s, f.lead_s)) {
+    differ("motion.lead_s", m.lead_s, f.lead_s);
+  }
+  if (!near(m.replan_threshold_m, f.replan_threshold_m)) {
+    differ("motion.replan_threshold_m", m.replan_threshold_m, f.replan_threshold_m);
   }
   return out;
 }
@@ -69,7 +126,8 @@ std::optional<firmware::FirmwareConfig<float>> read_firmware_config(const AvrBoa
     return std::nullopt;
   }
   // FirmwareConfig<float> as avr-gcc lays it out: byte-aligned, little-endian.
-  const std::vector<std::uint8_t> b = board.read_data(core, 63);
+  // 63 bytes up to the twist map, then the odometry map (36) and the motion settings (9 x 4).
+  const std::vector<std::uint8_t> b = board.read_data(core, kConfigBytes);
   std::size_t at = 0;
   const auto f32 = [&b, &at] {
     float v = 0.0f;
@@ -92,6 +150,20 @@ std::optional<firmware::FirmwareConfig<float>> read_firmware_config(const AvrBoa
       v = f32();
     }
   }
+  for (auto& row : c.odometry_map.m) {
+    for (float& v : row) {
+      v = f32();
+    }
+  }
+  c.motion.limits.v_max = f32();
+  c.motion.limits.a_max = f32();
+  c.motion.limits.omega_max = f32();
+  c.motion.limits.alpha_max = f32();
+  c.motion.gains.k_position = f32();
+  c.motion.gains.k_heading = f32();
+  c.motion.lead_s = f32();
+  c.motion.replan_threshold_m = f32();
+  c.motion.period_s = f32();
   return c;
 }
 

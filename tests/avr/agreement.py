@@ -2,7 +2,10 @@
 """The sketch's own binary in the loop against the host build of the same firmware core, on every
 shipped scenario: `omni-bench run S --json` with --link avr and with the built-in simulator (same
 robot, same seed), every metric compared within its tolerance (docs/arduino.md, "Agreement"), and
-the largest difference of each metric printed. Usage: agreement.py BIN_DIR SCENARIO..."""
+the largest difference of each metric printed. With --reach M, every case on the board and on
+the host must also have reached its goals: no segment timed out, and the final pose estimate (the
+robot's own, for an onboard tracker) within M metres of the last goal (a goto's tolerance).
+Usage: agreement.py [--reach M] BIN_DIR SCENARIO..."""
 import json
 import os
 import subprocess
@@ -40,12 +43,36 @@ def run(bin_dir, scenario, link):
     return json.loads(out.stdout)
 
 
-def main(bin_dir, scenarios):
+def reached(scenario, where, case, reach_m):
+    """Failures of a case that did not reach its goals (segments timed out, or the final estimate
+    farther than reach_m from the last goal), printed."""
+    m = case["metrics"]
+    failures = 0
+    if not case.get("complete", False) or m.get("segments_timed_out", 1) != 0:
+        print(f"FAILED: {scenario} {case['name']} on the {where}: complete {case.get('complete')}, "
+              f"{m.get('segments_timed_out')} segments timed out ({case.get('reasons')})")
+        failures += 1
+    error = m.get("tracking.estimate.final_position_error_m")
+    if not isinstance(error, (int, float)) or not error <= reach_m:
+        print(f"FAILED: {scenario} {case['name']} on the {where}: final estimate {error} m from the "
+              f"goal, allowed {reach_m} m")
+        failures += 1
+    else:
+        print(f"{scenario} {case['name']} on the {where}: goals reached, final estimate "
+              f"{error:.4g} m from the last (allowed {reach_m})")
+    return failures
+
+
+def main(bin_dir, scenarios, reach_m=None):
     with ThreadPoolExecutor(max_workers=2) as pool:
         jobs = {(s, link): pool.submit(run, bin_dir, s, link) for s in scenarios for link in (True, False)}
         results = {k: v.result() for k, v in jobs.items()}
     failures = 0
     worst = {}
+    if reach_m is not None:
+        for (s, link), result in sorted(results.items()):
+            for case in result["cases"]:
+                failures += reached(s, "board" if link else "host", case, reach_m)
     for s in scenarios:
         avr = {c["name"]: c["metrics"] for c in results[(s, True)]["cases"]}
         host = {c["name"]: c["metrics"] for c in results[(s, False)]["cases"]}
@@ -82,4 +109,9 @@ def main(bin_dir, scenarios):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1], sys.argv[2:]))
+    args = sys.argv[1:]
+    reach = None
+    if args[:1] == ["--reach"]:
+        reach = float(args[1])
+        args = args[2:]
+    sys.exit(main(args[0], args[1:], reach))

@@ -70,9 +70,57 @@ TEST(AvrRobotTest, ItReadsTheSketchsFirmwareFromTheBoard) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       EXPECT_EQ(got.twist_map.m[i][j], want.twist_map.m[i][j]) << i << "," << j;
+      EXPECT_EQ(got.odometry_map.m[i][j], want.odometry_map.m[i][j]) << i << "," << j;
     }
   }
+  EXPECT_EQ(got.motion.limits.v_max, want.motion.limits.v_max);
+  EXPECT_EQ(got.motion.limits.a_max, want.motion.limits.a_max);
+  EXPECT_EQ(got.motion.limits.omega_max, want.motion.limits.omega_max);
+  EXPECT_EQ(got.motion.limits.alpha_max, want.motion.limits.alpha_max);
+  EXPECT_EQ(got.motion.gains.k_position, want.motion.gains.k_position);
+  EXPECT_EQ(got.motion.gains.k_heading, want.motion.gains.k_heading);
+  EXPECT_EQ(got.motion.lead_s, want.motion.lead_s);
+  EXPECT_EQ(got.motion.replan_threshold_m, want.motion.replan_threshold_m);
+  EXPECT_EQ(got.motion.period_s, want.motion.period_s);
   EXPECT_TRUE(sketch_differences(paper_robot(true), got).empty());
+}
+
+// A robot file whose motion: section or odometry is not the sketch's is named by its keys.
+TEST(AvrRobotTest, MotionAndOdometryThatAreNotTheSketchsAreNamed) {
+  const firmware::FirmwareConfig<float> sketch = robot::firmware_config();
+  const auto joined = [](const std::vector<std::string>& d) {
+    std::string text;
+    for (const std::string& s : d) {
+      text += s + ";";
+    }
+    return text;
+  };
+  plant::RobotConfig faster = paper_robot(false);
+  faster.motion.top_speed_mps = 2.0;
+  faster.motion.lead_s = 0.2;
+  const std::vector<std::string> d = sketch_differences(faster, sketch);
+  ASSERT_EQ(d.size(), 2u) << joined(d);
+  // 2 x (1 - 0.3) = 1.4 m/s in the file; the sketch keeps 0.791 (1.13 x 0.7).
+  EXPECT_NE(d[0].find("motion.top_speed_mps 2 x (1 - motion.margin 0.3) = 1.4 (the sketch's limit: "
+                      "0.791"),
+            std::string::npos)
+      << d[0];
+  EXPECT_NE(d[1].find("motion.lead_s 0.2 (the sketch's: 0.6"), std::string::npos) << d[1];
+  plant::RobotConfig margin = paper_robot(false);
+  margin.motion.margin = 0.5;  // all four limits move
+  EXPECT_EQ(sketch_differences(margin, sketch).size(), 4u) << joined(sketch_differences(margin, sketch));
+  firmware::FirmwareConfig<float> off = sketch;
+  off.motion = firmware::FirmwareConfig<float>().motion;
+  const std::vector<std::string> o = sketch_differences(paper_robot(false), off);
+  ASSERT_EQ(o.size(), 1u) << joined(o);
+  EXPECT_NE(o[0].find("motion modes off"), std::string::npos) << o[0];
+  firmware::FirmwareConfig<float> odometry = sketch;
+  odometry.odometry_map.m[2][1] *= 1.01f;
+  const std::vector<std::string> m = sketch_differences(paper_robot(false), odometry);
+  ASSERT_EQ(m.size(), 1u) << joined(m);
+  EXPECT_NE(m[0].find("the odometry map from geometry and counts (row 2, column 1)"),
+            std::string::npos)
+      << m[0];
 }
 
 TEST(AvrLinkTest, TheSketchBootsAndSendsTelemetryEveryPeriod) {
@@ -268,9 +316,55 @@ TEST(AvrLinkTest, TheBoardReportsTheTicksCostAndItsMemory) {
   EXPECT_GT(m["board.stack_bytes_max"], 16.0);
   EXPECT_GT(m["board.static_ram_bytes"], 500.0);
   EXPECT_GT(m["board.ram_free_bytes"], 1024.0);
-  // 70 bytes of telemetry every 15 ms at 115 200 baud: 40 % of the line.
-  EXPECT_NEAR(m["board.serial_load"], 70.0 * 10.0 / 115200.0 / 0.015, 0.03);
+  // 97 bytes of telemetry (a 91-byte payload, id, length, CRC, COBS and delimiter) every 15 ms at
+  // 115 200 baud: 56 % of the line.
+  EXPECT_NEAR(m["board.serial_load"], 97.0 * 10.0 / 115200.0 / 0.015, 0.03);
   EXPECT_EQ(m["board.serial_crc_errors"], 0.0);
+}
+
+// The pose frame reaches the firmware's odometry; a path of 23 waypoints crosses in three frames
+// (11, 11, 1) and the path mode runs it as the host build does.
+TEST(AvrLinkTest, ThePoseAndAPathsWaypointsReachTheFirmware) {
+  AvrLink avr(paper_robot(false), elf());
+  link::SimLink host(paper_robot(false));
+  const Pose2 start = {0.25, -0.5, 0.3};
+  ASSERT_TRUE(avr.set_pose(start));
+  ASSERT_TRUE(host.set_pose(start));
+  link::TickSample a;
+  link::TickSample h;
+  ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+  ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);  // the frame's time on the wire, then a tick
+  EXPECT_NEAR(a.telemetry.pose[0], 0.25, 1e-6);
+  EXPECT_NEAR(a.telemetry.pose[1], -0.5, 1e-6);
+  EXPECT_NEAR(a.telemetry.pose[2], 0.3, 1e-6);
+  EXPECT_FALSE(avr.send_waypoints({}));
+  EXPECT_FALSE(avr.send_waypoints(std::vector<std::array<double, 2>>(firmware::kMaxPathPoints + 1)));
+  EXPECT_FALSE(avr.send_waypoints({{0.0, std::nan("")}}));
+  std::vector<std::array<double, 2>> xy;
+  for (int i = 1; i <= 23; ++i) {  // a staircase away from the start, 5 cm a step
+    xy.push_back({0.25 + 0.05 * i, -0.5 + 0.05 * (i / 2)});
+  }
+  ASSERT_TRUE(avr.send_waypoints(xy));
+  ASSERT_TRUE(host.send_waypoints(xy));
+  const link::Command path = command(Mode::kPath, 0.3, 0.1, 23.0, 9);
+  // 1.5 s, the command sent every tick as the runner does (the same one: no new plan), against
+  // the watchdog.
+  for (int k = 0; k < 100; ++k) {
+    (void)avr.send(path);
+    ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+  }
+  while (!h.truth || h.telemetry.sequence < a.telemetry.sequence) {
+    (void)host.send(path);
+    ASSERT_EQ(host.next(h), link::LinkStatus::kOk);
+  }
+  EXPECT_EQ(a.telemetry.mode, Mode::kPath);
+  EXPECT_EQ(a.telemetry.motion_state, firmware::MotionState::kFollowing);
+  EXPECT_EQ(a.telemetry.commands_rejected, 0);
+  // The same path planned from the same pose: the references agree to float rounding and the
+  // board's later ticks (a regression guard's band: 1 cm).
+  EXPECT_NEAR(a.telemetry.reference[0], h.telemetry.reference[0], 0.01);
+  EXPECT_NEAR(a.telemetry.reference[1], h.telemetry.reference[1], 0.01);
+  EXPECT_GT(a.telemetry.reference[0], 0.3);  // it has moved along the path
 }
 
 TEST(AvrLinkTest, ARobotFileTheSketchWasNotBuiltForIsRefused) {

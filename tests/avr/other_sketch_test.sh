@@ -27,9 +27,10 @@ name: mine
 geometry: {wheel_radius_m: 0.03, base_radius_m: 0.09}
 encoder: {counts_per_rev: 1440}
 YAML
+shipped_before=$(cat "$src"/firmware/arduino/omni_firmware/* | sha256sum)
 OMNI_BENCH="$bin/omni-bench" bash "$src/scripts/build-sketch.sh" "$work/mine.yaml" "$work/mine" > "$work/mine.out" 2>&1
 check "scripts/build-sketch.sh builds the sketch for it" test -f "$work/mine/build/omni_firmware.elf"
-check "and leaves the shipped sketch as it was" git -C "$src" diff --quiet -- firmware/arduino/omni_firmware
+check "and leaves the shipped sketch as it was" test "$(cat "$src"/firmware/arduino/omni_firmware/* | sha256sum)" = "$shipped_before"
 "$bin/omni-bench" run fig9-forward --robot-config "$work/mine.yaml" --link avr \
   --elf "$work/mine/build/omni_firmware.elf" > "$work/mine_run.out" 2>"$work/mine_run.err"
 check "that sketch runs that robot (its firmware read back from the board matches)" test $? -eq 0
@@ -43,7 +44,8 @@ def numbers(path):
     return [float(x[:-1]) for x in re.findall(r"-?[0-9]+\.[0-9]*(?:e-?[0-9]+)?f", body)]
 a, b = numbers(sys.argv[1]), numbers(sys.argv[2])
 print(a, b)
-sys.exit(0 if len(a) == 15 and all(abs(x - y) <= 1e-6 * max(1, abs(y)) for x, y in zip(a, b)) and len(a) == len(b) else 1)
+# 6 settings, the twist map's 9, the odometry map's 9, the motion settings' 9.
+sys.exit(0 if len(a) == 33 and all(abs(x - y) <= 1e-6 * max(1, abs(y)) for x, y in zip(a, b)) and len(a) == len(b) else 1)
 PY
 echo "$passed passed, $failed failed"
 test "$failed" -eq 0

@@ -4,6 +4,7 @@
 // the real one, and the plant gives the ground truth. In lockstep by nature: next() runs the
 // emulation and the physics until the board's next telemetry frame has left its UART.
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -32,6 +33,13 @@ class AvrLink final : public link::RobotLink {
   /// kLost when the firmware crashed or sent no telemetry for 2 s of emulated time (why_lost says).
   link::LinkStatus next(link::TickSample& tick) override;
   bool set_gains(double kp, double ki) override;
+  /// Writes a pose frame (docs/serial-protocol.md, id 6): the odometry's pose from the board's next
+  /// loop() pass. False for a non-finite number (nothing sent).
+  bool set_pose(const Pose2& X_WB) override;
+  /// Writes the path in waypoints frames (id 5) of at most 11 points each, first = 0, 11, 22, ...:
+  /// ceil(n / 11) frames. False (nothing sent) for 0 or more than firmware::kMaxPathPoints points
+  /// or a non-finite number.
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override;
   bool set_period(double period_s) override;
   bool set_conditions(const link::Conditions& conditions) override;
   [[nodiscard]] std::string why_lost() const override { return why_lost_; }
@@ -50,7 +58,7 @@ class AvrLink final : public link::RobotLink {
 
   std::unique_ptr<AvrRobot> robot_;
   // The ground truth at the end of each recent physics step: a frame leaves the UART milliseconds
-  // after the tick it reports (70 bytes at 115 200 baud: 6 ms), and the truth beside it is the
+  // after the tick it reports (97 bytes at 115 200 baud: 8.4 ms), and the truth beside it is the
   // truth at the tick, as in process.
   std::deque<GroundTruth> recent_;
   link::RobotInfo info_;

@@ -24,15 +24,19 @@
 namespace omni::avr {
 
 /// Where the robot file's firmware differs from the one the sketch runs (its robot.hpp, compiled in:
-/// counts per turn, the twist map from the nominal geometry, the PWM limit, the zero-setpoint cut,
-/// the watchdog, the wheel-speed limit), each naming the field and both values. The period and the
-/// gains are not among them: the bench sets those over the serial link, as on the real robot.
+/// counts per turn, the twist map from the nominal geometry, the odometry map from it and the
+/// counts, the PWM limit, the zero-setpoint cut, the watchdog, the wheel-speed limit, and the
+/// motion: section's limits ((1 - margin) x each top value, named by the top value's key), gains,
+/// lead and replanning threshold), each naming the field and both values; one entry for each
+/// matrix, and one for a sketch whose motion settings are all zero (motion modes off). The period
+/// and the wheels' gains are not among them (nor the motion settings' period, which follows it):
+/// the bench sets those over the serial link, as on the real robot.
 [[nodiscard]] std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
                                                           const firmware::FirmwareConfig<float>& sketch);
 
 /// The firmware configuration a sketch runs, read from the board's data space: the FirmwareCore the
 /// sketch's `g_core` points to (omni_firmware.ino keeps it so, in an anonymous namespace), whose first
-/// member is its configuration, laid out as avr-gcc lays it (no padding). Empty when the ELF has no
+/// member is its configuration, laid out as avr-gcc lays it (no padding: 135 bytes). Empty when the ELF has no
 /// `g_core` or it is still null (before setup()).
 [[nodiscard]] std::optional<firmware::FirmwareConfig<float>> read_firmware_config(const AvrBoard& board);
 

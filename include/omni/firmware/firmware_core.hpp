@@ -341,7 +341,6 @@ class FirmwareCore {
     for (int i = 0; i < kWheels; ++i) {
       measured[i] = estimator_[i].update(counts[i]);
     }
-    odometry_.update(counts);
 
     if (timeout_us_ > 0 && have_command_ && !telemetry_.watchdog_tripped &&
         static_cast<uint32_t>(now - last_command_us_) > timeout_us_) {
@@ -398,6 +397,7 @@ class FirmwareCore {
       last_clamped_sequence_ = command_.sequence;
     }
     hal_.write_pwm(pwm);
+    odometry_.update(counts);  // after the PWM is out: its trigonometry does not delay it
 
     telemetry_.time_us = now;
     ++telemetry_.sequence;
