@@ -348,7 +348,11 @@ class CaseRunner {
       rec.tick = odometry_.ticks_since_start();
       rec.t_s = static_cast<double>(rec.tick) * run_.info.period_s;
       rec.telemetry = tick_.telemetry;
-      robot_pose_ = reported_pose(rec.telemetry);
+      // Outside a motion mode the serial wire does not carry the robot's pose; the bench's odometry
+      // from the same counts stands for it (in double the same bit for bit, on the Arduino within
+      // float rounding): it is only where the next onboard segment's copy of the plan starts.
+      robot_pose_ = rec.telemetry.motion_state != firmware::MotionState::kIdle ? reported_pose(rec.telemetry)
+                                                                               : odometry_.pose();
       rec.odometry = odometry_.pose();
       rec.truth = tick_.truth;
       estimator_.update(rec.t_s, rec.odometry, rec.truth ? std::optional<Pose2>(rec.truth->X_WB) : std::nullopt);

@@ -63,7 +63,7 @@ def reached(scenario, where, case, reach_m):
     return failures
 
 
-def main(bin_dir, scenarios, reach_m=None):
+def main(bin_dir, scenarios, reach_m=None, skip_cases=()):
     with ThreadPoolExecutor(max_workers=2) as pool:
         jobs = {(s, link): pool.submit(run, bin_dir, s, link) for s in scenarios for link in (True, False)}
         results = {k: v.result() for k, v in jobs.items()}
@@ -74,8 +74,8 @@ def main(bin_dir, scenarios, reach_m=None):
             for case in result["cases"]:
                 failures += reached(s, "board" if link else "host", case, reach_m)
     for s in scenarios:
-        avr = {c["name"]: c["metrics"] for c in results[(s, True)]["cases"]}
-        host = {c["name"]: c["metrics"] for c in results[(s, False)]["cases"]}
+        avr = {c["name"]: c["metrics"] for c in results[(s, True)]["cases"] if c["name"] not in skip_cases}
+        host = {c["name"]: c["metrics"] for c in results[(s, False)]["cases"] if c["name"] not in skip_cases}
         if set(avr) != set(host):
             print(f"FAILED: {s}: cases {sorted(avr)} against {sorted(host)}")
             failures += 1
@@ -111,7 +111,11 @@ def main(bin_dir, scenarios, reach_m=None):
 if __name__ == "__main__":
     args = sys.argv[1:]
     reach = None
-    if args[:1] == ["--reach"]:
-        reach = float(args[1])
+    skip = []
+    while args[:1] in (["--reach"], ["--skip-case"]):
+        if args[0] == "--reach":
+            reach = float(args[1])
+        else:
+            skip.append(args[1])
         args = args[2:]
-    sys.exit(main(args[0], args[1:], reach))
+    sys.exit(main(args[0], args[1:], reach, tuple(skip)))

@@ -269,6 +269,7 @@ TEST(AvrLinkTest, TelemetryThatDoesNotFitTheLineStretchesTheTicks) {
   link::TickSample h;
   std::uint64_t shortest_us = 1u << 30;
   std::uint64_t last_us = 0;
+  std::uint64_t first_us = 0;
   for (int k = 0; k < 600; ++k) {  // 600 ticks: 3 s at 5 ms, more at the line's pace
     const link::Command c = command(Mode::kWheelSpeeds, 10.0, 10.0, 10.0, 7);
     (void)avr.send(c);
@@ -277,10 +278,16 @@ TEST(AvrLinkTest, TelemetryThatDoesNotFitTheLineStretchesTheTicks) {
     ASSERT_EQ(host.next(h), link::LinkStatus::kOk);
     if (k > 10) {
       shortest_us = std::min(shortest_us, a.utime_us - last_us);
+    } else if (k == 10) {
+      first_us = a.utime_us;
     }
     last_us = a.utime_us;
   }
-  EXPECT_GT(shortest_us, 6000u) << "no tick sooner than its frame's time on the wire";
+  // The ticks keep the line's pace on average; one may come sooner than a frame's time since the
+  // odometry's step waits until the frame is written (FirmwareCore::finish_tick), which moves the
+  // wait for room in the buffer from before a tick to after it (measured: 5.3 ms the shortest).
+  EXPECT_GT(static_cast<double>(a.utime_us - first_us) / 589.0, 6000.0) << "ticks at the line's pace";
+  EXPECT_GT(shortest_us, 5000u) << "no tick at the 5 ms period";
   EXPECT_NEAR(h.truth->wheel_speed_rad_s[0], 10.0, 0.5);
   EXPECT_LT(a.truth->wheel_speed_rad_s[0], 0.9 * 10.0);  // measured: 7.6 rad/s
   std::map<std::string, double> m;
@@ -317,8 +324,8 @@ TEST(AvrLinkTest, TheBoardReportsTheTicksCostAndItsMemory) {
   EXPECT_GT(m["board.static_ram_bytes"], 500.0);
   EXPECT_GT(m["board.ram_free_bytes"], 1024.0);
   // 97 bytes of telemetry (a 91-byte payload, id, length, CRC, COBS and delimiter) every 15 ms at
-  // 115 200 baud: 56 % of the line.
-  EXPECT_NEAR(m["board.serial_load"], 97.0 * 10.0 / 115200.0 / 0.015, 0.03);
+  // 115 200 baud, 70 bytes a frame outside the motion modes: 40 % of the line.
+  EXPECT_NEAR(m["board.serial_load"], 70.0 * 10.0 / 115200.0 / 0.015, 0.03);
   EXPECT_EQ(m["board.serial_crc_errors"], 0.0);
 }
 
@@ -334,9 +341,7 @@ TEST(AvrLinkTest, ThePoseAndAPathsWaypointsReachTheFirmware) {
   link::TickSample h;
   ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
   ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);  // the frame's time on the wire, then a tick
-  EXPECT_NEAR(a.telemetry.pose[0], 0.25, 1e-6);
-  EXPECT_NEAR(a.telemetry.pose[1], -0.5, 1e-6);
-  EXPECT_NEAR(a.telemetry.pose[2], 0.3, 1e-6);
+  EXPECT_EQ(a.telemetry.motion_state, firmware::MotionState::kIdle);  // no pose on the wire yet
   EXPECT_FALSE(avr.send_waypoints({}));
   EXPECT_FALSE(avr.send_waypoints(std::vector<std::array<double, 2>>(firmware::kMaxPathPoints + 1)));
   EXPECT_FALSE(avr.send_waypoints({{0.0, std::nan("")}}));
@@ -349,14 +354,23 @@ TEST(AvrLinkTest, ThePoseAndAPathsWaypointsReachTheFirmware) {
   const link::Command path = command(Mode::kPath, 0.3, 0.1, 23.0, 9);
   // 1.5 s, the command sent every tick as the runner does (the same one: no new plan), against
   // the watchdog.
+  bool following = false;
   for (int k = 0; k < 100; ++k) {
     (void)avr.send(path);
     ASSERT_EQ(avr.next(a), link::LinkStatus::kOk);
+    // The first tick in the path mode (after the waypoints' 27 ms on the wire): still at the start.
+    if (!following && a.telemetry.motion_state == firmware::MotionState::kFollowing) {
+      following = true;
+      EXPECT_NEAR(a.telemetry.pose[0], 0.25, 1e-3);
+      EXPECT_NEAR(a.telemetry.pose[1], -0.5, 1e-3);
+      EXPECT_NEAR(a.telemetry.pose[2], 0.3, 1e-3);
+    }
   }
   while (!h.truth || h.telemetry.sequence < a.telemetry.sequence) {
     (void)host.send(path);
     ASSERT_EQ(host.next(h), link::LinkStatus::kOk);
   }
+  EXPECT_TRUE(following);
   EXPECT_EQ(a.telemetry.mode, Mode::kPath);
   EXPECT_EQ(a.telemetry.motion_state, firmware::MotionState::kFollowing);
   EXPECT_EQ(a.telemetry.commands_rejected, 0);

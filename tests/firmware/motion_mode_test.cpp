@@ -89,6 +89,20 @@ TEST(MotionModeTest, IsRefusedByARobotWithoutMotionSettings) {
   EXPECT_EQ(dut.telemetry().motion_state, MotionState::kIdle);
 }
 
+TEST(MotionModeTest, IsRefusedBeforeAPoseGivesTheOdometryItsFrame) {
+  IdealHal hal;
+  Core dut(config(), hal);
+  hal.angle[1] = 3.0;  // the robot moves before anyone gives it a pose: the odometry does not run
+  tick(dut, hal);
+  EXPECT_EQ(dut.on_command(make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1)), CommandStatus::kRejected);
+  ASSERT_TRUE(dut.set_pose(2.0, 0.0, 0.0));
+  tick(dut, hal);  // no count moved since the pose: the pose stays
+  EXPECT_EQ(dut.on_command(make_command(Mode::kGoto, 2.0, 0.0, 0.0, 2)), CommandStatus::kAccepted);
+  tick(dut, hal);
+  EXPECT_NEAR(dut.telemetry().pose[0], 2.0, 1e-12);
+  EXPECT_EQ(dut.telemetry().motion_state, MotionState::kEnded);
+}
+
 TEST(MotionModeTest, AGotoOnAnIdealPlantEndsAtItsGoalInTheFrameAPoseSet) {
   IdealHal hal;
   Core dut(config(), hal);
@@ -111,6 +125,7 @@ TEST(MotionModeTest, AGotoOnAnIdealPlantEndsAtItsGoalInTheFrameAPoseSet) {
 TEST(MotionModeTest, TheSameCommandAgainKeepsThePlanAndANewOnePlansFromThePoseNow) {
   IdealHal hal;
   Core dut(config(), hal);
+  ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   const Command<double> go = make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1);
   ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);
   for (int n = 0; n < 40; ++n) {
@@ -131,6 +146,7 @@ TEST(MotionModeTest, TheSameCommandAgainKeepsThePlanAndANewOnePlansFromThePoseNo
 TEST(MotionModeTest, APathNeedsAllItsWaypointsAndPassesThemAll) {
   IdealHal hal;
   Core dut(config(), hal);
+  ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   const double first[2][2] = {{0.5, 0.0}, {0.5, 0.5}};
   const double last[1][2] = {{0.0, 0.5}};
   const Command<double> path = make_command(Mode::kPath, 0.4, 0.1, 3.0, 1);
@@ -160,6 +176,7 @@ TEST(MotionModeTest, ACircleComesBackToWhereItStarted) {
 TEST(MotionModeTest, TheWatchdogStopsAMotionAndTheNextCommandPlansAgain) {
   IdealHal hal;
   Core dut(config(), hal);
+  ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   const Command<double> go = make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1);
   ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);
   for (int n = 0; n < 60; ++n) {  // 0.9 s without a command: the watchdog (0.5 s) trips

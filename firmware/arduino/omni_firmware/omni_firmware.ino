@@ -103,5 +103,6 @@ void loop() {
   if (g_core->poll()) {
     const int n = fw::serial::encode_telemetry(g_core->telemetry(), g_frame);
     Serial.write(g_frame, static_cast<size_t>(n));
+    g_core->finish_tick();  // the odometry's step and the tracker: after the frame is on its way
   }
 }

@@ -240,6 +240,7 @@ class FirmwareCore {
   /// are rejected (the last command holds); wheel setpoints beyond max_wheel_speed_rad_s are scaled
   /// back together (keeping the direction of motion) and raw PWM clamped to pwm_limit.
   CommandStatus on_command(const Command<Scalar>& command) noexcept {
+    finish_tick();
     if (!is_valid_mode(static_cast<uint8_t>(command.mode))) {
       ++telemetry_.commands_rejected;
       return CommandStatus::kRejected;
@@ -251,8 +252,8 @@ class FirmwareCore {
       }
     }
     const bool motion = is_motion_mode(command.mode);
-    if (motion && motion_off(config_.motion)) {
-      ++telemetry_.commands_rejected;  // this robot has no motion settings
+    if (motion && (motion_off(config_.motion) || !odometry_on_)) {
+      ++telemetry_.commands_rejected;  // no motion settings, or no pose given: no frame for a goal
       return CommandStatus::kRejected;
     }
     if (command.mode == Mode::kPath && !path_complete(command.values[2])) {
@@ -310,8 +311,11 @@ class FirmwareCore {
     if (!is_finite(x) || !is_finite(y) || !is_finite(theta)) {
       return false;
     }
+    finish_tick();  // the last tick's step belongs to the old frame
     const Pose<Scalar> pose = {x, y, theta};
+    odometry_.rebase(telemetry_.counts);  // the pose is the robot's at the last tick's counts
     odometry_.set_pose(pose);
+    odometry_on_ = true;
     telemetry_.pose[0] = x;
     telemetry_.pose[1] = y;
     telemetry_.pose[2] = theta;
@@ -334,6 +338,7 @@ class FirmwareCore {
   /// One firmware period: counters -> speeds -> setpoints -> PI -> PWM -> telemetry. The PWM
   /// written holds until the next tick; telemetry() is valid from the return.
   void tick() noexcept {
+    finish_tick();
     int32_t counts[kWheels] = {0, 0, 0};
     hal_.read_counts(counts);
     const uint32_t now = hal_.micros();
@@ -397,7 +402,16 @@ class FirmwareCore {
       last_clamped_sequence_ = command_.sequence;
     }
     hal_.write_pwm(pwm);
-    odometry_.update(counts);  // after the PWM is out: its trigonometry does not delay it
+    // After the PWM is out, so that its trigonometry does not delay it; outside a motion mode not
+    // before the telemetry is out either (finish_tick()).
+    for (int i = 0; i < kWheels; ++i) {
+      pending_counts_[i] = counts[i];
+    }
+    odometry_pending_ = odometry_on_;
+    const bool following = motion_running_ && !telemetry_.watchdog_tripped && is_motion_mode(command_.mode);
+    if (following) {
+      finish_odometry();
+    }
 
     telemetry_.time_us = now;
     ++telemetry_.sequence;
@@ -416,11 +430,29 @@ class FirmwareCore {
     telemetry_.pose[2] = pose.theta;
     // After the PWM is out: the tracker's time does not delay it. Its twist holds from the next
     // tick, as a twist the bench sends after this tick's telemetry would.
-    if (motion_running_ && !telemetry_.watchdog_tripped && is_motion_mode(command_.mode)) {
+    if (following) {
       ++motion_ticks_;
       follow(static_cast<Scalar>(motion_ticks_) * config_.period_s);
     } else {
       report_idle();
+    }
+  }
+
+  /// The work of the last tick that may wait until its telemetry is on the wire: the odometry's
+  /// step outside the motion modes, and in them the tracker's twist for the next tick (a replan
+  /// among it). The sketch calls it right after writing the telemetry frame, so that neither delays
+  /// the frame nor, through it, the bench's answer (docs/serial-protocol.md); the next tick and every
+  /// message call it first, so a caller that never does (the simulator) gets the same numbers.
+  void finish_tick() noexcept {
+    finish_odometry();
+    if (twist_pending_) {
+      twist_pending_ = false;
+      const Pose<Scalar>& p = odometry_.pose();
+      const motion::State2<Scalar> estimate = {p.x, p.y, p.theta};
+      const motion::State2<Scalar> twist = follower_.command(pending_t_s_, estimate);
+      held_twist_[0] = twist.x;
+      held_twist_[1] = twist.y;
+      held_twist_[2] = twist.theta;
     }
   }
 
@@ -431,6 +463,7 @@ class FirmwareCore {
     if (!obeys(kPeriodRule, period_s)) {
       return false;
     }
+    finish_tick();
     config_.period_s = period_s;
     config_.motion.period_s = period_s;
     halt_motion();  // the plan's clock counts the old period's ticks
@@ -561,8 +594,6 @@ class FirmwareCore {
 
   // One tick of the tracker at t_s into the plan: the reference for telemetry, then the twist.
   void follow(Scalar t_s) {
-    const Pose<Scalar>& p = odometry_.pose();
-    const motion::State2<Scalar> estimate = {p.x, p.y, p.theta};
     motion::State2<Scalar> reference;
     motion::State2<Scalar> velocity;
     follower_.state(t_s, reference, velocity);
@@ -573,15 +604,21 @@ class FirmwareCore {
                               : t_s >= follower_.end_s() ? MotionState::kEnded
                                                          : MotionState::kFollowing;
     telemetry_.replans = static_cast<uint16_t>(follower_.replans());
-    const motion::State2<Scalar> twist = follower_.command(t_s, estimate);
-    held_twist_[0] = twist.x;
-    held_twist_[1] = twist.y;
-    held_twist_[2] = twist.theta;
+    pending_t_s_ = t_s;  // the twist for the next tick: finish_tick()
+    twist_pending_ = true;
+  }
+
+  void finish_odometry() {
+    if (odometry_pending_) {
+      odometry_pending_ = false;
+      odometry_.update(pending_counts_);
+    }
   }
 
   // Until the next command plans again, a motion mode holds the wheels still.
   void halt_motion() {
     motion_running_ = false;
+    twist_pending_ = false;
     held_twist_[0] = Scalar(0);
     held_twist_[1] = Scalar(0);
     held_twist_[2] = Scalar(0);
@@ -617,6 +654,11 @@ class FirmwareCore {
   bool motion_planned_ = false;
   uint32_t motion_ticks_ = 0;   // ticks since the plan started
   Scalar held_twist_[3] = {Scalar(0), Scalar(0), Scalar(0)};
+  int32_t pending_counts_[3] = {0, 0, 0};  // the last tick's counts, for its odometry step
+  bool odometry_pending_ = false;
+  bool odometry_on_ = false;               // from the first pose message on: the odometry's frame
+  bool twist_pending_ = false;             // the tracker's twist for the next tick is still to come
+  Scalar pending_t_s_ = Scalar(0);         // at this time into the plan
 };
 
 }  // namespace firmware

@@ -18,9 +18,11 @@ enum class Mode : uint8_t {
                      ///< inverse-kinematics matrix to wheel setpoints, then the PI
   kRawPwm = 3,       ///< values are PWM counts per wheel, open loop (the top-speed tests)
   // Motion modes ("onboard"): the firmware plans and follows the reference itself, from its own
-  // odometry, with omni::motion::Follower (docs/motion.md). Positions are in the odometry's frame
-  // (set by a pose message); a command with the same mode and values as the one in force feeds the
-  // watchdog and changes nothing, a new one is planned from the pose now.
+  // odometry, with omni::motion::Follower (docs/motion.md). Positions are in the odometry's frame,
+  // which a pose message sets (the odometry runs from the first one on: before it the motion modes
+  // are refused, and a robot the bench drives with twists spends no time on it); a command with
+  // the same mode and values as the one in force feeds the watchdog and changes nothing, a new one
+  // is planned from the pose now.
   kGoto = 4,         ///< values are the goal (x m, y m, theta rad)
   kPath = 5,         ///< values are (speed m/s, corner speed m/s, waypoint count): the waypoints
                      ///< are those the last waypoint messages gave, all of them received
@@ -94,8 +96,9 @@ struct Telemetry {
   uint32_t command_sequence = 0;        ///< sequence of the command in force
   uint16_t commands_clamped = 0;        ///< running count
   uint16_t commands_rejected = 0;       ///< running count
-  /// The firmware's own odometry after the tick (x m, y m, theta rad, its frame as a pose message
-  /// set it; theta not wrapped).
+  /// The firmware's own odometry (x m, y m, theta rad, its frame as a pose message set it; theta
+  /// not wrapped): in a motion mode after the tick; outside one, before it (the tick's step waits
+  /// until its telemetry is out: FirmwareCore::finish_tick), and the serial wire leaves it out.
   Scalar pose[3] = {Scalar(0), Scalar(0), Scalar(0)};
   /// A motion mode's reference at the tick (before the tick's replanning), else the pose.
   Scalar reference[3] = {Scalar(0), Scalar(0), Scalar(0)};

@@ -28,7 +28,9 @@ static const int kMaxPayload = 96;              ///< bytes
 static const int kMaxFrame = kMaxPayload + 4;   ///< id, length, payload, CRC
 static const int kMaxEncoded = kMaxFrame + kMaxFrame / 254 + 2;  ///< COBS overhead and delimiter
 static const int kCommandPayload = 17;          ///< mode u8, sequence u32, 3 x f32
-static const int kTelemetryPayload = 91;        ///< 64, then pose and reference 6 x f32, motion u8 u16
+static const int kTelemetryPayload = 91;        ///< in a motion mode: kBaseTelemetryPayload, then
+                                                ///< pose and reference 6 x f32, motion u8, replans u16
+static const int kBaseTelemetryPayload = 64;    ///< outside the motion modes
 static const int kWaypointsPerFrame = 11;       ///< waypoints a waypoints frame holds at most
 static const int kPosePayload = 12;             ///< x f32, y f32, theta f32
 static const int kParamsPayload = 8;            ///< kp f32, ki f32
@@ -203,6 +205,13 @@ inline int encode_telemetry(const Telemetry<Scalar>& t, uint8_t* out) {
   put_u32(p, t.command_sequence);
   put_u16(p, t.commands_clamped);
   put_u16(p, t.commands_rejected);
+  // Outside a motion mode the frame stops here: 27 bytes less on the wire every tick, so that the
+  // telemetry and the bench's answer to it keep clear of the next tick (on the Mega at 115 200 baud
+  // the long frame and a command took 15 ms after a 3.6 ms tick, and the command's bytes arriving
+  // at the tick moved its counter reading: docs/serial-protocol.md).
+  if (t.motion_state == MotionState::kIdle) {
+    return encode_frame(MessageId::kTelemetry, payload, kBaseTelemetryPayload, out);
+  }
   for (int i = 0; i < 3; ++i) {
     put_f32(p, static_cast<float>(t.pose[i]));
   }
@@ -216,7 +225,7 @@ inline int encode_telemetry(const Telemetry<Scalar>& t, uint8_t* out) {
 
 template <typename Scalar>
 inline bool decode_telemetry(const uint8_t* payload, int n, Telemetry<Scalar>& t) {
-  if (n != kTelemetryPayload) {
+  if (n != kTelemetryPayload && n != kBaseTelemetryPayload) {
     return false;
   }
   const uint8_t* p = payload;
@@ -241,6 +250,15 @@ inline bool decode_telemetry(const uint8_t* payload, int n, Telemetry<Scalar>& t
   t.command_sequence = get_u32(p);
   t.commands_clamped = get_u16(p);
   t.commands_rejected = get_u16(p);
+  if (n == kBaseTelemetryPayload) {  // not in a motion mode: no pose or reference came
+    for (int i = 0; i < 3; ++i) {
+      t.pose[i] = Scalar(0);
+      t.reference[i] = Scalar(0);
+    }
+    t.motion_state = MotionState::kIdle;
+    t.replans = 0;
+    return true;
+  }
   for (int i = 0; i < 3; ++i) {
     t.pose[i] = static_cast<Scalar>(get_f32(p));
   }
