@@ -5,8 +5,7 @@
 // functions, so that a double build gives the bench's numbers bit for bit
 // (tests/firmware/dead_reckoning_test.cpp holds it to that).
 
-#include <math.h>
-
+#include "../motion/bang_bang.hpp"
 #include "portable.hpp"
 
 namespace omni {
@@ -26,13 +25,6 @@ struct Pose {
   Scalar theta;  ///< not wrapped: it counts whole turns
 };
 
-inline float abs_of(float x) { return fabsf(x); }
-inline double abs_of(double x) { return fabs(x); }
-inline float cos_value(float x) { return cosf(x); }
-inline double cos_value(double x) { return cos(x); }
-inline float sin_value(float x) { return sinf(x); }
-inline double sin_value(double x) { return sin(x); }
-
 /// d = map * delta: the body displacement of count increments delta (as Scalars), each row summed
 /// from the first column on.
 template <typename Scalar>
@@ -49,19 +41,19 @@ inline void step_pose(Pose<Scalar>& pose, const Scalar d[3]) {
   const Scalar phi = d[2];
   Scalar a;  // sin(phi) / phi
   Scalar b;  // (1 - cos(phi)) / phi
-  if (abs_of(phi) < Scalar(1e-4)) {
+  if (motion::abs_of(phi) < Scalar(1e-4)) {
     // Taylor series; the first omitted terms are below 1e-17 at |phi| = 1e-4.
     const Scalar phi2 = phi * phi;
     a = Scalar(1) - phi2 / Scalar(6) + phi2 * phi2 / Scalar(120);
     b = phi / Scalar(2) - phi * phi2 / Scalar(24);
   } else {
-    a = sin_value(phi) / phi;
-    b = (Scalar(1) - cos_value(phi)) / phi;
+    a = motion::sin_of(phi) / phi;
+    b = (Scalar(1) - motion::cos_of(phi)) / phi;
   }
   const Scalar sx = a * d[0] - b * d[1];
   const Scalar sy = b * d[0] + a * d[1];
-  const Scalar c = cos_value(pose.theta);
-  const Scalar s = sin_value(pose.theta);
+  const Scalar c = motion::cos_of(pose.theta);
+  const Scalar s = motion::sin_of(pose.theta);
   pose.x = pose.x + c * sx - s * sy;
   pose.y = pose.y + s * sx + c * sy;
   pose.theta = pose.theta + phi;

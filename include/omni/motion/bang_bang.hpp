@@ -30,6 +30,8 @@ inline float cos_of(float x) { return cosf(x); }
 inline double cos_of(double x) { return cos(x); }
 inline float sin_of(float x) { return sinf(x); }
 inline double sin_of(double x) { return sin(x); }
+inline float abs_of(float x) { return fabsf(x); }
+inline double abs_of(double x) { return fabs(x); }
 
 /// True when x is neither NaN nor infinite.
 template <typename Scalar>
