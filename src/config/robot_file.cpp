@@ -161,7 +161,13 @@ std::string write_robot(const RobotConfig& c, const std::set<std::string>& defau
     }
   }
   std::ostringstream y;
-  y << "name: " << YAML::Node(c.name) << "\n";
+  // As yaml-cpp writes it where that reads back as itself, else in double quotes with escapes (a
+  // carriage return written raw read back as a line break: found by fuzz_robot_file).
+  std::ostringstream plain;
+  plain << YAML::Node(c.name);
+  const YAML::Node back = YAML::Load("name: " + plain.str() + "\nnext: 0\n");
+  const bool same = back["name"] && back["name"].IsScalar() && back["name"].Scalar() == c.name;
+  y << "name: " << (same ? plain.str() : detail::quoted(c.name)) << "\n";
   plant::for_each_section([&](const auto& section) {
     y << section.key << ":\n";
     detail::write_fields(y, c.*section.member, defaults.*section.member, table(section),

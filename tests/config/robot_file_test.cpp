@@ -30,6 +30,20 @@ std::string refusal(const std::string& yaml) {
       [](const std::string& text) { (void)parse_robot_config(text, "bad.yaml"); }, yaml);
 }
 
+// Found by fuzz_robot_file: a name holding a carriage return was written raw, and read back as a
+// line break (the written file was refused). Such a name is written in double quotes.
+TEST(RobotFileTest, ANameWithAControlCharacterReadsBackAsItself) {
+  for (const std::string name : {"\r", "a\rb", "tab\there", "plain"}) {
+    plant::RobotConfig c;
+    c.name = name;
+    const std::string text = to_yaml(c);
+    const plant::RobotConfig back = parse_robot_config(text, "back.yaml");
+    EXPECT_EQ(back.name, name) << text.substr(0, 40);
+    EXPECT_EQ(to_yaml(back), text);
+  }
+  EXPECT_NE(to_yaml(parse_robot_config("name: plain\n", "p.yaml")).find("name: plain\n"), std::string::npos);
+}
+
 TEST(RobotFileTest, EmptyFileGivesTheDefaults) {
   const plant::RobotConfig c = parse_robot_config("", "empty.yaml");
   EXPECT_EQ(c.geometry.wheel_radius_m, 0.051);
