@@ -163,18 +163,8 @@ bool AvrLink::send_waypoints(const std::vector<std::array<double, 2>>& xy) {
       return false;
     }
   }
-  const auto count = static_cast<std::uint8_t>(xy.size());
-  for (std::size_t first = 0; first < xy.size(); first += fs::kWaypointsPerFrame) {
-    const std::size_t n = std::min(xy.size() - first, static_cast<std::size_t>(fs::kWaypointsPerFrame));
-    double points[fs::kWaypointsPerFrame][2];
-    for (std::size_t i = 0; i < n; ++i) {
-      points[i][0] = xy[first + i][0];
-      points[i][1] = xy[first + i][1];
-    }
-    std::uint8_t frame[fs::kMaxEncoded];
-    write_frame(frame, fs::encode_waypoints(static_cast<std::uint8_t>(first), count, points,
-                                            static_cast<std::uint8_t>(n), frame));
-  }
+  (void)fs::write_waypoint_frames(xy, static_cast<int>(xy.size()),
+                                  [this](const std::uint8_t* frame, int n) { write_frame(frame, n); });
   return true;
 }
 

@@ -582,7 +582,6 @@ class FirmwareCore {
     if (!planned) {
       follower_.hold(config_.motion, from);
     }
-    motion_planned_ = planned;
     motion_running_ = true;
     path_changed_ = false;
     motion_ticks_ = 0;
@@ -600,7 +599,7 @@ class FirmwareCore {
     telemetry_.reference[0] = reference.x;
     telemetry_.reference[1] = reference.y;
     telemetry_.reference[2] = reference.theta;
-    telemetry_.motion_state = !motion_planned_           ? MotionState::kNoPlan
+    telemetry_.motion_state = follower_.kind() == motion::kFollowNothing ? MotionState::kNoPlan
                               : t_s >= follower_.end_s() ? MotionState::kEnded
                                                          : MotionState::kFollowing;
     telemetry_.replans = static_cast<uint16_t>(follower_.replans());
@@ -651,7 +650,6 @@ class FirmwareCore {
   uint32_t path_received_ = 0;  // bit i: waypoint i has arrived
   bool path_changed_ = false;   // waypoints came since the last plan
   bool motion_running_ = false;
-  bool motion_planned_ = false;
   uint32_t motion_ticks_ = 0;   // ticks since the plan started
   Scalar held_twist_[3] = {Scalar(0), Scalar(0), Scalar(0)};
   int32_t pending_counts_[3] = {0, 0, 0};  // the last tick's counts, for its odometry step

@@ -328,6 +328,31 @@ inline int encode_waypoints(uint8_t first, uint8_t count, const Scalar (*xy)[2],
   return encode_frame(MessageId::kWaypoints, payload, 3 + 8 * n, out);
 }
 
+/// A whole path of count points (1 to kMaxPathPoints) as waypoints frames, kWaypointsPerFrame
+/// points each but the last (first = 0, 11, 22, ...), each handed to write(frame, length) in order.
+/// xy[i][0], xy[i][1] are point i's x and y. Returns the frames written: 0 for a count out of range.
+template <typename Points, typename Write>
+inline int write_waypoint_frames(const Points& xy, int count, Write write) {
+  if (count < 1 || count > kMaxPathPoints) {
+    return 0;
+  }
+  int frames = 0;
+  for (int first = 0; first < count; first += kWaypointsPerFrame) {
+    const int n = count - first < kWaypointsPerFrame ? count - first : kWaypointsPerFrame;
+    double piece[kWaypointsPerFrame][2];
+    for (int k = 0; k < n; ++k) {
+      const unsigned i = static_cast<unsigned>(first + k);
+      piece[k][0] = static_cast<double>(xy[i][0]);
+      piece[k][1] = static_cast<double>(xy[i][1]);
+    }
+    uint8_t frame[kMaxEncoded];
+    write(frame, encode_waypoints(static_cast<uint8_t>(first), static_cast<uint8_t>(count), piece,
+                                  static_cast<uint8_t>(n), frame));
+    ++frames;
+  }
+  return frames;
+}
+
 /// Decodes a waypoints payload into xy (room for kWaypointsPerFrame points).
 inline bool decode_waypoints(const uint8_t* payload, int n_bytes, uint8_t& first, uint8_t& count,
                              float (*xy)[2], uint8_t& n) {

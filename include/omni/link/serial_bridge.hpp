@@ -24,23 +24,11 @@ namespace omni::link {
 /// Empty for no point or more than firmware::kMaxPathPoints. Inline: a codec, no port.
 [[nodiscard]] inline std::vector<std::vector<std::uint8_t>> waypoint_frames(
     const std::vector<std::array<double, 2>>& xy) {
-  namespace serial = firmware::serial;
   std::vector<std::vector<std::uint8_t>> frames;
-  if (xy.empty() || xy.size() > static_cast<std::size_t>(firmware::kMaxPathPoints)) {
-    return frames;
-  }
-  const auto count = static_cast<std::uint8_t>(xy.size());
-  for (std::size_t first = 0; first < xy.size(); first += serial::kWaypointsPerFrame) {
-    const std::size_t n = std::min<std::size_t>(serial::kWaypointsPerFrame, xy.size() - first);
-    double piece[serial::kWaypointsPerFrame][2];
-    for (std::size_t k = 0; k < n; ++k) {
-      piece[k][0] = xy[first + k][0];
-      piece[k][1] = xy[first + k][1];
-    }
-    std::uint8_t frame[serial::kMaxEncoded];
-    const int length = serial::encode_waypoints(static_cast<std::uint8_t>(first), count, piece,
-                                                static_cast<std::uint8_t>(n), frame);
-    frames.emplace_back(frame, frame + length);
+  if (xy.size() <= static_cast<std::size_t>(firmware::kMaxPathPoints)) {
+    (void)firmware::serial::write_waypoint_frames(
+        xy, static_cast<int>(xy.size()),
+        [&frames](const std::uint8_t* frame, int n) { frames.emplace_back(frame, frame + n); });
   }
   return frames;
 }
