@@ -9,10 +9,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "omni/bench/motion_reference.hpp"
+#include "omni/bench/path_distance.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/motion/bang_bang.hpp"
 #include "omni/motion/path.hpp"
@@ -123,6 +125,48 @@ void BM_TrackerTick(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_TrackerTick);
+
+// The tracking metrics' distance from each of a segment's N poses to its reference path of N
+// points (one lap of a circle at 0.3 m/s, one point a tick, 4.5 mm apart; the pose 1 cm outside
+// it): the plain loop over every segment (N squared) beside the tree the metrics use (N log N),
+// which gives the same numbers. Where a path passes the same place L times (a circle's laps) the
+// tree measures each pass there: N L log N.
+std::vector<omni::bench::PathPoint> circle_points(std::size_t n) {
+  std::vector<omni::bench::PathPoint> out;
+  const double radius = 0.0045 * static_cast<double>(n) / (2.0 * 3.141592653589793);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = 2.0 * 3.141592653589793 * static_cast<double>(k) / static_cast<double>(n);
+    out.push_back({radius * std::cos(a), radius * std::sin(a)});
+  }
+  return out;
+}
+
+void BM_PathDistancePlain(benchmark::State& state) {
+  const auto path = circle_points(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    const double out = 1.0 + 0.01 / std::hypot(path[0][0], path[0][1]);
+    double sum = 0.0;
+    for (const auto& p : path) {
+      sum += omni::bench::distance_to_polyline(out * p[0], out * p[1], path);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_PathDistancePlain)->Arg(1600)->Arg(6400)->Unit(benchmark::kMillisecond);
+
+void BM_PathDistanceTree(benchmark::State& state) {
+  const auto path = circle_points(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    const omni::bench::PolylineDistance to_path(path);
+    const double out = 1.0 + 0.01 / std::hypot(path[0][0], path[0][1]);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      sum += to_path(out * path[k][0], out * path[k][1], k);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_PathDistanceTree)->Arg(1600)->Arg(6400)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

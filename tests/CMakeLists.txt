@@ -66,7 +66,7 @@ omni_add_gtest(NAME bench_test
   SOURCES bench/kinematics_check_test.cpp bench/metrics_test.cpp bench/experiment_test.cpp
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
           bench/run_output_test.cpp bench/motion_reference_test.cpp
-          bench/pose_estimator_test.cpp
+          bench/pose_estimator_test.cpp bench/path_distance_test.cpp
   LIBS omni::bench omni::sim_link omni::config)
 
 omni_add_gtest(NAME rig_test

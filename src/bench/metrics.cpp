@@ -7,6 +7,7 @@
 #include <numeric>
 #include <optional>
 
+#include "omni/bench/path_distance.hpp"
 #include "omni/core/checks.hpp"
 
 namespace omni::bench {
@@ -819,7 +820,7 @@ class TrackingFamily {
  private:
   struct Span {
     Pose2 start;
-    std::vector<std::array<double, 2>> reference;
+    std::vector<PathPoint> reference;
     std::vector<double> reference_theta;
     std::vector<Pose2> estimate;
     std::vector<Pose2> truth;
@@ -839,24 +840,10 @@ class TrackingFamily {
     int headed = 0;  // segments with a goal heading (an intercept's end is its target, no heading)
   };
 
-  // Distance from p to the polyline of points.
-  static double to_path(const Pose2& p, const std::vector<std::array<double, 2>>& points) {
-    double best = std::hypot(p.x - points[0][0], p.y - points[0][1]);
-    for (std::size_t k = 1; k < points.size(); ++k) {
-      const double ax = points[k - 1][0];
-      const double ay = points[k - 1][1];
-      const double dx = points[k][0] - ax;
-      const double dy = points[k][1] - ay;
-      const double len_sq = dx * dx + dy * dy;
-      const double f = len_sq > 0.0 ? std::clamp(((p.x - ax) * dx + (p.y - ay) * dy) / len_sq, 0.0, 1.0) : 0.0;
-      best = std::min(best, std::hypot(p.x - (ax + f * dx), p.y - (ay + f * dy)));
-    }
-    return best;
-  }
-
   void measure(const std::vector<Pose2>& poses, Errors& e) const {
+    const PolylineDistance to_path(span_.reference);
     for (std::size_t k = 0; k < poses.size(); ++k) {
-      const double d = to_path(poses[k], span_.reference);
+      const double d = to_path(poses[k].x, poses[k].y, k);
       e.sum_sq_displacement += d * d;
       e.max_displacement_m = std::max(e.max_displacement_m, d);
       const double h = wrap_angle(poses[k].theta - span_.reference_theta[k]);
