@@ -250,6 +250,14 @@ void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
     }
   };
   trace(s.reference_trace(), kReference);
+  if (s.plan_ahead() && s.plan_ahead()->size() > 1) {  // where the reference goes from here, thin
+    std::vector<ImVec2> pts;
+    pts.reserve(s.plan_ahead()->size());
+    for (const auto& q : *s.plan_ahead()) {
+      pts.push_back(on_screen(p, q[0], q[1]));
+    }
+    dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), colour(kPlan), 0, 1.0F);
+  }
   trace(s.odometry_trace(), kOdometryTrace);
   trace(s.truth_trace(), kTruthTrace);
   if (s.goal()) {  // a cross where the motion segment's reference ends

@@ -67,6 +67,7 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
     run_options.keep_ticks = options.keep_ticks;
     run_options.sink = &metrics;
     run_options.motion = options.motion;
+    run_options.plan_ahead_points = options.plan_ahead_points;
     if (options.tick_callback_for) {
       run_options.on_tick = options.tick_callback_for(c);
     }

@@ -121,6 +121,24 @@ MotionSample MotionReference::sample(double t_s) const {
   return out;
 }
 
+std::vector<std::array<double, 2>> MotionReference::ahead(double t_s, std::size_t points) const {
+  motion::State2<double> pose{};
+  motion::State2<double> velocity{};
+  const double end_s = follower_.end_s();
+  if (!(t_s < end_s) || points < 2) {
+    follower_.peek(t_s, pose, velocity);
+    return {{pose.x, pose.y}};
+  }
+  std::vector<std::array<double, 2>> out;
+  out.reserve(points);
+  for (std::size_t k = 0; k < points; ++k) {
+    const double at = k + 1 == points ? end_s : t_s + (end_s - t_s) * static_cast<double>(k) / static_cast<double>(points - 1);
+    follower_.peek(at, pose, velocity);
+    out.push_back({pose.x, pose.y});
+  }
+  return out;
+}
+
 bool MotionReference::reached(double t_s, const Pose2& estimate) const {
   const double tolerance_m = spec_.tolerance.position_m;
   if (kind_ == CommandKind::kIntercept) {

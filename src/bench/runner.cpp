@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "omni/bench/pose_estimator.hpp"
@@ -359,13 +360,19 @@ class CaseRunner {
       rec.command = seg.command;
       rec.command_values = values;
       if (reference) {
-        rec.motion = reference->sample(static_cast<double>(rec.tick - origin_tick) * period_s);
+        const double t_s = static_cast<double>(rec.tick - origin_tick) * period_s;
+        rec.motion = reference->sample(t_s);
         rec.motion->estimate = estimator_.pose();
         if (onboard) {  // what the robot had: its reference and its own odometry
           const firmware::Telemetry<double>& t = rec.telemetry;
           rec.motion->reference = {t.reference[0], t.reference[1], t.reference[2]};
           rec.motion->estimate = reported_pose(t);
           rec.motion->replans = t.replans;
+        }
+        // Onboard the bench's copy of the plan is the robot's until the robot plans again.
+        if (options_.plan_ahead_points > 1 && (!onboard || rec.motion->replans == reference->follower().replans())) {
+          rec.motion->ahead = std::make_shared<const std::vector<std::array<double, 2>>>(
+              reference->ahead(t_s, options_.plan_ahead_points));
         }
         for (const std::int16_t pwm : rec.telemetry.pwm) {
           rec.motion->at_pwm_limit = rec.motion->at_pwm_limit || std::abs(pwm) >= options_.motion->pwm_limit;

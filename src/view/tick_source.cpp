@@ -1,6 +1,7 @@
 #include "omni/view/tick_source.hpp"
 
 #include <array>
+#include <cstddef>
 #include <exception>
 #include <iterator>
 #include <utility>
@@ -9,6 +10,12 @@
 #include "omni/firmware/messages.hpp"
 
 namespace omni::view {
+namespace {
+
+// The points of the plan ahead of the robot that a motion tick carries for the view to draw.
+constexpr std::size_t kPlanAheadPoints = 128;
+
+}  // namespace
 
 // The link the runner (or the teleop loop) drives: the robot's own, each tick shown, paced, paused
 // and stepped by its owner.
@@ -23,6 +30,8 @@ class TickSource::PacedLink final : public link::RobotLink {
   link::LinkStatus send(const link::Command& c) override { return robot_.link->send(c); }
   link::LinkStatus next(link::TickSample& t) override { return owner_.paced_next(robot_, run_, resets_, t); }
   bool set_gains(double kp, double ki) override { return robot_.link->set_gains(kp, ki); }
+  bool set_pose(const Pose2& X_WB) override { return robot_.link->set_pose(X_WB); }
+  bool send_waypoints(const std::vector<std::array<double, 2>>& xy) override { return robot_.link->send_waypoints(xy); }
   bool set_period(double period_s) override { return robot_.link->set_period(period_s); }
   bool set_conditions(const link::Conditions& c) override { return robot_.link->set_conditions(c); }
   [[nodiscard]] std::string why_lost() const override { return robot_.link->why_lost(); }
@@ -128,6 +137,7 @@ void TickSource::run_worker(bench::Scenario scenario, ViewedRobotFactory factory
     bench::ScenarioOptions options;
     options.cancel = &stop_;
     options.motion = motion;
+    options.plan_ahead_points = kPlanAheadPoints;
     // The runner records a motion segment's reference just after the tick came: put it on that tick
     // while it waits to be taken.
     options.tick_callback_for = [this](const bench::Case&) {

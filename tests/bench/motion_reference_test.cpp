@@ -231,6 +231,65 @@ TEST(MotionRunTest, OnboardEqualsOffboardOnTheSameOdometry) {
   }
 }
 
+// The plan ahead that a view draws: the reference from the tick on to its end, the first point the
+// tick's reference and the last the goal; asked of the run, every motion tick carries it, bench or
+// robot tracking, and it changes no number.
+TEST(MotionReferenceTest, ThePlanAheadRunsFromTheTicksReferenceToTheGoal) {
+  Segment go = motion_segment(CommandKind::kGoto);
+  go.motion.x_m = 0.6;
+  go.motion.y_m = -0.3;
+  go.motion.theta_deg = 60.0;
+  const MotionReference dut(go, Pose2{0.1, 0.2, 0.0}, MotionSetup{}, kTickS);
+  const double t = 0.4;
+  const auto ahead = dut.ahead(t, 16);
+  ASSERT_EQ(ahead.size(), 16u);
+  EXPECT_EQ(ahead.front()[0], dut.sample(t).reference.x);
+  EXPECT_EQ(ahead.front()[1], dut.sample(t).reference.y);
+  EXPECT_DOUBLE_EQ(ahead.back()[0], 0.6);
+  EXPECT_DOUBLE_EQ(ahead.back()[1], -0.3);
+  const auto ended = dut.ahead(60.0, 16);  // long after the plan's end: its one point, the goal
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_DOUBLE_EQ(ended[0][0], 0.6);
+}
+
+TEST(MotionRunTest, EveryMotionTickCarriesThePlanAheadWhenAskedAndNoNumberMoves) {
+  Scenario s = goto_and_turn();
+  Segment path = motion_segment(CommandKind::kPath);
+  path.motion.waypoints = {{0.8, 0.5}, {0.8, 0.9}};
+  path.motion.speed_mps = 0.4;
+  path.motion.corner_speed_mps = 0.1;
+  s.sequence.insert(s.sequence.begin() + 1, path);
+  s.cases = {Case{"bench", {}, {}}, Case{"robot", {}, {}}};
+  s.cases[1].overrides.tracker = Tracker::kRobot;
+  ScenarioOptions plain;
+  plain.motion = MotionSetup{};
+  ScenarioOptions drawn = plain;
+  drawn.plan_ahead_points = 8;
+  const ScenarioResult a = run_scenario(s, sim_factory(), 2, plain);
+  const ScenarioResult b = run_scenario(s, sim_factory(), 2, drawn);
+  for (std::size_t c = 0; c < 2; ++c) {
+    std::size_t motion_ticks = 0;
+    for (const TickRecord& rec : b.cases[c].run.ticks) {
+      if (!rec.motion) {
+        continue;
+      }
+      ++motion_ticks;
+      ASSERT_TRUE(rec.motion->ahead) << "case " << c << " tick " << rec.tick;
+      ASSERT_GE(rec.motion->ahead->size(), 1u);
+      EXPECT_DOUBLE_EQ(rec.motion->ahead->back()[0], rec.motion->goal.x);
+      EXPECT_DOUBLE_EQ(rec.motion->ahead->back()[1], rec.motion->goal.y);
+    }
+    EXPECT_GT(motion_ticks, 100u);
+    for (const TickRecord& rec : a.cases[c].run.ticks) {
+      EXPECT_FALSE(rec.motion && rec.motion->ahead);  // not asked: not carried
+    }
+    for (const auto& [name, value] : a.cases[c].metrics.values) {
+      EXPECT_TRUE(value == b.cases[c].metrics.get(name) || (std::isnan(value) && std::isnan(b.cases[c].metrics.get(name))))
+          << name;
+    }
+  }
+}
+
 TEST(MotionRunTest, ARobotThatTakesNoPoseEndsAnOnboardRunRefused) {
   Scenario s = goto_and_turn();
   s.tracker = Tracker::kRobot;

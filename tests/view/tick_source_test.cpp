@@ -154,6 +154,33 @@ TEST(TickSourceTest, AScenarioRunsThroughTheBenchsRunnerAsARunOfItsOwnAndEnds) {
   EXPECT_GE(scenario_ticks, 20u);
 }
 
+// A motion scenario tracked on the robot (its goto mode) runs through the view's paced link, which
+// hands the robot its pose; every motion tick reaches the view with the plan ahead of the robot.
+TEST(TickSourceTest, AnOnboardGotoRunsAndItsTicksCarryThePlanAhead) {
+  bench::Scenario s;
+  s.name = "onboard";
+  s.tracker = bench::Tracker::kRobot;
+  bench::Segment go;
+  go.command = bench::CommandKind::kGoto;
+  go.motion.x_m = 0.3;
+  go.until.kind = bench::EndKind::kReached;
+  go.until.timeout_s = 10.0;
+  s.sequence = {go};
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{200.0});
+  dut.run(s, sim_case_factory(plant::RobotConfig{}), 1, bench::MotionSetup{});
+  const auto ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.ended(); }, 30.0);
+  ASSERT_TRUE(dut.ended());
+  EXPECT_EQ(dut.status(), "onboard (done)");
+  std::size_t with_plan = 0;
+  for (const Tick& t : ticks) {
+    if (t.motion && t.motion->ahead) {
+      ++with_plan;
+      EXPECT_DOUBLE_EQ(t.motion->ahead->back()[0], 0.3);
+    }
+  }
+  EXPECT_GT(with_plan, 10u);
+}
+
 TEST(TickSourceTest, EachCaseStartsARunWithTheCasesGains) {
   bench::Scenario s = short_scenario(0.05);
   bench::Case slow;

@@ -86,6 +86,50 @@ TEST(ViewModelTest, AMotionSegmentsReferenceGoalAndTargetAreKeptAndClearedAfterI
   EXPECT_EQ(dut.reference_trace().size(), 5u);  // the path it followed stays drawn
 }
 
+TEST(ViewModelTest, ThePlanAheadIsTheLastTicksAndAStopClearsIt) {
+  const auto run = run_number(1);
+  ViewState dut(run, 10);
+  Tick tick{link::Telemetry{}, std::nullopt, run};
+  bench::MotionSample m;
+  m.ahead = std::make_shared<const std::vector<std::array<double, 2>>>(
+      std::vector<std::array<double, 2>>{{0.0, 0.0}, {0.5, 0.1}, {1.0, 0.0}});
+  tick.motion = m;
+  dut.on_tick(tick);
+  ASSERT_TRUE(dut.plan_ahead());
+  EXPECT_EQ(dut.plan_ahead()->size(), 3u);
+  tick.telemetry.sequence = 1;
+  tick.motion->ahead.reset();  // the robot planned again: no plan on the wire
+  dut.on_tick(tick);
+  EXPECT_FALSE(dut.plan_ahead());
+  tick.telemetry.sequence = 2;
+  tick.motion = m;
+  dut.on_tick(tick);
+  tick.telemetry.sequence = 3;
+  tick.motion.reset();
+  dut.on_tick(tick);
+  EXPECT_FALSE(dut.plan_ahead());
+}
+
+// A robot in a motion mode that the view does not run (on the bus) sends its reference: the view
+// draws that reference path from the telemetry, with no goal; an idle robot's zeros are not drawn.
+TEST(ViewModelTest, ARobotsOwnReferenceFromItsTelemetryIsDrawnWhenTheViewDoesNotRunIt) {
+  const auto run = run_number(1);
+  ViewState dut(run, 10);
+  Tick tick{link::Telemetry{}, std::nullopt, run};
+  dut.on_tick(tick);  // idle
+  EXPECT_TRUE(dut.reference_trace().empty());
+  for (int k = 1; k <= 4; ++k) {
+    tick.telemetry.sequence = static_cast<std::uint32_t>(k);
+    tick.telemetry.motion_state = firmware::MotionState::kFollowing;
+    tick.telemetry.reference[0] = 0.02 * k;
+    tick.telemetry.reference[1] = 0.01 * k;
+    dut.on_tick(tick);
+  }
+  ASSERT_EQ(dut.reference_trace().size(), 4u);
+  EXPECT_DOUBLE_EQ(dut.reference_trace().back().x, 0.08);
+  EXPECT_FALSE(dut.goal().has_value());
+}
+
 TEST(ViewModelTest, StateIntegratesOdometryAndKeepsBoundedHistory) {
   const auto run = run_number(1);
   ViewState dut(run, 10);

@@ -59,6 +59,7 @@ struct ScenarioOptions {
   std::function<TickCallback(const Case& c)> tick_callback_for;
   /// For motion commands: the robot's motion settings and PWM limit (see RunOptions::motion).
   std::optional<MotionSetup> motion;
+  std::size_t plan_ahead_points = 0;  ///< see RunOptions
 };
 
 /// Runs every case of the scenario on a robot of its own, seeded with `seed`, its metrics taken

@@ -5,7 +5,10 @@
 // planned again from the estimate when the reference has run away from it. docs/motion.md.
 
 #include <array>
+#include <cstddef>
+#include <memory>
 #include <optional>
+#include <vector>
 
 #include "omni/bench/scenario.hpp"
 #include "omni/core/se2.hpp"
@@ -30,6 +33,10 @@ struct MotionSample {
   double plan_time_s = 0.0;  ///< the first plan's duration (time-optimal under the limits)
   int replans = 0;           ///< plans made again from the estimate so far
   bool at_pwm_limit = false; ///< some wheel's |PWM| was at the firmware's limit this tick
+  /// The rest of the plan from this tick to its end, (x, y) m, world frame, when the run was asked
+  /// for it (RunOptions::plan_ahead_points: omni-view draws it); null otherwise, and onboard once
+  /// the robot has planned again (its new plan is not on the wire).
+  std::shared_ptr<const std::vector<std::array<double, 2>>> ahead;
 };
 
 class MotionReference {
@@ -50,6 +57,11 @@ class MotionReference {
 
   /// The reference as the run records it at t_s.
   [[nodiscard]] MotionSample sample(double t_s) const;
+
+  /// The reference's positions from t_s to its end, at `points` (at least 2) instants evenly apart:
+  /// the first the reference at t_s, the last its end. A hold, or a reference that has ended,
+  /// gives its one point.
+  [[nodiscard]] std::vector<std::array<double, 2>> ahead(double t_s, std::size_t points) const;
 
   /// Whether the segment has reached its goal at t_s with the estimate there: the reference has
   /// ended and the estimate is within the tolerance of its end; an intercept as soon as the

@@ -111,6 +111,9 @@ struct RunOptions {
   /// ...): the robot file's, which the bench's tracker keeps to. Such a sequence without them is
   /// refused (std::invalid_argument) before anything is sent.
   std::optional<MotionSetup> motion;
+  /// More than 1: each motion tick's sample carries the rest of its plan at this many points
+  /// (MotionSample::ahead), for a view to draw. It changes no number.
+  std::size_t plan_ahead_points = 0;
 };
 
 /// Runs the case on the link: a stop command and the first tick that shows it in force (to read the

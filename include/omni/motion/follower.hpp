@@ -144,6 +144,9 @@ class Follower {
     cache_.velocity = velocity;
   }
 
+  /// The reference at t_s, leaving the cache of the tick's state as it is (to look ahead).
+  void peek(Scalar t_s, State2<Scalar>& pose, State2<Scalar>& velocity) const { evaluate(t_s, pose, velocity); }
+
   /// True when a goal's reference at t_s is more than replan_threshold_m from the estimate.
   OMNI_NODISCARD bool behind(Scalar t_s, const State2<Scalar>& estimate) const {
     if (kind_ != kFollowGoal) {

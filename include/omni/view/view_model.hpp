@@ -43,6 +43,7 @@ inline constexpr Rgb kMeasuredLine{90, 150, 255};  ///< wheel plots: the speed t
 inline constexpr Rgb kTrueLine{80, 220, 100};      ///< wheel plots: the true speed (simulated robots)
 inline constexpr Rgb kReference{235, 235, 235};    ///< a motion segment's reference path and goal
 inline constexpr Rgb kTarget{230, 80, 200};        ///< an intercept's target
+inline constexpr Rgb kPlan{150, 150, 160};         ///< the plan ahead of the robot (thin)
 
 /// PWM as a colour: grey at rest, towards red forward and blue backward with |pwm| / full_scale.
 [[nodiscard]] inline Rgb pwm_colour(double pwm, double full_scale = 255.0) {
@@ -186,9 +187,16 @@ class ViewState {
       push(reference_trace_, tick.motion->reference);
       goal_ = tick.motion->goal;
       target_ = tick.motion->target;
+      plan_ahead_ = tick.motion->ahead;
     } else {
+      // A robot in a motion mode that the view does not run (on the bus, in a log) sends its
+      // reference in its telemetry; its goal and plan are not on the wire.
+      if (t.motion_state != firmware::MotionState::kIdle) {
+        push(reference_trace_, {t.reference[0], t.reference[1], t.reference[2]});
+      }
       goal_.reset();  // a segment that is no motion command: nothing to go to
       target_.reset();
+      plan_ahead_.reset();
     }
     PlotSample s;
     s.t_s = t_s;
@@ -221,6 +229,11 @@ class ViewState {
   [[nodiscard]] const std::vector<Pose2>& reference_trace() const { return reference_trace_; }
   [[nodiscard]] const std::optional<Pose2>& goal() const { return goal_; }
   [[nodiscard]] const std::optional<std::array<double, 2>>& target() const { return target_; }
+  /// The plan ahead of the robot at the last tick, from its reference to its end (null when the
+  /// tick carried none: see bench::MotionSample::ahead).
+  [[nodiscard]] const std::shared_ptr<const std::vector<std::array<double, 2>>>& plan_ahead() const {
+    return plan_ahead_;
+  }
   /// The newest history() ticks for the wheel plots, oldest first.
   [[nodiscard]] const std::deque<PlotSample>& plots() const { return plots_; }
   /// The run the state shows: its robot, its configuration (arena, gains), its label.
@@ -248,6 +261,7 @@ class ViewState {
   std::vector<Pose2> truth_trace_, odometry_trace_, reference_trace_;
   std::optional<Pose2> goal_;
   std::optional<std::array<double, 2>> target_;
+  std::shared_ptr<const std::vector<std::array<double, 2>>> plan_ahead_;
   std::deque<PlotSample> plots_;
   std::int64_t ticks_ = 0;
 };
