@@ -137,8 +137,18 @@ def title_of(folder, root):
     except (OSError, ValueError):
         return fallback
     title = str(metrics.get("scenario", fallback))
-    if len(metrics.get("cases", [])) > 1:
-        title += " / " + os.path.basename(folder)
+    cases = metrics.get("cases", [])
+    case_name = os.path.basename(os.path.normpath(folder)) if len(cases) > 1 else None
+    if case_name is not None:
+        title += " / " + case_name
+    # Who tracked the motion segments, and on what pose: a second line.
+    tracked = ""
+    for case in cases:
+        if (case_name is None or case.get("name") == case_name) and "tracker" in case:
+            source = case.get("pose_source", "?")
+            pose = "the robot's own odometry" if source == "odometry" else source + " fused with odometry"
+            tracked = f"\nmotion tracked by the {case['tracker']}, on {pose}"
+            break
     if robot_path is not None:
         with open(robot_path) as f:
             for line in f:
@@ -149,7 +159,12 @@ def title_of(folder, root):
         title += f", seed {metrics['seed']}"
     if os.path.exists(os.path.join(os.path.dirname(metrics_path), "INCOMPLETE")):
         title += " (INCOMPLETE)"
-    return title
+    return title + tracked
+
+
+def top_for(title):
+    """Where the axes end at the top: lower for a title of two lines."""
+    return 0.94 - 0.035 * title.count("\n")
 
 
 # A trajectory smaller than this across is drawn in a window this wide about its centre: a robot on
@@ -220,7 +235,7 @@ def plot_pose(cols, out, title, folder):
     axes[0].legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)
     axes[0].set_title(title)
     axes[2].set_xlabel("time [s] (grey lines: a segment starts)")
-    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.08, top=0.94, hspace=0.08)
+    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.08, top=top_for(title), hspace=0.08)
     save(fig, out)
     plt.close(fig)
 
@@ -257,8 +272,8 @@ def plot_trajectory(cols, out, title, folder):
     ax.set_aspect("equal", adjustable="datalim" if span >= MIN_SPAN_M else "box")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    ax.set_title(title)
-    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.09, top=0.94)
+    ax.set_title(title, fontsize=10)
+    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.09, top=top_for(title))
     save(fig, out)
     plt.close(fig)
 
@@ -290,7 +305,7 @@ def plot_wheels(cols, out, title, folder):
     bottom.set_ylabel("PWM [counts]")
     bottom.set_xlabel("time [s] (grey lines: a segment starts)")
     bottom.grid(True, alpha=0.3)
-    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.09, top=0.94, hspace=0.08)
+    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.09, top=top_for(title), hspace=0.08)
     save(fig, out)
     plt.close(fig)
 

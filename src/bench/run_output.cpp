@@ -1,5 +1,6 @@
 #include "omni/bench/run_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -249,10 +250,20 @@ std::string metrics_json(const ScenarioResult& result) {
     out["firmware"] = result.firmware;
   }
   out["cases"] = nlohmann::json::array();
+  const std::vector<Case> cases = cases_of(result.scenario);
   for (const CaseResult& c : result.cases) {
     nlohmann::json j;
     j["name"] = c.run.case_name;
     j["complete"] = c.run.complete;
+    // Who tracked a case's motion segments, and on what pose (the plots say it).
+    for (const Case& spec : cases) {
+      const std::vector<Segment>& sequence = sequence_of(result.scenario, spec);
+      if (spec.name == c.run.case_name &&
+          std::any_of(sequence.begin(), sequence.end(), [](const Segment& s) { return is_motion(s.command); })) {
+        j["tracker"] = to_string(spec.overrides.tracker.value_or(result.scenario.tracker));
+        j["pose_source"] = to_string(spec.overrides.pose_source.value_or(result.scenario.pose_source));
+      }
+    }
     if (!c.run.complete) {
       j["incomplete_reason"] = c.run.incomplete_reason;
       j["incomplete_cause"] = to_string(c.run.incomplete_cause);

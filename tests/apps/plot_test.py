@@ -67,5 +67,19 @@ check("an empty motion field reads as no number", plot_run.math.isnan(cols["ref_
       cols["ref_x_m"][100] == 1.0)
 check("a run with a motion segment gets pose.png as well", plot_run.plot_folder((motion, work)) == 3 and
       os.path.getsize(os.path.join(motion, "pose.png")) > 1000)
+# A scenario of two cases whose motion segments two trackers followed: each case's title says its.
+two = os.path.join(work, "two")
+for name in ("mine", "firmware"):
+    os.makedirs(os.path.join(two, name), exist_ok=True)
+with open(os.path.join(two, "metrics.json"), "w") as f:
+    f.write('{"scenario": "laps", "seed": 2, "cases": ['
+            '{"name": "mine", "tracker": "bench", "pose_source": "camera"},'
+            '{"name": "firmware", "tracker": "robot", "pose_source": "odometry"}]}\n')
+title = plot_run.title_of(os.path.join(two, "firmware"), two)
+check(f"the title says the robot tracked ({title!r})",
+      title == "laps / firmware, seed 2\nmotion tracked by the robot, on the robot's own odometry")
+title = plot_run.title_of(os.path.join(two, "mine"), two)
+check(f"the title says the bench tracked on the camera ({title!r})",
+      title == "laps / mine, seed 2\nmotion tracked by the bench, on camera fused with odometry")
 print(f"{failed} failed")
 sys.exit(1 if failed else 0)

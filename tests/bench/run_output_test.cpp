@@ -227,5 +227,28 @@ TEST(MetricsJsonTest, AnIncompleteRunSaysWhyAndWhyEachMissingNumberIsMissing) {
   EXPECT_FALSE(complete["cases"][0].contains("incomplete_cause"));
 }
 
+TEST(MetricsJsonTest, ACaseWithMotionSegmentsNamesWhoTrackedThemAndOnWhatPose) {
+  ScenarioResult r;
+  r.scenario.name = "m";
+  r.scenario.pose_source = PoseSource::kCamera;
+  Segment go;
+  go.command = CommandKind::kGoto;
+  r.scenario.sequence = {go};
+  r.scenario.cases = {Case{"eyes", {}, {}}, Case{"onboard", {}, {}}};
+  r.scenario.cases[1].overrides.tracker = Tracker::kRobot;
+  r.scenario.cases[1].overrides.pose_source = PoseSource::kOdometry;
+  r.cases.resize(2);
+  r.cases[0].run.case_name = "eyes";
+  r.cases[1].run.case_name = "onboard";
+  const nlohmann::json j = nlohmann::json::parse(metrics_json(r));
+  EXPECT_EQ(j["cases"][0]["tracker"], "bench");
+  EXPECT_EQ(j["cases"][0]["pose_source"], "camera");
+  EXPECT_EQ(j["cases"][1]["tracker"], "robot");
+  EXPECT_EQ(j["cases"][1]["pose_source"], "odometry");
+  // No motion segment: nothing tracked, nothing said.
+  const nlohmann::json plain = nlohmann::json::parse(metrics_json(run_scenario(short_run(), sim(), 1)));
+  EXPECT_FALSE(plain["cases"][0].contains("tracker"));
+}
+
 }  // namespace
 }  // namespace omni::bench
