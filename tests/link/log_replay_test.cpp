@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/lcm_log.hpp"
+#include "../support/onboard_goto.hpp"
 
 #include "omni/bench/experiment.hpp"
 #include "omni/link/lcm_codec.hpp"
@@ -165,20 +166,12 @@ struct Recorder {
 TEST(LogReplayLinkTest, AnOnboardRunReplaysFromItsRecordingToTheLiveMetrics) {
   // tracker: robot: the replay takes the pose the runner sets (the recording holds what the robot
   // did with it: its pose, reference and motion state in every telemetry).
-  bench::Scenario s;
-  s.name = "onboard";
-  s.tracker = bench::Tracker::kRobot;
-  bench::Segment go;
-  go.command = bench::CommandKind::kGoto;
-  go.motion.x_m = 0.3;
-  go.motion.y_m = -0.2;
-  go.motion.tolerance.position_m = 0.02;
-  go.motion.tolerance.heading_deg = 10.0;  // it arrives 3 to 4 deg off
-  go.until.kind = bench::EndKind::kReached;
-  go.until.timeout_s = 10.0;
+  bench::Scenario s = testing::onboard_goto(0.3, -0.2);
+  s.sequence[0].motion.tolerance.position_m = 0.02;
+  s.sequence[0].motion.tolerance.heading_deg = 10.0;  // it arrives 3 to 4 deg off
   bench::Segment rest;
   rest.until.value = 0.2;
-  s.sequence = {go, rest};
+  s.sequence.push_back(rest);
   const plant::RobotConfig robot;
   bench::ScenarioOptions options;
   options.motion = bench::MotionSetup{robot.motion, robot.firmware.pwm_limit};

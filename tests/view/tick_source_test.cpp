@@ -2,6 +2,7 @@
 // or through the bench's runner; over SimLink, a lockstep robot on memq:// and a stand-in link.
 
 #include "omni/view/tick_source.hpp"
+#include "../support/onboard_goto.hpp"
 #include "../support/stub_link.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -157,15 +158,7 @@ TEST(TickSourceTest, AScenarioRunsThroughTheBenchsRunnerAsARunOfItsOwnAndEnds) {
 // A motion scenario tracked on the robot (its goto mode) runs through the view's paced link, which
 // hands the robot its pose; every motion tick reaches the view with the plan ahead of the robot.
 TEST(TickSourceTest, AnOnboardGotoRunsAndItsTicksCarryThePlanAhead) {
-  bench::Scenario s;
-  s.name = "onboard";
-  s.tracker = bench::Tracker::kRobot;
-  bench::Segment go;
-  go.command = bench::CommandKind::kGoto;
-  go.motion.x_m = 0.3;
-  go.until.kind = bench::EndKind::kReached;
-  go.until.timeout_s = 10.0;
-  s.sequence = {go};
+  const bench::Scenario s = testing::onboard_goto(0.3, 0.0);
   TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{200.0});
   dut.run(s, sim_case_factory(plant::RobotConfig{}), 1, bench::MotionSetup{});
   const auto ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.ended(); }, 30.0);
