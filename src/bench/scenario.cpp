@@ -117,6 +117,14 @@ void check_sequence(const std::string& path, const std::vector<Segment>& sequenc
         if (u.value == 0.0) {
           refuse(here + ".until.theta_deg", u.value, "must not be 0 (its sign is the direction of the turn)");
         }
+        if (is_motion(s.command)) {
+          refuse(here + ".until.theta_deg",
+                 std::string("cannot end a motion command (") + to_string(s.command) +
+                     "): it steers its own heading (a goto to its theta_deg, a path or "
+                     "curve held, an intercept's as it starts), so a turn would end it part way or "
+                     "never; end it by reaching its goal (no until), or by duration_s, distance_m, "
+                     "x_m or y_m");
+        }
         break;
       case EndKind::kReached:
         if (!is_motion(s.command)) {

@@ -147,6 +147,12 @@ TEST(ScenarioFileTest, ReadsTheTrackerAndRefusesWhatTheRobotCannotTrack) {
 
 TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
   const auto one = [](const std::string& segment) { return refusal("name: x\nsequence:\n  - " + segment + "\n"); };
+  // A goto steers its own heading: a turn to end it is refused (it had run to its 60 s timeout).
+  EXPECT_THAT(one("{goto: {x_m: 0.5, theta_deg: 0}, until: {theta_deg: 90}}"),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].until.theta_deg: "),
+                    HasSubstr("cannot end a motion command (goto): it steers its own heading")));
+  EXPECT_THAT(one("{circle: {radius_m: 0.5, speed_mps: 0.3}, until: {theta_deg: 360}}"),
+              HasSubstr("cannot end a motion command (circle)"));
   EXPECT_THAT(one("{goto: {x_m: 1, z_m: 2}}"), AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].goto.z_m: unknown key")));
   EXPECT_THAT(one("{command: goto}"), HasSubstr("sequence[0].goto: missing"));
   EXPECT_THAT(one("{goto: {x_m: 1}, circle: {radius_m: 1, speed_mps: 1}}"), HasSubstr("goto or circle, not both"));
@@ -413,6 +419,9 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
       m.tolerance = {real(1e-3, 10), real(1e-3, 180)};
     }
     seg.until.kind = static_cast<bench::EndKind>(whole(0, bench::is_motion(seg.command) ? 6 : 5));
+    if (bench::is_motion(seg.command) && seg.until.kind == bench::EndKind::kTurned) {
+      seg.until.kind = bench::EndKind::kReached;  // a motion command steers its own heading
+    }
     seg.until.timeout_s = real(1e-3, 86400.0);
     switch (seg.until.kind) {
       case bench::EndKind::kDuration:
