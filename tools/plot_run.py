@@ -46,6 +46,7 @@ def read(path):
     stride = max(1, -(-rows // MAX_POINTS))
     cols = None
     cycle_ends = []  # (x, y) of the last tick of each cycle
+    segment_starts = []  # (time, name) where a segment starts: its first tick, every cycle
     last = None
     with open(path, newline="") as f:
         reader = csv.reader(f)
@@ -56,9 +57,12 @@ def read(path):
         xi = at.get("true_x_m", at["odom_x_m"])
         yi = at.get("true_y_m", at["odom_y_m"])
         ci = at["cycle"]
+        si, ni, ti = at.get("segment"), at.get("segment_name"), at["time_s"]
         for k, row in enumerate(reader):
             if last is not None and row[ci] != last[ci]:
                 cycle_ends.append((float(last[xi]), float(last[yi])))
+            if si is not None and (last is None or row[si] != last[si] or row[ci] != last[ci]):
+                segment_starts.append((float(row[ti]), row[ni] if ni is not None else ""))
             last = row
             if k % stride == 0 or k == rows - 1:
                 for i in keep:  # an empty field (a motion column off its segments) is no number
@@ -66,6 +70,7 @@ def read(path):
         if last is not None:
             cycle_ends.append((float(last[xi]), float(last[yi])))
     cols["_cycle_ends"] = cycle_ends
+    cols["_segment_starts"] = segment_starts
     return cols
 
 
@@ -227,15 +232,24 @@ def plot_pose(cols, out, title, folder):
             ax.plot(t, cols[f"target_{key}_m"], color="tab:green", linewidth=0.9, label="target")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
-    segments = cols["segment"]
-    starts = [t[k] for k in range(1, len(segments)) if segments[k] != segments[k - 1]]
+    named = cols.get("_segment_starts", [])
+    starts = [s for s, _ in named[1:]]
     for ax in axes:
         ax.vlines(starts, 0, 1, transform=ax.get_xaxis_transform(), colors="0.8", linewidth=0.6,
                   zorder=0)
+    # Each segment's name where it starts, along the top (a long run of many cycles: the first 40).
+    labelled = len(named) <= 40 and any(name for _, name in named)
+    if labelled:
+        for start, name in named:
+            if name:
+                axes[0].text(start, 1.01, name, transform=axes[0].get_xaxis_transform(), rotation=45,
+                             fontsize=6.5, color="0.35", ha="left", va="bottom")
     axes[0].legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)
-    axes[0].set_title(title)
-    axes[2].set_xlabel("time [s] (grey lines: a segment starts)")
-    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.08, top=top_for(title), hspace=0.08)
+    axes[0].set_title(title, pad=38 if labelled else 6)
+    axes[2].set_xlabel("time [s] (grey lines: a segment starts, named at the top)" if labelled
+                       else "time [s] (grey lines: a segment starts)")
+    fig.subplots_adjust(left=0.09, right=0.8, bottom=0.08, top=top_for(title) - (0.05 if labelled else 0.0),
+                        hspace=0.08)
     save(fig, out)
     plt.close(fig)
 

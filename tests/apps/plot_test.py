@@ -42,6 +42,9 @@ ends = cols["_cycle_ends"]
 check(f"four cycle ends ({len(ends)})", len(ends) == 4)
 first_end = max(k for k in range(rows) if k * 4 // rows == 0)
 check("the first cycle ends at its last tick", ends[0] == (first_end, -first_end))
+starts = cols["_segment_starts"]
+check(f"a segment starts every cycle, named from the text column ({starts[:2]})",
+      len(starts) == 4 and starts[0] == (0.0, "leg, one") and starts[1][0] == (first_end + 1) * 0.015)
 boxes, circles = plot_run.arena_of(work)
 check("the wall is read", len(boxes) == 1 and boxes[0]["angle_deg"] == 30 and boxes[0]["x_m"] == -1.2)
 check("the obstacle is read", len(circles) == 1 and circles[0]["radius_m"] == 0.2)
