@@ -76,7 +76,7 @@ find_package(box2d 2.4 REQUIRED CONFIG)
 omni_part(NAME plant
   SOURCES src/plant/dc_motor.cpp src/plant/firmware_bridge.cpp src/plant/hall_encoder.cpp
           src/plant/omni_plant.cpp src/plant/robot_config.cpp src/plant/robot_warnings.cpp
-          src/plant/sim_robot.cpp
+          src/plant/sim_robot.cpp src/plant/free_parameters.cpp
   PUBLIC omni::core omni::firmware
   PRIVATE box2d::box2d)
 

@@ -48,7 +48,7 @@ omni_add_gtest(NAME motion_test
 
 omni_add_gtest(NAME plant_test
   SOURCES plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
-          plant/robot_config_test.cpp plant/robot_warnings_test.cpp
+          plant/robot_config_test.cpp plant/robot_warnings_test.cpp plant/free_parameters_test.cpp
   LIBS omni::plant)
 
 omni_add_gtest(NAME link_test
