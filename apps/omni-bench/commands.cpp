@@ -303,42 +303,19 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
 int analyze_command(const AnalyzeArgs& args) {
   const std::string& log = args.record;
   const bool csv = log.size() > 4 && log.compare(log.size() - 4, 4, ".csv") == 0;
-  const bench::RunFolderRecord folder =
-      csv ? bench::find_run_folder(log) : bench::RunFolderRecord{};
-  std::string scenario_path;
-  if (!args.scenario.empty()) {
-    scenario_path = config::resolve_scenario_path(args.scenario);
-  } else if (!folder.scenario.empty()) {
-    scenario_path = folder.scenario.string();
-  } else {
-    throw std::invalid_argument(log + (csv ? ": no scenario.yaml beside it or one folder up; give --scenario"
-                                           : ": an LCM log names no scenario; give --scenario"));
-  }
-  bench::Scenario scenario = config::load_scenario(scenario_path);
-  const std::vector<bench::Case> cases = bench::cases_of(scenario);
-  if (cases.size() != 1) {
-    // A case folder of a run of several cases: that case alone.
-    const std::string case_name =
-        folder.case_name.empty() ? fs::path(log).parent_path().filename().string() : folder.case_name;
-    const auto it = std::find_if(cases.begin(), cases.end(),
-                                 [&case_name](const bench::Case& c) { return c.name == case_name; });
-    if (!csv || it == cases.end()) {
-      throw std::invalid_argument(scenario_path + ": " + std::to_string(cases.size()) +
-                                  " cases; analyze takes one: give the telemetry.csv of a case "
-                                  "folder (DIR/CASE/telemetry.csv)");
-    }
-    scenario.cases = {*it};
-  }
+  bench::Scenario scenario;
   bench::LinkFactory replay;
   // The tracker of motion segments ran on the robot file's motion settings: the folder's robot.yaml
   // (or --robot-config) for a CSV, the scenario's robot for an LCM log (the bench's side of the run).
   std::optional<bench::MotionSetup> motion;
+  std::uint64_t seed = 0;
+  std::string firmware;
   if (csv) {
-    const std::string robot_file = !args.robot_config.empty() ? args.robot_config : folder.robot.string();
-    if (robot_file.empty()) {
-      throw std::invalid_argument(log + ": no robot.yaml beside it; give --robot-config");
-    }
-    const plant::RobotConfig base = config::load_robot_config(robot_file);
+    const rig::CsvRecord record = rig::open_csv_record(log, args.scenario, args.robot_config, args.seed);
+    scenario = record.scenario;
+    seed = record.seed;
+    firmware = record.folder.firmware;
+    const plant::RobotConfig base = record.robot;
     motion = rig::motion_setup(base);
     // CsvReplayLink sets `simulated` from the file: true columns or not. It streams the file.
     replay = [log, base](const bench::Case& c, std::uint64_t case_seed) {
@@ -347,19 +324,29 @@ int analyze_command(const AnalyzeArgs& args) {
       return std::unique_ptr<link::RobotLink>(bench::CsvReplayLink::open(log, info));
     };
   } else {
+    if (args.scenario.empty()) {
+      throw std::invalid_argument(log + ": an LCM log names no scenario; give --scenario");
+    }
+    const std::string scenario_path = config::resolve_scenario_path(args.scenario);
+    scenario = config::load_scenario(scenario_path);
+    if (bench::cases_of(scenario).size() != 1) {
+      throw std::invalid_argument(scenario_path + ": " + std::to_string(bench::cases_of(scenario).size()) +
+                                  " cases; analyze takes one: give the telemetry.csv of a case "
+                                  "folder (DIR/CASE/telemetry.csv)");
+    }
     const std::string name = args.name;
     motion = rig::motion_setup(
         config::load_robot_config(config::resolve_robot_path(scenario.robot, scenario_path)));
     replay = [log, name](const bench::Case&, std::uint64_t) {
       return std::unique_ptr<link::RobotLink>(new link::LogReplayLink(log, name));
     };
+    seed = args.seed.value_or(scenario.seed);
   }
-  const std::uint64_t seed = args.seed ? *args.seed : folder.seed.value_or(scenario.seed);
   bench::ScenarioOptions options;
   options.keep_ticks = false;  // a record of hours is measured in the memory of a minute
   options.motion = motion;
   bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed, options);
-  result.firmware = folder.firmware;  // the record's, as its run folder says
+  result.firmware = firmware;  // the record's, as its run folder says
   if (args.json) {
     std::cout << bench::metrics_json(result);
   } else {

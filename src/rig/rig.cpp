@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/link/lcm_link.hpp"
 #include "omni/link/sim_link.hpp"
@@ -316,6 +318,42 @@ RobotRecord Rig::record(const bench::ScenarioResult& result) const {
       out.case_yaml.emplace_back(c.run.case_name, c.run.info.config_yaml);
     }
   }
+  return out;
+}
+
+CsvRecord open_csv_record(const std::string& csv, const std::string& scenario_file,
+                          const std::string& robot_file, std::optional<std::uint64_t> seed) {
+  CsvRecord out;
+  out.csv = csv;
+  out.folder = bench::find_run_folder(csv);
+  if (!scenario_file.empty()) {
+    out.scenario_path = config::resolve_scenario_path(scenario_file);
+  } else if (!out.folder.scenario.empty()) {
+    out.scenario_path = out.folder.scenario.string();
+  } else {
+    throw std::invalid_argument(csv + ": no scenario.yaml beside it or one folder up; give --scenario");
+  }
+  out.scenario = config::load_scenario(out.scenario_path);
+  const std::vector<bench::Case> cases = bench::cases_of(out.scenario);
+  if (cases.size() != 1) {
+    // A case folder of a run of several cases: that case alone.
+    const std::string case_name = out.folder.case_name.empty()
+                                      ? std::filesystem::path(csv).parent_path().filename().string()
+                                      : out.folder.case_name;
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [&case_name](const bench::Case& c) { return c.name == case_name; });
+    if (it == cases.end()) {
+      throw std::invalid_argument(out.scenario_path + ": " + std::to_string(cases.size()) +
+                                  " cases; give the telemetry.csv of a case folder (DIR/CASE/telemetry.csv)");
+    }
+    out.scenario.cases = {*it};
+  }
+  out.robot_file = !robot_file.empty() ? robot_file : out.folder.robot.string();
+  if (out.robot_file.empty()) {
+    throw std::invalid_argument(csv + ": no robot.yaml beside it; give --robot-config");
+  }
+  out.robot = config::load_robot_config(out.robot_file);
+  out.seed = seed ? *seed : out.folder.seed.value_or(out.scenario.seed);
   return out;
 }
 

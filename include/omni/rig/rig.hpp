@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/run_output.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
@@ -68,6 +69,27 @@ struct RobotRecord {
   std::string source;
   std::vector<std::pair<std::string, std::string>> case_yaml;  ///< (case name, robot file)
 };
+
+/// A run folder's telemetry.csv with what runs it again: the scenario cut to the one case the file
+/// holds, the robot that ran and the seed (what `analyze` and `fit` read).
+struct CsvRecord {
+  std::string csv;               ///< the telemetry.csv
+  bench::Scenario scenario;      ///< its case alone
+  std::string scenario_path;
+  plant::RobotConfig robot;      ///< the robot that ran (before the case's settings)
+  std::string robot_file;
+  std::uint64_t seed = 1;
+  bench::RunFolderRecord folder;
+};
+
+/// Reads what a telemetry.csv needs to run again: its scenario (scenario_file, else the
+/// scenario.yaml beside it or one folder up), its case (a case folder's name when the scenario has
+/// several), the robot (robot_file, else the folder's robot.yaml) and the seed (seed, else the
+/// folder's metrics.json, else the scenario's).
+/// @throws std::invalid_argument naming the file and what to give when one is missing.
+[[nodiscard]] CsvRecord open_csv_record(const std::string& csv, const std::string& scenario_file = {},
+                                        const std::string& robot_file = {},
+                                        std::optional<std::uint64_t> seed = std::nullopt);
 
 /// The wiring of a bench to its robot for one scenario.
 class Rig {
