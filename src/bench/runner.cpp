@@ -20,26 +20,6 @@ constexpr std::size_t kProgressEveryTicks = 2000;
 // Slack on time comparisons: a segment of d seconds lasts its whole ticks, not one more.
 constexpr double kTimeSlackS = 1e-9;
 
-firmware::Mode mode_of(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::kStop:
-      return firmware::Mode::kStop;
-    case CommandKind::kWheelSpeeds:
-      return firmware::Mode::kWheelSpeeds;
-    case CommandKind::kBodyTwist:
-    case CommandKind::kWorldTwist:
-    case CommandKind::kGoto:
-    case CommandKind::kPath:
-    case CommandKind::kCircle:
-    case CommandKind::kFigureEight:
-    case CommandKind::kIntercept:
-      return firmware::Mode::kBodyTwist;
-    case CommandKind::kRawPwm:
-      return firmware::Mode::kRawPwm;
-  }
-  return firmware::Mode::kStop;
-}
-
 // What a segment's end condition measures from: the run's start, and the segment's first tick.
 struct SegmentStart {
   Pose2 run_start;           // the odometry at the run's first tick
@@ -438,6 +418,27 @@ class CaseRunner {
 };
 
 }  // namespace
+
+firmware::Mode mode_of(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::kStop:
+      return firmware::Mode::kStop;
+    case CommandKind::kWheelSpeeds:
+      return firmware::Mode::kWheelSpeeds;
+    case CommandKind::kBodyTwist:
+    case CommandKind::kWorldTwist:
+    case CommandKind::kGoto:
+    case CommandKind::kPath:
+    case CommandKind::kCircle:
+    case CommandKind::kFigureEight:
+    case CommandKind::kIntercept:
+      return firmware::Mode::kBodyTwist;
+    case CommandKind::kRawPwm:
+      return firmware::Mode::kRawPwm;
+  }
+  return firmware::Mode::kStop;
+}
+
 
 const char* to_string(IncompleteCause cause) noexcept {
   switch (cause) {

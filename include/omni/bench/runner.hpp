@@ -116,6 +116,10 @@ struct RunOptions {
   std::size_t plan_ahead_points = 0;
 };
 
+/// The firmware mode the bench sends a segment's command in when it tracks on the bench: a twist
+/// (world twists turned into body twists) and every motion command as a body twist.
+[[nodiscard]] firmware::Mode mode_of(CommandKind kind);
+
 /// Runs the case on the link: a stop command and the first tick that shows it in force (to read the
 /// counters and fix the start, see docs/lcm.md), then the
 /// sequence for scenario.cycles cycles. Every tick the segment's command is sent again (keeping the
