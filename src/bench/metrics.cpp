@@ -745,6 +745,7 @@ class TrackingFamily {
     if (inside_) {
       ++segments_;
       t0_ = run.last ? run.last->t_s : 0.0;
+      window_ticks_ = static_cast<std::size_t>(std::ceil(kPathWindowS / run.info.period_s));
     }
   }
 
@@ -842,8 +843,11 @@ class TrackingFamily {
 
   void measure(const std::vector<Pose2>& poses, Errors& e) const {
     const PolylineDistance to_path(span_.reference);
+    const std::size_t last = span_.reference.size() - 1;
     for (std::size_t k = 0; k < poses.size(); ++k) {
-      const double d = to_path(poses[k].x, poses[k].y, k);
+      // The reference's path within kPathWindowS either side of the tick.
+      const std::size_t first = k > window_ticks_ ? k - window_ticks_ : 0;
+      const double d = to_path(poses[k].x, poses[k].y, k, first, std::min(last, k + window_ticks_));
       e.sum_sq_displacement += d * d;
       e.max_displacement_m = std::max(e.max_displacement_m, d);
       const double h = wrap_angle(poses[k].theta - span_.reference_theta[k]);
@@ -889,8 +893,14 @@ class TrackingFamily {
             "no motion segment with a goal heading (an intercept ends on its target, in position only)");
   }
 
+  // A pose's distance is to the reference's path within this long either side of its tick: the whole
+  // path of a segment up to twice as long (every shipped one), and on a long one (a circle's
+  // thousand laps) the laps about it, so a segment's cost grows with its length, not its square.
+  static constexpr double kPathWindowS = 60.0;
+
   bool inside_ = false;
   CommandKind kind_ = CommandKind::kStop;
+  std::size_t window_ticks_ = 0;
   Span span_;
   double t0_ = 0.0;
   int segments_ = 0;

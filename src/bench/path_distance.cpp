@@ -29,12 +29,17 @@ double to_segment(double x, double y, const PathPoint& a, const PathPoint& b) {
 
 }  // namespace
 
-double distance_to_polyline(double x, double y, const std::vector<PathPoint>& points) {
-  double best = std::hypot(x - points[0][0], y - points[0][1]);
-  for (std::size_t k = 1; k < points.size(); ++k) {
+double distance_to_polyline(double x, double y, const std::vector<PathPoint>& points, std::size_t first,
+                            std::size_t last) {
+  double best = std::hypot(x - points[first][0], y - points[first][1]);
+  for (std::size_t k = first + 1; k <= last; ++k) {
     best = std::min(best, to_segment(x, y, points[k - 1], points[k]));
   }
   return best;
+}
+
+double distance_to_polyline(double x, double y, const std::vector<PathPoint>& points) {
+  return distance_to_polyline(x, y, points, 0, points.size() - 1);
 }
 
 PolylineDistance::PolylineDistance(const std::vector<PathPoint>& points) : points_(points) {
@@ -68,16 +73,21 @@ int PolylineDistance::build(std::size_t first, std::size_t last) {
 }
 
 double PolylineDistance::operator()(double x, double y, std::size_t near) const {
+  return (*this)(x, y, near, 0, points_.size() - 1);
+}
+
+double PolylineDistance::operator()(double x, double y, std::size_t near, std::size_t first,
+                                    std::size_t last) const {
   if (!finite_ || !(std::abs(x) < kLargestCoordinate) || !(std::abs(y) < kLargestCoordinate)) {
-    return distance_to_polyline(x, y, points_);
+    return distance_to_polyline(x, y, points_, first, last);
   }
-  double best = std::hypot(x - points_[0][0], y - points_[0][1]);
-  const std::size_t segments = points_.size() - 1;
-  if (segments == 0) {
+  double best = std::hypot(x - points_[first][0], y - points_[first][1]);
+  if (first == last) {
     return best;
   }
-  near = std::min(near, segments);
-  for (std::size_t k = near > 0 ? near - 1 : 0; k <= near && k < segments; ++k) {
+  // Segments first .. last - 1 (segment k joins points k and k + 1).
+  near = std::clamp(near, first, last - 1);
+  for (std::size_t k = near > first ? near - 1 : first; k <= near; ++k) {
     best = std::min(best, to_segment(x, y, points_[k], points_[k + 1]));
   }
   // The scale of the numbers involved: the bound's slack grows with it.
@@ -93,11 +103,11 @@ double PolylineDistance::operator()(double x, double y, std::size_t near) const 
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
-    if (bound(n) > best + kSlack * (scale + best)) {
-      continue;
+    if (n.last <= first || n.first >= last || bound(n) > best + kSlack * (scale + best)) {
+      continue;  // outside the window, or certainly farther than the best
     }
     if (n.left < 0) {
-      for (std::size_t k = n.first; k < n.last; ++k) {
+      for (std::size_t k = std::max(n.first, first); k < std::min(n.last, last); ++k) {
         best = std::min(best, to_segment(x, y, points_[k], points_[k + 1]));
       }
       continue;

@@ -1,5 +1,6 @@
 #include "omni/bench/path_distance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -45,6 +46,26 @@ TEST(PolylineDistanceTest, IsThePlainLoopBitForBit) {
       ASSERT_EQ(dut(x, y, n + 7), plain) << "n " << n << " query " << q;
     }
   }
+}
+
+TEST(PolylineDistanceTest, AWindowOfThePathIsThePlainLoopOverItBitForBit) {
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> off(0.0, 0.05);
+  const std::vector<PathPoint> path = walk(rng, 3000);
+  const PolylineDistance dut(path);
+  std::uniform_int_distribution<std::size_t> pick(0, path.size() - 1);
+  for (int q = 0; q < 2000; ++q) {
+    const std::size_t k = pick(rng);
+    const std::size_t first = k > 200 ? k - 200 : 0;
+    const std::size_t last = std::min(path.size() - 1, k + 200);
+    const double x = path[k][0] + off(rng);
+    const double y = path[k][1] + off(rng);
+    ASSERT_EQ(dut(x, y, k, first, last), distance_to_polyline(x, y, path, first, last)) << "query " << q;
+  }
+  // A window of one point is the distance to it.
+  EXPECT_EQ(dut(1.0, 2.0, 5, 7, 7), std::hypot(1.0 - path[7][0], 2.0 - path[7][1]));
+  // Far from the window but near the rest of the path: the window's, not the path's.
+  EXPECT_GT(dut(path[2900][0], path[2900][1], 100, 0, 200), 0.0);
 }
 
 TEST(PolylineDistanceTest, FarPointsAndPointsOnThePathAreThePlainLoop) {

@@ -14,8 +14,11 @@ namespace omni::bench {
 
 using PathPoint = std::array<double, 2>;
 
-/// Distance from (x, y) to the polyline through points (at least one): the least of the distance to
-/// its first point and to each of its segments. The plain loop; PolylineDistance gives the same.
+/// Distance from (x, y) to the polyline through points[first..last] (first <= last < size): the
+/// least of the distance to points[first] and to each segment between them. The plain loop;
+/// PolylineDistance gives the same. Without first and last: the whole polyline.
+[[nodiscard]] double distance_to_polyline(double x, double y, const std::vector<PathPoint>& points,
+                                          std::size_t first, std::size_t last);
 [[nodiscard]] double distance_to_polyline(double x, double y, const std::vector<PathPoint>& points);
 
 class PolylineDistance {
@@ -27,6 +30,9 @@ class PolylineDistance {
   /// close (the reference at the same tick): its segments are measured first, which prunes most of
   /// the tree. Any index is correct; only the time depends on it.
   [[nodiscard]] double operator()(double x, double y, std::size_t near) const;
+
+  /// distance_to_polyline(x, y, points, first, last), bit for bit (near as above).
+  [[nodiscard]] double operator()(double x, double y, std::size_t near, std::size_t first, std::size_t last) const;
 
  private:
   struct Node {
