@@ -184,11 +184,18 @@ class CaseRunner {
 
  private:
   // Rough length, for progress: the durations (other end conditions count as 5 s).
+  // A segment without a duration is guessed to last this long in the progress line's total (a
+  // motion segment then takes its plan's length instead, once planned).
+  static constexpr double kGuessS = 5.0;
+  static std::size_t guess_ticks(double period_s) { return plan_ticks(kGuessS, period_s); }
+  static std::size_t plan_ticks(double seconds, double period_s) {
+    return std::isfinite(seconds) && seconds > 0.0 ? static_cast<std::size_t>(seconds / period_s) + 1 : 1;
+  }
+
   std::size_t expected_ticks() const {
     std::size_t expected = 0;
     for (const Segment& s : run_.sequence) {
-      const double seconds = s.until.kind == EndKind::kDuration ? s.until.value : 5.0;
-      expected += static_cast<std::size_t>(seconds / run_.info.period_s) + 1;
+      expected += plan_ticks(s.until.kind == EndKind::kDuration ? s.until.value : kGuessS, run_.info.period_s);
     }
     return expected * static_cast<std::size_t>(scenario_.cycles);
   }
@@ -283,6 +290,10 @@ class CaseRunner {
                         *options_.motion, period_s);
       start.reference = &*reference;
       start.onboard = onboard;
+      // The progress line's total guessed 5 s for the segment: its plan says how long it runs.
+      if (guess_ticks(period_s) < plan_ticks(reference->follower().end_s(), period_s)) {
+        expected_ticks_ += plan_ticks(reference->follower().end_s(), period_s) - guess_ticks(period_s);
+      }
     }
     if (onboard && seg.command == CommandKind::kPath && !link_.send_waypoints(seg.motion.waypoints)) {
       lose(IncompleteCause::kRefused, "the robot does not take a path's waypoints");
