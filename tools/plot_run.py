@@ -128,6 +128,12 @@ def beside(folder, name):
     return None
 
 
+def case_folder_name(name):
+    """The folder of a case (bench::case_folder_name): '/', '\\' and control characters as '_'."""
+    out = "".join("_" if ch in "/\\" or ord(ch) < 0x20 or ord(ch) == 0x7F else ch for ch in name)
+    return "_" + out if out in (".", "..") else out
+
+
 def title_of(folder, root):
     """What ran: the scenario, its case, the robot and the seed, from the run folder's files."""
     rel = os.path.relpath(folder, root)
@@ -143,8 +149,10 @@ def title_of(folder, root):
         return fallback
     title = str(metrics.get("scenario", fallback))
     cases = metrics.get("cases", [])
-    case_name = os.path.basename(os.path.normpath(folder)) if len(cases) > 1 else None
-    if case_name is not None:
+    case_name = None
+    if len(cases) > 1:  # a case folder: DIR/CASE, its name with '/' and the like as '_'
+        here = os.path.basename(os.path.normpath(folder))
+        case_name = next((c.get("name") for c in cases if case_folder_name(str(c.get("name"))) == here), here)
         title += " / " + case_name
     # Who tracked the motion segments, and on what pose: a second line.
     tracked = ""

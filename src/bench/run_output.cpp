@@ -320,7 +320,7 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
 
 std::filesystem::path case_folder(const std::filesystem::path& dir, const Scenario& scenario,
                                   const std::string& case_name) {
-  return cases_of(scenario).size() == 1 ? dir : dir / case_name;
+  return cases_of(scenario).size() == 1 ? dir : dir / case_folder_name(case_name);
 }
 
 void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option) {

@@ -203,6 +203,10 @@ void validate(const Scenario& s) {
       if (s.cases[j].name == c.name) {
         refuse(here + ".name", "'" + c.name + "' names two cases");
       }
+      if (case_folder_name(s.cases[j].name) == case_folder_name(c.name)) {
+        refuse(here + ".name", "'" + c.name + "' would share the folder '" + case_folder_name(c.name) +
+                                   "' with case '" + s.cases[j].name + "' (a run folder's DIR/CASE)");
+      }
     }
     check_sequence(here + ".sequence", c.sequence);
     // The firmware's own rules, named as the scenario file has them.
@@ -267,6 +271,16 @@ const char* to_string(CommandKind kind) noexcept {
       return "intercept";
   }
   return "unknown";
+}
+
+std::string case_folder_name(const std::string& case_name) {
+  std::string out = case_name;
+  for (char& ch : out) {
+    if (ch == '/' || ch == '\\' || static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      ch = '_';
+    }
+  }
+  return out == "." || out == ".." ? "_" + out : out;
 }
 
 const char* to_string(PoseSource source) noexcept {

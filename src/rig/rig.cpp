@@ -340,8 +340,9 @@ CsvRecord open_csv_record(const std::string& csv, const std::string& scenario_fi
     const std::string case_name = out.folder.case_name.empty()
                                       ? std::filesystem::path(csv).parent_path().filename().string()
                                       : out.folder.case_name;
-    const auto it = std::find_if(cases.begin(), cases.end(),
-                                 [&case_name](const bench::Case& c) { return c.name == case_name; });
+    const auto it = std::find_if(cases.begin(), cases.end(), [&case_name](const bench::Case& c) {
+      return bench::case_folder_name(c.name) == case_name;
+    });
     if (it == cases.end()) {
       throw std::invalid_argument(out.scenario_path + ": " + std::to_string(cases.size()) +
                                   " cases; give the telemetry.csv of a case folder (DIR/CASE/telemetry.csv)");

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <set>
@@ -372,6 +373,27 @@ TEST(OmniBenchCliTest, AnalyzeFindsTheRunFoldersScenarioRobotAndSeed) {
   const CliRun top = run_cli("analyze " + dir + "/telemetry.csv");
   EXPECT_EQ(top.exit_code, 2);
   EXPECT_THAT(top.err, HasSubstr("give the telemetry.csv of a case folder"));
+}
+
+TEST(OmniBenchCliTest, ACaseNamedWithASlashHasAFolderOfItsOwnThatAnalyzeReads) {
+  // Found by a new user: track-circle's case "0.3 m/s" wrote DIR/0.3 m/s/telemetry.csv, a folder
+  // inside "0.3 m", which analyze could not read. Its folder is "0.3 m_s".
+  const std::string dir = fresh_dir("slash_case");
+  const CliRun live = run_cli("run track-circle --json --out " + dir);
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/0.3 m"));
+  ASSERT_TRUE(std::filesystem::exists(dir + "/0.3 m_s camera/telemetry.csv"));
+  const CliRun again = run_cli("analyze '" + dir + "/0.3 m_s camera/telemetry.csv' --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json a = nlohmann::json::parse(live.out);
+  const nlohmann::json b = nlohmann::json::parse(again.out);
+  ASSERT_EQ(b["cases"].size(), 1u);
+  EXPECT_EQ(b["cases"][0]["name"], "0.3 m/s camera");
+  for (const auto& c : a["cases"]) {
+    if (c["name"] == "0.3 m/s camera") {
+      EXPECT_EQ(c["metrics"], b["cases"][0]["metrics"]);  // bit for bit
+    }
+  }
 }
 
 TEST(OmniBenchCliTest, ARunFolderStandsAloneAndRerunsToTheSameMetrics) {

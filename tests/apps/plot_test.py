@@ -84,5 +84,10 @@ check(f"the title says the robot tracked ({title!r})",
 title = plot_run.title_of(os.path.join(two, "mine"), two)
 check(f"the title says the bench tracked on the camera ({title!r})",
       title == "laps / mine, seed 2\nmotion tracked by the bench, on camera fused with odometry")
+os.makedirs(os.path.join(two, "0.3 m_s"), exist_ok=True)
+with open(os.path.join(two, "metrics.json"), "w") as f:
+    f.write('{"scenario": "laps", "seed": 2, "cases": [{"name": "0.3 m/s"}, {"name": "b"}]}\n')
+title = plot_run.title_of(os.path.join(two, "0.3 m_s"), two)
+check(f"a case folder's title names its case ({title!r})", title == "laps / 0.3 m/s, seed 2")
 print(f"{failed} failed")
 sys.exit(1 if failed else 0)

@@ -91,6 +91,8 @@ TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
               HasSubstr("variation.battery_sd_v = nan"));
   EXPECT_THAT(refusal("name: x\ncases: [{name: a}, {name: a}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("'a' names two cases"));
+  EXPECT_THAT(refusal("name: x\ncases: [{name: a/b}, {name: a_b}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              HasSubstr("cases[1].name: 'a_b' would share the folder 'a_b' with case 'a/b'"));
   EXPECT_THAT(refusal("name: x\nmetrics: {step_response: {wheel: 4}}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
 }

@@ -85,7 +85,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
 //   DIR/CASE/robot.yaml   over LCM, where the cases ran on configurations of their own
 //   DIR/INCOMPLETE        when a case ended early: each such case and why
 
-/// Where a case's telemetry.csv goes: dir itself for a scenario of one case, else dir/CASE.
+/// Where a case's telemetry.csv goes: dir itself for a scenario of one case, else dir/CASE (the
+/// case's case_folder_name).
 [[nodiscard]] std::filesystem::path case_folder(const std::filesystem::path& dir,
                                                 const Scenario& scenario, const std::string& case_name);
 
@@ -117,7 +118,8 @@ struct RunFolderRecord {
   std::filesystem::path scenario;  ///< scenario.yaml
   std::filesystem::path robot;     ///< robot.yaml (a case's own, where it has one)
   std::optional<std::uint64_t> seed;  ///< from metrics.json
-  std::string case_name;           ///< the folder's name when one folder up (DIR/CASE)
+  std::string case_name;           ///< the folder's name when one folder up (DIR/CASE: its case's
+                                   ///< case_folder_name)
   std::string firmware;            ///< what ran the firmware, from metrics.json
 };
 [[nodiscard]] RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv);

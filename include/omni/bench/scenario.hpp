@@ -260,6 +260,10 @@ void validate(const Scenario& scenario);
 /// The cases to run: scenario.cases, or one default case.
 [[nodiscard]] std::vector<Case> cases_of(const Scenario& scenario);
 
+/// The folder a case's files go in (a run folder's DIR/CASE): its name with each '/', '\\' and
+/// control character as '_', and "." or ".." as "_." or "_.." ("0.3 m/s" -> "0.3 m_s").
+[[nodiscard]] std::string case_folder_name(const std::string& case_name);
+
 /// The sequence a case runs: its own, or the scenario's when it has none.
 [[nodiscard]] const std::vector<Segment>& sequence_of(const Scenario& scenario, const Case& c);
 
