@@ -80,10 +80,23 @@ Twist2 MotionReference::command(double t_s, const Pose2& estimate) {
     return {twist.x, twist.y, twist.theta};
   }
   // An intercept whose plan has run out without the target (the robot came late, the ball went on)
-  // is planned again too: the meeting point has moved.
+  // is planned again from the robot to where the ball is going, and so is one whose reference has
+  // run away from the robot. A ball at rest on the meeting point has gone nowhere: the reference
+  // holds it, so the tracker goes on closing the gap as a goto's does. Planned again from the
+  // robot, it had no gap to close: a robot held by its wheels' friction 2.5 cm short of a ball at
+  // rest was planned again 38 times in 20 s and never reached it.
   if (planned_) {
-    const bool missed = t_s - follower_.origin_s() >= follower_.goal_plan().duration() && !reached(t_s, estimate);
-    if (missed || follower_.behind(t_s, est)) {
+    double bx = 0.0;
+    double by = 0.0;
+    double bvx = 0.0;
+    double bvy = 0.0;
+    target_.state_at(t_s, bx, by, bvx, bvy);
+    const motion::State2<double>& meet = follower_.goal();
+    const bool at_rest_there = bvx == 0.0 && bvy == 0.0 && bx == meet.x && by == meet.y;
+    const bool missed = t_s - follower_.origin_s() >= follower_.goal_plan().duration() && !at_rest_there &&
+                        !reached(t_s, estimate);
+    const bool behind = follower_.behind(t_s, est);
+    if (missed || behind) {
       motion::State2<double> pose{};
       motion::State2<double> velocity{};
       follower_.state(t_s, pose, velocity);

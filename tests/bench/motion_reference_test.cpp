@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/config/robot_file.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace omni::bench {
@@ -104,6 +105,38 @@ TEST(MotionReferenceTest, AnInterceptThatArrivesLateIsPlannedAgainUntilItMeetsTh
   }
   EXPECT_LT(k * kTickS, 30.0) << "never met";
   EXPECT_GE(dut.sample(k * kTickS).replans, 1);
+}
+
+// Found by a new user: a small robot facing 90 deg stopped 2.5 cm short of a ball at rest, its
+// wheels held by their friction, and was planned again from where it stood 38 times until its 20 s
+// timeout. The reference now holds the ball, and the gap closes as a goto's does.
+TEST(MotionRunTest, AnInterceptOfABallAtRestReachesItAsAGotoWould) {
+  const plant::RobotConfig small = config::parse_robot_config(
+      "name: small\ngeometry: {wheel_radius_m: 0.03, base_radius_m: 0.09}\nchassis: {mass_kg: 1.2}\n"
+      "motor: {rated_voltage_v: 6, no_load_speed_rad_s: 30, stall_current_a: 1.2}\n"
+      "encoder: {counts_per_rev: 1440}\nfirmware: {period_s: 0.01}\nsim: {battery_v: 6}\n",
+      "small.yaml");
+  Scenario s;
+  s.name = "ball at rest";
+  Segment face = motion_segment(CommandKind::kGoto);
+  face.motion.x_m = 0.3;
+  face.motion.y_m = 0.2;
+  face.motion.theta_deg = 90.0;
+  Segment ball = motion_segment(CommandKind::kIntercept);
+  ball.motion.target.x_m = 0.6;
+  ball.motion.target.y_m = 0.4;
+  ball.until.timeout_s = 20.0;
+  s.sequence = {face, ball};
+  ScenarioOptions options;
+  options.motion = MotionSetup{small.motion, small.firmware.pwm_limit};
+  const LinkFactory make = [&small](const Case&, std::uint64_t) {
+    return std::unique_ptr<link::RobotLink>(new link::SimLink(small));
+  };
+  const ScenarioResult r = run_scenario(s, make, 1, options);
+  const Metrics& m = r.cases[0].metrics;
+  EXPECT_EQ(m.get("segments_timed_out"), 0.0);
+  EXPECT_LT(m.get("tracking.intercept_time_s"), 10.0);
+  EXPECT_LE(m.get("tracking.estimate.final_position_error_m"), 0.01);
 }
 
 TEST(MotionReferenceTest, ATargetThatOutrunsTheRobotHasNoPlanAndIsNeverReached) {
