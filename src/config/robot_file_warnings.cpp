@@ -54,6 +54,19 @@ std::vector<plant::ConfigWarning> robot_file_warnings(const RobotFile& file) {
       }
     }
   }
+  const bool own_wheels = !defaulted(file, "geometry.wheel_radius_m") || !defaulted(file, "sim.battery_v");
+  if ((own_size || own_motor || own_wheels) && defaulted(file, "motion.top_speed_mps") &&
+      defaulted(file, "motion.top_acceleration_mps2") && defaulted(file, "motion.top_turn_rate_rad_s") &&
+      defaulted(file, "motion.top_angular_acceleration_rad_s2")) {
+    const motion::Settings& m = c.motion;
+    out.push_back({"motion", "the top speeds and accelerations are the built-in defaults, the paper robot's "
+                             "Table 3 (" + n(m.top_speed_mps) + " m/s, " + n(m.top_acceleration_mps2) +
+                             " m/s^2, " + n(m.top_turn_rate_rad_s) + " rad/s, " +
+                             n(m.top_angular_acceleration_rad_s2) + " rad/s^2), on a robot of this "
+                             "file's own: motion plans may ask more of it than it can do; "
+                             "`omni-bench paper --robot-config` measures its own (the table3 rows): "
+                             "give them under motion: (docs/motion.md)"});
+  }
   if (file.motor_datasheet && file.motor_datasheet->rated_voltage_v &&
       file.motor_datasheet->no_load_speed_rad_s) {
     const plant::MotorConfig& m = c.motor;

@@ -58,10 +58,23 @@ TEST(RobotFileWarningsTest, ADatasheetMotorThatTheFrictionHoldsBackIsNamed) {
       "name: mybot\ngeometry: {wheel_radius_m: 0.03, base_radius_m: 0.09}\nchassis: {mass_kg: 1.2, "
       "yaw_inertia_kg_m2: 0.005, collision_radius_m: 0.11}\nmotor: {rated_voltage_v: 6, "
       "no_load_speed_rad_s: 30, stall_current_a: 1.2, coulomb_friction_nm: 0.002, "
-      "viscous_friction_nm_s: 0.0001, wheel_inertia_kg_m2: 0.0002}\nsim: {battery_v: 6}\n",
+      "viscous_friction_nm_s: 0.0001, wheel_inertia_kg_m2: 0.0002}\nsim: {battery_v: 6}\n"
+      "motion: {top_speed_mps: 0.7, top_acceleration_mps2: 0.45, top_turn_rate_rad_s: 7, "
+      "top_angular_acceleration_rad_s2: 6}\n",
       "mybot.yaml");
   EXPECT_TRUE(robot_file_warnings(file).empty())
       << text_of(robot_file_warnings(file), "motor.no_load_speed_rad_s");
+}
+
+TEST(RobotFileWarningsTest, ThePaperRobotsMotionLimitsOnAnotherRobotAreNamed) {
+  // Found by the new-user trial: a small robot's plans ran at the paper robot's 0.79 m/s and
+  // 0.61 m/s^2 (Table 3 with the margin), which `paper` measured this robot not to reach.
+  const auto dut = robot_file_warnings(parse_robot_file(kSmallRobot, "mybot.yaml"));
+  EXPECT_THAT(text_of(dut, "motion"), HasSubstr("the paper robot's Table 3 (1.13 m/s, 0.869 m/s^2"));
+  EXPECT_THAT(text_of(dut, "motion"), HasSubstr("omni-bench paper --robot-config"));
+  // One limit of its own says the user has been there: no warning.
+  const std::string own = std::string(kSmallRobot) + "motion: {top_speed_mps: 0.7}\n";
+  EXPECT_EQ(text_of(robot_file_warnings(parse_robot_file(own, "mybot.yaml")), "motion"), "");
 }
 
 }  // namespace
