@@ -352,6 +352,7 @@ int analyze_command(const AnalyzeArgs& args) {
   } else {
     print_metrics(result);
   }
+  report_incomplete(result);  // why, on stderr: a table of NaN does not say
   return result.complete() ? 0 : kExitFailed;
 }
 

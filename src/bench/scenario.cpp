@@ -156,7 +156,8 @@ void check_trackers(const Scenario& s) {
     const std::vector<Segment>& sequence = sequence_of(s, c);
     for (std::size_t j = 0; j < sequence.size(); ++j) {
       if (sequence[j].command == CommandKind::kIntercept) {
-        refuse(key, "robot cannot run segment " + sequence[j].name +
+        const std::string which = sequence[j].name.empty() ? at("sequence", j) : sequence[j].name;
+        refuse(key, "robot cannot run segment " + which +
                         ": an intercept needs the target, which only the bench knows (case " +
                         c.name + ")");
       }

@@ -396,6 +396,16 @@ TEST(OmniBenchCliTest, ACaseNamedWithASlashHasAFolderOfItsOwnThatAnalyzeReads) {
   }
 }
 
+TEST(OmniBenchCliTest, AnalyzeOfARecordItCannotReplaySaysWhy) {
+  // Found by a new user: the table showed INCOMPLETE and NaN; the reason was only in --json.
+  const std::string dir = fresh_dir("analyze_onboard");
+  ASSERT_EQ(run_cli("run goto-square --out " + dir).exit_code, 0);
+  const CliRun r = run_cli("analyze " + dir + "/onboard/telemetry.csv");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("case onboard incomplete: "));
+  EXPECT_THAT(r.err, HasSubstr("a CSV recording cannot replay an onboard run"));
+}
+
 TEST(OmniBenchCliTest, ARunFolderStandsAloneAndRerunsToTheSameMetrics) {
   // Found by a user: the folder's scenario.yaml kept the scenario's relative robot path, so
   // `run DIR/scenario.yaml` failed. It names the folder's robot.yaml and the seed that ran.

@@ -141,6 +141,8 @@ TEST(ScenarioFileTest, ReadsTheTrackerAndRefusesWhatTheRobotCannotTrack) {
               AllOf(StartsWith("s.yaml:2:"), HasSubstr("tracker: robot tracks on the firmware's own odometry: it needs pose_source odometry")));
   EXPECT_THAT(refusal("name: x\ntracker: robot\nsequence:\n  - {name: ball, intercept: {target: {x_m: 1}}}\n"),
               HasSubstr("tracker: robot cannot run segment ball: an intercept needs the target"));
+  EXPECT_THAT(refusal("name: x\ntracker: robot\nsequence:\n  - {goto: {x_m: 1}}\n  - {intercept: {target: {x_m: 1}}}\n"),
+              HasSubstr("tracker: robot cannot run segment sequence[1]: an intercept"));
   EXPECT_THAT(refusal("name: x\ncases:\n  - {name: a, pose_source: camera, tracker: robot}\n" + go),
               AllOf(StartsWith("s.yaml:3:"), HasSubstr("cases[0].tracker: robot tracks on the firmware's own odometry")));
   EXPECT_THAT(refusal("name: x\ncases:\n  - {name: a, tracker: onboard}\n" + go),
