@@ -453,6 +453,7 @@ class FirmwareCore {
       held_twist_[0] = twist.x;
       held_twist_[1] = twist.y;
       held_twist_[2] = twist.theta;
+      prefetch_reference();
     }
   }
 
@@ -589,6 +590,17 @@ class FirmwareCore {
     held_twist_[0] = twist.x;
     held_twist_[1] = twist.y;
     held_twist_[2] = twist.theta;
+    prefetch_reference();
+  }
+
+  // The reference at the next tick (the time follow() will ask for), evaluated now: the follower
+  // keeps it, so the next tick's telemetry does not wait for it. On the Arduino that evaluation
+  // took some 1 ms of the motion tick before its frame (docs/arduino.md); the numbers are the
+  // same, only computed earlier.
+  void prefetch_reference() {
+    motion::State2<Scalar> reference;
+    motion::State2<Scalar> velocity;
+    follower_.state(static_cast<Scalar>(motion_ticks_ + 1) * config_.period_s, reference, velocity);
   }
 
   // One tick of the tracker at t_s into the plan: the reference for telemetry, then the twist.

@@ -263,8 +263,7 @@ class Follower {
     velocity.theta = Scalar(0);
     switch (kind_) {
       case kFollowGoal:
-        pose = goal_plan_.pose(t_s - origin_s_);
-        velocity = goal_plan_.velocity(t_s - origin_s_);
+        goal_plan_.state(t_s - origin_s_, pose, velocity);
         break;
       case kFollowPath:
         path_.state_at(t_s, pose.x, pose.y, velocity.x, velocity.y);

@@ -95,6 +95,14 @@ class PoseTrajectory {
     State2<Scalar> v = {xy_.x().velocity(t), xy_.y().velocity(t), theta_.velocity(t)};
     return v;
   }
+  /// pose(t) and velocity(t) together, each axis integrated once: the same numbers, bit for bit,
+  /// at half the cost (on the Arduino's soft floats the tracker's evaluation each tick is most of
+  /// a motion tick's time before its telemetry).
+  void state(Scalar t, State2<Scalar>& pose, State2<Scalar>& velocity) const {
+    xy_.x().state_at(t, pose.x, velocity.x);
+    xy_.y().state_at(t, pose.y, velocity.y);
+    theta_.state_at(t, pose.theta, velocity.theta);
+  }
   OMNI_NODISCARD const BangBang2D<Scalar>& xy() const { return xy_; }
   OMNI_NODISCARD const BangBang1D<Scalar>& heading() const { return theta_; }
 
