@@ -125,12 +125,16 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
   if(OMNI_BUILD_APPS)
     # The shipped scenarios on the board against the host build, metric by metric. track-circle is
     # not among them: at 0.6 m/s the lap's end on the floor differs (final heading 5.6 deg on the
-    # board, 1.1 deg on the host; docs/arduino.md, "Agreement"). Nor, since the onboard modes came
-    # (stop 28), is track-figure8: the final heading errors of its tolerance-ended lap left the band
-    # (camera case: estimate 0.77 deg on the board, 0.045 on the host; onboard 0.97 / 0.41), and
-    # the onboard cases are skipped (goto-square onboard: RMS 0.0399 / 0.0500 m, 0.0101 apart of
-    # 0.0100 allowed; the board's motion ticks, 6.2 ms and a 97-byte frame, leave the bench's answer
-    # at the next tick). avr.onboard_goto holds the board's onboard goto. Both are open to fix.
+    # board, 1.1 deg on the host; docs/arduino.md, "Agreement"). Nor are track-figure8 and the
+    # onboard cases, whose segments end on the first tick within a tolerance that the last
+    # millimetres' creep (one encoder count a tick) crosses on a tick of luck, and whose metrics are
+    # taken at that tick: figure8's camera case ends its lap 15 ticks earlier on the board (2 mm
+    # nearer after 24 s), where the estimate's heading error swings 0.045-0.94 deg from tick to tick
+    # (0.72 board / 0.045 host, 0.504 allowed; at the same tick 0.72 / 0.89); goto-square onboard
+    # sits 1.05-1.14 cm from a corner for 7-8 s on one build and 0.99 cm on the other (RMS
+    # 0.0407 / 0.0500, 0.0093 apart of 0.0100), and so does its bench-tracked case on the same board
+    # with no onboard code (0.0457 / 0.0500). The onboard modes are compared where the comparison is
+    # well posed, at the same ticks: avr.onboard_modes below.
     add_test(NAME avr.agreement
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py --skip-case onboard
               $<TARGET_FILE_DIR:omni-bench>
@@ -145,6 +149,13 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py --reach 0.02
               $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_SOURCE_DIR}/avr/goto-onboard.yaml)
     set_tests_properties(avr.onboard_goto PROPERTIES LABELS avr TIMEOUT 120 RESOURCE_LOCK wall_clock
+      PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+    # Every onboard motion mode (goto, path, circle, figure-eight) on the board against the host
+    # build, each segment ended by its duration so that every metric is taken at the same ticks.
+    add_test(NAME avr.onboard_modes
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py
+              $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_SOURCE_DIR}/avr/onboard-timed.yaml)
+    set_tests_properties(avr.onboard_modes PROPERTIES LABELS avr TIMEOUT 180 RESOURCE_LOCK wall_clock
       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
     # A sketch built for another robot is refused with both values (read from the board's RAM).
     add_test(NAME avr.other_sketch

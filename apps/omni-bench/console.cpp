@@ -88,6 +88,9 @@ void print_metrics(const bench::ScenarioResult& result) {
   }
   for (const bench::CaseResult& c : result.cases) {
     std::printf("  case %s\n", c.run.case_name.c_str());
+    for (const std::string& late : bench::timed_out_segments(c.run)) {
+      std::printf("    timed out: %s\n", late.c_str());
+    }
     for (const auto& [name, value] : c.metrics.values) {
       const std::string why = std::isnan(value) ? c.metrics.reason(name) : std::string();
       std::printf("    %-42s %12.5g%s%s\n", name.c_str(), value, why.empty() ? "" : "  ",

@@ -268,6 +268,9 @@ std::string metrics_json(const ScenarioResult& result) {
       j["incomplete_reason"] = c.run.incomplete_reason;
       j["incomplete_cause"] = to_string(c.run.incomplete_cause);
     }
+    if (const std::vector<std::string> late = timed_out_segments(c.run); !late.empty()) {
+      j["timed_out"] = late;
+    }
     j["metrics"] = nlohmann::json::object();
     for (const auto& [name, value] : c.metrics.values) {
       j["metrics"][name] = number(value);

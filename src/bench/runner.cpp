@@ -430,6 +430,21 @@ class CaseRunner {
 
 }  // namespace
 
+std::vector<std::string> timed_out_segments(const CaseRun& run) {
+  std::vector<std::string> out;
+  for (const SegmentSpan& span : run.spans) {
+    if (!span.timed_out) {
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(span.segment);
+    const std::string name = k < run.sequence.size() && !run.sequence[k].name.empty()
+                                 ? run.sequence[k].name
+                                 : "sequence[" + std::to_string(k) + "]";
+    out.push_back(name + ", cycle " + std::to_string(span.cycle + 1));
+  }
+  return out;
+}
+
 firmware::Mode mode_of(CommandKind kind) {
   switch (kind) {
     case CommandKind::kStop:

@@ -97,6 +97,10 @@ class RunSink {
   virtual void end_span(bool timed_out) = 0;
 };
 
+/// The segments of a run that hit their timeout, each as "NAME, cycle C" (an unnamed one as
+/// "sequence[K]"), in the order they ran; what `segments_timed_out` counts.
+[[nodiscard]] std::vector<std::string> timed_out_segments(const CaseRun& run);
+
 /// Feeds a run's kept ticks and its spans to sink in the order run_case does.
 void replay(const CaseRun& run, RunSink& sink);
 
