@@ -39,10 +39,18 @@ print(f"{png}: {colours} colours, {meta['ticks']} ticks, robot at ({px:.0f}, {py
 PY
 }
 
-# 1. The in-process simulator running fig9 with the view fixed on the origin: the robot has left it.
-view --sim --scenario fig9-forward --no-follow --frames 150 --screenshot "$work/sim.png" >"$work/sim.log" 2>&1
+# 1. The in-process simulator with the view fixed on the origin: the robot has left it. It drives
+# 0.6 m and stops, so that however slowly a loaded machine draws the 150 frames (the view is paced
+# by the wall clock) it stays in the window: fig9-forward's 2.5 m left it on one such run.
+cat >"$work/short.yaml" <<'YAML'
+name: short
+sequence:
+  - {command: body_twist, values: [-0.4, 0, 0], until: {distance_m: 0.6}}
+  - {command: stop, until: {duration_s: 600}}
+YAML
+view --sim --scenario "$work/short.yaml" --no-follow --frames 150 --screenshot "$work/sim.png" >"$work/sim.log" 2>&1
 check "omni-view --sim exits 0" test $? -eq 0
-check "the screenshot shows the robot where it is" check_image "$work/sim.png" 30
+check "the screenshot shows the robot where it is" check_image "$work/sim.png" 60
 check "the robot has moved off the origin" /usr/bin/python3 -c "
 import json; m = json.load(open('$work/sim.png.json')); assert abs(m['robot_pose'][0]) > 0.05, m['robot_pose']"
 
