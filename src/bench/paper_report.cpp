@@ -290,9 +290,10 @@ std::vector<ReportRow> motion_rows(const std::vector<ScenarioResult>& results) {
         const bool own = std::string(q.metric) == "time_s";
         row.omnibench = c.metrics.get(own ? "tracking.time_s" : from + q.metric);
         if (own) {
-          row.note = "its first plans' time-optimal durations: " +
-                     fmt(c.metrics.get("tracking.plan_time_s")) + " s (an intercept's ends when the "
-                     "target is met)";
+          row.note = "its first plans' time-optimal durations: " + fmt(c.metrics.get("tracking.plan_time_s")) + " s";
+          if (std::isfinite(c.metrics.get("tracking.intercept_time_s"))) {
+            row.note += " (an intercept's ends when the target is met)";
+          }
           const double timed_out = c.metrics.get("segments_timed_out");
           if (timed_out > 0.0) {
             row.note += "; " + fmt(timed_out) + " segment(s) timed out";
@@ -431,8 +432,8 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
       motion_heading = true;
       md << "\n## Beyond the paper: motion\n\n"
          << "The paper's future work, to \"follow complex trajectories\": the shipped motion "
-            "scenarios (docs/motion.md), planned and tracked by the bench on this robot, scored from "
-            "ground truth. The paper has no numbers for them, so nothing here is judged.\n\n"
+            "scenarios (docs/motion.md) on this robot, planned and tracked by the bench (the `onboard` "
+            "cases: by the robot's firmware, on its own odometry), scored from ground truth. The paper has no numbers for them, so nothing here is judged.\n\n"
          << "| id | quantity | paper | omnibench | measured | unit | band | within | note |\n"
          << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     }
