@@ -218,7 +218,7 @@ def draw_motion(ax, cols):
     step = max(1, len(x) // 25)
     ax.quiver(x[::step], y[::step], [math.cos(a) for a in theta[::step]],
               [math.sin(a) for a in theta[::step]], color="tab:blue", alpha=0.5, width=0.003,
-              scale=30, zorder=2)
+              scale=30, zorder=2, label="heading (x of the body)")
 
 
 def plot_pose(cols, out, title, folder):
@@ -232,8 +232,10 @@ def plot_pose(cols, out, title, folder):
         if f"true_{key}_{unit}" in cols:
             ax.plot(t, [v * scale for v in cols[f"true_{key}_{unit}"]], color="tab:blue",
                     linewidth=0.9, label="ground truth")
+        camera = any(abs(e - o) > 1e-6 for e, o in zip(cols["est_x_m"], cols["odom_x_m"]) if not math.isnan(e))
         ax.plot(t, [v * scale for v in cols[f"est_{key}_{unit}"]], color="tab:orange",
-                linestyle="--", linewidth=0.9, label="estimate (the tracker's)")
+                linestyle="--", linewidth=0.9,
+                label="estimate (camera + odometry)" if camera else "estimate (odometry)")
         ax.plot(t, [v * scale for v in cols[f"ref_{key}_{unit}"]], color="black", linestyle=":",
                 linewidth=1.1, label="reference")
         if key != "theta" and any(not math.isnan(v) for v in cols.get(f"target_{key}_m", [])):

@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
   omni::apps::RunArgs run_args;
   omni::apps::LinkArgs run_link;
   CLI::App* run = app.add_subcommand(
-      "run", "Run one scenario (a shipped name, see 'list', or a scenario file) on the built-in "
+      "run", "Run one scenario (a shipped name, see 'list', or a scenario file: its keys in "
+             "docs/scenarios.md, the motion commands in docs/motion.md) on the built-in "
              "simulator, or a robot on the bus, and print its metrics.");
   run->add_option("scenario", run_args.scenario, "scenario name or file")->required();
   run->add_option("--robot-config", run_args.robot_config, "robot file instead of the scenario's robot")

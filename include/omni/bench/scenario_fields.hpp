@@ -117,7 +117,7 @@ inline constexpr ScenarioField<TargetSpec> kTargetFields[] = {
 };
 
 inline constexpr ScenarioField<TargetSpec> kTargetBoundsFields[] = {
-    {"x_min_m", &TargetSpec::x_min_m, "m", closed(-1e4, 1e4), "the box it bounces in (it starts inside)"},
+    {"x_min_m", &TargetSpec::x_min_m, "m", closed(-1e4, 1e4), "with `bounds` given, the box it bounces in (it starts inside); without, it goes on in a straight line"},
     {.key = "x_max_m", .member = &TargetSpec::x_max_m, .unit = "m", .bounds = closed(-1e4, 1e4), .doc = "", .rule = "more than x_min_m"},
     {"y_min_m", &TargetSpec::y_min_m, "m", closed(-1e4, 1e4), ""},
     {.key = "y_max_m", .member = &TargetSpec::y_max_m, .unit = "m", .bounds = closed(-1e4, 1e4), .doc = "", .rule = "more than y_min_m"},
