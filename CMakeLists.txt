@@ -241,6 +241,15 @@ if(OMNI_BUILD_AVR)
   target_compile_definitions(omni_rig PRIVATE OMNI_HAVE_AVR)
 endif()
 
+# fit: the simulator fitted to recorded runs (docs/fit.md), minimised by NLopt (Debian's
+# libnlopt-dev; its C API, found by pkg-config as LCM is).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+omni_part(NAME fit
+  SOURCES src/fit/fit.cpp
+  PUBLIC omni::bench omni::plant omni::rig
+  PRIVATE PkgConfig::NLOPT)
+
 # view: what omni-view draws and drives, without a display: the tick source that drives any robot
 # for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.
 omni_part(NAME view

@@ -73,6 +73,11 @@ omni_add_gtest(NAME rig_test
   SOURCES rig/rig_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
 
+omni_add_gtest(NAME fit_test
+  SOURCES fit/fit_test.cpp
+  LIBS omni::fit omni::sim_link
+  LABELS fit)
+
 # omni_add_gtest's, with the tests named view.<Suite>.<test>, so that ctest -R view runs all of
 # omni-view's tests (the library's and viewer.screenshot).
 add_executable(view_test view/view_model_test.cpp view/playback_test.cpp view/scenario_list_test.cpp
@@ -203,7 +208,7 @@ if(OMNI_BUILD_APPS)
     LIBS nlohmann_json::nlohmann_json
     LABELS cli)
   target_compile_definitions(omni_bench_cli_test PRIVATE
-    OMNI_BENCH_EXE="$<TARGET_FILE:omni-bench>")
+    OMNI_BENCH_EXE="$<TARGET_FILE:omni-bench>" OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(omni_bench_cli_test omni-bench)
 
   # The speed-up script runs (a tiny pair) and finds the two summaries equal.

@@ -33,6 +33,7 @@ ALLOWED = {
     "config": BASE | {"link", "plant", "bench", "config"},
     "avr": BASE | {"link", "sim_link", "plant", "avr"},
     "rig": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "lcmtypes", "avr"},
+    "fit": BASE | {"link", "sim_link", "plant", "bench", "config", "rig", "fit"},
     "view": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "view",
                     "lcmtypes"},
 }
@@ -43,7 +44,7 @@ SYSTEM = {
     "lcm/": {"lcm_link", "serial_bridge", "sim_node", "rig", "view"},
     "yaml-cpp/": {"config"},
     "Eigen/": {"core", "plant", "link", "bench", "config", "rig", "view", "sim_link", "lcm_link",
-               "sim_node"},
+               "sim_node", "fit"},
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')

@@ -56,6 +56,18 @@ struct AnalyzeArgs {
   bool json = false;
 };
 
+struct FitArgs {
+  std::vector<std::string> records;   ///< telemetry.csv of run folders
+  std::vector<std::string> free;      ///< robot-file keys (plant::free_parameters)
+  std::vector<std::string> validate;  ///< held-out records, scored before and after
+  std::string robot_config;           ///< the start (default: the first record's robot.yaml)
+  std::string out_dir;
+  bool force = false;
+  int jobs = 2;
+  int max_evaluations = 0;
+};
+int fit_command(const FitArgs& args);
+
 struct KinematicsArgs {
   double vx = 0.5;
   double vy = 0.0;

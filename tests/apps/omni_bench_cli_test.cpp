@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <set>
 #include <string>
@@ -404,6 +405,63 @@ TEST(OmniBenchCliTest, AnalyzeOfARecordItCannotReplaySaysWhy) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("case onboard incomplete: "));
   EXPECT_THAT(r.err, HasSubstr("a CSV recording cannot replay an onboard run"));
+}
+
+TEST(OmniBenchCliTest, FitRecoversARobotsHiddenValuesFromItsRunFolderAndWritesItsRobotFile) {
+  const std::string dir = fresh_dir("fit");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  {
+    std::ofstream f(dir + "/hidden.yaml");
+    f << "name: hidden\nchassis: {yaw_inertia_kg_m2: 0.035}\nmotor: {coulomb_friction_nm: 0.03}\n"
+         "tolerances: {motor_constant_scale: [1.07, 0.95, 1.0]}\n";
+  }
+  const std::string excitation = std::string(OMNI_SOURCE_DIR) + "/tests/fit/excitation.yaml";
+  ASSERT_EQ(run_cli("run " + excitation + " --robot-config " + dir + "/hidden.yaml --out " + dir + "/rec").exit_code, 0);
+  const std::string free = " --free tolerances.motor_constant_scale motor.coulomb_friction_nm chassis.yaw_inertia_kg_m2";
+  const CliRun r = run_cli("fit --record " + dir + "/rec/telemetry.csv" + free + " --robot-config " +
+                           std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml --out " + dir + "/fit");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("fit: evaluation 10, cost"));  // progress on stderr
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/fit/fit.json"));
+  const std::map<std::string, double> want{{"tolerances.motor_constant_scale[1]", 1.07},
+                                           {"tolerances.motor_constant_scale[2]", 0.95},
+                                           {"motor.coulomb_friction_nm", 0.03},
+                                           {"chassis.yaw_inertia_kg_m2", 0.035}};
+  for (const auto& p : j["parameters"]) {
+    const auto it = want.find(p["key"].get<std::string>());
+    if (it != want.end()) {
+      EXPECT_NEAR(p["value"].get<double>(), it->second, 0.02 * it->second) << it->first;
+    }
+    EXPECT_TRUE(p["identified"].get<bool>()) << p["key"];
+  }
+  EXPECT_LT(j["records"][0]["rms_after"].get<double>(), 0.2 * j["records"][0]["rms_before"].get<double>());
+  // The fitted robot file reads back, its values the fit's, each commented.
+  const std::string yaml = slurp(dir + "/fit/robot.yaml");
+  EXPECT_THAT(yaml, HasSubstr("yaw_inertia_kg_m2: "));
+  EXPECT_THAT(yaml, HasSubstr("# fitted 0.03"));
+  const CliRun check = run_cli("run sec42-kinematics --robot-config " + dir + "/fit/robot.yaml");
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  // Bad input: exit 2, named.
+  const CliRun unknown = run_cli("fit --record " + dir + "/rec/telemetry.csv --free motor.flux");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("--free: 'motor.flux': no such robot-file key"));
+  const CliRun wheel = run_cli("fit --record " + dir + "/rec/telemetry.csv --free chassis.mass_kg[2]");
+  EXPECT_EQ(wheel.exit_code, 2);
+  EXPECT_THAT(wheel.err, HasSubstr("has no per-wheel form"));
+  {
+    std::ofstream f(dir + "/fast.yaml");
+    f << "name: fast\nfirmware: {period_s: 0.01}\n";
+  }
+  const CliRun other = run_cli("fit --record " + dir + "/rec/telemetry.csv --free chassis.mass_kg --robot-config " +
+                               dir + "/fast.yaml");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_THAT(other.err, HasSubstr("its robot has firmware.period_s 0.015, the fit's robot 0.01"));
+  std::system(("mkdir -p '" + dir + "/empty' && head -1 '" + dir + "/rec/telemetry.csv' > '" + dir +
+               "/empty/telemetry.csv' && cp '" + dir + "/rec/scenario.yaml' '" + dir + "/rec/robot.yaml' '" + dir +
+               "/empty/'").c_str());
+  const CliRun empty = run_cli("fit --record " + dir + "/empty/telemetry.csv --free chassis.mass_kg");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_THAT(empty.err, HasSubstr("empty/telemetry.csv"));
 }
 
 TEST(OmniBenchCliTest, ARunFolderStandsAloneAndRerunsToTheSameMetrics) {

@@ -1,0 +1,486 @@
+#include "omni/fit/fit.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "omni/bench/csv_replay.hpp"
+#include "omni/core/kinematics.hpp"
+#include "omni/link/sim_link.hpp"
+#include "omni/rig/rig.hpp"
+
+namespace omni::fit {
+namespace {
+
+// The step of a finite difference, as a share of a value's scale: large beside the staircase of
+// whole encoder counts, small beside the values themselves.
+constexpr double kJacobianStep = 0.01;
+// The simplex's first size, as a share of each value's scale.
+constexpr double kFirstStep = 0.05;
+// Restarts of the simplex from its best, while a restart lowers the cost by this share or more.
+constexpr int kRestarts = 8;
+constexpr double kRestartGain = 0.005;
+// A direction the records cannot see: the scaled normal matrix's least eigenvalue below this share
+// of its greatest.
+constexpr double kFlatShare = 1e-8;
+
+// The scale of a value: its start, or a share of its range when it starts at 0.
+double scale_of(const plant::FreeParameter& p, double start) {
+  const double span = p.bounds.hi - p.bounds.lo;
+  return std::abs(start) > 1e-12 ? std::abs(start) : 1e-2 * span;
+}
+
+double lower_of(const plant::FreeParameter& p) {
+  return p.bounds.lo_open ? p.bounds.lo + 1e-6 * (p.bounds.hi - p.bounds.lo) : p.bounds.lo;
+}
+
+const char* nlopt_words(nlopt_result r) {
+  switch (r) {
+    case NLOPT_SUCCESS:
+      return "converged";
+    case NLOPT_STOPVAL_REACHED:
+      return "cost reached its target";
+    case NLOPT_FTOL_REACHED:
+      return "the cost stopped falling (ftol)";
+    case NLOPT_XTOL_REACHED:
+      return "the values stopped moving (xtol)";
+    case NLOPT_MAXEVAL_REACHED:
+      return "the evaluation budget ran out";
+    case NLOPT_MAXTIME_REACHED:
+      return "the time budget ran out";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "round-off limited";
+    default:
+      return "NLopt failed";
+  }
+}
+
+// Every record's residuals at one configuration, on up to `threads` threads, in record order.
+class Evaluator {
+ public:
+  Evaluator(const std::vector<Record>& records, int threads) : records_(records), threads_(std::max(1, threads)) {}
+
+  std::vector<std::vector<double>> all(const plant::RobotConfig& robot) const {
+    std::vector<std::vector<double>> out(records_.size());
+    for (std::size_t first = 0; first < records_.size(); first += static_cast<std::size_t>(threads_)) {
+      std::vector<std::future<std::vector<double>>> running;
+      const std::size_t last = std::min(records_.size(), first + static_cast<std::size_t>(threads_));
+      for (std::size_t k = first + 1; k < last; ++k) {
+        running.push_back(std::async(std::launch::async, [this, k, &robot] { return residuals(records_[k], robot); }));
+      }
+      out[first] = residuals(records_[first], robot);
+      for (std::size_t k = first + 1; k < last; ++k) {
+        out[k] = running[k - first - 1].get();
+      }
+    }
+    ++evaluations_;
+    return out;
+  }
+
+  static double cost(const std::vector<std::vector<double>>& r) {
+    double sum = 0.0;
+    for (const auto& one : r) {
+      for (const double v : one) {
+        sum += v * v;
+      }
+    }
+    return sum;
+  }
+
+  int evaluations() const { return evaluations_; }
+
+ private:
+  const std::vector<Record>& records_;
+  int threads_;
+  mutable int evaluations_ = 0;
+};
+
+// One BOBYQA pass over the values `active` (indices into free), the others held at values.
+struct Pass {
+  const std::vector<plant::FreeParameter>& free;
+  const std::vector<std::size_t>& active;
+  std::vector<double>& values;  // every free value, in free's order
+  const std::vector<double>& scale;
+  const plant::RobotConfig& start;
+  const Evaluator& evaluate;
+  const Options& options;
+  double best = std::numeric_limits<double>::infinity();
+
+  plant::RobotConfig robot_at(const std::vector<double>& v) const {
+    plant::RobotConfig robot = start;
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      free[i].set(robot, v[i]);
+    }
+    return robot;
+  }
+
+  static double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
+    Pass& p = *static_cast<Pass*>(data);
+    std::vector<double> v = p.values;
+    for (unsigned j = 0; j < n; ++j) {
+      v[p.active[j]] = x[j] * p.scale[p.active[j]];
+    }
+    const double c = Evaluator::cost(p.evaluate.all(p.robot_at(v)));
+    p.best = std::min(p.best, c);
+    if (p.options.progress) {
+      p.options.progress(p.evaluate.evaluations(), c, p.best);
+    }
+    return c;
+  }
+
+  std::string run() {
+    const auto n = static_cast<unsigned>(active.size());
+    nlopt_opt opt = nlopt_create(NLOPT_LN_NELDERMEAD, n);
+    std::vector<double> x(n), lo(n), hi(n), step(n);
+    for (unsigned j = 0; j < n; ++j) {
+      const std::size_t i = active[j];
+      x[j] = values[i] / scale[i];
+      lo[j] = lower_of(free[i]) / scale[i];
+      hi[j] = free[i].bounds.hi / scale[i];
+      x[j] = std::clamp(x[j], lo[j], hi[j]);
+      step[j] = std::min(kFirstStep, 0.4 * (hi[j] - lo[j]));
+    }
+    nlopt_set_lower_bounds(opt, lo.data());
+    nlopt_set_upper_bounds(opt, hi.data());
+    nlopt_set_initial_step(opt, step.data());
+    nlopt_set_min_objective(opt, &Pass::objective, this);
+    nlopt_set_xtol_rel(opt, 1e-5);
+    nlopt_set_ftol_rel(opt, 1e-10);
+    nlopt_set_stopval(opt, 0.0);
+    nlopt_set_maxeval(opt, options.max_evaluations > 0 ? options.max_evaluations : 150 * static_cast<int>(n));
+    double minimum = 0.0;
+    nlopt_result result = nlopt_optimize(opt, x.data(), &minimum);
+    // The simplex shrinks onto a step of the staircase: started again from its best with its first
+    // size, it goes on down while that pays.
+    for (int k = 0; k < kRestarts && result > 0 && minimum > 0.0; ++k) {
+      const double before = minimum;
+      result = nlopt_optimize(opt, x.data(), &minimum);
+      if (minimum > (1.0 - kRestartGain) * before) {
+        break;
+      }
+    }
+    nlopt_destroy(opt);
+    if (result < 0) {
+      throw std::runtime_error(std::string("fit: NLopt failed (") + nlopt_words(result) + ")");
+    }
+    for (unsigned j = 0; j < n; ++j) {
+      values[active[j]] = x[j] * scale[active[j]];
+    }
+    return nlopt_words(result);
+  }
+};
+
+// The residuals of every record, one vector.
+std::vector<double> stacked(const std::vector<std::vector<double>>& r) {
+  std::vector<double> out;
+  for (const auto& one : r) {
+    out.insert(out.end(), one.begin(), one.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+Record record_of(const bench::CaseRun& run, const bench::Case& c, const plant::RobotConfig& robot,
+                 std::string source) {
+  if (run.ticks.size() < 2) {
+    throw std::invalid_argument(source + ": a record needs two ticks or more (it has " +
+                                std::to_string(run.ticks.size()) + ")");
+  }
+  Record out;
+  out.source = std::move(source);
+  out.case_settings = c;
+  out.seed = run.seed;
+  out.robot = robot;
+  out.ticks.reserve(run.ticks.size());
+  for (const bench::TickRecord& t : run.ticks) {
+    out.ticks.push_back({t.command, t.telemetry, t.truth ? std::optional<Pose2>(t.truth->X_WB) : std::nullopt});
+  }
+  return out;
+}
+
+Record load_record(const std::string& telemetry_csv, const std::string& scenario_file, const std::string& robot_file) {
+  const rig::CsvRecord r = rig::open_csv_record(telemetry_csv, scenario_file, robot_file);
+  if (r.scenario.variation.battery_sd_v > 0.0 || r.scenario.variation.rolling_resistance_sd > 0.0) {
+    throw std::invalid_argument(telemetry_csv + ": its scenario draws seeded variation (" + r.scenario_path +
+                                ": variation), which the fit's replay does not draw: record a run without it");
+  }
+  const bench::Case c = bench::cases_of(r.scenario).front();
+  const plant::RobotConfig base = r.robot;
+  const link::RobotInfo info = link::robot_info(link::configured(base, rig::setup_for_case(c, r.seed, base)));
+  const std::unique_ptr<link::RobotLink> replay = bench::CsvReplayLink::open(telemetry_csv, info);
+  bench::RunOptions options;
+  options.keep_ticks = true;
+  options.motion = rig::motion_setup(base);
+  const bench::CaseRun run = bench::run_case(*replay, r.scenario, c, r.seed, options);
+  if (!run.complete) {
+    throw std::invalid_argument(telemetry_csv + ": cannot be a record: " + run.incomplete_reason);
+  }
+  return record_of(run, c, base, telemetry_csv);
+}
+
+plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot) {
+  return link::configured(robot, rig::setup_for_case(record.case_settings, record.seed, robot));
+}
+
+std::vector<link::Telemetry> replay_telemetry(const Record& record, const plant::RobotConfig& robot) {
+  plant::RobotConfig config = case_robot(record, robot);
+  if (record.ticks.front().truth) {
+    config.sim.start_pose = *record.ticks.front().truth;
+  }
+  link::SimLink sim(config);
+  const OmniKinematics kinematics(config.geometry);
+  std::vector<link::Telemetry> out;
+  out.reserve(record.ticks.size());
+  link::TickSample tick;
+  std::uint32_t sequence = 0;
+  for (std::size_t k = 0; k < record.ticks.size(); ++k) {
+    const RecordTick& r = record.ticks[k];
+    const link::Telemetry& t = r.telemetry;
+    const firmware::Mode mode = k == 0 ? firmware::Mode::kStop : bench::mode_of(r.command);
+    std::array<double, 3> values{0.0, 0.0, 0.0};
+    if (mode == firmware::Mode::kWheelSpeeds) {
+      values = {t.setpoint_rad_s[0], t.setpoint_rad_s[1], t.setpoint_rad_s[2]};
+    } else if (mode == firmware::Mode::kBodyTwist) {
+      const Twist2 twist = kinematics.body_twist(WheelVector(t.setpoint_rad_s[0], t.setpoint_rad_s[1], t.setpoint_rad_s[2]));
+      values = {twist.vx, twist.vy, twist.omega};
+    } else if (mode == firmware::Mode::kRawPwm) {
+      values = {static_cast<double>(t.pwm[0]), static_cast<double>(t.pwm[1]), static_cast<double>(t.pwm[2])};
+    }
+    (void)sim.send(firmware::make_command(mode, values[0], values[1], values[2], ++sequence));
+    (void)sim.next(tick);
+    out.push_back(tick.telemetry);
+  }
+  return out;
+}
+
+std::vector<std::array<double, 3>> replay(const Record& record, const plant::RobotConfig& robot) {
+  std::vector<std::array<double, 3>> out;
+  for (const link::Telemetry& t : replay_telemetry(record, robot)) {
+    out.push_back({t.measured_rad_s[0], t.measured_rad_s[1], t.measured_rad_s[2]});
+  }
+  return out;
+}
+
+std::vector<double> residuals(const Record& record, const plant::RobotConfig& robot) {
+  const std::vector<link::Telemetry> simulated = replay_telemetry(record, robot);
+  const link::Telemetry& r0 = record.ticks.front().telemetry;
+  const link::Telemetry& s0 = simulated.front();
+  std::vector<double> out;
+  out.reserve(6 * (record.ticks.size() - 1));
+  for (std::size_t k = 1; k < record.ticks.size(); ++k) {
+    const link::Telemetry& r = record.ticks[k].telemetry;
+    const link::Telemetry& s = simulated[k];
+    for (std::size_t i = 0; i < 3; ++i) {
+      // Counts since the first tick (a record's counters need not start at 0), and the PWM.
+      out.push_back(static_cast<double>((s.counts[i] - s0.counts[i]) - (r.counts[i] - r0.counts[i])));
+      out.push_back(static_cast<double>(s.pwm[i] - r.pwm[i]));
+    }
+  }
+  return out;
+}
+
+void check_same_robot(const Record& record, const plant::RobotConfig& robot) {
+  const link::RobotInfo theirs = link::robot_info(case_robot(record, record.robot));
+  const link::RobotInfo ours = link::robot_info(case_robot(record, robot));
+  const auto refuse_with = [&record](const std::string& what, double a, double b) {
+    throw std::invalid_argument(record.source + ": its robot has " + what + " " + format_value(a) +
+                                ", the fit's robot " + format_value(b) +
+                                ": its counts mean something else (fit records of the robot you fit)");
+  };
+  if (theirs.period_s != ours.period_s) {
+    refuse_with("firmware.period_s", theirs.period_s, ours.period_s);
+  }
+  if (theirs.counts_per_rev != ours.counts_per_rev) {
+    refuse_with("encoder counts per wheel turn", theirs.counts_per_rev, ours.counts_per_rev);
+  }
+  if (record.robot.geometry.wheel_radius_m != robot.geometry.wheel_radius_m) {
+    refuse_with("geometry.wheel_radius_m", record.robot.geometry.wheel_radius_m, robot.geometry.wheel_radius_m);
+  }
+  if (record.robot.geometry.base_radius_m != robot.geometry.base_radius_m) {
+    refuse_with("geometry.base_radius_m", record.robot.geometry.base_radius_m, robot.geometry.base_radius_m);
+  }
+}
+
+RecordScore score(const Record& record, const plant::RobotConfig& robot) {
+  const std::vector<double> r = residuals(record, robot);
+  double sum = 0.0;
+  for (const double v : r) {
+    sum += v * v;
+  }
+  return {record.source, r.size(), 0.0, std::sqrt(sum / static_cast<double>(r.size()))};
+}
+
+FitResult fit(const std::vector<Record>& records, const plant::RobotConfig& start,
+              const std::vector<plant::FreeParameter>& free, const Options& options) {
+  if (records.empty()) {
+    throw std::invalid_argument("fit: no records");
+  }
+  if (free.empty()) {
+    throw std::invalid_argument("fit: no values to free (--free)");
+  }
+  for (const Record& r : records) {
+    check_same_robot(r, start);
+  }
+  const Evaluator evaluate(records, options.threads);
+  FitResult out;
+  std::vector<double> values(free.size());
+  std::vector<double> scale(free.size());
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    values[i] = free[i].get(start);
+    scale[i] = scale_of(free[i], values[i]);
+    out.parameters.push_back({free[i].key, free[i].unit, values[i], values[i], NAN, true, {}});
+  }
+  const std::vector<std::vector<double>> before = evaluate.all(start);
+  out.cost_before = Evaluator::cost(before);
+
+  std::vector<std::size_t> active(free.size());
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    active[i] = i;
+  }
+  Eigen::MatrixXd inverse;  // of the normal matrix J^T J of the active values, at the optimum
+  double sigma_sq = 0.0;
+  for (int pass = 1; pass <= 2; ++pass) {
+    Pass p{free, active, values, scale, start, evaluate, options};
+    out.stop_reason = p.run();
+    out.passes = pass;
+    // The Jacobian of the stacked residuals in each active value, by central differences.
+    const auto robot_at = [&](const std::vector<double>& v) { return p.robot_at(v); };
+    const std::vector<double> r0 = stacked(evaluate.all(robot_at(values)));
+    const auto n = static_cast<Eigen::Index>(r0.size());
+    const auto m = static_cast<Eigen::Index>(active.size());
+    Eigen::MatrixXd J(n, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const std::size_t i = active[static_cast<std::size_t>(j)];
+      const double h = kJacobianStep * scale[i];
+      std::vector<double> up = values;
+      std::vector<double> down = values;
+      up[i] = std::min(values[i] + h, free[i].bounds.hi);
+      down[i] = std::max(values[i] - h, lower_of(free[i]));
+      const std::vector<double> ru = stacked(evaluate.all(robot_at(up)));
+      const std::vector<double> rd = stacked(evaluate.all(robot_at(down)));
+      for (Eigen::Index k = 0; k < n; ++k) {
+        J(k, j) = (ru[static_cast<std::size_t>(k)] - rd[static_cast<std::size_t>(k)]) / (up[i] - down[i]);
+      }
+    }
+    double cost = 0.0;
+    for (const double v : r0) {
+      cost += v * v;
+    }
+    sigma_sq = n > m ? cost / static_cast<double>(n - m) : 0.0;
+    const Eigen::MatrixXd normal = J.transpose() * J;
+    // Identifiability, on the normal matrix scaled to unit diagonal.
+    std::vector<std::size_t> unseen;
+    const Eigen::VectorXd d = normal.diagonal().cwiseSqrt();
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (!(d(j) > 0.0)) {
+        unseen.push_back(static_cast<std::size_t>(j));
+        out.parameters[active[static_cast<std::size_t>(j)]].why_not = "moves nothing the records show";
+      }
+    }
+    if (unseen.empty()) {
+      const Eigen::MatrixXd scaled = d.asDiagonal().inverse() * normal * d.asDiagonal().inverse();
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
+      const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+      if (lambda(0) < kFlatShare * lambda(m - 1)) {
+        for (Eigen::Index j = 0; j < m; ++j) {
+          if (std::abs(eig.eigenvectors()(j, 0)) > 0.3) {
+            unseen.push_back(static_cast<std::size_t>(j));
+            out.parameters[active[static_cast<std::size_t>(j)]].why_not =
+                "lies along a direction the records cannot see (with the others named so)";
+          }
+        }
+      } else {
+        inverse = normal.inverse();
+        for (Eigen::Index a = 0; a < m; ++a) {
+          for (Eigen::Index b = a + 1; b < m; ++b) {
+            const double corr = inverse(a, b) / std::sqrt(inverse(a, a) * inverse(b, b));
+            if (std::abs(corr) > options.correlation_limit) {
+              for (const auto& [one, other] : {std::pair{a, b}, std::pair{b, a}}) {
+                unseen.push_back(static_cast<std::size_t>(one));
+                out.parameters[active[static_cast<std::size_t>(one)]].why_not =
+                    "cannot be told from " + free[active[static_cast<std::size_t>(other)]].key + " (correlation " +
+                    format_value(std::round(corr * 1000.0) / 1000.0) + ")";
+              }
+            }
+          }
+        }
+      }
+    }
+    std::sort(unseen.begin(), unseen.end());
+    unseen.erase(std::unique(unseen.begin(), unseen.end()), unseen.end());
+    if (unseen.empty() || pass == 2) {
+      if (!unseen.empty()) {  // a second pass that still cannot see some: those stay at their start too
+        for (const std::size_t j : unseen) {
+          values[active[j]] = out.parameters[active[j]].start;
+        }
+      }
+      out.correlation.assign(free.size(), std::vector<double>(free.size(), NAN));
+      if (unseen.empty() && inverse.rows() == m) {
+        for (Eigen::Index a = 0; a < m; ++a) {
+          const std::size_t ia = active[static_cast<std::size_t>(a)];
+          out.parameters[ia].standard_error = std::sqrt(sigma_sq * inverse(a, a));
+          for (Eigen::Index b = 0; b < m; ++b) {
+            out.correlation[ia][active[static_cast<std::size_t>(b)]] =
+                inverse(a, b) / std::sqrt(inverse(a, a) * inverse(b, b));
+          }
+        }
+      }
+      break;
+    }
+    // The values the records cannot tell go back to their start; the rest are fitted again.
+    std::vector<std::size_t> kept;
+    for (std::size_t j = 0; j < active.size(); ++j) {
+      if (std::find(unseen.begin(), unseen.end(), j) == unseen.end()) {
+        kept.push_back(active[j]);
+      } else {
+        values[active[j]] = out.parameters[active[j]].start;
+        out.parameters[active[j]].identified = false;
+      }
+    }
+    active = kept;
+    if (active.empty()) {
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    if (!out.parameters[i].why_not.empty()) {
+      out.parameters[i].identified = false;
+      out.parameters[i].standard_error = NAN;
+      values[i] = out.parameters[i].start;
+    }
+    out.parameters[i].value = values[i];
+  }
+  out.robot = start;
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    free[i].set(out.robot, values[i]);
+  }
+  const std::vector<std::vector<double>> after = evaluate.all(out.robot);
+  out.cost_after = Evaluator::cost(after);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    RecordScore s;
+    s.source = records[k].source;
+    s.samples = after[k].size();
+    double b = 0.0;
+    double a = 0.0;
+    for (std::size_t j = 0; j < after[k].size(); ++j) {
+      b += before[k][j] * before[k][j];
+      a += after[k][j] * after[k][j];
+    }
+    s.rms_before = std::sqrt(b / static_cast<double>(s.samples));
+    s.rms_after = std::sqrt(a / static_cast<double>(s.samples));
+    out.records.push_back(s);
+  }
+  out.evaluations = evaluate.evaluations();
+  return out;
+}
+
+}  // namespace omni::fit
