@@ -111,6 +111,13 @@ void check_sequence(const std::string& path, const std::vector<Segment>& sequenc
       case EndKind::kSettled:
         check_in_range(here + ".until.settle_band_pct", u.settle_band_pct, 0.0, 100.0, "%", true);
         check_in_range(here + ".until.hold_s", u.hold_s, 0.0, 3600.0, "s");
+        if (is_motion(s.command)) {
+          refuse(here + ".until.settled",
+                 std::string("cannot end a motion command (") + to_string(s.command) +
+                     "): its wheel setpoints are its tracker's, which change every tick and are 0 "
+                     "at its goal, so they never settle (a goto so ended ran to its 60 s timeout); "
+                     "end it by reaching its goal (no until), or by duration_s, distance_m, x_m or y_m");
+        }
         break;
       case EndKind::kTurned:
         check_in_range(here + ".until.theta_deg", u.value, -36000.0, 36000.0, "deg");

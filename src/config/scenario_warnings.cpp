@@ -1,9 +1,11 @@
 #include "omni/config/scenario_warnings.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <string>
 
+#include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
 
 namespace omni::config {
@@ -59,6 +61,18 @@ void check_sequence(const std::string& path, const std::vector<bench::Segment>& 
     }
     if (s.command == bench::CommandKind::kPath && s.motion.corner_speed_mps > v_max) {
       too_fast("corner_speed_mps", s.motion.corner_speed_mps);
+    }
+    // A heading in radians where the key wants degrees: 1.5708 for 90 deg and the like.
+    if (s.command == bench::CommandKind::kGoto && s.motion.theta_deg != std::round(s.motion.theta_deg)) {
+      const double eighths = s.motion.theta_deg / (std::numbers::pi / 4.0);
+      if (std::abs(s.motion.theta_deg) <= 2.0 * std::numbers::pi + 1e-3 && std::round(eighths) != 0.0 &&
+          std::abs(eighths - std::round(eighths)) < 1e-3) {
+        out.push_back({here + ".theta_deg",
+                       format_value(s.motion.theta_deg) + " deg is " +
+                           plant::warning_number(std::round(eighths) * 45.0) +
+                           " deg written in radians? The key is in degrees: as written the goal heading is " +
+                           format_value(s.motion.theta_deg) + " deg"});
+      }
     }
     const WheelVector speeds = asked(s, kinematics);
     int wheel = 0;

@@ -157,6 +157,8 @@ TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
                     HasSubstr("cannot end a motion command (goto): it steers its own heading")));
   EXPECT_THAT(one("{circle: {radius_m: 0.5, speed_mps: 0.3}, until: {theta_deg: 360}}"),
               HasSubstr("cannot end a motion command (circle)"));
+  EXPECT_THAT(one("{goto: {x_m: 0.5}, until: {settled: {settle_band_pct: 5, hold_s: 0.5}}}"),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].until.settled: cannot end a motion command (goto)")));
   EXPECT_THAT(one("{goto: {x_m: 1, z_m: 2}}"), AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].goto.z_m: unknown key")));
   EXPECT_THAT(one("{command: goto}"), HasSubstr("sequence[0].goto: missing"));
   EXPECT_THAT(one("{goto: {x_m: 1}, circle: {radius_m: 1, speed_mps: 1}}"), HasSubstr("goto or circle, not both"));
@@ -423,8 +425,9 @@ bench::Scenario random_scenario(std::mt19937_64& rng) {
       m.tolerance = {real(1e-3, 10), real(1e-3, 180)};
     }
     seg.until.kind = static_cast<bench::EndKind>(whole(0, bench::is_motion(seg.command) ? 6 : 5));
-    if (bench::is_motion(seg.command) && seg.until.kind == bench::EndKind::kTurned) {
-      seg.until.kind = bench::EndKind::kReached;  // a motion command steers its own heading
+    if (bench::is_motion(seg.command) &&
+        (seg.until.kind == bench::EndKind::kTurned || seg.until.kind == bench::EndKind::kSettled)) {
+      seg.until.kind = bench::EndKind::kReached;  // a motion command steers its own heading and wheels
     }
     seg.until.timeout_s = real(1e-3, 86400.0);
     switch (seg.until.kind) {

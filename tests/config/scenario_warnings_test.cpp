@@ -76,6 +76,23 @@ sequence:
   EXPECT_THAT(dut[0].text, HasSubstr("the reference runs at 0.791 m/s"));
 }
 
+TEST(ScenarioWarningsTest, AGoalHeadingWrittenInRadiansIsNamed) {
+  // Found by the new-user trial: theta_deg: 1.5708 turned the robot 1.6 deg without a word.
+  const bench::Scenario s = parse_scenario(R"(
+name: rad
+sequence:
+  - {goto: {x_m: 1, theta_deg: 1.5708}}
+  - {goto: {x_m: 0, theta_deg: 90}}
+  - {goto: {x_m: 1, theta_deg: 1.2}}
+  - {goto: {x_m: 0, theta_deg: -3.1416}}
+)",
+                                           "rad.yaml");
+  const auto dut = scenario_warnings(s, plant::RobotConfig{});
+  EXPECT_THAT(fields_of(dut), ElementsAre("sequence[0].goto.theta_deg", "sequence[3].goto.theta_deg"));
+  EXPECT_THAT(dut[0].text, HasSubstr("1.5708 deg is 90 deg written in radians?"));
+  EXPECT_THAT(dut[1].text, HasSubstr("is -180 deg written in radians?"));
+}
+
 TEST(ScenarioWarningsTest, AWorldTwistIsJudgedAtItsWorstHeading) {
   bench::Scenario s;
   s.name = "w";
