@@ -17,7 +17,6 @@
 
 #include "../app_main.hpp"
 #include "console.hpp"
-#include "omni/bench/csv_replay.hpp"
 #include "omni/bench/paper_report.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
@@ -315,14 +314,8 @@ int analyze_command(const AnalyzeArgs& args) {
     scenario = record.scenario;
     seed = record.seed;
     firmware = record.folder.firmware;
-    const plant::RobotConfig base = record.robot;
-    motion = rig::motion_setup(base);
-    // CsvReplayLink sets `simulated` from the file: true columns or not. It streams the file.
-    replay = [log, base](const bench::Case& c, std::uint64_t case_seed) {
-      const link::RobotInfo info =
-          link::robot_info(link::configured(base, rig::setup_for_case(c, case_seed, base)));
-      return std::unique_ptr<link::RobotLink>(bench::CsvReplayLink::open(log, info));
-    };
+    motion = rig::motion_setup(record.robot);
+    replay = rig::csv_replay_factory(log, record.robot);
   } else {
     if (args.scenario.empty()) {
       throw std::invalid_argument(log + ": an LCM log names no scenario; give --scenario");

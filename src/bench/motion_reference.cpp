@@ -95,8 +95,7 @@ Twist2 MotionReference::command(double t_s, const Pose2& estimate) {
     const bool at_rest_there = bvx == 0.0 && bvy == 0.0 && bx == meet.x && by == meet.y;
     const bool missed = t_s - follower_.origin_s() >= follower_.goal_plan().duration() && !at_rest_there &&
                         !reached(t_s, estimate);
-    const bool behind = follower_.behind(t_s, est);
-    if (missed || behind) {
+    if (missed || follower_.behind(t_s, est)) {
       motion::State2<double> pose{};
       motion::State2<double> velocity{};
       follower_.state(t_s, pose, velocity);

@@ -12,7 +12,6 @@
 
 #include <Eigen/Dense>
 
-#include "omni/bench/csv_replay.hpp"
 #include "omni/core/kinematics.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/rig/rig.hpp"
@@ -215,8 +214,7 @@ Record load_record(const std::string& telemetry_csv, const std::string& scenario
   }
   const bench::Case c = bench::cases_of(r.scenario).front();
   const plant::RobotConfig base = r.robot;
-  const link::RobotInfo info = link::robot_info(link::configured(base, rig::setup_for_case(c, r.seed, base)));
-  const std::unique_ptr<link::RobotLink> replay = bench::CsvReplayLink::open(telemetry_csv, info);
+  const std::unique_ptr<link::RobotLink> replay = rig::csv_replay_factory(telemetry_csv, base)(c, r.seed);
   bench::RunOptions options;
   options.keep_ticks = true;
   options.motion = rig::motion_setup(base);
@@ -228,10 +226,10 @@ Record load_record(const std::string& telemetry_csv, const std::string& scenario
 }
 
 plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot) {
-  return link::configured(robot, rig::setup_for_case(record.case_settings, record.seed, robot));
+  return rig::case_robot(robot, record.case_settings, record.seed);
 }
 
-std::vector<link::Telemetry> replay_telemetry(const Record& record, const plant::RobotConfig& robot) {
+std::vector<link::Telemetry> replay(const Record& record, const plant::RobotConfig& robot) {
   plant::RobotConfig config = case_robot(record, robot);
   if (record.ticks.front().truth) {
     config.sim.start_pose = *record.ticks.front().truth;
@@ -262,16 +260,9 @@ std::vector<link::Telemetry> replay_telemetry(const Record& record, const plant:
   return out;
 }
 
-std::vector<std::array<double, 3>> replay(const Record& record, const plant::RobotConfig& robot) {
-  std::vector<std::array<double, 3>> out;
-  for (const link::Telemetry& t : replay_telemetry(record, robot)) {
-    out.push_back({t.measured_rad_s[0], t.measured_rad_s[1], t.measured_rad_s[2]});
-  }
-  return out;
-}
 
 std::vector<double> residuals(const Record& record, const plant::RobotConfig& robot) {
-  const std::vector<link::Telemetry> simulated = replay_telemetry(record, robot);
+  const std::vector<link::Telemetry> simulated = replay(record, robot);
   const link::Telemetry& r0 = record.ticks.front().telemetry;
   const link::Telemetry& s0 = simulated.front();
   std::vector<double> out;

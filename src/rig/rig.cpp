@@ -13,6 +13,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "omni/bench/csv_replay.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
@@ -181,7 +182,7 @@ Rig::Rig(LinkSpec spec, config::RobotFile file, std::shared_ptr<lcm::LCM> bus)
 Rig::~Rig() = default;
 
 link::RobotInfo Rig::expected(const bench::Case& c, std::uint64_t seed) const {
-  const plant::RobotConfig config = link::configured(base_, setup_for_case(c, seed, base_));
+  const plant::RobotConfig config = case_robot(base_, c, seed);
   link::RobotInfo info = link::robot_info(config);
   info.config_yaml = yaml_for(config);
   return info;
@@ -191,7 +192,7 @@ bench::LinkFactory Rig::factory() const {
   if (spec_.kind == LinkSpec::Kind::kAvr) {
 #ifdef OMNI_HAVE_AVR
     return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
-      return std::make_unique<avr::AvrLink>(link::configured(base_, setup_for_case(c, seed, base_)),
+      return std::make_unique<avr::AvrLink>(case_robot(base_, c, seed),
                                             elf_path());
     };
 #else
@@ -202,7 +203,7 @@ bench::LinkFactory Rig::factory() const {
   }
   if (spec_.kind == LinkSpec::Kind::kSim) {
     return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
-      return std::make_unique<link::SimLink>(link::configured(base_, setup_for_case(c, seed, base_)));
+      return std::make_unique<link::SimLink>(case_robot(base_, c, seed));
     };
   }
   return [this](const bench::Case& c, std::uint64_t seed) -> std::unique_ptr<link::RobotLink> {
@@ -319,6 +320,18 @@ RobotRecord Rig::record(const bench::ScenarioResult& result) const {
     }
   }
   return out;
+}
+
+plant::RobotConfig case_robot(const plant::RobotConfig& base, const bench::Case& c, std::uint64_t seed) {
+  return link::configured(base, setup_for_case(c, seed, base));
+}
+
+bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv, const plant::RobotConfig& base) {
+  // CsvReplayLink sets `simulated` from the file: true columns or not. It streams the file.
+  return [telemetry_csv, base](const bench::Case& c, std::uint64_t seed) {
+    return std::unique_ptr<link::RobotLink>(
+        bench::CsvReplayLink::open(telemetry_csv, link::robot_info(case_robot(base, c, seed))));
+  };
 }
 
 CsvRecord open_csv_record(const std::string& csv, const std::string& scenario_file,

@@ -51,7 +51,7 @@ ViewedRobot sim_robot(const plant::RobotConfig& config) {
 
 ViewedRobotFactory sim_case_factory(const plant::RobotConfig& base) {
   return [base](const bench::Case& c, std::uint64_t seed) {
-    ViewedRobot robot = sim_robot(link::configured(base, rig::setup_for_case(c, seed, base)));
+    ViewedRobot robot = sim_robot(rig::case_robot(base, c, seed));
     robot.config.source = "the scenario's robot file, with the case's settings";
     return robot;
   };

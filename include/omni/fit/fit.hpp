@@ -54,12 +54,12 @@ struct Record {
 /// The robot the record's case ran: robot with the case's settings (on a stand, gains, period).
 [[nodiscard]] plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot);
 
-/// The measured wheel speeds (rad/s) of robot, ticked through the record's commands: the stop
+/// The telemetry of robot, ticked through the record's commands: the stop
 /// first, then at each tick the command the record's wheels ran under (its setpoints in a wheel
 /// speed segment, their body twist in a twist or motion segment, which keeps the firmware's mode
 /// and so its PI resets; its PWM in a raw PWM segment; a stop). From the record's first true pose
-/// where it has one. One row per record tick.
-[[nodiscard]] std::vector<std::array<double, 3>> replay(const Record& record, const plant::RobotConfig& robot);
+/// where it has one. One per record tick.
+[[nodiscard]] std::vector<link::Telemetry> replay(const Record& record, const plant::RobotConfig& robot);
 
 /// replayed - recorded, every tick after the first, per wheel: the encoder counts since the first
 /// tick (in counts) and the PWM (in PWM counts). The counts carry a wheel's speed integrated, so a

@@ -41,6 +41,15 @@ struct LinkSpec {
 [[nodiscard]] link::RobotSetup setup_for_case(const bench::Case& c, std::uint64_t seed,
                                               const plant::RobotConfig& base);
 
+/// The robot a case runs: base with the case's setup (setup_for_case) applied.
+[[nodiscard]] plant::RobotConfig case_robot(const plant::RobotConfig& base, const bench::Case& c,
+                                            std::uint64_t seed);
+
+/// Each case's link as a replay of telemetry_csv, described as base runs that case (a run folder's
+/// record, for analyze and fit).
+[[nodiscard]] bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv,
+                                                    const plant::RobotConfig& base);
+
 /// What the bench's tracker takes from the robot file: its motion section and its PWM limit.
 [[nodiscard]] bench::MotionSetup motion_setup(const plant::RobotConfig& robot);
 

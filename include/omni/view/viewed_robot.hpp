@@ -74,7 +74,7 @@ using ViewedRobotFactory = std::function<ViewedRobot(const bench::Case& c, std::
 [[nodiscard]] ViewedRobot sim_robot(const plant::RobotConfig& config);
 
 /// The factory of a scenario's robots in process: each case on a SimLink built from
-/// link::configured(base, rig::setup_for_case(c, seed, base)), as omni-bench runs it.
+/// rig::case_robot(base, c, seed), as omni-bench runs it.
 [[nodiscard]] ViewedRobotFactory sim_case_factory(const plant::RobotConfig& base);
 
 /// The robot on the bus called name, watched (LcmLink, Options::watch: no reset sent, other
