@@ -246,7 +246,7 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 omni_part(NAME fit
-  SOURCES src/fit/fit.cpp
+  SOURCES src/fit/fit.cpp src/fit/sysid.cpp
   PUBLIC omni::bench omni::plant omni::rig
   PRIVATE PkgConfig::NLOPT)
 

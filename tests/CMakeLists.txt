@@ -77,6 +77,12 @@ omni_add_gtest(NAME fit_test
   SOURCES fit/fit_test.cpp
   LIBS omni::fit omni::sim_link
   LABELS fit)
+target_compile_definitions(fit_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+omni_add_gtest(NAME sysid_test
+  SOURCES fit/sysid_test.cpp
+  LIBS omni::fit omni::sim_link
+  LABELS fit)
 
 # omni_add_gtest's, with the tests named view.<Suite>.<test>, so that ctest -R view runs all of
 # omni-view's tests (the library's and viewer.screenshot).
@@ -223,6 +229,12 @@ if(OMNI_BUILD_APPS)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_test.py ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/plot_run)
   set_tests_properties(cli.plot_run PROPERTIES LABELS cli TIMEOUT 120)
+
+  # tools/plot_fit.py: a fit folder's before/after figures, long replays thinned, bad folders refused.
+  add_test(NAME cli.plot_fit
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/fit_plot_test.py ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_fit)
+  set_tests_properties(cli.plot_fit PROPERTIES LABELS cli TIMEOUT 120)
 
   # A long run in constant memory: half an hour in the default suite, five hours under the soak
   # label (ctest --preset soak). Not in a sanitizer build, where the shadow memory and ASan's

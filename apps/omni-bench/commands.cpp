@@ -358,7 +358,8 @@ int plot_command(const std::string& dir) {
   } else if (access("/usr/bin/python3", X_OK) == 0) {
     python = "/usr/bin/python3";
   }
-  const std::string script = config::data_dir() + "/tools/plot_run.py";
+  const bool fit = fs::exists(fs::path(dir) / "fit.json");
+  const std::string script = config::data_dir() + (fit ? "/tools/plot_fit.py" : "/tools/plot_run.py");
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid < 0) {

@@ -58,6 +58,7 @@ struct AnalyzeArgs {
 
 struct FitArgs {
   std::vector<std::string> records;   ///< telemetry.csv of run folders
+  std::vector<std::string> measured;  ///< measurements files (paper --measured's)
   std::vector<std::string> free;      ///< robot-file keys (plant::free_parameters)
   std::vector<std::string> validate;  ///< held-out records, scored before and after
   std::string robot_config;           ///< the start (default: the first record's robot.yaml)
@@ -65,6 +66,7 @@ struct FitArgs {
   bool force = false;
   int jobs = 2;
   int max_evaluations = 0;
+  bool no_plots = false;
 };
 int fit_command(const FitArgs& args);
 
@@ -84,6 +86,8 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
 int analyze_command(const AnalyzeArgs& args);
+/// Draws a folder's figures: a fit's (tools/plot_fit.py) where it holds fit.json, else a run's
+/// (tools/plot_run.py).
 int plot_command(const std::string& dir);
 int kinematics_command(const KinematicsArgs& args);
 

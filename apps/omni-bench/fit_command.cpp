@@ -1,6 +1,7 @@
-// omni-bench fit: the simulator fitted to recorded runs (docs/fit.md). Writes DIR/robot.yaml (the
-// start robot with the fitted values, each commented with its estimate and standard error) and
-// DIR/fit.json, each to a temporary name first.
+// omni-bench fit: the simulator fitted to recorded runs and hand measurements (docs/fit.md). Writes
+// DIR/robot.yaml (the start robot with the fitted values, each commented with its estimate and
+// standard error), DIR/fit.json, each replay beside its record (DIR/replay-K.csv, validate-K.csv)
+// and their figures, each file to a temporary name first.
 
 #include <chrono>
 #include <cmath>
@@ -17,7 +18,9 @@
 
 #include "commands.hpp"
 #include "omni/bench/run_output.hpp"
+#include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/fit/fit.hpp"
 
@@ -71,25 +74,82 @@ std::string commented(const std::string& yaml, const std::vector<fit::ParameterF
   return out.str();
 }
 
+// A record beside its replays at the start and at the fitted values (tools/plot_fit.py's columns).
+std::string compared_csv(const std::vector<fit::ComparedTick>& ticks) {
+  std::ostringstream out;
+  out << "time_s,segment";
+  for (const char* which : {"recorded", "before", "after"}) {
+    for (int w = 1; w <= 3; ++w) {
+      out << ",w" << w << "_" << which << "_rad_s";
+    }
+  }
+  for (const char* which : {"recorded", "before", "after"}) {
+    out << ",x_" << which << "_m,y_" << which << "_m";
+  }
+  out << '\n';
+  char text[64];
+  const auto put = [&](double v) {
+    std::snprintf(text, sizeof text, ",%.9g", v);
+    out << text;
+  };
+  for (const fit::ComparedTick& t : ticks) {
+    std::snprintf(text, sizeof text, "%.6f", t.t_s);
+    out << text << ',' << t.segment;
+    for (const auto* speeds : {&t.recorded, &t.before, &t.after}) {
+      for (const double v : *speeds) {
+        put(v);
+      }
+    }
+    for (const Pose2* pose : {&t.path_recorded, &t.path_before, &t.path_after}) {
+      put(pose->x);
+      put(pose->y);
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
 }  // namespace
 
 int fit_command(const FitArgs& args) {
-  if (args.records.empty()) {
-    throw std::invalid_argument("--record: give at least one record (a run folder's telemetry.csv)");
+  if (args.records.empty() && args.measured.empty()) {
+    throw std::invalid_argument("--record, --measured: give at least one record (a run folder's telemetry.csv) "
+                                "or measurements file");
   }
   const std::vector<plant::FreeParameter> free = plant::free_parameters(args.free);
-  std::vector<fit::Record> records;
+  fit::Records records;
   for (const std::string& path : args.records) {
-    records.push_back(fit::load_record(path));
+    records.replays.push_back(fit::load_record(path));
+  }
+  for (const std::string& path : args.measured) {
+    records.measured.push_back(fit::measured_record(config::load_measurements(path)));
+    for (const fit::MeasuredValue& v : records.measured.back().values) {
+      if (!v.resolution_given) {
+        std::fprintf(stderr, "omni-bench: %s: %s has no resolution; weighed by 1 %% of its value (%.4g)\n",
+                     path.c_str(), v.id.c_str(), v.resolution);
+      }
+    }
   }
   std::vector<fit::Record> held_out;
   for (const std::string& path : args.validate) {
     held_out.push_back(fit::load_record(path));
   }
-  // The start: --robot-config, else the robot the first record names.
-  const plant::RobotConfig start =
-      args.robot_config.empty() ? records.front().robot : config::load_robot_config(args.robot_config);
-  const std::string start_name = args.robot_config.empty() ? records.front().source + "'s robot.yaml" : args.robot_config;
+  // The start: --robot-config, else the robot the first record names (the paper scenarios' with
+  // measurements alone).
+  std::string start_name = args.robot_config;
+  plant::RobotConfig start;
+  if (!args.robot_config.empty()) {
+    start = config::load_robot_config(args.robot_config);
+  } else if (!records.replays.empty()) {
+    start = records.replays.front().robot;
+    start_name = records.replays.front().source + "'s robot.yaml";
+  } else {
+    const std::string scenario = config::resolve_scenario_path(records.measured.front().scenarios.front().name);
+    start_name = config::resolve_robot_path(records.measured.front().scenarios.front().robot, scenario);
+    start = config::load_robot_config(start_name);
+    std::fprintf(stderr, "omni-bench: starting from %s, the paper scenarios' robot (--robot-config to choose)\n",
+                 start_name.c_str());
+  }
   for (const fit::Record& r : held_out) {
     fit::check_same_robot(r, start);
   }
@@ -112,11 +172,18 @@ int fit_command(const FitArgs& args) {
   nlohmann::json j;
   j["start_robot"] = start_name;
   j["method"] = "NLopt's Nelder-Mead simplex, restarted from its best, on the records' encoder counts and PWM "
-                "tick by tick (docs/fit.md)";
+                "tick by tick and the measured values in their resolutions (docs/fit.md)";
   j["records"] = nlohmann::json::array();
   for (const fit::RecordScore& s : result.records) {
     j["records"].push_back({{"source", s.source}, {"samples", s.samples}, {"rms_before", number(s.rms_before)},
                             {"rms_after", number(s.rms_after)}});
+  }
+  j["measured"] = nlohmann::json::array();
+  for (const fit::MeasuredScore& m : result.measured) {
+    j["measured"].push_back({{"source", m.source}, {"id", m.value.id}, {"measured", number(m.value.measured)},
+                             {"resolution", number(m.value.resolution)},
+                             {"resolution_given", m.value.resolution_given}, {"before", number(m.before)},
+                             {"after", number(m.after)}});
   }
   j["parameters"] = nlohmann::json::array();
   for (const fit::ParameterFit& p : result.parameters) {
@@ -155,9 +222,14 @@ int fit_command(const FitArgs& args) {
   for (const fit::ParameterFit& p : result.parameters) {
     std::printf("%-40s %s\n", p.key.c_str(), said(p).c_str());
   }
-  for (const fit::RecordScore& s : result.records) {
-    std::printf("record %s: RMS residual %.4g -> %.4g (counts and PWM counts)\n", s.source.c_str(), s.rms_before,
-                s.rms_after);
+  for (std::size_t k = 0; k < result.records.size(); ++k) {
+    const fit::RecordScore& s = result.records[k];
+    std::printf("record %s: RMS residual %.4g -> %.4g (%s)\n", s.source.c_str(), s.rms_before, s.rms_after,
+                k < records.replays.size() ? "counts and PWM counts" : "resolutions");
+  }
+  for (const fit::MeasuredScore& m : result.measured) {
+    std::printf("  %-34s measured %.4g, simulated %.4g -> %.4g\n", m.value.id.c_str(), m.value.measured, m.before,
+                m.after);
   }
   if (j.contains("validation")) {
     for (const auto& v : j["validation"]) {
@@ -169,10 +241,30 @@ int fit_command(const FitArgs& args) {
               result.stop_reason.c_str(), wall_s);
   if (!args.out_dir.empty()) {
     const std::filesystem::path dir(args.out_dir);
+    // An earlier fit's replays (--force) would be drawn under this fit's titles.
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if ((name.rfind("replay-", 0) == 0 || name.rfind("validate-", 0) == 0 || name.rfind("fit-", 0) == 0) &&
+          (entry.path().extension() == ".csv" || entry.path().extension() == ".png")) {
+        std::filesystem::remove(entry.path());
+      }
+    }
+    for (std::size_t k = 0; k < records.replays.size(); ++k) {
+      bench::write_file_atomic(dir / ("replay-" + std::to_string(k + 1) + ".csv"),
+                               compared_csv(fit::compare(records.replays[k], start, result.robot)));
+    }
+    for (std::size_t k = 0; k < held_out.size(); ++k) {
+      bench::write_file_atomic(dir / ("validate-" + std::to_string(k + 1) + ".csv"),
+                               compared_csv(fit::compare(held_out[k], start, result.robot)));
+    }
     bench::write_file_atomic(dir / "fit.json", j.dump(2) + "\n");
     bench::write_file_atomic(dir / "robot.yaml", "# fitted by omni-bench fit from " + start_name +
                                                       " (fit.json beside it says how well)\n" +
                                                       commented(config::to_yaml(result.robot), result.parameters));
+    if (!args.no_plots && plot_command(args.out_dir) != 0) {
+      std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
+                           "bash scripts/setup.sh installs it)\n");
+    }
   }
   return 0;
 }

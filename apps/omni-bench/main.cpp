@@ -171,24 +171,31 @@ int main(int argc, char** argv) {
 
   omni::apps::FitArgs fit_args;
   CLI::App* fit = app.add_subcommand(
-      "fit", "Fit the simulator to recorded runs: the robot-file values given by --free move until "
-             "the simulated robot, given each record's commands, measures the wheel speeds the record "
-             "measured (docs/fit.md). Writes robot.yaml and fit.json with --out.");
+      "fit", "Fit the simulator to recorded runs and hand measurements: the robot-file values given by "
+             "--free move until the simulated robot, given each record's commands, counts and drives as "
+             "the record did, and reports in the paper's experiments what was measured (docs/fit.md). "
+             "Writes robot.yaml, fit.json and the figures with --out.");
   fit->add_option("--record", fit_args.records, "a run folder's telemetry.csv (DIR/telemetry.csv or "
                                                 "DIR/CASE/telemetry.csv), its scenario, robot and seed "
-                                                "found beside it; one or more")
-      ->required()->check(CLI::ExistingFile);
+                                                "found beside it")
+      ->check(CLI::ExistingFile);
+  fit->add_option("--measured", fit_args.measured,
+                  "a measurements file (as paper --measured reads: Table 2's cycle errors, Fig. 9's "
+                  "drift, ...), fitted through the paper's scenarios run on the robot")
+      ->check(CLI::ExistingFile);
   fit->add_option("--free", fit_args.free, "robot-file keys to fit, e.g. tolerances.motor_constant_scale "
                                            "(each wheel) or tolerances.motor_constant_scale[2] (one), "
                                            "motor.coulomb_friction_nm, chassis.yaw_inertia_kg_m2")
       ->required();
   fit->add_option("--robot-config", fit_args.robot_config,
-                  "the robot to start from (default: the first record's robot.yaml)")
+                  "the robot to start from (default: the first record's robot.yaml; with --measured "
+                  "alone, the paper scenarios' robot)")
       ->check(CLI::ExistingFile);
   fit->add_option("--validate", fit_args.validate, "held-out records, scored before and after the fit")
       ->check(CLI::ExistingFile);
   fit->add_option("--out", fit_args.out_dir, "write robot.yaml and fit.json here");
   fit->add_flag("--force", fit_args.force, "write into a folder that holds an earlier run or fit");
+  fit->add_flag("--no-plots", fit_args.no_plots, "with --out: do not draw the figures");
   fit->add_option("--jobs", fit_args.jobs, "records replayed at once")->capture_default_str()->check(CLI::Range(1, 256));
   fit->add_option("--max-evaluations", fit_args.max_evaluations,
                   "per pass of the minimiser (default: 150 per free value)")

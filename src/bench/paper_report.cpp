@@ -365,8 +365,11 @@ const std::vector<std::string>& measurable_series() {
   return names;
 }
 
-void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m) {
-  std::map<std::string, std::pair<double, std::string>> by_id;  // value, how it was had
+namespace {
+
+// Each measured id's value and how it was had.
+std::map<std::string, std::pair<double, std::string>> measured_by_id(const Measurements& m) {
+  std::map<std::string, std::pair<double, std::string>> by_id;
   for (const auto& [id, v] : m.values) {
     by_id[id] = {v, "measured by hand"};
   }
@@ -381,6 +384,31 @@ void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m) {
     by_id.try_emplace("table2.mean_error_cm", sum / static_cast<double>(it->second.size()), how);
     by_id.try_emplace("table2.max_error_cm", max, how);
   }
+  return by_id;
+}
+
+}  // namespace
+
+std::string scenario_of_report_id(const std::string& id) {
+  const std::string head = id.substr(0, id.find('.'));
+  for (const std::string& name : paper_scenarios()) {
+    if (name.substr(0, name.find('-')) == head) {
+      return name;
+    }
+  }
+  return {};
+}
+
+std::map<std::string, double> measured_values(const Measurements& m) {
+  std::map<std::string, double> out;
+  for (const auto& [id, value] : measured_by_id(m)) {
+    out[id] = value.first;
+  }
+  return out;
+}
+
+void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m) {
+  const std::map<std::string, std::pair<double, std::string>> by_id = measured_by_id(m);
   for (ReportRow& r : rows) {
     const auto it = by_id.find(r.id);
     if (it == by_id.end()) {

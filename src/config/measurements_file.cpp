@@ -23,7 +23,7 @@ bool known(const std::vector<std::string>& names, const std::string& name) {
 }
 
 void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m) {
-  r.expect_map(root, "", {"source", "values", "series"});
+  r.expect_map(root, "", {"source", "values", "series", "resolution"});
   r.text(root, "", "source", m.source);
   if (const YAML::Node values = root["values"]) {
     if (!values.IsMap()) {
@@ -72,6 +72,25 @@ void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m
         values.push_back(v);
       }
       m.series[name] = std::move(values);
+    }
+  }
+  if (const YAML::Node resolution = root["resolution"]) {
+    if (!resolution.IsMap()) {
+      r.fail(resolution.Mark(), "resolution", "expected a map of report id or series name: number");
+    }
+    for (const auto& item : resolution) {
+      const std::string id = item.first.Scalar();
+      const std::string key = "resolution." + id;
+      if (!known(bench::measurable_ids(), id) && !known(bench::measurable_series(), id)) {
+        r.fail(item.first.Mark(), key, "not a report id or series; allowed: " + listed(bench::measurable_ids()) +
+                                           ", " + listed(bench::measurable_series()));
+      }
+      double v = NAN;
+      r.number(resolution, "resolution", id.c_str(), v);
+      if (!std::isfinite(v) || v <= 0.0) {
+        r.fail(item.second.Mark(), key, "expected a finite number > 0 (how finely it was measured, in its unit)");
+      }
+      m.resolution[id] = v;
     }
   }
   if (m.values.empty() && m.series.empty()) {

@@ -12,7 +12,9 @@
 
 #include <Eigen/Dense>
 
+#include "omni/config/scenario_file.hpp"
 #include "omni/core/kinematics.hpp"
+#include "omni/link/odometry_tracker.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/rig/rig.hpp"
 
@@ -62,20 +64,28 @@ const char* nlopt_words(nlopt_result r) {
   }
 }
 
-// Every record's residuals at one configuration, on up to `threads` threads, in record order.
+// Every record's residuals at one configuration (the replays', then the measured records'), on up
+// to `threads` threads, in record order.
 class Evaluator {
  public:
-  Evaluator(const std::vector<Record>& records, int threads) : records_(records), threads_(std::max(1, threads)) {}
+  Evaluator(const Records& records, int threads) : records_(records), threads_(std::max(1, threads)) {}
+
+  std::size_t size() const { return records_.replays.size() + records_.measured.size(); }
+
+  std::vector<double> one(std::size_t k, const plant::RobotConfig& robot) const {
+    return k < records_.replays.size() ? residuals(records_.replays[k], robot)
+                                       : residuals(records_.measured[k - records_.replays.size()], robot);
+  }
 
   std::vector<std::vector<double>> all(const plant::RobotConfig& robot) const {
-    std::vector<std::vector<double>> out(records_.size());
-    for (std::size_t first = 0; first < records_.size(); first += static_cast<std::size_t>(threads_)) {
+    std::vector<std::vector<double>> out(size());
+    for (std::size_t first = 0; first < size(); first += static_cast<std::size_t>(threads_)) {
       std::vector<std::future<std::vector<double>>> running;
-      const std::size_t last = std::min(records_.size(), first + static_cast<std::size_t>(threads_));
+      const std::size_t last = std::min(size(), first + static_cast<std::size_t>(threads_));
       for (std::size_t k = first + 1; k < last; ++k) {
-        running.push_back(std::async(std::launch::async, [this, k, &robot] { return residuals(records_[k], robot); }));
+        running.push_back(std::async(std::launch::async, [this, k, &robot] { return one(k, robot); }));
       }
-      out[first] = residuals(records_[first], robot);
+      out[first] = one(first, robot);
       for (std::size_t k = first + 1; k < last; ++k) {
         out[k] = running[k - first - 1].get();
       }
@@ -97,7 +107,7 @@ class Evaluator {
   int evaluations() const { return evaluations_; }
 
  private:
-  const std::vector<Record>& records_;
+  const Records& records_;
   int threads_;
   mutable int evaluations_ = 0;
 };
@@ -201,7 +211,7 @@ Record record_of(const bench::CaseRun& run, const bench::Case& c, const plant::R
   out.robot = robot;
   out.ticks.reserve(run.ticks.size());
   for (const bench::TickRecord& t : run.ticks) {
-    out.ticks.push_back({t.command, t.telemetry, t.truth ? std::optional<Pose2>(t.truth->X_WB) : std::nullopt});
+    out.ticks.push_back({t.command, t.segment, t.telemetry, t.truth ? std::optional<Pose2>(t.truth->X_WB) : std::nullopt});
   }
   return out;
 }
@@ -279,6 +289,116 @@ std::vector<double> residuals(const Record& record, const plant::RobotConfig& ro
   return out;
 }
 
+MeasuredRecord measured_record(const bench::Measurements& m) {
+  MeasuredRecord out;
+  out.source = m.file;
+  std::vector<std::string> names;
+  for (const auto& [id, value] : bench::measured_values(m)) {
+    const std::string scenario = bench::scenario_of_report_id(id);
+    if (scenario.empty()) {
+      throw std::invalid_argument(m.file + ": " + id + ": no paper scenario reports it");
+    }
+    MeasuredValue v{id, value, 0.0, false};
+    const std::string series = id.rfind("table2.", 0) == 0 ? "table2.cycle_error_cm" : "";
+    if (const auto it = m.resolution.find(id); it != m.resolution.end()) {
+      v.resolution = it->second;
+      v.resolution_given = true;
+    } else if (const auto its = m.resolution.find(series); !series.empty() && !m.values.contains(id) &&
+                                                           its != m.resolution.end()) {
+      v.resolution = its->second;
+      v.resolution_given = true;
+    } else if (value != 0.0) {
+      v.resolution = 0.01 * std::abs(value);
+    } else {
+      throw std::invalid_argument(m.file + ": " + id + " is 0: give resolution." + id +
+                                  " (how finely it was measured), which a fit weighs it by");
+    }
+    out.values.push_back(v);
+    if (std::find(names.begin(), names.end(), scenario) == names.end()) {
+      names.push_back(scenario);
+    }
+  }
+  for (const std::string& name : names) {
+    out.scenarios.push_back(config::load_scenario(config::resolve_scenario_path(name)));
+  }
+  return out;
+}
+
+std::vector<double> simulated_values(const MeasuredRecord& record, const plant::RobotConfig& robot) {
+  const bench::LinkFactory sim = [&robot](const bench::Case& c, std::uint64_t seed) {
+    return std::make_unique<link::SimLink>(rig::case_robot(robot, c, seed));
+  };
+  bench::ScenarioOptions options;
+  options.keep_ticks = false;
+  options.motion = rig::motion_setup(robot);
+  std::vector<bench::ScenarioResult> results;
+  for (const bench::Scenario& s : record.scenarios) {
+    results.push_back(bench::run_scenario(s, sim, s.seed, options));
+    if (!results.back().complete()) {
+      throw std::runtime_error(record.source + ": " + s.name + " did not complete on the fitted robot: " +
+                               results.back().incomplete_reason());
+    }
+  }
+  const std::vector<bench::ReportRow> rows = bench::paper_rows(results);
+  std::vector<double> out;
+  for (const MeasuredValue& v : record.values) {
+    const auto row = std::find_if(rows.begin(), rows.end(), [&v](const bench::ReportRow& r) { return r.id == v.id; });
+    if (row == rows.end()) {
+      throw std::runtime_error(record.source + ": " + v.id + ": the paper's scenarios reported no such value");
+    }
+    out.push_back(row->omnibench);
+  }
+  return out;
+}
+
+std::vector<double> residuals(const MeasuredRecord& record, const plant::RobotConfig& robot) {
+  const std::vector<double> simulated = simulated_values(record, robot);
+  std::vector<double> out;
+  for (std::size_t j = 0; j < simulated.size(); ++j) {
+    out.push_back((simulated[j] - record.values[j].measured) / record.values[j].resolution);
+  }
+  return out;
+}
+
+std::vector<ComparedTick> compare(const Record& record, const plant::RobotConfig& before,
+                                  const plant::RobotConfig& after) {
+  const std::vector<link::Telemetry> b = replay(record, before);
+  const std::vector<link::Telemetry> a = replay(record, after);
+  const link::RobotInfo info = link::robot_info(case_robot(record, record.robot));
+  const std::optional<Pose2> origin = record.ticks.front().truth;
+  link::OdometryTracker recorded(info);
+  link::OdometryTracker on_before(info);
+  link::OdometryTracker on_after(info);
+  std::vector<ComparedTick> out;
+  out.reserve(record.ticks.size());
+  const std::uint32_t first = record.ticks.front().telemetry.sequence;
+  for (std::size_t k = 0; k < record.ticks.size(); ++k) {
+    const link::Telemetry& r = record.ticks[k].telemetry;
+    if (k == 0) {
+      recorded.start(r, origin);
+      on_before.start(b[k], origin);
+      on_after.start(a[k], origin);
+    } else {
+      (void)recorded.update(r);
+      (void)on_before.update(b[k]);
+      (void)on_after.update(a[k]);
+    }
+    ComparedTick c;
+    c.t_s = static_cast<double>(r.sequence - first) * info.period_s;
+    c.segment = std::to_string(record.ticks[k].segment) + " " + bench::to_string(record.ticks[k].command);
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.recorded[i] = r.measured_rad_s[i];
+      c.before[i] = b[k].measured_rad_s[i];
+      c.after[i] = a[k].measured_rad_s[i];
+    }
+    c.path_recorded = recorded.pose();
+    c.path_before = on_before.pose();
+    c.path_after = on_after.pose();
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 void check_same_robot(const Record& record, const plant::RobotConfig& robot) {
   const link::RobotInfo theirs = link::robot_info(case_robot(record, record.robot));
   const link::RobotInfo ours = link::robot_info(case_robot(record, robot));
@@ -312,13 +432,18 @@ RecordScore score(const Record& record, const plant::RobotConfig& robot) {
 
 FitResult fit(const std::vector<Record>& records, const plant::RobotConfig& start,
               const std::vector<plant::FreeParameter>& free, const Options& options) {
-  if (records.empty()) {
+  return fit(Records{records, {}}, start, free, options);
+}
+
+FitResult fit(const Records& records, const plant::RobotConfig& start,
+              const std::vector<plant::FreeParameter>& free, const Options& options) {
+  if (records.replays.empty() && records.measured.empty()) {
     throw std::invalid_argument("fit: no records");
   }
   if (free.empty()) {
     throw std::invalid_argument("fit: no values to free (--free)");
   }
-  for (const Record& r : records) {
+  for (const Record& r : records.replays) {
     check_same_robot(r, start);
   }
   const Evaluator evaluate(records, options.threads);
@@ -366,7 +491,9 @@ FitResult fit(const std::vector<Record>& records, const plant::RobotConfig& star
     for (const double v : r0) {
       cost += v * v;
     }
-    sigma_sq = n > m ? cost / static_cast<double>(n - m) : 0.0;
+    // Measured values' residuals are in their resolutions: a known scale, s^2 = 1. A replay's
+    // counts and PWM have none but the residuals' own scatter.
+    sigma_sq = records.replays.empty() ? 1.0 : n > m ? cost / static_cast<double>(n - m) : 0.0;
     const Eigen::MatrixXd normal = J.transpose() * J;
     // Identifiability, on the normal matrix scaled to unit diagonal.
     std::vector<std::size_t> unseen;
@@ -456,9 +583,10 @@ FitResult fit(const std::vector<Record>& records, const plant::RobotConfig& star
   }
   const std::vector<std::vector<double>> after = evaluate.all(out.robot);
   out.cost_after = Evaluator::cost(after);
-  for (std::size_t k = 0; k < records.size(); ++k) {
+  for (std::size_t k = 0; k < evaluate.size(); ++k) {
     RecordScore s;
-    s.source = records[k].source;
+    s.source = k < records.replays.size() ? records.replays[k].source
+                                           : records.measured[k - records.replays.size()].source;
     s.samples = after[k].size();
     double b = 0.0;
     double a = 0.0;
@@ -469,6 +597,15 @@ FitResult fit(const std::vector<Record>& records, const plant::RobotConfig& star
     s.rms_before = std::sqrt(b / static_cast<double>(s.samples));
     s.rms_after = std::sqrt(a / static_cast<double>(s.samples));
     out.records.push_back(s);
+  }
+  for (std::size_t k = 0; k < records.measured.size(); ++k) {
+    const MeasuredRecord& m = records.measured[k];
+    const std::vector<std::vector<double>>::size_type at = records.replays.size() + k;
+    for (std::size_t j = 0; j < m.values.size(); ++j) {
+      const MeasuredValue& v = m.values[j];
+      out.measured.push_back({m.source, v, v.measured + before[at][j] * v.resolution,
+                              v.measured + after[at][j] * v.resolution});
+    }
   }
   out.evaluations = evaluate.evaluations();
   return out;

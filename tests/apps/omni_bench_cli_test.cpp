@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -441,7 +442,23 @@ TEST(OmniBenchCliTest, FitRecoversARobotsHiddenValuesFromItsRunFolderAndWritesIt
   EXPECT_THAT(yaml, HasSubstr("# fitted 0.03"));
   const CliRun check = run_cli("run sec42-kinematics --robot-config " + dir + "/fit/robot.yaml");
   EXPECT_EQ(check.exit_code, 0) << check.err;
+  // The record beside its replays for the figures: a row a tick (and the header), the replay at the
+  // fitted values nearer the record than at the start.
+  const std::string csv = slurp(dir + "/fit/replay-1.csv");
+  EXPECT_EQ(csv.rfind("time_s,segment,w1_recorded_rad_s,w2_recorded_rad_s,w3_recorded_rad_s,w1_before_rad_s,", 0), 0u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
+            j["records"][0]["samples"].get<std::size_t>() / 6 + 2);
   // Bad input: exit 2, named.
+  const CliRun neither = run_cli("fit --free chassis.mass_kg");
+  EXPECT_EQ(neither.exit_code, 2);
+  EXPECT_THAT(neither.err, HasSubstr("--record, --measured: give at least one record"));
+  {
+    std::ofstream f(dir + "/zero.yaml");
+    f << "values: {table1.0.1-0.1.ground.overshoot_pct: 0}\n";
+  }
+  const CliRun zero = run_cli("fit --measured " + dir + "/zero.yaml --free chassis.mass_kg");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_THAT(zero.err, HasSubstr("zero.yaml: table1.0.1-0.1.ground.overshoot_pct is 0: give resolution."));
   const CliRun unknown = run_cli("fit --record " + dir + "/rec/telemetry.csv --free motor.flux");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_THAT(unknown.err, HasSubstr("--free: 'motor.flux': no such robot-file key"));

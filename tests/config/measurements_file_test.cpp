@@ -27,7 +27,8 @@ TEST(MeasurementsFileTest, ReadsValuesAndSeries) {
   const bench::Measurements m = parse_measurements(
       "source: tape on the lab floor\n"
       "values: {fig9.drift_y_m: 0.12, table3.max_linear_velocity: 1.1}\n"
-      "series:\n  table2.cycle_error_cm: [3.75, 3.5, 4.5]\n",
+      "series:\n  table2.cycle_error_cm: [3.75, 3.5, 4.5]\n"
+      "resolution: {table2.cycle_error_cm: 0.25, fig9.drift_y_m: 0.01}\n",
       "m.yaml");
   EXPECT_EQ(m.file, "m.yaml");
   EXPECT_EQ(m.source, "tape on the lab floor");
@@ -35,6 +36,17 @@ TEST(MeasurementsFileTest, ReadsValuesAndSeries) {
   EXPECT_DOUBLE_EQ(m.values.at("table3.max_linear_velocity"), 1.1);
   ASSERT_EQ(m.series.at("table2.cycle_error_cm").size(), 3u);
   EXPECT_DOUBLE_EQ(m.series.at("table2.cycle_error_cm")[2], 4.5);
+  EXPECT_DOUBLE_EQ(m.resolution.at("table2.cycle_error_cm"), 0.25);
+  EXPECT_DOUBLE_EQ(m.resolution.at("fig9.drift_y_m"), 0.01);
+  // The series gives its two ids; a value under values would win.
+  const std::map<std::string, double> v = bench::measured_values(m);
+  EXPECT_DOUBLE_EQ(v.at("table2.mean_error_cm"), (3.75 + 3.5 + 4.5) / 3.0);
+  EXPECT_DOUBLE_EQ(v.at("table2.max_error_cm"), 4.5);
+  EXPECT_EQ(v.size(), 4u);
+  EXPECT_EQ(bench::scenario_of_report_id("table2.mean_error_cm"), "table2-repeatability");
+  EXPECT_EQ(bench::scenario_of_report_id("fig10.direction_deg"), "fig10-manoeuvre");
+  EXPECT_EQ(bench::scenario_of_report_id("sec42.phi1"), "sec42-kinematics");
+  EXPECT_EQ(bench::scenario_of_report_id("motion.track-circle.x"), "");
 }
 
 TEST(MeasurementsFileTest, RefusesBadFilesWithLineAndKey) {
@@ -49,6 +61,10 @@ TEST(MeasurementsFileTest, RefusesBadFilesWithLineAndKey) {
   EXPECT_THAT(refusal("series: {table2.cycle_error_cm: []}\n"), HasSubstr("1 to 10000 numbers"));
   EXPECT_THAT(refusal("series: {table2.errors: [3]}\n"), HasSubstr("not a series"));
   EXPECT_THAT(refusal("source: x\n"), HasSubstr("no measurements"));
+  EXPECT_THAT(refusal("values: {fig9.drift_y_m: 0.1}\nresolution: {fig9.drift_y_m: 0}\n"),
+              AllOf(HasSubstr("resolution.fig9.drift_y_m"), HasSubstr("expected a finite number > 0")));
+  EXPECT_THAT(refusal("values: {fig9.drift_y_m: 0.1}\nresolution: {fig9.drift: 0.01}\n"),
+              AllOf(HasSubstr("resolution.fig9.drift"), HasSubstr("not a report id or series")));
   EXPECT_THAT(refusal("valuez: {}\n"), HasSubstr("valuez: unknown key"));
   EXPECT_THAT(refusal("values: [1, 2\n"), HasSubstr("(syntax)"));
   EXPECT_THAT(refusal("- 1\n"), HasSubstr("expected a map"));

@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/config/measurements_file.hpp"
+#include "omni/config/robot_file.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace omni::fit {
@@ -126,10 +128,86 @@ TEST(FitTest, RecordsOfAnotherRobotOrNoneAreRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("synthetic: its robot has firmware.period_s 0.015, the fit's robot 0.01"));
   }
-  EXPECT_THROW((void)fit({}, plant::RobotConfig{}, plant::free_parameters(keys)), std::invalid_argument);
+  EXPECT_THROW((void)fit(Records{}, plant::RobotConfig{}, plant::free_parameters(keys)), std::invalid_argument);
   EXPECT_THROW((void)fit(records, plant::RobotConfig{}, {}), std::invalid_argument);
   bench::CaseRun empty;
   EXPECT_THROW((void)record_of(empty, {"default", {}, {}}, plant::RobotConfig{}, "empty"), std::invalid_argument);
+}
+
+// Hand measurements as a record: the values the paper's Table 2 and Fig. 9 scenarios report for a
+// robot whose wheel 2 and 3 are off nominal by as much either way (a radius 1.3 %, a motor constant
+// 1.4 %), fitted from perfect wheels and motors with the pair freedom, give the hidden values back
+// within their standard errors (the resolutions known, s^2 = 1).
+TEST(FitTest, MeasuredValuesOfTheTrianglesAndTheDriftGiveTheWheelsBack) {
+  const plant::RobotConfig shipped = config::load_robot_config(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml");
+  plant::RobotConfig perfect = shipped;
+  perfect.tolerances.wheel_radius_scale = {1, 1, 1};
+  perfect.tolerances.motor_constant_scale = {1, 1, 1};
+  plant::RobotConfig as_built = perfect;
+  as_built.tolerances.wheel_radius_scale = {1, 1.013, 0.987};
+  as_built.tolerances.motor_constant_scale = {1, 1.014, 0.986};
+  bench::Measurements m;
+  m.file = "synthetic.yaml";
+  m.values = {{"table2.mean_error_cm", 0}, {"table2.max_error_cm", 0}, {"fig9.drift_y_m", 0}};
+  m.resolution = {{"table2.mean_error_cm", 0.25}, {"table2.max_error_cm", 0.25}, {"fig9.drift_y_m", 0.01}};
+  Records records;
+  records.measured.push_back(measured_record(m));
+  ASSERT_EQ(records.measured.front().scenarios.size(), 2u);  // table2-repeatability, fig9-forward
+  const std::vector<double> truth = simulated_values(records.measured.front(), as_built);
+  for (std::size_t j = 0; j < truth.size(); ++j) {
+    records.measured.front().values[j].measured = truth[j];
+  }
+  const std::vector<std::string> keys = {"tolerances.wheel_radius_scale[2~3]", "tolerances.motor_constant_scale[2~3]"};
+  const FitResult r = fit(records, perfect, plant::free_parameters(keys));
+  for (const ParameterFit& p : r.parameters) {
+    ASSERT_TRUE(p.identified) << p.key << ": " << p.why_not;
+    EXPECT_LT(p.standard_error, 0.003) << p.key;  // measured 0.0009 and 0.0016
+  }
+  EXPECT_NEAR(named(r, keys[0]).value, 1.013, named(r, keys[0]).standard_error);
+  EXPECT_NEAR(named(r, keys[1]).value, 1.014, named(r, keys[1]).standard_error);
+  EXPECT_DOUBLE_EQ(r.robot.tolerances.wheel_radius_scale[2], 2.0 - r.robot.tolerances.wheel_radius_scale[1]);
+  ASSERT_EQ(r.measured.size(), 3u);
+  for (const MeasuredScore& s : r.measured) {
+    EXPECT_LT(std::abs(s.after - s.value.measured), 0.5 * s.value.resolution) << s.value.id;
+    EXPECT_GT(std::abs(s.before - s.value.measured), 3.0 * s.value.resolution) << s.value.id;  // perfect: far off
+  }
+}
+
+// The paper's own file (measurements/paper.yaml) is met by the fit within each value's resolution.
+TEST(FitTest, ThePapersMeasurementsAreMetWithinTheirResolution) {
+  plant::RobotConfig perfect = config::load_robot_config(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml");
+  perfect.tolerances.wheel_radius_scale = {1, 1, 1};
+  perfect.tolerances.motor_constant_scale = {1, 1, 1};
+  Records records;
+  records.measured.push_back(
+      measured_record(config::load_measurements(std::string(OMNI_SOURCE_DIR) + "/measurements/paper.yaml")));
+  ASSERT_EQ(records.measured.front().values.size(), 3u);  // Table 2's mean and max, Fig. 9's drift
+  const std::vector<std::string> keys = {"tolerances.wheel_radius_scale[2~3]", "tolerances.motor_constant_scale[2~3]"};
+  const FitResult r = fit(records, perfect, plant::free_parameters(keys));
+  for (const MeasuredScore& s : r.measured) {
+    EXPECT_LT(std::abs(s.after - s.value.measured), s.value.resolution) << s.value.id;
+  }
+  // Wheel 2 larger than wheel 3, its motor stronger: the strip docs/paper-results.md found by hand.
+  EXPECT_GT(named(r, keys[0]).value, 1.005);
+  EXPECT_GT(named(r, keys[1]).value, 1.005);
+}
+
+TEST(FitTest, AMeasurementNoPaperScenarioReportsOrAZeroWithoutResolutionIsRefused) {
+  bench::Measurements m;
+  m.file = "m.yaml";
+  m.values["table1.0.1-0.1.ground.overshoot_pct"] = 0.0;
+  EXPECT_THAT([&] { (void)measured_record(m); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "m.yaml: table1.0.1-0.1.ground.overshoot_pct is 0: give resolution.table1.0.1-0.1.ground.overshoot_pct")));
+  m.resolution["table1.0.1-0.1.ground.overshoot_pct"] = 0.5;
+  const MeasuredRecord r = measured_record(m);
+  ASSERT_EQ(r.values.size(), 1u);
+  EXPECT_TRUE(r.values.front().resolution_given);
+  EXPECT_EQ(r.scenarios.size(), 1u);
+  EXPECT_EQ(r.scenarios.front().name, "table1-pi-tuning");
+  m.values["motion.track-circle.default.rms_m"] = 1.0;
+  EXPECT_THAT([&] { (void)measured_record(m); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("motion.track-circle.default.rms_m: no paper scenario reports it")));
 }
 
 }  // namespace

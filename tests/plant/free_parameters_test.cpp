@@ -74,6 +74,28 @@ TEST(FreeParametersTest, BadKeysAreRefusedByName) {
   EXPECT_THAT(refusal({"tolerances.resistance_scale[1"}), HasSubstr("a wheel is [1], [2] or [3]"));
   EXPECT_THAT(refusal({"tolerances.resistance_scale", "tolerances.resistance_scale[3]"}),
               HasSubstr("tolerances.resistance_scale[3] is freed twice"));
+  EXPECT_THAT(refusal({"tolerances.resistance_scale[2~3]", "tolerances.resistance_scale[3]"}),
+              HasSubstr("'tolerances.resistance_scale[3]': tolerances.resistance_scale[3] is freed twice"));
+  EXPECT_THAT(refusal({"tolerances.resistance_scale[2~2]"}), HasSubstr("a mirrored pair is of two wheels"));
+  EXPECT_THAT(refusal({"tolerances.resistance_scale[2~4]"}), HasSubstr("a mirrored pair of tolerances [a~b]"));
+  EXPECT_THAT(refusal({"motor.coulomb_friction_nm[1~2]"}),
+              HasSubstr("a mirrored pair [a~b] is of a tolerance (a scale about 1), not of motor.coulomb_friction_nm"));
+}
+
+TEST(FreeParametersTest, AMirroredPairMovesTwoWheelsOppositeAboutOne) {
+  const std::vector<std::string> keys = {"tolerances.wheel_radius_scale[2~3]"};
+  const std::vector<FreeParameter> dut = free_parameters(keys);
+  ASSERT_EQ(dut.size(), 1u);
+  EXPECT_EQ(dut[0].key, "tolerances.wheel_radius_scale[2~3]");
+  // [0.8, 1.2] for each wheel: v and 2 - v within it.
+  EXPECT_DOUBLE_EQ(dut[0].bounds.lo, 0.8);
+  EXPECT_DOUBLE_EQ(dut[0].bounds.hi, 1.2);
+  RobotConfig c;
+  dut[0].set(c, 1.011);
+  EXPECT_DOUBLE_EQ(c.tolerances.wheel_radius_scale[0], 1.0);
+  EXPECT_DOUBLE_EQ(c.tolerances.wheel_radius_scale[1], 1.011);
+  EXPECT_DOUBLE_EQ(c.tolerances.wheel_radius_scale[2], 2.0 - 1.011);
+  EXPECT_DOUBLE_EQ(dut[0].get(c), 1.011);
 }
 
 }  // namespace

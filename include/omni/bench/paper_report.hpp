@@ -38,6 +38,9 @@ struct Measurements {
   std::string source;  ///< the user's words: how, where, when
   std::map<std::string, double> values;               ///< report id -> value, in the row's unit
   std::map<std::string, std::vector<double>> series;  ///< see measurable_series()
+  /// How finely each was measured, in its unit, by report id or series name (a series' for the ids
+  /// it gives): what a fit (`omni-bench fit --measured`) weighs its residual by. May be empty.
+  std::map<std::string, double> resolution;
 };
 
 /// Report ids a measurement may name (every row paper_rows can make).
@@ -45,6 +48,14 @@ struct Measurements {
 /// Series a measurement may give: "table2.cycle_error_cm" (end-point error of each cycle, cm),
 /// which gives table2.mean_error_cm and table2.max_error_cm.
 [[nodiscard]] const std::vector<std::string>& measurable_series();
+
+/// The shipped scenario whose run gives the report id (its first word: "table2" from
+/// "table2-repeatability"), or empty for an id of no paper scenario.
+[[nodiscard]] std::string scenario_of_report_id(const std::string& id);
+
+/// The measured value of each id the measurements give (a series' ids from the series; a value
+/// given under values wins), in id order.
+[[nodiscard]] std::map<std::string, double> measured_values(const Measurements& m);
 
 /// Puts the measurements beside omnibench's values: rows named get `measured`, their band judges
 /// the measured value, and the note says so.

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "omni/bench/paper_report.hpp"
 #include "omni/bench/runner.hpp"
 #include "omni/bench/scenario.hpp"
 #include "omni/link/robot_link.hpp"
@@ -26,6 +27,7 @@ namespace omni::fit {
 /// One tick of a record, as the replay needs it.
 struct RecordTick {
   bench::CommandKind command = bench::CommandKind::kStop;  ///< its segment's (the firmware's mode)
+  int segment = 0;                                         ///< index into its case's sequence
   link::Telemetry telemetry;
   std::optional<Pose2> truth;  ///< where the record is a simulated robot's
 };
@@ -67,10 +69,59 @@ struct Record {
 /// carries what the wheel needed (the motor constant, the friction) where the PI holds its speed.
 [[nodiscard]] std::vector<double> residuals(const Record& record, const plant::RobotConfig& robot);
 
+/// One tick of a record beside two replays of it (fit --out's replay-K.csv, for the plots): the
+/// wheel speeds the encoders measured, and the path the counts give through the nominal odometry.
+struct ComparedTick {
+  double t_s = 0.0;  ///< since the record's first tick
+  std::string segment;  ///< "<index> <command>"
+  std::array<double, 3> recorded{}, before{}, after{};  ///< rad/s
+  Pose2 path_recorded, path_before, path_after;
+};
+
+/// The record beside its replays on before and on after, tick by tick.
+[[nodiscard]] std::vector<ComparedTick> compare(const Record& record, const plant::RobotConfig& before,
+                                                const plant::RobotConfig& after);
+
 /// Refuses (std::invalid_argument naming the record and both values) a record whose robot has
 /// another firmware period, encoder resolution or nominal geometry than robot: its counts mean
 /// something else.
 void check_same_robot(const Record& record, const plant::RobotConfig& robot);
+
+/// One hand-measured value of a measurements file.
+struct MeasuredValue {
+  std::string id;            ///< its report id ("table2.mean_error_cm")
+  double measured = 0.0;     ///< in the report row's unit
+  double resolution = 0.0;   ///< how finely: the file's, else 1 % of the value
+  bool resolution_given = false;
+};
+
+/// Hand measurements (the file `paper --measured` reads: the paper's Table 2 and Fig. 9, or a
+/// user's tape and stopwatch) as a record: each value is what a shipped paper scenario reports, run
+/// on the candidate robot at the scenario's own seed, so the record is the experiment, not a replay.
+struct MeasuredRecord {
+  std::string source;
+  std::vector<MeasuredValue> values;       ///< in id order
+  std::vector<bench::Scenario> scenarios;  ///< the shipped scenarios that report them
+};
+
+/// The record of a measurements file's values; its scenarios loaded from the shipped scenarios.
+/// @throws std::invalid_argument naming the file and id for a value no paper scenario reports, or
+/// a value of 0 without a resolution (1 % of it would weigh it without bound).
+[[nodiscard]] MeasuredRecord measured_record(const bench::Measurements& m);
+
+/// What robot reports for each of the record's values (its scenarios run in process).
+/// @throws std::runtime_error when a scenario does not complete on robot or reports no such value.
+[[nodiscard]] std::vector<double> simulated_values(const MeasuredRecord& record, const plant::RobotConfig& robot);
+
+/// (simulated - measured) / resolution, one per value.
+[[nodiscard]] std::vector<double> residuals(const MeasuredRecord& record, const plant::RobotConfig& robot);
+
+/// What a fit is fitted to: replayed records and measured ones, weighed together (each residual in
+/// its own unit: counts, PWM counts, resolutions).
+struct Records {
+  std::vector<Record> replays;
+  std::vector<MeasuredRecord> measured;
+};
 
 struct Options {
   int max_evaluations = 0;           ///< per run of the simplex; 0: 150 per free value
@@ -97,12 +148,21 @@ struct RecordScore {
   double rms_after = 0.0;    ///< at the fitted values
 };
 
+/// One measured value before and after.
+struct MeasuredScore {
+  std::string source;
+  MeasuredValue value;
+  double before = 0.0;  ///< simulated at the start values
+  double after = 0.0;   ///< at the fitted values
+};
+
 struct FitResult {
   std::vector<ParameterFit> parameters;
   /// Correlation matrix of the identified values' estimates (rows and columns in parameters' order,
   /// unidentified ones NaN).
   std::vector<std::vector<double>> correlation;
-  std::vector<RecordScore> records;
+  std::vector<RecordScore> records;  ///< the replays, then the measured records (RMS in resolutions)
+  std::vector<MeasuredScore> measured;
   double cost_before = 0.0;  ///< sum of squared residuals at the start
   double cost_after = 0.0;
   int evaluations = 0;       ///< replays of all records, both passes and the Jacobians
@@ -111,8 +171,12 @@ struct FitResult {
   plant::RobotConfig robot;  ///< start with the fitted values
 };
 
-/// Fits free's values of start to the records (each checked against start with check_same_robot).
+/// Fits free's values of start to the records (each replay checked against start with
+/// check_same_robot).
 /// @throws std::invalid_argument for no records, no free values, or a record of another robot.
+[[nodiscard]] FitResult fit(const Records& records, const plant::RobotConfig& start,
+                            const std::vector<plant::FreeParameter>& free, const Options& options = {});
+/// The same with replays alone.
 [[nodiscard]] FitResult fit(const std::vector<Record>& records, const plant::RobotConfig& start,
                             const std::vector<plant::FreeParameter>& free, const Options& options = {});
 
