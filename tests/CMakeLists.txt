@@ -75,7 +75,7 @@ omni_add_gtest(NAME rig_test
 
 omni_add_gtest(NAME fit_test
   SOURCES fit/fit_test.cpp
-  LIBS omni::fit omni::sim_link
+  LIBS omni::fit omni::sim_link omni::sim_node
   LABELS fit)
 target_compile_definitions(fit_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

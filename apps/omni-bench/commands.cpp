@@ -25,7 +25,6 @@
 #include "omni/config/scenario_file.hpp"
 #include "omni/config/scenario_warnings.hpp"
 #include "omni/config/robot_file_warnings.hpp"
-#include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace omni::apps {
@@ -330,9 +329,7 @@ int analyze_command(const AnalyzeArgs& args) {
     const std::string name = args.name;
     motion = rig::motion_setup(
         config::load_robot_config(config::resolve_robot_path(scenario.robot, scenario_path)));
-    replay = [log, name](const bench::Case&, std::uint64_t) {
-      return std::unique_ptr<link::RobotLink>(new link::LogReplayLink(log, name));
-    };
+    replay = rig::log_replay_factory(log, name);
     seed = args.seed.value_or(scenario.seed);
   }
   bench::ScenarioOptions options;

@@ -59,6 +59,9 @@ struct AnalyzeArgs {
 struct FitArgs {
   std::vector<std::string> records;   ///< telemetry.csv of run folders
   std::vector<std::string> measured;  ///< measurements files (paper --measured's)
+  std::string scenario;               ///< with LCM logs: the scenario that ran
+  std::string name;                   ///< with LCM logs: the robot's name (channel prefix)
+  std::optional<std::uint64_t> seed;  ///< with LCM logs: the seed the run used
   std::vector<std::string> free;      ///< robot-file keys (plant::free_parameters)
   std::vector<std::string> validate;  ///< held-out records, scored before and after
   std::string robot_config;           ///< the start (default: the first record's robot.yaml)

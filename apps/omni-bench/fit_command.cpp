@@ -117,9 +117,18 @@ int fit_command(const FitArgs& args) {
                                 "or measurements file");
   }
   const std::vector<plant::FreeParameter> free = plant::free_parameters(args.free);
+  // A telemetry.csv with its run folder, else an lcm-logger log of --scenario by --name.
+  const auto load = [&args](const std::string& path) {
+    const bool csv = path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0;
+    fit::Record r = csv ? fit::load_record(path) : fit::load_log_record(path, args.scenario, args.name, {}, args.seed);
+    if (!csv) {
+      std::fprintf(stderr, "omni-bench: %s: the robot that ran: %s\n", path.c_str(), r.robot_from.c_str());
+    }
+    return r;
+  };
   fit::Records records;
   for (const std::string& path : args.records) {
-    records.replays.push_back(fit::load_record(path));
+    records.replays.push_back(load(path));
   }
   for (const std::string& path : args.measured) {
     records.measured.push_back(fit::measured_record(config::load_measurements(path)));
@@ -132,7 +141,7 @@ int fit_command(const FitArgs& args) {
   }
   std::vector<fit::Record> held_out;
   for (const std::string& path : args.validate) {
-    held_out.push_back(fit::load_record(path));
+    held_out.push_back(load(path));
   }
   // The start: --robot-config, else the robot the first record names (the paper scenarios' with
   // measurements alone).
@@ -185,6 +194,14 @@ int fit_command(const FitArgs& args) {
                              {"resolution_given", m.value.resolution_given}, {"before", number(m.before)},
                              {"after", number(m.after)}});
   }
+  {
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& [key, value] : result.linear.values) {
+      values[key] = number(value);
+    }
+    j["linear_start"] = {{"tried", result.linear.tried}, {"used", result.linear.used},
+                         {"cost", number(result.linear.cost)}, {"values", values}, {"notes", result.linear.notes}};
+  }
   j["parameters"] = nlohmann::json::array();
   for (const fit::ParameterFit& p : result.parameters) {
     nlohmann::json row{{"key", p.key}, {"unit", p.unit}, {"start", number(p.start)}, {"value", number(p.value)},
@@ -219,6 +236,12 @@ int fit_command(const FitArgs& args) {
     }
   }
 
+  if (result.linear.tried) {
+    std::printf("linear start (the motor model on records on a stand): %s\n",
+                result.linear.values.empty() ? "gave no values (fit.json's linear_start says why)"
+                : result.linear.used         ? "used, its cost below the start's"
+                                             : "not used, its cost above the start's");
+  }
   for (const fit::ParameterFit& p : result.parameters) {
     std::printf("%-40s %s\n", p.key.c_str(), said(p).c_str());
   }

@@ -177,8 +177,11 @@ int main(int argc, char** argv) {
              "Writes robot.yaml, fit.json and the figures with --out.");
   fit->add_option("--record", fit_args.records, "a run folder's telemetry.csv (DIR/telemetry.csv or "
                                                 "DIR/CASE/telemetry.csv), its scenario, robot and seed "
-                                                "found beside it")
+                                                "found beside it; or an lcm-logger log (with --scenario, --name)")
       ->check(CLI::ExistingFile);
+  fit->add_option("--scenario", fit_args.scenario, "with an LCM log: the scenario that ran (name or file, one case)");
+  fit->add_option("--name", fit_args.name, "with an LCM log: the robot's name (channel prefix)");
+  add_seed(fit, fit_args.seed, "with an LCM log: the seed the run used (default: the scenario's)");
   fit->add_option("--measured", fit_args.measured,
                   "a measurements file (as paper --measured reads: Table 2's cycle errors, Fig. 9's "
                   "drift, ...), fitted through the paper's scenarios run on the robot")

@@ -1,4 +1,5 @@
 #include "omni/fit/fit.hpp"
+#include "omni/fit/sysid.hpp"
 
 #include <nlopt.h>
 
@@ -14,6 +15,7 @@
 
 #include "omni/config/scenario_file.hpp"
 #include "omni/core/kinematics.hpp"
+#include "omni/config/robot_file.hpp"
 #include "omni/link/odometry_tracker.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/rig/rig.hpp"
@@ -232,7 +234,57 @@ Record load_record(const std::string& telemetry_csv, const std::string& scenario
   if (!run.complete) {
     throw std::invalid_argument(telemetry_csv + ": cannot be a record: " + run.incomplete_reason);
   }
-  return record_of(run, c, base, telemetry_csv);
+  Record out = record_of(run, c, base, telemetry_csv);
+  out.robot_from = r.robot_file;
+  return out;
+}
+
+Record load_log_record(const std::string& log, const std::string& scenario_file, const std::string& name,
+                       const std::string& robot_file, std::optional<std::uint64_t> seed) {
+  if (scenario_file.empty()) {
+    throw std::invalid_argument(log + ": an LCM log names no scenario; give --scenario");
+  }
+  const std::string scenario_path = config::resolve_scenario_path(scenario_file);
+  const bench::Scenario scenario = config::load_scenario(scenario_path);
+  const std::vector<bench::Case> cases = bench::cases_of(scenario);
+  if (cases.size() != 1) {
+    throw std::invalid_argument(scenario_path + ": " + std::to_string(cases.size()) +
+                                " cases; a log record is of one: give a scenario of one case");
+  }
+  if (scenario.variation.battery_sd_v > 0.0 || scenario.variation.rolling_resistance_sd > 0.0) {
+    throw std::invalid_argument(log + ": its scenario draws seeded variation (" + scenario_path +
+                                ": variation), which the fit's replay does not draw: record a run without it");
+  }
+  const bench::Case& c = cases.front();
+  if (c.overrides.tracker.value_or(scenario.tracker) == bench::Tracker::kRobot) {
+    throw std::invalid_argument(log + ": an onboard run (tracker: robot): the replay drives the wheels by the "
+                                "bench's commands and cannot drive the robot's own tracker");
+  }
+  const std::unique_ptr<link::RobotLink> replay = rig::log_replay_factory(log, name)(c, seed.value_or(scenario.seed));
+  plant::RobotConfig base;
+  std::string from;
+  if (!robot_file.empty()) {
+    base = config::load_robot_config(robot_file);
+    from = robot_file;
+  } else if (!replay->info().config_yaml.empty()) {
+    base = config::parse_robot_config(replay->info().config_yaml, log + " (the robot's status)");
+    from = "the configuration the robot's status carried in " + log;
+  } else {
+    from = config::resolve_robot_path(scenario.robot, scenario_path);
+    base = config::load_robot_config(from);
+    from += " (the scenario's robot: the log's robot did not say its configuration)";
+  }
+  const std::uint64_t used_seed = seed.value_or(scenario.seed);
+  bench::RunOptions options;
+  options.keep_ticks = true;
+  options.motion = rig::motion_setup(base);
+  const bench::CaseRun run = bench::run_case(*replay, scenario, c, used_seed, options);
+  if (!run.complete) {
+    throw std::invalid_argument(log + ": cannot be a record: " + run.incomplete_reason);
+  }
+  Record out = record_of(run, c, base, log);
+  out.robot_from = from;
+  return out;
 }
 
 plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot) {
@@ -457,6 +509,27 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
   }
   const std::vector<std::vector<double>> before = evaluate.all(start);
   out.cost_before = Evaluator::cost(before);
+  // The linear start, where records on a stand give it values: the simplex begins there when that
+  // costs less than the start (the values' start, their scale and their reports stay the user's).
+  if (options.linear_start && !records.replays.empty()) {
+    const LinearStart linear = linear_start(records.replays, start, free);
+    out.linear.tried = true;
+    out.linear.notes = linear.notes;
+    for (const LinearValue& v : linear.values) {
+      if (v.given) {
+        out.linear.values.emplace_back(v.key, v.value);
+      }
+    }
+    if (!out.linear.values.empty()) {
+      out.linear.cost = Evaluator::cost(evaluate.all(linear.robot));
+      if (out.linear.cost < out.cost_before) {
+        out.linear.used = true;
+        for (std::size_t i = 0; i < free.size(); ++i) {
+          values[i] = free[i].get(linear.robot);
+        }
+      }
+    }
+  }
 
   std::vector<std::size_t> active(free.size());
   for (std::size_t i = 0; i < free.size(); ++i) {

@@ -18,6 +18,7 @@
 #include "omni/config/scenario_file.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/link/lcm_link.hpp"
+#include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
 
 namespace omni::rig {
@@ -324,6 +325,12 @@ RobotRecord Rig::record(const bench::ScenarioResult& result) const {
 
 plant::RobotConfig case_robot(const plant::RobotConfig& base, const bench::Case& c, std::uint64_t seed) {
   return link::configured(base, setup_for_case(c, seed, base));
+}
+
+bench::LinkFactory log_replay_factory(const std::string& log, const std::string& name) {
+  return [log, name](const bench::Case&, std::uint64_t) {
+    return std::unique_ptr<omni::link::RobotLink>(new omni::link::LogReplayLink(log, name));
+  };
 }
 
 bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv, const plant::RobotConfig& base) {

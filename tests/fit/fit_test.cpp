@@ -11,11 +11,18 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "../support/lcm_log.hpp"
 
 #include "omni/bench/experiment.hpp"
 #include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
+#include "omni/config/scenario_file.hpp"
+#include "omni/link/lcm_bus.hpp"
+#include "omni/link/lcm_link.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/link/sim_node.hpp"
 
 namespace omni::fit {
 namespace {
@@ -115,6 +122,78 @@ TEST(FitTest, ARecordOnAStandTellsTheWheelsButNotTheChassis) {
   EXPECT_EQ(yaw.value, plant::RobotConfig{}.chassis.yaw_inertia_kg_m2);  // left at its start
   EXPECT_TRUE(std::isnan(yaw.standard_error));
   EXPECT_EQ(r.passes, 2);
+}
+
+// On a stand the linear start (the motor model regressed, SysId style) gives the motor values
+// before the simplex: the fit begins there, nearer than the default robot, and ends where the fit
+// from the default robot ends, in fewer evaluations (measured: 385 against 416; the cost at the
+// linear start 15 252 against 2.58e6 at the default robot, 27 at the end).
+TEST(FitTest, OnAStandTheLinearStartIsWhereTheSimplexBegins) {
+  plant::RobotConfig truth = hidden();
+  bench::Case lifted{"lifted", {}, {}};
+  lifted.overrides.lifted = true;
+  const std::vector<Record> records{recorded(truth, excitation(), lifted)};
+  const std::vector<std::string> keys{"tolerances.motor_constant_scale", "motor.coulomb_friction_nm"};
+  const FitResult with = fit(records, plant::RobotConfig{}, plant::free_parameters(keys));
+  Options plain;
+  plain.linear_start = false;
+  const FitResult without = fit(records, plant::RobotConfig{}, plant::free_parameters(keys), plain);
+  ASSERT_TRUE(with.linear.tried);
+  EXPECT_TRUE(with.linear.used);
+  EXPECT_EQ(with.linear.values.size(), 4u);  // three motor constants and the Coulomb friction
+  EXPECT_LT(with.linear.cost, 0.1 * with.cost_before);
+  EXPECT_FALSE(without.linear.tried);
+  for (std::size_t i = 0; i < with.parameters.size(); ++i) {
+    EXPECT_EQ(with.parameters[i].start, without.parameters[i].start);  // the start is still the user's
+    EXPECT_NEAR(with.parameters[i].value, without.parameters[i].value, 0.005 * std::abs(without.parameters[i].value))
+        << with.parameters[i].key;
+  }
+  EXPECT_NEAR(named(with, "motor.coulomb_friction_nm").value, truth.motor.coulomb_friction_nm,
+              0.02 * truth.motor.coulomb_friction_nm);
+  EXPECT_LT(with.evaluations, without.evaluations);
+}
+
+// An lcm-logger log of a run over the bus is a record: the robot that ran is the configuration its
+// status carried, its replay on that robot is the record, and the fit from the default robot gets
+// the hidden values back as from a run folder.
+TEST(FitTest, AnLcmLogOfARunIsARecordOfTheRobotItsStatusNamed) {
+  const std::string scenario = std::string(OMNI_SOURCE_DIR) + "/tests/fit/excitation.yaml";
+  const std::string path = ::testing::TempDir() + "omni_fit_record.lcmlog";
+  plant::RobotConfig truth;
+  truth.tolerances.motor_constant_scale = {1.07, 0.95, 1.0};
+  {
+    lcm::LogFile log(path, "w");
+    omni::testing::Recorder recorder{&log};
+    lcm::LCM bus("memq://");
+    lcm::Subscription* all = bus.subscribe("robot/.*", &omni::testing::Recorder::on, &recorder);
+    all->setQueueCapacity(link::kQueueCapacity);
+    link::SimNode node(bus, truth, link::SimNode::Options{"robot", true, "test",
+                                                          [](const plant::RobotConfig& c) { return config::to_yaml(c); }, {}});
+    const bench::Scenario s = config::load_scenario(scenario);
+    const bench::ScenarioResult live = bench::run_scenario(s, [&bus](const bench::Case&, std::uint64_t seed) {
+      link::RobotSetup reset;
+      reset.seed = seed;
+      return std::unique_ptr<link::RobotLink>(new link::LcmLink(bus, link::LcmLink::Options{"robot", true, 0.5, reset, 0}));
+    }, s.seed);
+    while (bus.handleTimeout(10) > 0) {  // the last messages into the log
+    }
+    bus.unsubscribe(all);
+    ASSERT_TRUE(live.complete());
+  }
+  const Record r = load_log_record(path, scenario, "robot");
+  EXPECT_THAT(r.robot_from, HasSubstr("the configuration the robot's status carried in"));
+  EXPECT_EQ(r.robot.tolerances.motor_constant_scale, truth.tolerances.motor_constant_scale);
+  for (const double v : residuals(r, r.robot)) {
+    ASSERT_EQ(v, 0.0);  // its replay on the robot that ran is the record
+  }
+  const std::vector<std::string> keys{"tolerances.motor_constant_scale[1]", "tolerances.motor_constant_scale[2]"};
+  const FitResult f = fit(std::vector<Record>{r}, plant::RobotConfig{}, plant::free_parameters(keys));
+  EXPECT_NEAR(named(f, keys[0]).value, 1.07, 0.02 * 1.07);
+  EXPECT_NEAR(named(f, keys[1]).value, 0.95, 0.02 * 0.95);
+  EXPECT_THAT([&] { (void)load_log_record(path, "", "robot"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("an LCM log names no scenario; give --scenario")));
+  EXPECT_THAT([&] { (void)load_log_record(path, "table1-pi-tuning", "robot"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("cases; a log record is of one")));
 }
 
 TEST(FitTest, RecordsOfAnotherRobotOrNoneAreRefused) {

@@ -24,6 +24,7 @@
 namespace omni::link {
 namespace {
 
+using omni::testing::Recorder;
 using omni::testing::write;
 
 // A recording: status, some telemetry from before the run, the run's first command, its ticks (in
@@ -149,19 +150,6 @@ TEST(LogReplayLinkTest, RefusesARecordingWithLostTicks) {
     EXPECT_NE(std::string(e.what()).find("lost 1 tick(s) after tick 5"), std::string::npos) << e.what();
   }
 }
-
-// What lcm-logger does, in the process: every message on the robot's channels into a log file.
-struct Recorder {
-  lcm::LogFile* log;
-  void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    lcm::LogEvent event{};
-    event.timestamp = rbuf->recv_utime;
-    event.channel = channel;
-    event.datalen = static_cast<std::int32_t>(rbuf->data_size);
-    event.data = rbuf->data;
-    log->writeEvent(&event);
-  }
-};
 
 TEST(LogReplayLinkTest, AnOnboardRunReplaysFromItsRecordingToTheLiveMetrics) {
   // tracker: robot: the replay takes the pose the runner sets (the recording holds what the robot

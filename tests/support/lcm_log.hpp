@@ -22,4 +22,18 @@ void write(lcm::LogFile& log, const std::string& channel, const Message& m, std:
   log.writeEvent(&event);
 }
 
+/// What lcm-logger does, in the process: every message a subscription hands it into a log file
+/// (bus.subscribe("robot/.*", &Recorder::on, &recorder)).
+struct Recorder {
+  lcm::LogFile* log;
+  void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    lcm::LogEvent event{};
+    event.timestamp = rbuf->recv_utime;
+    event.channel = channel;
+    event.datalen = static_cast<std::int32_t>(rbuf->data_size);
+    event.data = rbuf->data;
+    log->writeEvent(&event);
+  }
+};
+
 }  // namespace omni::testing

@@ -38,6 +38,7 @@ struct Record {
   bench::Case case_settings;  ///< the case's overrides (on a stand, gains, period) the robot ran with
   std::uint64_t seed = 1;
   plant::RobotConfig robot;   ///< the robot the record says ran (its robot.yaml)
+  std::string robot_from;     ///< where robot came from, in words
   std::vector<RecordTick> ticks;
 };
 
@@ -52,6 +53,15 @@ struct Record {
 /// which the replay does not draw) or omni::FileError (a malformed file), naming the file.
 [[nodiscard]] Record load_record(const std::string& telemetry_csv, const std::string& scenario_file = {},
                                  const std::string& robot_file = {});
+
+/// A record from an lcm-logger log of a run of scenario_file (its one case) by the robot called name:
+/// the robot that ran is robot_file, else the configuration the robot's status carried in the log,
+/// else the scenario's robot file (robot_from says which); the seed, seed, else the scenario's.
+/// @throws std::invalid_argument (a scenario of several cases, seeded variation, an onboard run:
+/// the replay cannot drive its tracker) or omni::FileError (an unreadable log), naming the file.
+[[nodiscard]] Record load_log_record(const std::string& log, const std::string& scenario_file, const std::string& name,
+                                     const std::string& robot_file = {},
+                                     std::optional<std::uint64_t> seed = std::nullopt);
 
 /// The robot the record's case ran: robot with the case's settings (on a stand, gains, period).
 [[nodiscard]] plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot);
@@ -127,6 +137,7 @@ struct Options {
   int max_evaluations = 0;           ///< per run of the simplex; 0: 150 per free value
   double correlation_limit = 0.95;   ///< |correlation| above it: the two are not told apart
   int threads = 2;                   ///< records replayed at once
+  bool linear_start = true;          ///< begin at the linear start where it gives values and pays
   /// Called after every evaluation: (evaluations so far, this cost, the best cost so far).
   std::function<void(int, double, double)> progress;
 };
@@ -156,6 +167,16 @@ struct MeasuredScore {
   double after = 0.0;   ///< at the fitted values
 };
 
+/// What the linear start (linear_start, docs/fit.md: the motor model regressed on records on a
+/// stand, WPILib SysId style) gave, and whether the minimiser started from it.
+struct LinearStartUse {
+  bool tried = false;   ///< there were records to regress
+  bool used = false;    ///< it gave values and its cost was below the start's: the simplex began there
+  double cost = NAN;    ///< the records' cost at it
+  std::vector<std::pair<std::string, double>> values;  ///< the values it gave, by key
+  std::vector<std::string> notes;                       ///< what it did not use or give, and why
+};
+
 struct FitResult {
   std::vector<ParameterFit> parameters;
   /// Correlation matrix of the identified values' estimates (rows and columns in parameters' order,
@@ -163,6 +184,7 @@ struct FitResult {
   std::vector<std::vector<double>> correlation;
   std::vector<RecordScore> records;  ///< the replays, then the measured records (RMS in resolutions)
   std::vector<MeasuredScore> measured;
+  LinearStartUse linear;
   double cost_before = 0.0;  ///< sum of squared residuals at the start
   double cost_after = 0.0;
   int evaluations = 0;       ///< replays of all records, both passes and the Jacobians

@@ -50,6 +50,9 @@ struct LinkSpec {
 [[nodiscard]] bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv,
                                                     const plant::RobotConfig& base);
 
+/// Each case's link as a replay of the robot called name in an lcm-logger log (analyze and fit).
+[[nodiscard]] bench::LinkFactory log_replay_factory(const std::string& log, const std::string& name);
+
 /// What the bench's tracker takes from the robot file: its motion section and its PWM limit.
 [[nodiscard]] bench::MotionSetup motion_setup(const plant::RobotConfig& robot);
 
