@@ -284,7 +284,7 @@ int fit_command(const FitArgs& args) {
     bench::write_file_atomic(dir / "robot.yaml", "# fitted by omni-bench fit from " + start_name +
                                                       " (fit.json beside it says how well)\n" +
                                                       commented(config::to_yaml(result.robot), result.parameters));
-    if (!args.no_plots && plot_command(args.out_dir) != 0) {
+    if (!args.no_plots && !(records.replays.empty() && held_out.empty()) && plot_command(args.out_dir) != 0) {
       std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
                            "bash scripts/setup.sh installs it)\n");
     }
