@@ -249,6 +249,13 @@ if(OMNI_BUILD_APPS)
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/memory_test.py
               $<TARGET_FILE_DIR:omni-bench> ${CMAKE_CURRENT_BINARY_DIR}/memory_five_hours 5 100)
     set_tests_properties(soak.memory_five_hours PROPERTIES LABELS soak TIMEOUT 1800)
+    # The fit's speed script runs (three 10 s records) and finds the --jobs 1 and --jobs 2 fitted
+    # robots identical. A release build's: the fit replays the records some 800 times.
+    add_test(NAME cli.fit_speed_script
+      COMMAND ${CMAKE_COMMAND} -E env OMNI_BENCH=$<TARGET_FILE:omni-bench>
+              bash ${PROJECT_SOURCE_DIR}/scripts/fit-speed.sh 1)
+    set_tests_properties(cli.fit_speed_script PROPERTIES LABELS cli TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "speed-up [0-9.]+x wall; fitted robots identical")
   endif()
 
   # Every shipped scenario's metrics against the stored table (tests/golden/run_all.sh).
