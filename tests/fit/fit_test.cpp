@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include "../support/excitation.hpp"
 #include "../support/lcm_log.hpp"
 
 #include "omni/bench/experiment.hpp"
@@ -29,25 +30,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Wheel-speed steps one wheel at a time, both ways, then twists that drive and turn the chassis:
-// what tells each wheel's motor and the chassis's inertia apart. 10 s.
-bench::Scenario excitation() {
-  bench::Scenario s;
-  s.name = "excitation";
-  const auto segment = [](bench::CommandKind kind, std::array<double, 3> values, double seconds) {
-    bench::Segment seg;
-    seg.command = kind;
-    seg.values = values;
-    seg.until.value = seconds;
-    return seg;
-  };
-  using bench::CommandKind;
-  s.sequence = {segment(CommandKind::kWheelSpeeds, {12, 0, 0}, 1.2),  segment(CommandKind::kWheelSpeeds, {0, -12, 0}, 1.2),
-                segment(CommandKind::kWheelSpeeds, {0, 0, 12}, 1.2),  segment(CommandKind::kStop, {0, 0, 0}, 0.5),
-                segment(CommandKind::kBodyTwist, {0.4, 0, 0}, 1.5),   segment(CommandKind::kBodyTwist, {0, 0, 3}, 1.5),
-                segment(CommandKind::kBodyTwist, {-0.2, 0.3, -2}, 1.5), segment(CommandKind::kStop, {0, 0, 0}, 1.0)};
-  return s;
-}
+using omni::testing::excitation;
 
 // The record of the scenario run on robot (one case: c).
 Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, const bench::Case& c = {"default", {}, {}}) {

@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/excitation.hpp"
+
 #include "omni/bench/experiment.hpp"
 #include "omni/link/sim_link.hpp"
 
@@ -19,26 +21,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-bench::Segment segment(bench::CommandKind kind, std::array<double, 3> values, double seconds) {
-  bench::Segment seg;
-  seg.command = kind;
-  seg.values = values;
-  seg.until.value = seconds;
-  return seg;
-}
-
-// tests/fit/excitation.yaml: wheel-speed steps one wheel at a time, both ways, then twists (on a
-// stand the wheels turn as the twists ask, at several speeds). 10 s.
-bench::Scenario excitation() {
-  bench::Scenario s;
-  s.name = "excitation";
-  using bench::CommandKind;
-  s.sequence = {segment(CommandKind::kWheelSpeeds, {12, 0, 0}, 1.2),  segment(CommandKind::kWheelSpeeds, {0, -12, 0}, 1.2),
-                segment(CommandKind::kWheelSpeeds, {0, 0, 12}, 1.2),  segment(CommandKind::kStop, {0, 0, 0}, 0.5),
-                segment(CommandKind::kBodyTwist, {0.4, 0, 0}, 1.5),   segment(CommandKind::kBodyTwist, {0, 0, 3}, 1.5),
-                segment(CommandKind::kBodyTwist, {-0.2, 0.3, -2}, 1.5), segment(CommandKind::kStop, {0, 0, 0}, 1.0)};
-  return s;
-}
+using omni::testing::excitation;
+const auto segment = omni::testing::timed_segment;
 
 // The record of scenario s run on robot, on a stand or on the floor.
 Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, bool lifted = true) {
