@@ -120,7 +120,8 @@ int fit_command(const FitArgs& args) {
   // A telemetry.csv with its run folder, else an lcm-logger log of --scenario by --name.
   const auto load = [&args](const std::string& path) {
     const bool csv = path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0;
-    fit::Record r = csv ? fit::load_record(path) : fit::load_log_record(path, args.scenario, args.name, {}, args.seed);
+    fit::Record r = csv ? fit::load_record(path, args.scenario, {}, args.seed)
+                        : fit::load_log_record(path, args.scenario, args.name, {}, args.seed);
     if (!csv) {
       std::fprintf(stderr, "omni-bench: %s: the robot that ran: %s\n", path.c_str(), r.robot_from.c_str());
     }
@@ -163,6 +164,18 @@ int fit_command(const FitArgs& args) {
     fit::check_same_robot(r, start);
   }
   if (!args.out_dir.empty()) {
+    // A record's own folder (or a case folder under it) is not a place for the fit: its robot.yaml
+    // is the record's robot, which analyze and later fits read.
+    const std::filesystem::path out = std::filesystem::weakly_canonical(args.out_dir);
+    for (const std::string& path : args.records) {
+      const std::filesystem::path folder = std::filesystem::weakly_canonical(path).parent_path();
+      for (const std::filesystem::path& at : {folder, folder.parent_path()}) {
+        if (at == out && std::filesystem::exists(at / "robot.yaml")) {
+          throw std::invalid_argument("--out " + args.out_dir + ": holds the record " + path +
+                                      " (its robot.yaml is the robot that ran): write the fit elsewhere");
+        }
+      }
+    }
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
   fit::Options options;
@@ -175,7 +188,8 @@ int fit_command(const FitArgs& args) {
       std::fprintf(stderr, "fit: evaluation %d, cost %.6g, best %.6g (%.1f s)\n", evaluations, cost, best, s);
     }
   };
-  const fit::FitResult result = fit::fit(records, start, free, options);
+  fit::FitResult result = fit::fit(records, start, free, options);
+  result.robot.name = start.name + " (fitted)";  // the file says it is not the start robot
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
 
   nlohmann::json j;
@@ -225,6 +239,7 @@ int fit_command(const FitArgs& args) {
   j["evaluations"] = result.evaluations;
   j["passes"] = result.passes;
   j["stop_reason"] = result.stop_reason;
+  j["converged"] = result.converged;
   j["wall_s"] = wall_s;
   if (!held_out.empty()) {
     j["validation"] = nlohmann::json::array();
@@ -262,6 +277,12 @@ int fit_command(const FitArgs& args) {
   }
   std::printf("%d evaluations, %d pass(es), %s, %.1f s\n", result.evaluations, result.passes,
               result.stop_reason.c_str(), wall_s);
+  if (!result.converged) {
+    std::printf("not converged: the evaluation budget ran out before the values stopped moving; the values "
+                "above may be far from the best (--max-evaluations)\n");
+    std::fprintf(stderr, "omni-bench: fit: not converged (the budget of %s evaluations a pass ran out)\n",
+                 options.max_evaluations > 0 ? std::to_string(options.max_evaluations).c_str() : "150 per free value,");
+  }
   if (!args.out_dir.empty()) {
     const std::filesystem::path dir(args.out_dir);
     // An earlier fit's replays (--force) would be drawn under this fit's titles.

@@ -146,7 +146,8 @@ int main(int argc, char** argv) {
   CLI::App* plot = app.add_subcommand(
       "plot", "Plot every run under a folder written by run --out or paper --out: trajectory.png "
               "and wheels.png beside each telemetry.csv, and pose.png for a run with motion segments "
-              "(python3 with matplotlib).");
+              "(python3 with matplotlib); in a folder written by fit --out, fit-K.png and validate-K.png "
+              "beside each record's replay.");
   plot->add_option("dir", plot_dir, "the folder")->required()->check(CLI::ExistingDirectory);
 
   omni::apps::PaperArgs paper_args;
@@ -179,9 +180,11 @@ int main(int argc, char** argv) {
                                                 "DIR/CASE/telemetry.csv), its scenario, robot and seed "
                                                 "found beside it; or an lcm-logger log (with --scenario, --name)")
       ->check(CLI::ExistingFile);
-  fit->add_option("--scenario", fit_args.scenario, "with an LCM log: the scenario that ran (name or file, one case)");
+  fit->add_option("--scenario", fit_args.scenario,
+                  "the scenario the records ran (name or file); default for a telemetry.csv: its run "
+                  "folder's scenario.yaml; needed with an LCM log (one case)");
   fit->add_option("--name", fit_args.name, "with an LCM log: the robot's name (channel prefix)");
-  add_seed(fit, fit_args.seed, "with an LCM log: the seed the run used (default: the scenario's)");
+  add_seed(fit, fit_args.seed, "the seed the records ran (default: a run folder's metrics.json, else the scenario's)");
   fit->add_option("--measured", fit_args.measured,
                   "a measurements file (as paper --measured reads: Table 2's cycle errors, Fig. 9's "
                   "drift, ...), fitted through the paper's scenarios run on the robot")
@@ -201,7 +204,7 @@ int main(int argc, char** argv) {
   fit->add_flag("--no-plots", fit_args.no_plots, "with --out: do not draw the figures");
   fit->add_option("--jobs", fit_args.jobs, "records replayed at once")->capture_default_str()->check(CLI::Range(1, 256));
   fit->add_option("--max-evaluations", fit_args.max_evaluations,
-                  "per pass of the minimiser (default: 150 per free value)")
+                  "per pass of the minimiser, its restarts included (default: 150 per free value)")
       ->check(CLI::Range(1, 1000000));
 
   if (const auto status = omni::apps::parse(app, argc, argv)) {

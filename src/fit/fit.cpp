@@ -124,6 +124,7 @@ struct Pass {
   const Evaluator& evaluate;
   const Options& options;
   double best = std::numeric_limits<double>::infinity();
+  bool converged = true;  // false: the budget ran out
 
   plant::RobotConfig robot_at(const std::vector<double>& v) const {
     plant::RobotConfig robot = start;
@@ -166,18 +167,28 @@ struct Pass {
     nlopt_set_xtol_rel(opt, 1e-5);
     nlopt_set_ftol_rel(opt, 1e-10);
     nlopt_set_stopval(opt, 0.0);
-    nlopt_set_maxeval(opt, options.max_evaluations > 0 ? options.max_evaluations : 150 * static_cast<int>(n));
+    // The budget is the pass's, restarts included.
+    const int budget = options.max_evaluations > 0 ? options.max_evaluations : 150 * static_cast<int>(n);
+    const int first = evaluate.evaluations();
+    nlopt_set_maxeval(opt, budget);
     double minimum = 0.0;
     nlopt_result result = nlopt_optimize(opt, x.data(), &minimum);
     // The simplex shrinks onto a step of the staircase: started again from its best with its first
     // size, it goes on down while that pays.
-    for (int k = 0; k < kRestarts && result > 0 && minimum > 0.0; ++k) {
+    for (int k = 0; k < kRestarts && result > 0 && result != NLOPT_MAXEVAL_REACHED && minimum > 0.0; ++k) {
+      const int left = budget - (evaluate.evaluations() - first);
+      if (left <= 0) {
+        result = NLOPT_MAXEVAL_REACHED;
+        break;
+      }
+      nlopt_set_maxeval(opt, left);
       const double before = minimum;
       result = nlopt_optimize(opt, x.data(), &minimum);
       if (minimum > (1.0 - kRestartGain) * before) {
         break;
       }
     }
+    converged = result != NLOPT_MAXEVAL_REACHED;
     nlopt_destroy(opt);
     if (result < 0) {
       throw std::runtime_error(std::string("fit: NLopt failed (") + nlopt_words(result) + ")");
@@ -218,8 +229,9 @@ Record record_of(const bench::CaseRun& run, const bench::Case& c, const plant::R
   return out;
 }
 
-Record load_record(const std::string& telemetry_csv, const std::string& scenario_file, const std::string& robot_file) {
-  const rig::CsvRecord r = rig::open_csv_record(telemetry_csv, scenario_file, robot_file);
+Record load_record(const std::string& telemetry_csv, const std::string& scenario_file, const std::string& robot_file,
+                   std::optional<std::uint64_t> seed) {
+  const rig::CsvRecord r = rig::open_csv_record(telemetry_csv, scenario_file, robot_file, seed);
   if (r.scenario.variation.battery_sd_v > 0.0 || r.scenario.variation.rolling_resistance_sd > 0.0) {
     throw std::invalid_argument(telemetry_csv + ": its scenario draws seeded variation (" + r.scenario_path +
                                 ": variation), which the fit's replay does not draw: record a run without it");
@@ -288,7 +300,15 @@ Record load_log_record(const std::string& log, const std::string& scenario_file,
 }
 
 plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot) {
-  return rig::case_robot(robot, record.case_settings, record.seed);
+  plant::RobotConfig out = rig::case_robot(robot, record.case_settings, record.seed);
+  // How the record was made, not what the robot is: on a stand or on the floor, the arena, the
+  // physics step (a stand record replayed on the floor fitted its friction to 0.00005 of 0.03).
+  const plant::RobotConfig made = rig::case_robot(record.robot, record.case_settings, record.seed);
+  out.sim.lifted = made.sim.lifted;
+  out.sim.physics_dt_s = made.sim.physics_dt_s;
+  out.sim.start_pose = made.sim.start_pose;
+  out.arena = made.arena;
+  return out;
 }
 
 std::vector<link::Telemetry> replay(const Record& record, const plant::RobotConfig& robot) {
@@ -540,6 +560,7 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
   for (int pass = 1; pass <= 2; ++pass) {
     Pass p{free, active, values, scale, start, evaluate, options};
     out.stop_reason = p.run();
+    out.converged = p.converged;
     out.passes = pass;
     // The Jacobian of the stacked residuals in each active value, by central differences.
     const auto robot_at = [&](const std::vector<double>& v) { return p.robot_at(v); };

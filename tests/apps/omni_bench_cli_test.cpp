@@ -448,7 +448,18 @@ TEST(OmniBenchCliTest, FitRecoversARobotsHiddenValuesFromItsRunFolderAndWritesIt
   EXPECT_EQ(csv.rfind("time_s,segment,w1_recorded_rad_s,w2_recorded_rad_s,w3_recorded_rad_s,w1_before_rad_s,", 0), 0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
             j["records"][0]["samples"].get<std::size_t>() / 6 + 2);
-  // Bad input: exit 2, named.
+  // A fit cut short says so (a new user took its values for a finished fit).
+  const CliRun short_fit = run_cli("fit --record " + dir + "/rec/telemetry.csv --free chassis.yaw_inertia_kg_m2 "
+                                   "--max-evaluations 3");
+  EXPECT_EQ(short_fit.exit_code, 0) << short_fit.err;
+  EXPECT_THAT(short_fit.out, HasSubstr("not converged: the evaluation budget ran out"));
+  // Bad input: exit 2, named. The record's own folder is no place for the fit (its robot.yaml is the
+  // robot that ran; a new user overwrote it with --force).
+  const CliRun into = run_cli("fit --record " + dir + "/rec/telemetry.csv --free chassis.mass_kg --out " + dir +
+                              "/rec --force");
+  EXPECT_EQ(into.exit_code, 2);
+  EXPECT_THAT(into.err, HasSubstr("/rec: holds the record"));
+  EXPECT_THAT(slurp(dir + "/rec/robot.yaml"), HasSubstr("name: hidden"));
   const CliRun neither = run_cli("fit --free chassis.mass_kg");
   EXPECT_EQ(neither.exit_code, 2);
   EXPECT_THAT(neither.err, HasSubstr("--record, --measured: give at least one record"));

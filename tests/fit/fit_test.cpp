@@ -179,6 +179,22 @@ TEST(FitTest, AnLcmLogOfARunIsARecordOfTheRobotItsStatusNamed) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("cases; a log record is of one")));
 }
 
+// Found by a new user: a record made on a stand by the robot file's sim.lifted (no case says so)
+// was replayed on the floor when the start robot stood on it, and its friction came out 0.00005
+// for 0.03. How a record was made is the record's.
+TEST(FitTest, ARecordOnAStandIsReplayedOnAStandWhateverTheStartRobotSays) {
+  plant::RobotConfig truth;
+  truth.tolerances.motor_constant_scale = {1.07, 0.95, 1.0};
+  truth.sim.lifted = true;
+  const std::vector<Record> records{recorded(truth, excitation())};
+  EXPECT_TRUE(case_robot(records.front(), plant::RobotConfig{}).sim.lifted);
+  const std::vector<std::string> keys{"tolerances.motor_constant_scale[1]", "tolerances.motor_constant_scale[2]"};
+  const FitResult r = fit(records, plant::RobotConfig{}, plant::free_parameters(keys));
+  EXPECT_NEAR(named(r, keys[0]).value, 1.07, 0.02 * 1.07);
+  EXPECT_NEAR(named(r, keys[1]).value, 0.95, 0.02 * 0.95);
+  EXPECT_TRUE(r.converged);
+}
+
 TEST(FitTest, RecordsOfAnotherRobotOrNoneAreRefused) {
   const std::vector<Record> records{recorded(plant::RobotConfig{}, excitation())};
   plant::RobotConfig faster;

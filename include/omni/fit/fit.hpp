@@ -48,11 +48,12 @@ struct Record {
                                std::string source);
 
 /// A record from a run folder's telemetry.csv, with the scenario, case, robot and seed its folder
-/// names (rig::open_csv_record's rules); scenario_file and robot_file in place of the folder's.
+/// names (rig::open_csv_record's rules); scenario_file, robot_file and seed in place of the folder's.
 /// @throws std::invalid_argument (a missing file, an onboard run, a scenario with seeded variation,
 /// which the replay does not draw) or omni::FileError (a malformed file), naming the file.
 [[nodiscard]] Record load_record(const std::string& telemetry_csv, const std::string& scenario_file = {},
-                                 const std::string& robot_file = {});
+                                 const std::string& robot_file = {},
+                                 std::optional<std::uint64_t> seed = std::nullopt);
 
 /// A record from an lcm-logger log of a run of scenario_file (its one case) by the robot called name:
 /// the robot that ran is robot_file, else the configuration the robot's status carried in the log,
@@ -63,7 +64,9 @@ struct Record {
                                      const std::string& robot_file = {},
                                      std::optional<std::uint64_t> seed = std::nullopt);
 
-/// The robot the record's case ran: robot with the case's settings (on a stand, gains, period).
+/// The robot the record's case ran: robot with the case's settings (on a stand, gains, period), and
+/// the record's own conditions (its robot's stand, physics step, start pose and arena: how the record
+/// was made, whatever the robot being fitted says).
 [[nodiscard]] plant::RobotConfig case_robot(const Record& record, const plant::RobotConfig& robot);
 
 /// The telemetry of robot, ticked through the record's commands: the stop
@@ -134,7 +137,7 @@ struct Records {
 };
 
 struct Options {
-  int max_evaluations = 0;           ///< per run of the simplex; 0: 150 per free value
+  int max_evaluations = 0;           ///< per pass, restarts included; 0: 150 per free value
   double correlation_limit = 0.95;   ///< |correlation| above it: the two are not told apart
   int threads = 2;                   ///< records replayed at once
   bool linear_start = true;          ///< begin at the linear start where it gives values and pays
@@ -190,6 +193,7 @@ struct FitResult {
   int evaluations = 0;       ///< replays of all records, both passes and the Jacobians
   int passes = 0;            ///< 1, or 2 when values were left out and the rest fitted again
   std::string stop_reason;   ///< NLopt's, in words
+  bool converged = true;     ///< false when the evaluation budget ran out first
   plant::RobotConfig robot;  ///< start with the fitted values
 };
 
