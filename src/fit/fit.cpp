@@ -34,6 +34,10 @@ constexpr double kRestartGain = 0.005;
 // A direction the records cannot see: the scaled normal matrix's least eigenvalue below this share
 // of its greatest.
 constexpr double kFlatShare = 1e-8;
+// The length of the blocks the replays' score is cut into for its covariance: long beside the
+// residuals' memory (lag 50 ticks correlation 0.26), short beside a record (blocks of 0.25-1 s gave
+// the same errors; 2 s, five blocks a record, too small ones).
+constexpr double kBlockS = 1.0;
 
 // The scale of a value: its start, or a share of its range when it starts at 0.
 double scale_of(const plant::FreeParameter& p, double start) {
@@ -207,6 +211,78 @@ std::vector<double> stacked(const std::vector<std::vector<double>>& r) {
     out.insert(out.end(), one.begin(), one.end());
   }
   return out;
+}
+
+// The covariance of the score J^T r over the residuals' sources, the meat of the sandwich
+// (J^T J)^-1 M (J^T J)^-1 (docs/fit.md, "Uncertainty"). Measured values: J^T J (their residuals are
+// in their resolutions). Replays: their counts since the first tick carry every earlier error on, so
+// ticks are far from independent (lag-1 correlation 0.94 measured); each count residual is taken as
+// its change from the tick before, e_t = r_t - r_(t-1), with the Jacobian summed over the ticks
+// after, J~_t = sum over l >= t of J_l (so J~^T e = J^T r exactly), and the score is cut into blocks of
+// kBlockS: M = G / (G - 1) sum over blocks of g g^T, g = sum of J~^T e in the block. With more replay
+// records than values, each record's score J_rec^T r_rec a cluster of its own as well, and the
+// larger of the two kept (what one record cannot show, such as its battery drawn once, shows
+// between records).
+Eigen::MatrixXd score_covariance(const Records& records, const std::vector<std::vector<double>>& parts,
+                                 const Eigen::MatrixXd& J) {
+  const Eigen::Index m = J.cols();
+  Eigen::MatrixXd blocks = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd clusters = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd measured = Eigen::MatrixXd::Zero(m, m);
+  int block_count = 0;
+  Eigen::Index row = 0;
+  constexpr int kPerTick = 6;  // per wheel: counts, PWM
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const auto n = static_cast<Eigen::Index>(parts[k].size());
+    if (k >= records.replays.size()) {
+      const Eigen::MatrixXd Jm = J.middleRows(row, n);
+      measured += Jm.transpose() * Jm;
+      row += n;
+      continue;
+    }
+    const Record& record = records.replays[k];
+    const double period = link::robot_info(case_robot(record, record.robot)).period_s;
+    const auto per_block = static_cast<Eigen::Index>(std::max(1.0, std::round(kBlockS / period)));
+    const Eigen::Index ticks = n / kPerTick;
+    const Eigen::Map<const Eigen::VectorXd> r(parts[k].data(), n);
+    // J~ for the count rows: suffix sums over ticks, row by row.
+    Eigen::MatrixXd tilde = J.middleRows(row, n);
+    for (Eigen::Index t = ticks - 2; t >= 0; --t) {
+      for (Eigen::Index w = 0; w < 3; ++w) {
+        tilde.row(t * kPerTick + 2 * w) += tilde.row((t + 1) * kPerTick + 2 * w);
+      }
+    }
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(m);
+    for (Eigen::Index t = 0; t < ticks; ++t) {
+      for (Eigen::Index c = 0; c < kPerTick; ++c) {
+        const Eigen::Index i = t * kPerTick + c;
+        const bool count = c % 2 == 0;
+        const double e = count ? r(i) - (t > 0 ? r(i - kPerTick) : 0.0) : r(i);
+        g += tilde.row(i).transpose() * e;
+      }
+      if ((t + 1) % per_block == 0 || t + 1 == ticks) {
+        blocks += g * g.transpose();
+        ++block_count;
+        g.setZero();
+      }
+    }
+    const Eigen::VectorXd whole = J.middleRows(row, n).transpose() * r;
+    clusters += whole * whole.transpose();
+    row += n;
+  }
+  const auto replays = static_cast<double>(records.replays.size());
+  if (block_count > 1) {
+    blocks *= static_cast<double>(block_count) / static_cast<double>(block_count - 1);
+  }
+  if (replays > static_cast<double>(m) && replays > 1.0) {
+    clusters *= replays / (replays - 1.0);
+    // The larger, value by value: the one whose diagonal is larger, in the sum over the values.
+    const double a = (blocks.diagonal().array() / (blocks.diagonal().array() + clusters.diagonal().array() + 1e-300)).sum();
+    if (a < 0.5 * static_cast<double>(m)) {
+      blocks = clusters;
+    }
+  }
+  return blocks + measured;
 }
 
 }  // namespace
@@ -556,7 +632,7 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
     active[i] = i;
   }
   Eigen::MatrixXd inverse;  // of the normal matrix J^T J of the active values, at the optimum
-  double sigma_sq = 0.0;
+  Eigen::MatrixXd meat;     // the covariance of the score J^T r (score_covariance)
   for (int pass = 1; pass <= 2; ++pass) {
     Pass p{free, active, values, scale, start, evaluate, options};
     out.stop_reason = p.run();
@@ -564,7 +640,8 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
     out.passes = pass;
     // The Jacobian of the stacked residuals in each active value, by central differences.
     const auto robot_at = [&](const std::vector<double>& v) { return p.robot_at(v); };
-    const std::vector<double> r0 = stacked(evaluate.all(robot_at(values)));
+    const std::vector<std::vector<double>> r0_parts = evaluate.all(robot_at(values));
+    const std::vector<double> r0 = stacked(r0_parts);
     const auto n = static_cast<Eigen::Index>(r0.size());
     const auto m = static_cast<Eigen::Index>(active.size());
     Eigen::MatrixXd J(n, m);
@@ -585,10 +662,8 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
     for (const double v : r0) {
       cost += v * v;
     }
-    // Measured values' residuals are in their resolutions: a known scale, s^2 = 1. A replay's
-    // counts and PWM have none but the residuals' own scatter.
-    sigma_sq = records.replays.empty() ? 1.0 : n > m ? cost / static_cast<double>(n - m) : 0.0;
     const Eigen::MatrixXd normal = J.transpose() * J;
+    meat = score_covariance(records, r0_parts, J);
     // Identifiability, on the normal matrix scaled to unit diagonal.
     std::vector<std::size_t> unseen;
     const Eigen::VectorXd d = normal.diagonal().cwiseSqrt();
@@ -637,12 +712,13 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
       }
       out.correlation.assign(free.size(), std::vector<double>(free.size(), NAN));
       if (unseen.empty() && inverse.rows() == m) {
+        const Eigen::MatrixXd covariance = inverse * meat * inverse;  // the sandwich
         for (Eigen::Index a = 0; a < m; ++a) {
           const std::size_t ia = active[static_cast<std::size_t>(a)];
-          out.parameters[ia].standard_error = std::sqrt(sigma_sq * inverse(a, a));
+          out.parameters[ia].standard_error = std::sqrt(covariance(a, a));
           for (Eigen::Index b = 0; b < m; ++b) {
             out.correlation[ia][active[static_cast<std::size_t>(b)]] =
-                inverse(a, b) / std::sqrt(inverse(a, a) * inverse(b, b));
+                covariance(a, b) / std::sqrt(covariance(a, a) * covariance(b, b));
           }
         }
       }

@@ -195,6 +195,39 @@ TEST(FitTest, ARecordOnAStandIsReplayedOnAStandWhateverTheStartRobotSays) {
   EXPECT_TRUE(r.converged);
 }
 
+// Seeded noisy records: the robot as a real one runs, its battery and each segment's rolling
+// resistance drawn from the seed (the paper's variation: 0.1 V, 4 %), which the replay cannot know.
+// Over six records, one fit each, the motor constants' errors are what honest standard errors give:
+// at least 15 of the 18 within two of their reported standard errors and every one within three
+// (measured: 17 of 18 within two, the largest 2.15, wheel 3's five of six near two: docs/fit.md,
+// "Doubtful"). With s^2 (J^T J)^-1 the errors were 25-140 standard errors.
+TEST(FitTest, OnSeededNoisyRecordsTheMotorConstantsErrorsAreTheirStandardErrors) {
+  plant::RobotConfig truth;
+  truth.tolerances.motor_constant_scale = {1.07, 0.95, 1.0};
+  bench::Scenario s = excitation();
+  s.variation.battery_sd_v = 0.1;
+  s.variation.rolling_resistance_sd = 0.04;
+  const std::vector<std::string> keys{"tolerances.motor_constant_scale"};
+  int within_two = 0;
+  int values = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const bench::Case c{"default", {}, {}};
+    link::SimLink sim(link::configured(truth, link::RobotSetup{seed, {}, {}, {}, {}}));
+    const bench::CaseRun run = bench::run_case(sim, s, c, seed);
+    const std::vector<Record> records{record_of(run, c, truth, "noisy")};
+    const FitResult r = fit(records, plant::RobotConfig{}, plant::free_parameters(keys));
+    for (std::size_t w = 0; w < 3; ++w) {
+      const ParameterFit& p = r.parameters[w];
+      ASSERT_TRUE(p.identified) << p.key;
+      const double z = std::abs(p.value - truth.tolerances.motor_constant_scale[w]) / p.standard_error;
+      EXPECT_LT(z, 3.0) << "seed " << seed << " " << p.key << ": " << p.value << " +- " << p.standard_error;
+      within_two += z < 2.0 ? 1 : 0;
+      ++values;
+    }
+  }
+  EXPECT_GE(within_two, 15) << "of " << values;
+}
+
 TEST(FitTest, RecordsOfAnotherRobotOrNoneAreRefused) {
   const std::vector<Record> records{recorded(plant::RobotConfig{}, excitation())};
   plant::RobotConfig faster;
