@@ -285,6 +285,32 @@ Eigen::MatrixXd score_covariance(const Records& records, const std::vector<std::
   return blocks + measured;
 }
 
+// Refuses a log record whose robot ran other firmware modes than its segments command (a log replayed
+// under another scenario than the one that ran: a new user's fit went on at a residual of 54). A
+// segment's first ticks may still show the mode before it (the command is in force from the tick
+// after it is sent).
+void check_modes(const Record& record) {
+  int wrong = 0;
+  std::size_t first_wrong = 0;
+  int segments = 1;
+  for (std::size_t k = 1; k < record.ticks.size(); ++k) {
+    const RecordTick& t = record.ticks[k];
+    if (t.segment != record.ticks[k - 1].segment) {
+      ++segments;
+    }
+    if (t.telemetry.mode != bench::mode_of(t.command)) {
+      first_wrong = wrong == 0 ? k : first_wrong;
+      ++wrong;
+    }
+  }
+  if (wrong > 2 * segments) {
+    throw std::invalid_argument(record.source + ": at " + std::to_string(wrong) + " of " +
+                                std::to_string(record.ticks.size()) +
+                                " ticks its robot ran another mode than the scenario's segment commands (the first at "
+                                "tick " + std::to_string(first_wrong) + "): is it a record of this scenario?");
+  }
+}
+
 }  // namespace
 
 Record record_of(const bench::CaseRun& run, const bench::Case& c, const plant::RobotConfig& robot,
@@ -323,7 +349,7 @@ Record load_record(const std::string& telemetry_csv, const std::string& scenario
     throw std::invalid_argument(telemetry_csv + ": cannot be a record: " + run.incomplete_reason);
   }
   Record out = record_of(run, c, base, telemetry_csv);
-  out.robot_from = r.robot_file;
+  out.robot_from = r.robot_file;  // (a CSV has no mode column for check_modes)
   return out;
 }
 
@@ -372,6 +398,7 @@ Record load_log_record(const std::string& log, const std::string& scenario_file,
   }
   Record out = record_of(run, c, base, log);
   out.robot_from = from;
+  check_modes(out);
   return out;
 }
 

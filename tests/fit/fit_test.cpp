@@ -4,6 +4,7 @@
 #include "omni/fit/fit.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -173,6 +174,14 @@ TEST(FitTest, AnLcmLogOfARunIsARecordOfTheRobotItsStatusNamed) {
   const FitResult f = fit(std::vector<Record>{r}, plant::RobotConfig{}, plant::free_parameters(keys));
   EXPECT_NEAR(named(f, keys[0]).value, 1.07, 0.02 * 1.07);
   EXPECT_NEAR(named(f, keys[1]).value, 0.95, 0.02 * 0.95);
+  // Under another scenario of one case (a new user's fit of this log under a stand test went on).
+  const std::string other = ::testing::TempDir() + "omni_fit_other.yaml";
+  {
+    std::ofstream file(other);
+    file << "name: other\nsequence:\n  - {command: raw_pwm, values: [60, 60, 60], until: {duration_s: 6}}\n";
+  }
+  EXPECT_THAT([&] { (void)load_log_record(path, other, "robot"); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("is it a record of this scenario?")));
   EXPECT_THAT([&] { (void)load_log_record(path, "", "robot"); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("an LCM log names no scenario; give --scenario")));
   EXPECT_THAT([&] { (void)load_log_record(path, "table1-pi-tuning", "robot"); },
