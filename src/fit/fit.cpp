@@ -685,10 +685,6 @@ FitResult fit(const Records& records, const plant::RobotConfig& start,
         J(k, j) = (ru[static_cast<std::size_t>(k)] - rd[static_cast<std::size_t>(k)]) / (up[i] - down[i]);
       }
     }
-    double cost = 0.0;
-    for (const double v : r0) {
-      cost += v * v;
-    }
     const Eigen::MatrixXd normal = J.transpose() * J;
     meat = score_covariance(records, r0_parts, J);
     // Identifiability, on the normal matrix scaled to unit diagonal.
