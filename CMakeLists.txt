@@ -197,6 +197,7 @@ target_compile_definitions(omni_config PRIVATE OMNI_DEFAULT_DATA_DIR="${PROJECT_
 
 # The sketch built for the Mega 2560 (firmware/arduino/), as the Arduino IDE builds it, with
 # Debian's avr-gcc and Arduino core: the ELF the avr part runs. Built when avr-g++ is here.
+# It depends on every header the sketch includes: the firmware core and the motion code it runs.
 find_program(OMNI_AVR_GXX_PROGRAM avr-g++)
 set(OMNI_SKETCH_ELF "")
 if(OMNI_AVR_GXX_PROGRAM AND EXISTS /usr/share/arduino/hardware/arduino/avr/cores/arduino)
@@ -204,7 +205,8 @@ if(OMNI_AVR_GXX_PROGRAM AND EXISTS /usr/share/arduino/hardware/arduino/avr/cores
   set(OMNI_SKETCH_ELF ${OMNI_SKETCH_DIR}/omni_firmware.elf)
   file(GLOB OMNI_SKETCH_SOURCES CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/firmware/arduino/omni_firmware/*
-       ${PROJECT_SOURCE_DIR}/include/omni/firmware/*.hpp)
+       ${PROJECT_SOURCE_DIR}/include/omni/firmware/*.hpp
+       ${PROJECT_SOURCE_DIR}/include/omni/motion/*.hpp)
   add_custom_command(
     OUTPUT ${OMNI_SKETCH_ELF}
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/firmware/arduino_build.sh ${PROJECT_SOURCE_DIR}

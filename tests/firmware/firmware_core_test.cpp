@@ -6,6 +6,8 @@
 #include <numbers>
 #include <string>
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "omni/core/kinematics.hpp"
@@ -198,6 +200,26 @@ TEST(FirmwareCoreTest, PollTicksOncePerPeriod) {
     ticks += dut.poll() ? 1 : 0;
   }
   EXPECT_EQ(ticks, 11);  // at 0, 15, ..., 150 ms
+}
+
+TEST(FirmwareCoreTest, ALoopHeldUpTicksOnceAndKeepsThePeriodAfter) {
+  // The sketch planning a figure-eight held its loop up 343 ms; the missed ticks then ran one after
+  // another as fast as the loop came round, each 11 ms after the last where the speeds take 15.
+  FakeHal hal;
+  Core dut(paper_config(), hal);
+  hal.now_us = 0;
+  ASSERT_TRUE(dut.poll());
+  hal.now_us = 343000;  // held up
+  EXPECT_TRUE(dut.poll());
+  std::vector<uint32_t> at;
+  for (uint32_t t = 343000; t <= 343000 + 60000; t += 500) {
+    hal.now_us = t;
+    if (dut.poll()) {
+      at.push_back(t);
+    }
+  }
+  // Then a tick every 15 ms from the late one, none in between.
+  EXPECT_EQ(at, (std::vector<uint32_t>{358000, 373000, 388000, 403000}));
 }
 
 TEST(FirmwareCoreTest, SetGainsRefusesBadGains) {

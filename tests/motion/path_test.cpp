@@ -162,6 +162,38 @@ TEST(ClosedCurveTest, ACircleStaysOnItsRadiusAtItsSpeedAndEndsWhereItStarted) {
   EXPECT_GT(vy, 0.0);  // it leaves along its heading (+y)
 }
 
+// The board plans in float without an FPU, its table built without a sine and a cosine a point:
+// in float the curve is the double one to float's rounding, on every part of every lap (a
+// two-term cosine recurrence restarted every 16 points once grew its error 80-fold a restart and
+// overflowed the figure-eight's length).
+TEST(ClosedCurveTest, InFloatBothCurvesAreTheDoubleOnesToFloatRounding) {
+  for (const CurveShape shape : {kCircle, kFigureEight}) {
+    for (const double size : {0.4, 1.2, 3.0}) {
+      const auto wide = ClosedCurve<double>::plan(shape, size, 2.0, 0.3, 0.5, 0.2, -0.1, 0.7);
+      const auto narrow = ClosedCurve<float>::plan(shape, static_cast<float>(size), 2.0F, 0.3F, 0.5F,
+                                                   0.2F, -0.1F, 0.7F);
+      ASSERT_TRUE(narrow.valid());
+      EXPECT_NEAR(narrow.perimeter(), wide.perimeter(), 2e-6 * wide.perimeter()) << shape << " " << size;
+      double worst = 0.0;
+      for (int k = 0; k <= 1000; ++k) {
+        const double arc = 2.0 * wide.perimeter() * k / 1000.0;
+        double x = 0.0;
+        double y = 0.0;
+        double tx = 0.0;
+        double ty = 0.0;
+        wide.point_at_arc(arc, x, y, tx, ty);
+        float xf = 0.0F;
+        float yf = 0.0F;
+        float txf = 0.0F;
+        float tyf = 0.0F;
+        narrow.point_at_arc(static_cast<float>(arc), xf, yf, txf, tyf);
+        worst = std::max(worst, std::hypot(xf - x, yf - y));
+      }
+      EXPECT_LT(worst, 1e-5 * size) << shape << " " << size;
+    }
+  }
+}
+
 TEST(ClosedCurveTest, AFigureEightIsRunAtAConstantSpeedAlongItsArc) {
   const double size = 1.6;
   const double speed = 0.3;

@@ -324,13 +324,19 @@ class FirmwareCore {
   }
 
   /// For the Arduino loop: runs tick() when a period has passed since the last one. Returns true
-  /// when it ticked.
+  /// when it ticked. A tick a whole period or more late (the loop held up: a curve's plan takes
+  /// 217-343 ms on the Mega) starts the schedule again from now: catching the missed ticks up one
+  /// after another would run them 11 ms apart where the speeds and the plan's clock take 15, and
+  /// the robot drove 27 % faster than it measured for a second (docs/arduino.md, "Agreement").
   bool poll() noexcept {
     const uint32_t now = hal_.micros();
     if (static_cast<int32_t>(now - next_tick_us_) < 0) {
       return false;
     }
     next_tick_us_ += period_us_;
+    if (static_cast<int32_t>(now - next_tick_us_) >= 0) {
+      next_tick_us_ = now + period_us_;
+    }
     tick();
     return true;
   }

@@ -230,16 +230,15 @@ class ClosedCurve {
     const Scalar two_pi = Scalar(6.28318530717958647692);
     const Scalar h = two_pi / Scalar(Intervals);
     out.table_[0] = Scalar(0);
-    Scalar norm_lo = out.tangent_norm(Scalar(0));
-    for (int k = 0; k < Intervals; ++k) {
-      const Scalar phi = h * Scalar(k);
-      const Scalar norm_hi = out.tangent_norm(h * Scalar(k + 1));
-      out.table_[k + 1] = out.table_[k] + h / Scalar(6) *
-                                              (norm_lo + Scalar(4) * out.tangent_norm(phi + Scalar(0.5) * h) + norm_hi);
-      out.slope_[k] = norm_lo > Scalar(0) ? Scalar(1) / norm_lo : Scalar(0);
-      norm_lo = norm_hi;
+    if (out.shape_ == kCircle) {
+      // |p'(phi)| = r: the arc length r phi.
+      for (int k = 0; k <= Intervals; ++k) {
+        out.table_[k] = out.size_ * h * Scalar(k);
+        out.slope_[k] = Scalar(1) / out.size_;
+      }
+    } else {
+      build_figure_eight_table(h);
     }
-    out.slope_[Intervals] = out.slope_[0];
     out.profile_ = BangBang1D<Scalar>::plan(Scalar(0), Scalar(0), laps * out.perimeter(), speed, a_max);
     out.valid_ = out.profile_.valid();
   }
@@ -275,6 +274,58 @@ class ClosedCurve {
   }
 
  private:
+  // The figure-eight's table: |p'(phi)| = a sqrt(cos^2 phi + cos^2 2 phi) is even about pi / 2
+  // and of period pi, so Simpson's rule runs over the first quarter only and the rest is its mirror
+  // (s(pi - phi) = 2 L - s(phi), s(phi + pi) = 2 L + s(phi), L the quarter's length). The cosines at
+  // the half steps d = h / 2 come from turning (cos, sin) by d, taken exactly every 16th: a
+  // rotation's error grows by a rounding a step (the two-term recurrence cos((j + 1) d) =
+  // 2 cos d cos(j d) - cos((j - 1) d) multiplies an error by about 1 / sin d at each exact restart,
+  // and overflowed). Soft float on the Mega: a sine and a cosine per point held its loop up 343 ms.
+  void build_figure_eight_table(Scalar h) {
+    static_assert(Intervals % 4 == 0, "the figure-eight's table mirrors its quarters");
+    const int quarter = Intervals / 4;
+    const Scalar d = Scalar(0.5) * h;
+    const Scalar cos_d = cos_of(d);
+    const Scalar sin_d = sin_of(d);
+    Scalar c = Scalar(1);
+    Scalar s = Scalar(0);
+    int j_now = 0;
+    const auto norm_at = [&](int j) -> Scalar {
+      while (j_now < j) {
+        ++j_now;
+        if (j_now % 16 == 0) {
+          c = cos_of(d * Scalar(j_now));
+          s = sin_of(d * Scalar(j_now));
+        } else {
+          const Scalar c_next = c * cos_d - s * sin_d;
+          s = s * cos_d + c * sin_d;
+          c = c_next;
+        }
+      }
+      const Scalar c2 = Scalar(2) * c * c - Scalar(1);
+      return Scalar(0.5) * size_ * sqrt_of(c * c + c2 * c2);
+    };
+    table_[0] = Scalar(0);
+    Scalar norm_lo = norm_at(0);
+    for (int k = 0; k < quarter; ++k) {
+      const Scalar norm_mid = norm_at(2 * k + 1);
+      const Scalar norm_hi = norm_at(2 * k + 2);
+      table_[k + 1] = table_[k] + h / Scalar(6) * (norm_lo + Scalar(4) * norm_mid + norm_hi);
+      slope_[k] = Scalar(1) / norm_lo;
+      norm_lo = norm_hi;
+    }
+    slope_[quarter] = Scalar(1) / norm_lo;
+    const Scalar half = Scalar(2) * table_[quarter];
+    for (int k = quarter + 1; k <= 2 * quarter; ++k) {
+      table_[k] = half - table_[2 * quarter - k];
+      slope_[k] = slope_[2 * quarter - k];
+    }
+    for (int k = 2 * quarter + 1; k <= Intervals; ++k) {
+      table_[k] = half + table_[k - 2 * quarter];
+      slope_[k] = slope_[k - 2 * quarter];
+    }
+  }
+
   // The curve in its own frame and its derivative d p / d phi.
   void local(Scalar phi, Scalar& px, Scalar& py, Scalar& dx, Scalar& dy) const {
     if (shape_ == kCircle) {
@@ -289,15 +340,6 @@ class ClosedCurve {
       dx = a * cos_of(phi);
       dy = a * cos_of(Scalar(2) * phi);
     }
-  }
-
-  Scalar tangent_norm(Scalar phi) const {
-    Scalar px;
-    Scalar py;
-    Scalar dx;
-    Scalar dy;
-    local(phi, px, py, dx, dy);
-    return sqrt_of(dx * dx + dy * dy);
   }
 
   // phi of arc length arc: the whole laps, then the table row below, and within it the cubic
