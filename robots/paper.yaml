@@ -48,9 +48,9 @@ firmware:                        # the paper's chosen tuning (Table 1)
   command_timeout_s: 0.5
   max_wheel_speed_rad_s: 30
 
-tolerances:                      # this robot as built: wheel 2 0.56 mm larger in radius, wheel 3 as
-  wheel_radius_scale: [1.0, 1.011, 0.989]     # much smaller, their motors' constants 1 % either
-  motor_constant_scale: [1.0, 1.01, 0.99]     # side; identified from Table 2 + Fig. 9 together
+tolerances:                      # this robot as built: wheel 2 0.66 mm larger in radius, wheel 3 as
+  wheel_radius_scale: [1.0, 1.013, 0.987]     # much smaller, their motors' constants 1.4 % either
+  motor_constant_scale: [1.0, 1.014, 0.986]   # side; fitted to Table 2 + Fig. 9 by omni-bench fit
                                               # (docs/paper-results.md, "The robot as built")
   resistance_scale: [1.0, 1.0, 1.0]
   mount_offset_deg: [0, 0, 0]

@@ -184,8 +184,8 @@ TEST(RobotFileTest, ShippedPaperRobotLoads) {
   const plant::RobotConfig c = load_robot_config(OMNI_SOURCE_DIR "/robots/paper.yaml");
   EXPECT_EQ(c.name, "paper");
   EXPECT_EQ(c.motor.resistance_ohm, 8.0);
-  EXPECT_EQ(c.tolerances.wheel_radius_scale[1], 1.011);
-  EXPECT_EQ(c.tolerances.motor_constant_scale[2], 0.99);
+  EXPECT_EQ(c.tolerances.wheel_radius_scale[1], 1.013);
+  EXPECT_EQ(c.tolerances.motor_constant_scale[2], 0.986);
   EXPECT_EQ(c.geometry.wheel_angles_rad[1], plant::RobotConfig{}.geometry.wheel_angles_rad[1]);
   EXPECT_FALSE(c.sim.lifted);
 }

@@ -310,6 +310,13 @@ TEST(FitTest, ThePapersMeasurementsAreMetWithinTheirResolution) {
   // Wheel 2 larger than wheel 3, its motor stronger: the strip docs/paper-results.md found by hand.
   EXPECT_GT(named(r, keys[0]).value, 1.005);
   EXPECT_GT(named(r, keys[1]).value, 1.005);
+  // The shipped robot is this fit, rounded to what the measurements support: within a standard
+  // error of each value, wheel 3 its mirror.
+  const plant::RobotConfig shipped = config::load_robot_config(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml");
+  EXPECT_NEAR(shipped.tolerances.wheel_radius_scale[1], named(r, keys[0]).value, named(r, keys[0]).standard_error);
+  EXPECT_NEAR(shipped.tolerances.motor_constant_scale[1], named(r, keys[1]).value, named(r, keys[1]).standard_error);
+  EXPECT_DOUBLE_EQ(shipped.tolerances.wheel_radius_scale[2], 2.0 - shipped.tolerances.wheel_radius_scale[1]);
+  EXPECT_DOUBLE_EQ(shipped.tolerances.motor_constant_scale[2], 2.0 - shipped.tolerances.motor_constant_scale[1]);
 }
 
 TEST(FitTest, AMeasurementNoPaperScenarioReportsOrAZeroWithoutResolutionIsRefused) {
