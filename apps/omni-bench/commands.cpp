@@ -300,7 +300,7 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
 
 int analyze_command(const AnalyzeArgs& args) {
   const std::string& log = args.record;
-  const bool csv = log.size() > 4 && log.compare(log.size() - 4, 4, ".csv") == 0;
+  const bool csv = is_csv_record(log);
   bench::Scenario scenario;
   bench::LinkFactory replay;
   // The tracker of motion segments ran on the robot file's motion settings: the folder's robot.yaml

@@ -73,6 +73,12 @@ struct FitArgs {
 };
 int fit_command(const FitArgs& args);
 
+/// True for a run folder's telemetry CSV (analyze and fit read it with its folder); anything else
+/// they read is an lcm-logger log.
+inline bool is_csv_record(const std::string& path) {
+  return path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0;
+}
+
 struct KinematicsArgs {
   double vx = 0.5;
   double vy = 0.0;

@@ -119,7 +119,7 @@ int fit_command(const FitArgs& args) {
   const std::vector<plant::FreeParameter> free = plant::free_parameters(args.free);
   // A telemetry.csv with its run folder, else an lcm-logger log of --scenario by --name.
   const auto load = [&args](const std::string& path) {
-    const bool csv = path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0;
+    const bool csv = is_csv_record(path);
     fit::Record r = csv ? fit::load_record(path, args.scenario, {}, args.seed)
                         : fit::load_log_record(path, args.scenario, args.name, {}, args.seed);
     if (!csv) {

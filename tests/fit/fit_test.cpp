@@ -15,6 +15,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "../support/excitation.hpp"
+#include "../support/fit_record.hpp"
 #include "../support/lcm_log.hpp"
 
 #include "omni/bench/experiment.hpp"
@@ -35,9 +36,7 @@ using omni::testing::excitation;
 
 // The record of the scenario run on robot (one case: c).
 Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, const bench::Case& c = {"default", {}, {}}) {
-  link::SimLink sim(link::configured(robot, link::RobotSetup{1, c.overrides.lifted, {}, {}, {}}));
-  const bench::CaseRun run = bench::run_case(sim, s, c, 1);
-  return record_of(run, c, robot, "synthetic");
+  return omni::testing::simulated_record(robot, s, c, 1, "synthetic");
 }
 
 plant::RobotConfig hidden() {
@@ -221,9 +220,7 @@ TEST(FitTest, OnSeededNoisyRecordsTheMotorConstantsErrorsAreTheirStandardErrors)
   int values = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const bench::Case c{"default", {}, {}};
-    link::SimLink sim(link::configured(truth, link::RobotSetup{seed, {}, {}, {}, {}}));
-    const bench::CaseRun run = bench::run_case(sim, s, c, seed);
-    const std::vector<Record> records{record_of(run, c, truth, "noisy")};
+    const std::vector<Record> records{omni::testing::simulated_record(truth, s, c, seed, "noisy")};
     const FitResult r = fit(records, plant::RobotConfig{}, plant::free_parameters(keys));
     for (std::size_t w = 0; w < 3; ++w) {
       const ParameterFit& p = r.parameters[w];

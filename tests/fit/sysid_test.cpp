@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/excitation.hpp"
+#include "../support/fit_record.hpp"
 
 #include "omni/bench/experiment.hpp"
 #include "omni/link/sim_link.hpp"
@@ -28,9 +29,7 @@ const auto segment = omni::testing::timed_segment;
 Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, bool lifted = true) {
   bench::Case c{lifted ? "lifted" : "floor", {}, {}};
   c.overrides.lifted = lifted;
-  link::SimLink sim(link::configured(robot, link::RobotSetup{robot.sim.seed, lifted, {}, {}, {}}));
-  const bench::CaseRun run = bench::run_case(sim, s, c, robot.sim.seed);
-  return record_of(run, c, robot, lifted ? "stand" : "floor");
+  return omni::testing::simulated_record(robot, s, c, robot.sim.seed, lifted ? "stand" : "floor");
 }
 
 // fit_test's hidden robot: motor constants 1.07 / 0.95 / 1.0, Coulomb friction 1.5x (0.03 N m).
