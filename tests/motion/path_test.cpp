@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -166,6 +167,17 @@ TEST(ClosedCurveTest, ACircleStaysOnItsRadiusAtItsSpeedAndEndsWhereItStarted) {
 // in float the curve is the double one to float's rounding, on every part of every lap (a
 // two-term cosine recurrence restarted every 16 points once grew its error 80-fold a restart and
 // overflowed the figure-eight's length).
+// A curve's point at arc length arc, in the curve's own scalar.
+template <typename Curve, typename Scalar>
+std::pair<double, double> point_at(const Curve& curve, Scalar arc) {
+  Scalar x{};
+  Scalar y{};
+  Scalar tx{};
+  Scalar ty{};
+  curve.point_at_arc(arc, x, y, tx, ty);
+  return {x, y};
+}
+
 TEST(ClosedCurveTest, InFloatBothCurvesAreTheDoubleOnesToFloatRounding) {
   for (const CurveShape shape : {kCircle, kFigureEight}) {
     for (const double size : {0.4, 1.2, 3.0}) {
@@ -177,16 +189,8 @@ TEST(ClosedCurveTest, InFloatBothCurvesAreTheDoubleOnesToFloatRounding) {
       double worst = 0.0;
       for (int k = 0; k <= 1000; ++k) {
         const double arc = 2.0 * wide.perimeter() * k / 1000.0;
-        double x = 0.0;
-        double y = 0.0;
-        double tx = 0.0;
-        double ty = 0.0;
-        wide.point_at_arc(arc, x, y, tx, ty);
-        float xf = 0.0F;
-        float yf = 0.0F;
-        float txf = 0.0F;
-        float tyf = 0.0F;
-        narrow.point_at_arc(static_cast<float>(arc), xf, yf, txf, tyf);
+        const auto [x, y] = point_at(wide, arc);
+        const auto [xf, yf] = point_at(narrow, static_cast<float>(arc));
         worst = std::max(worst, std::hypot(xf - x, yf - y));
       }
       EXPECT_LT(worst, 1e-5 * size) << shape << " " << size;
