@@ -37,6 +37,13 @@ struct IsArray : std::false_type {};
 template <std::size_t N>
 struct IsArray<std::array<double, N>> : std::true_type {};
 
+/// An optional member (a number or a per-wheel list): no default; written, read and documented as
+/// its value when given.
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
 /// A table's member type: T for a Field whose member points at a T.
 template <typename S, typename M>
 using MemberType = std::remove_reference_t<decltype(std::declval<S&>().*std::declval<M>())>;
@@ -90,8 +97,8 @@ std::string text_of(const Field<S, M>& f, const T& value) {
     return value ? "true" : "false";
   } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint64_t>) {
     return std::to_string(value);
-  } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-    return value ? num(*value) : "";
+  } else if constexpr (IsOptional<T>::value) {
+    return value ? text_of(f, *value) : "";
   } else if constexpr (IsArray<T>::value) {
     return list(value, f.in_degrees);
   } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
@@ -132,7 +139,7 @@ void record_defaults(const std::string& path, std::span<const Field<S, M>> field
     std::visit(
         [&](auto member) {
           using T = MemberType<S, decltype(member)>;
-          if constexpr (std::is_same_v<T, std::optional<double>>) {
+          if constexpr (IsOptional<T>::value) {
             return;
           } else if constexpr (std::is_same_v<T, Pose2>) {
             record_defaults(key, plant::fields_of<T>(), defaulted);
@@ -181,6 +188,10 @@ void read_value(Reader& r, const YAML::Node& node, const std::string& path, cons
   } else if constexpr (std::is_same_v<T, std::optional<double>>) {
     double v = 0.0;
     r.number(node, path, f.key, v, member);
+    value = v;
+  } else if constexpr (IsOptional<T>::value) {
+    typename T::value_type v{};
+    read_value(r, node, path, f, v, defaulted);
     value = v;
   } else if constexpr (std::is_same_v<T, int>) {
     r.integer(node, path, f.key, value);
@@ -307,9 +318,9 @@ void write_fields(std::ostream& y, const S& value, const S& dflt,
           const T& v = value.*member;
           const T& d = dflt.*member;
           const bool is_default = defaulted.count(key) != 0 && equal_values(v, d);
-          if constexpr (std::is_same_v<T, std::optional<double>>) {
+          if constexpr (IsOptional<T>::value) {
             if (v) {
-              y << indent << f.key << ": " << num(*v) << "\n";
+              y << indent << f.key << ": " << text_of(f, *v) << "\n";
             }
           } else if constexpr (IsVector<T>::value) {
             using Item = typename T::value_type;
@@ -364,7 +375,7 @@ std::string allowed_text(const Field<S, M>& f) {
   }
   if constexpr (std::is_same_v<T, int>) {
     range = range.empty() ? "whole" : "whole, " + range;
-  } else if constexpr (IsArray<T>::value) {
+  } else if constexpr (IsArray<T>::value || std::is_same_v<T, std::optional<plant::PerWheel>>) {
     range = range.empty() ? "" : "each " + range;
   } else if constexpr (std::is_same_v<T, bool>) {
     range = "true, false";
@@ -396,7 +407,7 @@ void doc_rows(std::ostream& out, const std::string& path, const S& dflt,
           using T = MemberType<S, decltype(member)>;
           const T& d = dflt.*member;
           std::string shown = text_of(f, d);
-          if constexpr (std::is_same_v<T, std::optional<double>>) {
+          if constexpr (IsOptional<T>::value) {
             shown = "-";
           } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
             shown = "`" + shown + "`";

@@ -228,6 +228,31 @@ TEST(RobotFileTest, WrittenFileReadsBackTheSameValues) {
   EXPECT_EQ(back.arena.boxes.size(), 1u);
 }
 
+// A calibration's per-wheel radii: what the firmware believes, wheel by wheel; the true instance is
+// them times the tolerances. Read, written back, refused out of range or short.
+TEST(RobotFileTest, PerWheelRadiiAreReadWrittenBackAndTheInstanceScalesThem) {
+  const plant::RobotConfig c = parse_robot_config(
+      "geometry: {wheel_radii_m: [0.051, 0.0517, 0.0503]}\ntolerances: {wheel_radius_scale: [1, 1.01, 1]}\n",
+      "cal.yaml");
+  ASSERT_TRUE(c.geometry.wheel_radii_m.has_value());
+  EXPECT_EQ(c.geometry.radius_of(1), 0.0517);
+  EXPECT_EQ(c.geometry.radius_of(2), 0.0503);
+  const plant::RobotConfig back = parse_robot_config(to_yaml(c), "written.yaml");
+  EXPECT_EQ(back.geometry.wheel_radii_m, c.geometry.wheel_radii_m);
+  EXPECT_EQ(to_yaml(back), to_yaml(c));
+  const plant::RobotInstance instance = plant::resolve_instance(c);
+  EXPECT_DOUBLE_EQ(instance.geometry.radius_of(1), 0.0517 * 1.01);
+  EXPECT_DOUBLE_EQ(instance.geometry.radius_of(2), 0.0503);
+  // Without the key the nominal radius stands for every wheel, and nothing is written.
+  const plant::RobotConfig plain = parse_robot_config("geometry: {wheel_radius_m: 0.05}\n", "plain.yaml");
+  EXPECT_FALSE(plain.geometry.wheel_radii_m.has_value());
+  EXPECT_EQ(to_yaml(plain).find("wheel_radii_m"), std::string::npos);
+  EXPECT_THAT(refusal("geometry: {wheel_radii_m: [0.05, 0.05]}\n"),
+              HasSubstr("geometry.wheel_radii_m: expected a list of 3 numbers"));
+  EXPECT_THAT(refusal("geometry: {wheel_radii_m: [0.05, 0.05, 1.5]}\n"),
+              AllOf(HasSubstr("geometry.wheel_radii_m[2]"), HasSubstr("must be in (0, 1]")));
+}
+
 TEST(RobotFileTest, RefusesUnknownKeysNamingWhereAndWhatIsAllowed) {
   EXPECT_THAT(refusal("motor:\n  resistanse_ohm: 8\n"),
               AllOf(StartsWith("bad.yaml:2:3: motor.resistanse_ohm: unknown key"),

@@ -28,8 +28,8 @@ namespace omni::plant {
 template <typename S>
 using RobotMember =
     std::variant<double S::*, int S::*, bool S::*, std::uint64_t S::*, std::optional<double> S::*,
-                 PerWheel S::*, std::array<double, 2> S::*, ZeroPwm S::*, Pose2 S::*,
-                 std::vector<StaticBox> S::*, std::vector<StaticCircle> S::*>;
+                 PerWheel S::*, std::optional<PerWheel> S::*, std::array<double, 2> S::*, ZeroPwm S::*,
+                 Pose2 S::*, std::vector<StaticBox> S::*, std::vector<StaticCircle> S::*>;
 
 template <typename S>
 using RobotField = Field<S, RobotMember<S>>;
@@ -46,6 +46,12 @@ inline constexpr double kMaxMountToleranceRad = 0.1745;
 inline constexpr RobotField<OmniGeometry> kGeometryFields[] = {
     {.key = "wheel_radius_m", .member = &OmniGeometry::wheel_radius_m, .unit = "m",
      .bounds = above(0.0, kMaxWheelRadiusM), .doc = "nominal wheel radius r",
+     .checked_by = CheckedBy::kElsewhere},
+    {.key = "wheel_radii_m", .member = &OmniGeometry::wheel_radii_m, .unit = "m",
+     .bounds = above(0.0, kMaxWheelRadiusM),
+     .doc = "per-wheel radii r_i in place of wheel_radius_m, wheel by wheel (a calibration's result): "
+            "what the firmware's kinematics and the odometry take; the true radius is r_i times "
+            "`tolerances.wheel_radius_scale`",
      .checked_by = CheckedBy::kElsewhere},
     {.key = "base_radius_m", .member = &OmniGeometry::base_radius_m, .unit = "m",
      .bounds = above(0.0, kMaxBaseRadiusM), .doc = "centre to wheel contact, R",
