@@ -44,6 +44,16 @@ struct IsOptional : std::false_type {};
 template <typename T>
 struct IsOptional<std::optional<T>> : std::true_type {};
 
+/// T, or what an optional T holds.
+template <typename T>
+struct Held {
+  using type = T;
+};
+template <typename T>
+struct Held<std::optional<T>> {
+  using type = T;
+};
+
 /// A table's member type: T for a Field whose member points at a T.
 template <typename S, typename M>
 using MemberType = std::remove_reference_t<decltype(std::declval<S&>().*std::declval<M>())>;
@@ -185,10 +195,6 @@ void read_value(Reader& r, const YAML::Node& node, const std::string& path, cons
         r.alias(member, key, 1.0, "");
       }
     }
-  } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-    double v = 0.0;
-    r.number(node, path, f.key, v, member);
-    value = v;
   } else if constexpr (IsOptional<T>::value) {
     typename T::value_type v{};
     read_value(r, node, path, f, v, defaulted);
@@ -375,7 +381,7 @@ std::string allowed_text(const Field<S, M>& f) {
   }
   if constexpr (std::is_same_v<T, int>) {
     range = range.empty() ? "whole" : "whole, " + range;
-  } else if constexpr (IsArray<T>::value || std::is_same_v<T, std::optional<plant::PerWheel>>) {
+  } else if constexpr (IsArray<typename Held<T>::type>::value) {
     range = range.empty() ? "" : "each " + range;
   } else if constexpr (std::is_same_v<T, bool>) {
     range = "true, false";

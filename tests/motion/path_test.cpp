@@ -163,10 +163,6 @@ TEST(ClosedCurveTest, ACircleStaysOnItsRadiusAtItsSpeedAndEndsWhereItStarted) {
   EXPECT_GT(vy, 0.0);  // it leaves along its heading (+y)
 }
 
-// The board plans in float without an FPU, its table built without a sine and a cosine a point:
-// in float the curve is the double one to float's rounding, on every part of every lap (a
-// two-term cosine recurrence restarted every 16 points once grew its error 80-fold a restart and
-// overflowed the figure-eight's length).
 // A curve's point at arc length arc, in the curve's own scalar.
 template <typename Curve, typename Scalar>
 std::pair<double, double> point_at(const Curve& curve, Scalar arc) {
@@ -178,6 +174,10 @@ std::pair<double, double> point_at(const Curve& curve, Scalar arc) {
   return {x, y};
 }
 
+// The board plans in float without an FPU, its table built without a sine and a cosine a point:
+// in float the curve is the double one to float's rounding, on every part of every lap (a
+// two-term cosine recurrence restarted every 16 points once grew its error 80-fold a restart and
+// overflowed the figure-eight's length).
 TEST(ClosedCurveTest, InFloatBothCurvesAreTheDoubleOnesToFloatRounding) {
   for (const CurveShape shape : {kCircle, kFigureEight}) {
     for (const double size : {0.4, 1.2, 3.0}) {

@@ -280,7 +280,8 @@ class ClosedCurve {
   // the half steps d = h / 2 come from turning (cos, sin) by d, taken exactly every 16th: a
   // rotation's error grows by a rounding a step (the two-term recurrence cos((j + 1) d) =
   // 2 cos d cos(j d) - cos((j - 1) d) multiplies an error by about 1 / sin d at each exact restart,
-  // and overflowed). Soft float on the Mega: a sine and a cosine per point held its loop up 343 ms.
+  // and overflowed). Soft float on the Mega: two sines and two cosines for each of 768 points held
+  // its loop up 343 ms.
   void build_figure_eight_table(Scalar h) {
     static_assert(Intervals % 4 == 0, "the figure-eight's table mirrors its quarters");
     const int quarter = Intervals / 4;
