@@ -70,8 +70,9 @@ omni_add_gtest(NAME bench_test
   LIBS omni::bench omni::sim_link omni::config)
 
 omni_add_gtest(NAME rig_test
-  SOURCES rig/rig_test.cpp
+  SOURCES rig/rig_test.cpp rig/budget_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
+target_compile_definitions(rig_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 omni_add_gtest(NAME fit_test
   SOURCES fit/fit_test.cpp
@@ -235,6 +236,12 @@ if(OMNI_BUILD_APPS)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/fit_plot_test.py ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/plot_fit)
   set_tests_properties(cli.plot_fit PROPERTIES LABELS cli TIMEOUT 120)
+
+  # tools/plot_budget.py: a budget folder's bar chart, bad folders refused.
+  add_test(NAME cli.plot_budget
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/budget_plot_test.py ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_budget)
+  set_tests_properties(cli.plot_budget PROPERTIES LABELS cli TIMEOUT 120)
 
   # A long run in constant memory: half an hour in the default suite, five hours under the soak
   # label (ctest --preset soak). Not in a sanitizer build, where the shadow memory and ASan's

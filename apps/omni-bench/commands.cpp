@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -26,20 +27,10 @@
 #include "omni/config/scenario_warnings.hpp"
 #include "omni/config/robot_file_warnings.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/rig/budget.hpp"
 
 namespace omni::apps {
-namespace {
-
 namespace fs = std::filesystem;
-
-// A scenario ready to run: the file, its parsed content and the robot it runs on.
-struct Loaded {
-  std::string path;
-  bench::Scenario scenario;
-  std::string robot_path;
-  config::RobotFile robot_file;  ///< as read: which keys came from the defaults
-  plant::RobotConfig robot;
-};
 
 Loaded load(const std::string& name_or_path, const std::string& robot_override) {
   Loaded l;
@@ -52,8 +43,6 @@ Loaded load(const std::string& name_or_path, const std::string& robot_override) 
   return l;
 }
 
-// What is legal but unlikely, and what the file left to the defaults: said once, on stderr, before
-// the run (a 6 V robot without sim.battery_v once ran at 12 V without a word).
 void say_what_was_assumed(const Loaded& l) {
   if (const std::string line = config::defaults_line(l.robot_file); !line.empty()) {
     std::fprintf(stderr, "omni-bench: %s\n", line.c_str());
@@ -67,6 +56,8 @@ void say_what_was_assumed(const Loaded& l) {
                  w.text.c_str());
   }
 }
+
+namespace {
 
 std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
   rig::LinkSpec spec = link.spec;
@@ -100,8 +91,8 @@ std::string firmware_of(const rig::Rig& rig, const bench::ScenarioResult* result
   return "the host build of the firmware core, in process";
 }
 
-// The scenario as it ran, for the run folder: its robot the folder's robot.yaml, its seed the
-// run's, so that `omni-bench run DIR/scenario.yaml` runs it again to the same metrics.
+}  // namespace
+
 std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
   bench::Scenario s = l.scenario;
   s.robot = "robot.yaml";
@@ -109,10 +100,14 @@ std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
   return config::to_yaml(s);
 }
 
+namespace {
+
 // Runs a loaded scenario on its rig, its telemetry streamed into out_dir's run folder (when given)
-// as it comes, then the folder's other files; prints the rig's warnings.
+// as it comes, then the folder's other files; prints the rig's warnings. With budgets, on the
+// built-in simulator, each case's odometry budget too (rig::run_with_budget: the same run).
 bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_t seed,
-                              const std::string& out_dir, const std::atomic<bool>& interrupted) {
+                              const std::string& out_dir, const std::atomic<bool>& interrupted,
+                              std::vector<rig::CaseBudget>* budgets = nullptr) {
   std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
   RunProgress progress(l.scenario.name, l.robot.firmware.period_s);
   bench::ScenarioOptions options;
@@ -128,7 +123,14 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
       return writers.back()->callback();
     };
   }
-  bench::ScenarioResult result = bench::run_scenario(l.scenario, rig.factory(), seed, options);
+  bench::ScenarioResult result;
+  if (budgets != nullptr && rig.spec().kind == rig::LinkSpec::Kind::kSim && !l.scenario.kinematics_check) {
+    rig::BudgetedRun run = rig::run_with_budget(l.scenario, l.robot, seed, options);
+    result = std::move(run.result);
+    *budgets = std::move(run.cases);
+  } else {
+    result = bench::run_scenario(l.scenario, rig.factory(), seed, options);
+  }
   result.warnings = rig.warnings(result);
   result.firmware = firmware_of(rig, &result);
   for (const std::string& w : result.warnings) {
@@ -147,6 +149,8 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
   return result;
 }
 
+}  // namespace
+
 void report_incomplete(const bench::ScenarioResult& result) {
   for (const bench::CaseResult& c : result.cases) {
     if (!c.run.complete) {
@@ -155,8 +159,6 @@ void report_incomplete(const bench::ScenarioResult& result) {
     }
   }
 }
-
-}  // namespace
 
 int list_command() {
   for (const std::string& name : config::shipped_scenarios()) {
@@ -249,6 +251,7 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   }
   std::vector<bench::ScenarioResult> results;
   std::vector<Loaded> loaded;
+  std::map<std::string, bench::OdometryBudget> budgets;  // Fig. 9's and Fig. 10's, in process
   std::vector<std::string> names = bench::paper_scenarios();
   names.insert(names.end(), bench::motion_scenarios().begin(), bench::motion_scenarios().end());
   for (const std::string& name : names) {
@@ -258,12 +261,19 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
     }
     const auto rig = make_rig(loaded.back(), link);
     const std::string dir = args.out_dir.empty() ? std::string() : (fs::path(args.out_dir) / name).string();
-    results.push_back(execute(loaded.back(), *rig, loaded.back().scenario.seed, dir, interrupted));
+    std::vector<rig::CaseBudget> case_budgets;
+    const bool budgeted = name == "fig9-forward" || name == "fig10-manoeuvre";
+    results.push_back(execute(loaded.back(), *rig, loaded.back().scenario.seed, dir, interrupted,
+                              budgeted ? &case_budgets : nullptr));
+    if (!case_budgets.empty() && results.back().complete()) {
+      budgets[name] = case_budgets.front().budget;
+    }
     if (interrupted) {
       std::fprintf(stderr, "omni-bench: interrupted during %s\n", name.c_str());
     }
   }
   auto rows = bench::paper_rows(results);
+  bench::note_odometry_budgets(rows, budgets);
   if (measured) {
     bench::apply_measurements(rows, *measured);
   }
@@ -356,7 +366,10 @@ int plot_command(const std::string& dir) {
     python = "/usr/bin/python3";
   }
   const bool fit = fs::exists(fs::path(dir) / "fit.json");
-  const std::string script = config::data_dir() + (fit ? "/tools/plot_fit.py" : "/tools/plot_run.py");
+  const bool budget = fs::exists(fs::path(dir) / "budget.json");
+  const std::string script = config::data_dir() + (fit      ? "/tools/plot_fit.py"
+                                                   : budget ? "/tools/plot_budget.py"
+                                                            : "/tools/plot_run.py");
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid < 0) {

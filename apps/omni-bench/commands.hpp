@@ -7,9 +7,36 @@
 #include <optional>
 #include <string>
 
+#include "omni/bench/experiment.hpp"
+#include "omni/config/robot_file.hpp"
+#include "omni/plant/robot_config.hpp"
 #include "omni/rig/rig.hpp"
 
 namespace omni::apps {
+
+/// A scenario ready to run: the file, its parsed content and the robot it runs on.
+struct Loaded {
+  std::string path;
+  bench::Scenario scenario;
+  std::string robot_path;
+  config::RobotFile robot_file;  ///< as read: which keys came from the defaults
+  plant::RobotConfig robot;
+};
+
+/// Reads a scenario (a shipped name or a file) and its robot (robot_override when not empty).
+/// @throws as the loaders do, naming the file, line and key.
+[[nodiscard]] Loaded load(const std::string& name_or_path, const std::string& robot_override);
+
+/// What is legal but unlikely, and what the file left to the defaults: said once, on stderr, before
+/// the run (a 6 V robot without sim.battery_v once ran at 12 V without a word).
+void say_what_was_assumed(const Loaded& l);
+
+/// The scenario as it ran, for the run folder: its robot the folder's robot.yaml, its seed the
+/// run's, so that `omni-bench run DIR/scenario.yaml` runs it again to the same metrics.
+[[nodiscard]] std::string scenario_as_run(const Loaded& l, std::uint64_t seed);
+
+/// Why each incomplete case ended, on stderr: a table of NaN does not say.
+void report_incomplete(const bench::ScenarioResult& result);
 
 /// --link and the LCM options of run, sweep and paper.
 struct LinkArgs {
@@ -79,6 +106,18 @@ inline bool is_csv_record(const std::string& path) {
   return path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0;
 }
 
+struct BudgetArgs {
+  std::string scenario;  ///< a scenario (name or file) or a run folder
+  std::string robot_config;
+  std::optional<std::uint64_t> seed;
+  std::string out_dir;
+  bool force = false;
+  bool json = false;
+  bool no_plots = false;
+};
+/// The odometry budget of a simulated run (docs/odometry-budget.md).
+int budget_command(const BudgetArgs& args, const std::atomic<bool>& interrupted);
+
 struct KinematicsArgs {
   double vx = 0.5;
   double vy = 0.0;
@@ -95,8 +134,8 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
 int analyze_command(const AnalyzeArgs& args);
-/// Draws a folder's figures: a fit's (tools/plot_fit.py) where it holds fit.json, else a run's
-/// (tools/plot_run.py).
+/// Draws a folder's figures: a fit's (tools/plot_fit.py) where it holds fit.json, a budget's
+/// (tools/plot_budget.py) where it holds budget.json, else a run's (tools/plot_run.py).
 int plot_command(const std::string& dir);
 int kinematics_command(const KinematicsArgs& args);
 

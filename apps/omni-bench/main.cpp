@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
       "plot", "Plot every run under a folder written by run --out or paper --out: trajectory.png "
               "and wheels.png beside each telemetry.csv, and pose.png for a run with motion segments "
               "(python3 with matplotlib); in a folder written by fit --out, fit-K.png and validate-K.png "
-              "beside each record's replay.");
+              "beside each record's replay; in one written by budget --out, budget.png.");
   plot->add_option("dir", plot_dir, "the folder")->required()->check(CLI::ExistingDirectory);
 
   omni::apps::PaperArgs paper_args;
@@ -207,6 +207,24 @@ int main(int argc, char** argv) {
                   "per pass of the minimiser, its restarts included (default: 150 per free value)")
       ->check(CLI::Range(1, 1000000));
 
+  omni::apps::BudgetArgs budget_args;
+  CLI::App* budget = app.add_subcommand(
+      "budget", "Split a simulated run's odometry error at its end into what each cause contributes: "
+                "wheel slip, encoder quantisation, the firmware's sampling (timing), the nominal geometry "
+                "against the robot as built, and the simulator's own chassis step, each removed alone and "
+                "kept alone on the run's own path; the PI's tracking apart, as path error "
+                "(docs/odometry-budget.md). Writes budget.json and budget.png with --out.");
+  budget->add_option("scenario", budget_args.scenario, "scenario name or file, or a run folder written by run --out")
+      ->required();
+  budget->add_option("--robot-config", budget_args.robot_config, "robot file instead of the scenario's robot")
+      ->check(CLI::ExistingFile);
+  add_seed(budget, budget_args.seed, "master seed instead of the scenario's (a run folder's: the run's)");
+  budget->add_option("--out", budget_args.out_dir,
+                     "write budget.json, budget.png and the run's metrics.json, robot.yaml, scenario.yaml here");
+  budget->add_flag("--force", budget_args.force, "write into a folder that holds an earlier run");
+  budget->add_flag("--json", budget_args.json, "print budget.json instead of the table");
+  budget->add_flag("--no-plots", budget_args.no_plots, "with --out: do not draw budget.png");
+
   if (const auto status = omni::apps::parse(app, argc, argv)) {
     return *status;
   }
@@ -233,6 +251,9 @@ int main(int argc, char** argv) {
     }
     if (fit->parsed()) {
       return omni::apps::fit_command(fit_args);
+    }
+    if (budget->parsed()) {
+      return omni::apps::budget_command(budget_args, g_interrupted);
     }
     if (sketch->parsed()) {
       return omni::apps::sketch_config_command(sketch_args);

@@ -253,6 +253,38 @@ const std::vector<std::string>& paper_scenarios() {
   return names;
 }
 
+void note_odometry_budgets(std::vector<ReportRow>& rows, const std::map<std::string, OdometryBudget>& budgets) {
+  static const std::map<std::string, std::string> kRowOf = {{"fig9-forward", "fig9.drift_y_m"},
+                                                            {"fig10-manoeuvre", "fig10.direction_deg"}};
+  for (const auto& [scenario, b] : budgets) {
+    const auto it = kRowOf.find(scenario);
+    if (it == kRowOf.end()) {
+      continue;
+    }
+    const auto share_of = [&](const PoseError& part) {
+      double percent = 100.0 * position_share(part, b.total);
+      if (!std::isfinite(percent) || std::abs(percent) < 0.05) {
+        percent = 0.0;  // no "-0.0 %"
+      }
+      char text[24];
+      std::snprintf(text, sizeof text, "%.1f %%", percent);
+      return std::string(text);
+    };
+    std::string note = "; the odometry's final error (" + fmt(b.total.position_m()) + " m, " +
+                       fmt(rad_to_deg(b.total.theta_rad)) + " deg) is, each cause kept alone, ";
+    for (int c = 0; c < kOdometryCauses; ++c) {
+      note += std::string(to_string(static_cast<OdometryCause>(c))) + " " +
+              share_of(b.one_kept[static_cast<std::size_t>(c)]) + ", ";
+    }
+    note += "slip " + share_of(b.slip) + " (omni-bench budget " + scenario + ")";
+    for (ReportRow& row : rows) {
+      if (row.id == it->second) {
+        row.note += note;
+      }
+    }
+  }
+}
+
 const std::vector<std::string>& motion_scenarios() {
   static const std::vector<std::string> names = {"goto-square", "track-circle", "track-figure8",
                                                  "intercept-ball"};

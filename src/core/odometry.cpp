@@ -18,12 +18,15 @@ Odometry::Odometry(const OmniKinematics& kinematics, double counts_per_rev, cons
 }
 
 const Pose2& Odometry::update(const CountDeltas& delta_counts) noexcept {
+  return update_fractional({static_cast<double>(delta_counts[0]), static_cast<double>(delta_counts[1]),
+                            static_cast<double>(delta_counts[2])});
+}
+
+const Pose2& Odometry::update_fractional(const std::array<double, kNumWheels>& delta_counts) noexcept {
   // The firmware's arithmetic (firmware::DeadReckoning), so that its odometry and this one agree
   // bit for bit: a displacement is a twist held for one unit of time.
-  const double counts[3] = {static_cast<double>(delta_counts[0]), static_cast<double>(delta_counts[1]),
-                            static_cast<double>(delta_counts[2])};
   double d[3];
-  firmware::displacement(counts_to_displacement_, counts, d);
+  firmware::displacement(counts_to_displacement_, delta_counts.data(), d);
   last_displacement_B_ = {d[0], d[1], d[2]};
   firmware::Pose<double> pose = {X_WB_.x, X_WB_.y, X_WB_.theta};
   firmware::step_pose(pose, d);

@@ -58,10 +58,14 @@ bool SimRobot::set_period(double period_s) noexcept {
 void SimRobot::step() noexcept {
   plant_->step();
   ++steps_;
-  if (++steps_since_tick_ >= steps_per_tick_) {
+  const bool ticked = ++steps_since_tick_ >= steps_per_tick_;
+  if (ticked) {
     steps_since_tick_ = 0;
     firmware_->tick();
     ++ticks_;
+  }
+  if (step_observer_) {
+    step_observer_(*this, ticked);
   }
 }
 

@@ -135,6 +135,11 @@ TEST(OmniBenchCliTest, EveryOptionRefusesABadValueWithExitTwoNamingIt) {
       {"analyze /nonexistent.lcmlog --scenario fig9-forward", "log"},
       {"analyze /dev/null --scenario fig9-forward --seed x", "--seed"},
       {"plot /nonexistent/folder", "dir"},
+      {"budget no-such-scenario", "no-such-scenario"},
+      {"budget fig9-forward --seed -1", "--seed"},
+      {"budget fig9-forward --robot-config /nonexistent.yaml", "--robot-config"},
+      {"budget sec42-kinematics", "kinematics_check"},
+      {"budget /", "scenario.yaml"},
       {"paper --measured /nonexistent.yaml", "--measured"},
       {"paper --link-timeout -1", "--link-timeout"},
       {"check-kinematics --vx 1e9", "--vx"},
@@ -215,6 +220,45 @@ TEST(OmniBenchCliTest, RunWritesItsFilesAndRefusesToOverwriteThem) {
   EXPECT_EQ(run_cli("run fig9-forward --force --out " + dir).exit_code, 0);
 }
 
+TEST(OmniBenchCliTest, BudgetSplitsARunsOdometryErrorAndReadsItsRunFolder) {
+  const std::string dir = fresh_dir("budget");
+  const CliRun r = run_cli("budget fig9-forward --no-plots --out " + dir + "/b");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("geometry"));
+  for (const char* file : {"budget.json", "metrics.json", "robot.yaml", "scenario.yaml"}) {
+    EXPECT_TRUE(std::ifstream(dir + "/b/" + file).good()) << file;
+  }
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/b/budget.json"));
+  EXPECT_EQ(j["scenario"], "fig9-forward");
+  EXPECT_EQ(j["robot"], "paper");
+  const nlohmann::json& c = j["cases"].at(0);
+  // The shipped robot's odometry errs by its nominal radii (docs/odometry-budget.md).
+  EXPECT_GT(c["causes"]["geometry"]["one_kept"]["position_share"].get<double>(), 0.9);
+  EXPECT_GT(c["total"]["position_m"].get<double>(), 0.1);
+  // The shares of either way add up to the whole.
+  for (const char* way : {"one_removed", "one_kept"}) {
+    double sum = c["integration"]["position_share"].get<double>() + c["slip"]["position_share"].get<double>() +
+                 c["remainder"][way]["position_share"].get<double>();
+    for (const char* cause : {"quantisation", "timing", "geometry"}) {
+      sum += c["causes"][cause][way]["position_share"].get<double>();
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-9) << way;
+  }
+  // A run folder is budgeted as it ran: the same numbers from it as from the scenario.
+  ASSERT_EQ(run_cli("run fig9-forward --seed 7 --out " + dir + "/run").exit_code, 0);
+  const CliRun from_folder = run_cli("budget " + dir + "/run --json");
+  ASSERT_EQ(from_folder.exit_code, 0) << from_folder.err;
+  const CliRun from_scenario = run_cli("budget fig9-forward --seed 7 --json");
+  const nlohmann::json a = nlohmann::json::parse(from_folder.out);
+  const nlohmann::json b = nlohmann::json::parse(from_scenario.out);
+  EXPECT_EQ(a["seed"], 7);
+  EXPECT_EQ(a["cases"], b["cases"]);
+  // An earlier budget is not overwritten without --force.
+  const CliRun again = run_cli("budget fig9-forward --no-plots --out " + dir + "/b");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.err, HasSubstr("--force"));
+}
+
 TEST(OmniBenchCliTest, RunWithTheSameSeedPrintsTheSameNumbers) {
   const CliRun a = run_cli("run table2-repeatability --seed 3 --json");
   const CliRun b = run_cli("run table2-repeatability --seed 3 --json");
@@ -246,6 +290,14 @@ TEST(OmniBenchCliTest, PaperWritesTheReportAndCheckFollowsTheBands) {
   EXPECT_GE(report["experiments"].size(), 30u);  // regression guard: observed 32 rows (2026-12-16)
   EXPECT_EQ(report["robot"]["name"], "paper");
   EXPECT_THAT(slurp(dir + "/report.md"), HasSubstr("| table2.mean_error_cm |"));
+  // Fig. 9's and Fig. 10's notes carry their odometry budgets: all but a little of it geometry.
+  for (const nlohmann::json& row : report["experiments"]) {
+    const std::string id = row["id"];
+    if (id == "fig9.drift_y_m" || id == "fig10.direction_deg") {
+      EXPECT_THAT(row["note"].get<std::string>(), testing::ContainsRegex("geometry (99|100)\\.[0-9] %")) << id;
+      EXPECT_THAT(row["note"].get<std::string>(), HasSubstr("omni-bench budget")) << id;
+    }
+  }
   std::ifstream telemetry(dir + "/table1-pi-tuning/0.1-0.3.ground/telemetry.csv");
   EXPECT_TRUE(telemetry.good());
   // The figures beside each run.

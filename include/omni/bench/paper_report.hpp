@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/odometry_budget.hpp"
 
 namespace omni::bench {
 
@@ -63,6 +64,11 @@ void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m);
 
 /// Rows for every experiment whose result is in results (found by scenario name).
 [[nodiscard]] std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results);
+
+/// Adds to the notes of Fig. 9's drift row and Fig. 10's direction row the odometry budget of their
+/// runs (keyed by scenario name, "fig9-forward" and "fig10-manoeuvre"; others are ignored): the
+/// odometry's final error and each cause's share of its position, kept alone.
+void note_odometry_budgets(std::vector<ReportRow>& rows, const std::map<std::string, OdometryBudget>& budgets);
 
 /// The motion scorecard: per case of each motion scenario in results, its tracking metrics from
 /// ground truth (the odometry's where there is none), ids "motion.<scenario>.<case>.<metric>",

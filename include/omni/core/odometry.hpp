@@ -28,6 +28,9 @@ class Odometry {
   /// (dx, dy, dtheta)_B = M^-1 dphi, and X_WB <- X_WB * exp(displacement). Valid immediately.
   /// @returns the new pose.
   const Pose2& update(const CountDeltas& delta_counts) noexcept;
+  /// The same from increments that need not be whole counts (an encoder of unlimited resolution:
+  /// a wheel angle increment times CPR / 2 pi); update(d) is update_fractional(d as doubles).
+  const Pose2& update_fractional(const std::array<double, kNumWheels>& delta_counts) noexcept;
 
   /// Restarts from pose X_WB.
   void reset(const Pose2& X_WB = {}) noexcept;

@@ -5,7 +5,9 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <utility>
 
 #include "omni/core/ground_truth.hpp"
 #include "omni/core/kinematics.hpp"
@@ -53,6 +55,12 @@ class SimRobot {
   /// Advances to the next firmware tick and runs it: steps_per_tick() physics steps.
   void advance_tick() noexcept;
 
+  /// Called after every physics step (and the firmware tick it ended on, if any: ticked) with the
+  /// robot as it then is: for a bench-side analysis that needs what happens between ticks (the
+  /// odometry budget). It reads, never changes, so no number moves. Empty: none. It must not throw.
+  using StepObserver = std::function<void(const SimRobot& robot, bool ticked)>;
+  void set_step_observer(StepObserver observer) { step_observer_ = std::move(observer); }
+
   [[nodiscard]] std::int64_t steps() const noexcept { return steps_; }
   [[nodiscard]] std::uint64_t time_us() const noexcept;
   [[nodiscard]] double time_s() const noexcept { return static_cast<double>(time_us()) * 1e-6; }
@@ -95,6 +103,7 @@ class SimRobot {
   std::uint64_t dt_us_ = 0;
   int steps_per_tick_ = 1;
   int steps_since_tick_ = 0;  // physics steps since the firmware last ran
+  StepObserver step_observer_;
 };
 
 }  // namespace omni::plant
