@@ -98,6 +98,7 @@ omni_part(NAME bench
           src/bench/paper_report.cpp src/bench/run_output.cpp src/bench/runner.cpp
           src/bench/scenario.cpp src/bench/sweep.cpp src/bench/fault_link.cpp src/bench/csv_replay.cpp
           src/bench/motion_reference.cpp src/bench/pose_estimator.cpp src/bench/odometry_budget.cpp
+          src/bench/odometry_calibration.cpp
   PUBLIC omni::core omni::link
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
@@ -236,7 +237,7 @@ endif()
 # rig: how a bench reaches its robot (in process or over LCM) and records the robot that ran; the
 # wiring the apps share.
 omni_part(NAME rig
-  SOURCES src/rig/rig.cpp src/rig/budget.cpp
+  SOURCES src/rig/rig.cpp src/rig/budget.cpp src/rig/calibration.cpp
   PUBLIC omni::bench omni::sim_link omni::lcm_link omni::config)
 if(OMNI_BUILD_AVR)
   target_link_libraries(omni_rig PRIVATE omni::avr)

@@ -1,5 +1,6 @@
 add_executable(omni-bench omni-bench/main.cpp omni-bench/commands.cpp omni-bench/console.cpp
-               omni-bench/fit_command.cpp omni-bench/budget_command.cpp)
+               omni-bench/fit_command.cpp omni-bench/budget_command.cpp
+               omni-bench/calibrate_command.cpp)
 target_link_libraries(omni-bench PRIVATE omni::rig omni::fit omni::bench omni::config omni::sim_link omni::lcm_link
                                          CLI11::CLI11
                                          nlohmann_json::nlohmann_json

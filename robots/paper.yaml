@@ -54,6 +54,7 @@ tolerances:                      # this robot as built: wheel 2 0.66 mm larger i
                                               # (docs/paper-results.md, "The robot as built")
   resistance_scale: [1.0, 1.0, 1.0]
   mount_offset_deg: [0, 0, 0]
+  base_radius_scale: 1.0         # the wheel contacts where the drawing has them
   wheel_radius_sd: 0             # seeded variation on top, for sweeps
   motor_constant_sd: 0
   resistance_sd: 0

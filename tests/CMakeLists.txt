@@ -66,11 +66,12 @@ omni_add_gtest(NAME bench_test
   SOURCES bench/kinematics_check_test.cpp bench/metrics_test.cpp bench/experiment_test.cpp
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
           bench/run_output_test.cpp bench/motion_reference_test.cpp
-          bench/pose_estimator_test.cpp bench/path_distance_test.cpp
+          bench/pose_estimator_test.cpp bench/path_distance_test.cpp bench/odometry_calibration_test.cpp
   LIBS omni::bench omni::sim_link omni::config)
+target_compile_definitions(bench_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 omni_add_gtest(NAME rig_test
-  SOURCES rig/rig_test.cpp rig/budget_test.cpp
+  SOURCES rig/rig_test.cpp rig/budget_test.cpp rig/calibration_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
 target_compile_definitions(rig_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

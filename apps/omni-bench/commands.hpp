@@ -118,6 +118,18 @@ struct BudgetArgs {
 /// The odometry budget of a simulated run (docs/odometry-budget.md).
 int budget_command(const BudgetArgs& args, const std::atomic<bool>& interrupted);
 
+struct CalibrateArgs {
+  std::string scenario;  ///< empty: umbmark-omni, or the measurements' return_errors.scenario
+  std::string robot_config;
+  std::string measured;  ///< a measurements file with return_errors; empty: simulate
+  std::optional<std::uint64_t> seed;
+  std::string out_dir;
+  bool force = false;
+  bool json = false;
+};
+/// The odometry's correction from return errors (docs/kinematics.md, "Calibrating the odometry").
+int calibrate_command(const CalibrateArgs& args, const std::atomic<bool>& interrupted);
+
 struct KinematicsArgs {
   double vx = 0.5;
   double vy = 0.0;

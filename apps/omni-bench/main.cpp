@@ -225,6 +225,26 @@ int main(int argc, char** argv) {
   budget->add_flag("--json", budget_args.json, "print budget.json instead of the table");
   budget->add_flag("--no-plots", budget_args.no_plots, "with --out: do not draw budget.png");
 
+  omni::apps::CalibrateArgs calibrate_args;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "Calibrate the odometry from return errors, UMBmark's way for a three-wheel robot: squares "
+                   "driven both ways, turns on the spot and a straight line (scenario umbmark-omni), simulated "
+                   "here or measured on the floor (--measured); fits each wheel's effective radius and the "
+                   "effective base radius, and writes the robot file whose firmware kinematics carry them "
+                   "(docs/kinematics.md, \"Calibrating the odometry\").");
+  calibrate->add_option("scenario", calibrate_args.scenario,
+                        "the calibration scenario (default umbmark-omni; with --measured, its return_errors.scenario)");
+  calibrate->add_option("--robot-config", calibrate_args.robot_config, "robot file instead of the scenario's robot")
+      ->check(CLI::ExistingFile);
+  calibrate->add_option("--measured", calibrate_args.measured,
+                        "a measurements file whose return_errors give each run's error on the floor (tape): "
+                        "nothing is simulated")
+      ->check(CLI::ExistingFile);
+  add_seed(calibrate, calibrate_args.seed, "master seed of the simulated runs instead of the scenario's");
+  calibrate->add_option("--out", calibrate_args.out_dir, "write robot.yaml (corrected) and calibration.json here");
+  calibrate->add_flag("--force", calibrate_args.force, "write into a folder that holds an earlier result");
+  calibrate->add_flag("--json", calibrate_args.json, "print calibration.json instead of the table");
+
   if (const auto status = omni::apps::parse(app, argc, argv)) {
     return *status;
   }
@@ -251,6 +271,9 @@ int main(int argc, char** argv) {
     }
     if (fit->parsed()) {
       return omni::apps::fit_command(fit_args);
+    }
+    if (calibrate->parsed()) {
+      return omni::apps::calibrate_command(calibrate_args, g_interrupted);
     }
     if (budget->parsed()) {
       return omni::apps::budget_command(budget_args, g_interrupted);

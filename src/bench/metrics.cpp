@@ -338,10 +338,13 @@ class StepFamily {
   std::vector<double> truth_;
 };
 
-// The distance from each cycle's start (the tick before its first segment) to its end (its last
-// tick): two poses per cycle.
+// Each cycle's start (the tick before its first segment) and end (its last tick): two poses per
+// cycle, and from them the distance between them (cycle_error) and the displacement itself with
+// its centroid over the cycles (return_error).
 class CycleFamily {
  public:
+  CycleFamily(bool distances, bool returns) : distances_(distances), returns_(returns) {}
+
   void begin_span(const RunSoFar& run, int cycle, int segment) {
     segment_ = segment;
     if (open_ && open_->cycle == cycle) {
@@ -368,19 +371,41 @@ class CycleFamily {
   }
 
   void put(const RunSoFar& run, const Why& why, Metrics& out) const {
-    std::vector<double> odometry_cm = odometry_cm_;
-    std::vector<double> true_cm = true_cm_;
-    append_open(odometry_cm, true_cm);  // the last cycle, if it ran to its end
-    if (open_ && open_->has_tick && !open_->finished) {
-      // An interrupted or lost run's last cycle ended early: its "error" is where the robot was
-      // stopped, not where a cycle left it, and is not counted.
-      out.set("cycle_error.cycles_cut_off", 1.0);
+    std::vector<Open> cycles = closed_;
+    if (counts(open_)) {
+      cycles.push_back(*open_);  // the last cycle, if it ran to its end
     }
+    const bool cut_off = open_ && open_->has_tick && !open_->finished;
     const std::string none = run.ticks == 0 ? why.no_ticks : "no cycle ran to its end" + why.early;
-    put_one("cycle_error.odometry", odometry_cm, none, out);
-    if (run.lists_truth()) {
-      put_one("cycle_error.true", true_cm,
-              odometry_cm.empty() ? none : "no ground truth at a cycle's start or end", out);
+    // Odometry poses, and the truth where both ends have it.
+    std::vector<std::pair<Pose2, Pose2>> odometry;
+    std::vector<std::pair<Pose2, Pose2>> truth;
+    for (const Open& c : cycles) {
+      odometry.emplace_back(c.start.odometry, c.end.odometry);
+      if (c.start.truth && c.end.truth) {
+        truth.emplace_back(*c.start.truth, *c.end.truth);
+      }
+    }
+    const std::string no_truth = odometry.empty() ? none : "no ground truth at a cycle's start or end";
+    if (distances_) {
+      if (cut_off) {
+        // An interrupted or lost run's last cycle ended early: its "error" is where the robot was
+        // stopped, not where a cycle left it, and is not counted.
+        out.set("cycle_error.cycles_cut_off", 1.0);
+      }
+      put_distances("cycle_error.odometry", odometry, none, out);
+      if (run.lists_truth()) {
+        put_distances("cycle_error.true", truth, no_truth, out);
+      }
+    }
+    if (returns_) {
+      if (cut_off) {
+        out.set("return_error.cycles_cut_off", 1.0);
+      }
+      put_returns("return_error.odometry", odometry, none, out);
+      if (run.lists_truth()) {
+        put_returns("return_error.true", truth, no_truth, out);
+      }
     }
   }
 
@@ -401,30 +426,28 @@ class CycleFamily {
     return {r.odometry, r.truth ? std::optional<Pose2>(r.truth->X_WB) : std::nullopt};
   }
 
-  // Adds the open cycle's error to the lists.
-  void append_open(std::vector<double>& odometry_cm, std::vector<double>& true_cm) const {
-    if (!open_ || !open_->has_tick || !open_->finished) {
-      return;
-    }
-    odometry_cm.push_back(100.0 * distance(open_->start.odometry, open_->end.odometry));
-    if (open_->start.truth && open_->end.truth) {
-      true_cm.push_back(100.0 * distance(*open_->start.truth, *open_->end.truth));
-    }
-  }
+  // A cycle that had a tick and ran to its end.
+  static bool counts(const std::optional<Open>& c) { return c && c->has_tick && c->finished; }
 
-  // Ends the open cycle: its error joins the list.
+  // Ends the open cycle: it joins the closed ones if it counts.
   void close_open() {
-    append_open(odometry_cm_, true_cm_);
+    if (counts(open_)) {
+      closed_.push_back(*open_);
+    }
     open_.reset();
   }
 
-  static void put_one(const std::string& prefix, const std::vector<double>& cm,
-                      const std::string& none, Metrics& out) {
-    if (cm.empty()) {
+  static void put_distances(const std::string& prefix, const std::vector<std::pair<Pose2, Pose2>>& ends,
+                            const std::string& none, Metrics& out) {
+    if (ends.empty()) {
       static constexpr std::array<const char*, 4> kNames = {".mean_cm", ".sd_cm", ".max_cm",
                                                            ".min_cm"};
       set_all_missing(out, prefix, kNames, none);
       return;
+    }
+    std::vector<double> cm;
+    for (const auto& [start, end] : ends) {
+      cm.push_back(100.0 * distance(start, end));
     }
     out.set(prefix + ".mean_cm", mean(cm));
     out.set(prefix + ".sd_cm", sd(cm), "one cycle: no spread");
@@ -433,10 +456,41 @@ class CycleFamily {
     out.series.emplace_back(prefix + ".per_cycle_cm", cm);
   }
 
+  // The end minus the start of each cycle, world frame (the heading not wrapped: whole turns
+  // count), and the centroid of the displacements (UMBmark's centre of gravity of the return errors).
+  static void put_returns(const std::string& prefix, const std::vector<std::pair<Pose2, Pose2>>& ends,
+                          const std::string& none, Metrics& out) {
+    if (ends.empty()) {
+      static constexpr std::array<const char*, 5> kNames = {".centroid_x_cm", ".centroid_y_cm", ".centroid_cm",
+                                                           ".max_cm", ".mean_dtheta_deg"};
+      set_all_missing(out, prefix, kNames, none);
+      return;
+    }
+    std::vector<double> dx;
+    std::vector<double> dy;
+    std::vector<double> dtheta;
+    std::vector<double> cm;
+    for (const auto& [start, end] : ends) {
+      dx.push_back(100.0 * (end.x - start.x));
+      dy.push_back(100.0 * (end.y - start.y));
+      dtheta.push_back(rad_to_deg(end.theta - start.theta));
+      cm.push_back(std::hypot(dx.back(), dy.back()));
+    }
+    out.set(prefix + ".centroid_x_cm", mean(dx));
+    out.set(prefix + ".centroid_y_cm", mean(dy));
+    out.set(prefix + ".centroid_cm", std::hypot(mean(dx), mean(dy)));
+    out.set(prefix + ".max_cm", *std::max_element(cm.begin(), cm.end()));
+    out.set(prefix + ".mean_dtheta_deg", mean(dtheta));
+    out.series.emplace_back(prefix + ".per_cycle_dx_cm", dx);
+    out.series.emplace_back(prefix + ".per_cycle_dy_cm", dy);
+    out.series.emplace_back(prefix + ".per_cycle_dtheta_deg", dtheta);
+  }
+
+  bool distances_;
+  bool returns_;
   std::optional<Open> open_;
   int segment_ = 0;  // of the span begun last
-  std::vector<double> odometry_cm_;
-  std::vector<double> true_cm_;
+  std::vector<Open> closed_;
 };
 
 // The first tick of the run at which a pose source (odometry or ground truth) has reached a
@@ -996,8 +1050,8 @@ struct MetricsAccumulator::Impl {
     if (spec.step_response) {
       step.emplace(*spec.step_response);
     }
-    if (spec.cycle_error) {
-      cycle.emplace();
+    if (spec.cycle_error || spec.return_error) {
+      cycle.emplace(spec.cycle_error, spec.return_error);
     }
     if (spec.drift) {
       drift.emplace(run, *spec.drift);

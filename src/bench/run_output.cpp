@@ -329,7 +329,8 @@ std::filesystem::path case_folder(const std::filesystem::path& dir, const Scenar
 void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option) {
   if ((std::filesystem::exists(dir / "metrics.json") || std::filesystem::exists(dir / "report.json") ||
        std::filesystem::exists(dir / "sweep.json") || std::filesystem::exists(dir / "fit.json") ||
-       std::filesystem::exists(dir / "budget.json")) &&
+       std::filesystem::exists(dir / "budget.json") ||
+       std::filesystem::exists(dir / "calibration.json")) &&
       !force) {
     throw std::invalid_argument(option + " " + dir.string() +
                                 ": holds an earlier run; choose another folder or pass --force");

@@ -136,7 +136,8 @@ class CaseRunner {
         options_(options),
         odometry_(link.info()),
         estimator_(c.overrides.pose_source.value_or(scenario.pose_source), scenario.camera, seed),
-        onboard_(c.overrides.tracker.value_or(scenario.tracker) == Tracker::kRobot) {
+        onboard_(c.overrides.tracker.value_or(scenario.tracker) == Tracker::kRobot),
+        cycles_(cycles_of(scenario, c)) {
     run_.case_name = c.name;
     run_.info = link.info();
     run_.seed = seed;
@@ -165,7 +166,7 @@ class CaseRunner {
                                               scenario_.variation.rolling_resistance_sd > 0.0);
     link::Conditions conditions;
     conditions.battery_v = run_.info.battery_v;
-    for (int cycle = 0; cycle < scenario_.cycles; ++cycle) {
+    for (int cycle = 0; cycle < cycles_; ++cycle) {
       if (vary) {
         draw_battery(cycle, conditions);
       }
@@ -197,7 +198,7 @@ class CaseRunner {
     for (const Segment& s : run_.sequence) {
       expected += plan_ticks(s.until.kind == EndKind::kDuration ? s.until.value : kGuessS, run_.info.period_s);
     }
-    return expected * static_cast<std::size_t>(scenario_.cycles);
+    return expected * static_cast<std::size_t>(cycles_);
   }
 
   void draw_battery(int cycle, link::Conditions& conditions) const {
@@ -423,6 +424,7 @@ class CaseRunner {
   std::size_t expected_ticks_ = 0;
   link::TickSample tick_;
   bool onboard_;
+  int cycles_;        // the case's, else the scenario's
   Pose2 robot_pose_;  // the firmware's odometry at the last tick taken
   std::uint32_t sequence_number_ = 0;
   Pose2 run_start_;

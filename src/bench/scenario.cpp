@@ -227,6 +227,9 @@ void validate(const Scenario& s) {
     check_rule("kp", c.overrides.kp, firmware::kKpRule);
     check_rule("ki", c.overrides.ki, firmware::kKiRule);
     check_rule("period_s", c.overrides.period_s, firmware::kPeriodRule);
+    if (c.overrides.cycles) {
+      check_in_range(here + ".cycles", static_cast<double>(*c.overrides.cycles), 1.0, 10000.0, "");
+    }
   }
   if (s.metrics.step_response) {
     check_fields("metrics.step_response", *s.metrics.step_response, table(kStepResponseFields));
@@ -254,6 +257,8 @@ std::vector<Case> cases_of(const Scenario& s) {
 const std::vector<Segment>& sequence_of(const Scenario& s, const Case& c) {
   return c.sequence.empty() ? s.sequence : c.sequence;
 }
+
+int cycles_of(const Scenario& s, const Case& c) { return c.overrides.cycles.value_or(s.cycles); }
 
 const char* to_string(CommandKind kind) noexcept {
   switch (kind) {

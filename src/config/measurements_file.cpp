@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "yaml_reader.hpp"
 
@@ -22,8 +23,62 @@ bool known(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// return_errors: {scenario, placed_back, position_sd_cm, heading_sd_deg, runs: {case: [[dx_cm, dy_cm,
+// dtheta_deg], ...]}}.
+bench::ReturnErrors read_return_errors(Reader& r, const YAML::Node& node) {
+  const std::string path = "return_errors";
+  r.expect_map(node, path, {"scenario", "placed_back", "position_sd_cm", "heading_sd_deg", "runs"});
+  bench::ReturnErrors e;
+  r.text(node, path, "scenario", e.scenario);
+  r.boolean(node, path, "placed_back", e.placed_back);
+  for (const auto& [key, out, scale] : {std::tuple{"position_sd_cm", &e.position_sd_m, 0.01},
+                                        std::tuple{"heading_sd_deg", &e.heading_sd_rad, deg_to_rad(1.0)}}) {
+    if (node[key]) {
+      double v = NAN;
+      r.number(node, path, key, v);
+      if (!std::isfinite(v) || v <= 0.0 || v > 1000.0) {
+        r.fail(node[key].Mark(), path + "." + key, "expected a number in (0, 1000]");
+      }
+      *out = v * scale;
+    }
+  }
+  const YAML::Node runs = node["runs"];
+  if (!runs || !runs.IsMap() || runs.size() == 0) {
+    r.fail((runs ? runs : node).Mark(), path + ".runs",
+           "expected a map of case name: list of [dx_cm, dy_cm, dtheta_deg], one per run");
+  }
+  for (const auto& item : runs) {
+    const std::string name = item.first.Scalar();
+    const std::string key = path + ".runs." + name;
+    if (!item.second.IsSequence() || item.second.size() == 0 || item.second.size() > 10000) {
+      r.fail(item.second.Mark(), key, "expected a list of 1 to 10000 runs, each [dx_cm, dy_cm, dtheta_deg]");
+    }
+    std::vector<bench::Displacement>& out = e.errors[name];
+    for (std::size_t i = 0; i < item.second.size(); ++i) {
+      const YAML::Node run = item.second[i];
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      if (!run.IsSequence() || run.size() != 3) {
+        r.fail(run.Mark(), at, "expected [dx_cm, dy_cm, dtheta_deg]: where the robot stopped minus where it was sent");
+      }
+      double v[3] = {NAN, NAN, NAN};
+      for (std::size_t k = 0; k < 3; ++k) {
+        try {
+          v[k] = run[k].IsScalar() ? run[k].as<double>() : NAN;
+        } catch (const YAML::Exception&) {
+          v[k] = NAN;
+        }
+        if (!std::isfinite(v[k]) || std::abs(v[k]) > 1e5) {
+          r.fail(run[k].Mark(), at + "[" + std::to_string(k) + "]", "expected a finite number within +-1e5");
+        }
+      }
+      out.push_back({v[0] / 100.0, v[1] / 100.0, deg_to_rad(v[2])});
+    }
+  }
+  return e;
+}
+
 void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m) {
-  r.expect_map(root, "", {"source", "values", "series", "resolution"});
+  r.expect_map(root, "", {"source", "values", "series", "resolution", "return_errors"});
   r.text(root, "", "source", m.source);
   if (const YAML::Node values = root["values"]) {
     if (!values.IsMap()) {
@@ -93,8 +148,11 @@ void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m
       m.resolution[id] = v;
     }
   }
-  if (m.values.empty() && m.series.empty()) {
-    r.fail(root.Mark(), "(top level)", "no measurements: give values or series");
+  if (const YAML::Node returns = root["return_errors"]) {
+    m.return_errors = read_return_errors(r, returns);
+  }
+  if (m.values.empty() && m.series.empty() && !m.return_errors) {
+    r.fail(root.Mark(), "(top level)", "no measurements: give values, series or return_errors");
   }
 }
 

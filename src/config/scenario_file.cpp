@@ -380,7 +380,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
       const YAML::Node n = cases[i];
       const std::string here = "cases[" + std::to_string(i) + "]";
       r.expect_map(n, here, {"name", "kp", "ki", "period_s", "lifted", "pose_source", "tracker",
-                          "sequence"});
+                          "cycles", "sequence"});
       bench::Case c;
       r.text(n, here, "name", c.name);
       r.remember(here + ".name", n["name"] ? n["name"].Mark() : n.Mark());
@@ -409,6 +409,11 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
         r.remember(here + ".tracker", n["tracker"].Mark());
         c.overrides.tracker = tracker(r, n, here);
       }
+      if (n["cycles"]) {
+        int cycles = 0;
+        r.integer(n, here, "cycles", cycles);
+        c.overrides.cycles = cycles;
+      }
       if (n["sequence"]) {
         c.sequence = read_sequence(r, n["sequence"], here + ".sequence");
       }
@@ -416,10 +421,12 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
     }
   }
   if (const YAML::Node m = root["metrics"]) {
-    r.expect_map(m, "metrics", {"step_response", "cycle_error", "drift", "direction", "speed_limits"});
+    r.expect_map(m, "metrics",
+                 {"step_response", "cycle_error", "return_error", "drift", "direction", "speed_limits"});
     read_spec(r, m, "step_response", "metrics.step_response", bench::table(bench::kStepResponseFields),
               s.metrics.step_response);
     r.boolean(m, "metrics", "cycle_error", s.metrics.cycle_error);
+    r.boolean(m, "metrics", "return_error", s.metrics.return_error);
     read_spec(r, m, "drift", "metrics.drift", bench::table(bench::kDriftFields), s.metrics.drift);
     read_spec(r, m, "direction", "metrics.direction", bench::table(bench::kDirectionFields),
               s.metrics.direction);
@@ -559,6 +566,9 @@ std::string to_yaml(const bench::Scenario& s) {
     if (c.overrides.tracker) {
       y << "    tracker: " << bench::to_string(*c.overrides.tracker) << "\n";
     }
+    if (c.overrides.cycles) {
+      y << "    cycles: " << *c.overrides.cycles << "\n";
+    }
     if (!c.sequence.empty()) {
       y << "    sequence:\n";
       write_sequence(y, c.sequence, "      ");
@@ -572,6 +582,9 @@ std::string to_yaml(const bench::Scenario& s) {
     y << "  step_response: " << flow(*m.step_response, bench::table(bench::kStepResponseFields)) << "\n";
   }
   y << "  cycle_error: " << (m.cycle_error ? "true" : "false") << "\n";
+  if (m.return_error) {
+    y << "  return_error: true\n";
+  }
   if (m.drift) {
     y << "  drift: " << flow(*m.drift, bench::table(bench::kDriftFields)) << "\n";
   }

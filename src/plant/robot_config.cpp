@@ -204,8 +204,9 @@ RobotInstance resolve_instance(const RobotConfig& c) {
         c.geometry.mount_offsets_rad[i] + t.mount_offset_rad[i] + t.mount_offset_sd_rad * z_m;
   }
   out.geometry.wheel_radii_m = radii;
+  out.geometry.base_radius_m = c.geometry.base_radius_m * t.base_radius_scale;
   validate(out.geometry);  // an extreme draw can leave the allowed ranges
-  out.normal_load_n = normal_loads(c.geometry, c.chassis);
+  out.normal_load_n = normal_loads(out.geometry, c.chassis);
   return out;
 }
 

@@ -140,6 +140,10 @@ TEST(OmniBenchCliTest, EveryOptionRefusesABadValueWithExitTwoNamingIt) {
       {"budget fig9-forward --robot-config /nonexistent.yaml", "--robot-config"},
       {"budget sec42-kinematics", "kinematics_check"},
       {"budget /", "scenario.yaml"},
+      {"calibrate no-such-scenario", "no-such-scenario"},
+      {"calibrate fig9-forward", "fig9-forward.yaml: case default, forward: a calibration's runs are goto"},
+      {"calibrate --measured /nonexistent.yaml", "--measured"},
+      {"calibrate --seed x", "--seed"},
       {"paper --measured /nonexistent.yaml", "--measured"},
       {"paper --link-timeout -1", "--link-timeout"},
       {"check-kinematics --vx 1e9", "--vx"},
@@ -257,6 +261,68 @@ TEST(OmniBenchCliTest, BudgetSplitsARunsOdometryErrorAndReadsItsRunFolder) {
   const CliRun again = run_cli("budget fig9-forward --no-plots --out " + dir + "/b");
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_THAT(again.err, HasSubstr("--force"));
+}
+
+double fig9_disagreement_m(const std::string& robot) {
+  const CliRun r = run_cli("run fig9-forward --json" + (robot.empty() ? std::string() : " --robot-config " + robot));
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& m = j["cases"].at(0)["metrics"];
+  return std::abs(m["drift.odometry.lateral_m"].get<double>() - m["drift.true.lateral_m"].get<double>());
+}
+
+TEST(OmniBenchCliTest, CalibrateFindsTheShippedRobotsRadiiAndItsFileCorrectsTheOdometry) {
+  const std::string dir = fresh_dir("calibrate");
+  const CliRun r = run_cli("calibrate --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("UMBmark E_max,syst"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/calibration.json"));
+  // robots/paper.yaml is built with wheel 2 1.3 % over and wheel 3 1.3 % under nominal.
+  EXPECT_NEAR(j["factors"]["radius"][0].get<double>(), 1.0, 0.001);
+  EXPECT_NEAR(j["factors"]["radius"][1].get<double>(), 1.013, 0.001);
+  EXPECT_NEAR(j["factors"]["radius"][2].get<double>(), 0.987, 0.001);
+  EXPECT_NEAR(j["factors"]["base"].get<double>(), 1.0, 0.001);
+  // The targets: UMBmark's largest return error 5x smaller, Fig. 9's odometry against the
+  // floor 3x closer.
+  EXPECT_LT(5.0 * j["umbmark"]["corrected"]["largest_cm"].get<double>(), j["umbmark"]["largest_cm"].get<double>());
+  EXPECT_LT(3.0 * fig9_disagreement_m(dir + "/robot.yaml"), fig9_disagreement_m(""));
+  EXPECT_THAT(slurp(dir + "/robot.yaml"), HasSubstr("wheel_radii_m:"));
+  EXPECT_EQ(run_cli("calibrate --out " + dir).exit_code, 2);  // not over an earlier one
+}
+
+TEST(OmniBenchCliTest, CalibrateTakesTapeValuesAndRefusesWhatItCannotUse) {
+  const std::string dir = fresh_dir("calibrate_tape");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  // Five runs each way of a robot whose wheel 2 is large and wheel 3 small, put back on the mark.
+  std::ofstream(dir + "/tape.yaml") << "source: a tape on the lab floor\n"
+                                       "return_errors:\n"
+                                       "  placed_back: true\n"
+                                       "  runs:\n"
+                                       "    cw: [[-20.5, 3.0, -0.8], [-20.1, 2.5, -0.5], [-20.9, 3.4, -1.0], [-20.4, 2.8, -0.6], [-20.6, 3.1, -0.7]]\n"
+                                       "    ccw: [[21.4, 0.1, -0.3], [21.0, -0.4, -0.2], [21.8, 0.5, -0.4], [21.2, 0.0, -0.3], [21.5, 0.2, -0.3]]\n"
+                                       "    spin-cw: [[0, 0, 0.1], [0, 0, 0.0], [0, 0, 0.1]]\n"
+                                       "    spin-ccw: [[0, 0, -0.1], [0, 0, 0.0], [0, 0, -0.1]]\n";
+  const CliRun r = run_cli("calibrate --measured " + dir + "/tape.yaml --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["scale_observed"].get<bool>());  // no line: the common scale is held
+  EXPECT_GT(j["factors"]["radius"][1].get<double>(), 1.005);
+  EXPECT_LT(j["factors"]["radius"][2].get<double>(), 0.995);
+  EXPECT_FALSE(j["continuous"].get<bool>());
+
+  std::ofstream(dir + "/none.yaml") << "values: {fig9.drift_y_m: 0.15}\n";
+  const CliRun none = run_cli("calibrate --measured " + dir + "/none.yaml");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("return_errors"));
+  std::ofstream(dir + "/unknown.yaml") << "return_errors: {runs: {zigzag: [[1, 2, 3]]}}\n";
+  const CliRun unknown = run_cli("calibrate --measured " + dir + "/unknown.yaml");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("zigzag"));
+  std::ofstream(dir + "/short.yaml") << "return_errors: {runs: {cw: [[1, 2]]}}\n";
+  const CliRun short_run = run_cli("calibrate --measured " + dir + "/short.yaml");
+  EXPECT_EQ(short_run.exit_code, 2);
+  EXPECT_THAT(short_run.err, HasSubstr("return_errors.runs.cw[0]"));
+  const CliRun spins = run_cli("calibrate --measured " + dir + "/tape.yaml goto-square");
+  EXPECT_EQ(spins.exit_code, 2);  // goto-square's last segment is no goto
 }
 
 TEST(OmniBenchCliTest, RunWithTheSameSeedPrintsTheSameNumbers) {

@@ -32,13 +32,38 @@ std::string refusal(const std::string& yaml) {
 
 TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
   const auto names = shipped_scenarios();
-  EXPECT_EQ(names.size(), 10u);  // the paper's six experiments and four motion ones in scenarios/
+  EXPECT_EQ(names.size(), 11u);  // the paper's six experiments, four motion ones and umbmark-omni
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const bench::Scenario s = load_scenario(resolve_scenario_path(name));
     EXPECT_EQ(s.name, name);
     EXPECT_NO_THROW((void)resolve_robot_path(s.robot, resolve_scenario_path(name)));
   }
+}
+
+TEST(ScenarioFileTest, ACaseMayRunItsOwnCyclesAndReturnErrorsAreAMetric) {
+  const bench::Scenario s = parse_scenario(R"(
+name: mine
+cycles: 5
+cases:
+  - {name: many}
+  - {name: once, cycles: 1}
+sequence:
+  - {goto: {x_m: 1, y_m: 0, theta_deg: 0}, until: {timeout_s: 10}}
+metrics: {return_error: true}
+)",
+                                           "s.yaml");
+  EXPECT_EQ(bench::cycles_of(s, s.cases[0]), 5);
+  EXPECT_EQ(bench::cycles_of(s, s.cases[1]), 1);
+  EXPECT_TRUE(s.metrics.return_error);
+  EXPECT_FALSE(s.metrics.cycle_error);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s);  // written back as read
+  EXPECT_THAT(refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\ncases: [{name: a, cycles: 0}]\n"),
+              HasSubstr("cases[0].cycles = 0: must be in [1, 10000]"));
+  EXPECT_THAT(refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\ncases: [{name: a, cycles: 1.5}]\n"),
+              HasSubstr("cases[0].cycles"));
+  EXPECT_THAT(refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\nmetrics: {return_error: maybe}\n"),
+              HasSubstr("metrics.return_error"));
 }
 
 TEST(ScenarioFileTest, ReadsSegmentsCasesAndMetrics) {

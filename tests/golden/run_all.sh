@@ -14,11 +14,11 @@ mkdir -p "$work"
 read -r -a link <<< "${OMNI_GOLDEN_LINK:-}"
 status=0
 # name seed: each scenario at its own seed, and fig9 and table2 at another; the motion scenarios
-# since they were added (2026-12-16).
+# since they were added (2026-12-16); umbmark-omni since it was (2026-12-17).
 runs=(
   "fig10-manoeuvre -" "fig9-forward -" "fig9-forward 3" "sec42-kinematics -"
   "table1-pi-tuning -" "table2-repeatability -" "table2-repeatability 7" "table3-limits -"
-  "goto-square -" "track-circle -" "track-figure8 -" "intercept-ball -"
+  "goto-square -" "track-circle -" "track-figure8 -" "intercept-ball -" "umbmark-omni -"
 )
 for entry in "${runs[@]}"; do
   read -r name seed <<< "$entry"

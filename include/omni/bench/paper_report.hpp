@@ -10,6 +10,7 @@
 
 #include "omni/bench/experiment.hpp"
 #include "omni/bench/odometry_budget.hpp"
+#include "omni/bench/odometry_calibration.hpp"
 
 namespace omni::bench {
 
@@ -34,6 +35,16 @@ struct ReportRow {
 
 /// A user's own measurements of a real robot, made the paper's way (tape, stopwatch): values by
 /// report id, and per-cycle series from which report values are derived.
+/// Where each run of a calibration scenario stopped, measured on the floor: the end minus the
+/// commanded end (the start mark's frame: x along the robot's heading at the start, y to its left).
+struct ReturnErrors {
+  std::string scenario = "umbmark-omni";  ///< the scenario the runs followed (a name or a file)
+  bool placed_back = true;                ///< each run from the start mark (UMBmark's way)
+  double position_sd_m = 0.01;            ///< how far a run may stop from its goal by itself
+  double heading_sd_rad = deg_to_rad(1.0);
+  std::map<std::string, std::vector<Displacement>> errors;  ///< per case name, each run's
+};
+
 struct Measurements {
   std::string file;    ///< where they came from, for the notes
   std::string source;  ///< the user's words: how, where, when
@@ -42,6 +53,8 @@ struct Measurements {
   /// How finely each was measured, in its unit, by report id or series name (a series' for the ids
   /// it gives): what a fit (`omni-bench fit --measured`) weighs its residual by. May be empty.
   std::map<std::string, double> resolution;
+  /// Return errors measured by hand for `omni-bench calibrate --measured` (bench/odometry_calibration).
+  std::optional<ReturnErrors> return_errors;
 };
 
 /// Report ids a measurement may name (every row paper_rows can make).

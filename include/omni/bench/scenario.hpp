@@ -147,10 +147,11 @@ struct CaseOverrides {
   std::optional<bool> lifted;
   std::optional<PoseSource> pose_source;  ///< in place of the scenario's
   std::optional<Tracker> tracker;         ///< in place of the scenario's
+  std::optional<int> cycles;              ///< in place of the scenario's; [1, 10000]
   friend bool operator==(const CaseOverrides&, const CaseOverrides&) = default;
 };
 
-/// One run of the sequence, for `cycles` cycles.
+/// One run of the sequence, for `cycles` cycles (the case's own, else the scenario's).
 struct Case {
   std::string name;
   CaseOverrides overrides;
@@ -187,6 +188,7 @@ struct DirectionSpec {
 struct MetricsSpec {
   std::optional<StepResponseSpec> step_response;
   bool cycle_error = false;   ///< distance from each cycle's start to its end
+  bool return_error = false;  ///< each cycle's end pose minus its start pose, and their centroid
   std::optional<DriftSpec> drift;
   std::optional<DirectionSpec> direction;
   bool speed_limits = false;  ///< top linear and angular speed, and acceleration, per case
@@ -266,6 +268,8 @@ void validate(const Scenario& scenario);
 
 /// The sequence a case runs: its own, or the scenario's when it has none.
 [[nodiscard]] const std::vector<Segment>& sequence_of(const Scenario& scenario, const Case& c);
+/// The cycles a case runs: its own, or the scenario's.
+[[nodiscard]] int cycles_of(const Scenario& scenario, const Case& c);
 
 /// Text names of the enums, as in scenario files.
 [[nodiscard]] const char* to_string(CommandKind kind) noexcept;

@@ -123,6 +123,7 @@ struct ToleranceConfig {
   PerWheel motor_constant_scale{1, 1, 1};  ///< actual K_i / K; each [0.5, 1.5]
   PerWheel resistance_scale{1, 1, 1};      ///< actual R_i / R; each [0.5, 1.5]
   PerWheel mount_offset_rad{0, 0, 0};      ///< drive direction error; each [-0.1745, 0.1745] rad
+  double base_radius_scale = 1.0;          ///< actual R / nominal R; [0.8, 1.2]
   double wheel_radius_sd = 0.0;            ///< relative; [0, 0.05]
   double motor_constant_sd = 0.0;          ///< relative; [0, 0.2]
   double resistance_sd = 0.0;              ///< relative; [0, 0.2]

@@ -148,6 +148,8 @@ inline constexpr RobotField<ToleranceConfig> kToleranceFields[] = {
     {.key = "mount_offset_deg", .member = &ToleranceConfig::mount_offset_rad, .unit = "rad",
      .bounds = closed(-kMaxMountToleranceRad, kMaxMountToleranceRad),
      .doc = "drive direction error of each wheel", .name = "mount_offset_rad", .in_degrees = true},
+    {"base_radius_scale", &ToleranceConfig::base_radius_scale, "", closed(0.8, 1.2),
+     "actual R / nominal R: the wheel contacts' true distance from the centre"},
     {"wheel_radius_sd", &ToleranceConfig::wheel_radius_sd, "", closed(0, 0.05), "seeded relative variation of each radius"},
     {"motor_constant_sd", &ToleranceConfig::motor_constant_sd, "", closed(0, 0.2), "seeded relative variation of each K"},
     {"resistance_sd", &ToleranceConfig::resistance_sd, "", closed(0, 0.2), "seeded relative variation of each R"},
