@@ -9,7 +9,8 @@ notes: >
   squares' return errors measure the differences between the wheels' effective radii (clockwise and
   counter-clockwise miss on opposite sides), the turns the effective base radius, the line the
   common scale that no closed path shows. A goto stops within its tolerance (1 cm, 1 deg) of the
-  target by the odometry. For a square of another side, scale the targets (docs/kinematics.md).
+  target by the odometry. `omni-bench calibrate --side M` runs it with a square of another side
+  (docs/kinematics.md).
 robot: paper
 cycles: 5
 cases:

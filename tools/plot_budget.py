@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import plot_run  # noqa: E402  (beside this file: save)
 
 PARTS = ("integration", "slip", "quantisation", "timing", "geometry", "remainder")
-WAYS = (("one_removed", "removed alone", "tab:blue"), ("one_kept", "kept alone", "tab:orange"))
+WAYS = (("removed_alone", "removed alone", "tab:blue"), ("kept_alone", "kept alone", "tab:orange"))
 SHARES = (("position_share", "position"), ("heading_share", "heading"))
 
 

@@ -51,7 +51,7 @@ nlohmann::json case_json(const rig::CaseBudget& c) {
   for (int i = 0; i < bench::kOdometryCauses; ++i) {
     const auto k = static_cast<std::size_t>(i);
     causes[bench::to_string(static_cast<bench::OdometryCause>(i))] = {
-        {"one_removed", part_json(b.one_removed[k], b.total)}, {"one_kept", part_json(b.one_kept[k], b.total)}};
+        {"removed_alone", part_json(b.one_removed[k], b.total)}, {"kept_alone", part_json(b.one_kept[k], b.total)}};
   }
   return {{"case", c.case_name},
           {"duration_s", number(c.duration_s)},
@@ -60,8 +60,8 @@ nlohmann::json case_json(const rig::CaseBudget& c) {
           {"integration", part_json(b.integration, b.total)},
           {"slip", part_json(b.slip, b.total)},
           {"causes", causes},
-          {"remainder", {{"one_removed", part_json(b.remainder_removed, b.total)},
-                         {"one_kept", part_json(b.remainder_kept, b.total)}}},
+          {"remainder", {{"removed_alone", part_json(b.remainder_removed, b.total)},
+                         {"kept_alone", part_json(b.remainder_kept, b.total)}}},
           {"apart", {{"tracking", error_json(b.tracking)}, {"path_vs_commanded", error_json(b.path_vs_commanded)}}}};
 }
 
@@ -99,12 +99,17 @@ std::string share_text(double share) {
   return text;
 }
 
+// A part's share of the total's position (as metres along the total, and %) and heading.
 void print_row(const char* name, const PoseError& removed, const PoseError& kept, const PoseError& total) {
-  std::printf("  %-14s %9.4f m %s %8.3f deg %s   %9.4f m %s %8.3f deg %s\n", name, removed.position_m(),
-              share_text(bench::position_share(removed, total)).c_str(), rad_to_deg(removed.theta_rad),
-              share_text(bench::heading_share(removed, total)).c_str(), kept.position_m(),
-              share_text(bench::position_share(kept, total)).c_str(), rad_to_deg(kept.theta_rad),
-              share_text(bench::heading_share(kept, total)).c_str());
+  const auto cells = [&total](const PoseError& part) {
+    const double share = bench::position_share(part, total);
+    char text[96];
+    std::snprintf(text, sizeof text, "%9.4f m %s %8.3f deg %s", std::isfinite(share) ? share * total.position_m() : 0.0,
+                  share_text(share).c_str(), rad_to_deg(part.theta_rad),
+                  share_text(bench::heading_share(part, total)).c_str());
+    return std::string(text);
+  };
+  std::printf("  %-14s %s   %s\n", name, cells(removed).c_str(), cells(kept).c_str());
 }
 
 void print_budget(const Loaded& l, std::uint64_t seed, const rig::BudgetedRun& run) {
@@ -115,6 +120,7 @@ void print_budget(const Loaded& l, std::uint64_t seed, const rig::BudgetedRun& r
     std::printf("\ncase %s: %.1f s, %.3f m of true path; odometry minus truth at the end: %.4f m, %.3f deg\n",
                 c.case_name.c_str(), c.duration_s, b.path_m, b.total.position_m(), rad_to_deg(b.total.theta_rad));
     std::printf("  %-14s %-42s %s\n", "cause", "removed alone (what the total loses)", "kept alone (what it adds alone)");
+    std::printf("  %-14s %-42s %s\n", "", "m along the total, %; heading, %", "m along the total, %; heading, %");
     print_row("integration", b.integration, b.integration, b.total);
     print_row("slip", b.slip, b.slip, b.total);
     for (int i = 0; i < bench::kOdometryCauses; ++i) {
@@ -123,8 +129,12 @@ void print_budget(const Loaded& l, std::uint64_t seed, const rig::BudgetedRun& r
     }
     print_row("remainder", b.remainder_removed, b.remainder_kept, b.total);
     print_row("total", b.total, b.total, b.total);
-    std::printf("  apart, path error: the PI's tracking (ideal odometry minus the commanded path) %.4f m, "
-                "%.3f deg; truth minus the commanded path %.4f m, %.3f deg\n",
+    if (b.total.position_m() < 0.001) {
+      std::printf("  (the position error is under a millimetre: its shares are the noise of small numbers)\n");
+    }
+    std::printf("  apart, path error (not the odometry's): where the wheels as they turned took it, less where "
+                "the commanded wheel speeds would have (the PI's lag) %.4f m, %.3f deg; the floor's, less the "
+                "commanded %.4f m, %.3f deg\n",
                 b.tracking.position_m(), rad_to_deg(b.tracking.theta_rad), b.path_vs_commanded.position_m(),
                 rad_to_deg(b.path_vs_commanded.theta_rad));
   }
@@ -153,6 +163,9 @@ int budget_command(const BudgetArgs& args, const std::atomic<bool>& interrupted)
                                               "has no error to split");
   }
   if (!args.out_dir.empty()) {
+    if (fs::is_directory(args.scenario) && fs::exists(args.out_dir) && fs::equivalent(args.scenario, args.out_dir)) {
+      throw std::invalid_argument("--out " + args.out_dir + ": the run folder the budget reads; write it elsewhere");
+    }
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
   const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);

@@ -122,6 +122,8 @@ struct CalibrateArgs {
   std::string scenario;  ///< empty: umbmark-omni, or the measurements' return_errors.scenario
   std::string robot_config;
   std::string measured;  ///< a measurements file with return_errors; empty: simulate
+  std::string record;    ///< a run folder of the scenario: its counts drive the model
+  std::optional<double> side_m;  ///< umbmark-omni's square side instead of 2 m
   std::optional<std::uint64_t> seed;
   std::string out_dir;
   bool force = false;

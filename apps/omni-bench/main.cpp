@@ -240,6 +240,12 @@ int main(int argc, char** argv) {
                         "a measurements file whose return_errors give each run's error on the floor (tape): "
                         "nothing is simulated")
       ->check(CLI::ExistingFile);
+  calibrate->add_option("--record", calibrate_args.record,
+                        "a run folder of the calibration scenario (run --out, on the robot or simulated): its wheel "
+                        "counts drive the model; with --measured the floor's errors, else its ground truth")
+      ->check(CLI::ExistingDirectory);
+  calibrate->add_option("--side", calibrate_args.side_m, "umbmark-omni's square side and line length, m (default 2)")
+      ->check(CLI::Range(0.1, 100.0));
   add_seed(calibrate, calibrate_args.seed, "master seed of the simulated runs instead of the scenario's");
   calibrate->add_option("--out", calibrate_args.out_dir, "write robot.yaml (corrected) and calibration.json here");
   calibrate->add_flag("--force", calibrate_args.force, "write into a folder that holds an earlier result");

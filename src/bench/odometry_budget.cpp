@@ -21,11 +21,11 @@ const char* to_string(OdometryCause cause) noexcept {
 double PoseError::position_m() const noexcept { return std::hypot(x_m, y_m); }
 
 PoseError operator-(const PoseError& a, const PoseError& b) noexcept {
-  return {a.x_m - b.x_m, a.y_m - b.y_m, wrap_angle(a.theta_rad - b.theta_rad)};
+  return {a.x_m - b.x_m, a.y_m - b.y_m, a.theta_rad - b.theta_rad};
 }
 
 PoseError pose_error(const Pose2& a, const Pose2& b) noexcept {
-  return {a.x - b.x, a.y - b.y, wrap_angle(a.theta - b.theta)};
+  return {a.x - b.x, a.y - b.y, a.theta - b.theta};
 }
 
 double position_share(const PoseError& part, const PoseError& whole) noexcept {

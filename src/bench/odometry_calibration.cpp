@@ -229,13 +229,18 @@ OdometryCalibration calibrate_odometry(const OmniGeometry& believed, const std::
   const Eigen::VectorXd r0 = residuals(p);
   out.residuals = static_cast<int>(r0.size());
   out.rms_before = std::sqrt(r0.squaredNorm() / static_cast<double>(r0.size()));
-  // What the runs determine: a direction of the factors that moves no residual is not measured.
+  // What the runs determine: a direction of the factors that moves the residuals less than
+  // kUnmeasured of the best-measured one is not measured. Recorded runs close their paths only to
+  // the goto's tolerance, so the common scale moves them a little even without an open path: on
+  // umbmark-omni its singular value is 2e-4 of the largest without the line, 0.026 with it (seeds 1
+  // and 9; the squares alone measure the base radius at 0.025).
+  constexpr double kUnmeasured = 3e-3;
   const Eigen::MatrixXd J0 = jacobian(p);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J0, Eigen::ComputeFullV);
   const Eigen::Vector4d sv = svd.singularValues();
   int unmeasured = 0;
   for (int k = 0; k < 4; ++k) {
-    unmeasured += sv(k) <= 1e-6 * sv(0) ? 1 : 0;
+    unmeasured += sv(k) <= kUnmeasured * sv(0) ? 1 : 0;
   }
   const Eigen::Vector4d common = Eigen::Vector4d::Ones().normalized();  // the common scale
   if (unmeasured == 1 && std::abs(svd.matrixV().col(3).dot(common)) > 0.99) {
@@ -262,6 +267,7 @@ OdometryCalibration calibrate_odometry(const OmniGeometry& believed, const std::
     const Eigen::Vector4d step = (J.transpose() * J).ldlt().solve(-J.transpose() * r);
     p += step;
     if (step.norm() < 1e-10) {
+      out.converged = true;
       break;
     }
   }

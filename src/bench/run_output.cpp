@@ -326,7 +326,7 @@ std::filesystem::path case_folder(const std::filesystem::path& dir, const Scenar
   return cases_of(scenario).size() == 1 ? dir : dir / case_folder_name(case_name);
 }
 
-void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option) {
+void check_run_folder(const std::filesystem::path& dir, bool force, const std::string& option) {
   if ((std::filesystem::exists(dir / "metrics.json") || std::filesystem::exists(dir / "report.json") ||
        std::filesystem::exists(dir / "sweep.json") || std::filesystem::exists(dir / "fit.json") ||
        std::filesystem::exists(dir / "budget.json") ||
@@ -335,6 +335,10 @@ void prepare_run_folder(const std::filesystem::path& dir, bool force, const std:
     throw std::invalid_argument(option + " " + dir.string() +
                                 ": holds an earlier run; choose another folder or pass --force");
   }
+}
+
+void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option) {
+  check_run_folder(dir, force, option);
   std::filesystem::create_directories(dir);
   std::error_code ignored;
   std::filesystem::remove(dir / "INCOMPLETE", ignored);  // a mark of the run it held, not this one's

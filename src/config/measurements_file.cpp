@@ -30,6 +30,11 @@ bench::ReturnErrors read_return_errors(Reader& r, const YAML::Node& node) {
   r.expect_map(node, path, {"scenario", "placed_back", "position_sd_cm", "heading_sd_deg", "runs"});
   bench::ReturnErrors e;
   r.text(node, path, "scenario", e.scenario);
+  if (!node["placed_back"]) {
+    r.fail(node.Mark(), path + ".placed_back",
+           "missing: true when each run started from the start mark (the robot put back by hand), false when "
+           "each ran on from where the last ended (as `omni-bench run umbmark-omni` drives them)");
+  }
   r.boolean(node, path, "placed_back", e.placed_back);
   for (const auto& [key, out, scale] : {std::tuple{"position_sd_cm", &e.position_sd_m, 0.01},
                                         std::tuple{"heading_sd_deg", &e.heading_sd_rad, deg_to_rad(1.0)}}) {

@@ -34,26 +34,30 @@ std::vector<bench::Displacement> in_start_frame(const std::vector<double>& dx_cm
 
 }  // namespace
 
-bench::ReturnRecord simulated_returns(const bench::ScenarioResult& result, const Pose2& start) {
+bench::ReturnRecord recorded_returns(const bench::ScenarioResult& result, const Pose2& start, ReturnSource source) {
+  const std::string prefix = source == ReturnSource::kTruth ? "return_error.true" : "return_error.odometry";
   bench::ReturnRecord record;
   record.continuous = true;
   for (const bench::CaseResult& r : result.cases) {
     const std::string& name = r.run.case_name;
-    const auto* dx = find_series(r.metrics, "return_error.true.per_cycle_dx_cm");
-    const auto* dy = find_series(r.metrics, "return_error.true.per_cycle_dy_cm");
-    const auto* dtheta = find_series(r.metrics, "return_error.true.per_cycle_dtheta_deg");
+    const auto* dx = find_series(r.metrics, prefix + ".per_cycle_dx_cm");
+    const auto* dy = find_series(r.metrics, prefix + ".per_cycle_dy_cm");
+    const auto* dtheta = find_series(r.metrics, prefix + ".per_cycle_dtheta_deg");
     if (dx == nullptr || dy == nullptr || dtheta == nullptr || dx->empty()) {
-      const std::string why = r.metrics.reason("return_error.true.centroid_cm");
-      throw std::invalid_argument("case " + name + ": no return errors from ground truth" +
+      const std::string why = r.metrics.reason(prefix + ".centroid_cm");
+      throw std::invalid_argument("case " + name + ": no return errors from " +
+                                  (source == ReturnSource::kTruth ? "ground truth" : "the odometry") +
                                   (why.empty() ? std::string(" (the scenario needs metrics: {return_error: true})")
                                                : ": " + why));
     }
     record.runs[name] = in_start_frame(*dx, *dy, *dtheta, start);
-    const auto* ox = find_series(r.metrics, "return_error.odometry.per_cycle_dx_cm");
-    const auto* oy = find_series(r.metrics, "return_error.odometry.per_cycle_dy_cm");
-    const auto* otheta = find_series(r.metrics, "return_error.odometry.per_cycle_dtheta_deg");
-    if (ox != nullptr && oy != nullptr && otheta != nullptr && ox->size() == dx->size()) {
-      record.odometry[name] = in_start_frame(*ox, *oy, *otheta, start);
+    if (source == ReturnSource::kTruth) {
+      const auto* ox = find_series(r.metrics, "return_error.odometry.per_cycle_dx_cm");
+      const auto* oy = find_series(r.metrics, "return_error.odometry.per_cycle_dy_cm");
+      const auto* otheta = find_series(r.metrics, "return_error.odometry.per_cycle_dtheta_deg");
+      if (ox != nullptr && oy != nullptr && otheta != nullptr && ox->size() == dx->size()) {
+        record.odometry[name] = in_start_frame(*ox, *oy, *otheta, start);
+      }
     }
   }
   return record;
@@ -85,7 +89,10 @@ void attach_recorded(std::vector<bench::CalibrationCase>& cases, const bench::Sc
 
 plant::RobotConfig with_odometry_correction(const plant::RobotConfig& robot, const bench::OdometryFactors& f) {
   plant::RobotConfig out = robot;
-  out.name = robot.name + " (odometry calibrated)";
+  const std::string mark = " (odometry calibrated)";
+  if (out.name.size() < mark.size() || out.name.compare(out.name.size() - mark.size(), mark.size(), mark) != 0) {
+    out.name += mark;
+  }
   out.geometry = bench::corrected(robot.geometry, f);
   for (std::size_t i = 0; i < 3; ++i) {
     out.tolerances.wheel_radius_scale[i] = robot.tolerances.wheel_radius_scale[i] / f.radius[i];

@@ -33,13 +33,13 @@ def part(p, h):
 
 
 def case(name, geometry, heading):
-    both = {"one_removed": part(geometry, heading), "one_kept": part(geometry, heading)}
-    small = {"one_removed": part(0.01, 0.0), "one_kept": part(0.02, 0.0)}
+    both = {"removed_alone": part(geometry, heading), "kept_alone": part(geometry, heading)}
+    small = {"removed_alone": part(0.01, 0.0), "kept_alone": part(0.02, 0.0)}
     return {"case": name, "duration_s": 5.0, "path_m": 2.7,
             "total": {"x_m": 0.1, "y_m": 0.2, "position_m": 0.2236, "theta_deg": -8.9},
             "integration": part(0.0, 0.0), "slip": part(0.01, 0.0),
             "causes": {"quantisation": small, "timing": small, "geometry": both},
-            "remainder": {"one_removed": part(0.0, 0.0), "one_kept": part(-0.01, 0.0)},
+            "remainder": {"removed_alone": part(0.0, 0.0), "kept_alone": part(-0.01, 0.0)},
             "apart": {"tracking": {}, "path_vs_commanded": {}}}
 
 

@@ -237,10 +237,10 @@ TEST(OmniBenchCliTest, BudgetSplitsARunsOdometryErrorAndReadsItsRunFolder) {
   EXPECT_EQ(j["robot"], "paper");
   const nlohmann::json& c = j["cases"].at(0);
   // The shipped robot's odometry errs by its nominal radii (docs/odometry-budget.md).
-  EXPECT_GT(c["causes"]["geometry"]["one_kept"]["position_share"].get<double>(), 0.9);
+  EXPECT_GT(c["causes"]["geometry"]["kept_alone"]["position_share"].get<double>(), 0.9);
   EXPECT_GT(c["total"]["position_m"].get<double>(), 0.1);
   // The shares of either way add up to the whole.
-  for (const char* way : {"one_removed", "one_kept"}) {
+  for (const char* way : {"removed_alone", "kept_alone"}) {
     double sum = c["integration"]["position_share"].get<double>() + c["slip"]["position_share"].get<double>() +
                  c["remainder"][way]["position_share"].get<double>();
     for (const char* cause : {"quantisation", "timing", "geometry"}) {
@@ -261,6 +261,10 @@ TEST(OmniBenchCliTest, BudgetSplitsARunsOdometryErrorAndReadsItsRunFolder) {
   const CliRun again = run_cli("budget fig9-forward --no-plots --out " + dir + "/b");
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_THAT(again.err, HasSubstr("--force"));
+  // Nor into the run folder it reads, whose robot.yaml is the record of its run.
+  const CliRun into = run_cli("budget " + dir + "/run --force --out " + dir + "/run");
+  EXPECT_EQ(into.exit_code, 2);
+  EXPECT_THAT(into.err, HasSubstr("the run folder the budget reads"));
 }
 
 double fig9_disagreement_m(const std::string& robot) {
@@ -289,6 +293,63 @@ TEST(OmniBenchCliTest, CalibrateFindsTheShippedRobotsRadiiAndItsFileCorrectsTheO
   EXPECT_EQ(run_cli("calibrate --out " + dir).exit_code, 2);  // not over an earlier one
 }
 
+TEST(OmniBenchCliTest, CalibrateFromARecordGivesTheSimulatedRunsFactorsAndTakesTapeWithIt) {
+  const std::string dir = fresh_dir("calibrate_record");
+  ASSERT_EQ(run_cli("run umbmark-omni --out " + dir + "/rec").exit_code, 0);
+  const CliRun direct = run_cli("calibrate --json");
+  const CliRun recorded = run_cli("calibrate --record " + dir + "/rec --json");
+  ASSERT_EQ(recorded.exit_code, 0) << recorded.err;
+  // The record's counts and truth, read back from telemetry.csv, are the run's own, bit for bit.
+  EXPECT_EQ(nlohmann::json::parse(recorded.out)["factors"], nlohmann::json::parse(direct.out)["factors"]);
+  // Tape values with the record's wheel turns: the floor's errors of the same runs, to 0.5 cm.
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir + "/rec/metrics.json"));
+  std::ostringstream tape;
+  tape << "return_errors:\n  placed_back: false\n  runs:\n";
+  for (const nlohmann::json& c : m["cases"]) {
+    const std::string name = c["name"];
+    const nlohmann::json& series = c["series"];
+    const double turn = name == "spin-cw" ? -360.0 : name == "spin-ccw" ? 360.0 : 0.0;
+    double x = name == "line" ? -200.0 : 0.0;
+    double y = 0.0;
+    double theta = 0.0;
+    tape << "    " << name << ": [";
+    for (std::size_t k = 0; k < series["return_error.true.per_cycle_dx_cm"].size(); ++k) {
+      x += series["return_error.true.per_cycle_dx_cm"][k].get<double>();
+      y += series["return_error.true.per_cycle_dy_cm"][k].get<double>();
+      theta += series["return_error.true.per_cycle_dtheta_deg"][k].get<double>() - turn;
+      tape << (k == 0 ? "" : ", ") << "[" << std::round(2 * x) / 2 << ", " << std::round(2 * y) / 2 << ", "
+           << std::round(2 * theta) / 2 << "]";
+    }
+    tape << "]\n";
+  }
+  std::ofstream(dir + "/tape.yaml") << tape.str();
+  const CliRun with_tape = run_cli("calibrate --record " + dir + "/rec --measured " + dir + "/tape.yaml --json");
+  ASSERT_EQ(with_tape.exit_code, 0) << with_tape.err;
+  const nlohmann::json f = nlohmann::json::parse(with_tape.out)["factors"];
+  EXPECT_NEAR(f["radius"][1].get<double>(), 1.013, 0.001);
+  EXPECT_NEAR(f["radius"][2].get<double>(), 0.987, 0.001);
+  // Refused: a folder that is no run folder, a scenario beside a record, --side on another scenario.
+  EXPECT_EQ(run_cli("calibrate --record " + dir).exit_code, 2);
+  EXPECT_EQ(run_cli("calibrate umbmark-omni --record " + dir + "/rec").exit_code, 2);
+  const CliRun side = run_cli("calibrate goto-square --side 4");
+  EXPECT_EQ(side.exit_code, 2);
+  EXPECT_THAT(side.err, HasSubstr("--side"));
+}
+
+TEST(OmniBenchCliTest, CalibrateSaysWhenTheRobotDidNotReachItsTargets) {
+  const std::string dir = fresh_dir("calibrate_slow");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  // A robot whose planner keeps to 4 cm/s: a 2 m leg takes longer than the goto's 30 s timeout.
+  std::string robot = slurp(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml");
+  robot.replace(robot.find("top_speed_mps: 1.13"), std::string("top_speed_mps: 1.13").size(), "top_speed_mps: 0.06");
+  std::ofstream(dir + "/slow.yaml") << robot;
+  const CliRun r = run_cli("calibrate --robot-config " + dir + "/slow.yaml --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("ran into their timeout"));
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["segments_timed_out"]["calibration_run"].get<double>(), 0.0);
+}
+
 TEST(OmniBenchCliTest, CalibrateTakesTapeValuesAndRefusesWhatItCannotUse) {
   const std::string dir = fresh_dir("calibrate_tape");
   std::system(("mkdir -p '" + dir + "'").c_str());
@@ -313,11 +374,26 @@ TEST(OmniBenchCliTest, CalibrateTakesTapeValuesAndRefusesWhatItCannotUse) {
   const CliRun none = run_cli("calibrate --measured " + dir + "/none.yaml");
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_THAT(none.err, HasSubstr("return_errors"));
-  std::ofstream(dir + "/unknown.yaml") << "return_errors: {runs: {zigzag: [[1, 2, 3]]}}\n";
+  std::ofstream(dir + "/unknown.yaml") << "return_errors: {placed_back: true, runs: {zigzag: [[1, 2, 3]]}}\n";
   const CliRun unknown = run_cli("calibrate --measured " + dir + "/unknown.yaml");
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_THAT(unknown.err, HasSubstr("zigzag"));
-  std::ofstream(dir + "/short.yaml") << "return_errors: {runs: {cw: [[1, 2]]}}\n";
+  EXPECT_THAT(unknown.err, HasSubstr("unknown.yaml: return_errors.runs.zigzag: scenario umbmark-omni has no such case"));
+  std::ofstream(dir + "/unsaid.yaml") << "return_errors: {runs: {cw: [[1, 2, 3]]}}\n";
+  const CliRun unsaid = run_cli("calibrate --measured " + dir + "/unsaid.yaml --out " + dir + "/nothing");
+  EXPECT_EQ(unsaid.exit_code, 2);
+  EXPECT_THAT(unsaid.err, HasSubstr("return_errors.placed_back: missing"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/nothing"));  // a refused input leaves no folder
+  std::ofstream(dir + "/many.yaml") << "return_errors: {placed_back: false, runs: {line: [[1, 2, 3], [1, 2, 3]]}}\n";
+  const CliRun many = run_cli("calibrate --measured " + dir + "/many.yaml");
+  EXPECT_EQ(many.exit_code, 2);
+  EXPECT_THAT(many.err, HasSubstr("many.yaml: return_errors.runs.line: 2 runs"));
+  // A scenario named in the file is found beside it.
+  std::system(("mkdir -p '" + dir + "/sub' && cp '" + std::string(OMNI_SOURCE_DIR) + "/scenarios/umbmark-omni.yaml' '" +
+               dir + "/sub/mine.yaml'").c_str());
+  std::ofstream(dir + "/sub/tape.yaml") << "return_errors: {scenario: mine.yaml, placed_back: true, runs: "
+                                           "{cw: [[-20, 3, -0.8]], ccw: [[21, 0, -0.3]], spin-cw: [[0, 0, 0.1]]}}\n";
+  EXPECT_EQ(run_cli("calibrate --measured " + dir + "/sub/tape.yaml").exit_code, 0);
+  std::ofstream(dir + "/short.yaml") << "return_errors: {placed_back: true, runs: {cw: [[1, 2]]}}\n";
   const CliRun short_run = run_cli("calibrate --measured " + dir + "/short.yaml");
   EXPECT_EQ(short_run.exit_code, 2);
   EXPECT_THAT(short_run.err, HasSubstr("return_errors.runs.cw[0]"));

@@ -52,7 +52,7 @@ TEST(OdometryCalibrationRunTest, TheSimulatedUmbmarkGivesBackTheRadiiARobotWasBu
     const bench::ScenarioResult before = run(s, robot);
     ASSERT_TRUE(before.complete());
     attach_recorded(cases, before, robot.counts_per_rev());
-    const bench::ReturnRecord measured = simulated_returns(before, robot.sim.start_pose);
+    const bench::ReturnRecord measured = recorded_returns(before, robot.sim.start_pose, ReturnSource::kTruth);
     const bench::OdometryCalibration fit = bench::calibrate_odometry(robot.geometry, cases, measured);
     EXPECT_TRUE(fit.scale_observed);
     const double error = std::max({std::abs(built[0] - 1.0), std::abs(built[1] - 1.0), std::abs(built[2] - 1.0)});
@@ -70,7 +70,7 @@ TEST(OdometryCalibrationRunTest, TheSimulatedUmbmarkGivesBackTheRadiiARobotWasBu
       EXPECT_NEAR(fixed.geometry.radius_of(i), robot.geometry.wheel_radius_m * fit.factors.radius[static_cast<std::size_t>(i)], 1e-15);
     }
     EXPECT_NEAR(is.geometry.base_radius_m, was.geometry.base_radius_m, 1e-15);
-    const bench::ReturnRecord after = simulated_returns(run(s, fixed), fixed.sim.start_pose);
+    const bench::ReturnRecord after = recorded_returns(run(s, fixed), fixed.sim.start_pose, ReturnSource::kTruth);
     EXPECT_LT(5.0 * umbmark_e_max(cases, after), umbmark_e_max(cases, measured));
   }
 }
@@ -80,7 +80,7 @@ TEST(OdometryCalibrationRunTest, AScenarioWithoutReturnErrorsIsRefused) {
   s.metrics.return_error = false;
   s.cases.resize(1);
   s.cases[0].overrides.cycles = 1;
-  EXPECT_THROW((void)simulated_returns(run(s, paper_robot()), {}), std::invalid_argument);
+  EXPECT_THROW((void)recorded_returns(run(s, paper_robot()), {}, ReturnSource::kTruth), std::invalid_argument);
 }
 
 }  // namespace

@@ -37,7 +37,8 @@ inline constexpr int kOdometryCauses = 3;
 [[nodiscard]] const char* to_string(OdometryCause cause) noexcept;
 
 /// An estimate minus the truth (or one estimate minus another): world-frame position, m, and the
-/// heading wrapped into (-pi, pi], rad.
+/// heading, rad, not wrapped (both poses count whole turns: an odometry that believes it turned
+/// nine times on a stand errs by nine turns).
 struct PoseError {
   double x_m = 0.0;
   double y_m = 0.0;
@@ -45,7 +46,7 @@ struct PoseError {
   [[nodiscard]] double position_m() const noexcept;
 };
 [[nodiscard]] PoseError operator-(const PoseError& a, const PoseError& b) noexcept;
-/// a's place minus b's, the heading wrapped.
+/// a's place minus b's.
 [[nodiscard]] PoseError pose_error(const Pose2& a, const Pose2& b) noexcept;
 
 /// Part's share of whole: for the position, its projection on whole's direction over whole's length

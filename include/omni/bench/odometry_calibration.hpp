@@ -102,6 +102,7 @@ struct OdometryCalibration {
   double rms_after = 0.0;   ///< at the solution
   int residuals = 0;        ///< measured components used
   int iterations = 0;
+  bool converged = false;   ///< the last Gauss-Newton step was under 1e-10 (30 steps at most)
 };
 
 /// Fits the factors to the measured runs (Gauss-Newton on the weighted residuals of position and

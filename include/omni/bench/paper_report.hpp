@@ -39,7 +39,7 @@ struct ReportRow {
 /// commanded end (the start mark's frame: x along the robot's heading at the start, y to its left).
 struct ReturnErrors {
   std::string scenario = "umbmark-omni";  ///< the scenario the runs followed (a name or a file)
-  bool placed_back = true;                ///< each run from the start mark (UMBmark's way)
+  bool placed_back = true;                ///< each run from the start mark (UMBmark's way); the file must say
   double position_sd_m = 0.01;            ///< how far a run may stop from its goal by itself
   double heading_sd_rad = deg_to_rad(1.0);
   std::map<std::string, std::vector<Displacement>> errors;  ///< per case name, each run's

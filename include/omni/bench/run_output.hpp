@@ -105,6 +105,9 @@ struct RunFolderFiles {
 /// Refuses (std::invalid_argument naming `option` and dir) a folder that holds an earlier run's
 /// results unless force; creates it.
 void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option);
+/// The same refusal, creating nothing: for a command that checks its input before it makes the
+/// folder, so that a refused input leaves no empty folder behind.
+void check_run_folder(const std::filesystem::path& dir, bool force, const std::string& option);
 
 /// Writes metrics.json, robot.yaml, scenario.yaml, the cases' robot files, firmware.elf where a
 /// firmware binary ran and, for a run that ended early, INCOMPLETE; every file complete or not at

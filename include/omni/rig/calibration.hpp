@@ -8,11 +8,16 @@
 
 namespace omni::rig {
 
-/// Each case's runs as its ground truth ended them (the scenario's return_error metric: each cycle's
-/// end minus its start, continuous), turned into the start pose's frame.
+/// Whose account of a run's ends: the floor's (ground truth) or the robot's own odometry.
+enum class ReturnSource { kTruth, kOdometry };
+
+/// Each case's runs as the scenario's return_error metric has them (each cycle's end minus its
+/// start, continuous), from source, turned into the start pose's frame; with kTruth also the
+/// odometry's own (ReturnRecord::odometry), where the run has it.
 /// @throws std::invalid_argument naming a case without them (a scenario without metrics.return_error,
-/// a case that did not run to its end, a robot without ground truth).
-[[nodiscard]] bench::ReturnRecord simulated_returns(const bench::ScenarioResult& result, const Pose2& start);
+/// a case that did not run to its end, kTruth on a robot without ground truth).
+[[nodiscard]] bench::ReturnRecord recorded_returns(const bench::ScenarioResult& result, const Pose2& start,
+                                                   ReturnSource source);
 
 /// Gives each case the wheel angle increments of every tick of its run, cycle by cycle, from the
 /// run's kept ticks (their encoder counts; counts_per_rev the robot's), so that the model drives
