@@ -14,6 +14,7 @@
 
 #include "../app_main.hpp"
 #include "commands.hpp"
+#include "json_number.hpp"
 #include "console.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/core/se2.hpp"
@@ -26,23 +27,21 @@ namespace fs = std::filesystem;
 using bench::OdometryBudget;
 using bench::PoseError;
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 // One part of the split: the error it carries and its shares of the total.
 nlohmann::json part_json(const PoseError& part, const PoseError& total) {
-  return {{"x_m", number(part.x_m)},
-          {"y_m", number(part.y_m)},
-          {"position_m", number(part.position_m())},
-          {"theta_deg", number(rad_to_deg(part.theta_rad))},
-          {"position_share", number(bench::position_share(part, total))},
-          {"heading_share", number(bench::heading_share(part, total))}};
+  return {{"x_m", json_number(part.x_m)},
+          {"y_m", json_number(part.y_m)},
+          {"position_m", json_number(part.position_m())},
+          {"theta_deg", json_number(rad_to_deg(part.theta_rad))},
+          {"position_share", json_number(bench::position_share(part, total))},
+          {"heading_share", json_number(bench::heading_share(part, total))}};
 }
 
 nlohmann::json error_json(const PoseError& e) {
-  return {{"x_m", number(e.x_m)},
-          {"y_m", number(e.y_m)},
-          {"position_m", number(e.position_m())},
-          {"theta_deg", number(rad_to_deg(e.theta_rad))}};
+  return {{"x_m", json_number(e.x_m)},
+          {"y_m", json_number(e.y_m)},
+          {"position_m", json_number(e.position_m())},
+          {"theta_deg", json_number(rad_to_deg(e.theta_rad))}};
 }
 
 nlohmann::json case_json(const rig::CaseBudget& c) {
@@ -54,8 +53,8 @@ nlohmann::json case_json(const rig::CaseBudget& c) {
         {"removed_alone", part_json(b.one_removed[k], b.total)}, {"kept_alone", part_json(b.one_kept[k], b.total)}};
   }
   return {{"case", c.case_name},
-          {"duration_s", number(c.duration_s)},
-          {"path_m", number(b.path_m)},
+          {"duration_s", json_number(c.duration_s)},
+          {"path_m", json_number(b.path_m)},
           {"total", error_json(b.total)},
           {"integration", part_json(b.integration, b.total)},
           {"slip", part_json(b.slip, b.total)},

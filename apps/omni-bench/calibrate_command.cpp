@@ -17,6 +17,7 @@
 
 #include "../app_main.hpp"
 #include "commands.hpp"
+#include "json_number.hpp"
 #include "console.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/config/measurements_file.hpp"
@@ -31,8 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using bench::CalibrationCase;
 using bench::Displacement;
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 // Runs the scenario in process on robot, keeping its ticks (their counts drive the model).
 bench::ScenarioResult simulate(const Loaded& l, const plant::RobotConfig& robot, std::uint64_t seed,
@@ -90,11 +89,11 @@ std::string times(double before, double after) {
 }
 
 nlohmann::json summary_json(const bench::ReturnSummary& s) {
-  return {{"centroid_x_cm", number(100.0 * s.centroid_x_m)},
-          {"centroid_y_cm", number(100.0 * s.centroid_y_m)},
-          {"centroid_cm", number(100.0 * s.centroid_m)},
-          {"largest_cm", number(100.0 * s.largest_m)},
-          {"mean_heading_error_deg", number(rad_to_deg(s.mean_heading_error_rad))}};
+  return {{"centroid_x_cm", json_number(100.0 * s.centroid_x_m)},
+          {"centroid_y_cm", json_number(100.0 * s.centroid_y_m)},
+          {"centroid_cm", json_number(100.0 * s.centroid_m)},
+          {"largest_cm", json_number(100.0 * s.largest_m)},
+          {"mean_heading_error_deg", json_number(rad_to_deg(s.mean_heading_error_rad))}};
 }
 
 // UMBmark's E_max,syst: the larger centroid of the closed translating paths (the squares), m; and
@@ -350,7 +349,7 @@ int calibrate_command(const CalibrateArgs& args, const std::atomic<bool>& interr
   double largest_after = NAN;
   if (after) {
     std::tie(e_max_after, largest_after) = umbmark_figures(figures, cases, true);
-    j_after = {{"e_max_syst_cm", number(100.0 * e_max_after)}, {"largest_cm", number(100.0 * largest_after)}};
+    j_after = {{"e_max_syst_cm", json_number(100.0 * e_max_after)}, {"largest_cm", json_number(100.0 * largest_after)}};
   }
   if (!args.json) {
     std::printf("odometry calibration of %s from %s (%s)\n", robot.name.c_str(), source.c_str(),
@@ -409,9 +408,9 @@ int calibrate_command(const CalibrateArgs& args, const std::atomic<bool>& interr
       {"base_radius_m", fixed.geometry.base_radius_m},
       {"converged", fit.converged},
       {"segments_timed_out", {{"calibration_run", timed_out_before}, {"corrected_run", after ? nlohmann::json(timed_out_after) : nlohmann::json(nullptr)}}},
-      {"rms_before", number(fit.rms_before)},
-      {"rms_after", number(fit.rms_after)},
-      {"umbmark", {{"e_max_syst_cm", number(100.0 * e_max)}, {"largest_cm", number(100.0 * largest)}, {"corrected", j_after}}},
+      {"rms_before", json_number(fit.rms_before)},
+      {"rms_after", json_number(fit.rms_after)},
+      {"umbmark", {{"e_max_syst_cm", json_number(100.0 * e_max)}, {"largest_cm", json_number(100.0 * largest)}, {"corrected", j_after}}},
       {"cases", cases_json}};
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");

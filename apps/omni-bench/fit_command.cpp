@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "json_number.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
@@ -26,8 +27,6 @@
 
 namespace omni::apps {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string short_number(double v) {
   char text[32];
@@ -198,28 +197,28 @@ int fit_command(const FitArgs& args) {
                 "tick by tick and the measured values in their resolutions (docs/fit.md)";
   j["records"] = nlohmann::json::array();
   for (const fit::RecordScore& s : result.records) {
-    j["records"].push_back({{"source", s.source}, {"samples", s.samples}, {"rms_before", number(s.rms_before)},
-                            {"rms_after", number(s.rms_after)}});
+    j["records"].push_back({{"source", s.source}, {"samples", s.samples}, {"rms_before", json_number(s.rms_before)},
+                            {"rms_after", json_number(s.rms_after)}});
   }
   j["measured"] = nlohmann::json::array();
   for (const fit::MeasuredScore& m : result.measured) {
-    j["measured"].push_back({{"source", m.source}, {"id", m.value.id}, {"measured", number(m.value.measured)},
-                             {"resolution", number(m.value.resolution)},
-                             {"resolution_given", m.value.resolution_given}, {"before", number(m.before)},
-                             {"after", number(m.after)}});
+    j["measured"].push_back({{"source", m.source}, {"id", m.value.id}, {"measured", json_number(m.value.measured)},
+                             {"resolution", json_number(m.value.resolution)},
+                             {"resolution_given", m.value.resolution_given}, {"before", json_number(m.before)},
+                             {"after", json_number(m.after)}});
   }
   {
     nlohmann::json values = nlohmann::json::object();
     for (const auto& [key, value] : result.linear.values) {
-      values[key] = number(value);
+      values[key] = json_number(value);
     }
     j["linear_start"] = {{"tried", result.linear.tried}, {"used", result.linear.used},
-                         {"cost", number(result.linear.cost)}, {"values", values}, {"notes", result.linear.notes}};
+                         {"cost", json_number(result.linear.cost)}, {"values", values}, {"notes", result.linear.notes}};
   }
   j["parameters"] = nlohmann::json::array();
   for (const fit::ParameterFit& p : result.parameters) {
-    nlohmann::json row{{"key", p.key}, {"unit", p.unit}, {"start", number(p.start)}, {"value", number(p.value)},
-                       {"standard_error", number(p.standard_error)}, {"identified", p.identified}};
+    nlohmann::json row{{"key", p.key}, {"unit", p.unit}, {"start", json_number(p.start)}, {"value", json_number(p.value)},
+                       {"standard_error", json_number(p.standard_error)}, {"identified", p.identified}};
     if (!p.identified) {
       row["why_not"] = p.why_not;
     }
@@ -229,13 +228,13 @@ int fit_command(const FitArgs& args) {
   for (const auto& row : result.correlation) {
     nlohmann::json r = nlohmann::json::array();
     for (const double v : row) {
-      r.push_back(number(v));
+      r.push_back(json_number(v));
     }
     corr.push_back(r);
   }
   j["correlation"] = corr;
-  j["cost_before"] = number(result.cost_before);
-  j["cost_after"] = number(result.cost_after);
+  j["cost_before"] = json_number(result.cost_before);
+  j["cost_after"] = json_number(result.cost_after);
   j["evaluations"] = result.evaluations;
   j["passes"] = result.passes;
   j["stop_reason"] = result.stop_reason;
@@ -247,7 +246,7 @@ int fit_command(const FitArgs& args) {
       const fit::RecordScore before = fit::score(r, start);
       const fit::RecordScore after = fit::score(r, result.robot);
       j["validation"].push_back({{"source", r.source}, {"samples", after.samples},
-                                 {"rms_before", number(before.rms_after)}, {"rms_after", number(after.rms_after)}});
+                                 {"rms_before", json_number(before.rms_after)}, {"rms_after", json_number(after.rms_after)}});
     }
   }
 

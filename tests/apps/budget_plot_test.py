@@ -5,27 +5,20 @@ cases and one that is not JSON; the figure is written whole or not at all.
 Usage: budget_plot_test.py DATA_DIR WORK_DIR"""
 import json
 import os
-import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_support  # noqa: E402  (beside this file)
 
 data, work = sys.argv[1], sys.argv[2]
 script = os.path.join(data, "tools", "plot_budget.py")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-failed = 0
-
-
-def check(name, ok):
-    global failed
-    print(("ok: " if ok else "FAILED: ") + name)
-    failed += 0 if ok else 1
+check = check_support.Checks()
 
 
 def folder(name):
-    path = os.path.join(work, name)
-    shutil.rmtree(path, ignore_errors=True)
-    os.makedirs(path)
-    return path
+    return check_support.fresh_folder(work, name)
 
 
 def part(p, h):
@@ -68,4 +61,4 @@ for name, text in (("empty", None), ("nocases", json.dumps({"cases": []})), ("br
           r.returncode == 2 and "budget.json" in r.stderr)
     check(f"{name}: no figure", not os.path.exists(os.path.join(where, "budget.png")))
 
-sys.exit(1 if failed else 0)
+sys.exit(1 if check.failed else 0)

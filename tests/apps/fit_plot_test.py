@@ -5,9 +5,11 @@ replay, a CSV that lacks a column and one left from an earlier fit.
 Usage: fit_plot_test.py DATA_DIR WORK_DIR"""
 import json
 import os
-import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_support  # noqa: E402  (beside this file)
 
 data, work = sys.argv[1], sys.argv[2]
 script = os.path.join(data, "tools", "plot_fit.py")
@@ -19,20 +21,11 @@ HEADER = ("time_s,segment,w1_recorded_rad_s,w2_recorded_rad_s,w3_recorded_rad_s,
           "w2_before_rad_s,w3_before_rad_s,w1_after_rad_s,w2_after_rad_s,w3_after_rad_s,x_recorded_m,"
           "y_recorded_m,x_before_m,y_before_m,x_after_m,y_after_m")
 
-failed = 0
-
-
-def check(name, ok):
-    global failed
-    print(("ok: " if ok else "FAILED: ") + name)
-    failed += 0 if ok else 1
+check = check_support.Checks()
 
 
 def folder(name):
-    path = os.path.join(work, name)
-    shutil.rmtree(path, ignore_errors=True)
-    os.makedirs(path)
-    return path
+    return check_support.fresh_folder(work, name)
 
 
 def write_fit(where, records=1, validation=0):
@@ -138,5 +131,5 @@ write_csv(os.path.join(stale, "replay-2.csv"), 50)
 result = run(stale)
 check(f"a CSV with no record in fit.json exits 2 naming it ({result.stderr.strip()!r})",
       result.returncode == 2 and "replay-2.csv" in result.stderr and pngs(stale) == [])
-print(f"{failed} failed")
-sys.exit(1 if failed else 0)
+print(f"{check.failed} failed")
+sys.exit(1 if check.failed else 0)
