@@ -256,7 +256,9 @@ const std::vector<std::string>& paper_scenarios() {
 void note_odometry_budgets(std::vector<ReportRow>& rows, const std::map<std::string, OdometryBudget>& budgets) {
   static const std::map<std::string, std::string> kRowOf = {{"fig9-forward", "fig9.drift_y_m"},
                                                             {"fig10-manoeuvre", "fig10.direction_deg"}};
-  for (const auto& [scenario, b] : budgets) {
+  for (const auto& entry : budgets) {
+    const std::string& scenario = entry.first;
+    const OdometryBudget& b = entry.second;  // a plain reference: a lambda below captures it
     const auto it = kRowOf.find(scenario);
     if (it == kRowOf.end()) {
       continue;
