@@ -98,7 +98,7 @@ omni_part(NAME bench
           src/bench/paper_report.cpp src/bench/run_output.cpp src/bench/runner.cpp
           src/bench/scenario.cpp src/bench/sweep.cpp src/bench/fault_link.cpp src/bench/csv_replay.cpp
           src/bench/motion_reference.cpp src/bench/pose_estimator.cpp src/bench/odometry_budget.cpp
-          src/bench/odometry_calibration.cpp
+          src/bench/odometry_calibration.cpp src/bench/expectations.cpp
   PUBLIC omni::core omni::link
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 

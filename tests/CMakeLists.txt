@@ -67,6 +67,7 @@ omni_add_gtest(NAME bench_test
           bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
           bench/run_output_test.cpp bench/motion_reference_test.cpp
           bench/pose_estimator_test.cpp bench/path_distance_test.cpp bench/odometry_calibration_test.cpp
+          bench/expectations_test.cpp
   LIBS omni::bench omni::sim_link omni::config)
 target_compile_definitions(bench_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -237,6 +238,13 @@ if(OMNI_BUILD_APPS)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/fit_plot_test.py ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/plot_fit)
   set_tests_properties(cli.plot_fit PROPERTIES LABELS cli TIMEOUT 120)
+
+  # expect: bands as a CI gate: run/sweep --check exit codes, JUnit reports valid against their schema.
+  omni_tool(OMNI_XMLLINT xmllint)
+  add_test(NAME cli.gate
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/gate_test.sh ${OMNI_XMLLINT_PATH} $<TARGET_FILE_DIR:omni-bench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gate)
+  set_tests_properties(cli.gate PROPERTIES LABELS cli TIMEOUT 180 SKIP_RETURN_CODE 77)
 
   # tools/plot_budget.py: a budget folder's bar chart, bad folders refused.
   add_test(NAME cli.plot_budget

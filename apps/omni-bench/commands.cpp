@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +19,7 @@
 
 #include "../app_main.hpp"
 #include "console.hpp"
+#include "omni/bench/expectations.hpp"
 #include "omni/bench/paper_report.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
@@ -151,6 +153,46 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
 
 }  // namespace
 
+namespace {
+
+// The bands a check of the scenario judges: a run's (no statistic), or a sweep's (with one).
+// @throws std::invalid_argument, before anything runs, when --check or --junit finds none.
+void expect_bands(const Loaded& l, bool sweep, bool asked) {
+  if (!asked) {
+    return;
+  }
+  bool any = false;
+  const auto count = [&any, sweep](const std::vector<bench::Expectation>& bands) {
+    for (const bench::Expectation& e : bands) {
+      any = any || (e.statistic.empty() != sweep);
+    }
+  };
+  count(l.scenario.expect);
+  for (const bench::Case& c : l.scenario.cases) {
+    count(c.expect);
+  }
+  if (!any) {
+    throw std::invalid_argument(l.path + ": --check, --junit: the scenario gives no expect: bands" +
+                                std::string(sweep ? " of a statistic (expect: {p95: {METRIC: [lo, hi]}})"
+                                                  : " (expect: {METRIC: [lo, hi]})") +
+                                " to judge (docs/scenarios.md, \"Expectations\")");
+  }
+}
+
+// Prints the bands (on stderr when stdout is JSON), writes the JUnit report when asked; returns
+// whether every band passed.
+bool report_checks(const std::vector<bench::BandCheck>& checks, const std::string& suite, const std::string& junit,
+                   bool json, std::chrono::steady_clock::time_point started) {
+  print_checks(checks, json ? stderr : stdout);
+  if (!junit.empty()) {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    bench::write_file_atomic(junit, bench::junit_xml(suite, checks, seconds));
+  }
+  return bench::all_passed(checks);
+}
+
+}  // namespace
+
 void report_incomplete(const bench::ScenarioResult& result) {
   for (const bench::CaseResult& c : result.cases) {
     if (!c.run.complete) {
@@ -185,9 +227,11 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
                  loaded.path.c_str(), kept_elf.c_str(),
                  link.kind == "lcm" ? "the robot on the bus" : "the built-in simulator");
   }
+  expect_bands(loaded, false, args.check || !args.junit.empty());
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
+  const auto started = std::chrono::steady_clock::now();
   const auto rig = make_rig(loaded, link);
   const bench::ScenarioResult result =
       execute(loaded, *rig, args.seed.value_or(loaded.scenario.seed), args.out_dir, interrupted);
@@ -197,12 +241,18 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
   } else {
     print_metrics(result);
   }
-  return result.complete() ? 0 : kExitFailed;
+  bool within = true;
+  if (args.check || !args.junit.empty()) {
+    within = report_checks(bench::check_run(result), loaded.scenario.name, args.junit, args.json, started);
+  }
+  return result.complete() && (within || !args.check) ? 0 : kExitFailed;
 }
 
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
+  expect_bands(loaded, true, args.check || !args.junit.empty());
+  const auto started = std::chrono::steady_clock::now();
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
@@ -238,7 +288,12 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   } else {
     print_sweep(result);
   }
-  return result.incomplete_runs + result.runs_not_started == 0 ? 0 : kExitFailed;
+  bool within = true;
+  if (args.check || !args.junit.empty()) {
+    within = report_checks(bench::check_sweep(loaded.scenario, result), loaded.scenario.name, args.junit, args.json,
+                           started);
+  }
+  return result.incomplete_runs + result.runs_not_started == 0 && (within || !args.check) ? 0 : kExitFailed;
 }
 
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
@@ -251,6 +306,7 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   }
   std::vector<bench::ScenarioResult> results;
   std::vector<Loaded> loaded;
+  const auto started = std::chrono::steady_clock::now();
   std::map<std::string, bench::OdometryBudget> budgets;  // Fig. 9's and Fig. 10's, in process
   std::vector<std::string> names = bench::paper_scenarios();
   names.insert(names.end(), bench::motion_scenarios().begin(), bench::motion_scenarios().end());
@@ -289,6 +345,12 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
     std::printf("measured: %s, compared against this robot\n", args.measured_file.c_str());
   }
   print_report(rows);
+  if (!args.junit.empty()) {
+    bench::write_file_atomic(args.junit, bench::junit_xml("paper", bench::band_checks(rows),
+                                                          std::chrono::duration<double>(
+                                                              std::chrono::steady_clock::now() - started)
+                                                              .count()));
+  }
   if (!args.out_dir.empty()) {
     bench::write_file_atomic(fs::path(args.out_dir) / "report.json", bench::report_json(rows, robot));
     bench::write_file_atomic(fs::path(args.out_dir) / "report.md",

@@ -51,6 +51,8 @@ struct RunArgs {
   std::string out_dir;
   bool force = false;
   bool json = false;
+  bool check = false;  ///< exit 1 when a metric falls outside its expect: band
+  std::string junit;   ///< write the bands as a JUnit XML report here
 };
 
 struct SweepArgs {
@@ -63,6 +65,8 @@ struct SweepArgs {
   std::string out_dir;
   bool force = false;
   bool json = false;
+  bool check = false;  ///< exit 1 when a statistic falls outside its expect: band
+  std::string junit;
 };
 
 struct PaperArgs {
@@ -72,6 +76,7 @@ struct PaperArgs {
   bool check = false;
   bool no_plots = false;
   std::string measured_file;
+  std::string junit;  ///< the judged rows as a JUnit XML report
 };
 
 struct AnalyzeArgs {

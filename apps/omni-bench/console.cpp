@@ -198,4 +198,15 @@ void RunProgress::report(std::size_t done, std::size_t total) {
   next_line_ = tty_ ? now : now + kLogLineEvery;
 }
 
+void print_checks(const std::vector<bench::BandCheck>& checks, std::FILE* out) {
+  int outside = 0;
+  for (const bench::BandCheck& c : checks) {
+    outside += c.passed ? 0 : 1;
+  }
+  std::fprintf(out, "\ncheck: %zu band%s, %d outside\n", checks.size(), checks.size() == 1 ? "" : "s", outside);
+  for (const bench::BandCheck& c : checks) {
+    std::fprintf(out, "  %-6s %s\n", c.passed ? "ok" : "FAILED", bench::describe(c).c_str());
+  }
+}
+
 }  // namespace omni::apps

@@ -3,12 +3,14 @@
 // the progress line of a long run.
 
 #include <chrono>
+#include <cstdio>
 #include <cstddef>
 #include <string>
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
 #include "omni/bench/kinematics_check.hpp"
+#include "omni/bench/expectations.hpp"
 #include "omni/bench/paper_report.hpp"
 #include "omni/bench/sweep.hpp"
 
@@ -22,6 +24,8 @@ void print_metrics(const bench::ScenarioResult& result);
 void print_sweep(const bench::SweepResult& result);
 /// The paper report's rows.
 void print_report(const std::vector<bench::ReportRow>& rows);
+/// The bands judged: "check: N bands, F outside" and a line for each, on out.
+void print_checks(const std::vector<bench::BandCheck>& checks, std::FILE* out);
 
 /// The progress line of a run: nothing for its first kQuietStart of wall time; then on a terminal
 /// one line kept up to date, elsewhere (a CI log) a line every kLogLineEvery.

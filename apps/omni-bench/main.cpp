@@ -102,6 +102,9 @@ int main(int argc, char** argv) {
                   "write telemetry.csv, metrics.json, robot.yaml, scenario.yaml here (docs/metrics.md)");
   run->add_flag("--force", run_args.force, "write into a folder that holds an earlier run");
   run->add_flag("--json", run_args.json, "print metrics.json instead of the table");
+  run->add_flag("--check", run_args.check,
+                "exit 1 when a metric falls outside its band in the scenario's expect: (docs/scenarios.md)");
+  run->add_option("--junit", run_args.junit, "write the expect: bands, judged, as a JUnit XML report here");
   add_link_options(run, run_link);
 
   omni::apps::SweepArgs sweep_args;
@@ -122,6 +125,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   sweep->add_option("--out", sweep_args.out_dir, "write sweep.json here");
   sweep->add_flag("--force", sweep_args.force, "write into a folder that holds an earlier sweep");
+  sweep->add_flag("--check", sweep_args.check,
+                  "exit 1 when a statistic falls outside its band (the scenario's expect: {p95: {...}})");
+  sweep->add_option("--junit", sweep_args.junit, "write the statistics' bands, judged, as a JUnit XML report here");
   sweep->add_flag("--json", sweep_args.json, "print sweep.json instead of the table");
   add_link_options(sweep, sweep_link);
 
@@ -159,6 +165,7 @@ int main(int argc, char** argv) {
   paper->add_option("--out", paper_args.out_dir, "write report.md, report.json and each run's files here");
   paper->add_flag("--force", paper_args.force, "write into a folder that holds an earlier report");
   paper->add_flag("--check", paper_args.check, "exit 1 when a result falls outside its band");
+  paper->add_option("--junit", paper_args.junit, "write the judged results as a JUnit XML report here");
   paper->add_flag("--no-plots", paper_args.no_plots, "with --out: do not draw the figures");
   paper->add_option("--measured", paper_args.measured_file,
                     "YAML of your own measurements of the robot (tape, stopwatch), put beside "

@@ -47,7 +47,7 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
   result.seed = seed;
   if (scenario.kinematics_check) {
     const KinematicsCheckSpec& k = *scenario.kinematics_check;
-    const std::unique_ptr<link::RobotLink> link = make_link(Case{"default", {}, {}}, seed);
+    const std::unique_ptr<link::RobotLink> link = make_link(Case{"default", {}, {}, {}}, seed);
     const OmniKinematics kinematics(link->info().geometry);
     result.kinematics = check_kinematics(kinematics, {k.vx, k.vy, k.omega}, deg_to_rad(k.theta_deg));
     return result;

@@ -467,6 +467,25 @@ bool all_within(const std::vector<ReportRow>& rows) {
   return true;
 }
 
+std::vector<BandCheck> band_checks(const std::vector<ReportRow>& rows) {
+  std::vector<BandCheck> out;
+  for (const ReportRow& r : rows) {
+    if (!r.band || !r.within) {
+      continue;
+    }
+    BandCheck c;
+    c.case_name = r.id.substr(0, r.id.find('.'));
+    c.band = {r.id, r.band->first, r.band->second, ""};
+    c.value = r.measured.value_or(r.omnibench);
+    c.passed = *r.within;
+    if (!std::isfinite(c.value)) {
+      c.reason = r.note;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
 std::string report_markdown(const std::vector<ReportRow>& rows,
                             const std::vector<ScenarioResult>& results, const ReportRobot& robot) {
   std::ostringstream md;

@@ -1,5 +1,8 @@
 #include "omni/bench/scenario.hpp"
 
+#include "omni/bench/expectations.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <sstream>
@@ -174,6 +177,50 @@ void check_trackers(const Scenario& s) {
 
 }  // namespace
 
+namespace {
+
+// Every band names a metric each case it applies to can give (a board's, with --link avr, are
+// taken on trust: they depend on the link).
+void check_expectations(const Scenario& s) {
+  const std::vector<Case> cases = cases_of(s);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    const std::vector<std::string> names = metric_names(s, c);
+    const auto check = [&](const Expectation& e, const std::string& where) {
+      if (e.metric.rfind("board.", 0) == 0 ||
+          std::find(names.begin(), names.end(), e.metric) != names.end()) {
+        return;
+      }
+      // The names of the same family, else all of them.
+      const std::string family = e.metric.substr(0, e.metric.find('.'));
+      std::string known;
+      for (const std::string& n : names) {
+        if (n.rfind(family + ".", 0) == 0) {
+          known += (known.empty() ? "" : ", ") + n;
+        }
+      }
+      if (known.empty()) {
+        for (const std::string& n : names) {
+          known += (known.empty() ? "" : ", ") + n;
+        }
+      }
+      refuse(where + (e.statistic.empty() ? "" : e.statistic + ".") + e.metric,
+             "not a metric of case " + c.name + " (the scenario's metrics: section says which it gives); it has " +
+                 known);
+    };
+    for (const Expectation& e : s.expect) {
+      check(e, "expect.");
+    }
+    if (!s.cases.empty()) {
+      for (const Expectation& e : c.expect) {
+        check(e, at("cases", i) + ".expect.");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void validate(const Scenario& s) {
   if (s.name.empty()) {
     refuse("name", "must not be empty");
@@ -245,13 +292,14 @@ void validate(const Scenario& s) {
   }
   check_fields("camera", s.camera, table(kCameraFields));
   check_trackers(s);
+  check_expectations(s);
 }
 
 std::vector<Case> cases_of(const Scenario& s) {
   if (!s.cases.empty()) {
     return s.cases;
   }
-  return {Case{"default", {}, {}}};
+  return {Case{"default", {}, {}, {}}};
 }
 
 const std::vector<Segment>& sequence_of(const Scenario& s, const Case& c) {
@@ -259,6 +307,11 @@ const std::vector<Segment>& sequence_of(const Scenario& s, const Case& c) {
 }
 
 int cycles_of(const Scenario& s, const Case& c) { return c.overrides.cycles.value_or(s.cycles); }
+
+const std::vector<std::string>& sweep_statistics() {
+  static const std::vector<std::string> names = {"count", "mean", "sd", "min", "p5", "p50", "p95", "max"};
+  return names;
+}
 
 const char* to_string(CommandKind kind) noexcept {
   switch (kind) {

@@ -344,11 +344,66 @@ bench::Tracker tracker(Reader& r, const YAML::Node& parent, const std::string& p
                 "a tracker");
 }
 
+// expect: {METRIC: [lo, hi], ..., STATISTIC: {METRIC: [lo, hi], ...}} (docs/scenarios.md,
+// "Expectations"); each band remembered as PATH.METRIC or PATH.STATISTIC.METRIC.
+std::vector<bench::Expectation> read_expect(Reader& r, const YAML::Node& node, const std::string& path) {
+  if (!node.IsMap()) {
+    r.fail(node.Mark(), path, "expected a map of metric: [lo, hi] (or a sweep statistic: {metric: [lo, hi]})");
+  }
+  std::vector<bench::Expectation> out;
+  const auto band = [&r, &out](const YAML::Node& parent, const std::string& at, const std::string& metric,
+                               const std::string& statistic) {
+    const std::string key = at + "." + metric;
+    const YAML::Node n = parent[metric];
+    if (!n.IsSequence() || n.size() != 2) {
+      r.fail(n.Mark(), key, "expected [lo, hi]: the band the value must fall in");
+    }
+    double v[2] = {0.0, 0.0};
+    for (std::size_t k = 0; k < 2; ++k) {
+      try {
+        v[k] = n[k].IsScalar() ? n[k].as<double>() : NAN;
+      } catch (const YAML::Exception&) {
+        v[k] = NAN;
+      }
+      if (!std::isfinite(v[k])) {
+        r.fail(n[k].Mark(), key, "expected [lo, hi] of two finite numbers");
+      }
+    }
+    if (v[0] > v[1]) {
+      r.fail(n.Mark(), key, "expected [lo, hi] with lo <= hi, got [" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
+    }
+    r.remember(key, n.Mark());
+    out.push_back({metric, v[0], v[1], statistic});
+  };
+  for (const auto& item : node) {
+    const std::string name = item.first.Scalar();
+    const auto& stats = bench::sweep_statistics();
+    if (std::find(stats.begin(), stats.end(), name) != stats.end()) {
+      if (!item.second.IsMap()) {
+        r.fail(item.second.Mark(), path + "." + name, "expected a map of metric: [lo, hi] (the sweep's " + name + ")");
+      }
+      for (const auto& inner : item.second) {
+        band(item.second, path + "." + name, inner.first.Scalar(), name);
+      }
+      continue;
+    }
+    band(node, path, name, "");
+  }
+  // As written back: a run's bands first, then each statistic's in sweep's order.
+  const auto rank = [](const bench::Expectation& e) {
+    const auto& stats = bench::sweep_statistics();
+    return e.statistic.empty() ? 0 : 1 + (std::find(stats.begin(), stats.end(), e.statistic) - stats.begin());
+  };
+  std::stable_sort(out.begin(), out.end(),
+                   [&rank](const bench::Expectation& a, const bench::Expectation& b) { return rank(a) < rank(b); });
+  return out;
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   std::vector<std::string> top = detail::keys_of(bench::table(bench::kScenarioFields));
   top.insert(top.end(),
              {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check", "pose_source",
-              "camera", "tracker"});
+              "camera", "tracker", "expect"});
   r.expect_map(root, "", top);
   detail::read_present(r, root, "", s, bench::table(bench::kScenarioFields), nullptr);
   r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
@@ -380,7 +435,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
       const YAML::Node n = cases[i];
       const std::string here = "cases[" + std::to_string(i) + "]";
       r.expect_map(n, here, {"name", "kp", "ki", "period_s", "lifted", "pose_source", "tracker",
-                          "cycles", "sequence"});
+                          "cycles", "sequence", "expect"});
       bench::Case c;
       r.text(n, here, "name", c.name);
       r.remember(here + ".name", n["name"] ? n["name"].Mark() : n.Mark());
@@ -417,6 +472,9 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
       if (n["sequence"]) {
         c.sequence = read_sequence(r, n["sequence"], here + ".sequence");
       }
+      if (n["expect"]) {
+        c.expect = read_expect(r, n["expect"], here + ".expect");
+      }
       s.cases.push_back(c);
     }
   }
@@ -434,6 +492,9 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   }
   read_spec(r, root, "kinematics_check", "kinematics_check",
             bench::table(bench::kKinematicsCheckFields), s.kinematics_check);
+  if (const YAML::Node expect = root["expect"]) {
+    s.expect = read_expect(r, expect, "expect");
+  }
 }
 
 // Writing: every field, in the order a person reads a scenario.
@@ -443,6 +504,34 @@ using detail::num;
 template <typename T>
 std::string flow(const T& spec, std::span<const bench::ScenarioField<T>> fields) {
   return detail::flow_map(spec, fields);
+}
+
+// expect: as read, the run's bands first, then each statistic's (nothing when there are none).
+void write_expect(std::ostringstream& y, const std::vector<bench::Expectation>& expect, const std::string& indent) {
+  if (expect.empty()) {
+    return;
+  }
+  y << indent << "expect:\n";
+  const auto line = [&](const bench::Expectation& e, const std::string& more) {
+    y << indent << more << "  " << detail::quoted(e.metric) << ": [" << num(e.lo) << ", " << num(e.hi) << "]\n";
+  };
+  for (const bench::Expectation& e : expect) {
+    if (e.statistic.empty()) {
+      line(e, "");
+    }
+  }
+  for (const std::string& statistic : bench::sweep_statistics()) {
+    bool any = false;
+    for (const bench::Expectation& e : expect) {
+      if (e.statistic == statistic) {
+        if (!any) {
+          y << indent << "  " << statistic << ":\n";
+          any = true;
+        }
+        line(e, "  ");
+      }
+    }
+  }
 }
 
 std::string until_text(const bench::EndCondition& u) {
@@ -573,6 +662,7 @@ std::string to_yaml(const bench::Scenario& s) {
       y << "    sequence:\n";
       write_sequence(y, c.sequence, "      ");
     }
+    write_expect(y, c.expect, "    ");
   }
   y << "sequence:" << (s.sequence.empty() ? " []" : "") << "\n";
   write_sequence(y, s.sequence, "  ");
@@ -596,6 +686,7 @@ std::string to_yaml(const bench::Scenario& s) {
     y << "kinematics_check: " << flow(*s.kinematics_check, bench::table(bench::kKinematicsCheckFields))
       << "\n";
   }
+  write_expect(y, s.expect, "");
   return y.str();
 }
 

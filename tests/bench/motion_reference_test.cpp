@@ -234,7 +234,7 @@ TEST(MotionRunTest, OnboardEqualsOffboardOnTheSameOdometry) {
   eight.motion.tolerance.position_m = 0.05;
   eight.motion.tolerance.heading_deg = 5.0;
   s.sequence.insert(s.sequence.begin() + 1, {path, eight});
-  s.cases = {Case{"bench", {}, {}}, Case{"robot", {}, {}}};
+  s.cases = {Case{"bench", {}, {}, {}}, Case{"robot", {}, {}, {}}};
   s.cases[1].overrides.tracker = Tracker::kRobot;
   ScenarioOptions options;
   options.motion = MotionSetup{};
@@ -292,7 +292,7 @@ TEST(MotionRunTest, EveryMotionTickCarriesThePlanAheadWhenAskedAndNoNumberMoves)
   path.motion.speed_mps = 0.4;
   path.motion.corner_speed_mps = 0.1;
   s.sequence.insert(s.sequence.begin() + 1, path);
-  s.cases = {Case{"bench", {}, {}}, Case{"robot", {}, {}}};
+  s.cases = {Case{"bench", {}, {}, {}}, Case{"robot", {}, {}, {}}};
   s.cases[1].overrides.tracker = Tracker::kRobot;
   ScenarioOptions plain;
   plain.motion = MotionSetup{};

@@ -234,7 +234,7 @@ TEST(MetricsJsonTest, ACaseWithMotionSegmentsNamesWhoTrackedThemAndOnWhatPose) {
   Segment go;
   go.command = CommandKind::kGoto;
   r.scenario.sequence = {go};
-  r.scenario.cases = {Case{"eyes", {}, {}}, Case{"onboard", {}, {}}};
+  r.scenario.cases = {Case{"eyes", {}, {}, {}}, Case{"onboard", {}, {}, {}}};
   r.scenario.cases[1].overrides.tracker = Tracker::kRobot;
   r.scenario.cases[1].overrides.pose_source = PoseSource::kOdometry;
   r.cases.resize(2);

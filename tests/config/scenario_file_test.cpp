@@ -66,6 +66,39 @@ metrics: {return_error: true}
               HasSubstr("metrics.return_error"));
 }
 
+TEST(ScenarioFileTest, ExpectationsAreReadWrittenBackAndRefusedForAMetricTheScenarioDoesNotGive) {
+  const bench::Scenario s = parse_scenario(R"(
+name: mine
+cases:
+  - {name: a, expect: {duration_s: [0, 10]}}
+  - {name: b}
+sequence:
+  - {command: body_twist, values: [0.5, 0, 0], until: {duration_s: 2}}
+  - {command: stop, until: {duration_s: 1}}
+metrics: {drift: {at_distance_m: 0.5}}
+expect:
+  p95: {drift.true.lateral_m: [-0.05, 0.05]}
+  drift.true.lateral_m: [-0.02, 0.02]
+)",
+                                           "s.yaml");
+  ASSERT_EQ(s.expect.size(), 2u);
+  EXPECT_EQ(s.expect[0], (bench::Expectation{"drift.true.lateral_m", -0.02, 0.02, ""}));  // a run's first
+  EXPECT_EQ(s.expect[1], (bench::Expectation{"drift.true.lateral_m", -0.05, 0.05, "p95"}));
+  EXPECT_EQ(s.cases[0].expect, (std::vector<bench::Expectation>{{"duration_s", 0.0, 10.0, ""}}));
+  EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s);
+
+  const std::string base = "name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\n";
+  EXPECT_THAT(refusal(base + "expect: {cycle_error.true.mean_cm: [0, 4.5]}\n"),
+              HasSubstr("s.yaml:3:36: expect.cycle_error.true.mean_cm: not a metric of case default"));
+  EXPECT_THAT(refusal(base + "expect: {duration_s: [5, 1]}\n"), HasSubstr("lo <= hi"));
+  EXPECT_THAT(refusal(base + "expect: {duration_s: 3}\n"), HasSubstr("expect.duration_s: expected [lo, hi]"));
+  EXPECT_THAT(refusal(base + "expect: {duration_s: [0, .nan]}\n"), HasSubstr("two finite numbers"));
+  EXPECT_THAT(refusal(base + "expect: {p95: [0, 1]}\n"), HasSubstr("expect.p95: expected a map"));
+  EXPECT_THAT(refusal(base + "expect: {p95: {nope: [0, 1]}}\n"), HasSubstr("expect.p95.nope: not a metric"));
+  EXPECT_THAT(refusal(base + "cases: [{name: a, expect: {nope: [0, 1]}}]\n"),
+              HasSubstr("cases[0].expect.nope: not a metric of case a"));
+}
+
 TEST(ScenarioFileTest, ReadsSegmentsCasesAndMetrics) {
   const bench::Scenario s = parse_scenario(R"(
 name: mine

@@ -35,7 +35,7 @@ using ::testing::HasSubstr;
 using omni::testing::excitation;
 
 // The record of the scenario run on robot (one case: c).
-Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, const bench::Case& c = {"default", {}, {}}) {
+Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, const bench::Case& c = {"default", {}, {}, {}}) {
   return omni::testing::simulated_record(robot, s, c, 1, "synthetic");
 }
 
@@ -92,7 +92,7 @@ TEST(FitTest, ARecordOnAStandTellsTheWheelsButNotTheChassis) {
   plant::RobotConfig truth;
   truth.tolerances.motor_constant_scale = {1.07, 1.0, 1.0};
   truth.chassis.yaw_inertia_kg_m2 = 0.035;
-  bench::Case lifted{"lifted", {}, {}};
+  bench::Case lifted{"lifted", {}, {}, {}};
   lifted.overrides.lifted = true;
   const std::vector<Record> records{recorded(truth, excitation(), lifted)};
   const std::vector<std::string> keys{"tolerances.motor_constant_scale[1]", "chassis.yaw_inertia_kg_m2"};
@@ -113,7 +113,7 @@ TEST(FitTest, ARecordOnAStandTellsTheWheelsButNotTheChassis) {
 // linear start 15 252 against 2.58e6 at the default robot, 27 at the end).
 TEST(FitTest, OnAStandTheLinearStartIsWhereTheSimplexBegins) {
   plant::RobotConfig truth = hidden();
-  bench::Case lifted{"lifted", {}, {}};
+  bench::Case lifted{"lifted", {}, {}, {}};
   lifted.overrides.lifted = true;
   const std::vector<Record> records{recorded(truth, excitation(), lifted)};
   const std::vector<std::string> keys{"tolerances.motor_constant_scale", "motor.coulomb_friction_nm"};
@@ -219,7 +219,7 @@ TEST(FitTest, OnSeededNoisyRecordsTheMotorConstantsErrorsAreTheirStandardErrors)
   int within_two = 0;
   int values = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const bench::Case c{"default", {}, {}};
+    const bench::Case c{"default", {}, {}, {}};
     const std::vector<Record> records{omni::testing::simulated_record(truth, s, c, seed, "noisy")};
     const FitResult r = fit(records, plant::RobotConfig{}, plant::free_parameters(keys));
     for (std::size_t w = 0; w < 3; ++w) {
@@ -248,7 +248,7 @@ TEST(FitTest, RecordsOfAnotherRobotOrNoneAreRefused) {
   EXPECT_THROW((void)fit(Records{}, plant::RobotConfig{}, plant::free_parameters(keys)), std::invalid_argument);
   EXPECT_THROW((void)fit(records, plant::RobotConfig{}, {}), std::invalid_argument);
   bench::CaseRun empty;
-  EXPECT_THROW((void)record_of(empty, {"default", {}, {}}, plant::RobotConfig{}, "empty"), std::invalid_argument);
+  EXPECT_THROW((void)record_of(empty, {"default", {}, {}, {}}, plant::RobotConfig{}, "empty"), std::invalid_argument);
 }
 
 // Hand measurements as a record: the values the paper's Table 2 and Fig. 9 scenarios report for a

@@ -27,7 +27,7 @@ const auto segment = omni::testing::timed_segment;
 
 // The record of scenario s run on robot, on a stand or on the floor.
 Record recorded(const plant::RobotConfig& robot, const bench::Scenario& s, bool lifted = true) {
-  bench::Case c{lifted ? "lifted" : "floor", {}, {}};
+  bench::Case c{lifted ? "lifted" : "floor", {}, {}, {}};
   c.overrides.lifted = lifted;
   return omni::testing::simulated_record(robot, s, c, robot.sim.seed, lifted ? "stand" : "floor");
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/expectations.hpp"
 #include "omni/bench/odometry_budget.hpp"
 #include "omni/bench/odometry_calibration.hpp"
 
@@ -33,8 +34,6 @@ struct ReportRow {
   std::optional<double> measured;   ///< the user's own measurement (paper --measured FILE)
 };
 
-/// A user's own measurements of a real robot, made the paper's way (tape, stopwatch): values by
-/// report id, and per-cycle series from which report values are derived.
 /// Where each run of a calibration scenario stopped, measured on the floor: the end minus the
 /// commanded end (the start mark's frame: x along the robot's heading at the start, y to its left).
 struct ReturnErrors {
@@ -45,6 +44,8 @@ struct ReturnErrors {
   std::map<std::string, std::vector<Displacement>> errors;  ///< per case name, each run's
 };
 
+/// A user's own measurements of a real robot, made the paper's way (tape, stopwatch): values by
+/// report id, and per-cycle series from which report values are derived.
 struct Measurements {
   std::string file;    ///< where they came from, for the notes
   std::string source;  ///< the user's words: how, where, when
@@ -90,6 +91,10 @@ void note_odometry_budgets(std::vector<ReportRow>& rows, const std::map<std::str
 
 /// True when every banded row is within its band.
 [[nodiscard]] bool all_within(const std::vector<ReportRow>& rows);
+
+/// The banded rows as judged bands (for `paper --junit`): case the row's experiment (its id's first
+/// word), metric the id, the value judged (the measurement where given, as `within` judges).
+[[nodiscard]] std::vector<BandCheck> band_checks(const std::vector<ReportRow>& rows);
 
 /// Which robot a report is about: the bands are the paper's whatever the robot, so a report on a
 /// robot of the user's says so at its head.

@@ -151,11 +151,25 @@ struct CaseOverrides {
   friend bool operator==(const CaseOverrides&, const CaseOverrides&) = default;
 };
 
+/// A band a metric must fall in (closed, [lo, hi]): `run --check` judges each case's value,
+/// `sweep --check` the stated statistic of the runs (docs/scenarios.md, "Expectations").
+struct Expectation {
+  std::string metric;
+  double lo = 0.0;
+  double hi = 0.0;
+  std::string statistic;  ///< empty: a run's value; else a sweep's: count, mean, sd, min, p5, p50, p95, max
+  friend bool operator==(const Expectation&, const Expectation&) = default;
+};
+
+/// The statistics a sweep expectation may name, as sweep prints them.
+[[nodiscard]] const std::vector<std::string>& sweep_statistics();
+
 /// One run of the sequence, for `cycles` cycles (the case's own, else the scenario's).
 struct Case {
   std::string name;
   CaseOverrides overrides;
   std::vector<Segment> sequence;  ///< empty: the scenario's sequence
+  std::vector<Expectation> expect;  ///< this case's bands, beside the scenario's
   friend bool operator==(const Case&, const Case&) = default;
 };
 
@@ -253,6 +267,7 @@ struct Scenario {
   Tracker tracker = Tracker::kBench;               ///< where the motion commands are tracked
   std::optional<KinematicsCheckSpec> kinematics_check;
   std::string notes;              ///< what the scenario chose where the paper is silent
+  std::vector<Expectation> expect;  ///< bands for every case
   friend bool operator==(const Scenario&, const Scenario&) = default;
 };
 

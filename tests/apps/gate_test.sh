@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# A scenario's expect: bands as a CI gate (docs/scenarios.md, "Expectations"): run --check exits 0
+# inside every band, 1 outside one or with a metric that has no number, 2 for a band on a metric the
+# scenario does not give; sweep --check judges a statistic; run, sweep and paper --junit write
+# reports that xmllint validates against tests/apps/junit.xsd.
+# Usage: gate_test.sh XMLLINT BIN_DIR SOURCE_DIR WORK_DIR
+set -uo pipefail
+xmllint=$1
+bench="$2/omni-bench"
+src=$3
+work=$4
+if ! [ -x "$xmllint" ]; then
+  echo "xmllint is missing (bash scripts/setup.sh installs libxml2-utils): not run"
+  exit 77
+fi
+rm -rf "$work" && mkdir -p "$work"
+status=0
+fail() { echo "FAILED: $*"; status=1; }
+ok() { echo "ok: $*"; }
+
+# fig9-forward with bands: its true drift is 0.149 m, its odometry's -0.052 m.
+scenario() {  # NAME BANDS...
+  local name=$1
+  shift
+  sed -e "s/^name: fig9-forward/name: $name/" -e 's/^robot: paper/robot: paper/' "$src/scenarios/fig9-forward.yaml" \
+    > "$work/$name.yaml"
+  printf 'expect:\n' >> "$work/$name.yaml"
+  for band in "$@"; do printf '  %s\n' "$band" >> "$work/$name.yaml"; done
+}
+scenario inside "drift.true.lateral_m: [0.1, 0.2]" "duration_s: [0, 60]" "p95: {drift.true.lateral_m: [0.1, 0.2]}"
+scenario outside "drift.true.lateral_m: [0.1, 0.2]" "drift.odometry.lateral_m: [0, 0.02]"
+scenario unmeasured "step.true.rise_time_s: [0, 1]"
+scenario unknown "cycle_error.true.mean_cm: [0, 4.5]"
+# A band whose metric the run leaves without a number: the drift is read at 9 m, never reached.
+sed -e 's/at_distance_m: 2.5/at_distance_m: 9/' "$work/inside.yaml" | sed -e 's/^name: inside/name: never/' > "$work/never.yaml"
+
+expect_exit() {  # WANT WHAT COMMAND...
+  local want=$1 what=$2
+  shift 2
+  "$@" > "$work/out.txt" 2> "$work/err.txt"
+  local got=$?
+  if [ "$got" -eq "$want" ]; then ok "$what: exit $got"; else fail "$what: exit $got, wanted $want"; cat "$work/err.txt"; fi
+}
+expect_exit 0 "run --check, inside every band" "$bench" run "$work/inside.yaml" --check --junit "$work/inside.xml"
+grep -q "check: 2 bands, 0 outside" "$work/out.txt" || fail "the inside run does not say its bands"
+expect_exit 1 "run --check, outside one band" "$bench" run "$work/outside.yaml" --check --junit "$work/outside.xml"
+grep -q "FAILED case default: drift.odometry.lateral_m = " "$work/out.txt" || fail "the failed band is not printed"
+expect_exit 0 "run without --check, outside one band" "$bench" run "$work/outside.yaml"
+expect_exit 1 "run --check, a metric without a number" "$bench" run "$work/never.yaml" --check
+grep -q "no number" "$work/out.txt" || fail "the band without a number does not say why"
+expect_exit 2 "a band on a metric the scenario does not give" "$bench" run "$work/unknown.yaml" --check
+grep -q "expect.cycle_error.true.mean_cm: not a metric of case default" "$work/err.txt" || fail "the unknown metric is not named"
+expect_exit 2 "a band on a metric of a family the scenario has not asked for" "$bench" run "$work/unmeasured.yaml" --check
+expect_exit 2 "run --check on a scenario without bands" "$bench" run fig9-forward --check
+grep -q "no expect: bands" "$work/err.txt" || fail "--check without bands does not say so"
+expect_exit 0 "sweep --check, a statistic inside its band" "$bench" sweep "$work/inside.yaml" --runs 3 --check \
+  --junit "$work/sweep.xml"
+grep -q "check: 1 band, 0 outside" "$work/out.txt" || fail "the sweep does not say its band"
+expect_exit 0 "paper --junit" "$bench" paper --junit "$work/paper.xml"
+
+for report in inside outside sweep paper; do
+  if "$xmllint" --noout --schema "$src/tests/apps/junit.xsd" "$work/$report.xml" 2> "$work/xmllint.txt"; then
+    ok "$report.xml is a valid JUnit report"
+  else
+    fail "$report.xml is not a valid JUnit report: $(cat "$work/xmllint.txt")"
+  fi
+done
+grep -q 'failures="1"' "$work/outside.xml" || fail "outside.xml does not count its failure"
+grep -q '<failure message="case default: drift.odometry.lateral_m' "$work/outside.xml" || fail "outside.xml has no failure message"
+exit $status
