@@ -86,22 +86,22 @@ void OdometryBudgetProbe::step(const Wheels& wheels, const Twist2& twist_B, bool
     firmware::step_pose(pose, d);
     rolled_ = {pose.x, pose.y, pose.theta};
   }
-  for (const bool quantised : {false, true}) {
-    for (const bool nominal : {false, true}) {
-      odometry_[static_cast<std::size_t>(index(quantised, false, nominal))].update_fractional(
-          increments(wheels, last_step_, quantised));
+  // One timing's four odometries: each set of increments (counts, true angle) taken once and fed
+  // through both geometries.
+  const auto advance = [this, &wheels](bool per_tick, const Wheels& from) {
+    for (const bool quantised : {false, true}) {
+      const std::array<double, kNumWheels> d = increments(wheels, from, quantised);
+      for (const bool nominal : {false, true}) {
+        odometry_[static_cast<std::size_t>(index(quantised, per_tick, nominal))].update_fractional(d);
+      }
     }
-  }
+  };
+  advance(false, last_step_);
   last_step_ = wheels;
   if (!ticked) {
     return;
   }
-  for (const bool quantised : {false, true}) {
-    for (const bool nominal : {false, true}) {
-      odometry_[static_cast<std::size_t>(index(quantised, true, nominal))].update_fractional(
-          increments(wheels, last_tick_, quantised));
-    }
-  }
+  advance(true, last_tick_);
   last_tick_ = wheels;
   // The last tick's setpoints held over the period just ended, as wheel angles in counts.
   const double elapsed_s = static_cast<double>(steps_since_tick_) * physics_dt_s_;
