@@ -163,10 +163,17 @@ std::string write_robot(const RobotConfig& c, const std::set<std::string>& defau
   std::ostringstream y;
   // As yaml-cpp writes it where that reads back as itself, else in double quotes with escapes (a
   // carriage return written raw read back as a line break: found by fuzz_robot_file).
+  // A name that yaml-cpp writes plain but cannot read back ("me:\r", found by fuzz_robot_file) is
+  // quoted as well.
   std::ostringstream plain;
   plain << YAML::Node(c.name);
-  const YAML::Node back = YAML::Load("name: " + plain.str() + "\nnext: 0\n");
-  const bool same = back["name"] && back["name"].IsScalar() && back["name"].Scalar() == c.name;
+  bool same = false;
+  try {
+    const YAML::Node back = YAML::Load("name: " + plain.str() + "\nnext: 0\n");
+    same = back["name"] && back["name"].IsScalar() && back["name"].Scalar() == c.name;
+  } catch (const YAML::Exception&) {
+    same = false;
+  }
   y << "name: " << (same ? plain.str() : detail::quoted(c.name)) << "\n";
   plant::for_each_section([&](const auto& section) {
     y << section.key << ":\n";

@@ -33,7 +33,8 @@ std::string refusal(const std::string& yaml) {
 // Found by fuzz_robot_file: a name holding a carriage return was written raw, and read back as a
 // line break (the written file was refused). Such a name is written in double quotes.
 TEST(RobotFileTest, ANameWithAControlCharacterReadsBackAsItself) {
-  for (const std::string name : {"\r", "a\rb", "tab\there", "plain"}) {
+  // "me:\r" is written raw by yaml-cpp and does not parse back at all (also fuzz_robot_file).
+  for (const std::string name : {"\r", "a\rb", "tab\there", "plain", "me:\r", "a: b", "- x"}) {
     plant::RobotConfig c;
     c.name = name;
     const std::string text = to_yaml(c);
