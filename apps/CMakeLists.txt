@@ -1,10 +1,15 @@
-add_executable(omni-bench omni-bench/main.cpp omni-bench/commands.cpp omni-bench/console.cpp
-               omni-bench/fit_command.cpp omni-bench/budget_command.cpp
-               omni-bench/calibrate_command.cpp)
-target_link_libraries(omni-bench PRIVATE omni::rig omni::fit omni::bench omni::config omni::sim_link omni::lcm_link
-                                         CLI11::CLI11
-                                         nlohmann_json::nlohmann_json
-                                         omni::warnings)
+# cli: omni-bench's command line as a library (omni::cli), so that a user's program can be
+# omni-bench with the user's own controllers (docs/own-controller.md).
+omni_part(NAME cli
+  SOURCES omni-bench/bench_main.cpp omni-bench/commands.cpp omni-bench/console.cpp
+          omni-bench/fit_command.cpp omni-bench/budget_command.cpp omni-bench/calibrate_command.cpp
+  PUBLIC omni::rig omni::fit omni::bench omni::config omni::sim_link omni::lcm_link
+  PRIVATE $<BUILD_INTERFACE:CLI11::CLI11> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_compile_definitions(omni_cli PRIVATE OMNI_VERSION="${PROJECT_VERSION}")
+set(OMNI_EXPORTED_TARGETS ${OMNI_EXPORTED_TARGETS} PARENT_SCOPE)
+
+add_executable(omni-bench omni-bench/main.cpp)
+target_link_libraries(omni-bench PRIVATE omni::cli omni::warnings)
 set_target_properties(omni-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(omni-sim omni-sim/main.cpp)

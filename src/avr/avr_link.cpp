@@ -6,6 +6,7 @@
 
 #include "mega2560.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/paths/data_paths.hpp"
 
 namespace omni::avr {
 namespace {
@@ -21,13 +22,7 @@ constexpr std::size_t kRecentSteps = 256;
 
 }  // namespace
 
-std::string built_sketch_elf() {
-#ifdef OMNI_SKETCH_ELF
-  return OMNI_SKETCH_ELF;
-#else
-  return {};
-#endif
-}
+std::string built_sketch_elf() { return paths::sketch_elf(); }
 
 AvrLink::AvrLink(const plant::RobotConfig& config, const std::string& elf_path, Wiring wiring)
     : robot_(std::make_unique<AvrRobot>(config, elf_path, wiring)), info_(link::robot_info(config)) {

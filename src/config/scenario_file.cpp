@@ -15,6 +15,7 @@
 
 #include "omni/bench/scenario_fields.hpp"
 #include "omni/core/checks.hpp"
+#include "omni/paths/data_paths.hpp"
 
 #include "field_io.hpp"
 #include "yaml_reader.hpp"
@@ -737,12 +738,7 @@ bench::Scenario load_scenario(const std::string& path) {
   return parse_scenario(detail::read_text_file(path, "scenario file"), path);
 }
 
-std::string data_dir() {
-  if (const char* env = std::getenv("OMNI_DATA_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return OMNI_DEFAULT_DATA_DIR;
-}
+std::string data_dir() { return paths::data_dir(); }
 
 std::string resolve_scenario_path(const std::string& name_or_path) {
   const bool is_path = name_or_path.find('/') != std::string::npos ||

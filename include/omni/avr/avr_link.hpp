@@ -76,8 +76,8 @@ class AvrLink final : public link::RobotLink {
   int intervals_to_skip_ = 0;  // after a period change: the old period's last intervals
 };
 
-/// The ELF the build made of the sketch (the same build as ctest's firmware.arduino_mega_build),
-/// or empty when this build has no AVR compiler.
+/// The ELF the build made of the sketch (the same build as ctest's firmware.arduino_mega_build; in
+/// an install, the one installed with it), or empty when this build has no AVR compiler.
 [[nodiscard]] std::string built_sketch_elf();
 
 }  // namespace omni::avr

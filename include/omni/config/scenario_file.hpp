@@ -27,7 +27,8 @@ namespace omni::config {
 /// (omni/bench/scenario_fields.hpp): "| key | unit | default | allowed | what it is |".
 [[nodiscard]] std::string scenario_keys_markdown();
 
-/// Where shipped files live: $OMNI_DATA_DIR if set, else the source tree this was built from.
+/// Where shipped files live: omni::paths::data_dir() ($OMNI_DATA_DIR if set, else an install's
+/// share/omnibench, else the source tree this was built from).
 [[nodiscard]] std::string data_dir();
 
 /// A scenario argument: a path to a file (it contains '/' or ends in .yaml), or the name of a
