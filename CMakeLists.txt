@@ -94,7 +94,7 @@ find_package(box2d 2.4 REQUIRED CONFIG)
 omni_part(NAME plant
   SOURCES src/plant/dc_motor.cpp src/plant/firmware_bridge.cpp src/plant/hall_encoder.cpp
           src/plant/omni_plant.cpp src/plant/robot_config.cpp src/plant/robot_warnings.cpp
-          src/plant/sim_robot.cpp src/plant/free_parameters.cpp
+          src/plant/sim_robot.cpp src/plant/free_parameters.cpp src/plant/controllers.cpp
   PUBLIC omni::core omni::firmware
   PRIVATE box2d::box2d)
 
@@ -229,16 +229,16 @@ endif()
 
 # paths: where the shipped robots, scenarios, tools and the sketch's ELF are. One source, two
 # libraries: omni_paths_build (this build tree: the source tree and the ELF built here) is what the
-# build's own apps and tests link; omni_paths, exported, points at the install prefix's
-# share/omnibench, so that a user's program finds the installed files.
+# build's own apps and tests link; omni_paths, exported, takes the installed package's
+# share/omnibench from the project that finds the package (cmake/omnibenchConfig.cmake.in), so that
+# a user's program finds the installed files wherever the install is.
 set(OMNI_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/omnibench)
 omni_part(NAME paths_build SOURCES src/paths/data_paths.cpp)
 target_compile_definitions(omni_paths_build PRIVATE OMNI_BUILT_DATA_DIR="${PROJECT_SOURCE_DIR}"
                                                     OMNI_BUILT_SKETCH_ELF="${OMNI_SKETCH_ELF}")
 list(REMOVE_ITEM OMNI_EXPORTED_TARGETS omni_paths_build)
 omni_part(NAME paths SOURCES src/paths/data_paths.cpp)
-target_compile_definitions(omni_paths PRIVATE OMNI_INSTALLED_PATHS
-  OMNI_BUILT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/omnibench" OMNI_BUILT_SKETCH_ELF="")
+target_compile_definitions(omni_paths PRIVATE OMNI_INSTALLED_PATHS OMNI_BUILT_SKETCH_ELF="")
 set(OMNI_PATHS $<BUILD_INTERFACE:omni::paths_build> $<INSTALL_INTERFACE:omni::paths>)
 
 # config: robot files (YAML). Files are read only at the edge: apps and tests use this part.
@@ -339,7 +339,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/omnibenchConfigVersion.cm
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/omnibenchConfig.cmake
               ${PROJECT_BINARY_DIR}/omnibenchConfigVersion.cmake
-              cmake/omnibenchScenarioTest.cmake
+              cmake/omnibenchScenarioTest.cmake cmake/omnibench_data_dir.cpp
         DESTINATION ${OMNI_INSTALL_CMAKE_DIR})
 install(DIRECTORY robots scenarios tools lcmtypes DESTINATION ${OMNI_INSTALL_DATA_DIR}
         PATTERN __pycache__ EXCLUDE)
@@ -351,3 +351,20 @@ if(OMNI_LCM_TYPES_JAR)
 endif()
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# The Debian package: `cpack -G DEB` in the build directory writes omnibench_<version>_<arch>.deb,
+# installed under /usr, its dependencies the Debian packages of the shared libraries it links
+# (dpkg-shlibdeps), the -dev packages a project building against it needs as recommendations.
+set(CPACK_PACKAGE_NAME omnibench)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_CONTACT "omnibench developers <omnibench@localhost>")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+    "python3-matplotlib, cmake, pkg-config, libeigen3-dev, libbox2d-dev, libyaml-cpp-dev, liblcm-dev, libglib2.0-dev, libnlopt-dev, libsimavr-dev, libelf-dev")
+include(CPack)

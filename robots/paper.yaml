@@ -47,6 +47,9 @@ firmware:                        # the paper's chosen tuning (Table 1)
   pwm_limit: 255
   command_timeout_s: 0.5
   max_wheel_speed_rad_s: 30
+  wheel_controller: pi           # the paper's PI (docs/own-controller.md for one's own)
+  body_controller: track
+  controller_params: {}
 
 tolerances:                      # this robot as built: wheel 2 0.66 mm larger in radius, wheel 3 as
   wheel_radius_scale: [1.0, 1.013, 0.987]     # much smaller, their motors' constants 1.4 % either

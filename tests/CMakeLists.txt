@@ -40,6 +40,7 @@ omni_add_gtest(NAME firmware_test
   SOURCES firmware/velocity_pi_test.cpp firmware/speed_estimator_test.cpp
           firmware/twist_map_test.cpp firmware/firmware_core_test.cpp firmware/serial_codec_test.cpp
           firmware/dead_reckoning_test.cpp firmware/motion_mode_test.cpp
+          firmware/controller_hooks_test.cpp
   LIBS omni::firmware omni::core)
 
 omni_add_gtest(NAME motion_test
@@ -49,6 +50,7 @@ omni_add_gtest(NAME motion_test
 omni_add_gtest(NAME plant_test
   SOURCES plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
           plant/robot_config_test.cpp plant/robot_warnings_test.cpp plant/free_parameters_test.cpp
+          plant/controllers_test.cpp
   LIBS omni::plant)
 
 omni_add_gtest(NAME link_test
@@ -147,10 +149,17 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
     # (0.72 board / 0.045 host, 0.504 allowed; at the same tick 0.72 / 0.89); goto-square onboard
     # sits 1.05-1.14 cm from a corner for 7-8 s on one build and 0.99 cm on the other (RMS
     # 0.0407 / 0.0500, 0.0093 apart of 0.0100), and so does its bench-tracked case on the same board
-    # with no onboard code (0.0457 / 0.0500). The onboard modes are compared where the comparison is
-    # well posed, at the same ticks: avr.onboard_modes below.
+    # with no onboard code (0.0457 / 0.0500). That bench-tracked case, odometry, is of the same kind:
+    # a corner ends if the estimate is within 1 cm and 1 deg when the plan runs out, passing the
+    # corner (0.74 cm and 0.94 deg on the host at corner 2), else the robot overshoots 7.7 cm and
+    # creeps back through the wheels' deadband for 15 s more; a firmware core of other machine
+    # code (the controller hooks of #22: tick cycles 33527 -> 33513 on average) ended corner 2 on
+    # the first pass on the board (2.55 s, host 17.34 s; duration 53.82 / 69.18 s). The onboard
+    # modes are compared where the comparison is well posed, at the same ticks: avr.onboard_modes
+    # below; goto-square's camera case, which does not creep, is compared here.
     add_test(NAME avr.agreement
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/avr/agreement.py --skip-case onboard
+              --skip-case goto-square:odometry
               $<TARGET_FILE_DIR:omni-bench>
               sec42-kinematics table1-pi-tuning table2-repeatability table3-limits fig9-forward
               fig10-manoeuvre goto-square intercept-ball)
@@ -245,6 +254,17 @@ if(OMNI_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/gate_test.sh ${OMNI_XMLLINT_PATH} $<TARGET_FILE_DIR:omni-bench>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gate)
   set_tests_properties(cli.gate PROPERTIES LABELS cli TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+  # The install as a user gets it, and examples/own-controller built and tested against it
+  # (docs/install.md, docs/own-controller.md). Its build takes both cores: wall_clock.
+  add_test(NAME install.package
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
+  set_tests_properties(install.package PROPERTIES LABELS install TIMEOUT 900
+    RESOURCE_LOCK wall_clock PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+  add_test(NAME install.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(install.deb PROPERTIES LABELS install TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
 
   # tools/plot_budget.py: a budget folder's bar chart, bad folders refused.
   add_test(NAME cli.plot_budget

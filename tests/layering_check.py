@@ -30,12 +30,16 @@ ALLOWED = {
     "serial_bridge": BASE | {"link", "lcm_link", "lcmtypes"},
     "sim_node": BASE | {"link", "lcm_link", "sim_link", "plant", "lcmtypes"},
     "bench": BASE | {"link", "bench"},
-    "config": BASE | {"link", "plant", "bench", "config"},
-    "avr": BASE | {"link", "sim_link", "plant", "avr"},
+    "paths": {"paths"},  # where the shipped files are: the standard library only
+    "config": BASE | {"link", "plant", "bench", "config", "paths"},
+    "avr": BASE | {"link", "sim_link", "plant", "avr", "paths"},
     "rig": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "lcmtypes", "avr"},
     "fit": BASE | {"link", "sim_link", "plant", "bench", "config", "rig", "fit"},
     "view": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "view",
                     "lcmtypes"},
+    # omni-bench's command line as a library (its sources are the app's, in apps/omni-bench).
+    "cli": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "fit",
+                   "lcmtypes", "paths", "cli"},
 }
 # Third-party headers, and the units that may include them.
 SYSTEM = {

@@ -8,6 +8,7 @@
 #include "mega2560.hpp"
 #include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
+#include "omni/plant/controllers.hpp"
 
 namespace omni::avr {
 namespace {
@@ -178,6 +179,16 @@ plant::RobotConfig checked(const plant::RobotConfig& config) {
   if (std::abs(cycles - std::round(cycles)) > 1e-6) {
     refuse("sim.physics_dt_s", config.sim.physics_dt_s,
            "must be a whole number of the board's 16 MHz cycles");
+  }
+  if (config.firmware.wheel_controller != plant::kBuiltInWheelController) {
+    refuse("firmware.wheel_controller",
+           "must be pi on the emulated board: the sketch's ELF runs the controllers compiled into "
+           "it, not '" + config.firmware.wheel_controller + "' of this program");
+  }
+  if (config.firmware.body_controller != plant::kBuiltInBodyController) {
+    refuse("firmware.body_controller",
+           "must be track on the emulated board: the sketch's ELF runs the controllers compiled "
+           "into it, not '" + config.firmware.body_controller + "' of this program");
   }
   if (config.encoder.quadrature) {
     refuse("encoder.quadrature", "must be false on the emulated board: the sketch's wiring "

@@ -302,6 +302,14 @@ std::string metrics_json(const ScenarioResult& result) {
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+  if (const std::filesystem::path parent = path.parent_path(); !parent.empty()) {
+    std::error_code made;
+    std::filesystem::create_directories(parent, made);
+    if (made) {
+      throw std::runtime_error(path.string() + ": cannot create its folder " + parent.string() +
+                               ": " + made.message());
+    }
+  }
   const std::filesystem::path temp = path.string() + ".tmp";
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);

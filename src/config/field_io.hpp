@@ -32,6 +32,9 @@ struct IsVector : std::false_type {};
 template <typename T>
 struct IsVector<std::vector<T>> : std::true_type {};
 
+/// Numbers by name (a controller's parameters): a flow map of numbers in the file.
+using NamedNumbers = std::map<std::string, double>;
+
 template <typename T>
 struct IsArray : std::false_type {};
 template <std::size_t N>
@@ -115,6 +118,12 @@ std::string text_of(const Field<S, M>& f, const T& value) {
     return plant::to_string(value);
   } else if constexpr (std::is_same_v<T, std::string>) {
     return quoted(value);
+  } else if constexpr (std::is_same_v<T, NamedNumbers>) {
+    std::string out = "{";
+    for (const auto& [name, number] : value) {
+      out += (out.size() > 1 ? ", " : "") + name + ": " + num(number);
+    }
+    return out + "}";
   } else if constexpr (IsVector<T>::value) {
     return value.empty() ? "[]" : "[...]";
   } else {
@@ -207,6 +216,21 @@ void read_value(Reader& r, const YAML::Node& node, const std::string& path, cons
     r.seed(node, path, f.key, value);
   } else if constexpr (std::is_same_v<T, std::string>) {
     r.text(node, path, f.key, value);
+  } else if constexpr (std::is_same_v<T, NamedNumbers>) {
+    const YAML::Node items = node[f.key];
+    if (!items.IsMap()) {
+      r.fail(items.Mark(), key, "expected a map of numbers by name, e.g. {kff: 0.9}");
+    }
+    value.clear();
+    for (const auto& item : items) {
+      std::string name;
+      if (!item.first.IsScalar() || (name = item.first.Scalar()).empty()) {
+        r.fail(item.first.Mark(), key, "expected a name as each key");
+      }
+      double number = 0.0;
+      r.number(items, key, name.c_str(), number, Reader::join(member, name));
+      value[name] = number;
+    }
   } else if constexpr (IsArray<T>::value) {
     r.numbers(node, path, f.key, value, member, f.in_degrees ? deg_to_rad(1.0) : 1.0);
   } else if constexpr (std::is_same_v<T, plant::ZeroPwm>) {
@@ -391,6 +415,8 @@ std::string allowed_text(const Field<S, M>& f) {
     range = "`brake`, `coast`";
   } else if constexpr (std::is_same_v<T, std::string>) {
     range = "text";
+  } else if constexpr (std::is_same_v<T, NamedNumbers>) {
+    range = "a map of numbers by name";
   } else if constexpr (std::is_same_v<T, Pose2>) {
     range = "a map of the keys below";
   } else if constexpr (IsVector<T>::value) {

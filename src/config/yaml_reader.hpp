@@ -202,6 +202,7 @@ class Reader {
       fail(node.Mark(), join(path, key), what);
     }
     out = node.Scalar();
+    remember(join(path, key), node.Mark());  // a rule on the text (a name not known) points here
   }
 
   // Where text stops being UTF-8 (a byte that starts no character, a sequence cut short, an

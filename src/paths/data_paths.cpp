@@ -4,8 +4,24 @@
 #include <filesystem>
 #include <system_error>
 
+#ifdef OMNI_INSTALLED_PATHS
+// The installed package's share/omnibench, defined by the package itself where it is found
+// (omnibenchConfig.cmake builds cmake/omnibench_data_dir.cpp into the user's project), so that
+// an install moved after the build (cmake --install --prefix, a package) is found where it is.
+extern "C" const char* omnibench_installed_data_dir();
+#endif
+
 namespace omni::paths {
 namespace {
+
+// The directory this library was built for: the source tree, or the installed package's.
+std::string built_data_dir() {
+#ifdef OMNI_INSTALLED_PATHS
+  return omnibench_installed_data_dir();
+#else
+  return OMNI_BUILT_DATA_DIR;
+#endif
+}
 
 // share/omnibench beside the running program's bin/, when it is an omnibench data directory.
 std::string beside_program() {
@@ -30,7 +46,7 @@ std::string data_dir() {
   if (std::string dir = beside_program(); !dir.empty()) {
     return dir;
   }
-  return OMNI_BUILT_DATA_DIR;
+  return built_data_dir();
 }
 
 std::string sketch_elf() {
@@ -38,7 +54,7 @@ std::string sketch_elf() {
   std::string installed = beside_program();
 #ifdef OMNI_INSTALLED_PATHS
   if (installed.empty()) {
-    installed = OMNI_BUILT_DATA_DIR;
+    installed = built_data_dir();
   }
 #endif
   if (installed.empty()) {

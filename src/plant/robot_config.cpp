@@ -13,6 +13,7 @@
 #include "omni/core/checks.hpp"
 #include "omni/core/random.hpp"
 #include "omni/firmware/firmware_core.hpp"
+#include "omni/plant/controllers.hpp"
 #include "omni/plant/robot_config_fields.hpp"
 #include "firmware_bridge.hpp"
 
@@ -117,6 +118,8 @@ void validate(const RobotConfig& c) {
   if (std::abs(dt_us - std::round(dt_us)) > 1e-6) {
     refuse("sim.physics_dt_s", c.sim.physics_dt_s, "must be a whole number of microseconds");
   }
+
+  check_controllers(c);  // the names registered, the parameters theirs and in range
 
   // The firmware's own rules, in the firmware's words.
   check_firmware_config(make_firmware_config(c, OmniKinematics(c.geometry)), c.firmware);

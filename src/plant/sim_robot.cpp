@@ -21,7 +21,9 @@ SimRobot::SimRobot(const RobotConfig& config)
       plant_(std::make_unique<OmniPlant>(config_, instance_)),
       dt_us_(static_cast<std::uint64_t>(std::llround(config_.sim.physics_dt_s * 1e6))),
       steps_per_tick_(config_.steps_per_tick()) {
-  firmware_ = std::make_unique<Firmware>(make_firmware_config(config_, nominal_), hal_);
+  controllers_ = make_controllers(config_);
+  firmware_ = std::make_unique<Firmware>(make_firmware_config(config_, nominal_), hal_,
+                                         controllers_.wheels.get(), controllers_.body.get());
   firmware_->tick();
   ticks_ = 1;
 }

@@ -19,7 +19,9 @@ pids+=($!)
 "$bin/omni-bench" run fig9-forward --json > "$work/direct.json"
 "$bin/omni-bench" run fig9-forward --json --link lcm --name t --lockstep --lcm-url "$url" \
   --link-timeout 3 --out "$work/lcm-run" > "$work/lcm.json" 2>"$work/lcm.err"
-check "lockstep run exits 0" test $? -eq 0
+status=$?
+check "lockstep run exits 0" test $status -eq 0
+[[ $status -eq 0 ]] || { echo "its stderr:"; cat "$work/lcm.err"; echo "omni-sim's:"; cat "$work/sim.log"; }
 check "lockstep metrics equal the in-process metrics" same_metrics "$work/direct.json" "$work/lcm.json"
 check "lockstep run wrote telemetry" test -s "$work/lcm-run/telemetry.csv"
 # Every case resets the robot to the case's seed, condition, period and gains: a scenario of six

@@ -5,7 +5,9 @@ robot, same seed), every metric compared within its tolerance (docs/arduino.md, 
 the largest difference of each metric printed. With --reach M, every case on the board and on
 the host must also have reached its goals: no segment timed out, and the final pose estimate (the
 robot's own, for an onboard tracker) within M metres of the last goal (a goto's tolerance).
-Usage: agreement.py [--reach M] BIN_DIR SCENARIO..."""
+--skip-case NAME leaves out the cases of that name in every scenario, --skip-case SCENARIO:NAME
+in that scenario only.
+Usage: agreement.py [--reach M] [--skip-case [SCENARIO:]NAME]... BIN_DIR SCENARIO..."""
 import json
 import os
 import subprocess
@@ -74,8 +76,10 @@ def main(bin_dir, scenarios, reach_m=None, skip_cases=()):
             for case in result["cases"]:
                 failures += reached(s, "board" if link else "host", case, reach_m)
     for s in scenarios:
-        avr = {c["name"]: c["metrics"] for c in results[(s, True)]["cases"] if c["name"] not in skip_cases}
-        host = {c["name"]: c["metrics"] for c in results[(s, False)]["cases"] if c["name"] not in skip_cases}
+        def kept(c):
+            return c["name"] not in skip_cases and f"{s}:{c['name']}" not in skip_cases
+        avr = {c["name"]: c["metrics"] for c in results[(s, True)]["cases"] if kept(c)}
+        host = {c["name"]: c["metrics"] for c in results[(s, False)]["cases"] if kept(c)}
         if set(avr) != set(host):
             print(f"FAILED: {s}: cases {sorted(avr)} against {sorted(host)}")
             failures += 1

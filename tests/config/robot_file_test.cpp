@@ -13,6 +13,7 @@
 
 #include "../support/refusal.hpp"
 
+#include "omni/plant/controllers.hpp"
 #include "value_lines.hpp"
 
 namespace omni::config {
@@ -359,6 +360,44 @@ TEST(RobotFileTest, EveryNumberInTheShippedRobotIsCheckedWhereItStands) {
       lines, "bad.yaml", [](const std::string& t) { return refusal(t); },
       [](const std::string& key) { return key == "seed"; });
   EXPECT_GE(fields, 35);  // regression guard: observed 39 values (2026-12-16), a floor
+}
+
+}  // namespace
+}  // namespace omni::config
+
+namespace omni::config {
+namespace {
+
+// A controller of one's own named in a robot file: refused where the program does not know it,
+// with the file, line and key; read and written back with its parameters once registered.
+TEST(RobotFileControllersTest, AnUnknownControllerOrParameterIsRefusedAtItsLine) {
+  EXPECT_THAT(refusal("firmware:\n  wheel_controller: pi-nope\n"),
+              AllOf(StartsWith("bad.yaml:2:21: firmware.wheel_controller"),
+                    HasSubstr("'pi-nope' is not a controller this program knows (it knows pi")));
+  EXPECT_THAT(refusal("firmware: {controller_params: {kff: 1}}\n"),
+              StartsWith("bad.yaml:1:37: firmware.controller_params.kff: is not a parameter"));
+  EXPECT_THAT(refusal("firmware: {controller_params: [1, 2]}\n"),
+              HasSubstr("firmware.controller_params: expected a map of numbers by name"));
+  EXPECT_THAT(refusal("firmware: {controller_params: {kff: fast}}\n"),
+              StartsWith("bad.yaml:1:37: firmware.controller_params.kff"));
+}
+
+TEST(RobotFileControllersTest, ARegisteredControllerAndItsParametersReadBackAsThemselves) {
+  plant::register_wheel_controller(
+      {"file-ff", "feedforward", {{"kff", 0.5, 0.0, 10.0, "PWM counts per rad/s", ""}},
+       [](const plant::ControllerParams&, const plant::RobotConfig&) {
+         return std::shared_ptr<firmware::WheelController<double>>();
+       }});
+  const plant::RobotConfig c = parse_robot_config(
+      "firmware: {wheel_controller: file-ff, controller_params: {kff: 2.5}}\n", "mine.yaml");
+  EXPECT_EQ(c.firmware.wheel_controller, "file-ff");
+  EXPECT_EQ(c.firmware.controller_params.at("kff"), 2.5);
+  const std::string text = to_yaml(c);
+  EXPECT_THAT(text, HasSubstr("wheel_controller: \"file-ff\""));
+  EXPECT_THAT(text, HasSubstr("controller_params: {kff: 2.5}"));
+  EXPECT_EQ(to_yaml(parse_robot_config(text, "again.yaml")), text);
+  EXPECT_THAT(refusal("firmware: {wheel_controller: file-ff, controller_params: {kff: 11}}\n"),
+              HasSubstr("firmware.controller_params.kff = 11: must be"));
 }
 
 }  // namespace

@@ -74,7 +74,8 @@ class TelemetryCsvWriter {
 [[nodiscard]] std::string metrics_json(const ScenarioResult& result);
 
 /// Writes text to path through a temporary file in the same folder renamed over it, so that a
-/// reader never sees half a file. @throws std::runtime_error naming the path on failure.
+/// reader never sees half a file; the folder is made when missing. @throws std::runtime_error
+/// naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 // A run folder (what run --out and each experiment of paper --out write), docs/metrics.md:

@@ -11,6 +11,10 @@
 //   uint32_t micros();                    // the clock, microseconds, wrapping
 //   Scalar battery_v();                   // supply voltage
 // omni::plant's simulated HAL and firmware/arduino's sketch both implement it.
+//
+// The wheel-speed controller is the built-in velocity PI unless a WheelController of one's own is
+// given, and the motion modes' tracker is track() unless a motion::BodyController is given
+// (wheel_controller.hpp, motion/body_controller.hpp; docs/own-controller.md).
 
 #include "../motion/follower.hpp"
 #include "dead_reckoning.hpp"
@@ -19,6 +23,7 @@
 #include "speed_estimator.hpp"
 #include "twist_map.hpp"
 #include "velocity_pi.hpp"
+#include "wheel_controller.hpp"
 
 namespace omni {
 namespace firmware {
@@ -214,10 +219,14 @@ class FirmwareCore {
     return FirmwareConfigError::kNone;
   }
 
-  /// Precondition: check(config) == kNone. Reads the counters once to prime the estimators.
-  FirmwareCore(const Config& config, Hal& hal)
+  /// Precondition: check(config) == kNone. Reads the counters once to prime the estimators. wheels
+  /// and body, when given, replace the built-in PI and tracker; they are not owned and must outlive
+  /// the core.
+  FirmwareCore(const Config& config, Hal& hal, WheelController<Scalar>* wheels = 0,
+               motion::BodyController<Scalar>* body = 0)
       : config_(config),
         hal_(hal),
+        wheels_(wheels),
         period_us_(static_cast<uint32_t>(config.period_s * Scalar(1e6) + Scalar(0.5))),
         timeout_us_(static_cast<uint32_t>(config.command_timeout_s * Scalar(1e6) + Scalar(0.5))),
         pi_{VelocityPi<Scalar>(pi_config(config)), VelocityPi<Scalar>(pi_config(config)),
@@ -232,6 +241,7 @@ class FirmwareCore {
     }
     odometry_ = DeadReckoning<Scalar>(config.odometry_map, counts);
     config_.motion.period_s = config.period_s;
+    follower_.set_tracker(body);
     next_tick_us_ = hal_.micros();
     last_command_us_ = next_tick_us_;
   }
@@ -481,6 +491,9 @@ class FirmwareCore {
       estimator_[i] = SpeedEstimator<Scalar>(config_.counts_per_rev, period_s, counts[i]);
       pi_[i] = VelocityPi<Scalar>(pi_config(config_));
     }
+    if (wheels_ != 0) {
+      wheels_->reset();
+    }
     return true;
   }
 
@@ -536,14 +549,39 @@ class FirmwareCore {
 
   void run_pi(const Scalar setpoint[kWheels], const Scalar measured[kWheels],
               int16_t pwm[kWheels]) {
+    if (wheels_ == 0) {
+      for (int i = 0; i < kWheels; ++i) {
+        pwm[i] = round_pwm(pi_[i].step(setpoint[i], measured[i]));
+      }
+      return;
+    }
+    WheelControlInput<Scalar> in;
     for (int i = 0; i < kWheels; ++i) {
-      pwm[i] = round_pwm(pi_[i].step(setpoint[i], measured[i]));
+      in.setpoint_rad_s[i] = setpoint[i];
+      in.measured_rad_s[i] = measured[i];
+    }
+    in.period_s = config_.period_s;
+    in.pwm_limit = static_cast<Scalar>(config_.pwm_limit);
+    in.kp = config_.kp;
+    in.ki = config_.ki;
+    in.cut_at_zero_setpoint = config_.cut_at_zero_setpoint;
+    Scalar u[kWheels] = {Scalar(0), Scalar(0), Scalar(0)};
+    wheels_->step(in, u);
+    for (int i = 0; i < kWheels; ++i) {
+      if (!is_finite(u[i])) {
+        u[i] = Scalar(0);  // a controller's NaN stops its wheel, never reaches the motor
+      }
+      u[i] = u[i] > in.pwm_limit ? in.pwm_limit : (u[i] < -in.pwm_limit ? -in.pwm_limit : u[i]);
+      pwm[i] = round_pwm(u[i]);
     }
   }
 
   void reset_controllers() {
     for (int i = 0; i < kWheels; ++i) {
       pi_[i].reset();
+    }
+    if (wheels_ != 0) {
+      wheels_->reset();
     }
   }
 
@@ -651,6 +689,7 @@ class FirmwareCore {
 
   Config config_;
   Hal& hal_;
+  WheelController<Scalar>* wheels_;  // 0: the built-in PI
   uint32_t period_us_;
   uint32_t timeout_us_;
   VelocityPi<Scalar> pi_[kWheels];

@@ -7,6 +7,7 @@
 // replan_threshold_m from the estimate is planned again from the estimate, at the reference's
 // velocity. Portable under the firmware's rules: no heap, no exceptions, no standard library.
 
+#include "body_controller.hpp"
 #include "path.hpp"
 #include "pose_trajectory.hpp"
 
@@ -189,8 +190,21 @@ class Follower {
     State2<Scalar> ahead;
     State2<Scalar> velocity_mid;
     state(t_s + Scalar(0.5) * config_.period_s + config_.lead_s, ahead, velocity_mid);
+    if (tracker_ != 0) {
+      BodyControlInput<Scalar> in;
+      in.reference_pose = pose;
+      in.reference_velocity = velocity_mid;
+      in.estimate = estimate;
+      in.hold_s = config_.period_s;
+      in.gains = config_.gains;
+      return tracker_->twist(in);
+    }
     return track(pose, velocity_mid, estimate, config_.gains, config_.period_s);
   }
+
+  /// A body controller of one's own in place of track() from the next twist on (0: track()). Not
+  /// owned; it is reset whenever a segment begins.
+  void set_tracker(BodyController<Scalar>* tracker) { tracker_ = tracker; }
 
   /// When the reference ends, s after the segment's start (0 for a hold).
   OMNI_NODISCARD Scalar end_s() const {
@@ -245,6 +259,9 @@ class Follower {
     replans_ = 0;
     cache_.t_s = Scalar(-1);
     cache_.plan = -1;
+    if (tracker_ != 0) {
+      tracker_->reset();
+    }
   }
 
   void plan_goal(const State2<Scalar>& from, const State2<Scalar>& velocity_W, Scalar at_s) {
@@ -290,6 +307,7 @@ class Follower {
   Scalar origin_s_;
   Scalar plan_time_s_;
   int replans_;
+  BodyController<Scalar>* tracker_ = 0;
   PoseTrajectory<Scalar> goal_plan_;
   WaypointPath<Scalar, MaxWaypoints> path_;
   ClosedCurve<Scalar> curve_;

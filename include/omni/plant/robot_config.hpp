@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -114,6 +115,9 @@ struct FirmwareSettings {
   int pwm_limit = 255;                    ///< |PWM| <= pwm_limit; [1, 32767] counts
   double command_timeout_s = 0.5;         ///< watchdog; [0, 60] s, 0 disables it
   double max_wheel_speed_rad_s = 30.0;    ///< setpoints beyond this are scaled back; (0, 1000]
+  std::string wheel_controller = "pi";    ///< the built-in PI, or one registered (controllers.hpp)
+  std::string body_controller = "track";  ///< the built-in tracker, or one registered
+  std::map<std::string, double> controller_params;  ///< the chosen controllers' parameters
 };
 
 /// How the robot as built differs from its drawing, wheel by wheel, and how much a seeded instance

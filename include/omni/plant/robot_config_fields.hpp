@@ -9,7 +9,9 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <numbers>
+#include <string>
 #include <optional>
 #include <span>
 #include <variant>
@@ -29,7 +31,8 @@ template <typename S>
 using RobotMember =
     std::variant<double S::*, int S::*, bool S::*, std::uint64_t S::*, std::optional<double> S::*,
                  PerWheel S::*, std::optional<PerWheel> S::*, std::array<double, 2> S::*, ZeroPwm S::*,
-                 Pose2 S::*, std::vector<StaticBox> S::*, std::vector<StaticCircle> S::*>;
+                 Pose2 S::*, std::vector<StaticBox> S::*, std::vector<StaticCircle> S::*,
+                 std::string S::*, std::map<std::string, double> S::*>;
 
 template <typename S>
 using RobotField = Field<S, RobotMember<S>>;
@@ -139,6 +142,15 @@ inline constexpr RobotField<FirmwareSettings> kFirmwareFields[] = {
     {.key = "max_wheel_speed_rad_s", .member = &FirmwareSettings::max_wheel_speed_rad_s,
      .unit = "rad/s", .bounds = bounds_of(firmware::kMaxWheelSpeedRule),
      .doc = "setpoints beyond this are scaled back together", .checked_by = CheckedBy::kElsewhere},
+    {.key = "wheel_controller", .member = &FirmwareSettings::wheel_controller, .unit = "", .bounds = std::nullopt,
+     .doc = "the wheel-speed controller: `pi` (the paper's PI) or one the running program registered (docs/own-controller.md)",
+     .rule = "a registered name", .checked_by = CheckedBy::kElsewhere},
+    {.key = "body_controller", .member = &FirmwareSettings::body_controller, .unit = "", .bounds = std::nullopt,
+     .doc = "the motion modes' tracker: `track` (docs/motion.md) or one the running program registered",
+     .rule = "a registered name", .checked_by = CheckedBy::kElsewhere},
+    {.key = "controller_params", .member = &FirmwareSettings::controller_params, .unit = "", .bounds = std::nullopt,
+     .doc = "the chosen controllers' parameters by key, e.g. `{kff: 0.9}`; left out: their defaults",
+     .rule = "the keys and ranges the controllers registered", .checked_by = CheckedBy::kElsewhere},
 };
 
 inline constexpr RobotField<ToleranceConfig> kToleranceFields[] = {

@@ -13,6 +13,7 @@
 #include "omni/core/kinematics.hpp"
 #include "omni/core/se2.hpp"
 #include "omni/firmware/firmware_core.hpp"
+#include "omni/plant/controllers.hpp"
 #include "omni/plant/omni_plant.hpp"
 #include "omni/plant/robot_config.hpp"
 
@@ -97,6 +98,7 @@ class SimRobot {
   OmniKinematics nominal_;
   std::unique_ptr<OmniPlant> plant_;
   Hal hal_{this};
+  MadeControllers controllers_;  // the firmware's own controllers (null: the built-in ones)
   std::unique_ptr<Firmware> firmware_;
   std::int64_t steps_ = 0;
   std::uint64_t ticks_ = 0;
