@@ -14,39 +14,19 @@
 #include "omni/firmware/firmware_core.hpp"
 #include "omni/motion/settings.hpp"
 
+#include "core_fixtures.hpp"
+
 namespace omni::firmware {
 namespace {
 
-// A HAL whose wheels turn at the last PWM times a gain (a crude motor), counters quantised.
-struct LoopHal {
-  double angle[3] = {0.0, 0.0, 0.0};
-  int16_t pwm[3] = {0, 0, 0};
-  uint32_t now_us = 0;
-  void read_counts(int32_t out[3]) {
-    for (int i = 0; i < 3; ++i) {
-      out[i] = static_cast<int32_t>(std::floor(angle[i] / (2.0 * std::numbers::pi) * 550.0));
-    }
-  }
-  void write_pwm(const int16_t in[3]) {
-    for (int i = 0; i < 3; ++i) {
-      pwm[i] = in[i];
-    }
-  }
-  uint32_t micros() { return now_us; }
-  double battery_v() { return 12.0; }
-};
+// The wheels turn at the last PWM times a gain (a crude motor, tick()), counters quantised.
+using LoopHal = testing::AngleHal;
 
 using Core = FirmwareCore<double, LoopHal>;
 
 Core::Config paper_config() {
   Core::Config c;
-  const OmniKinematics kin;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      c.twist_map.m[i][j] = kin.inverse_matrix()(i, j);
-      c.odometry_map.m[i][j] = kin.forward_matrix()(i, j) * 2.0 * std::numbers::pi / c.counts_per_rev;
-    }
-  }
+  testing::set_paper_maps(c);
   motion::Settings settings;
   settings.lead_s = 0.0;
   c.motion = settings.follower<double>(c.period_s);

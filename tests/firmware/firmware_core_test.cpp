@@ -12,6 +12,8 @@
 
 #include "omni/core/kinematics.hpp"
 
+#include "core_fixtures.hpp"
+
 namespace omni::firmware {
 namespace {
 
@@ -43,12 +45,7 @@ using Core = FirmwareCore<double, FakeHal>;
 
 Core::Config paper_config() {
   Core::Config c;
-  const OmniKinematics kin;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      c.twist_map.m[i][j] = kin.inverse_matrix()(i, j);
-    }
-  }
+  testing::set_paper_maps(c);
   return c;
 }
 

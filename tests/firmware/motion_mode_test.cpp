@@ -11,39 +11,18 @@
 #include "omni/firmware/firmware_core.hpp"
 #include "omni/motion/settings.hpp"
 
+#include "core_fixtures.hpp"
+
 namespace omni::firmware {
 namespace {
 
-struct IdealHal {
-  double angle[3] = {0.0, 0.0, 0.0};  // wheel angles, rad
-  int16_t pwm[3] = {0, 0, 0};
-  uint32_t now_us = 0;
-  double counts_per_rev = 550.0;
-  void read_counts(int32_t out[3]) {
-    for (int i = 0; i < 3; ++i) {
-      out[i] = static_cast<int32_t>(std::floor(angle[i] / (2.0 * std::numbers::pi) * counts_per_rev));
-    }
-  }
-  void write_pwm(const int16_t in[3]) {
-    for (int i = 0; i < 3; ++i) {
-      pwm[i] = in[i];
-    }
-  }
-  uint32_t micros() { return now_us; }
-  double battery_v() { return 12.0; }
-};
+using IdealHal = testing::AngleHal;  // the wheels turn exactly at the setpoints (tick())
 
 using Core = FirmwareCore<double, IdealHal>;
 
 Core::Config config(bool with_motion = true) {
   Core::Config c;
-  const OmniKinematics kin;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      c.twist_map.m[i][j] = kin.inverse_matrix()(i, j);
-      c.odometry_map.m[i][j] = kin.forward_matrix()(i, j) * 2.0 * std::numbers::pi / c.counts_per_rev;
-    }
-  }
+  testing::set_paper_maps(c);
   if (with_motion) {
     // No lead: the lead makes up for the wheels' lag, which this plant does not have.
     motion::Settings settings;
