@@ -107,6 +107,7 @@ set_tests_properties(unit.layering PROPERTIES LABELS unit)
 # standard library headers at all (-nostdinc++), so a container or <cmath> would not compile.
 add_executable(firmware_portable_check firmware/portable_cxx11_check.cpp)
 target_link_libraries(firmware_portable_check PRIVATE omni::firmware omni::motion omni::warnings)
+target_include_directories(firmware_portable_check PRIVATE ${PROJECT_SOURCE_DIR}/examples/own-controller)
 set_target_properties(firmware_portable_check PROPERTIES
   CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_compile_options(firmware_portable_check PRIVATE -fno-exceptions -fno-rtti -nostdinc++)

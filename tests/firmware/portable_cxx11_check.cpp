@@ -18,6 +18,9 @@
 #include "omni/motion/path.hpp"
 #include "omni/motion/pose_trajectory.hpp"
 #include "omni/motion/settings.hpp"
+// A controller of one's own, as the example project writes it (examples/own-controller), under the
+// same rules: it compiles into the sketch as it is.
+#include "pi_feedforward.hpp"
 
 namespace fw = omni::firmware;
 
@@ -127,5 +130,16 @@ int main() {
     ++failures;
   }
   expect_near(mover.telemetry().reference[0], 0.5f, 1e-3f);
+  // The example's PI with feedforward in the loop, in float: the first sample is the PI's
+  // 0.1 * 15 + 0.3 * 15 = 6 plus the feedforward 2 * 15 = 30.
+  static PiFeedforward<float> feedforward(2.0f);
+  fw::FirmwareCore<float, NullHal> own(fc, hal, &feedforward);
+  if (own.on_command(cmd) != fw::CommandStatus::kAccepted) {
+    return 6;
+  }
+  own.tick();
+  if (own.telemetry().pwm[0] != 36) {
+    ++failures;
+  }
   return failures == 0 ? 0 : 2;
 }
