@@ -350,6 +350,7 @@ if(OMNI_LCM_TYPES_JAR)
   install(FILES ${OMNI_LCM_TYPES_JAR} DESTINATION ${OMNI_INSTALL_DATA_DIR}/java)
 endif()
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY examples DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The Debian package: `cpack -G DEB` in the build directory writes omnibench_<version>_<arch>.deb,

@@ -155,6 +155,30 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
 
 namespace {
 
+// --junit FILE, before anything else: an earlier report there is removed (a run refused for bad
+// input must not leave a stale passing report for a CI to show), and its folder made and writable.
+// @throws std::invalid_argument naming --junit when it cannot be.
+void clear_junit(const std::string& junit) {
+  if (junit.empty()) {
+    return;
+  }
+  const fs::path path(junit);
+  std::error_code ec;
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  fs::create_directories(folder, ec);
+  if (ec || access(folder.c_str(), W_OK) != 0) {
+    throw std::invalid_argument("--junit " + junit + ": cannot write in " + folder.string() +
+                                (ec ? ": " + ec.message() : std::string()));
+  }
+  if (fs::is_directory(path, ec)) {
+    throw std::invalid_argument("--junit " + junit + ": is a folder; give the report's file name");
+  }
+  fs::remove(path, ec);
+  if (ec) {
+    throw std::invalid_argument("--junit " + junit + ": cannot replace the report there: " + ec.message());
+  }
+}
+
 // The bands a check of the scenario judges: a run's (no statistic), or a sweep's (with one).
 // @throws std::invalid_argument, before anything runs, when --check or --junit finds none.
 void expect_bands(const Loaded& l, bool sweep, bool asked) {
@@ -203,7 +227,13 @@ void report_incomplete(const bench::ScenarioResult& result) {
 }
 
 int list_command() {
-  for (const std::string& name : config::shipped_scenarios()) {
+  const std::vector<std::string> names = config::shipped_scenarios();
+  if (names.empty()) {
+    const char* env = std::getenv("OMNI_DATA_DIR");
+    throw std::invalid_argument(config::data_dir() + "/scenarios: no scenario files there" +
+                                (env != nullptr && *env != '\0' ? std::string(" (from OMNI_DATA_DIR)") : std::string()));
+  }
+  for (const std::string& name : names) {
     const bench::Scenario s = config::load_scenario(config::resolve_scenario_path(name));
     std::string summary = s.description;
     if (summary.size() > 96) {
@@ -215,6 +245,7 @@ int list_command() {
 }
 
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
   // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
@@ -249,6 +280,7 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
 }
 
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
   expect_bands(loaded, true, args.check || !args.junit.empty());
@@ -297,6 +329,7 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
 }
 
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  clear_junit(args.junit);
   std::optional<bench::Measurements> measured;
   if (!args.measured_file.empty()) {
     measured = config::load_measurements(args.measured_file);  // refused before any run

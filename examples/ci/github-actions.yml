@@ -4,6 +4,9 @@
 # GitHub runner (docs/install.md, "In one's own CI").
 name: omnibench scenarios
 on: [push, pull_request]
+permissions:
+  contents: read
+  checks: write   # the JUnit report action publishes a check run
 jobs:
   scenarios:
     runs-on: ubuntu-latest
@@ -14,7 +17,8 @@ jobs:
         run: |
           apt-get update
           apt-get install -y git ca-certificates
-          git clone --depth 1 https://example.org/omnibench.git /tmp/omnibench   # your omnibench remote
+          # your omnibench remote, pinned to the release your scenarios were written against
+          git clone --depth 1 --branch v0.1.0 https://example.org/omnibench.git /tmp/omnibench
           cd /tmp/omnibench && bash scripts/setup.sh
           cmake --preset release -DOMNI_BUILD_TESTS=OFF -DOMNI_BUILD_BENCHMARKS=OFF
           cmake --build --preset release -j2
@@ -32,3 +36,9 @@ jobs:
         uses: mikepenz/action-junit-report@v4
         with:
           report_paths: build/junit/*.xml
+      - name: the run folders, to see why a band failed
+        if: failure()
+        uses: actions/upload-artifact@v4
+        with:
+          name: omnibench-runs
+          path: build/omnibench-runs

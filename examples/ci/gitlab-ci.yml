@@ -5,7 +5,8 @@ scenarios:
   image: debian:12
   before_script:
     - apt-get update && apt-get install -y git ca-certificates
-    - git clone --depth 1 https://example.org/omnibench.git /tmp/omnibench   # your omnibench remote
+    # your omnibench remote, pinned to the release your scenarios were written against
+    - git clone --depth 1 --branch v0.1.0 https://example.org/omnibench.git /tmp/omnibench
     - (cd /tmp/omnibench && bash scripts/setup.sh
        && cmake --preset release -DOMNI_BUILD_TESTS=OFF -DOMNI_BUILD_BENCHMARKS=OFF
        && cmake --build --preset release -j2
@@ -19,5 +20,7 @@ scenarios:
     - ctest --test-dir build --output-on-failure
   artifacts:
     when: always
+    paths:
+      - build/omnibench-runs   # the run folders, to see why a band failed
     reports:
       junit: build/junit/*.xml

@@ -846,15 +846,29 @@ class TrackingFamily {
   }
 
   void put(const RunSoFar& run, const Why& why, Metrics& out) const {
-    if (segments_ == 0) {
-      return;
-    }
     const std::string none = run.ticks == 0 ? why.no_ticks : "no motion segment had a tick" + why.early;
     if (estimate_.samples == 0) {
       if (run.lists_truth()) {
         put_errors("tracking.", truth_, none, out);
       }
       put_errors("tracking.estimate.", estimate_, none, out);
+      if (segments_ == 0) {
+        // The run ended before its first motion segment (or never started: what metric_names()
+        // lists): every name the segments would have given, with no number.
+        if (run.lists_truth()) {
+          out.set("tracking.overshoot_m", NAN, none);
+        }
+        for (const char* name : {"tracking.time_s", "tracking.plan_time_s", "tracking.pwm_limit_time_s",
+                                 "tracking.replans"}) {
+          out.set(name, NAN, none);
+        }
+        for (const Segment& seg : run.sequence) {
+          if (seg.command == CommandKind::kIntercept) {
+            out.set("tracking.intercept_time_s", NAN, none);
+            break;
+          }
+        }
+      }
       return;
     }
     if (run.lists_truth()) {

@@ -65,6 +65,28 @@ for report in inside outside sweep paper; do
     fail "$report.xml is not a valid JUnit report: $(cat "$work/xmllint.txt")"
   fi
 done
+# A motion scenario's tracking metrics take bands too (found by a new user's trial: refused).
+cat > "$work/goto.yaml" <<'EOF2'
+name: goto-gate
+robot: paper
+sequence:
+  - {name: corner, goto: {x_m: 0.5, y_m: 0, theta_deg: 0}, until: {timeout_s: 20}}
+expect:
+  tracking.estimate.final_position_error_m: [0, 0.02]
+  tracking.time_s: [0, 20]
+EOF2
+expect_exit 0 "run --check, bands on a goto's tracking" "$bench" run "$work/goto.yaml" --check
+grep -q "check: 2 bands, 0 outside" "$work/out.txt" || fail "the goto's tracking bands are not judged"
+# A refused run removes an earlier report at --junit, so that a CI shows no stale pass; a report
+# goes into a folder made for it.
+cp "$work/inside.xml" "$work/stale.xml"
+expect_exit 2 "a refused run with --junit" "$bench" run "$work/unknown.yaml" --check --junit "$work/stale.xml"
+[ -e "$work/stale.xml" ] && fail "the refused run left the earlier report at --junit"
+expect_exit 0 "--junit into a folder not there yet" "$bench" run "$work/inside.yaml" --check --junit "$work/new/dir/r.xml"
+[ -s "$work/new/dir/r.xml" ] || fail "no report in the new folder"
+expect_exit 2 "--junit naming a folder" "$bench" run "$work/inside.yaml" --check --junit "$work/new"
+grep -q -- "--junit $work/new: is a folder" "$work/err.txt" || fail "--junit naming a folder is not said"
+
 grep -q 'failures="1"' "$work/outside.xml" || fail "outside.xml does not count its failure"
 grep -q '<failure message="case default: drift.odometry.lateral_m' "$work/outside.xml" || fail "outside.xml has no failure message"
 exit $status

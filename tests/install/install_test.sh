@@ -81,7 +81,10 @@ for call in "NAME a SCENARIO fig9-forward LINK usb|LINK must be sim, lcm or avr,
             "NAME a SCENARIO fig9-forward SEED -3|SEED must be a whole number from 0, not '-3'" \
             "NAME a SCENARIO missing/s.yaml|SCENARIO $tmp/bad/missing/s.yaml: no such file" \
             "NAME a SCENARIO fig9-forward ROBOTS r.yaml|unknown arguments ROBOTS;r.yaml" \
-            "SCENARIO fig9-forward|NAME and SCENARIO are required"; do
+            "SCENARIO fig9-forward|NAME and SCENARIO are required" \
+            "NAME a SCENARIO fig9-forwrd|SCENARIO fig9-forwrd: not a file and not a shipped one (shipped: fig10-manoeuvre" \
+            "NAME a SCENARIO fig9-forward COMMAND my-bnch|COMMAND my-bnch: not a target defined before this call" \
+            "NAME a SCENARIO fig9-forward SEED|SEED given without a value"; do
   args=${call%%|*} expected=${call#*|}
   printf 'cmake_minimum_required(VERSION 3.25)\nproject(bad CXX)\nfind_package(omnibench CONFIG REQUIRED)\nenable_testing()\nomnibench_add_scenario_test(%s)\n' \
     "$args" > "$tmp/bad/CMakeLists.txt"
@@ -91,6 +94,16 @@ for call in "NAME a SCENARIO fig9-forward LINK usb|LINK must be sim, lcm or avr,
   tr -s ' \n' ' ' < "$tmp/bad.log" | grep -qF "$expected" || { cat "$tmp/bad.log"; fail "($args) did not say: $expected"; }
   rm -rf "$tmp/bad/build"
 done
-echo "omnibench_add_scenario_test: 5 bad calls refused at configure time, each naming its argument"
+echo "omnibench_add_scenario_test: 8 bad calls refused at configure time, each naming its argument"
+# A shipped robot by name and seed 0 reach the command line.
+printf 'cmake_minimum_required(VERSION 3.25)\nproject(good CXX)\nfind_package(omnibench CONFIG REQUIRED)\nenable_testing()\nomnibench_add_scenario_test(NAME g SCENARIO fig9-forward ROBOT paper SEED 0)\n' \
+  > "$tmp/bad/CMakeLists.txt"
+cmake -S "$tmp/bad" -B "$tmp/bad/build" -DCMAKE_PREFIX_PATH="$prefix" > "$tmp/good.log" 2>&1 || { cat "$tmp/good.log"; fail "a good call"; }
+(cd "$tmp/bad/build" && ctest -N -V) > "$tmp/good-n.txt"
+grep -qF -- "\"--robot-config\" \"$prefix/share/omnibench/robots/paper.yaml\" \"--seed\" \"0\"" "$tmp/good-n.txt" ||
+  { cat "$tmp/good-n.txt"; fail "ROBOT paper SEED 0 did not reach the command"; }
+(cd "$tmp/bad/build" && ctest --output-on-failure > "$tmp/good-run.txt" 2>&1) && fail "a shipped scenario without bands passed --check"
+grep -q "no expect: bands" "$tmp/good-run.txt" || { cat "$tmp/good-run.txt"; fail "the bandless scenario is not said"; }
+echo "omnibench_add_scenario_test: a shipped robot by name and seed 0 reach the command; a bandless scenario fails"
 grep -E "^ *[0-9]+/3 Test" "$tmp/ctest.log"
 echo "1 passed, 0 failed"
