@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The Debian package (ctest: install.deb, label install): cpack -G DEB from this build; its
-# control fields (dependencies by Debian's package names) and its contents; unpacked with dpkg -x
+# control fields (dependencies by Debian's package names) and its contents; apt resolving it (a
+# simulated install); unpacked with dpkg -x
 # into a temporary root, the omni-bench in it runs the paper's experiments from there, on the
 # package's own robot and scenarios.
 # Usage: deb_test.sh BUILD_DIR
@@ -27,6 +28,12 @@ for f in ./usr/bin/omni-bench ./usr/bin/omni-sim ./usr/lib/libomni_core.a ./usr/
   grep -q " $f\$" "$tmp/contents.txt" || fail "the package has no $f"
 done
 echo "contents: $(wc -l < "$tmp/contents.txt") entries, every one checked is there"
+
+# apt takes it and resolves its dependencies: a simulated install (apt-get -s changes nothing).
+(cd "$tmp/pkg" && apt-get install -s "./$(basename "$deb")") > "$tmp/apt.txt" 2>&1 ||
+  { cat "$tmp/apt.txt"; fail "apt-get install -s of the package"; }
+grep -q "^Inst omnibench " "$tmp/apt.txt" || { cat "$tmp/apt.txt"; fail "apt would not install omnibench"; }
+echo "apt: $(grep "^Inst omnibench " "$tmp/apt.txt")"
 
 root=$tmp/root
 dpkg -x "$deb" "$root"
