@@ -1,4 +1,4 @@
-# omnibench_add_scenario_test(NAME SCENARIO [ROBOT FILE] [SEED N] [LINK sim|lcm|avr]
+# omnibench_add_scenario_test(NAME SCENARIO [ROBOT FILE] [SEED N] [LINK sim|lcm|avr] [RUNS N]
 #                             [COMMAND TARGET|PATH] [JUNIT FILE] [ARGS ...])
 #
 # Registers a ctest NAME that runs `omni-bench run SCENARIO --check`: it fails when a metric falls
@@ -8,9 +8,10 @@
 # (omni::cli with the user's controllers registered, docs/own-controller.md), as a target defined
 # before the call or an absolute path. JUNIT writes the bands
 # as a JUnit XML report (relative to the build directory). The run's files go to
-# <build dir>/omnibench-runs/NAME. ARGS are passed after the others.
+# <build dir>/omnibench-runs/NAME. With RUNS, a sweep of that many runs judged on the scenario's
+# statistic bands (`omni-bench sweep SCENARIO --runs N --check`). ARGS are passed after the others.
 function(omnibench_add_scenario_test)
-  cmake_parse_arguments(ARG "" "NAME;SCENARIO;ROBOT;SEED;LINK;COMMAND;JUNIT" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;SCENARIO;ROBOT;SEED;LINK;RUNS;COMMAND;JUNIT" "ARGS" ${ARGN})
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "omnibench_add_scenario_test: unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
   endif()
@@ -27,6 +28,10 @@ function(omnibench_add_scenario_test)
   if(DEFINED ARG_SEED AND NOT ARG_SEED MATCHES "^[0-9]+$")
     message(FATAL_ERROR "omnibench_add_scenario_test(${ARG_NAME}): SEED must be a whole number "
                         "from 0, not '${ARG_SEED}'")
+  endif()
+  if(DEFINED ARG_RUNS AND NOT ARG_RUNS MATCHES "^[1-9][0-9]*$")
+    message(FATAL_ERROR "omnibench_add_scenario_test(${ARG_NAME}): RUNS must be a whole number from 1, "
+                        "not '${ARG_RUNS}'")
   endif()
   # A file beside the calling CMakeLists.txt, or a shipped name (the installed one's file).
   set(shipped_SCENARIO scenarios)
@@ -63,8 +68,12 @@ function(omnibench_add_scenario_test)
     message(FATAL_ERROR "omnibench_add_scenario_test(${ARG_NAME}): COMMAND ${ARG_COMMAND}: not a "
                         "target defined before this call, nor an absolute path to a program")
   endif()
-  set(command ${program} run ${ARG_SCENARIO} --check --force
-              --out ${CMAKE_CURRENT_BINARY_DIR}/omnibench-runs/${ARG_NAME})
+  if(DEFINED ARG_RUNS)
+    set(command ${program} sweep ${ARG_SCENARIO} --runs ${ARG_RUNS})
+  else()
+    set(command ${program} run ${ARG_SCENARIO})
+  endif()
+  list(APPEND command --check --force --out ${CMAKE_CURRENT_BINARY_DIR}/omnibench-runs/${ARG_NAME})
   if(ARG_ROBOT)
     list(APPEND command --robot-config ${ARG_ROBOT})
   endif()

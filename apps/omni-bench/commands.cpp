@@ -186,9 +186,11 @@ void expect_bands(const Loaded& l, bool sweep, bool asked) {
     return;
   }
   bool any = false;
-  const auto count = [&any, sweep](const std::vector<bench::Expectation>& bands) {
+  bool other = false;  // bands of the other kind: a sweep's on a run, a run's on a sweep
+  const auto count = [&any, &other, sweep](const std::vector<bench::Expectation>& bands) {
     for (const bench::Expectation& e : bands) {
       any = any || (e.statistic.empty() != sweep);
+      other = other || (e.statistic.empty() == sweep);
     }
   };
   count(l.scenario.expect);
@@ -196,10 +198,13 @@ void expect_bands(const Loaded& l, bool sweep, bool asked) {
     count(c.expect);
   }
   if (!any) {
+    const std::string hint = !other ? std::string()
+                             : sweep ? "; its bands are a run's: judge them with run --check"
+                                     : "; its bands are a sweep's statistics: judge them with sweep --check";
     throw std::invalid_argument(l.path + ": --check, --junit: the scenario gives no expect: bands" +
                                 std::string(sweep ? " of a statistic (expect: {p95: {METRIC: [lo, hi]}})"
                                                   : " (expect: {METRIC: [lo, hi]})") +
-                                " to judge (docs/scenarios.md, \"Expectations\")");
+                                " to judge (docs/scenarios.md, \"Expectations\")" + hint);
   }
 }
 

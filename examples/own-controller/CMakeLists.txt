@@ -17,5 +17,8 @@ omnibench_add_scenario_test(NAME table1-pi-ff SCENARIO scenarios/table1-step.yam
                             ROBOT robots/pi-ff.yaml COMMAND my-bench JUNIT junit/table1-pi-ff.xml)
 omnibench_add_scenario_test(NAME fig9-pi-ff SCENARIO scenarios/fig9-drift.yaml
                             ROBOT robots/pi-ff.yaml COMMAND my-bench SEED 1 JUNIT junit/fig9-pi-ff.xml)
-# The installed omni-bench gates the same drift with the paper's own PI.
+# The installed omni-bench gates the same drift with the paper's own PI, and a sweep of 8 seeds
+# on the statistic's band.
 omnibench_add_scenario_test(NAME fig9-pi SCENARIO scenarios/fig9-drift.yaml SEED 1)
+omnibench_add_scenario_test(NAME fig9-pi-sweep SCENARIO scenarios/fig9-drift.yaml RUNS 8
+                            JUNIT junit/fig9-pi-sweep.xml)

@@ -2,6 +2,8 @@
 // omni-bench command works as it does there; a robot file chooses the controller with
 //   firmware: {wheel_controller: pi-ff, controller_params: {kff: 9.5}}
 
+#include <cstdio>
+#include <exception>
 #include <memory>
 
 #include "omni/cli/bench_main.hpp"
@@ -9,12 +11,17 @@
 #include "pi_feedforward.hpp"
 
 int main(int argc, char** argv) {
-  omni::plant::register_wheel_controller(
-      {"pi-ff",
-       "the paper's PI plus a velocity feedforward kff x setpoint",
-       {{"kff", 0.0, 0.0, 50.0, "PWM counts per rad/s", "feedforward gain"}},
-       [](const omni::plant::ControllerParams& p, const omni::plant::RobotConfig&) {
-         return std::make_shared<PiFeedforward<double>>(p.at("kff"));
-       }});
+  try {
+    omni::plant::register_wheel_controller(
+        {"pi-ff",
+         "the paper's PI plus a velocity feedforward kff x setpoint",
+         {{"kff", 0.0, 0.0, 50.0, "PWM counts per rad/s", "feedforward gain"}},
+         [](const omni::plant::ControllerParams& p, const omni::plant::RobotConfig&) {
+           return std::make_shared<PiFeedforward<double>>(p.at("kff"));
+         }});
+  } catch (const std::exception& e) {  // a registration refused: a name taken, a bad parameter
+    std::fprintf(stderr, "my-bench: %s\n", e.what());
+    return 2;
+  }
   return omni::apps::bench_main(argc, argv);
 }

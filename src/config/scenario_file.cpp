@@ -357,7 +357,15 @@ std::vector<bench::Expectation> read_expect(Reader& r, const YAML::Node& node, c
     const std::string key = at + "." + metric;
     const YAML::Node n = parent[metric];
     if (!n.IsSequence() || n.size() != 2) {
-      r.fail(n.Mark(), key, "expected [lo, hi]: the band the value must fall in");
+      std::string why = "expected [lo, hi]: the band the value must fall in";
+      if (n.IsMap() && statistic.empty()) {  // a map where a band goes: a statistic not known
+        why += "; " + metric + " is not a sweep statistic (they are";
+        for (const std::string& s : bench::sweep_statistics()) {
+          why += " " + s;
+        }
+        why += ")";
+      }
+      r.fail(n.Mark(), key, why);
     }
     double v[2] = {0.0, 0.0};
     for (std::size_t k = 0; k < 2; ++k) {

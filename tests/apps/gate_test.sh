@@ -65,6 +65,15 @@ for report in inside outside sweep paper; do
     fail "$report.xml is not a valid JUnit report: $(cat "$work/xmllint.txt")"
   fi
 done
+# Only a sweep's bands, judged by run --check: said, with the command that judges them; a statistic
+# not known is named with the known ones.
+scenario sweeponly "p95: {drift.true.lateral_m: [0.1, 0.2]}"
+expect_exit 2 "run --check on a scenario with only a sweep's bands" "$bench" run "$work/sweeponly.yaml" --check
+grep -q "its bands are a sweep's statistics: judge them with sweep --check" "$work/err.txt" || fail "the sweep-only bands are not said"
+scenario p99 "p99: {drift.true.lateral_m: [0.1, 0.2]}"
+expect_exit 2 "a statistic not known" "$bench" run "$work/p99.yaml" --check
+grep -q "p99 is not a sweep statistic (they are count mean sd min p5 p50 p95 max)" "$work/err.txt" || fail "the unknown statistic is not named"
+
 # A motion scenario's tracking metrics take bands too (found by a new user's trial: refused).
 cat > "$work/goto.yaml" <<'EOF2'
 name: goto-gate

@@ -62,8 +62,9 @@ cmake --build "$tmp/project/build" -j2 > "$tmp/build.log" 2>&1 ||
   { tail -40 "$tmp/build.log"; fail "the example project does not build against the install"; }
 ctest --test-dir "$tmp/project/build" --output-on-failure > "$tmp/ctest.log" 2>&1 ||
   { cat "$tmp/ctest.log"; fail "the example project's tests"; }
-grep -q "100% tests passed, 0 tests failed out of 3" "$tmp/ctest.log" || { cat "$tmp/ctest.log"; fail "not 3 of 3"; }
-for report in table1-pi-ff fig9-pi-ff; do
+grep -q "100% tests passed, 0 tests failed out of 4" "$tmp/ctest.log" || { cat "$tmp/ctest.log"; fail "not 4 of 4"; }
+[[ -f $tmp/project/build/omnibench-runs/fig9-pi-sweep/sweep.json ]] || fail "the RUNS test wrote no sweep.json"
+for report in table1-pi-ff fig9-pi-ff fig9-pi-sweep; do
   xml=$tmp/project/build/junit/$report.xml
   [[ -f $xml ]] || fail "no JUnit report $report.xml"
   xmllint --noout --schema "$src/tests/apps/junit.xsd" "$xml" 2> "$tmp/xmllint.txt" ||
@@ -73,7 +74,7 @@ done
 record=$tmp/project/build/omnibench-runs/fig9-pi-ff/robot.yaml
 grep -q 'wheel_controller: "pi-ff"' "$record" || fail "the run's robot.yaml does not name pi-ff"
 grep -q 'controller_params: {kff: 12.5}' "$record" || fail "the run's robot.yaml does not give kff"
-echo "example project: configured, built and tested against the install; 3 of 3 passed"
+echo "example project: configured, built and tested against the install; 4 of 4 passed"
 
 # omnibench_add_scenario_test refuses bad arguments at configure time, naming them.
 mkdir "$tmp/bad"
@@ -84,7 +85,8 @@ for call in "NAME a SCENARIO fig9-forward LINK usb|LINK must be sim, lcm or avr,
             "SCENARIO fig9-forward|NAME and SCENARIO are required" \
             "NAME a SCENARIO fig9-forwrd|SCENARIO fig9-forwrd: not a file and not a shipped one (shipped: fig10-manoeuvre" \
             "NAME a SCENARIO fig9-forward COMMAND my-bnch|COMMAND my-bnch: not a target defined before this call" \
-            "NAME a SCENARIO fig9-forward SEED|SEED given without a value"; do
+            "NAME a SCENARIO fig9-forward SEED|SEED given without a value" \
+            "NAME a SCENARIO fig9-forward RUNS 0|RUNS must be a whole number from 1, not '0'"; do
   args=${call%%|*} expected=${call#*|}
   printf 'cmake_minimum_required(VERSION 3.25)\nproject(bad CXX)\nfind_package(omnibench CONFIG REQUIRED)\nenable_testing()\nomnibench_add_scenario_test(%s)\n' \
     "$args" > "$tmp/bad/CMakeLists.txt"
@@ -94,7 +96,7 @@ for call in "NAME a SCENARIO fig9-forward LINK usb|LINK must be sim, lcm or avr,
   tr -s ' \n' ' ' < "$tmp/bad.log" | grep -qF "$expected" || { cat "$tmp/bad.log"; fail "($args) did not say: $expected"; }
   rm -rf "$tmp/bad/build"
 done
-echo "omnibench_add_scenario_test: 8 bad calls refused at configure time, each naming its argument"
+echo "omnibench_add_scenario_test: 9 bad calls refused at configure time, each naming its argument"
 # A shipped robot by name and seed 0 reach the command line.
 printf 'cmake_minimum_required(VERSION 3.25)\nproject(good CXX)\nfind_package(omnibench CONFIG REQUIRED)\nenable_testing()\nomnibench_add_scenario_test(NAME g SCENARIO fig9-forward ROBOT paper SEED 0)\n' \
   > "$tmp/bad/CMakeLists.txt"
@@ -105,5 +107,5 @@ grep -qF -- "\"--robot-config\" \"$prefix/share/omnibench/robots/paper.yaml\" \"
 (cd "$tmp/bad/build" && ctest --output-on-failure > "$tmp/good-run.txt" 2>&1) && fail "a shipped scenario without bands passed --check"
 grep -q "no expect: bands" "$tmp/good-run.txt" || { cat "$tmp/good-run.txt"; fail "the bandless scenario is not said"; }
 echo "omnibench_add_scenario_test: a shipped robot by name and seed 0 reach the command; a bandless scenario fails"
-grep -E "^ *[0-9]+/3 Test" "$tmp/ctest.log"
+grep -E "^ *[0-9]+/4 Test" "$tmp/ctest.log"
 echo "1 passed, 0 failed"

@@ -11,3 +11,4 @@ metrics:
 expect:
   drift.true.lateral_m: [-0.2, 0.2]
   drift.true.heading_change_deg: [-15, 15]
+  p95: {drift.true.lateral_m: [-0.2, 0.2]}   # a sweep's: omnibench_add_scenario_test(... RUNS 8)
