@@ -1,5 +1,7 @@
 #include "omni/config/scenario_warnings.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -7,6 +9,7 @@
 
 #include "omni/core/checks.hpp"
 #include "omni/core/kinematics.hpp"
+#include "omni/plant/controllers.hpp"
 
 namespace omni::config {
 namespace {
@@ -102,6 +105,25 @@ std::vector<plant::ConfigWarning> scenario_warnings(const bench::Scenario& scena
   for (std::size_t i = 0; i < scenario.cases.size(); ++i) {
     check_sequence("cases[" + std::to_string(i) + "].sequence", scenario.cases[i].sequence,
                    kinematics, max_rad_s, robot.motion, out);
+  }
+  // A body controller of one's own is the firmware's: motion tracked on the bench does not use it.
+  if (robot.firmware.body_controller != plant::kBuiltInBodyController) {
+    const auto moves = [](const std::vector<bench::Segment>& sequence) {
+      return std::any_of(sequence.begin(), sequence.end(),
+                         [](const bench::Segment& s) { return bench::is_motion(s.command); });
+    };
+    bool unused = scenario.cases.empty() && scenario.tracker == bench::Tracker::kBench &&
+                  moves(scenario.sequence);
+    for (const bench::Case& c : scenario.cases) {
+      unused = unused || (c.overrides.tracker.value_or(scenario.tracker) == bench::Tracker::kBench &&
+                          moves(c.sequence.empty() ? scenario.sequence : c.sequence));
+    }
+    if (unused) {
+      out.push_back({"tracker", "the robot's firmware.body_controller '" + robot.firmware.body_controller +
+                                    "' tracks the motion modes the robot runs itself; this scenario "
+                                    "tracks on the bench (tracker: bench), with the bench's own tracker: "
+                                    "give tracker: robot to run it"});
+    }
   }
   return out;
 }

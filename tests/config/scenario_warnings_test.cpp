@@ -76,6 +76,37 @@ sequence:
   EXPECT_THAT(dut[0].text, HasSubstr("the reference runs at 0.791 m/s"));
 }
 
+TEST(ScenarioWarningsTest, ABodyControllerOfOnesOwnIsNamedWhereTheBenchTracks) {
+  const bench::Scenario s = parse_scenario(R"(
+name: goals
+sequence:
+  - {goto: {x_m: 1, y_m: 0, theta_deg: 0}}
+)",
+                                           "goals.yaml");
+  plant::RobotConfig robot;
+  EXPECT_THAT(fields_of(scenario_warnings(s, robot)), IsEmpty());  // the built-in tracker
+  robot.firmware.body_controller = "mine";
+  const auto dut = scenario_warnings(s, robot);
+  EXPECT_THAT(fields_of(dut), ElementsAre("tracker"));
+  EXPECT_THAT(dut[0].text, HasSubstr("firmware.body_controller 'mine'"));
+  EXPECT_THAT(dut[0].text, HasSubstr("give tracker: robot"));
+  const bench::Scenario onboard = parse_scenario(R"(
+name: goals
+tracker: robot
+sequence:
+  - {goto: {x_m: 1, y_m: 0, theta_deg: 0}}
+)",
+                                                 "onboard.yaml");
+  EXPECT_THAT(fields_of(scenario_warnings(onboard, robot)), IsEmpty());
+  const bench::Scenario twists = parse_scenario(R"(
+name: twists
+sequence:
+  - {command: body_twist, values: [0.2, 0, 0], until: {duration_s: 1}}
+)",
+                                                "twists.yaml");
+  EXPECT_THAT(fields_of(scenario_warnings(twists, robot)), IsEmpty());  // nothing to track
+}
+
 TEST(ScenarioWarningsTest, AGoalHeadingWrittenInRadiansIsNamed) {
   // Found by the new-user trial: theta_deg: 1.5708 turned the robot 1.6 deg without a word.
   const bench::Scenario s = parse_scenario(R"(

@@ -16,6 +16,8 @@ namespace omni::config {
 /// kinematics of the robot's nominal geometry (core's OmniKinematics); a world twist is taken at
 /// its worst heading (the one that asks most of some wheel), since the heading when it runs
 /// depends on the run. Fields are named as the scenario file has them ("sequence[2].values").
+/// Also: a robot whose firmware.body_controller is one of one's own, on a scenario (or a case) whose
+/// motion segments are tracked on the bench, which does not use it ("tracker").
 /// Precondition: both validated.
 [[nodiscard]] std::vector<plant::ConfigWarning> scenario_warnings(const bench::Scenario& scenario,
                                                                   const plant::RobotConfig& robot);
