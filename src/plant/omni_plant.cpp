@@ -256,8 +256,7 @@ void OmniPlant::step() noexcept {
     }
     w.omega_rad_s = omega;
     w.voltage_v = v;
-    w.current_a = current;
-    energy_j_ += v * current * h_;
+    w.current_a = current;  // at the limit, or 0 when open; otherwise set at the step's end (5.)
   }
   if (limit_changed) {
     update_drive_mass();
@@ -296,6 +295,19 @@ void OmniPlant::step() noexcept {
   for (std::size_t i = 0; i < wheels_.size(); ++i) {
     wheels_[i].angle_rad += wheels_[i].omega_rad_s * h_;
     encoders_[i].update(wheels_[i].angle_rad);
+  }
+
+  // 5. The current and the energy of the step. The motor torque of the implicit step is
+  //    g (v - K w1) at the end-of-step speed w1, traction and friction included, so the current that
+  //    drove the step is (v - K w1) / R; taken before the impulses it would be first-order wrong in
+  //    h (docs/metrics.md, energy_j). A current-limited or open motor keeps its fixed current.
+  for (std::size_t i = 0; i < wheels_.size(); ++i) {
+    const WheelParams& p = params_[i];
+    WheelState& w = wheels_[i];
+    if (!p.current_limited) {
+      w.current_a = (w.voltage_v - p.motor.torque_constant * w.omega_rad_s) / p.motor.resistance_ohm;
+    }
+    energy_j_ += w.voltage_v * w.current_a * h_;
   }
 }
 

@@ -152,6 +152,50 @@ TEST(SimRobotTest, ResultsAgreeForPhysicsStepsOfHalfOneAndTwoMilliseconds) {
   EXPECT_GT(std::abs(poses[0].theta), 0.3);  // regression guard: observed -0.89 rad, bound: it turns
 }
 
+TEST(SimRobotTest, EnergyDoesNotDependOnThePhysicsStep) {
+  // The current of a step is taken at the end-of-step wheel speed, the speed the implicit motor
+  // torque acted at; taken before the traction impulses (until 2026-12-17) the energy of this run
+  // moved by percents between steps of 0.5 and 7.5 ms.
+  const double steps[5] = {0.0005, 0.001, 0.0025, 0.005, 0.0075};
+  double energy[5] = {};
+  for (int k = 0; k < 5; ++k) {
+    RobotConfig c = no_watchdog();
+    c.firmware.period_s = 0.015;  // a whole multiple of every step
+    c.sim.physics_dt_s = steps[k];
+    c.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
+    SimRobot dut(c);
+    (void)dut.send(command(Mode::kRawPwm, 0, 200, -255));
+    run_for(dut, 1.5);
+    (void)dut.send(command(Mode::kRawPwm, -120, 0, 255, 2));
+    run_for(dut, 1.5);
+    energy[k] = dut.ground_truth().energy_j;
+  }
+  EXPECT_GT(energy[0], 10.0);  // regression guard: it drives (observed 26.80 J)
+  for (int k = 1; k < 5; ++k) {
+    SCOPED_TRACE(steps[k]);
+    // observed at most 6.7e-4 (7.5 ms; 2026-12-17); 4.8e-2 with the current before the impulses
+    EXPECT_NEAR(energy[k] / energy[0], 1.0, 1e-3);
+  }
+}
+
+TEST(SimRobotTest, ALiftedWheelAtItsFreeSpeedDrawsVTimesTheCurrentOfThatSpeed) {
+  RobotConfig c = no_watchdog();
+  c.sim.lifted = true;
+  SimRobot dut(c);
+  (void)dut.send(command(Mode::kRawPwm, 255, 0, 0));
+  run_for(dut, 3.0);
+  const double e0 = dut.ground_truth().energy_j;
+  run_for(dut, 1.0);
+  const GroundTruth truth = dut.ground_truth();
+  const DcMotorParams motor;
+  const double v = truth.voltage_v[0];
+  const double expected = v * (v - motor.torque_constant * truth.wheel_speed_rad_s[0]) /
+                          motor.resistance_ohm;  // W, over 1 s
+  EXPECT_NEAR(truth.current_a[0],
+              (v - motor.torque_constant * truth.wheel_speed_rad_s[0]) / motor.resistance_ohm, 1e-12);
+  EXPECT_NEAR((truth.energy_j - e0) / expected, 1.0, 1e-9);
+}
+
 TEST(SimRobotTest, LiftedChassisStaysAndWheelsFollowTheMotorAlone) {
   RobotConfig c = no_watchdog();
   c.sim.lifted = true;

@@ -13,8 +13,11 @@
 //     each drive direction, coupling wheel spin and chassis, solved for all three wheels at once and
 //     capped at mu N h (the wheel slips beyond);
 //  3. the chassis velocity goes to Box2D, world.Step(h) moves it and resolves contacts with walls;
-//  4. wheel angles advance by omega_i h and the encoders count.
-// All impulses are velocity-level, so the result barely depends on h (tested for 0.5 to 2 ms).
+//  4. wheel angles advance by omega_i h and the encoders count;
+//  5. each current is taken at the end-of-step wheel speed (the speed the implicit motor torque of
+//     step 1 acted at), and the energy adds V I h.
+// All impulses are velocity-level, so the result barely depends on h (tested for 0.5 to 2 ms; the
+// energy for 0.5 to 7.5 ms).
 
 #include <array>
 #include <cstdint>
@@ -37,7 +40,7 @@ struct WheelState {
   double omega_rad_s = 0.0;       ///< spin rate
   double angle_rad = 0.0;         ///< total angle turned since the start
   double voltage_v = 0.0;         ///< motor terminal voltage over the last step
-  double current_a = 0.0;         ///< armature current over the last step
+  double current_a = 0.0;         ///< armature current over the last step (at its end-of-step speed)
   double slip_m_s = 0.0;          ///< r omega - ground speed along the drive direction, after the step
   double traction_force_n = 0.0;  ///< floor on chassis along the drive direction, last step
   double roller_force_n = 0.0;    ///< floor on chassis across the wheel (rollers), last step
