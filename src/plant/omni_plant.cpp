@@ -7,13 +7,11 @@
 #include <box2d/box2d.h>
 
 #include "omni/core/random.hpp"
+#include "omni/plant/box_lcp.hpp"
 
 namespace omni::plant {
 namespace {
 
-constexpr int kCappedIterations = 8;      // projected Gauss-Seidel passes when a wheel slips
-constexpr int kMaxContactSweeps = 24;     // friction / rollers / drive sweeps, at most
-constexpr double kContactTolerance = 1e-9;  // m/s: a sweep that changes no velocity more ends it
 constexpr int kMaxActiveSetRounds = 6;    // stick/turn guesses before falling back to the sweeps
 constexpr int kBox2dVelocityIterations = 8;
 constexpr int kBox2dPositionIterations = 3;
@@ -375,7 +373,7 @@ void OmniPlant::solve_contacts(double v[3]) noexcept {
     }
     if (next_mask == mask && consistent) {
       if (over_cap) {
-        break;  // the states are right but a wheel skids: the iterative solver handles the caps
+        break;  // the states are right but a wheel skids: the skidding solve handles the caps
       }
       solved = true;
     } else {
@@ -383,13 +381,7 @@ void OmniPlant::solve_contacts(double v[3]) noexcept {
     }
   }
   if (!solved) {
-    ++iterative_solves_;
-    solve_contacts_iterative(v);
-    stick_mask_ = 0;
-    for (int i = 0; i < 3; ++i) {
-      stick_mask_ |= static_cast<unsigned>(wheels_[static_cast<std::size_t>(i)].omega_rad_s == 0.0)
-                     << i;
-    }
+    solve_contacts_skidding(v, w_star, friction_cap, j_v, mask, lambda);
     return;
   }
   stick_mask_ = mask;
@@ -416,84 +408,70 @@ void OmniPlant::solve_contacts(double v[3]) noexcept {
   }
 }
 
-void OmniPlant::solve_contacts_iterative(double v[3]) noexcept {
-  // For skidding wheels, where the active set does not apply. Sequential impulses (accumulated and
-  // clamped, as Box2D's contact solver does) for two kinds of constraint sharing wheels and chassis:
-  //  - dry friction in each wheel (gearbox Coulomb + rolling resistance), on the wheel spin, |f| <= cap;
-  //  - no slip along each drive direction, on wheel and chassis together, |lambda| <= mu N h, solved
-  //    for all three wheels at once through A^-1, then projected Gauss-Seidel on the caps.
-  // Sweeps repeat until no impulse changes, so the split between them leaves no O(h) error.
-  double friction[3] = {0, 0, 0};
-  double friction_cap[3];
-  double lambda[3] = {0, 0, 0};
-  double lambda_cap[3];
+void OmniPlant::solve_contacts_skidding(double v[3], const double w_star[3],
+                                        const double friction_cap[3], const double j_v[3],
+                                        unsigned mask_guess, const double lambda_guess[3]) noexcept {
+  // A wheel skids: the stick/turn states above do not hold, the drive impulses meet their caps.
+  // All of it is one box-constrained LCP of six unknowns, x = (lambda_1..3, f_1..3), the drive
+  // impulses (|lambda_i| <= mu N_i h) and the friction impulses in the wheels (|f_i| <= F_i), with
+  // u = (-slip_1..3, spin_1..3) = W x + q (docs/simulator.md, "The contact step"):
+  //   -s_i = sum_j A_ij lambda_j - (r_i / J'_i) f_i + J_i v - r_i w*_i,
+  //    w_i = (f_i - r_i lambda_i) / J'_i + w*_i,
+  // A = J M^-1 J' + diag(r^2 / J'). W is the Delassus matrix of wheels and chassis, positive
+  // definite, so the solution is unique; solve_box_lcp finds it exactly, starting from the states
+  // of the stick/turn solve's last guess, with a drive impulse it found beyond its cap at the cap.
+  ++skid_solves_;
+  std::array<LcpBound, kMaxLcpSize> state{};
+  BoxLcp lcp;
+  lcp.n = 6;
+  for (int i = 0; i < 3; ++i) {
+    const WheelParams& p = params_[static_cast<std::size_t>(i)];
+    const double cap = mu_ * p.normal_n * h_;
+    for (int j = 0; j < 3; ++j) {
+      lcp.w[i][j] = drive_mass_[i][j];
+    }
+    lcp.w[i][3 + i] = -p.radius_m / p.step_inertia;
+    lcp.w[3 + i][i] = lcp.w[i][3 + i];
+    lcp.w[3 + i][3 + i] = 1.0 / p.step_inertia;
+    lcp.q[i] = j_v[i] - p.radius_m * w_star[i];
+    lcp.q[3 + i] = w_star[i];
+    lcp.lo[i] = -cap;
+    lcp.hi[i] = cap;
+    lcp.lo[3 + i] = -friction_cap[i];
+    lcp.hi[3 + i] = friction_cap[i];
+    const auto k = static_cast<std::size_t>(i);
+    if (std::abs(lambda_guess[i]) > cap) {
+      state[k] = lambda_guess[i] > 0.0 ? LcpBound::kUpper : LcpBound::kLower;
+    }
+    // A turning wheel's friction opposes its momentum after the drive impulse.
+    const double momentum = p.step_inertia * w_star[i] - p.radius_m * lambda_guess[i];
+    state[3 + k] = (mask_guess >> i) & 1U ? LcpBound::kFree
+                   : momentum > 0.0       ? LcpBound::kLower
+                                          : LcpBound::kUpper;
+  }
+  double x[kMaxLcpSize] = {};
+  const BoxLcpResult result = solve_box_lcp(lcp, state, x);
+  lcp_solves_ += result.solves;
+  if (!result.solved) {
+    ++contact_solve_failures_;  // cannot happen for a positive definite W; the step keeps x as is
+  }
+  stick_mask_ = 0;
   for (int i = 0; i < 3; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const WheelParams& p = params_[k];
-    friction_cap[i] =
-        (coulomb_nm_ + rolling_resistance_ * rolling_scale_[k] * p.normal_n * p.radius_m) * h_;
-    lambda_cap[i] = mu_ * p.normal_n * h_;
-  }
-  double* omega[3] = {&wheels_[0].omega_rad_s, &wheels_[1].omega_rad_s, &wheels_[2].omega_rad_s};
-
-  for (int sweep = 0; sweep < kMaxContactSweeps; ++sweep) {
-    double change = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const WheelParams& p = params_[static_cast<std::size_t>(i)];
-      const double next =
-          std::clamp(friction[i] - p.step_inertia * *omega[i], -friction_cap[i], friction_cap[i]);
-      const double d = next - friction[i];
-      friction[i] = next;
-      *omega[i] += d / p.step_inertia;
-      change = std::max(change, std::abs(d) * p.radius_m / p.step_inertia * p.radius_m);
-    }
-    double slip[3];
-    for (int i = 0; i < 3; ++i) {
-      const WheelParams& p = params_[static_cast<std::size_t>(i)];
-      slip[i] = p.radius_m * *omega[i] - (p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2]);
-    }
-    double next[3];
-    bool capped = false;
-    for (int i = 0; i < 3; ++i) {
-      const auto& a_inv = drive_mass_inv_by_mask_[0];
-      next[i] = lambda[i] + a_inv[i][0] * slip[0] + a_inv[i][1] * slip[1] + a_inv[i][2] * slip[2];
-      if (std::abs(next[i]) > lambda_cap[i]) {
-        capped = true;
-        next[i] = std::clamp(next[i], -lambda_cap[i], lambda_cap[i]);
-      }
-    }
-    if (capped) {
-      // Projected Gauss-Seidel on the accumulated impulses: residual slip after next.
-      for (int pass = 0; pass < kCappedIterations; ++pass) {
-        for (int i = 0; i < 3; ++i) {
-          double residual = slip[i];
-          for (int j = 0; j < 3; ++j) {
-            residual -= drive_mass_[i][j] * (next[j] - lambda[j]);
-          }
-          next[i] = std::clamp(next[i] + residual / drive_mass_diag_[i], -lambda_cap[i],
-                               lambda_cap[i]);
-        }
-      }
-    }
-    for (int i = 0; i < 3; ++i) {
-      const WheelParams& p = params_[static_cast<std::size_t>(i)];
-      const double d = next[i] - lambda[i];
-      lambda[i] = next[i];
-      v[0] += p.drive[0] * d * mass_inv_;
-      v[1] += p.drive[1] * d * mass_inv_;
-      v[2] += p.drive[2] * d * inertia_inv_;
-      *omega[i] -= p.radius_m * d / p.step_inertia;
-      change = std::max(change, std::abs(d) * drive_mass_diag_[i]);
-    }
-    // change is the largest velocity (m/s) any impulse of this sweep made: stop when negligible.
-    if (change < kContactTolerance) {
-      break;
-    }
+    WheelState& w = wheels_[k];
+    const double lambda = x[i];
+    v[0] += p.drive[0] * lambda * mass_inv_;
+    v[1] += p.drive[1] * lambda * mass_inv_;
+    v[2] += p.drive[2] * lambda * inertia_inv_;
+    const bool held = state[3 + k] == LcpBound::kFree && friction_cap[i] > 0.0;
+    w.omega_rad_s = held ? 0.0 : w_star[i] + (x[3 + i] - p.radius_m * lambda) / p.step_inertia;
+    stick_mask_ |= static_cast<unsigned>(held) << i;
+    w.traction_force_n = lambda / h_;
   }
   for (int i = 0; i < 3; ++i) {
     WheelState& w = wheels_[static_cast<std::size_t>(i)];
     const WheelParams& p = params_[static_cast<std::size_t>(i)];
-    w.traction_force_n = lambda[i] / h_;
     w.slip_m_s =
         p.radius_m * w.omega_rad_s - (p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2]);
   }

@@ -35,7 +35,9 @@ for entry in "${runs[@]}"; do
     continue
   fi
   if [[ "$update" == "--update" ]]; then
-    cp "$out" "$golden/$file.json"
+    # The stored table is numbers: the firmware's description differs by link (in process, over
+    # LCM), and the same table serves both.
+    python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); d.pop("firmware", None); json.dump(d, open(sys.argv[2], "w"), indent=2, sort_keys=True); open(sys.argv[2], "a").write("\n")' "$out" "$golden/$file.json"
   elif python3 "$golden/compare.py" "$golden/$file.json" "$out"; then
     echo "ok: $file"
   else

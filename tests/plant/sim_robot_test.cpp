@@ -196,6 +196,41 @@ TEST(SimRobotTest, ALiftedWheelAtItsFreeSpeedDrawsVTimesTheCurrentOfThatSpeed) {
   EXPECT_NEAR((truth.energy_j - e0) / expected, 1.0, 1e-9);
 }
 
+TEST(SimRobotTest, ASkiddingWheelSlidesAtItsTractionLimitAndAGrippingOneDoesNotSlip) {
+  // Full PWM from rest on a slippery floor: the wheels spin up faster than the chassis can follow.
+  // Every step's drive force must obey Coulomb: at most mu N; sliding only at mu N, against the
+  // slip. The skidding steps are solved exactly (a box LCP) in a few linear solves each.
+  RobotConfig c = no_watchdog();
+  c.traction.mu = 0.08;
+  c.tolerances.motor_constant_scale = {1.0, 0.9, 1.1};
+  SimRobot dut(c);
+  (void)dut.send(command(Mode::kRawPwm, 255, -255, 180));
+  int sliding = 0;
+  for (int k = 0; k < 2000; ++k) {
+    if (k == 1000) {
+      (void)dut.send(command(Mode::kRawPwm, -255, 0, 255, 2));  // reverse: skids the other way
+    }
+    dut.step();
+    for (int i = 0; i < 3; ++i) {
+      const WheelState& w = dut.plant().wheel(i);
+      const double cap = c.traction.mu * dut.instance().normal_load_n[static_cast<std::size_t>(i)];
+      ASSERT_LE(std::abs(w.traction_force_n), cap * (1.0 + 1e-12)) << "step " << k << " wheel " << i;
+      if (std::abs(w.slip_m_s) > 1e-9) {
+        ++sliding;
+        ASSERT_NEAR(std::abs(w.traction_force_n), cap, cap * 1e-12) << "step " << k << " wheel " << i;
+        ASSERT_GT(w.traction_force_n * w.slip_m_s, 0.0) << "step " << k << " wheel " << i;
+      }
+    }
+  }
+  const OmniPlant& plant = dut.plant();
+  // regression guard: observed 5206 sliding wheel-steps, 1985 skidding steps of 2000 (2026-12-17)
+  EXPECT_GT(sliding, 4000);
+  EXPECT_GT(plant.skid_solves(), 1500);
+  EXPECT_EQ(plant.contact_solve_failures(), 0);
+  // observed 1.99 linear solves a skidding step here, 1.68 in table2-repeatability (2026-12-17)
+  EXPECT_LT(static_cast<double>(plant.lcp_solves()) / static_cast<double>(plant.skid_solves()), 3.0);
+}
+
 TEST(SimRobotTest, LiftedChassisStaysAndWheelsFollowTheMotorAlone) {
   RobotConfig c = no_watchdog();
   c.sim.lifted = true;

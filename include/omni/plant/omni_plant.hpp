@@ -7,11 +7,11 @@
 //     zero duty), tau = eta K I; the wheel
 //     spin omega_i is advanced implicitly in its end-of-step value (back-EMF and viscous terms; every
 //     impulse below acts on the inertia J + h (eta K^2/R + b));
-//  2. impulses, accumulated and clamped, swept until none changes: gearbox Coulomb friction and, on
-//     the ground, rolling resistance on each wheel spin, capped at (c + c_rr N r) h (they can stop a
-//     wheel, never reverse it); the rollers across each wheel, capped at c_roll N h; no slip along
-//     each drive direction, coupling wheel spin and chassis, solved for all three wheels at once and
-//     capped at mu N h (the wheel slips beyond);
+//  2. impulses: the rollers across each wheel, capped at c_roll N h; then, solved together exactly
+//     (one box-constrained LCP, box_lcp.hpp): gearbox Coulomb friction and, on the ground, rolling
+//     resistance on each wheel spin, capped at (c + c_rr N r) h (they can stop a wheel, never
+//     reverse it), and no slip along each drive direction, coupling wheel spin and chassis, capped
+//     at mu N h (the wheel slips beyond);
 //  3. the chassis velocity goes to Box2D, world.Step(h) moves it and resolves contacts with walls;
 //  4. wheel angles advance by omega_i h and the encoders count;
 //  5. each current is taken at the end-of-step wheel speed (the speed the implicit motor torque of
@@ -26,6 +26,7 @@
 
 #include "omni/core/ground_truth.hpp"
 #include "omni/core/se2.hpp"
+#include "omni/plant/box_lcp.hpp"
 #include "omni/plant/dc_motor.hpp"
 #include "omni/plant/hall_encoder.hpp"
 #include "omni/plant/robot_config.hpp"
@@ -100,12 +101,18 @@ class OmniPlant {
   [[nodiscard]] double contact_impulse_n_s() const noexcept { return contact_impulse_n_s_; }
   /// What only a simulator knows, now, stamped time_us: pose, twist, wheels, energy, contact.
   [[nodiscard]] GroundTruth ground_truth(std::uint64_t time_us) const noexcept;
-  /// Steps whose contacts needed the iterative solver (a wheel skidding at its traction limit).
-  [[nodiscard]] std::int64_t iterative_solves() const noexcept { return iterative_solves_; }
+  /// Steps whose contacts were solved as skidding (a wheel at its traction limit, or a guess of the
+  /// stick/turn states that did not settle), and the linear solves those took in all.
+  [[nodiscard]] std::int64_t skid_solves() const noexcept { return skid_solves_; }
+  [[nodiscard]] std::int64_t lcp_solves() const noexcept { return lcp_solves_; }
+  /// Skidding steps whose solve did not converge (none for a valid robot: tests assert it).
+  [[nodiscard]] std::int64_t contact_solve_failures() const noexcept { return contact_solve_failures_; }
 
  private:
   void solve_contacts(double v[3]) noexcept;
-  void solve_contacts_iterative(double v[3]) noexcept;
+  void solve_contacts_skidding(double v[3], const double w_star[3], const double friction_cap[3],
+                               const double j_v[3], unsigned mask_guess,
+                               const double lambda_guess[3]) noexcept;
   void update_drive_mass() noexcept;
 
   struct WheelParams {
@@ -146,7 +153,9 @@ class OmniPlant {
   double drive_mass_[3][3] = {};      // A
   double drive_mass_inv_by_mask_[8][3][3] = {};  // A^-1 with the held wheels of each mask
   unsigned stick_mask_ = 0;           // wheels held by their friction in the last step
-  std::int64_t iterative_solves_ = 0;
+  std::int64_t skid_solves_ = 0;
+  std::int64_t lcp_solves_ = 0;
+  std::int64_t contact_solve_failures_ = 0;
   std::array<double, kNumWheels> duty_{0.0, 0.0, 0.0};
   std::array<WheelState, kNumWheels> wheels_;
   std::vector<HallEncoder> encoders_;
