@@ -11,7 +11,7 @@
 #include "omni/firmware/wheel_controller.hpp"
 
 template <typename Scalar>
-class PiFeedforward : public omni::firmware::WheelController<Scalar> {
+class PiFeedforward final : public omni::firmware::WheelController<Scalar> {
  public:
   explicit PiFeedforward(Scalar kff) : kff_(kff) {}
 

@@ -43,7 +43,7 @@ void tick(Core& dut, LoopHal& hal) {
 }
 
 // Records what it is given and answers a fixed output.
-struct Recorder : WheelController<double> {
+struct Recorder final : WheelController<double> {
   std::vector<WheelControlInput<double>> inputs;
   double output[3] = {0.0, 0.0, 0.0};
   int resets = 0;
@@ -57,7 +57,7 @@ struct Recorder : WheelController<double> {
 };
 
 // The built-in PI, as a user would write it against the interface.
-struct PiCopy : WheelController<double> {
+struct PiCopy final : WheelController<double> {
   VelocityPi<double> pi[3] = {VelocityPi<double>(config()), VelocityPi<double>(config()),
                               VelocityPi<double>(config())};
   static VelocityPiConfig<double> config() { return VelocityPiConfig<double>{}; }
@@ -171,7 +171,7 @@ TEST(ControllerHooksTest, ThePiWrittenAsOnesOwnGivesTheBuiltInNumbersExactly) {
 }
 
 // Answers a fixed twist and counts its resets.
-struct FixedTwist : motion::BodyController<double> {
+struct FixedTwist final : motion::BodyController<double> {
   int calls = 0;
   int resets = 0;
   motion::BodyControlInput<double> last{};

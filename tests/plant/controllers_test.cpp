@@ -25,7 +25,7 @@ using firmware::Mode;
 using ::testing::HasSubstr;
 
 // The built-in PI as a user writes it, with a feedforward term kff x setpoint (0: the PI itself).
-struct PiFeedforward : firmware::WheelController<double> {
+struct PiFeedforward final : firmware::WheelController<double> {
   explicit PiFeedforward(double kff_) : kff(kff_) {}
   double kff;
   firmware::VelocityPi<double> pi[3] = {firmware::VelocityPi<double>({}),
@@ -146,7 +146,7 @@ TEST(ControllersTest, ThePiRegisteredAsOnesOwnRunsTheRobotToTheSameNumbersAndFee
 }
 
 // Drives straight along body x at speed, whatever the plan says.
-struct Straight : motion::BodyController<double> {
+struct Straight final : motion::BodyController<double> {
   explicit Straight(double speed_) : speed(speed_) {}
   double speed;
   int resets = 0;
