@@ -7,6 +7,7 @@
 // b2MassData, sleeping off), moving, no contacts: the floor of the simulator's speed.
 // BM_SimRobotStep: SimRobot::step() on the paper robot driving Fig. 9's wheel speeds under the PI:
 // motors, traction, encoders, the firmware every 15 ms and its telemetry.
+// BM_WorldStepPerRobot/N: N of those robots in one SimWorld, one Box2D step for all of them.
 // Reported per step; real_time_factor = simulated seconds per wall-clock second.
 
 #include <benchmark/benchmark.h>
@@ -14,6 +15,7 @@
 
 #include "cruising.hpp"
 #include "omni/plant/sim_robot.hpp"
+#include "omni/plant/sim_world.hpp"
 
 namespace {
 
@@ -41,6 +43,37 @@ void BM_Box2dStep(benchmark::State& state) {
 }
 BENCHMARK(BM_Box2dStep);
 
+// BM_Box2dStepPerBody/N: the same with N such bodies in one world (each its own island), reported
+// per body (body_step_ns): what Box2D costs a robot of a batch, the floor under
+// BM_WorldStepPerRobot/N.
+void BM_Box2dStepPerBody(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  b2World world(b2Vec2(0.0f, 0.0f));
+  for (int i = 0; i < n; ++i) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.allowSleep = false;
+    b2Body* body = world.CreateBody(&def);
+    b2CircleShape hull;
+    hull.m_radius = 0.16f;
+    b2FixtureDef fixture;
+    fixture.shape = &hull;
+    fixture.filter.groupIndex = -1;  // as the robots of a SimWorld: never colliding
+    body->CreateFixture(&fixture);
+    b2MassData mass{3.0f, b2Vec2(0.0f, 0.0f), 0.028f};
+    body->SetMassData(&mass);
+    body->SetLinearVelocity(b2Vec2(-0.589f, 0.0f));
+    body->SetAngularVelocity(0.01f);
+  }
+  for (auto _ : state) {
+    world.Step(static_cast<float>(kDtS), 8, 3);
+  }
+  state.counters["body_step_ns"] = benchmark::Counter(
+      static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Box2dStepPerBody)->Arg(1)->Arg(16)->Arg(64);
+
 void BM_SimRobotStep(benchmark::State& state) {
   omni::plant::RobotConfig config;
   config.firmware.command_timeout_s = 0.0;  // one command for the whole run
@@ -51,6 +84,34 @@ void BM_SimRobotStep(benchmark::State& state) {
       state, robot, omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
 }
 BENCHMARK(BM_SimRobotStep);
+
+// BM_WorldStepPerRobot/N: N such robots (each its own seed) in one SimWorld, one SimWorld::step an
+// iteration; reported per robot step (robot_step_ns) and as each robot's real_time_factor.
+void BM_WorldStepPerRobot(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  omni::plant::SimWorld world(omni::plant::ArenaConfig{}, kDtS);
+  for (int i = 0; i < n; ++i) {
+    omni::plant::RobotConfig config;
+    config.firmware.command_timeout_s = 0.0;
+    config.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};
+    config.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
+    config.sim.seed = static_cast<std::uint64_t>(i + 1);
+    (void)world.add(config).send(
+        omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
+  }
+  for (int k = 0; k < 2000; ++k) {  // past the run-up, as step_cruising
+    world.step();
+  }
+  for (auto _ : state) {
+    world.step();
+  }
+  const double robot_steps = static_cast<double>(n) * static_cast<double>(state.iterations());
+  state.counters["robot_step_ns"] =
+      benchmark::Counter(robot_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_WorldStepPerRobot)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
 
 }  // namespace
 

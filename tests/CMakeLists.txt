@@ -48,7 +48,8 @@ omni_add_gtest(NAME motion_test
   LIBS omni::motion omni::core)
 
 omni_add_gtest(NAME plant_test
-  SOURCES plant/box_lcp_test.cpp plant/dc_motor_test.cpp plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
+  SOURCES plant/box_lcp_test.cpp plant/sim_world_test.cpp plant/dc_motor_test.cpp
+          plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
           plant/robot_config_test.cpp plant/robot_warnings_test.cpp plant/free_parameters_test.cpp
           plant/controllers_test.cpp
   LIBS omni::plant)
@@ -164,7 +165,9 @@ if(OMNI_BUILD_AVR AND OMNI_SKETCH_ELF)
               $<TARGET_FILE_DIR:omni-bench>
               sec42-kinematics table1-pi-tuning table2-repeatability table3-limits fig9-forward
               fig10-manoeuvre goto-square intercept-ball)
-    set_tests_properties(avr.agreement PROPERTIES LABELS avr TIMEOUT 600 RESOURCE_LOCK wall_clock
+    # Label slow: 220 s in release, 565 s under the sanitizers; the asan preset leaves it out (its
+    # board and firmware run under ASan in the other avr tests), the release suite runs it.
+    set_tests_properties(avr.agreement PROPERTIES LABELS "avr;slow" TIMEOUT 600 RESOURCE_LOCK wall_clock
       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
     # A goto planned and tracked by the sketch itself (tracker robot, its goto mode) reaches its
     # corners within their 2 cm on the board and in the host build, and agrees with the host build
@@ -300,6 +303,13 @@ if(OMNI_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_all.sh $<TARGET_FILE_DIR:omni-bench>
             ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_BINARY_DIR}/golden)
   set_tests_properties(cli.golden_metrics PROPERTIES LABELS cli TIMEOUT 120)
+
+  # A sweep's runs batched in one Box2D world per thread give the sweep of a world per run, byte
+  # for byte: every shipped scenario, and a robot with walls (tests/apps/batch_sweep_test.sh).
+  add_test(NAME cli.batch_sweep
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/batch_sweep_test.sh $<TARGET_FILE_DIR:omni-bench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_sweep)
+  set_tests_properties(cli.batch_sweep PROPERTIES LABELS cli TIMEOUT 300)
 
   # Real processes over real UDP multicast, in a private network namespace each (needs root).
   omni_tool(OMNI_UNSHARE unshare)

@@ -122,6 +122,10 @@ int omni::apps::bench_main(int argc, char** argv) {
   sweep->add_option("--jobs", sweep_args.jobs, "threads (1 with --link lcm: one robot runs one run at a time)")
       ->capture_default_str()->check(CLI::Range(1, 256))
       ->each([&sweep_args](const std::string&) { sweep_args.jobs_given = true; });
+  sweep->add_option("--batch", sweep_args.batch,
+                    "in process: runs at once on each thread, their robots in one Box2D world "
+                    "(the same numbers; 1: a world per run)")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
   sweep->add_option("--seed", sweep_args.seed, "master seed; run k uses a seed derived from it and k")
       ->check(seed_value())->capture_default_str();
   sweep->add_option("--robot-config", sweep_args.robot_config, "robot file instead of the scenario's robot")

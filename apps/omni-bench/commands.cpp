@@ -312,7 +312,8 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   const auto rig = make_rig(loaded, link);
   const bench::SweepResult result = bench::sweep(loaded.scenario, rig->factory(), args.seed,
                                                  args.runs, over_lcm ? 1 : args.jobs, progress,
-                                                 &interrupted, rig::motion_setup(loaded.robot));
+                                                 &interrupted, rig::motion_setup(loaded.robot),
+                                                 rig->batch(args.batch));
   if (interrupted) {
     std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the runs that finished\n");
   }

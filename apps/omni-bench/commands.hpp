@@ -61,6 +61,7 @@ struct SweepArgs {
   int runs = 100;
   int jobs = 1;
   bool jobs_given = false;
+  int batch = 16;  ///< in process: runs per Box2D world on each thread
   std::uint64_t seed = 1;
   std::string out_dir;
   bool force = false;

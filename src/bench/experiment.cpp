@@ -1,5 +1,6 @@
 #include "omni/bench/experiment.hpp"
 
+#include "async_runs.hpp"
 #include "omni/bench/fault_link.hpp"
 
 namespace omni::bench {
@@ -40,8 +41,8 @@ const CaseResult* ScenarioResult::find(const std::string& case_name) const {
   return nullptr;
 }
 
-ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
-                            std::uint64_t seed, const ScenarioOptions& options) {
+Task<ScenarioResult> run_scenario_async(const Scenario& scenario, LinkFactory make_link,
+                                        std::uint64_t seed, ScenarioOptions options) {
   ScenarioResult result;
   result.scenario = scenario;
   result.seed = seed;
@@ -50,7 +51,7 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
     const std::unique_ptr<link::RobotLink> link = make_link(Case{"default", {}, {}, {}}, seed);
     const OmniKinematics kinematics(link->info().geometry);
     result.kinematics = check_kinematics(kinematics, {k.vx, k.vy, k.omega}, deg_to_rad(k.theta_deg));
-    return result;
+    co_return result;
   }
   for (const Case& c : cases_of(scenario)) {
     std::unique_ptr<link::RobotLink> link = make_link(c, seed);
@@ -72,7 +73,7 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
       run_options.on_tick = options.tick_callback_for(c);
     }
     CaseResult out;
-    out.run = run_case(*link, scenario, c, seed, run_options);
+    out.run = co_await run_case_async(*link, scenario, c, seed, run_options);
     out.metrics = metrics.finish(out.run);
     for (const auto& [name, value] : link->measurements()) {
       out.metrics.set(name, value);
@@ -90,7 +91,12 @@ ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_li
       break;
     }
   }
-  return result;
+  co_return result;
+}
+
+ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
+                            std::uint64_t seed, const ScenarioOptions& options) {
+  return run_scenario_async(scenario, make_link, seed, options).run_sync();
 }
 
 ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,

@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "async_runs.hpp"
 #include "omni/bench/pose_estimator.hpp"
 #include "omni/link/odometry_tracker.hpp"
 #include "omni/core/random.hpp"
@@ -158,9 +159,10 @@ class CaseRunner {
     }
   }
 
-  CaseRun run() && {
-    if (!start()) {
-      return std::move(run_);
+  // The run, as a task that waits at each tick a shared world has not made yet (task.hpp).
+  Task<CaseRun> run() {
+    if (!co_await start()) {
+      co_return std::move(run_);
     }
     const bool vary = run_.info.simulated && (scenario_.variation.battery_sd_v > 0.0 ||
                                               scenario_.variation.rolling_resistance_sd > 0.0);
@@ -175,12 +177,12 @@ class CaseRunner {
           draw_rolling_resistance(cycle, j, conditions);
           (void)link_.set_conditions(conditions);
         }
-        if (!run_segment(cycle, j)) {
-          return std::move(run_);
+        if (!co_await run_segment(cycle, j)) {
+          co_return std::move(run_);
         }
       }
     }
-    return std::move(run_);
+    co_return std::move(run_);
   }
 
  private:
@@ -229,13 +231,13 @@ class CaseRunner {
   // The run starts at the first tick that shows the run's first command in force, so that a live
   // run and its recording (which may order a command and a tick differently) agree on the start.
   // It is sent again every tick until it shows: a command can be lost on the way.
-  bool start() {
+  Task<bool> start() {
     const std::uint32_t first_command = ++sequence_number_;
     for (int tries = 0;; ++tries) {
       (void)link_.send(firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, first_command));
-      if (link_.next(tick_) != link::LinkStatus::kOk) {
+      if (co_await next_tick(link_, tick_) != link::LinkStatus::kOk) {
         lose(IncompleteCause::kNoTelemetry, "no telemetry from the robot before the first segment");
-        return false;
+        co_return false;
       }
       if (tick_.telemetry.command_sequence == first_command) {
         break;
@@ -243,7 +245,7 @@ class CaseRunner {
       if (tries >= kMaxTicksToAcknowledge) {
         lose(IncompleteCause::kNoAck,
              "the robot does not acknowledge commands (telemetry never shows the first one)");
-        return false;
+        co_return false;
       }
     }
     TickRecord first;
@@ -262,14 +264,14 @@ class CaseRunner {
       lose(IncompleteCause::kRefused,
            "the robot does not take a pose: tracker: robot needs a firmware with the motion modes "
            "(a CSV recording cannot replay an onboard run: it has no motion state)");
-      return false;
+      co_return false;
     }
     robot_pose_ = first.odometry;
-    return true;
+    co_return true;
   }
 
   // Runs segment j of the cycle to its end condition or timeout; false if the run ended in it.
-  bool run_segment(int cycle, std::size_t j) {
+  Task<bool> run_segment(int cycle, std::size_t j) {
     const Segment& seg = run_.sequence[j];
     SegmentSpan span;
     span.cycle = cycle;
@@ -299,7 +301,7 @@ class CaseRunner {
     if (onboard && seg.command == CommandKind::kPath && !link_.send_waypoints(seg.motion.waypoints)) {
       lose(IncompleteCause::kRefused, "the robot does not take a path's waypoints");
       end_span(span);
-      return false;
+      co_return false;
     }
     double last_theta = odometry_.pose().theta;
     bool first_tick = true;
@@ -321,12 +323,12 @@ class CaseRunner {
       if (options_.cancel != nullptr && options_.cancel->load()) {
         lose(IncompleteCause::kInterrupted, "interrupted (Ctrl-C)");
         end_span(span);
-        return false;
+        co_return false;
       }
-      if (link_.next(tick_) != link::LinkStatus::kOk) {
+      if (co_await next_tick(link_, tick_) != link::LinkStatus::kOk) {
         lose(IncompleteCause::kLost, "the robot stopped sending telemetry");
         end_span(span);
-        return false;
+        co_return false;
       }
       // A duplicate or a late one is counted and never used (the odometry would take its count
       // delta twice); a skipped one is counted as a gap.
@@ -386,7 +388,7 @@ class CaseRunner {
       }
     }
     end_span(span);
-    return true;
+    co_return true;
   }
 
   // Hands a tick to the sink, the list (if kept) and the callback.
@@ -502,9 +504,15 @@ void replay(const CaseRun& run, RunSink& sink) {
   add_until(run.ticks.size());
 }
 
+Task<CaseRun> run_case_async(link::RobotLink& link, const Scenario& scenario, const Case& c,
+                             std::uint64_t seed, RunOptions options) {
+  CaseRunner runner(link, scenario, c, seed, options);
+  co_return co_await runner.run();
+}
+
 CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,
                  std::uint64_t seed, const RunOptions& options) {
-  return CaseRunner(link, scenario, c, seed, options).run();
+  return run_case_async(link, scenario, c, seed, options).run_sync();
 }
 
 CaseRun run_case(link::RobotLink& link, const Scenario& scenario, const Case& c,

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "async_runs.hpp"
 #include "omni/core/random.hpp"
 
 namespace omni::bench {
@@ -27,7 +28,8 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
                   int runs, int jobs, const SweepProgress& progress,
-                  const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion) {
+                  const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion,
+                  const std::optional<SweepBatch>& batch) {
   SweepResult out;
   out.seeds.resize(static_cast<std::size_t>(runs));
   out.metrics.resize(static_cast<std::size_t>(runs));
@@ -39,35 +41,94 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
   std::atomic<int> next{0};
   std::atomic<int> done{0};
   std::mutex report;
+  ScenarioOptions options;
+  options.cancel = interrupted;
+  options.keep_ticks = false;  // only the metrics stay
+  options.motion = motion;
+  // The next run to start, or -1 when there is none (all started, or interrupted).
+  const auto take_run = [&]() -> int {
+    if (interrupted != nullptr && interrupted->load()) {
+      return -1;
+    }
+    const int k = next++;
+    if (k >= runs) {
+      return -1;
+    }
+    started[static_cast<std::size_t>(k)] = 1;
+    return k;
+  };
+  const auto store = [&](int k, ScenarioResult r) {
+    const auto i = static_cast<std::size_t>(k);
+    for (CaseResult& c : r.cases) {
+      out.metrics[i].push_back(std::move(c.metrics));
+    }
+    complete[i] = r.complete() ? 1 : 0;
+    const int finished = ++done;
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(report);
+      progress(finished, runs);
+    }
+  };
   const auto worker = [&]() {
-    for (int k = next++; k < runs; k = next++) {
-      if (interrupted != nullptr && interrupted->load()) {
+    for (int k = take_run(); k >= 0; k = take_run()) {
+      store(k, run_scenario(scenario, make_link, out.seeds[static_cast<std::size_t>(k)], options));
+    }
+  };
+  // Batched: up to runs_per_world runs at once on this thread, each a task that waits for its
+  // robot's ticks, all robots stepped together; a finished run's place goes to the next run.
+  const auto batched_worker = [&]() {
+    const std::unique_ptr<SharedWorlds> worlds = batch->make_worlds();
+    const LinkFactory in_worlds = [&worlds](const Case& c, std::uint64_t seed) {
+      return worlds->make_link(c, seed);
+    };
+    struct Slot {
+      int run;
+      Task<ScenarioResult> task;
+    };
+    std::vector<Slot> slots;  // declared after worlds: the runs and their robots go first
+    bool more = true;
+    for (;;) {
+      while (more && slots.size() < static_cast<std::size_t>(std::max(1, batch->runs_per_world))) {
+        const int k = take_run();
+        if (k < 0) {
+          more = false;
+          break;
+        }
+        slots.push_back({k, run_scenario_async(scenario, in_worlds, out.seeds[static_cast<std::size_t>(k)],
+                                               options)});
+        slots.back().task.start();
+      }
+      for (std::size_t s = 0; s < slots.size();) {
+        if (slots[s].task.done()) {
+          store(slots[s].run, slots[s].task.take());
+          slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(s));
+        } else {
+          ++s;
+        }
+      }
+      if (slots.empty() && !more) {
         return;
       }
-      const auto i = static_cast<std::size_t>(k);
-      started[i] = 1;
-      ScenarioOptions options;
-      options.cancel = interrupted;
-      options.keep_ticks = false;  // only the metrics stay
-      options.motion = motion;
-      ScenarioResult r = run_scenario(scenario, make_link, out.seeds[i], options);
-      for (CaseResult& c : r.cases) {
-        out.metrics[i].push_back(std::move(c.metrics));
-      }
-      complete[i] = r.complete() ? 1 : 0;
-      const int finished = ++done;
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(report);
-        progress(finished, runs);
+      if (!slots.empty()) {
+        worlds->step();
       }
     }
   };
+  const bool batched = batch && batch->make_worlds && !scenario.faults.any();
   std::vector<std::thread> threads;
   const int workers = std::max(1, std::min(jobs, runs));
   for (int t = 1; t < workers; ++t) {
-    threads.emplace_back(worker);
+    if (batched) {
+      threads.emplace_back(batched_worker);
+    } else {
+      threads.emplace_back(worker);
+    }
   }
-  worker();
+  if (batched) {
+    batched_worker();
+  } else {
+    worker();
+  }
   for (std::thread& t : threads) {
     t.join();
   }

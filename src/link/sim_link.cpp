@@ -1,6 +1,9 @@
 #include "omni/link/sim_link.hpp"
 
+#include <utility>
+
 #include "omni/plant/sim_robot.hpp"
+#include "omni/plant/sim_world.hpp"
 
 namespace omni::link {
 
@@ -35,19 +38,44 @@ plant::RobotConfig configured(const plant::RobotConfig& base, const RobotSetup& 
 }
 
 SimLink::SimLink(const plant::RobotConfig& config)
-    : robot_(std::make_unique<plant::SimRobot>(config)), info_(robot_info(config)) {}
+    : own_(std::make_unique<plant::SimRobot>(config)), robot_(own_.get()), info_(robot_info(config)) {}
 
-SimLink::~SimLink() = default;
+SimLink::SimLink(const plant::RobotConfig& config, plant::SimWorld& world)
+    : world_(&world), info_(robot_info(config)) {
+  robot_ = &world.add(config, [this] {
+    gate_.ready = true;
+    if (const std::coroutine_handle<> waiting = std::exchange(gate_.waiting, nullptr)) {
+      waiting.resume();
+    }
+  });
+}
+
+SimLink::~SimLink() {
+  if (world_ != nullptr) {
+    world_->remove(*robot_);
+  }
+}
+
+TickGate* SimLink::tick_gate() noexcept { return world_ != nullptr ? &gate_ : nullptr; }
 
 LinkStatus SimLink::send(const Command& command) {
   (void)robot_->send(command);  // rejections are counted in the telemetry
   return LinkStatus::kOk;
 }
 
-void SimLink::advance() noexcept { robot_->advance_tick(); }
+void SimLink::advance() noexcept {
+  if (world_ == nullptr) {
+    robot_->advance_tick();
+  }
+}
 
 LinkStatus SimLink::next(TickSample& tick) {
-  robot_->advance_tick();
+  if (world_ == nullptr) {
+    robot_->advance_tick();
+  } else if (!gate_.ready) {
+    return LinkStatus::kLost;  // the world has not made the tick: only its runs may wait for it
+  }
+  gate_.ready = false;
   tick.telemetry = robot_->telemetry();
   tick.utime_us = robot_->time_us();
   tick.truth = robot_->ground_truth();

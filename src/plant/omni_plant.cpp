@@ -8,19 +8,25 @@
 
 #include "omni/core/random.hpp"
 #include "omni/plant/box_lcp.hpp"
+#include "omni/plant/plant_world.hpp"
 
 namespace omni::plant {
 namespace {
 
 constexpr int kMaxActiveSetRounds = 6;    // stick/turn guesses before falling back to the sweeps
-constexpr int kBox2dVelocityIterations = 8;
-constexpr int kBox2dPositionIterations = 3;
+constexpr std::int16_t kRobotGroup = -1;  // Box2D: a negative group never collides with itself
 
 double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
 
 }  // namespace
 
 OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance)
+    : OmniPlant(config, instance, nullptr) {}
+
+OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, PlantWorld& world)
+    : OmniPlant(config, instance, &world) {}
+
+OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, PlantWorld* shared)
     : h_(config.sim.physics_dt_s),
       battery_v_(config.sim.battery_v),
       drop_v_(config.motor.driver_drop_v),
@@ -78,20 +84,26 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance)
                            config.encoder.spurious_edge_probability, rng());
   }
 
-  world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  // A world of its own: the chassis first, then the arena, the order Box2D has always been given
+  // here (its contacts are created in that order). A shared world has its arena already.
+  if (shared == nullptr) {
+    own_world_.reset(new PlantWorld());
+  }
+  world_ = shared != nullptr ? shared : own_world_.get();
   b2BodyDef def;
   def.type = lifted_ ? b2_staticBody : b2_dynamicBody;
   def.allowSleep = false;
   def.position.Set(static_cast<float>(config.sim.start_pose.x),
                    static_cast<float>(config.sim.start_pose.y));
   def.angle = static_cast<float>(config.sim.start_pose.theta);
-  chassis_ = world_->CreateBody(&def);
+  chassis_ = world_->world_->CreateBody(&def);
   b2CircleShape hull;
   hull.m_radius = static_cast<float>(config.chassis.collision_radius_m);
   b2FixtureDef fixture;
   fixture.shape = &hull;
   fixture.density = 0.0f;
   fixture.friction = 0.3f;
+  fixture.filter.groupIndex = kRobotGroup;  // robots sharing a world never collide
   chassis_->CreateFixture(&fixture);
   if (!lifted_) {
     b2MassData mass;
@@ -103,27 +115,18 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance)
                                     (com_B_[0] * com_B_[0] + com_B_[1] * com_B_[1]));
     chassis_->SetMassData(&mass);
   }
-
-  for (const StaticBox& box : config.arena.boxes) {
-    b2BodyDef wall;
-    wall.position.Set(static_cast<float>(box.x_m), static_cast<float>(box.y_m));
-    wall.angle = static_cast<float>(box.angle_rad);
-    b2Body* body = world_->CreateBody(&wall);
-    b2PolygonShape shape;
-    shape.SetAsBox(static_cast<float>(box.half_width_m), static_cast<float>(box.half_height_m));
-    body->CreateFixture(&shape, 0.0f);
+  if (shared == nullptr) {
+    own_world_->add_arena(config.arena);
   }
-  for (const StaticCircle& circle : config.arena.circles) {
-    b2BodyDef post;
-    post.position.Set(static_cast<float>(circle.x_m), static_cast<float>(circle.y_m));
-    b2Body* body = world_->CreateBody(&post);
-    b2CircleShape shape;
-    shape.m_radius = static_cast<float>(circle.radius_m);
-    body->CreateFixture(&shape, 0.0f);
-  }
+  ++world_->robots_;
 }
 
-OmniPlant::~OmniPlant() = default;
+OmniPlant::~OmniPlant() {
+  if (own_world_ == nullptr) {  // a shared world goes on without it
+    world_->world_->DestroyBody(chassis_);
+  }
+  --world_->robots_;
+}
 
 void OmniPlant::update_drive_mass() noexcept {
   // A_ij = delta_ij r_i^2 / J'_i + J_i M^-1 J_j^T with J'_i the wheel's step inertia; constant in
@@ -217,6 +220,12 @@ void OmniPlant::set_encoder_stuck(int wheel, bool stuck) noexcept {
 }
 
 void OmniPlant::step() noexcept {
+  begin_step();
+  world_->step(h_);
+  end_step();
+}
+
+void OmniPlant::begin_step() noexcept {
   const bool on_ground = !lifted_;
   // 1. Motors and the friction inside each wheel. The step is implicit in the end-of-step speed w1:
   //    J (w1 - w0) = h (g v - B w1) - (friction and traction impulses),  g = eta K / R,
@@ -274,8 +283,10 @@ void OmniPlant::step() noexcept {
     chassis_->SetAngularVelocity(static_cast<float>(v[2]));
   }
 
-  // 3. Box2D moves the chassis and resolves contacts.
-  world_->Step(static_cast<float>(h_), kBox2dVelocityIterations, kBox2dPositionIterations);
+}
+
+void OmniPlant::end_step() noexcept {
+  // 3. Box2D has moved the chassis and resolved its contacts (PlantWorld::step).
   in_contact_ = false;
   for (const b2ContactEdge* edge = chassis_->GetContactList(); edge != nullptr; edge = edge->next) {
     const b2Contact* contact = edge->contact;

@@ -14,11 +14,16 @@ RobotConfig validated(const RobotConfig& config) {
 
 }  // namespace
 
-SimRobot::SimRobot(const RobotConfig& config)
+SimRobot::SimRobot(const RobotConfig& config) : SimRobot(config, nullptr) {}
+
+SimRobot::SimRobot(const RobotConfig& config, PlantWorld& world) : SimRobot(config, &world) {}
+
+SimRobot::SimRobot(const RobotConfig& config, PlantWorld* world)
     : config_(validated(config)),
       instance_(resolve_instance(config_)),
       nominal_(config_.geometry),
-      plant_(std::make_unique<OmniPlant>(config_, instance_)),
+      plant_(world != nullptr ? std::make_unique<OmniPlant>(config_, instance_, *world)
+                              : std::make_unique<OmniPlant>(config_, instance_)),
       dt_us_(static_cast<std::uint64_t>(std::llround(config_.sim.physics_dt_s * 1e6))),
       steps_per_tick_(config_.steps_per_tick()) {
   controllers_ = make_controllers(config_);
@@ -59,6 +64,10 @@ bool SimRobot::set_period(double period_s) noexcept {
 
 void SimRobot::step() noexcept {
   plant_->step();
+  (void)finish_step();
+}
+
+bool SimRobot::finish_step() noexcept {
   ++steps_;
   const bool ticked = ++steps_since_tick_ >= steps_per_tick_;
   if (ticked) {
@@ -69,6 +78,7 @@ void SimRobot::step() noexcept {
   if (step_observer_) {
     step_observer_(*this, ticked);
   }
+  return ticked;
 }
 
 void SimRobot::advance_tick() noexcept {

@@ -20,6 +20,7 @@
 #include "omni/link/lcm_link.hpp"
 #include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/plant/sim_world.hpp"
 
 namespace omni::rig {
 namespace {
@@ -187,6 +188,35 @@ link::RobotInfo Rig::expected(const bench::Case& c, std::uint64_t seed) const {
   link::RobotInfo info = link::robot_info(config);
   info.config_yaml = yaml_for(config);
   return info;
+}
+
+namespace {
+
+// Each sweep thread's worlds: a robot of each case joins the world of its arena and physics step.
+class SimWorlds final : public bench::SharedWorlds {
+ public:
+  explicit SimWorlds(const plant::RobotConfig& base) : base_(base) {}
+  std::unique_ptr<link::RobotLink> make_link(const bench::Case& c, std::uint64_t seed) override {
+    const plant::RobotConfig config = case_robot(base_, c, seed);
+    return std::make_unique<link::SimLink>(config, pool_.world_for(config));
+  }
+  void step() override { pool_.step(); }
+
+ private:
+  const plant::RobotConfig& base_;
+  plant::SimWorldPool pool_;
+};
+
+}  // namespace
+
+std::optional<bench::SweepBatch> Rig::batch(int runs_per_world) const {
+  if (spec_.kind != LinkSpec::Kind::kSim) {
+    return std::nullopt;
+  }
+  bench::SweepBatch b;
+  b.make_worlds = [this]() -> std::unique_ptr<bench::SharedWorlds> { return std::make_unique<SimWorlds>(base_); };
+  b.runs_per_world = runs_per_world;
+  return b;
 }
 
 bench::LinkFactory Rig::factory() const {

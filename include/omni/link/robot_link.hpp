@@ -3,6 +3,7 @@
 // on the LCM bus, or the real one behind its bridge. The bench sees only this interface.
 
 #include <array>
+#include <coroutine>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -92,6 +93,14 @@ struct TickSample {
   std::optional<TruthSample> truth;  ///< empty for a real robot
 };
 
+/// For a link whose ticks a world shared by many robots makes (a SimLink in a plant::SimWorld): the
+/// world sets ready when it has made the robot's next tick, and resumes what waits for it. next()
+/// takes that tick; called before, it reports the link lost.
+struct TickGate {
+  bool ready = false;
+  std::coroutine_handle<> waiting;  ///< a run suspended until the tick (omni::bench's runner)
+};
+
 class RobotLink {
  public:
   virtual ~RobotLink() = default;
@@ -101,6 +110,8 @@ class RobotLink {
   virtual LinkStatus send(const Command& command) = 0;
   /// Waits for (or, in lockstep, advances to) the robot's next tick and fills tick with it.
   virtual LinkStatus next(TickSample& tick) = 0;
+  /// Non-null for a link whose ticks a shared world makes: wait until it is ready before next().
+  [[nodiscard]] virtual TickGate* tick_gate() noexcept { return nullptr; }
   /// New PI gains from the robot's next tick on (bumpless); false if the robot refuses them or
   /// cannot take them (a recording).
   virtual bool set_gains(double kp, double ki) = 0;

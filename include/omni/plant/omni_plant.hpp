@@ -31,10 +31,11 @@
 #include "omni/plant/hall_encoder.hpp"
 #include "omni/plant/robot_config.hpp"
 
-class b2World;
 class b2Body;
 
 namespace omni::plant {
+
+class PlantWorld;
 
 /// State and last-step values of one wheel.
 struct WheelState {
@@ -49,8 +50,12 @@ struct WheelState {
 
 class OmniPlant {
  public:
+  /// In a world of its own, with the configuration's arena.
   /// @param config a validated robot configuration; @param instance its resolved instance.
   OmniPlant(const RobotConfig& config, const RobotInstance& instance);
+  /// In a world shared with other robots, which must outlive it; the caller sees that the world's
+  /// arena is the configuration's (SimWorld does).
+  OmniPlant(const RobotConfig& config, const RobotInstance& instance, PlantWorld& world);
   ~OmniPlant();
   OmniPlant(const OmniPlant&) = delete;
   OmniPlant& operator=(const OmniPlant&) = delete;
@@ -72,8 +77,15 @@ class OmniPlant {
   /// lets it count again from where the wheel then is, the turns in between lost.
   void set_encoder_stuck(int wheel, bool stuck) noexcept;
 
-  /// Advances one physics step.
+  /// Advances one physics step; in a world of its own only (owns_world()).
   void step() noexcept;
+  /// A physics step in a shared world, in three parts: begin_step() for every robot in it (motors
+  /// and wheel contacts: each chassis's velocity for the step), PlantWorld::step once, then
+  /// end_step() for every robot (wall contacts, wheel angles, encoders, energy). step() is the three
+  /// for a world of one.
+  void begin_step() noexcept;
+  void end_step() noexcept;
+  [[nodiscard]] bool owns_world() const noexcept { return own_world_ != nullptr; }
 
   /// Pose X_WB of the body frame (the wheel centre, not the centre of mass).
   [[nodiscard]] Pose2 pose() const noexcept;
@@ -162,7 +174,9 @@ class OmniPlant {
   double energy_j_ = 0.0;
   bool in_contact_ = false;
   double contact_impulse_n_s_ = 0.0;
-  std::unique_ptr<b2World> world_;
+  OmniPlant(const RobotConfig& config, const RobotInstance& instance, PlantWorld* shared);
+  std::unique_ptr<PlantWorld> own_world_;  // null in a shared world
+  PlantWorld* world_ = nullptr;
   b2Body* chassis_ = nullptr;
 };
 

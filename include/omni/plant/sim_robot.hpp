@@ -15,6 +15,7 @@
 #include "omni/firmware/firmware_core.hpp"
 #include "omni/plant/controllers.hpp"
 #include "omni/plant/omni_plant.hpp"
+#include "omni/plant/plant_world.hpp"
 #include "omni/plant/robot_config.hpp"
 
 namespace omni::plant {
@@ -32,6 +33,9 @@ class SimRobot {
   /// runs the firmware's first tick at t = 0.
   /// @throws omni::ConfigError naming the field and its allowed range.
   explicit SimRobot(const RobotConfig& config);
+  /// The same, in a world shared with other robots (SimWorld builds them so): step() is then the
+  /// world's, not the robot's.
+  SimRobot(const RobotConfig& config, PlantWorld& world);
   ~SimRobot();
   SimRobot(const SimRobot&) = delete;
   SimRobot& operator=(const SimRobot&) = delete;
@@ -51,9 +55,10 @@ class SimRobot {
   bool set_period(double period_s) noexcept;
 
   /// Advances one physics step; when the step ends on a tick, the firmware runs (reads the counters,
-  /// writes the PWM for the next period, updates telemetry()).
+  /// writes the PWM for the next period, updates telemetry()). In a world of its own only; robots
+  /// in a shared world step together (SimWorld::step).
   void step() noexcept;
-  /// Advances to the next firmware tick and runs it: steps_per_tick() physics steps.
+  /// Advances to the next firmware tick and runs it: steps_per_tick() physics steps (own world).
   void advance_tick() noexcept;
 
   /// Called after every physics step (and the firmware tick it ended on, if any: ticked) with the
@@ -92,6 +97,11 @@ class SimRobot {
     double battery_v() noexcept;
   };
   using Firmware = firmware::FirmwareCore<double, Hal>;
+  friend class SimWorld;
+  SimRobot(const RobotConfig& config, PlantWorld* world);
+  // After the plant's step: the step count, the firmware's tick when due, the observer. Whether it
+  // ticked.
+  bool finish_step() noexcept;
 
   RobotConfig config_;
   RobotInstance instance_;

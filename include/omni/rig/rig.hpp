@@ -12,6 +12,7 @@
 
 #include "omni/bench/experiment.hpp"
 #include "omni/bench/run_output.hpp"
+#include "omni/bench/sweep.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
@@ -125,6 +126,9 @@ class Rig {
   /// another period, geometry or encoder than the scenario's robot, and LinkSetupError (an
   /// invalid_argument) for a lockstep/real-time mismatch: bad input, exit 2.
   [[nodiscard]] bench::LinkFactory factory() const;
+  /// In process (kSim): a sweep's batching, each thread's runs on robots in shared worlds
+  /// (plant::SimWorld), the same robots factory() builds; empty for every other link.
+  [[nodiscard]] std::optional<bench::SweepBatch> batch(int runs_per_world) const;
   /// Warnings about the robot that ran a case (run.info, from its status).
   [[nodiscard]] std::vector<std::string> warnings(const bench::ScenarioResult& result) const;
   /// The robot file that records the robot that ran (see RobotRecord).

@@ -1,0 +1,49 @@
+#pragma once
+// The Box2D world the chassis move in: the arena's static walls and posts, and one b2World::Step a
+// physics step. A plant builds a world of its own, or joins one that several robots share, where
+// one Step advances them all (SimWorld): Box2D's fixed cost of a step is then paid once for all of
+// them. Robots in a shared world never collide with each other (one collision group that does not
+// collide with itself), only with the arena; on an open floor each robot's numbers are the ones a
+// world of its own gives (docs/simulator.md, "Many robots in one world", says why not with walls).
+
+#include <cstddef>
+#include <memory>
+
+#include "omni/plant/robot_config.hpp"
+
+class b2World;
+
+namespace omni::plant {
+
+class PlantWorld {
+ public:
+  /// A floor with the arena's walls and posts.
+  explicit PlantWorld(const ArenaConfig& arena);
+  ~PlantWorld();
+  PlantWorld(const PlantWorld&) = delete;
+  PlantWorld& operator=(const PlantWorld&) = delete;
+
+  [[nodiscard]] const ArenaConfig& arena() const noexcept { return arena_; }
+  /// Robots in it now.
+  [[nodiscard]] std::size_t robots() const noexcept { return robots_; }
+
+  /// Advances every body one step of h seconds (b2World::Step, 8 velocity and 3 position
+  /// iterations).
+  void step(double h) noexcept;
+
+ private:
+  friend class OmniPlant;
+  friend class SimWorld;
+  PlantWorld();  // no arena yet: a plant of its own adds it after its chassis (add_arena)
+  void add_arena(const ArenaConfig& arena);
+
+  ArenaConfig arena_;
+  std::unique_ptr<b2World> world_;
+  std::size_t robots_ = 0;
+};
+
+/// Whether two arenas are the same walls and posts, value for value (robots share a world only
+/// then).
+[[nodiscard]] bool same_arena(const ArenaConfig& a, const ArenaConfig& b) noexcept;
+
+}  // namespace omni::plant

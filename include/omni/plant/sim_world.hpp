@@ -1,0 +1,90 @@
+#pragma once
+// Many simulated robots in one Box2D world: one b2World::Step advances them all, so Box2D's fixed
+// cost of a step (its step bookkeeping and profiling timers) is paid once for all of them. They
+// never collide with each other, only with the arena; each robot's numbers are those the same
+// robot alone gives (SimRobot in a world of its own), bit for bit: docs/simulator.md, "Many robots
+// in one world".
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "omni/plant/plant_world.hpp"
+#include "omni/plant/robot_config.hpp"
+#include "omni/plant/sim_robot.hpp"
+
+namespace omni::plant {
+
+class SimWorld {
+ public:
+  /// An empty world with this arena, whose robots step physics_dt_s. On an open floor each robot's
+  /// numbers are its numbers alone; with walls, not always (see SimWorldPool).
+  SimWorld(const ArenaConfig& arena, double physics_dt_s);
+  /// A world for one robot with this arena, built as the robot's own world is (its chassis, then
+  /// the arena): the robot's numbers are its numbers alone. A second robot is refused.
+  [[nodiscard]] static std::unique_ptr<SimWorld> for_one(const ArenaConfig& arena, double physics_dt_s);
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  /// Called after a step in which the robot's firmware ticked; it may add and remove robots (its
+  /// own included) but must not step the world.
+  using OnTick = std::function<void()>;
+
+  /// Builds a robot in the world and runs its first firmware tick, as SimRobot does.
+  /// @throws omni::ConfigError naming the field, as SimRobot; std::invalid_argument when the
+  /// robot's arena or physics step is not the world's.
+  SimRobot& add(const RobotConfig& config, OnTick on_tick = {});
+  /// Takes the robot out of the world and destroys it.
+  void remove(const SimRobot& robot);
+
+  /// One physics step of every robot in the world: their motors and wheel contacts, one Box2D
+  /// step, then their wall contacts, encoders and, where due, firmware ticks; then, in the order
+  /// the robots were added, the on_tick of each robot that ticked.
+  void step();
+
+  [[nodiscard]] std::size_t size() const noexcept { return robots_.size(); }
+  /// False for a world of one robot's own (for_one).
+  [[nodiscard]] bool shared() const noexcept { return !arena_after_first_; }
+  /// Whether a robot has been in it.
+  [[nodiscard]] bool used() const noexcept { return arena_added_ || !robots_.empty(); }
+  [[nodiscard]] double physics_dt_s() const noexcept { return dt_s_; }
+  [[nodiscard]] const ArenaConfig& arena() const noexcept { return world_.arena(); }
+
+ private:
+  struct Member {
+    std::unique_ptr<SimRobot> robot;
+    std::shared_ptr<OnTick> on_tick;  // shared: a step's list keeps it while a callback removes it
+  };
+  SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first);
+  PlantWorld world_;
+  double dt_s_;
+  std::optional<ArenaConfig> arena_after_first_;  // for_one: the arena, added after the robot
+  bool arena_added_ = false;
+  std::vector<Member> robots_;
+  std::vector<std::shared_ptr<OnTick>> due_;
+};
+
+/// Worlds for robots to share: what a sweep keeps per thread. Robots on an open floor share one
+/// world per physics step; a robot with walls or posts gets a world of its own (SimWorld::for_one),
+/// stepped with the others. Why: Box2D orders the contacts of a body in the order they began, and
+/// two that begin in the same step (a robot nearing a corner) in the order its broadphase tree
+/// gives them, a tree that every other robot's proxy reshapes; the contact solver's order, and so
+/// the numbers, would then depend on the other robots (measured: a robot driven into a corner of a
+/// shared world with walls came out different; docs/simulator.md).
+class SimWorldPool {
+ public:
+  /// The world this robot is to join: the shared one of its physics step on an open floor, else
+  /// a new one of its own (taken out of the pool once its robot leaves).
+  SimWorld& world_for(const RobotConfig& config);
+  /// One step of every world that has robots.
+  void step();
+  [[nodiscard]] std::size_t robots() const noexcept;
+
+ private:
+  std::vector<std::unique_ptr<SimWorld>> worlds_;
+};
+
+}  // namespace omni::plant

@@ -1,0 +1,66 @@
+#include "omni/plant/plant_world.hpp"
+
+#include <box2d/box2d.h>
+
+namespace omni::plant {
+namespace {
+
+constexpr int kBox2dVelocityIterations = 8;
+constexpr int kBox2dPositionIterations = 3;
+
+}  // namespace
+
+PlantWorld::PlantWorld() : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {}
+
+PlantWorld::PlantWorld(const ArenaConfig& arena) : PlantWorld() { add_arena(arena); }
+
+PlantWorld::~PlantWorld() = default;
+
+void PlantWorld::add_arena(const ArenaConfig& arena) {
+  arena_ = arena;
+  for (const StaticBox& box : arena.boxes) {
+    b2BodyDef wall;
+    wall.position.Set(static_cast<float>(box.x_m), static_cast<float>(box.y_m));
+    wall.angle = static_cast<float>(box.angle_rad);
+    b2Body* body = world_->CreateBody(&wall);
+    b2PolygonShape shape;
+    shape.SetAsBox(static_cast<float>(box.half_width_m), static_cast<float>(box.half_height_m));
+    body->CreateFixture(&shape, 0.0f);
+  }
+  for (const StaticCircle& circle : arena.circles) {
+    b2BodyDef post;
+    post.position.Set(static_cast<float>(circle.x_m), static_cast<float>(circle.y_m));
+    b2Body* body = world_->CreateBody(&post);
+    b2CircleShape shape;
+    shape.m_radius = static_cast<float>(circle.radius_m);
+    body->CreateFixture(&shape, 0.0f);
+  }
+}
+
+void PlantWorld::step(double h) noexcept {
+  world_->Step(static_cast<float>(h), kBox2dVelocityIterations, kBox2dPositionIterations);
+}
+
+bool same_arena(const ArenaConfig& a, const ArenaConfig& b) noexcept {
+  if (a.boxes.size() != b.boxes.size() || a.circles.size() != b.circles.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.boxes.size(); ++i) {
+    const StaticBox& p = a.boxes[i];
+    const StaticBox& q = b.boxes[i];
+    if (p.x_m != q.x_m || p.y_m != q.y_m || p.half_width_m != q.half_width_m ||
+        p.half_height_m != q.half_height_m || p.angle_rad != q.angle_rad) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < a.circles.size(); ++i) {
+    const StaticCircle& p = a.circles[i];
+    const StaticCircle& q = b.circles[i];
+    if (p.x_m != q.x_m || p.y_m != q.y_m || p.radius_m != q.radius_m) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace omni::plant

@@ -1,0 +1,117 @@
+#include "omni/plant/sim_world.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace omni::plant {
+
+SimWorld::SimWorld(const ArenaConfig& arena, double physics_dt_s)
+    : world_(arena), dt_s_(physics_dt_s) {}
+
+SimWorld::SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first)
+    : dt_s_(physics_dt_s), arena_after_first_(arena_after_first) {
+  world_.arena_ = arena_after_first;  // what add() checks against; the bodies come after the robot
+}
+
+std::unique_ptr<SimWorld> SimWorld::for_one(const ArenaConfig& arena, double physics_dt_s) {
+  return std::unique_ptr<SimWorld>(new SimWorld(physics_dt_s, arena));
+}
+
+SimWorld::~SimWorld() {
+  robots_.clear();  // before the world they are in
+}
+
+SimRobot& SimWorld::add(const RobotConfig& config, OnTick on_tick) {
+  if (config.sim.physics_dt_s != dt_s_) {
+    throw std::invalid_argument("sim.physics_dt_s = " + std::to_string(config.sim.physics_dt_s) +
+                                " s: this world steps " + std::to_string(dt_s_) + " s");
+  }
+  if (!same_arena(config.arena, world_.arena())) {
+    throw std::invalid_argument("arena: not the arena of the world the robot is to join");
+  }
+  if (arena_after_first_ && world_.robots() > 0) {
+    throw std::invalid_argument("this world is one robot's own: it takes no other");
+  }
+  Member m;
+  m.robot.reset(new SimRobot(config, world_));
+  if (arena_after_first_ && !arena_added_) {
+    world_.add_arena(*arena_after_first_);  // after the chassis, as in a world of the robot's own
+    arena_added_ = true;
+  }
+  m.on_tick = std::make_shared<OnTick>(std::move(on_tick));
+  robots_.push_back(std::move(m));
+  return *robots_.back().robot;
+}
+
+void SimWorld::remove(const SimRobot& robot) {
+  const auto it = std::find_if(robots_.begin(), robots_.end(),
+                               [&robot](const Member& m) { return m.robot.get() == &robot; });
+  if (it != robots_.end()) {
+    *it->on_tick = nullptr;  // a step in progress calls it no more
+    robots_.erase(it);
+  }
+}
+
+void SimWorld::step() {
+  for (const Member& m : robots_) {
+    m.robot->plant_->begin_step();
+  }
+  world_.step(dt_s_);
+  due_.clear();
+  for (const Member& m : robots_) {
+    m.robot->plant_->end_step();
+    if (m.robot->finish_step() && *m.on_tick) {
+      due_.push_back(m.on_tick);
+    }
+  }
+  // The callbacks may add and remove robots: they run after the step, from a list of their own.
+  std::vector<std::shared_ptr<OnTick>> due;
+  due.swap(due_);
+  for (const std::shared_ptr<OnTick>& f : due) {
+    if (*f) {
+      (*f)();
+    }
+  }
+  due.clear();
+  due_.swap(due);  // keeps the capacity
+}
+
+SimWorld& SimWorldPool::world_for(const RobotConfig& config) {
+  const bool open_floor = config.arena.boxes.empty() && config.arena.circles.empty();
+  if (open_floor) {
+    for (const auto& w : worlds_) {
+      if (w->shared() && w->physics_dt_s() == config.sim.physics_dt_s) {
+        return *w;
+      }
+    }
+    worlds_.push_back(std::make_unique<SimWorld>(config.arena, config.sim.physics_dt_s));
+  } else {
+    worlds_.push_back(SimWorld::for_one(config.arena, config.sim.physics_dt_s));
+  }
+  return *worlds_.back();
+}
+
+void SimWorldPool::step() {
+  for (std::size_t i = 0; i < worlds_.size(); ++i) {  // a callback may add a world
+    if (worlds_[i]->size() > 0) {
+      worlds_[i]->step();
+    }
+  }
+  // A robot's own world whose robot has left is done with.
+  worlds_.erase(std::remove_if(worlds_.begin(), worlds_.end(),
+                               [](const std::unique_ptr<SimWorld>& w) {
+                                 return !w->shared() && w->size() == 0 && w->used();
+                               }),
+                worlds_.end());
+}
+
+std::size_t SimWorldPool::robots() const noexcept {
+  std::size_t n = 0;
+  for (const auto& w : worlds_) {
+    n += w->size();
+  }
+  return n;
+}
+
+}  // namespace omni::plant

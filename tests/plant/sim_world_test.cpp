@@ -1,0 +1,204 @@
+// Many robots in one Box2D world (omni/plant/sim_world.hpp): each robot's numbers are the ones it
+// gives alone, bit for bit, with walls, corners and robots on top of each other; robots join and
+// leave mid-run; a robot that does not fit the world is refused.
+#include "omni/plant/sim_world.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "omni/plant/sim_robot.hpp"
+
+namespace omni::plant {
+namespace {
+
+using firmware::Mode;
+
+// A square pen 1.2 m wide around the origin: walls the robots drive into, and corners.
+ArenaConfig pen() {
+  ArenaConfig a;
+  a.boxes = {{0.0, 0.6, 0.65, 0.05, 0.0}, {0.0, -0.6, 0.65, 0.05, 0.0},
+             {0.6, 0.0, 0.05, 0.65, 0.0}, {-0.6, 0.0, 0.05, 0.65, 0.0}};
+  a.circles = {{0.2, 0.25, 0.04}};
+  return a;
+}
+
+struct Drive {
+  std::uint64_t seed;
+  Pose2 start;
+  Mode mode;
+  double a, b, c;
+};
+
+RobotConfig robot(const Drive& d, const ArenaConfig& arena) {
+  RobotConfig c;
+  c.firmware.command_timeout_s = 0.0;
+  c.sim.seed = d.seed;
+  c.sim.start_pose = d.start;
+  c.tolerances.wheel_radius_sd = 0.01;
+  c.tolerances.motor_constant_sd = 0.03;
+  c.arena = arena;
+  return c;
+}
+
+// Everything a tick shows, as bytes: telemetry and ground truth.
+void record(const SimRobot& r, std::vector<unsigned char>& out) {
+  const auto put = [&out](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    out.insert(out.end(), b, b + n);
+  };
+  const auto& t = r.telemetry();
+  put(t.counts, sizeof t.counts);
+  put(t.measured_rad_s, sizeof t.measured_rad_s);
+  put(t.pwm, sizeof t.pwm);
+  const GroundTruth g = r.ground_truth();
+  put(&g.X_WB, sizeof g.X_WB);
+  put(&g.twist_B, sizeof g.twist_B);
+  put(g.wheel_speed_rad_s.data(), sizeof g.wheel_speed_rad_s);
+  put(g.current_a.data(), sizeof g.current_a);
+  put(&g.energy_j, sizeof g.energy_j);
+  put(&g.contact_impulse_n_s, sizeof g.contact_impulse_n_s);
+  out.push_back(g.contact ? 1 : 0);
+}
+
+// Toward walls, into a corner, around the post, and two robots started on the same spot.
+const std::vector<Drive> kDrives = {
+    {1, {0.0, 0.0, 0.0}, Mode::kBodyTwist, -0.6, 0.0, 0.0},       // into the -x wall
+    {2, {0.1, 0.1, 0.3}, Mode::kBodyTwist, 0.5, 0.5, 0.0},        // into a corner
+    {3, {0.0, 0.0, 0.0}, Mode::kBodyTwist, 0.0, 0.4, 1.5},        // same spot as the first
+    {4, {-0.2, -0.3, 1.0}, Mode::kRawPwm, 255, -255, 60},         // fast, skidding into walls
+    {5, {0.2, 0.0, -0.5}, Mode::kBodyTwist, 0.0, 0.6, 0.0},       // into the post
+};
+
+std::vector<unsigned char> alone(const Drive& d, int ticks, const ArenaConfig& arena) {
+  SimRobot r(robot(d, arena));
+  (void)r.send(firmware::make_command(d.mode, d.a, d.b, d.c, 1));
+  std::vector<unsigned char> out;
+  for (int k = 0; k < ticks; ++k) {
+    r.advance_tick();
+    record(r, out);
+  }
+  return out;
+}
+
+// Every drive at once, each robot recorded tick by tick; step() steps them all.
+template <typename Join, typename Step>
+std::vector<std::vector<unsigned char>> together(int ticks, const ArenaConfig& arena, Join join, Step step) {
+  std::vector<SimRobot*> robots(kDrives.size(), nullptr);
+  std::vector<std::vector<unsigned char>> seen(kDrives.size());
+  for (std::size_t i = 0; i < kDrives.size(); ++i) {
+    const Drive& d = kDrives[i];
+    robots[i] = &join(robot(d, arena), [&seen, &robots, i] { record(*robots[i], seen[i]); });
+    (void)robots[i]->send(firmware::make_command(d.mode, d.a, d.b, d.c, 1));
+  }
+  const std::size_t per_tick = alone(kDrives[0], 1, arena).size();
+  while (seen[0].size() < per_tick * static_cast<std::size_t>(ticks)) {
+    step();
+  }
+  return seen;
+}
+
+TEST(SimWorldTest, EachRobotOnASharedOpenFloorGivesTheNumbersItGivesAlone) {
+  // Robots started on the same spot and skidding: they would collide, and must not.
+  constexpr int kTicks = 300;
+  SimWorld world(ArenaConfig{}, 0.001);
+  const auto seen = together(
+      kTicks, ArenaConfig{},
+      [&world](const RobotConfig& c, SimWorld::OnTick f) -> SimRobot& { return world.add(c, std::move(f)); },
+      [&world] { world.step(); });
+  for (std::size_t i = 0; i < kDrives.size(); ++i) {
+    SCOPED_TRACE(i);
+    const std::vector<unsigned char> expected = alone(kDrives[i], kTicks, ArenaConfig{});
+    ASSERT_EQ(seen[i].size(), expected.size());
+    EXPECT_TRUE(std::memcmp(seen[i].data(), expected.data(), expected.size()) == 0);
+  }
+}
+
+TEST(SimWorldTest, InThePoolEachRobotWithWallsGivesTheNumbersItGivesAlone) {
+  constexpr int kTicks = 300;  // 4.5 s: every robot reaches a wall, a corner or the post
+  SimWorldPool pool;
+  std::vector<const SimRobot*> robots;
+  const auto seen = together(
+      kTicks, pen(),
+      [&pool, &robots](const RobotConfig& c, SimWorld::OnTick f) -> SimRobot& {
+        SimRobot& r = pool.world_for(c).add(c, std::move(f));
+        robots.push_back(&r);
+        return r;
+      },
+      [&pool] { pool.step(); });
+  int touched = 0;
+  for (std::size_t i = 0; i < kDrives.size(); ++i) {
+    SCOPED_TRACE(i);
+    const std::vector<unsigned char> expected = alone(kDrives[i], kTicks, pen());
+    ASSERT_EQ(seen[i].size(), expected.size());
+    EXPECT_TRUE(std::memcmp(seen[i].data(), expected.data(), expected.size()) == 0);
+    touched += robots[i]->ground_truth().contact_impulse_n_s > 0.0 ? 1 : 0;
+  }
+  EXPECT_EQ(touched, static_cast<int>(kDrives.size()));  // every robot met the arena
+}
+
+TEST(SimWorldTest, RobotsThatJoinAndLeaveMidRunChangeNoOtherRobotsNumbers) {
+  constexpr int kTicks = 200;
+  SimWorld world(ArenaConfig{}, 0.001);
+  bool first_ticked = false;
+  SimRobot* first = &world.add(robot(kDrives[1], ArenaConfig{}), [&first_ticked] { first_ticked = true; });
+  (void)first->send(firmware::make_command(kDrives[1].mode, kDrives[1].a, kDrives[1].b, kDrives[1].c, 1));
+  std::vector<unsigned char> seen;
+  SimRobot* late = nullptr;
+  std::vector<unsigned char> late_seen;
+  for (int tick = 0; tick < kTicks;) {
+    first_ticked = false;
+    world.step();
+    if (first_ticked) {
+      record(*first, seen);
+      ++tick;
+      if (tick == 50) {  // another robot joins at the first's tick 50 and leaves at 120
+        late = &world.add(robot(kDrives[3], ArenaConfig{}), [&late, &late_seen] { record(*late, late_seen); });
+        (void)late->send(firmware::make_command(kDrives[3].mode, kDrives[3].a, kDrives[3].b, kDrives[3].c, 1));
+      } else if (tick == 120) {
+        world.remove(*late);
+        late = nullptr;
+      }
+    }
+  }
+  EXPECT_EQ(world.size(), 1u);
+  const std::vector<unsigned char> expected = alone(kDrives[1], kTicks, ArenaConfig{});
+  ASSERT_EQ(seen.size(), expected.size());
+  EXPECT_TRUE(std::memcmp(seen.data(), expected.data(), expected.size()) == 0);
+  const std::vector<unsigned char> late_alone = alone(kDrives[3], 70, ArenaConfig{});
+  ASSERT_EQ(late_seen.size(), late_alone.size());
+  EXPECT_TRUE(std::memcmp(late_seen.data(), late_alone.data(), late_alone.size()) == 0);
+}
+
+TEST(SimWorldTest, ARobotOfAnotherArenaOrPhysicsStepIsRefused) {
+  SimWorld world(pen(), 0.001);
+  RobotConfig other = robot(kDrives[0], ArenaConfig{});
+  EXPECT_THROW((void)world.add(other), std::invalid_argument);
+  RobotConfig slower = robot(kDrives[0], pen());
+  slower.sim.physics_dt_s = 0.0005;
+  EXPECT_THROW((void)world.add(slower), std::invalid_argument);
+  EXPECT_EQ(world.size(), 0u);
+}
+
+TEST(SimWorldTest, APoolSharesOneWorldOnAnOpenFloorAndGivesEachRobotWithWallsItsOwn) {
+  SimWorldPool pool;
+  SimWorld& open = pool.world_for(robot(kDrives[0], ArenaConfig{}));
+  EXPECT_EQ(&open, &pool.world_for(robot(kDrives[2], ArenaConfig{})));
+  SimWorld& walled = pool.world_for(robot(kDrives[0], pen()));
+  EXPECT_NE(&walled, &open);
+  const SimRobot& in_open = open.add(robot(kDrives[0], ArenaConfig{}));
+  const SimRobot& in_walled = walled.add(robot(kDrives[0], pen()));
+  EXPECT_THROW((void)walled.add(robot(kDrives[1], pen())), std::invalid_argument);  // its own
+  EXPECT_NE(&walled, &pool.world_for(robot(kDrives[1], pen())));
+  EXPECT_EQ(pool.robots(), 2u);
+  pool.step();
+  EXPECT_EQ(in_open.steps(), 1);
+  EXPECT_EQ(in_walled.steps(), 1);
+}
+
+}  // namespace
+}  // namespace omni::plant
