@@ -3,8 +3,10 @@
 //   BM_RawPingPong:    a 16-byte message there and back between two LCM instances (the floor);
 //   BM_LockstepTick:   one lockstep firmware tick through SimNode and LcmLink (step request,
 //                      telemetry, ground truth, reply): compare with the ping-pong;
-//   BM_RealtimeJitter: SimNode ticking by the wall clock at 15 ms, the arrival times of its
-//                      telemetry at a subscriber: p50/p99/max deviation from the period.
+//   BM_RealtimeJitter: SimNode::run ticking by the wall clock at 15 ms (absolute deadlines), in the
+//                      default scheduling class (/0) and in SCHED_FIFO (/10): its ticks' lateness
+//                      and the arrival times of its telemetry at a subscriber (p50/p99/max
+//                      deviation from the period).
 // The two LCM ends run on two threads, as two processes would.
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "omni/link/lcm_link.hpp"
+#include "omni/link/pacer.hpp"
 #include "omni/link/sim_node.hpp"
 #include "omni/plant/robot_config.hpp"
 
@@ -107,28 +110,34 @@ struct Arrivals {
   }
 };
 
+// Arg: the SCHED_FIFO priority (0: the default class) of a thread that then builds both LCM ends,
+// whose own receive threads inherit it, as omni-sim's do. The node serves as omni-sim does
+// (SimNode::run: absolute deadlines); reported: its ticks' lateness after their instants
+// (tick_late_*) and the telemetry's arrival deviation from the 15 ms period at a subscriber.
 void BM_RealtimeJitter(benchmark::State& state) {
-  lcm::LCM robot_bus(url());
-  lcm::LCM listen_bus(url());
-  omni::plant::RobotConfig config;
-  omni::link::SimNode node(robot_bus, config, {"rt", false, "benchmark", {}, {}});
+  const int priority = static_cast<int>(state.range(0));
   Arrivals arrivals;
-  listen_bus.subscribe("rt/TELEMETRY", &Arrivals::on, &arrivals)->setQueueCapacity(1000);
-  std::atomic<bool> stop{false};
-  std::thread listener([&] { serve(listen_bus, stop); });
-  const auto period = std::chrono::microseconds(15000);
+  arrivals.times.reserve(1000);
+  std::string scheduling;
+  omni::link::SimNode::Pacing pacing;
   for (auto _ : state) {
-    // As omni-sim does: sleep to the tick, tick, publish.
-    auto next = std::chrono::steady_clock::now() + period;
-    for (int k = 0; k < 200; ++k) {  // 3 s
-      std::this_thread::sleep_until(next);
-      node.tick();
-      next += period;
-    }
+    std::thread whole([&] {
+      scheduling = omni::link::use_realtime_scheduling(priority);
+      lcm::LCM robot_bus(url());
+      lcm::LCM listen_bus(url());
+      omni::link::SimNode node(robot_bus, omni::plant::RobotConfig{}, {"rt", false, "benchmark", {}, {}});
+      listen_bus.subscribe("rt/TELEMETRY", &Arrivals::on, &arrivals)->setQueueCapacity(1000);
+      std::atomic<bool> stop{false};
+      std::thread listener([&] { serve(listen_bus, stop); });
+      const std::atomic<bool> never{false};
+      node.run(never, 6.0);  // 400 ticks
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      stop = true;
+      listener.join();
+      pacing = node.pacing();
+    });
+    whole.join();
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  stop = true;
-  listener.join();
   std::vector<double> deviation_us;
   for (std::size_t k = 1; k < arrivals.times.size(); ++k) {
     const double dt =
@@ -143,12 +152,16 @@ void BM_RealtimeJitter(benchmark::State& state) {
   const auto at = [&deviation_us](double p) {
     return deviation_us[static_cast<std::size_t>(p * static_cast<double>(deviation_us.size() - 1))];
   };
+  state.SetLabel(scheduling);
   state.counters["ticks"] = static_cast<double>(arrivals.times.size());
   state.counters["jitter_p50_us"] = at(0.50);
   state.counters["jitter_p99_us"] = at(0.99);
   state.counters["jitter_max_us"] = deviation_us.back();
+  state.counters["tick_late_p50_us"] = pacing.p50_us;
+  state.counters["tick_late_p99_us"] = pacing.p99_us;
+  state.counters["tick_late_max_us"] = pacing.max_us;
 }
-BENCHMARK(BM_RealtimeJitter)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RealtimeJitter)->Arg(0)->Arg(10)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

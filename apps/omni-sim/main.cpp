@@ -13,6 +13,7 @@
 #include "../app_main.hpp"
 #include "../cli_checks.hpp"
 #include "omni/config/robot_file.hpp"
+#include "omni/link/pacer.hpp"
 #include "omni/link/sim_node.hpp"
 
 #ifdef OMNI_HAVE_AVR
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   bool realtime = false;
   double duration_s = 0.0;
+  int rt_priority = 10;
   std::string elf;
   app.add_option("--lcm-url", url, "LCM provider URL")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--name", name, "robot name: channels are prefixed NAME/ (none by default)");
@@ -48,6 +50,10 @@ int main(int argc, char** argv) {
   auto* ls = app.add_flag("--lockstep", lockstep, "advance one firmware tick per step request");
   auto* rt = app.add_flag("--realtime", realtime, "tick by the wall clock, as the hardware (default)");
   ls->excludes(rt);
+  app.add_option("--rt-priority", rt_priority,
+                 "in real time: run in the real-time scheduling class (SCHED_FIFO) at this priority "
+                 "where the user may (root, CAP_SYS_NICE, an rtprio limit); 0: the default class")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: run until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));
   app.add_option("--avr", elf,
@@ -63,6 +69,9 @@ int main(int argc, char** argv) {
     if (seed_given) {
       config.sim.seed = seed;
     }
+    // Before the bus: LCM's receive thread inherits the class, so commands are not starved either.
+    const std::string scheduling =
+        lockstep ? std::string() : ", " + omni::link::use_realtime_scheduling(rt_priority);
     lcm::LCM bus(url);
     if (!bus.good()) {
       throw std::invalid_argument("--lcm-url " + url + ": cannot open this LCM provider");
@@ -91,14 +100,19 @@ int main(int argc, char** argv) {
     omni::link::SimNode node(bus, config, options);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    std::fprintf(stderr, "omni-sim: robot '%s' (%s) on %s%s, %s%s\n", config.name.c_str(), file.c_str(),
+    std::fprintf(stderr, "omni-sim: robot '%s' (%s) on %s%s, %s%s%s\n", config.name.c_str(), file.c_str(),
                  url.c_str(), name.empty() ? "" : (" as " + name).c_str(),
-                 lockstep ? "lockstep" : "real time",
+                 lockstep ? "lockstep" : "real time", scheduling.c_str(),
                  elf.empty() ? "" : (", firmware: the ELF " + elf + " on an emulated ATmega2560").c_str());
     node.run(g_stop, duration_s);
     std::fprintf(stderr, "omni-sim: stopped after %lld ticks, %d commands, %d messages dropped\n",
                  static_cast<long long>(node.ticks()), node.commands_received(),
                  node.messages_dropped());
+    if (const omni::link::SimNode::Pacing p = node.pacing(); p.ticks > 0) {
+      std::fprintf(stderr, "omni-sim: ticks began after their instants by p50 %.0f us, p99 %.0f us, "
+                   "max %.0f us (the last %lld ticks)\n", p.p50_us, p.p99_us, p.max_us,
+                   static_cast<long long>(p.ticks));
+    }
     return 0;
   });
 }

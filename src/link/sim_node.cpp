@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <vector>
 
 #include "omni/link/pacer.hpp"
 
@@ -38,6 +39,30 @@ void handle_until(lcm::LCM& bus, Clock::time_point until, const std::atomic<bool
     }
   }
 }
+
+// Handles what the bus holds now, without waiting.
+void handle_pending(lcm::LCM& bus) {
+  const int fd = bus.getFileno();
+  if (fd < 0) {
+    while (bus.handleTimeout(0) > 0) {
+    }
+    return;
+  }
+  for (;;) {
+    fd_set fds;
+    FD_ZERO(&fds);
+    FD_SET(fd, &fds);
+    timeval none{0, 0};
+    if (select(fd + 1, &fds, nullptr, nullptr, &none) <= 0) {
+      return;
+    }
+    bus.handle();
+  }
+}
+
+// The real-time loop leaves select this long before a tick and sleeps to the tick's absolute
+// instant (clock_nanosleep), so that a late return from select or a handler makes no tick late.
+constexpr auto kWakeEarly = std::chrono::microseconds(300);
 
 std::unique_ptr<RobotLink> build(const SimNode::Options& options, const plant::RobotConfig& config) {
   if (options.make_robot) {
@@ -77,16 +102,41 @@ void SimNode::run(const std::atomic<bool>& stop, double duration_s) {
       publish_status(wall_utime());
       next_status += std::chrono::seconds(1);
     }
-    const auto wake = std::min({next_status, end, options_.lockstep
-                                                      ? Clock::now() + std::chrono::milliseconds(100)
-                                                      : pacer.next_tick()});
-    handle_until(bus, wake, stop);
-    if (!options_.lockstep && pacer.due(Clock::now())) {
-      tick();
-      pacer.ticked(period_s());  // the period in force now: a reset may have changed it
+    if (options_.lockstep) {
+      handle_until(bus, std::min({next_status, end, Clock::now() + std::chrono::milliseconds(100)}), stop);
+      continue;
     }
+    const auto deadline = pacer.next_tick();
+    handle_until(bus, std::min({next_status, end, deadline - kWakeEarly}), stop);
+    const auto now = Clock::now();
+    if (stop || now >= end || now >= next_status || now < deadline - kWakeEarly) {
+      continue;
+    }
+    // The last stretch: an absolute sleep to the tick, what came meanwhile, then the tick.
+    sleep_until(deadline);
+    handle_pending(bus);
+    lateness_us_[lateness_count_++ % lateness_us_.size()] =
+        std::chrono::duration<float, std::micro>(Clock::now() - deadline).count();
+    tick();
+    pacer.ticked(period_s());  // the period in force now: a reset may have changed it
   }
   publish_status(wall_utime());
+}
+
+SimNode::Pacing SimNode::pacing() const {
+  Pacing p;
+  const std::size_t n = std::min<std::size_t>(lateness_count_, lateness_us_.size());
+  p.ticks = static_cast<std::int64_t>(n);
+  if (n == 0) {
+    return p;
+  }
+  std::vector<float> v(lateness_us_.begin(), lateness_us_.begin() + static_cast<std::ptrdiff_t>(n));
+  std::sort(v.begin(), v.end());
+  const auto at = [&v](double q) { return static_cast<double>(v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]); };
+  p.p50_us = at(0.5);
+  p.p99_us = at(0.99);
+  p.max_us = static_cast<double>(v.back());
+  return p;
 }
 
 void SimNode::publish_current() {

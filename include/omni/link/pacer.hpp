@@ -4,8 +4,19 @@
 // follows it from the tick it changes, as the hardware's timer would.
 
 #include <chrono>
+#include <string>
 
 namespace omni::link {
+
+/// Sleeps until the instant t of RealTimePacer::Clock (CLOCK_MONOTONIC), as an absolute deadline
+/// (clock_nanosleep with TIMER_ABSTIME): a wake-up that comes late makes no later deadline later.
+void sleep_until(std::chrono::steady_clock::time_point t) noexcept;
+
+/// Puts the calling thread in the real-time scheduling class (SCHED_FIFO at priority, 1..99) and
+/// its timer slack to 1 ns, where the user may (root, CAP_SYS_NICE or an rtprio limit); priority 0
+/// leaves the scheduler alone. Says what the thread got, for a start line: "SCHED_FIFO priority
+/// 10", or the default class and why (the error the kernel gave).
+[[nodiscard]] std::string use_realtime_scheduling(int priority);
 
 class RealTimePacer {
  public:

@@ -46,9 +46,19 @@ class SimNode final : private RobotBackend {
   void publish_status(std::int64_t utime) { server_.publish_status(utime); }
   /// Serves the robot until stop becomes true (or duration_s of wall time, if > 0): handles its
   /// messages, publishes its status once a second and, in real time, ticks it every firmware period,
-  /// following the period as resets and updates change it (RealTimePacer). In lockstep the step
-  /// requests tick it.
+  /// following the period as resets and updates change it (RealTimePacer): each tick at its
+  /// absolute instant (sleep_until), the messages that came until then handled first. In lockstep
+  /// the step requests tick it.
   void run(const std::atomic<bool>& stop, double duration_s = 0.0);
+
+  /// How late run()'s real-time ticks began after their instants, over the last 8192 ticks.
+  struct Pacing {
+    std::int64_t ticks = 0;  ///< ticks the figures are over (0: none yet)
+    double p50_us = 0.0;
+    double p99_us = 0.0;
+    double max_us = 0.0;
+  };
+  [[nodiscard]] Pacing pacing() const;
 
   [[nodiscard]] std::int64_t ticks() const noexcept { return server_.ticks(); }
   [[nodiscard]] std::int32_t commands_received() const noexcept { return server_.commands_received(); }
@@ -87,6 +97,8 @@ class SimNode final : private RobotBackend {
   std::string config_yaml_;     ///< describe_config(running_)
   std::unique_ptr<RobotLink> robot_;
   RobotServer server_;
+  std::array<float, 8192> lateness_us_{};  // run()'s ticks, a ring
+  std::size_t lateness_count_ = 0;
 };
 
 }  // namespace omni::link
