@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   bool realtime = false;
   double duration_s = 0.0;
-  int rt_priority = 10;
+  int rt_priority = 0;
   std::string elf;
   app.add_option("--lcm-url", url, "LCM provider URL")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--name", name, "robot name: channels are prefixed NAME/ (none by default)");
@@ -51,8 +51,10 @@ int main(int argc, char** argv) {
   auto* rt = app.add_flag("--realtime", realtime, "tick by the wall clock, as the hardware (default)");
   ls->excludes(rt);
   app.add_option("--rt-priority", rt_priority,
-                 "in real time: run in the real-time scheduling class (SCHED_FIFO) at this priority "
-                 "where the user may (root, CAP_SYS_NICE, an rtprio limit); 0: the default class")
+                 "in real time: run in the real-time scheduling class (SCHED_FIFO) at this priority, "
+                 "where the user may (root, CAP_SYS_NICE, an rtprio limit), to keep the hardware's "
+                 "pace on a loaded machine; 0: the default class (run the bench in that class too: "
+                 "docs/lcm.md)")
       ->capture_default_str()->check(CLI::Range(0, 99));
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: run until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));

@@ -57,7 +57,9 @@ sleep 0.3
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 "$bin/omni-bench" analyze "$work/run.lcmlog" --scenario fig9-forward --name rec --json \
   > "$work/replay.json" 2>"$work/replay.err"
-check "analyze of the lcm-logger recording exits 0" test $? -eq 0
+status=$?
+check "analyze of the lcm-logger recording exits 0" test $status -eq 0
+[[ $status -eq 0 ]] || { echo "analyze said:"; cat "$work/replay.err"; echo "lcm-logger said:"; cat "$work/logger.log"; }
 check "analyze gives the live run's metrics" same_metrics "$work/live.json" "$work/replay.json"
 check "a log without a run's start is refused" bash -c \
   "! '$bin/omni-bench' analyze '$work/run.lcmlog' --scenario fig9-forward --name nobody 2>'$work/nobody-log.err' && grep -q 'after a run' '$work/nobody-log.err'"
