@@ -21,19 +21,29 @@ namespace {
 
 using omni::benchmarks::kDtS;
 
-void BM_Box2dStep(benchmark::State& state) {
-  b2World world(b2Vec2(0.0f, 0.0f));
+// A body shaped and weighted like the chassis, moving as it cruises; its fixture in the robots'
+// collision group (they never collide with each other).
+b2Body* chassis_like(b2World& world) {
   b2BodyDef def;
   def.type = b2_dynamicBody;
   def.allowSleep = false;
   b2Body* body = world.CreateBody(&def);
   b2CircleShape hull;
   hull.m_radius = 0.16f;
-  body->CreateFixture(&hull, 0.0f);
+  b2FixtureDef fixture;
+  fixture.shape = &hull;
+  fixture.filter.groupIndex = -1;
+  body->CreateFixture(&fixture);
   b2MassData mass{3.0f, b2Vec2(0.0f, 0.0f), 0.028f};
   body->SetMassData(&mass);
   body->SetLinearVelocity(b2Vec2(-0.589f, 0.0f));
   body->SetAngularVelocity(0.01f);
+  return body;
+}
+
+void BM_Box2dStep(benchmark::State& state) {
+  b2World world(b2Vec2(0.0f, 0.0f));
+  b2Body* body = chassis_like(world);
   for (auto _ : state) {
     world.Step(static_cast<float>(kDtS), 8, 3);
     benchmark::DoNotOptimize(body->GetPosition());
@@ -50,20 +60,7 @@ void BM_Box2dStepPerBody(benchmark::State& state) {
   const auto n = static_cast<int>(state.range(0));
   b2World world(b2Vec2(0.0f, 0.0f));
   for (int i = 0; i < n; ++i) {
-    b2BodyDef def;
-    def.type = b2_dynamicBody;
-    def.allowSleep = false;
-    b2Body* body = world.CreateBody(&def);
-    b2CircleShape hull;
-    hull.m_radius = 0.16f;
-    b2FixtureDef fixture;
-    fixture.shape = &hull;
-    fixture.filter.groupIndex = -1;  // as the robots of a SimWorld: never colliding
-    body->CreateFixture(&fixture);
-    b2MassData mass{3.0f, b2Vec2(0.0f, 0.0f), 0.028f};
-    body->SetMassData(&mass);
-    body->SetLinearVelocity(b2Vec2(-0.589f, 0.0f));
-    body->SetAngularVelocity(0.01f);
+    (void)chassis_like(world);
   }
   for (auto _ : state) {
     world.Step(static_cast<float>(kDtS), 8, 3);
