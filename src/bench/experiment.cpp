@@ -53,7 +53,8 @@ Task<ScenarioResult> run_scenario_async(const Scenario& scenario, LinkFactory ma
     result.kinematics = check_kinematics(kinematics, {k.vx, k.vy, k.omega}, deg_to_rad(k.theta_deg));
     co_return result;
   }
-  for (const Case& c : cases_of(scenario)) {
+  const std::vector<Case> cases = cases_of(scenario);  // named: a coroutine's frame holds it
+  for (const Case& c : cases) {
     std::unique_ptr<link::RobotLink> link = make_link(c, seed);
     FaultLink* faults = nullptr;
     if (scenario.faults.any()) {
