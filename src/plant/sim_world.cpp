@@ -68,9 +68,11 @@ void SimWorld::step() {
   // The callbacks may add and remove robots: they run after the step, from a list of their own.
   std::vector<std::shared_ptr<OnTick>> due;
   due.swap(due_);
-  for (const std::shared_ptr<OnTick>& f : due) {
-    if (*f) {
-      (*f)();
+  for (const std::shared_ptr<OnTick>& p : due) {
+    // A copy: the callback may remove its own robot, which clears the stored one under it.
+    const OnTick f = *p;
+    if (f) {
+      f();
     }
   }
   due.clear();
