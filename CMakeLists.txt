@@ -111,7 +111,7 @@ omni_part(NAME sim_link
 omni_part(NAME bench
   SOURCES src/bench/experiment.cpp src/bench/kinematics_check.cpp src/bench/metrics.cpp src/bench/path_distance.cpp
           src/bench/paper_report.cpp src/bench/run_output.cpp src/bench/runner.cpp
-          src/bench/scenario.cpp src/bench/sweep.cpp src/bench/fault_link.cpp src/bench/csv_replay.cpp
+          src/bench/scenario.cpp src/bench/sweep.cpp src/bench/run_table.cpp src/bench/sweep_folder.cpp src/bench/fault_link.cpp src/bench/csv_replay.cpp
           src/bench/motion_reference.cpp src/bench/pose_estimator.cpp src/bench/odometry_budget.cpp
           src/bench/odometry_calibration.cpp src/bench/expectations.cpp
   PUBLIC omni::core omni::link

@@ -17,3 +17,6 @@ endif()
 add_executable(motion_benchmark motion_benchmark.cpp)
 target_link_libraries(motion_benchmark PRIVATE omni::motion omni::bench omni::sim_link benchmark::benchmark
                                                omni::warnings)
+
+add_executable(sweep_benchmark sweep_benchmark.cpp)
+target_link_libraries(sweep_benchmark PRIVATE omni::rig omni::config omni::bench benchmark::benchmark omni::warnings)

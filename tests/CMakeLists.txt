@@ -67,7 +67,7 @@ target_compile_definitions(config_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE
 
 omni_add_gtest(NAME bench_test
   SOURCES bench/kinematics_check_test.cpp bench/metrics_test.cpp bench/experiment_test.cpp
-          bench/sweep_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
+          bench/sweep_test.cpp bench/run_table_test.cpp bench/fault_link_test.cpp bench/csv_replay_test.cpp
           bench/run_output_test.cpp bench/motion_reference_test.cpp
           bench/pose_estimator_test.cpp bench/path_distance_test.cpp bench/odometry_calibration_test.cpp
           bench/expectations_test.cpp
@@ -310,6 +310,15 @@ if(OMNI_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/batch_sweep_test.sh $<TARGET_FILE_DIR:omni-bench>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_sweep)
   set_tests_properties(cli.batch_sweep PROPERTIES LABELS cli TIMEOUT 300)
+
+  # A sweep in shards (1, 2, 3, 7 and 4 by GNU parallel) merged is the unsharded sweep byte for byte;
+  # bad shards refused; a killed shard resumed; Slurm's and Kubernetes' variables
+  # (tests/apps/shard_sweep_test.sh).
+  omni_tool(OMNI_PARALLEL parallel)
+  add_test(NAME cli.shard_sweep
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/shard_sweep_test.sh $<TARGET_FILE_DIR:omni-bench>
+            ${CMAKE_CURRENT_BINARY_DIR}/shard_sweep ${OMNI_PARALLEL})
+  set_tests_properties(cli.shard_sweep PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 
   # Real processes over real UDP multicast, in a private network namespace each (needs root).
   omni_tool(OMNI_UNSHARE unshare)

@@ -130,13 +130,32 @@ int omni::apps::bench_main(int argc, char** argv) {
       ->check(seed_value())->capture_default_str();
   sweep->add_option("--robot-config", sweep_args.robot_config, "robot file instead of the scenario's robot")
       ->check(CLI::ExistingFile);
-  sweep->add_option("--out", sweep_args.out_dir, "write sweep.json here");
+  sweep->add_option("--out", sweep_args.out_dir, "write sweep.json, runs.csv (a row per run), scenario.yaml "
+                                                 "and robot.yaml here");
   sweep->add_flag("--force", sweep_args.force, "write into a folder that holds an earlier sweep");
+  sweep->add_option("--shard", sweep_args.shard,
+                    "I/K: run only the runs i with i mod K == I, for `merge` (default: from "
+                    "SLURM_ARRAY_TASK_ID/_COUNT, else the whole sweep)");
+  sweep->add_option("--shards", sweep_args.shards,
+                    "K, the shard count, with Kubernetes' JOB_COMPLETION_INDEX as the shard's index")
+      ->check(CLI::Range(1, 1000000));
+  sweep->add_flag("--resume", sweep_args.resume,
+                  "with --out: run only the runs its folder does not hold yet (after a kill or preemption)");
   sweep->add_flag("--check", sweep_args.check,
                   "exit 1 when a statistic falls outside its band (the scenario's expect: {p95: {...}})");
   sweep->add_option("--junit", sweep_args.junit, "write the statistics' bands, judged, as a JUnit XML report here");
   sweep->add_flag("--json", sweep_args.json, "print sweep.json instead of the table");
   add_link_options(sweep, sweep_link);
+
+  omni::apps::MergeArgs merge_args;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Merge the folders of a sweep's shards (sweep --shard I/K --out DIR) into the folder of "
+               "the whole sweep: the same sweep.json and runs.csv, byte for byte, as one sweep writes.");
+  merge->add_option("shards", merge_args.shards, "the shard folders, every shard once")
+      ->required()->check(CLI::ExistingDirectory);
+  merge->add_option("--out", merge_args.out_dir, "write the merged sweep here")->required();
+  merge->add_flag("--force", merge_args.force, "write into a folder that holds an earlier sweep");
+  merge->add_flag("--json", merge_args.json, "print the merged sweep.json instead of the table");
 
   omni::apps::AnalyzeArgs analyze_args;
   CLI::App* analyze = app.add_subcommand(
@@ -285,6 +304,9 @@ int omni::apps::bench_main(int argc, char** argv) {
     }
     if (sweep->parsed()) {
       return omni::apps::sweep_command(sweep_args, sweep_link, g_interrupted);
+    }
+    if (merge->parsed()) {
+      return omni::apps::merge_command(merge_args);
     }
     if (paper->parsed()) {
       return omni::apps::paper_command(paper_args, paper_link, g_interrupted);

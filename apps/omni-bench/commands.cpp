@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -23,6 +24,7 @@
 #include "omni/bench/paper_report.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
+#include "omni/bench/sweep_folder.hpp"
 #include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
@@ -284,14 +286,153 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
   return result.complete() && (within || !args.check) ? 0 : kExitFailed;
 }
 
+namespace {
+
+// A word of a command line as a shell reads it back.
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=+-") ==
+                           std::string::npos) {
+    return word;
+  }
+  std::string out = "'";
+  for (const char c : word) {
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  }
+  return out + "'";
+}
+
+// The shard this sweep runs: --shard, else the engine's environment, else the whole sweep.
+bench::SweepShard sweep_shard(const SweepArgs& args) {
+  if (!args.shard.empty()) {
+    if (args.shards) {
+      throw std::invalid_argument("--shards " + std::to_string(*args.shards) + ": give --shard I/K or --shards K, not both");
+    }
+    return bench::parse_shard(args.shard);
+  }
+  std::string from;
+  const auto env = bench::shard_from_environment([](const char* name) { return std::getenv(name); }, args.shards,
+                                                 &from);
+  if (!env) {
+    return {};
+  }
+  std::fprintf(stderr, "omni-bench: shard %d/%d from %s (--shard 0/1 runs the whole sweep)\n", env->index,
+               env->count, from.c_str());
+  return *env;
+}
+
+// A folder of its own for a sweep without --out (runs.csv streams there), removed at the end.
+struct TempFolder {
+  fs::path path;
+  TempFolder() {
+    std::string pattern = (fs::temp_directory_path() / "omni-sweep-XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) {
+      throw std::runtime_error(pattern + ": cannot make a folder for the sweep's rows: " + std::strerror(errno));
+    }
+    path = pattern;
+  }
+  ~TempFolder() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+};
+
+// The sweep's statistics as check_sweep judges them.
+bench::SweepResult judged_sweep(const bench::SweepPlan& plan, const bench::RunStats& stats) {
+  bench::SweepResult r;
+  r.case_names = plan.case_names;
+  r.summaries = stats.summaries;
+  r.unmeasured = stats.unmeasured;
+  r.incomplete_runs = stats.incomplete_runs;
+  return r;
+}
+
+}  // namespace
+
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
   expect_bands(loaded, true, args.check || !args.junit.empty());
   const auto started = std::chrono::steady_clock::now();
-  if (!args.out_dir.empty()) {
-    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+  const bench::SweepShard shard = sweep_shard(args);
+  if (shard.count > args.runs) {
+    throw std::invalid_argument("--shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                                ": " + std::to_string(shard.count) + " shards of " + std::to_string(args.runs) +
+                                " runs would leave shards empty; use at most --runs shards");
+  }
+  if (args.out_dir.empty() && (args.resume || shard.count > 1)) {
+    throw std::invalid_argument(std::string(args.resume ? "--resume" : "--shard") +
+                                ": give --out DIR, the folder the " +
+                                (args.resume ? "sweep goes on in" : "shard's runs go to, for `omni-bench merge`"));
+  }
+  if (args.resume && args.force) {
+    throw std::invalid_argument("--resume, --force: one goes on in the folder, the other starts it over; give one");
+  }
+  const bool over_lcm = link.kind == "lcm";
+  if (over_lcm && args.jobs_given && args.jobs > 1) {
+    throw std::invalid_argument("--jobs " + std::to_string(args.jobs) +
+                                ": with --link lcm one robot runs one run at a time; use --jobs 1");
+  }
+  // What the folder says ran: the scenario (its robot: robot.yaml beside it) and the resolved robot.
+  const std::string scenario_yaml = scenario_as_run(loaded, args.seed);
+  const std::string robot_yaml = config::to_yaml(loaded.robot_file);
+  bench::SweepPlan plan;
+  plan.scenario = loaded.scenario.name;
+  plan.master_seed = args.seed;
+  plan.runs = args.runs;
+  plan.shard = shard;
+  plan.scenario_hash = link::config_hash(scenario_yaml);
+  plan.robot_hash = link::config_hash(robot_yaml);
+  for (const bench::Case& c : bench::cases_of(loaded.scenario)) {
+    plan.case_names.push_back(c.name);
+  }
+  plan.rerun = "omni-bench run " + shell_word(args.scenario);
+  if (!args.robot_config.empty()) {
+    plan.rerun += " --robot-config " + shell_word(args.robot_config);
+  }
+  if (link.kind != "sim") {  // the robot that ran: another link reruns it somewhere else
+    const rig::LinkSpec defaults;
+    plan.rerun += " --link " + link.kind;
+    if (!link.spec.elf.empty()) {
+      plan.rerun += " --elf " + shell_word(link.spec.elf);
+    }
+    if (link.kind == "lcm") {
+      plan.rerun += link.spec.name.empty() ? std::string() : " --name " + shell_word(link.spec.name);
+      plan.rerun += link.spec.url == defaults.url ? std::string() : " --lcm-url " + shell_word(link.spec.url);
+      plan.rerun += link.spec.lockstep ? " --lockstep" : "";
+    }
+  }
+
+  std::optional<TempFolder> temp;
+  fs::path dir;
+  bench::ResumePoint resume;
+  if (args.out_dir.empty()) {
+    temp.emplace();
+    dir = temp->path;
+  } else {
+    dir = args.out_dir;
+    if (args.resume && fs::exists(dir / "sweep.json")) {
+      resume = bench::resume_point(dir, plan);
+    } else {
+      bench::prepare_run_folder(dir, args.force, "--out");
+    }
+  }
+  const fs::path partial = bench::runs_file(dir, false);
+  if (resume.recorded > 0 && !fs::exists(partial)) {  // a finished sweep resumed: nothing to run
+    fs::rename(bench::runs_file(dir, true), partial);
+  }
+  std::error_code ignored;
+  fs::remove(bench::runs_file(dir, true), ignored);  // an earlier sweep's (--force)
+  bench::write_file_atomic(dir / "scenario.yaml", scenario_yaml);
+  bench::write_file_atomic(dir / "robot.yaml", "# " + loaded.robot_path + "\n" + robot_yaml);
+  bench::write_file_atomic(dir / "sweep.json", bench::sweep_json(plan, {}, {}));
+
+  const int todo = shard.size(args.runs) - resume.recorded;
+  if (resume.recorded > 0) {
+    std::fprintf(stderr, "omni-bench: resuming: %d of the shard's %d runs are in %s; %d to run\n", resume.recorded,
+                 shard.size(args.runs), partial.c_str(), todo);
   }
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto progress = [tty](int done, int total) {
@@ -304,34 +445,79 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
       std::fprintf(stderr, "sweep: %d / %d runs\n", done, total);
     }
   };
-  const bool over_lcm = link.kind == "lcm";
-  if (over_lcm && args.jobs_given && args.jobs > 1) {
-    throw std::invalid_argument("--jobs " + std::to_string(args.jobs) +
-                                ": with --link lcm one robot runs one run at a time; use --jobs 1");
-  }
   const auto rig = make_rig(loaded, link);
-  const bench::SweepResult result = bench::sweep(loaded.scenario, rig->factory(), args.seed,
-                                                 args.runs, over_lcm ? 1 : args.jobs, progress,
-                                                 &interrupted, rig::motion_setup(loaded.robot),
-                                                 rig->batch(args.batch));
-  if (interrupted) {
-    std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the runs that finished\n");
+  bench::SweepOptions options;
+  options.runs = args.runs;
+  options.shard = shard;
+  options.skip = resume.recorded;
+  options.jobs = over_lcm ? 1 : args.jobs;
+  options.progress = progress;
+  options.interrupted = &interrupted;
+  options.motion = rig::motion_setup(loaded.robot);
+  options.batch = rig->batch(args.batch);
+  bench::SweepRows rows(plan.case_names, resume.columns);
+  std::unique_ptr<bench::RunTableWriter> writer;  // opened with the first row (it names the columns)
+  if (!resume.columns.empty()) {
+    writer = std::make_unique<bench::RunTableWriter>(partial, resume.columns, resume.keep_bytes);
   }
-  const std::string json = bench::sweep_json(result, loaded.scenario.name, args.seed);
-  if (!args.out_dir.empty()) {
-    bench::write_file_atomic(fs::path(args.out_dir) / "sweep.json", json);
+  const bench::SweepCounts counts =
+      bench::run_sweep(loaded.scenario, rig->factory(), args.seed, options, [&](bench::SweepRun&& run) {
+        const bench::RunRow row = rows.row(run);
+        if (!writer) {
+          writer = std::make_unique<bench::RunTableWriter>(partial, rows.columns(), 0);
+        }
+        writer->write(row);
+      });
+  if (writer) {
+    writer->close();
+  }
+  plan.finished = resume.recorded + counts.recorded == shard.size(args.runs);
+  const fs::path table = bench::runs_file(dir, plan.finished);
+  if (plan.finished) {
+    fs::rename(partial, table);
+  }
+  const bench::RunStats stats = fs::exists(table) ? bench::summarize_file(table) : bench::RunStats{};
+  const bench::SweepFolderCounts left{counts.runs_interrupted, counts.runs_not_started};
+  const std::string json = bench::sweep_json(plan, stats, left);
+  bench::write_file_atomic(dir / "sweep.json", json);
+  if (!plan.finished) {
+    std::fprintf(stderr, "omni-bench: sweep interrupted; the summaries hold the %d runs recorded%s\n", stats.rows,
+                 args.out_dir.empty() ? ""
+                                      : (" in " + table.string() + "; the same command with --resume runs the rest")
+                                            .c_str());
   }
   if (args.json) {
     std::cout << json;
   } else {
-    print_sweep(result);
+    print_sweep(plan, stats, left);
   }
   bool within = true;
   if (args.check || !args.junit.empty()) {
-    within = report_checks(bench::check_sweep(loaded.scenario, result), loaded.scenario.name, args.junit, args.json,
-                           started);
+    within = report_checks(bench::check_sweep(loaded.scenario, judged_sweep(plan, stats)), loaded.scenario.name,
+                           args.junit, args.json, started);
   }
-  return result.incomplete_runs + result.runs_not_started == 0 && (within || !args.check) ? 0 : kExitFailed;
+  return plan.finished && stats.incomplete_runs == 0 && (within || !args.check) ? 0 : kExitFailed;
+}
+
+int merge_command(const MergeArgs& args) {
+  std::vector<fs::path> shards(args.shards.begin(), args.shards.end());
+  for (const fs::path& s : shards) {
+    if (fs::exists(args.out_dir) && fs::equivalent(s, args.out_dir)) {
+      throw std::invalid_argument("--out " + args.out_dir + ": is one of the shard folders; give another folder");
+    }
+  }
+  bench::prepare_run_folder(args.out_dir, args.force, "--out");
+  const bench::SweepPlan plan = bench::merge_sweeps(shards, args.out_dir);
+  const fs::path table = bench::runs_file(args.out_dir, true);
+  const bench::RunStats stats = bench::summarize_file(table);
+  if (args.json) {
+    std::ifstream in(fs::path(args.out_dir) / "sweep.json");
+    std::cout << in.rdbuf();
+  } else {
+    print_sweep(plan, stats, {});
+    std::printf("merged %zu shards: %d runs into %s\n", shards.size(), stats.rows, args.out_dir.c_str());
+  }
+  return stats.incomplete_runs == 0 ? 0 : kExitFailed;
 }
 
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {

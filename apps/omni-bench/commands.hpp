@@ -68,6 +68,16 @@ struct SweepArgs {
   bool json = false;
   bool check = false;  ///< exit 1 when a statistic falls outside its expect: band
   std::string junit;
+  std::string shard;              ///< "I/K", or empty: from the environment, else the whole sweep
+  std::optional<int> shards;      ///< K with Kubernetes' JOB_COMPLETION_INDEX
+  bool resume = false;            ///< go on with the runs --out's folder does not hold yet
+};
+
+struct MergeArgs {
+  std::vector<std::string> shards;  ///< shard folders
+  std::string out_dir;
+  bool force = false;
+  bool json = false;
 };
 
 struct PaperArgs {
@@ -153,6 +163,8 @@ int list_command();
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted);
+/// Merges shard folders into the folder of the whole sweep (docs/sweeps.md).
+int merge_command(const MergeArgs& args);
 int analyze_command(const AnalyzeArgs& args);
 /// Draws a folder's figures: a fit's (tools/plot_fit.py) where it holds fit.json, a budget's
 /// (tools/plot_budget.py) where it holds budget.json, else a run's (tools/plot_run.py).

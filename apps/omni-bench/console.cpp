@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <iostream>
 #include <numbers>
 
@@ -117,23 +118,41 @@ void print_metrics(const bench::ScenarioResult& result) {
   }
 }
 
-void print_sweep(const bench::SweepResult& r) {
-  std::printf("%-52s %6s %11s %11s %11s %11s %11s %11s %11s\n", "metric", "count", "mean", "sd",
-              "min", "p5", "p50", "p95", "max");
+void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& r, const bench::SweepFolderCounts& counts) {
+  std::printf("%-52s %6s %11s %11s %11s %11s %11s %11s %11s %7s %7s\n", "metric", "count", "mean", "sd",
+              "min", "p5", "p50", "p95", "max", "min run", "max run");
+  std::map<int, std::uint64_t> extremes;  // run -> seed
   for (const bench::Summary& s : r.summaries) {
-    std::printf("%-52s %6d %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g\n", s.name.c_str(),
-                s.count, s.mean, s.sd, s.min, s.p5, s.p50, s.p95, s.max);
+    std::printf("%-52s %6d %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g %11.5g %7d %7d\n", s.name.c_str(),
+                s.count, s.mean, s.sd, s.min, s.p5, s.p50, s.p95, s.max, s.min_run, s.max_run);
+    extremes[s.min_run] = s.min_seed;
+    extremes[s.max_run] = s.max_seed;
   }
   for (const bench::Unmeasured& u : r.unmeasured) {
     std::printf("%-52s no run measured it%s%s\n", u.name.c_str(), u.reason.empty() ? "" : ": ",
                 u.reason.c_str());
   }
+  if (!extremes.empty()) {
+    std::string runs;
+    for (const auto& [run, seed] : extremes) {
+      runs += (runs.empty() ? "" : ", ") + std::to_string(run) + " (seed " + std::to_string(seed) + ")";
+    }
+    std::printf("the runs at a min or max: %s\nrerun one: %s --seed SEED\n", runs.c_str(), plan.rerun.c_str());
+  }
+  if (plan.shard.count > 1) {
+    std::printf("shard %d/%d: %d of the sweep's %d runs; `omni-bench merge` joins the shards\n", plan.shard.index,
+                plan.shard.count, r.rows, plan.runs);
+  }
   if (r.incomplete_runs > 0) {
     std::printf("%d run%s incomplete\n", r.incomplete_runs, r.incomplete_runs == 1 ? "" : "s");
   }
-  if (r.runs_not_started > 0) {
-    std::printf("%d run%s not started (interrupted)\n", r.runs_not_started,
-                r.runs_not_started == 1 ? "" : "s");
+  if (counts.runs_interrupted > 0) {
+    std::printf("%d run%s cut short (interrupted; not recorded)\n", counts.runs_interrupted,
+                counts.runs_interrupted == 1 ? "" : "s");
+  }
+  if (counts.runs_not_started > 0) {
+    std::printf("%d run%s not started (interrupted)\n", counts.runs_not_started,
+                counts.runs_not_started == 1 ? "" : "s");
   }
 }
 

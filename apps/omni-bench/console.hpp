@@ -12,7 +12,7 @@
 #include "omni/bench/kinematics_check.hpp"
 #include "omni/bench/expectations.hpp"
 #include "omni/bench/paper_report.hpp"
-#include "omni/bench/sweep.hpp"
+#include "omni/bench/sweep_folder.hpp"
 
 namespace omni::apps {
 
@@ -21,7 +21,8 @@ void print_kinematics(const bench::KinematicsCheck& check, const OmniGeometry& g
 /// A scenario's metrics as a table: a value per line, NaN with its reason, long series summarised.
 void print_metrics(const bench::ScenarioResult& result);
 /// A sweep's summaries, the metrics no run measured and the runs that did not complete.
-void print_sweep(const bench::SweepResult& result);
+void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& stats,
+                 const bench::SweepFolderCounts& counts);
 /// The paper report's rows.
 void print_report(const std::vector<bench::ReportRow>& rows);
 /// The bands judged: "check: N bands, F outside" and a line for each, on out.

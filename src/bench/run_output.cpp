@@ -412,26 +412,4 @@ RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv) {
   return r;
 }
 
-std::string sweep_json(const SweepResult& r, const std::string& scenario, std::uint64_t master) {
-  nlohmann::json out;
-  out["scenario"] = scenario;
-  out["master_seed"] = master;
-  out["runs"] = r.seeds.size();
-  out["incomplete_runs"] = r.incomplete_runs;
-  out["runs_not_started"] = r.runs_not_started;
-  out["seeds"] = r.seeds;
-  out["summaries"] = nlohmann::json::array();
-  for (const Summary& s : r.summaries) {
-    out["summaries"].push_back({{"name", s.name}, {"count", s.count}, {"mean", number(s.mean)},
-                                {"sd", number(s.sd)}, {"min", number(s.min)}, {"p5", number(s.p5)},
-                                {"p50", number(s.p50)}, {"p95", number(s.p95)},
-                                {"max", number(s.max)}});
-  }
-  out["unmeasured"] = nlohmann::json::array();
-  for (const Unmeasured& u : r.unmeasured) {
-    out["unmeasured"].push_back({{"name", u.name}, {"reason", u.reason}});
-  }
-  return out.dump(2) + "\n";
-}
-
 }  // namespace omni::bench

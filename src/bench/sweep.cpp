@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "async_runs.hpp"
@@ -15,92 +17,132 @@ std::uint64_t sweep_seed(std::uint64_t master, int run) {
   return derive_seed(master, RandomStream::kSweep, static_cast<std::uint64_t>(run));
 }
 
-double percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) {
-    return NAN;
+RunRow SweepRows::row(const SweepRun& run) {
+  RunRow out;
+  out.run = run.run;
+  out.seed = run.seed;
+  out.completed = run.complete;
+  std::vector<std::string> names;
+  for (std::size_t c = 0; c < run.cases.size(); ++c) {
+    const std::string prefix = (c < case_names_.size() ? case_names_[c] : std::to_string(c)) + "/";
+    for (const auto& [name, value] : run.cases[c].values) {
+      names.push_back(prefix + name);
+      out.values.push_back(std::isfinite(value) ? value : NAN);
+      if (!std::isfinite(value)) {
+        if (std::string why = run.cases[c].reason(name); !why.empty()) {
+          out.reasons.emplace_back(names.back(), std::move(why));
+        }
+      }
+    }
   }
-  const double rank = p / 100.0 * static_cast<double>(sorted.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(rank));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  const double f = rank - static_cast<double>(lo);
-  return sorted[lo] + f * (sorted[hi] - sorted[lo]);
+  if (columns_.empty()) {
+    columns_ = names;
+  } else if (names != columns_) {
+    std::string first_difference;
+    for (std::size_t k = 0; k < std::max(names.size(), columns_.size()); ++k) {
+      const std::string a = k < columns_.size() ? columns_[k] : "(none)";
+      const std::string b = k < names.size() ? names[k] : "(none)";
+      if (a != b) {
+        first_difference = "column " + std::to_string(k + 1) + " is " + a + ", the run gave " + b;
+        break;
+      }
+    }
+    throw std::logic_error("sweep: run " + std::to_string(run.run) +
+                           " gave other metrics than the sweep's columns (" + first_difference + ")");
+  }
+  return out;
 }
 
-SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
-                  int runs, int jobs, const SweepProgress& progress,
-                  const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion,
-                  const std::optional<SweepBatch>& batch) {
-  SweepResult out;
-  out.seeds.resize(static_cast<std::size_t>(runs));
-  out.metrics.resize(static_cast<std::size_t>(runs));
-  std::vector<char> complete(static_cast<std::size_t>(runs), 0);
-  std::vector<char> started(static_cast<std::size_t>(runs), 0);
-  for (int k = 0; k < runs; ++k) {
-    out.seeds[static_cast<std::size_t>(k)] = sweep_seed(master, k);
-  }
-  std::atomic<int> next{0};
+SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
+                      const SweepOptions& o, const SweepRunSink& sink) {
+  const int todo = std::max(0, o.shard.size(o.runs) - o.skip);
+  const std::atomic<bool>* interrupted = o.interrupted;
+  std::atomic<int> next{0};  // the next of the todo runs to start
   std::atomic<int> done{0};
-  std::mutex report;
+  std::mutex report;         // the sink, the progress and what follows
+  SweepCounts counts;
+  // Runs finished out of order wait here for the runs before them (position -> run; an empty
+  // optional for a run cut short by the interruption, which ends the record).
+  std::map<int, std::optional<SweepRun>> waiting;
+  int next_to_record = 0;
+  bool record_ended = false;
   ScenarioOptions options;
   options.cancel = interrupted;
   options.keep_ticks = false;  // only the metrics stay
-  options.motion = motion;
-  // The next run to start, or -1 when there is none (all started, or interrupted).
+  options.motion = o.motion;
+  const auto seed_of = [&](int j) { return sweep_seed(master, o.shard.global(o.skip + j)); };
+  // The next run to start (a position in the todo runs), or -1 when there is none.
   const auto take_run = [&]() -> int {
     if (interrupted != nullptr && interrupted->load()) {
       return -1;
     }
-    const int k = next++;
-    if (k >= runs) {
-      return -1;
-    }
-    started[static_cast<std::size_t>(k)] = 1;
-    return k;
+    const int j = next++;
+    return j < todo ? j : -1;
   };
-  const auto store = [&](int k, ScenarioResult r) {
-    const auto i = static_cast<std::size_t>(k);
-    for (CaseResult& c : r.cases) {
-      out.metrics[i].push_back(std::move(c.metrics));
+  const auto store = [&](int j, ScenarioResult r) {
+    const std::lock_guard<std::mutex> lock(report);
+    // A run cut short by the interruption is not the robot's result: it is not recorded.
+    const bool cut_short = !r.complete() && interrupted != nullptr && interrupted->load();
+    if (cut_short) {
+      waiting.emplace(j, std::nullopt);
+    } else {
+      SweepRun run;
+      run.run = o.shard.global(o.skip + j);
+      run.seed = seed_of(j);
+      run.complete = r.complete();
+      for (CaseResult& c : r.cases) {
+        run.cases.push_back(std::move(c.metrics));
+      }
+      waiting.emplace(j, std::move(run));
     }
-    complete[i] = r.complete() ? 1 : 0;
+    while (!record_ended && !waiting.empty() && waiting.begin()->first == next_to_record) {
+      std::optional<SweepRun> run = std::move(waiting.begin()->second);
+      waiting.erase(waiting.begin());
+      if (!run) {
+        record_ended = true;
+        break;
+      }
+      counts.incomplete_runs += run->complete ? 0 : 1;
+      ++counts.recorded;
+      ++next_to_record;
+      sink(std::move(*run));
+    }
     const int finished = ++done;
-    if (progress) {
-      const std::lock_guard<std::mutex> lock(report);
-      progress(finished, runs);
+    if (o.progress) {
+      o.progress(finished, todo);
     }
   };
   const auto worker = [&]() {
-    for (int k = take_run(); k >= 0; k = take_run()) {
-      store(k, run_scenario(scenario, make_link, out.seeds[static_cast<std::size_t>(k)], options));
+    for (int j = take_run(); j >= 0; j = take_run()) {
+      store(j, run_scenario(scenario, make_link, seed_of(j), options));
     }
   };
   // Batched: up to runs_per_world runs at once on this thread, each a task that waits for its
   // robot's ticks, all robots stepped together; a finished run's place goes to the next run.
   const auto batched_worker = [&]() {
-    const std::unique_ptr<SharedWorlds> worlds = batch->make_worlds();
+    const std::unique_ptr<SharedWorlds> worlds = o.batch->make_worlds();
     const LinkFactory in_worlds = [&worlds](const Case& c, std::uint64_t seed) {
       return worlds->make_link(c, seed);
     };
     struct Slot {
-      int run;
+      int position;
       Task<ScenarioResult> task;
     };
     std::vector<Slot> slots;  // declared after worlds: the runs and their robots go first
     bool more = true;
     for (;;) {
-      while (more && slots.size() < static_cast<std::size_t>(std::max(1, batch->runs_per_world))) {
-        const int k = take_run();
-        if (k < 0) {
+      while (more && slots.size() < static_cast<std::size_t>(std::max(1, o.batch->runs_per_world))) {
+        const int j = take_run();
+        if (j < 0) {
           more = false;
           break;
         }
-        slots.push_back({k, run_scenario_async(scenario, in_worlds, out.seeds[static_cast<std::size_t>(k)],
-                                               options)});
+        slots.push_back({j, run_scenario_async(scenario, in_worlds, seed_of(j), options)});
         slots.back().task.start();
       }
       for (std::size_t s = 0; s < slots.size();) {
         if (slots[s].task.done()) {
-          store(slots[s].run, slots[s].task.take());
+          store(slots[s].position, slots[s].task.take());
           slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(s));
         } else {
           ++s;
@@ -114,9 +156,9 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
       }
     }
   };
-  const bool batched = batch && batch->make_worlds && !scenario.faults.any();
+  const bool batched = o.batch && o.batch->make_worlds && !scenario.faults.any();
   std::vector<std::thread> threads;
-  const int workers = std::max(1, std::min(jobs, runs));
+  const int workers = std::max(1, std::min(o.jobs, todo));
   for (int t = 1; t < workers; ++t) {
     if (batched) {
       threads.emplace_back(batched_worker);
@@ -132,61 +174,44 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
   for (std::thread& t : threads) {
     t.join();
   }
+  const int started = std::min(next.load(), todo);
+  counts.runs_not_started = todo - started;
+  counts.runs_interrupted = started - counts.recorded;
+  return counts;
+}
 
+SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
+                  int runs, int jobs, const SweepProgress& progress,
+                  const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion,
+                  const std::optional<SweepBatch>& batch) {
+  SweepResult out;
   for (const Case& c : cases_of(scenario)) {
     out.case_names.push_back(c.name);
   }
-  for (std::size_t k = 0; k < complete.size(); ++k) {
-    out.runs_not_started += started[k] != 0 ? 0 : 1;
-    out.incomplete_runs += started[k] != 0 && complete[k] == 0 ? 1 : 0;
+  out.seeds.resize(static_cast<std::size_t>(runs));
+  out.metrics.resize(static_cast<std::size_t>(runs));
+  for (int k = 0; k < runs; ++k) {
+    out.seeds[static_cast<std::size_t>(k)] = sweep_seed(master, k);
   }
-  // A run that ended early has partial metrics: it would shift the statistics silently.
-  const auto first = std::find(complete.begin(), complete.end(), 1);
-  if (first == complete.end()) {
-    return out;
-  }
-  const std::vector<Metrics>& model = out.metrics[static_cast<std::size_t>(first - complete.begin())];
-  for (std::size_t c = 0; c < model.size(); ++c) {
-    for (const auto& [name, first_value] : model[c].values) {
-      (void)first_value;
-      std::vector<double> values;
-      for (std::size_t k = 0; k < out.metrics.size(); ++k) {
-        const std::vector<Metrics>& run = out.metrics[k];
-        if (complete[k] != 0 && c < run.size()) {
-          const double v = run[c].get(name);
-          if (std::isfinite(v)) {
-            values.push_back(v);
-          }
-        }
-      }
-      Summary s;
-      s.name = (c < out.case_names.size() ? out.case_names[c] : std::to_string(c)) + "/" + name;
-      s.count = static_cast<int>(values.size());
-      if (values.empty()) {  // a row of NaN says less than its reason
-        out.unmeasured.push_back({s.name, model[c].reason(name)});
-        continue;
-      }
-      std::sort(values.begin(), values.end());
-      double sum = 0.0;
-      for (double v : values) {
-        sum += v;
-      }
-      s.mean = sum / static_cast<double>(values.size());
-      if (values.size() > 1) {
-        double ss = 0.0;
-        for (double v : values) {
-          ss += (v - s.mean) * (v - s.mean);
-        }
-        s.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
-      }
-      s.min = values.front();
-      s.max = values.back();
-      s.p5 = percentile(values, 5.0);
-      s.p50 = percentile(values, 50.0);
-      s.p95 = percentile(values, 95.0);
-      out.summaries.push_back(s);
-    }
-  }
+  SweepOptions options;
+  options.runs = runs;
+  options.jobs = jobs;
+  options.progress = progress;
+  options.interrupted = interrupted;
+  options.motion = motion;
+  options.batch = batch;
+  SweepRows rows(out.case_names);
+  const SweepCounts counts = run_sweep(scenario, make_link, master, options, [&](SweepRun&& run) {
+    out.table.rows.push_back(rows.row(run));
+    out.metrics[static_cast<std::size_t>(run.run)] = std::move(run.cases);
+  });
+  out.table.columns = rows.columns();
+  RunStats stats = summarize(out.table);
+  out.summaries = std::move(stats.summaries);
+  out.unmeasured = std::move(stats.unmeasured);
+  out.incomplete_runs = counts.incomplete_runs;
+  out.runs_interrupted = counts.runs_interrupted;
+  out.runs_not_started = counts.runs_not_started;
   return out;
 }
 

@@ -35,7 +35,23 @@ check "multi-case lockstep metrics equal the in-process metrics" same_metrics "$
 "$bin/omni-bench" sweep fig9-forward --runs 3 --json --link lcm --name t --lockstep \
   --lcm-url "$url" --link-timeout 3 > "$work/lcm-sweep.json" 2>"$work/lcm-sweep.err"
 check "sweep over LCM exits 0" test $? -eq 0
-check "sweep over LCM equals the in-process sweep" cmp -s "$work/direct-sweep.json" "$work/lcm-sweep.json"
+# The same statistics; only the command that reruns a run names the robot on the bus.
+same_sweep() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+want = "omni-bench run fig9-forward --link lcm --name t"
+assert b["rerun"].startswith(want) and b["rerun"].endswith(" --lockstep"), b["rerun"]
+def plain(j):
+    j.pop("rerun")
+    for s in j["summaries"]:
+        for k in ("min_run", "max_run"):
+            s[k].pop("command")
+    return j
+sys.exit(0 if plain(a) == plain(b) else 1)
+PY
+}
+check "sweep over LCM equals the in-process sweep" same_sweep "$work/direct-sweep.json" "$work/lcm-sweep.json"
 check "sweep over LCM refuses --jobs 2" bash -c \
   "'$bin/omni-bench' sweep fig9-forward --runs 2 --jobs 2 --link lcm --name t --lcm-url '$url' 2>&1 >/dev/null | grep -q 'jobs 1'"
 check "no robot answering is a clear error" bash -c \

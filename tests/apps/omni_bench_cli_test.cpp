@@ -747,7 +747,8 @@ TEST(OmniBenchCliTest, SweepPrintsSummariesAndRefusesBadCounts) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["runs"], 3);
-  EXPECT_EQ(j["seeds"].size(), 3u);
+  EXPECT_EQ(j["runs_recorded"], 3);
+  EXPECT_TRUE(j["finished"].get<bool>());
   bool found = false;
   for (const auto& s : j["summaries"]) {
     if (s["name"] == "default/drift.true.lateral_m") {

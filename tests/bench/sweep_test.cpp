@@ -100,7 +100,7 @@ class InterruptingLink final : public link::RobotLink {
   int ticks_ = 0;
 };
 
-TEST(SweepTest, RunsNeverStartedAfterAnInterruptAreCountedApartFromTheIncompleteOne) {
+TEST(SweepTest, ARunCutShortByAnInterruptIsNotRecordedAndTheRestNeverStart) {
   std::atomic<bool> interrupted{false};
   const LinkFactory make = [&interrupted](const Case&, std::uint64_t seed) {
     plant::RobotConfig c;
@@ -108,10 +108,56 @@ TEST(SweepTest, RunsNeverStartedAfterAnInterruptAreCountedApartFromTheIncomplete
     return std::unique_ptr<link::RobotLink>(new InterruptingLink(c, interrupted));
   };
   const SweepResult dut = sweep(short_triangle(), make, 9, 4, 1, {}, &interrupted);
-  EXPECT_EQ(dut.incomplete_runs, 1);    // run 0, interrupted at its 30th tick
+  EXPECT_EQ(dut.runs_interrupted, 1);   // run 0, cut at its 30th tick: not the robot's result
+  EXPECT_EQ(dut.incomplete_runs, 0);
   EXPECT_EQ(dut.runs_not_started, 3);   // runs 1..3
-  EXPECT_TRUE(dut.summaries.empty());   // no complete run
-  EXPECT_TRUE(dut.metrics[1].empty());
+  EXPECT_TRUE(dut.table.rows.empty());  // a resumed sweep runs it again
+  EXPECT_TRUE(dut.summaries.empty());
+  EXPECT_TRUE(dut.metrics[0].empty());
+}
+
+// The runs of a shard are the whole sweep's runs i with i mod K == I, with the same numbers; a
+// resumed shard (skip) runs only its later ones; the sink sees them in order.
+TEST(SweepTest, AShardRunsItsRunsOfTheWholeSweepWithTheirNumbers) {
+  const SweepResult whole = sweep(short_triangle(), factory(), 9, 7, 2);
+  ASSERT_EQ(whole.table.rows.size(), 7u);
+  for (const int skip : {0, 1}) {
+    SweepOptions o;
+    o.runs = 7;
+    o.shard = SweepShard{1, 3};  // runs 1 and 4 (and 7, beyond the sweep)
+    o.skip = skip;
+    o.jobs = 2;
+    SweepRows rows(whole.case_names);
+    std::vector<RunRow> got;
+    const SweepCounts counts = run_sweep(short_triangle(), factory(), 9, o, [&](SweepRun&& r) {
+      got.push_back(rows.row(r));
+    });
+    EXPECT_EQ(counts.recorded, 2 - skip);
+    ASSERT_EQ(got.size(), static_cast<std::size_t>(2 - skip));
+    for (std::size_t j = 0; j < got.size(); ++j) {
+      const RunRow& want = whole.table.rows[static_cast<std::size_t>(1 + 3 * (j + static_cast<std::size_t>(skip)))];
+      EXPECT_EQ(got[j].run, want.run);
+      EXPECT_EQ(got[j].seed, want.seed);
+      EXPECT_EQ(run_table_line(got[j]), run_table_line(want));
+    }
+  }
+  EXPECT_EQ((SweepShard{1, 3}.size(7)), 2);
+  EXPECT_EQ((SweepShard{0, 3}.size(7)), 3);
+  EXPECT_EQ((SweepShard{6, 7}.size(7)), 1);
+  EXPECT_EQ((SweepShard{3, 4}.size(3)), 0);
+}
+
+// A run whose metrics are not the sweep's columns is a bug, said, not a shifted row.
+TEST(SweepTest, RowsOfOtherMetricsThanTheColumnsAreRefused) {
+  SweepRows rows({"a"});
+  SweepRun run;
+  run.cases.resize(1);
+  run.cases[0].set("x", 1.0);
+  run.cases[0].set("y", 2.0);
+  EXPECT_EQ(rows.row(run).values.size(), 2u);
+  EXPECT_EQ(rows.columns(), (std::vector<std::string>{"a/x", "a/y"}));
+  run.cases[0].values.pop_back();
+  EXPECT_THROW((void)rows.row(run), std::logic_error);
 }
 
 TEST(SweepTest, AMetricNoCompleteRunMeasuredHasNoRowButIsListedWithItsReason) {

@@ -128,10 +128,4 @@ struct RunFolderRecord {
 };
 [[nodiscard]] RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv);
 
-/// sweep.json: {"scenario", "master_seed", "runs", "incomplete_runs", "runs_not_started", "seeds",
-/// "summaries": [{"name", "count", "mean", "sd", "min", "p5", "p50", "p95", "max"}],
-/// "unmeasured": [{"name", "reason"}]} with NaN as null.
-[[nodiscard]] std::string sweep_json(const SweepResult& result, const std::string& scenario,
-                                     std::uint64_t master_seed);
-
 }  // namespace omni::bench

@@ -11,38 +11,72 @@
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/run_table.hpp"
 
 namespace omni::bench {
-
-/// Summary statistics of one metric over the runs that produced a finite value.
-struct Summary {
-  std::string name;  ///< "<case>/<metric>"
-  int count = 0;     ///< runs with a finite value
-  double mean = NAN;
-  double sd = NAN;   ///< sample standard deviation
-  double min = NAN;
-  double p5 = NAN;
-  double p50 = NAN;
-  double p95 = NAN;
-  double max = NAN;
-};
-
-/// A metric that no complete run gave a number for: left out of the summaries.
-struct Unmeasured {
-  std::string name;    ///< "<case>/<metric>"
-  std::string reason;  ///< why, as the first complete run gave it (may be empty)
-};
 
 /// What a sweep ran and the spread of every metric over its complete runs.
 struct SweepResult {
   std::vector<std::uint64_t> seeds;            ///< seeds[k] ran as run k
-  std::vector<std::vector<Metrics>> metrics;   ///< [run][case]; empty for a run that never started
+  std::vector<std::vector<Metrics>> metrics;   ///< [run][case]; empty for a run not recorded
   std::vector<std::string> case_names;
+  RunTable table;                              ///< the runs recorded, as runs.csv holds them
   /// Every metric of every case with a finite value in some complete run, in first-run order.
   std::vector<Summary> summaries;
   std::vector<Unmeasured> unmeasured;          ///< the metrics with none, in first-run order
-  int incomplete_runs = 0;    ///< runs that started and ended early (lost robot, Ctrl-C)
+  int incomplete_runs = 0;    ///< runs that ended early on their own (lost robot, ...)
+  int runs_interrupted = 0;   ///< runs cut short by an interruption, or ended after one: not recorded
   int runs_not_started = 0;   ///< runs never started because the sweep was interrupted
+};
+
+/// One finished run of a sweep.
+struct SweepRun {
+  int run = 0;  ///< global index
+  std::uint64_t seed = 0;
+  bool complete = false;
+  std::vector<Metrics> cases;  ///< in the scenario's case order
+};
+
+/// Called with each run to record, in the order of the runs; from worker threads, serialised.
+using SweepRunSink = std::function<void(SweepRun&&)>;
+
+/// Which runs of a sweep of `runs` this process runs: the global indices i with
+/// i mod count == index (shard index/count; 0/1 is the whole sweep). A run's seed depends only on
+/// the master seed and i, never on count (docs/sweeps.md, "Shards").
+struct SweepShard {
+  int index = 0;
+  int count = 1;
+  /// The shard's runs of a sweep of `runs`.
+  [[nodiscard]] int size(int runs) const {
+    return runs > index ? (runs - index + count - 1) / count : 0;
+  }
+  /// The global index of the shard's j-th run.
+  [[nodiscard]] int global(int j) const { return index + j * count; }
+};
+
+/// Counts of a sweep (of one shard), beside its recorded runs.
+struct SweepCounts {
+  int recorded = 0;          ///< runs given to the sink
+  int incomplete_runs = 0;   ///< of those, runs that ended early on their own
+  int runs_interrupted = 0;  ///< started but not recorded (cut short, or after a run that was)
+  int runs_not_started = 0;
+};
+
+/// The columns of runs.csv ("<case>/<metric>") and the rows, from a sweep's runs: the first run
+/// names the columns; every later one must give the same metrics (a scenario's metrics do not
+/// depend on its seed).
+class SweepRows {
+ public:
+  explicit SweepRows(std::vector<std::string> case_names, std::vector<std::string> columns = {})
+      : case_names_(std::move(case_names)), columns_(std::move(columns)) {}
+  /// The run as a row; the first call with no columns yet names them.
+  /// @throws std::logic_error when the run's metrics are not the columns.
+  [[nodiscard]] RunRow row(const SweepRun& run);
+  [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  std::vector<std::string> case_names_;
+  std::vector<std::string> columns_;
 };
 
 /// The seed of run k of a sweep from master seed `master` (RandomStream::kSweep).
@@ -72,20 +106,33 @@ struct SweepBatch {
   int runs_per_world = 16;
 };
 
-/// Runs the scenario `runs` times with seeds sweep_seed(master, k) on `jobs` threads. The factory
-/// must be callable from several threads at once. Results do not depend on jobs, nor on batch.
-/// Only complete runs enter the summaries; once *interrupted is set no run starts (counted in
-/// runs_not_started) and the runs in progress end incomplete (incomplete_runs). motion: see
-/// ScenarioOptions::motion. batch: runs many runs per thread in shared worlds (not for a scenario
-/// with faults, whose links run one run at a time: make_link then runs it).
+/// How a sweep runs.
+struct SweepOptions {
+  int runs = 1;             ///< runs of the whole sweep
+  SweepShard shard;         ///< which of them run here
+  int skip = 0;             ///< the shard's first skip runs are recorded already (--resume)
+  int jobs = 1;             ///< threads
+  SweepProgress progress;   ///< (runs done, runs to do here)
+  const std::atomic<bool>* interrupted = nullptr;
+  std::optional<MotionSetup> motion;  ///< see ScenarioOptions::motion
+  std::optional<SweepBatch> batch;    ///< many runs per thread in shared worlds (not with faults)
+};
+
+/// Runs the shard's runs after its first skip, seeds sweep_seed(master, i), on jobs threads, and
+/// gives each finished run to sink in the order of the runs, each once every run before it is
+/// given (held meanwhile: memory bounded by the runs in flight). The factory must be callable from
+/// several threads at once. Nothing depends on jobs or batch. Once *interrupted is set no run
+/// starts; the runs in progress end, and are not recorded, nor any run after the first of them
+/// (a resumed sweep runs them again, to the same numbers).
+SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
+                      const SweepOptions& options, const SweepRunSink& sink);
+
+/// The whole sweep held in memory: run_sweep of runs runs, recorded into table, summarised.
 [[nodiscard]] SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link,
                                 std::uint64_t master, int runs, int jobs,
                                 const SweepProgress& progress = {},
                                 const std::atomic<bool>* interrupted = nullptr,
                                 const std::optional<MotionSetup>& motion = std::nullopt,
                                 const std::optional<SweepBatch>& batch = std::nullopt);
-
-/// Percentile p in [0, 100] of sorted values, linear between order statistics.
-[[nodiscard]] double percentile(const std::vector<double>& sorted, double p);
 
 }  // namespace omni::bench
