@@ -320,6 +320,14 @@ if(OMNI_BUILD_APPS)
             ${CMAKE_CURRENT_BINARY_DIR}/shard_sweep ${OMNI_PARALLEL})
   set_tests_properties(cli.shard_sweep PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+  # A job array of 4 shards and a dependent merge job on a single-node Slurm started on this
+  # machine (scripts/slurm-local.sh; root): label cluster, outside the default suite
+  # (ctest --preset cluster; .ci/run runs it).
+  add_test(NAME cluster.slurm_sweep
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_sweep_test.sh $<TARGET_FILE_DIR:omni-bench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
+  set_tests_properties(cluster.slurm_sweep PROPERTIES LABELS cluster TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
+
   # Real processes over real UDP multicast, in a private network namespace each (needs root).
   omni_tool(OMNI_UNSHARE unshare)
   add_test(NAME lcm.cross_process
