@@ -8,9 +8,13 @@
 // BM_SimRobotStep: SimRobot::step() on the paper robot driving Fig. 9's wheel speeds under the PI:
 // motors, traction, encoders, the firmware every 15 ms and its telemetry.
 // BM_WorldStepPerRobot/N: N of those robots in one SimWorld, one Box2D step for all of them.
+// BM_TeamWorldStepPerRobot/N: the same in a team's world, where they collide with each other.
 // Reported per step; real_time_factor = simulated seconds per wall-clock second.
 
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
 #include <box2d/box2d.h>
 
 #include "cruising.hpp"
@@ -109,6 +113,37 @@ void BM_WorldStepPerRobot(benchmark::State& state) {
       benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WorldStepPerRobot)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
+
+// BM_TeamWorldStepPerRobot/N: the same robots in a team's world (SimWorld::team: they collide with
+// each other), on a grid 0.5 m apart and cruising together; reported per robot step and as the
+// team's real_time_factor (the whole team's simulated time over wall time).
+void BM_TeamWorldStepPerRobot(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  const std::unique_ptr<omni::plant::SimWorld> world = omni::plant::SimWorld::team(omni::plant::ArenaConfig{}, kDtS);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  for (int i = 0; i < n; ++i) {
+    omni::plant::RobotConfig config;
+    config.firmware.command_timeout_s = 0.0;
+    config.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};
+    config.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
+    config.sim.seed = static_cast<std::uint64_t>(i + 1);
+    config.sim.start_pose = {0.5 * (i % side), 0.5 * (i / side), 0.0};
+    (void)world->add(config).send(
+        omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
+  }
+  for (int k = 0; k < 2000; ++k) {
+    world->step();
+  }
+  for (auto _ : state) {
+    world->step();
+  }
+  const double robot_steps = static_cast<double>(n) * static_cast<double>(state.iterations());
+  state.counters["robot_step_ns"] =
+      benchmark::Counter(robot_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TeamWorldStepPerRobot)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
 
 }  // namespace
 

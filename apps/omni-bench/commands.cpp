@@ -425,6 +425,9 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   }
   std::error_code ignored;
   fs::remove(bench::runs_file(dir, true), ignored);  // an earlier sweep's (--force)
+  if (resume.columns.empty()) {
+    fs::remove(partial, ignored);  // rows of an earlier sweep's, or none: this one starts afresh
+  }
   bench::write_file_atomic(dir / "scenario.yaml", scenario_yaml);
   bench::write_file_atomic(dir / "robot.yaml", "# " + loaded.robot_path + "\n" + robot_yaml);
   bench::write_file_atomic(dir / "sweep.json", bench::sweep_json(plan, {}, {}));

@@ -103,7 +103,8 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, P
   fixture.shape = &hull;
   fixture.density = 0.0f;
   fixture.friction = 0.3f;
-  fixture.filter.groupIndex = kRobotGroup;  // robots sharing a world never collide
+  // Robots sharing a world never collide, but for a team's (0: Box2D's default, everything collides).
+  fixture.filter.groupIndex = world_->robots_collide_ ? std::int16_t{0} : kRobotGroup;
   chassis_->CreateFixture(&fixture);
   if (!lifted_) {
     b2MassData mass;

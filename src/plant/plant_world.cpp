@@ -10,9 +10,12 @@ constexpr int kBox2dPositionIterations = 3;
 
 }  // namespace
 
-PlantWorld::PlantWorld() : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {}
+PlantWorld::PlantWorld(bool robots_collide)
+    : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))), robots_collide_(robots_collide) {}
 
-PlantWorld::PlantWorld(const ArenaConfig& arena) : PlantWorld() { add_arena(arena); }
+PlantWorld::PlantWorld(const ArenaConfig& arena, bool robots_collide) : PlantWorld(robots_collide) {
+  add_arena(arena);
+}
 
 PlantWorld::~PlantWorld() = default;
 

@@ -9,13 +9,17 @@ namespace omni::plant {
 SimWorld::SimWorld(const ArenaConfig& arena, double physics_dt_s)
     : world_(arena), dt_s_(physics_dt_s) {}
 
-SimWorld::SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first)
-    : dt_s_(physics_dt_s), arena_after_first_(arena_after_first) {
+SimWorld::SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first, bool robots_collide)
+    : world_(robots_collide), dt_s_(physics_dt_s), arena_after_first_(arena_after_first) {
   world_.arena_ = arena_after_first;  // what add() checks against; the bodies come after the robot
 }
 
 std::unique_ptr<SimWorld> SimWorld::for_one(const ArenaConfig& arena, double physics_dt_s) {
-  return std::unique_ptr<SimWorld>(new SimWorld(physics_dt_s, arena));
+  return std::unique_ptr<SimWorld>(new SimWorld(physics_dt_s, arena, false));
+}
+
+std::unique_ptr<SimWorld> SimWorld::team(const ArenaConfig& arena, double physics_dt_s) {
+  return std::unique_ptr<SimWorld>(new SimWorld(physics_dt_s, arena, true));
 }
 
 SimWorld::~SimWorld() {
@@ -30,7 +34,7 @@ SimRobot& SimWorld::add(const RobotConfig& config, OnTick on_tick) {
   if (!same_arena(config.arena, world_.arena())) {
     throw std::invalid_argument("arena: not the arena of the world the robot is to join");
   }
-  if (arena_after_first_ && world_.robots() > 0) {
+  if (arena_after_first_ && !world_.robots_collide() && world_.robots() > 0) {
     throw std::invalid_argument("this world is one robot's own: it takes no other");
   }
   Member m;

@@ -3,9 +3,11 @@
 // leave mid-run; a robot that does not fit the world is refused.
 #include "omni/plant/sim_world.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -198,6 +200,84 @@ TEST(SimWorldTest, APoolSharesOneWorldOnAnOpenFloorAndGivesEachRobotWithWallsIts
   pool.step();
   EXPECT_EQ(in_open.steps(), 1);
   EXPECT_EQ(in_walled.steps(), 1);
+}
+
+// A team's world (robots collide) of one robot is the robot alone, walls, corners and posts too.
+TEST(SimWorldTest, ATeamOfOneRobotGivesTheNumbersItGivesAlone) {
+  for (const Drive& d : kDrives) {
+    const std::unique_ptr<SimWorld> team = SimWorld::team(pen(), 0.001);
+    std::vector<unsigned char> seen;
+    SimRobot* r = nullptr;
+    r = &team->add(robot(d, pen()), [&seen, &r] { record(*r, seen); });
+    (void)r->send(firmware::make_command(d.mode, d.a, d.b, d.c, 1));
+    const std::vector<unsigned char> want = alone(d, 300, pen());
+    while (seen.size() < want.size()) {
+      team->step();
+    }
+    EXPECT_TRUE(seen == want) << "drive of seed " << d.seed;
+  }
+}
+
+// The world-frame momentum of a robot's chassis, from its ground truth.
+Eigen::Vector2d momentum(const SimRobot& r, double mass_kg) {
+  const GroundTruth g = r.ground_truth();
+  const double c = std::cos(g.X_WB.theta);
+  const double s = std::sin(g.X_WB.theta);
+  return mass_kg * Eigen::Vector2d(c * g.twist_B.vx - s * g.twist_B.vy, s * g.twist_B.vx + c * g.twist_B.vy);
+}
+
+// Two robots driven at each other: in a team's world they collide and stop against each other; the
+// impact's step conserves their momentum but for the floor's small impulses in that step, and leaves
+// them with no closing speed (Box2D's restitution of 0). In any other world they pass through.
+TEST(SimWorldTest, TwoRobotsDrivenHeadOnInATeamsWorldCollideAndStop) {
+  for (const bool team : {true, false}) {
+    const std::unique_ptr<SimWorld> world =
+        team ? SimWorld::team(ArenaConfig{}, 0.001) : std::make_unique<SimWorld>(ArenaConfig{}, 0.001);
+    RobotConfig a;
+    a.firmware.command_timeout_s = 0.0;
+    a.sim.start_pose = {-0.4, 0.0, 0.0};
+    RobotConfig b = a;
+    b.sim.seed = 2;
+    b.sim.start_pose = {0.4, 0.0, std::numbers::pi};  // facing a
+    SimRobot& ra = world->add(a);
+    SimRobot& rb = world->add(b);
+    for (SimRobot* r : {&ra, &rb}) {
+      (void)r->send(firmware::make_command(Mode::kBodyTwist, 0.5, 0.0, 0.0, 1));
+    }
+    const double m = a.chassis.mass_kg;
+    bool hit = false;
+    for (int step = 0; step < 4000 && !hit; ++step) {
+      const Eigen::Vector2d pa = momentum(ra, m);
+      const Eigen::Vector2d pb = momentum(rb, m);
+      const double closing = (pa.x() - pb.x()) / m;
+      world->step();
+      hit = ra.ground_truth().contact;
+      if (hit) {
+        const Eigen::Vector2d dpa = momentum(ra, m) - pa;
+        const Eigen::Vector2d dpb = momentum(rb, m) - pb;
+        EXPECT_GT(closing, 0.5);  // they were closing at about 2 x 0.5 m/s
+        EXPECT_GT(dpa.norm(), 0.4 * m * closing / 2.0);  // the impact took most of a's momentum
+        EXPECT_LT((dpa + dpb).norm(), 0.05 * dpa.norm());  // what one lost the other took
+        EXPECT_LT(std::abs(momentum(ra, m).x() - momentum(rb, m).x()) / m, 0.1 * closing);  // no bounce
+        EXPECT_TRUE(rb.ground_truth().contact);
+      }
+    }
+    EXPECT_EQ(hit, team) << (team ? "the team's robots never met" : "robots of a sweep's world collided");
+    if (!team) {
+      continue;
+    }
+    for (int step = 0; step < 1000; ++step) {
+      world->step();
+    }
+    const GroundTruth ga = ra.ground_truth();
+    const GroundTruth gb = rb.ground_truth();
+    const double gap = gb.X_WB.x - ga.X_WB.x;
+    EXPECT_GT(gap, 2.0 * a.chassis.collision_radius_m - 0.01);  // against each other, not through
+    EXPECT_LT(gap, 2.0 * a.chassis.collision_radius_m + 0.01);
+    EXPECT_LT(std::hypot(ga.twist_B.vx, ga.twist_B.vy), 0.05);  // stopped, pushing
+    EXPECT_LT(std::hypot(gb.twist_B.vx, gb.twist_B.vy), 0.05);
+    EXPECT_GT(ga.contact_impulse_n_s, 0.5);
+  }
 }
 
 }  // namespace

@@ -17,8 +17,9 @@ namespace omni::plant {
 
 class PlantWorld {
  public:
-  /// A floor with the arena's walls and posts.
-  explicit PlantWorld(const ArenaConfig& arena);
+  /// A floor with the arena's walls and posts. robots_collide: the robots in it collide with each
+  /// other (a team); else they pass through each other and meet only the arena.
+  explicit PlantWorld(const ArenaConfig& arena, bool robots_collide = false);
   ~PlantWorld();
   PlantWorld(const PlantWorld&) = delete;
   PlantWorld& operator=(const PlantWorld&) = delete;
@@ -26,6 +27,7 @@ class PlantWorld {
   [[nodiscard]] const ArenaConfig& arena() const noexcept { return arena_; }
   /// Robots in it now.
   [[nodiscard]] std::size_t robots() const noexcept { return robots_; }
+  [[nodiscard]] bool robots_collide() const noexcept { return robots_collide_; }
 
   /// Advances every body one step of h seconds (b2World::Step, 8 velocity and 3 position
   /// iterations).
@@ -34,12 +36,14 @@ class PlantWorld {
  private:
   friend class OmniPlant;
   friend class SimWorld;
-  PlantWorld();  // no arena yet: a plant of its own adds it after its chassis (add_arena)
+  // No arena yet: a plant of its own adds it after its chassis (add_arena).
+  explicit PlantWorld(bool robots_collide = false);
   void add_arena(const ArenaConfig& arena);
 
   ArenaConfig arena_;
   std::unique_ptr<b2World> world_;
   std::size_t robots_ = 0;
+  bool robots_collide_ = false;
 };
 
 /// Whether two arenas are the same walls and posts, value for value (robots share a world only

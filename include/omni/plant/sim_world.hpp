@@ -25,6 +25,10 @@ class SimWorld {
   /// A world for one robot with this arena, built as the robot's own world is (its chassis, then
   /// the arena): the robot's numbers are its numbers alone. A second robot is refused.
   [[nodiscard]] static std::unique_ptr<SimWorld> for_one(const ArenaConfig& arena, double physics_dt_s);
+  /// A team's world: its robots collide with each other, the walls and the posts. Built as a robot's
+  /// own world is (the first robot's chassis, then the arena), so that a team of one gives the
+  /// numbers of the robot alone, bit for bit.
+  [[nodiscard]] static std::unique_ptr<SimWorld> team(const ArenaConfig& arena, double physics_dt_s);
   ~SimWorld();
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
@@ -47,7 +51,9 @@ class SimWorld {
 
   [[nodiscard]] std::size_t size() const noexcept { return robots_.size(); }
   /// False for a world of one robot's own (for_one).
-  [[nodiscard]] bool shared() const noexcept { return !arena_after_first_; }
+  [[nodiscard]] bool shared() const noexcept { return !arena_after_first_ || world_.robots_collide(); }
+  /// Whether its robots collide with each other (team).
+  [[nodiscard]] bool robots_collide() const noexcept { return world_.robots_collide(); }
   /// Whether a robot has been in it.
   [[nodiscard]] bool used() const noexcept { return arena_added_ || !robots_.empty(); }
   [[nodiscard]] double physics_dt_s() const noexcept { return dt_s_; }
@@ -58,7 +64,7 @@ class SimWorld {
     std::unique_ptr<SimRobot> robot;
     std::shared_ptr<OnTick> on_tick;  // shared: a step's list keeps it while a callback removes it
   };
-  SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first);
+  SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first, bool robots_collide);
   PlantWorld world_;
   double dt_s_;
   std::optional<ArenaConfig> arena_after_first_;  // for_one: the arena, added after the robot
