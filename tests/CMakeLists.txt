@@ -48,7 +48,7 @@ omni_add_gtest(NAME motion_test
   LIBS omni::motion omni::core)
 
 omni_add_gtest(NAME plant_test
-  SOURCES plant/box_lcp_test.cpp plant/sim_world_test.cpp plant/dc_motor_test.cpp
+  SOURCES plant/box_lcp_test.cpp plant/sim_world_test.cpp plant/ball_test.cpp plant/dc_motor_test.cpp
           plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
           plant/robot_config_test.cpp plant/robot_warnings_test.cpp plant/free_parameters_test.cpp
           plant/controllers_test.cpp

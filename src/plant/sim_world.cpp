@@ -1,6 +1,9 @@
 #include "omni/plant/sim_world.hpp"
 
 #include <algorithm>
+#include <memory>
+
+#include <box2d/box2d.h>
 #include <stdexcept>
 #include <string>
 
@@ -57,11 +60,53 @@ void SimWorld::remove(const SimRobot& robot) {
   }
 }
 
+Ball& SimWorld::add_ball(const BallConfig& config, double x_m, double y_m) {
+  validate(config);
+  if (!world_.robots_collide()) {
+    throw std::invalid_argument("a ball: only in a team's world, where robots collide (SimWorld::team)");
+  }
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.bullet = true;          // a kicked ball must not pass through a thin wall
+  def.fixedRotation = true;   // its spin is not modelled (ball.hpp)
+  def.allowSleep = false;
+  def.position.Set(static_cast<float>(x_m), static_cast<float>(y_m));
+  def.userData.pointer = 1;   // a ball, not a robot (Ball::after_step counts robots)
+  b2Body* body = world_.world_->CreateBody(&def);
+  b2CircleShape shape;
+  shape.m_radius = static_cast<float>(config.radius_m);
+  b2FixtureDef fixture;
+  fixture.shape = &shape;
+  fixture.density = 0.0f;
+  fixture.friction = static_cast<float>(config.friction);
+  fixture.restitution = static_cast<float>(config.restitution);
+  fixture.restitutionThreshold = 0.1f;
+  body->CreateFixture(&fixture);
+  b2MassData mass;
+  mass.mass = static_cast<float>(config.mass_kg);
+  mass.center.SetZero();
+  mass.I = static_cast<float>(0.4 * config.mass_kg * config.radius_m * config.radius_m);
+  body->SetMassData(&mass);
+  if (arena_after_first_ && !arena_added_) {
+    world_.add_arena(*arena_after_first_);  // the first body in the world, then the arena
+    arena_added_ = true;
+  }
+  balls_.push_back(std::unique_ptr<Ball>(new Ball(body, config)));
+  balls_.back()->place(x_m, y_m);
+  return *balls_.back();
+}
+
 void SimWorld::step() {
   for (const Member& m : robots_) {
     m.robot->plant_->begin_step();
   }
+  for (const std::unique_ptr<Ball>& b : balls_) {
+    b->before_step(dt_s_);
+  }
   world_.step(dt_s_);
+  for (const std::unique_ptr<Ball>& b : balls_) {
+    b->after_step();
+  }
   due_.clear();
   for (const Member& m : robots_) {
     m.robot->plant_->end_step();

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "omni/plant/ball.hpp"
 #include "omni/plant/plant_world.hpp"
 #include "omni/plant/robot_config.hpp"
 #include "omni/plant/sim_robot.hpp"
@@ -44,9 +45,15 @@ class SimWorld {
   /// Takes the robot out of the world and destroys it.
   void remove(const SimRobot& robot);
 
-  /// One physics step of every robot in the world: their motors and wheel contacts, one Box2D
-  /// step, then their wall contacts, encoders and, where due, firmware ticks; then, in the order
-  /// the robots were added, the on_tick of each robot that ticked.
+  /// Puts a ball at (x, y), at rest, in a team's world (robots, walls and posts push it).
+  /// @throws omni::ConfigError naming the field (validate(BallConfig)); std::invalid_argument in a
+  /// world that is not a team's (its robots would meet the ball but not each other).
+  Ball& add_ball(const BallConfig& config, double x_m, double y_m);
+  [[nodiscard]] const std::vector<std::unique_ptr<Ball>>& balls() const noexcept { return balls_; }
+
+  /// One physics step of every robot in the world: their motors and wheel contacts and the balls'
+  /// rolling resistance, one Box2D step, then their wall contacts, encoders and, where due,
+  /// firmware ticks; then, in the order the robots were added, the on_tick of each robot that ticked.
   void step();
 
   [[nodiscard]] std::size_t size() const noexcept { return robots_.size(); }
@@ -70,6 +77,7 @@ class SimWorld {
   std::optional<ArenaConfig> arena_after_first_;  // for_one: the arena, added after the robot
   bool arena_added_ = false;
   std::vector<Member> robots_;
+  std::vector<std::unique_ptr<Ball>> balls_;  // after world_: gone before it
   std::vector<std::shared_ptr<OnTick>> due_;
 };
 
