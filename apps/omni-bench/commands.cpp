@@ -415,7 +415,23 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
     dir = args.out_dir;
     if (args.resume && fs::exists(dir / "sweep.json")) {
       resume = bench::resume_point(dir, plan);
+      if (resume.torn_row) {
+        std::fprintf(stderr, "omni-bench: %s: its last row was half-written (the sweep was killed while it "
+                             "wrote it): dropped, and that run runs again\n",
+                     bench::runs_file(dir, false).c_str());
+      }
     } else {
+      const auto unfinished = [&dir]() {
+        try {
+          return fs::exists(dir / "sweep.json") && !bench::read_sweep_plan(dir).finished;
+        } catch (const std::exception&) {
+          return false;  // not a sweep's plan: prepare_run_folder says what it holds
+        }
+      };
+      if (!args.force && (fs::exists(bench::runs_file(dir, false)) || unfinished())) {
+        throw std::invalid_argument("--out " + dir.string() + ": holds a sweep that did not finish; --resume goes on with it, "
+                                    "--force starts over");
+      }
       bench::prepare_run_folder(dir, args.force, "--out");
     }
   }
@@ -434,8 +450,8 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
 
   const int todo = shard.size(args.runs) - resume.recorded;
   if (resume.recorded > 0) {
-    std::fprintf(stderr, "omni-bench: resuming: %d of the shard's %d runs are in %s; %d to run\n", resume.recorded,
-                 shard.size(args.runs), partial.c_str(), todo);
+    std::fprintf(stderr, "omni-bench: resuming: %d of the shard's %d runs are recorded in %s; %d to run\n",
+                 resume.recorded, shard.size(args.runs), dir.c_str(), todo);
   }
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto progress = [tty](int done, int total) {
@@ -492,7 +508,7 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   if (args.json) {
     std::cout << json;
   } else {
-    print_sweep(plan, stats, left);
+    print_sweep(plan, stats, left, !args.out_dir.empty());
   }
   bool within = true;
   if (args.check || !args.junit.empty()) {
@@ -509,7 +525,7 @@ int merge_command(const MergeArgs& args) {
       throw std::invalid_argument("--out " + args.out_dir + ": is one of the shard folders; give another folder");
     }
   }
-  bench::prepare_run_folder(args.out_dir, args.force, "--out");
+  bench::check_run_folder(args.out_dir, args.force, "--out");  // merge_sweeps makes it once the shards pass
   const bench::SweepPlan plan = bench::merge_sweeps(shards, args.out_dir);
   const fs::path table = bench::runs_file(args.out_dir, true);
   const bench::RunStats stats = bench::summarize_file(table);

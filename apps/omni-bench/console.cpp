@@ -118,7 +118,8 @@ void print_metrics(const bench::ScenarioResult& result) {
   }
 }
 
-void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& r, const bench::SweepFolderCounts& counts) {
+void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& r, const bench::SweepFolderCounts& counts,
+                 bool resumable) {
   std::printf("%-52s %6s %11s %11s %11s %11s %11s %11s %11s %7s %7s\n", "metric", "count", "mean", "sd",
               "min", "p5", "p50", "p95", "max", "min run", "max run");
   std::map<int, std::uint64_t> extremes;  // run -> seed
@@ -139,7 +140,11 @@ void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& r, const b
     }
     std::printf("the runs at a min or max: %s\nrerun one: %s --seed SEED\n", runs.c_str(), plan.rerun.c_str());
   }
-  if (plan.shard.count > 1) {
+  if (!plan.finished) {
+    std::printf("not finished: %d of the %d runs%s recorded%s\n", r.rows, plan.shard.size(plan.runs),
+                plan.shard.count > 1 ? " of the shard" : "",
+                resumable ? "; the same command with --resume runs the rest" : "");
+  } else if (plan.shard.count > 1) {
     std::printf("shard %d/%d: %d of the sweep's %d runs; `omni-bench merge` joins the shards\n", plan.shard.index,
                 plan.shard.count, r.rows, plan.runs);
   }

@@ -107,6 +107,9 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
       ++next_to_record;
       sink(std::move(*run));
     }
+    if (cut_short) {
+      return;  // not a run done: the progress counts the runs recorded or to be
+    }
     const int finished = ++done;
     if (o.progress) {
       o.progress(finished, todo);

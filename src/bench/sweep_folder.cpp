@@ -158,6 +158,7 @@ ResumePoint resume_point(const fs::path& dir, const SweepPlan& plan) {
     ++out.recorded;
     out.keep_bytes = reader.offset();
   }
+  out.torn_row = reader.torn_tail();
   if (out.recorded > plan.shard.size(plan.runs)) {
     throw std::invalid_argument("--resume " + dir.string() + ": holds " + std::to_string(out.recorded) +
                                 " runs, more than the shard's " + std::to_string(plan.shard.size(plan.runs)));
@@ -219,19 +220,25 @@ SweepPlan merge_sweeps(const std::vector<fs::path>& shards, const fs::path& out)
                                   "'s: not rows of one scenario");
     }
   }
+  const bool made = !fs::exists(out);
   fs::create_directories(out);
   const fs::path partial = runs_file(out, false);
-  // A merge refused half-way leaves no rows behind.
+  // A merge refused half-way leaves no rows behind, nor the folder it made.
   struct RemoveUnlessKept {
     const fs::path& path;
+    const fs::path& folder;
+    bool made;
     bool keep = false;
     ~RemoveUnlessKept() {
       std::error_code ignored;
       if (!keep) {
         fs::remove(path, ignored);
+        if (made) {
+          fs::remove(folder, ignored);  // only if empty
+        }
       }
     }
-  } cleanup{partial};
+  } cleanup{partial, out, made};
   {
     RunTableWriter writer(partial, readers.front()->columns(), 0);
     RunRow row;
@@ -310,7 +317,18 @@ std::optional<SweepShard> shard_from_environment(const std::function<const char*
     }
     return v;
   };
-  if (const auto id = value("SLURM_ARRAY_TASK_ID")) {
+  const auto slurm_id = value("SLURM_ARRAY_TASK_ID");
+  const auto k8s_index = value("JOB_COMPLETION_INDEX");
+  if (slurm_id && k8s_index) {
+    throw std::invalid_argument("SLURM_ARRAY_TASK_ID=" + *slurm_id + " and JOB_COMPLETION_INDEX=" + *k8s_index +
+                                ": both engines' shards are in the environment; give --shard I/K");
+  }
+  if (slurm_id && shards) {
+    throw std::invalid_argument("--shards " + std::to_string(*shards) + " with SLURM_ARRAY_TASK_ID=" + *slurm_id +
+                                ": a Slurm array gives its own count (SLURM_ARRAY_TASK_COUNT); --shards is for "
+                                "JOB_COMPLETION_INDEX; give --shard I/K to choose the shard yourself");
+  }
+  if (const auto& id = slurm_id) {
     std::string names = "SLURM_ARRAY_TASK_ID=" + *id;
     const auto count = value("SLURM_ARRAY_TASK_COUNT");
     const auto min = value("SLURM_ARRAY_TASK_MIN");
@@ -335,7 +353,7 @@ std::optional<SweepShard> shard_from_environment(const std::function<const char*
     }
     return SweepShard{i, k};
   }
-  if (const auto index = value("JOB_COMPLETION_INDEX")) {
+  if (const auto& index = k8s_index) {
     const std::string name = "JOB_COMPLETION_INDEX=" + *index;
     if (!shards) {
       throw std::invalid_argument(name + ": the shard count is not in the environment: give --shards K "

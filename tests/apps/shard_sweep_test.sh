@@ -99,6 +99,30 @@ done
 refused "--resume of another sweep's folder" "its sweep is another one (runs 40 vs 30" \
   sweep $scenario --runs 30 --shard 1/2 --out "$work/killed" --resume
 
+# An unfinished sweep's folder without --resume: refused, pointing at --resume (--force would lose it).
+"$bench" sweep $scenario --runs 40 --jobs 1 --out "$work/stopped" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 200); do
+  [[ -f $work/stopped/runs.csv.partial && $(wc -l < "$work/stopped/runs.csv.partial") -ge 3 ]] && break
+  sleep 0.05
+done
+kill -INT $pid
+wait $pid
+rc=$?
+[[ $rc -eq 1 ]] && echo "ok: an interrupted sweep exits 1" || fail "an interrupted sweep exits $rc, not 1"
+grep -q '"finished": false' "$work/stopped/sweep.json" || fail "the interrupted sweep's sweep.json does not say it did not finish"
+refused "an unfinished sweep's folder without --resume" "holds a sweep that did not finish; --resume goes on with it" \
+  sweep $scenario --runs 40 --jobs 1 --out "$work/stopped"
+printf '9,1' >> "$work/stopped/runs.csv.partial"
+"$bench" sweep $scenario --runs 40 --jobs 2 --out "$work/stopped" --resume > /dev/null 2>"$work/resume2.err" ||
+  fail "--resume of the interrupted sweep failed"
+grep -q "its last row was half-written" "$work/resume2.err" || fail "--resume does not say it dropped a half-written row"
+"$bench" sweep $scenario --runs 40 --jobs 2 --out "$work/unstopped" > /dev/null 2>&1
+cmp -s "$work/stopped/runs.csv" "$work/unstopped/runs.csv" && echo "ok: resumed after Ctrl-C" || fail "resumed after Ctrl-C differs"
+# A refused merge makes no folder.
+"$bench" merge "$work/k3/0" "$work/k3/1" --out "$work/never" > /dev/null 2>&1
+[[ ! -e $work/never ]] && echo "ok: a refused merge leaves no folder" || fail "a refused merge left $work/never"
+
 # The engines' variables.
 SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=2 \
   "$bench" sweep $scenario --runs $runs --jobs 1 --out "$work/slurm1" > /dev/null 2>"$work/slurm.err" || fail "a Slurm task's sweep failed"

@@ -240,6 +240,14 @@ TEST(ShardTest, SlurmAndKubernetesVariablesGiveTheShardOrAreRefusedByName) {
   EXPECT_NE(refusal({{"JOB_COMPLETION_INDEX", "5"}}).find("give --shards K"), std::string::npos);
   EXPECT_NE(refusal({{"JOB_COMPLETION_INDEX", "8"}}, 8).find("below the shard count"), std::string::npos);
   EXPECT_NE(refusal({}, 8).find("only with JOB_COMPLETION_INDEX"), std::string::npos);
+  // Two sources of one shard are one too many: refused, never one silently chosen.
+  EXPECT_NE(refusal({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "0"},
+                     {"SLURM_ARRAY_TASK_MAX", "2"}},
+                    5)
+                .find("--shards 5 with SLURM_ARRAY_TASK_ID=1"),
+            std::string::npos);
+  EXPECT_NE(refusal({{"SLURM_ARRAY_TASK_ID", "1"}, {"JOB_COMPLETION_INDEX", "2"}}).find("both engines"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -107,7 +107,9 @@ TEST(SweepTest, ARunCutShortByAnInterruptIsNotRecordedAndTheRestNeverStart) {
     c.sim.seed = seed;
     return std::unique_ptr<link::RobotLink>(new InterruptingLink(c, interrupted));
   };
-  const SweepResult dut = sweep(short_triangle(), make, 9, 4, 1, {}, &interrupted);
+  int progress_calls = 0;
+  const SweepResult dut = sweep(short_triangle(), make, 9, 4, 1, [&](int, int) { ++progress_calls; }, &interrupted);
+  EXPECT_EQ(progress_calls, 0);         // a run cut short is not a run done
   EXPECT_EQ(dut.runs_interrupted, 1);   // run 0, cut at its 30th tick: not the robot's result
   EXPECT_EQ(dut.incomplete_runs, 0);
   EXPECT_EQ(dut.runs_not_started, 3);   // runs 1..3

@@ -50,6 +50,7 @@ struct ResumePoint {
   int recorded = 0;                 ///< the shard's first runs done
   std::vector<std::string> columns; ///< runs.csv's (empty: no row yet)
   std::uint64_t keep_bytes = 0;     ///< the file's length up to its last whole row
+  bool torn_row = false;            ///< a half-written last row follows (cut away on resume)
 };
 
 /// Reads the rows of a folder whose plan matches `plan` (else refused, naming the key that differs
@@ -75,6 +76,7 @@ SweepPlan merge_sweeps(const std::vector<std::filesystem::path>& shards,
 /// SLURM_ARRAY_TASK_ID with SLURM_ARRAY_TASK_COUNT, _MIN and _MAX (an array of ids 0..COUNT-1:
 /// anything else is refused, naming the variables), or Kubernetes' JOB_COMPLETION_INDEX with
 /// shards (the Job's completions; the environment does not hold it). `from` says where it came from.
+/// Both engines' variables at once, or shards beside Slurm's, are refused.
 /// @throws std::invalid_argument naming the variables.
 [[nodiscard]] std::optional<SweepShard> shard_from_environment(
     const std::function<const char*(const char*)>& getenv, std::optional<int> shards, std::string* from);
