@@ -111,7 +111,7 @@ omni_part(NAME sim_link
 omni_part(NAME bench
   SOURCES src/bench/experiment.cpp src/bench/kinematics_check.cpp src/bench/metrics.cpp src/bench/path_distance.cpp
           src/bench/paper_report.cpp src/bench/run_output.cpp src/bench/runner.cpp
-          src/bench/scenario.cpp src/bench/sweep.cpp src/bench/run_table.cpp src/bench/sweep_folder.cpp src/bench/fault_link.cpp src/bench/csv_replay.cpp
+          src/bench/scenario.cpp src/bench/sweep.cpp src/bench/run_table.cpp src/bench/sweep_folder.cpp src/bench/team.cpp src/bench/fault_link.cpp src/bench/csv_replay.cpp
           src/bench/motion_reference.cpp src/bench/pose_estimator.cpp src/bench/odometry_budget.cpp
           src/bench/odometry_calibration.cpp src/bench/expectations.cpp
   PUBLIC omni::core omni::link
@@ -268,7 +268,7 @@ endif()
 # rig: how a bench reaches its robot (in process or over LCM) and records the robot that ran; the
 # wiring the apps share.
 omni_part(NAME rig
-  SOURCES src/rig/rig.cpp src/rig/budget.cpp src/rig/calibration.cpp
+  SOURCES src/rig/rig.cpp src/rig/budget.cpp src/rig/calibration.cpp src/rig/team.cpp
   PUBLIC omni::bench omni::sim_link omni::lcm_link omni::config)
 if(OMNI_BUILD_AVR)
   target_link_libraries(omni_rig PRIVATE omni::avr)

@@ -75,7 +75,7 @@ omni_add_gtest(NAME bench_test
 target_compile_definitions(bench_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 omni_add_gtest(NAME rig_test
-  SOURCES rig/rig_test.cpp rig/budget_test.cpp rig/calibration_test.cpp
+  SOURCES rig/rig_test.cpp rig/budget_test.cpp rig/calibration_test.cpp rig/team_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
 target_compile_definitions(rig_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -41,6 +41,42 @@ const CaseResult* ScenarioResult::find(const std::string& case_name) const {
   return nullptr;
 }
 
+Task<CaseResult> run_case_measured_async(std::unique_ptr<link::RobotLink> link, const Scenario& scenario, Case c,
+                                         std::uint64_t seed, ScenarioOptions options) {
+  FaultLink* faults = nullptr;
+  if (scenario.faults.any()) {
+    auto wrapped = std::make_unique<FaultLink>(std::move(link), scenario.faults, seed);
+    faults = wrapped.get();
+    link = std::move(wrapped);
+  }
+  MetricsAccumulator metrics(scenario, link->info(), sequence_of(scenario, c));
+  RunOptions run_options;
+  run_options.progress = options.progress;
+  run_options.cancel = options.cancel;
+  run_options.keep_ticks = options.keep_ticks;
+  run_options.sink = &metrics;
+  run_options.motion = options.motion;
+  run_options.plan_ahead_points = options.plan_ahead_points;
+  if (options.tick_callback_for) {
+    run_options.on_tick = options.tick_callback_for(c);
+  }
+  CaseResult out;
+  out.run = co_await run_case_async(*link, scenario, c, seed, run_options);
+  out.metrics = metrics.finish(out.run);
+  for (const auto& [name, value] : link->measurements()) {
+    out.metrics.set(name, value);
+  }
+  if (faults != nullptr) {
+    const FaultLink::Counts& n = faults->counts();
+    out.metrics.set("faults.commands_lost", static_cast<double>(n.commands_lost));
+    out.metrics.set("faults.commands_delayed", static_cast<double>(n.commands_delayed));
+    out.metrics.set("faults.telemetry_lost", static_cast<double>(n.telemetry_lost));
+    out.metrics.set("faults.telemetry_duplicated", static_cast<double>(n.telemetry_duplicated));
+    out.metrics.set("faults.telemetry_reordered", static_cast<double>(n.telemetry_reordered));
+  }
+  co_return out;
+}
+
 Task<ScenarioResult> run_scenario_async(const Scenario& scenario, LinkFactory make_link,
                                         std::uint64_t seed, ScenarioOptions options) {
   ScenarioResult result;
@@ -56,38 +92,7 @@ Task<ScenarioResult> run_scenario_async(const Scenario& scenario, LinkFactory ma
   const std::vector<Case> cases = cases_of(scenario);  // named: a coroutine's frame holds it
   for (const Case& c : cases) {
     std::unique_ptr<link::RobotLink> link = make_link(c, seed);
-    FaultLink* faults = nullptr;
-    if (scenario.faults.any()) {
-      auto wrapped = std::make_unique<FaultLink>(std::move(link), scenario.faults, seed);
-      faults = wrapped.get();
-      link = std::move(wrapped);
-    }
-    MetricsAccumulator metrics(scenario, link->info(), sequence_of(scenario, c));
-    RunOptions run_options;
-    run_options.progress = options.progress;
-    run_options.cancel = options.cancel;
-    run_options.keep_ticks = options.keep_ticks;
-    run_options.sink = &metrics;
-    run_options.motion = options.motion;
-    run_options.plan_ahead_points = options.plan_ahead_points;
-    if (options.tick_callback_for) {
-      run_options.on_tick = options.tick_callback_for(c);
-    }
-    CaseResult out;
-    out.run = co_await run_case_async(*link, scenario, c, seed, run_options);
-    out.metrics = metrics.finish(out.run);
-    for (const auto& [name, value] : link->measurements()) {
-      out.metrics.set(name, value);
-    }
-    if (faults != nullptr) {
-      const FaultLink::Counts& n = faults->counts();
-      out.metrics.set("faults.commands_lost", static_cast<double>(n.commands_lost));
-      out.metrics.set("faults.commands_delayed", static_cast<double>(n.commands_delayed));
-      out.metrics.set("faults.telemetry_lost", static_cast<double>(n.telemetry_lost));
-      out.metrics.set("faults.telemetry_duplicated", static_cast<double>(n.telemetry_duplicated));
-      out.metrics.set("faults.telemetry_reordered", static_cast<double>(n.telemetry_reordered));
-    }
-    result.cases.push_back(std::move(out));
+    result.cases.push_back(co_await run_case_measured_async(std::move(link), scenario, c, seed, options));
     if (!result.cases.back().run.complete) {
       break;
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <utility>
 
 #include <box2d/box2d.h>
 #include <stdexcept>
@@ -94,6 +95,61 @@ Ball& SimWorld::add_ball(const BallConfig& config, double x_m, double y_m) {
   balls_.push_back(std::unique_ptr<Ball>(new Ball(body, config)));
   balls_.back()->place(x_m, y_m);
   return *balls_.back();
+}
+
+std::vector<const SimRobot*> SimWorld::robots() const {
+  std::vector<const SimRobot*> out;
+  for (const Member& m : robots_) {
+    out.push_back(m.robot.get());
+  }
+  return out;
+}
+
+std::vector<SimWorld::RobotContact> SimWorld::robot_contacts() const {
+  std::vector<RobotContact> out;
+  if (!world_.robots_collide()) {
+    return out;
+  }
+  const auto robot_of = [this](const b2Body* body) -> std::ptrdiff_t {
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      if (robots_[i].robot->plant_->chassis_ == body) {
+        return static_cast<std::ptrdiff_t>(i);
+      }
+    }
+    return -1;
+  };
+  for (const b2Contact* c = world_.world_->GetContactList(); c != nullptr; c = c->GetNext()) {
+    if (!c->IsTouching()) {
+      continue;
+    }
+    std::ptrdiff_t a = robot_of(c->GetFixtureA()->GetBody());
+    std::ptrdiff_t b = robot_of(c->GetFixtureB()->GetBody());
+    if (a < 0 || b < 0) {
+      continue;
+    }
+    if (a > b) {
+      std::swap(a, b);
+    }
+    double impulse = 0.0;
+    const b2Manifold* manifold = c->GetManifold();
+    for (int k = 0; k < manifold->pointCount; ++k) {
+      impulse += manifold->points[k].normalImpulse;
+    }
+    out.push_back({robots_[static_cast<std::size_t>(a)].robot.get(), robots_[static_cast<std::size_t>(b)].robot.get(),
+                   impulse});
+  }
+  std::sort(out.begin(), out.end(), [this](const RobotContact& x, const RobotContact& y) {
+    const auto index = [this](const SimRobot* r) {
+      for (std::size_t i = 0; i < robots_.size(); ++i) {
+        if (robots_[i].robot.get() == r) {
+          return i;
+        }
+      }
+      return robots_.size();
+    };
+    return std::pair(index(x.a), index(x.b)) < std::pair(index(y.a), index(y.b));
+  });
+  return out;
 }
 
 void SimWorld::step() {

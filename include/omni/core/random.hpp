@@ -16,6 +16,7 @@ enum class RandomStream : std::uint64_t {
   kSweep = 5,          ///< the seed of each run of a sweep
   kFaults = 6,         ///< the fault layer's draws (losses, delays, duplicates), per case
   kCamera = 7,         ///< the overhead camera's noise and dropped frames, per case
+  kTeam = 8,           ///< the seed of each robot of a team but the first
 };
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche (Steele et al., 2014).

@@ -121,6 +121,7 @@ class OmniPlant {
   [[nodiscard]] std::int64_t contact_solve_failures() const noexcept { return contact_solve_failures_; }
 
  private:
+  friend class SimWorld;  // a team's world finds its robots' chassis in its contacts
   void solve_contacts(double v[3]) noexcept;
   void solve_contacts_skidding(double v[3], const double w_star[3], const double friction_cap[3],
                                const double j_v[3], unsigned mask_guess,

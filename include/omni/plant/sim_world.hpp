@@ -51,6 +51,18 @@ class SimWorld {
   Ball& add_ball(const BallConfig& config, double x_m, double y_m);
   [[nodiscard]] const std::vector<std::unique_ptr<Ball>>& balls() const noexcept { return balls_; }
 
+  /// Two robots touching after the last step, in the order they were added, and the normal
+  /// impulse between them in that step.
+  struct RobotContact {
+    const SimRobot* a;
+    const SimRobot* b;
+    double impulse_n_s;
+  };
+  /// The robots touching each other now (none but in a team's world).
+  [[nodiscard]] std::vector<RobotContact> robot_contacts() const;
+  /// The robots, in the order they were added.
+  [[nodiscard]] std::vector<const SimRobot*> robots() const;
+
   /// One physics step of every robot in the world: their motors and wheel contacts and the balls'
   /// rolling resistance, one Box2D step, then their wall contacts, encoders and, where due,
   /// firmware ticks; then, in the order the robots were added, the on_tick of each robot that ticked.

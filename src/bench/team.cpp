@@ -1,0 +1,40 @@
+#include "omni/bench/team.hpp"
+
+#include <algorithm>
+
+#include "async_runs.hpp"
+#include "omni/core/random.hpp"
+
+namespace omni::bench {
+
+std::uint64_t team_seed(std::uint64_t seed, std::size_t member) {
+  return member == 0 ? seed : derive_seed(seed, RandomStream::kTeam, static_cast<std::uint64_t>(member));
+}
+
+ScenarioResult run_team(const Scenario& scenario, const std::vector<Case>& members, TeamWorld& world,
+                        std::uint64_t seed, const ScenarioOptions& options) {
+  ScenarioResult result;
+  result.scenario = scenario;
+  result.seed = seed;
+  std::vector<Task<CaseResult>> tasks;  // kept to the end: each holds its robot in the world
+  tasks.reserve(members.size());
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const std::uint64_t s = team_seed(seed, i);
+    tasks.push_back(run_case_measured_async(world.make_link(i, members[i], s), scenario, members[i], s, options));
+    tasks.back().start();
+  }
+  while (!std::all_of(tasks.begin(), tasks.end(), [](const Task<CaseResult>& t) { return t.done(); })) {
+    world.step();
+  }
+  for (Task<CaseResult>& t : tasks) {
+    result.cases.push_back(t.take());
+  }
+  CaseResult team;
+  team.run.case_name = "team";
+  team.run.complete = true;
+  team.metrics = world.metrics();
+  result.cases.push_back(std::move(team));
+  return result;
+}
+
+}  // namespace omni::bench
