@@ -282,8 +282,32 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 namespace {
 
-std::string reason_in(const RunRow& row, const std::string& column) {
-  for (const auto& [name, why] : row.reasons) {
+// Rows by column: what the statistics read (13 bytes a run, and 8 a value).
+struct Columns {
+  std::vector<std::string> names;
+  std::vector<int> run;
+  std::vector<std::uint64_t> seed;
+  std::vector<char> completed;
+  std::vector<std::vector<double>> values;  // [column][row]
+  std::vector<std::pair<std::string, std::string>> model_reasons;  // the first complete row's
+  bool any_complete = false;
+
+  void add(RunRow& row, std::size_t first) {
+    run.push_back(row.run);
+    seed.push_back(row.seed);
+    completed.push_back(row.completed ? 1 : 0);
+    for (std::size_t c = 0; c < values.size(); ++c) {
+      values[c].push_back(first + c < row.values.size() ? row.values[first + c] : NAN);
+    }
+    if (row.completed && !any_complete) {
+      model_reasons = std::move(row.reasons);
+      any_complete = true;
+    }
+  }
+};
+
+std::string reason_in(const Columns& t, const std::string& column) {
+  for (const auto& [name, why] : t.model_reasons) {
     if (name == column) {
       return why;
     }
@@ -291,43 +315,36 @@ std::string reason_in(const RunRow& row, const std::string& column) {
   return {};
 }
 
-// Every column of table into out.
-void summarize_columns(const RunTable& table, RunStats& out) {
-  const RunRow* model = nullptr;  // the first complete row
-  for (const RunRow& r : table.rows) {
-    if (r.completed) {
-      model = &r;
-      break;
-    }
-  }
-  if (model == nullptr) {
+// Every column into out.
+void summarize_columns(const Columns& t, RunStats& out) {
+  if (!t.any_complete) {
     return;
   }
   std::vector<double> values;
-  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+  for (std::size_t c = 0; c < t.names.size(); ++c) {
     Summary s;
-    s.name = table.columns[c];
+    s.name = t.names[c];
     values.clear();
-    for (const RunRow& r : table.rows) {
-      const double v = r.completed && c < r.values.size() ? r.values[c] : NAN;
+    for (std::size_t k = 0; k < t.run.size(); ++k) {
+      const double v = t.completed[k] != 0 ? t.values[c][k] : NAN;
       if (!std::isfinite(v)) {
         continue;
       }
       if (values.empty() || v < s.min) {
         s.min = v;
-        s.min_run = r.run;
-        s.min_seed = r.seed;
+        s.min_run = t.run[k];
+        s.min_seed = t.seed[k];
       }
       if (values.empty() || v > s.max) {
         s.max = v;
-        s.max_run = r.run;
-        s.max_seed = r.seed;
+        s.max_run = t.run[k];
+        s.max_seed = t.seed[k];
       }
       values.push_back(v);
     }
     s.count = static_cast<int>(values.size());
     if (values.empty()) {  // a row of NaN says less than its reason
-      out.unmeasured.push_back({s.name, reason_in(*model, s.name)});
+      out.unmeasured.push_back({s.name, reason_in(t, s.name)});
       continue;
     }
     std::sort(values.begin(), values.end());
@@ -355,10 +372,15 @@ void summarize_columns(const RunTable& table, RunStats& out) {
 RunStats summarize(const RunTable& table) {
   RunStats out;
   out.rows = static_cast<int>(table.rows.size());
+  Columns t;
+  t.names = table.columns;
+  t.values.resize(table.columns.size());
   for (const RunRow& r : table.rows) {
     out.incomplete_runs += r.completed ? 0 : 1;
+    RunRow copy = r;
+    t.add(copy, 0);
   }
-  summarize_columns(table, out);
+  summarize_columns(t, out);
   return out;
 }
 
@@ -379,30 +401,25 @@ RunStats summarize_file(const std::filesystem::path& runs_csv, std::size_t value
   // Read once per group of columns that fits the budget; the counts come with the first.
   for (std::size_t first = 0; first == 0 || first < columns.size(); first += group) {
     const std::size_t last = std::min(columns.size(), first + group);
-    RunTable table;
-    table.columns.assign(columns.begin() + static_cast<std::ptrdiff_t>(first),
-                         columns.begin() + static_cast<std::ptrdiff_t>(last));
-    table.rows.reserve(rows);
+    Columns t;
+    t.names.assign(columns.begin() + static_cast<std::ptrdiff_t>(first),
+                   columns.begin() + static_cast<std::ptrdiff_t>(last));
+    t.values.resize(last - first);
+    for (std::vector<double>& v : t.values) {
+      v.reserve(rows);
+    }
+    t.run.reserve(rows);
+    t.seed.reserve(rows);
+    t.completed.reserve(rows);
     RunTableReader reader(runs_csv);
     RunRow row;
-    bool reasons_kept = false;  // only the first complete row's are used
-    while (reader.next(row, first, last, !reasons_kept)) {
+    while (reader.next(row, first, last, !t.any_complete)) {
       if (first == 0) {
         out.incomplete_runs += row.completed ? 0 : 1;
       }
-      RunRow kept;  // this group's columns only
-      kept.run = row.run;
-      kept.seed = row.seed;
-      kept.completed = row.completed;
-      kept.values.assign(row.values.begin() + static_cast<std::ptrdiff_t>(first),
-                         row.values.begin() + static_cast<std::ptrdiff_t>(last));
-      if (row.completed && !reasons_kept) {
-        kept.reasons = std::move(row.reasons);
-        reasons_kept = true;
-      }
-      table.rows.push_back(std::move(kept));
+      t.add(row, first);
     }
-    summarize_columns(table, out);
+    summarize_columns(t, out);
     if (last == columns.size()) {
       break;
     }
