@@ -134,8 +134,8 @@ int omni::apps::bench_main(int argc, char** argv) {
                                                  "and robot.yaml here");
   sweep->add_flag("--force", sweep_args.force, "write into a folder that holds an earlier sweep");
   sweep->add_option("--shard", sweep_args.shard,
-                    "I/K: run only the runs i with i mod K == I, for `merge` (default: from "
-                    "SLURM_ARRAY_TASK_ID/_COUNT, else the whole sweep)");
+                    "I/K: run only the runs i with i mod K == I, into --out's folder, for `merge` (default: "
+                    "from SLURM_ARRAY_TASK_ID/_COUNT, else the whole sweep; docs/sweeps.md)");
   sweep->add_option("--shards", sweep_args.shards,
                     "K, the shard count, with Kubernetes' JOB_COMPLETION_INDEX as the shard's index")
       ->check(CLI::Range(1, 1000000));
@@ -151,7 +151,7 @@ int omni::apps::bench_main(int argc, char** argv) {
   CLI::App* merge = app.add_subcommand(
       "merge", "Merge the folders of a sweep's shards (sweep --shard I/K --out DIR) into the folder of "
                "the whole sweep: the same sweep.json and runs.csv, byte for byte, as one sweep writes.");
-  merge->add_option("shards", merge_args.shards, "the shard folders, every shard once")
+  merge->add_option("shards", merge_args.shards, "the shard folders, every shard once, in any order")
       ->required()->check(CLI::ExistingDirectory);
   merge->add_option("--out", merge_args.out_dir, "write the merged sweep here")->required();
   merge->add_flag("--force", merge_args.force, "write into a folder that holds an earlier sweep");
