@@ -86,17 +86,21 @@ void BM_SimRobotStep(benchmark::State& state) {
 }
 BENCHMARK(BM_SimRobotStep);
 
-// BM_WorldStepPerRobot/N: N such robots (each its own seed) in one SimWorld, one SimWorld::step an
-// iteration; reported per robot step (robot_step_ns) and as each robot's real_time_factor.
-void BM_WorldStepPerRobot(benchmark::State& state) {
+// N cruising robots (each its own seed; on a grid 0.5 m apart when spread) in the world, stepped
+// past their run-up, then one SimWorld::step an iteration; reported per robot step (robot_step_ns)
+// and as the world's real_time_factor (its simulated time over wall time).
+void step_robots_in(benchmark::State& state, omni::plant::SimWorld& world, bool spread) {
   const auto n = static_cast<int>(state.range(0));
-  omni::plant::SimWorld world(omni::plant::ArenaConfig{}, kDtS);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   for (int i = 0; i < n; ++i) {
     omni::plant::RobotConfig config;
     config.firmware.command_timeout_s = 0.0;
     config.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};
     config.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
     config.sim.seed = static_cast<std::uint64_t>(i + 1);
+    if (spread) {
+      config.sim.start_pose = {0.5 * (i % side), 0.5 * (i / side), 0.0};
+    }
     (void)world.add(config).send(
         omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
   }
@@ -112,36 +116,20 @@ void BM_WorldStepPerRobot(benchmark::State& state) {
   state.counters["real_time_factor"] =
       benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+// BM_WorldStepPerRobot/N: N such robots in one SimWorld (a sweep's: they never collide), one Box2D
+// step for all of them.
+void BM_WorldStepPerRobot(benchmark::State& state) {
+  omni::plant::SimWorld world(omni::plant::ArenaConfig{}, kDtS);
+  step_robots_in(state, world, false);
+}
 BENCHMARK(BM_WorldStepPerRobot)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
 
 // BM_TeamWorldStepPerRobot/N: the same robots in a team's world (SimWorld::team: they collide with
-// each other), on a grid 0.5 m apart and cruising together; reported per robot step and as the
-// team's real_time_factor (the whole team's simulated time over wall time).
+// each other), on a grid 0.5 m apart and cruising together.
 void BM_TeamWorldStepPerRobot(benchmark::State& state) {
-  const auto n = static_cast<int>(state.range(0));
   const std::unique_ptr<omni::plant::SimWorld> world = omni::plant::SimWorld::team(omni::plant::ArenaConfig{}, kDtS);
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-  for (int i = 0; i < n; ++i) {
-    omni::plant::RobotConfig config;
-    config.firmware.command_timeout_s = 0.0;
-    config.tolerances.wheel_radius_scale = {1.0, 1.003, 0.997};
-    config.tolerances.motor_constant_scale = {1.0, 0.95, 1.05};
-    config.sim.seed = static_cast<std::uint64_t>(i + 1);
-    config.sim.start_pose = {0.5 * (i % side), 0.5 * (i / side), 0.0};
-    (void)world->add(config).send(
-        omni::firmware::make_command(omni::firmware::Mode::kWheelSpeeds, 0.0, 10.0, -10.0));
-  }
-  for (int k = 0; k < 2000; ++k) {
-    world->step();
-  }
-  for (auto _ : state) {
-    world->step();
-  }
-  const double robot_steps = static_cast<double>(n) * static_cast<double>(state.iterations());
-  state.counters["robot_step_ns"] =
-      benchmark::Counter(robot_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["real_time_factor"] =
-      benchmark::Counter(kDtS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  step_robots_in(state, *world, true);
 }
 BENCHMARK(BM_TeamWorldStepPerRobot)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
 
