@@ -6,6 +6,7 @@
 // status; its telemetry stays in sequence (from 1, +1 a tick, within each epoch; an epoch only
 // grows, by one a reset); the PWM stays within its limit.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -80,6 +81,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const omni::plant::RobotConfig config;
   omni::link::SimNode node(bus, config, {"f", true, "fuzz", {}, {}});
   std::int64_t asked = 0;    // ticks asked by valid step requests
+  // What the steps asked may cost: at most kSimulated_s of the robot's time an input (the longest
+  // period it may tick at times the ticks), so that no input outlasts libFuzzer's timeout under
+  // the sanitizers (48 requests of 1000 ticks at a 1 s period would be 48 M physics steps).
+  constexpr double kSimulated_s = 60.0;
+  double longest_period_s = config.firmware.period_s;
+  double simulated_s = 0.0;
   int params_sent = 0;       // parameter updates that decode
   std::int32_t seq = 0;
   for (int op = 0; op < 48 && !in.done(); ++op) {
@@ -96,6 +103,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::uint8_t size_pick = in.u8();
         m.ticks = size_pick == 255 ? 1000 : size_pick == 254 ? 1001 : static_cast<std::int8_t>(in.u8());
         if (m.ticks >= 1 && m.ticks <= 1000) {
+          if (simulated_s + m.ticks * longest_period_s > kSimulated_s) {
+            break;  // over the input's budget: not sent
+          }
+          simulated_s += m.ticks * longest_period_s;
           asked += m.ticks;
         }
         bus.publish("f/STEP", &m);
@@ -121,6 +132,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         m.lifted = static_cast<std::int8_t>(in.u8() % 3) - 1;
         m.period_s = in.value();
         m.set_period = (flags & 8) != 0;
+        if (m.set_period && std::isfinite(m.period_s) && m.period_s > longest_period_s) {
+          longest_period_s = std::min(m.period_s, 1.0);  // firmware.period_s's upper bound
+        }
         m.release = (flags & 16) != 0;
         ++params_sent;
         bus.publish("f/PARAMS", &m);
