@@ -526,14 +526,13 @@ int merge_command(const MergeArgs& args) {
     }
   }
   bench::check_run_folder(args.out_dir, args.force, "--out");  // merge_sweeps makes it once the shards pass
-  const bench::SweepPlan plan = bench::merge_sweeps(shards, args.out_dir);
-  const fs::path table = bench::runs_file(args.out_dir, true);
-  const bench::RunStats stats = bench::summarize_file(table);
+  const bench::MergedSweep merged = bench::merge_sweeps(shards, args.out_dir);
+  const bench::RunStats& stats = merged.stats;
   if (args.json) {
     std::ifstream in(fs::path(args.out_dir) / "sweep.json");
     std::cout << in.rdbuf();
   } else {
-    print_sweep(plan, stats, {});
+    print_sweep(merged.plan, stats, {});
     std::printf("merged %zu shards: %d runs into %s\n", shards.size(), stats.rows, args.out_dir.c_str());
   }
   return stats.incomplete_runs == 0 ? 0 : kExitFailed;

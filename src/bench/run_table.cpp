@@ -292,7 +292,7 @@ struct Columns {
   std::vector<std::pair<std::string, std::string>> model_reasons;  // the first complete row's
   bool any_complete = false;
 
-  void add(RunRow& row, std::size_t first) {
+  void add(const RunRow& row, std::size_t first) {
     run.push_back(row.run);
     seed.push_back(row.seed);
     completed.push_back(row.completed ? 1 : 0);
@@ -300,7 +300,7 @@ struct Columns {
       values[c].push_back(first + c < row.values.size() ? row.values[first + c] : NAN);
     }
     if (row.completed && !any_complete) {
-      model_reasons = std::move(row.reasons);
+      model_reasons = row.reasons;
       any_complete = true;
     }
   }
@@ -377,8 +377,7 @@ RunStats summarize(const RunTable& table) {
   t.values.resize(table.columns.size());
   for (const RunRow& r : table.rows) {
     out.incomplete_runs += r.completed ? 0 : 1;
-    RunRow copy = r;
-    t.add(copy, 0);
+    t.add(r, 0);
   }
   summarize_columns(t, out);
   return out;

@@ -166,7 +166,7 @@ ResumePoint resume_point(const fs::path& dir, const SweepPlan& plan) {
   return out;
 }
 
-SweepPlan merge_sweeps(const std::vector<fs::path>& shards, const fs::path& out) {
+MergedSweep merge_sweeps(const std::vector<fs::path>& shards, const fs::path& out) {
   if (shards.empty()) {
     throw std::invalid_argument("merge: no shard folders given");
   }
@@ -285,8 +285,9 @@ SweepPlan merge_sweeps(const std::vector<fs::path>& shards, const fs::path& out)
   SweepPlan merged = first;
   merged.shard = SweepShard{};
   merged.finished = true;
-  write_file_atomic(out / "sweep.json", sweep_json(merged, summarize_file(runs_file(out, true)), {}));
-  return merged;
+  RunStats stats = summarize_file(runs_file(out, true));
+  write_file_atomic(out / "sweep.json", sweep_json(merged, stats, {}));
+  return {merged, std::move(stats)};
 }
 
 SweepShard parse_shard(const std::string& text, const std::string& option) {

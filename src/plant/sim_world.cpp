@@ -110,7 +110,7 @@ std::vector<SimWorld::RobotContact> SimWorld::robot_contacts() const {
   if (!world_.robots_collide()) {
     return out;
   }
-  const auto robot_of = [this](const b2Body* body) -> std::ptrdiff_t {
+  const auto index_of = [this](const b2Body* body) -> std::ptrdiff_t {
     for (std::size_t i = 0; i < robots_.size(); ++i) {
       if (robots_[i].robot->plant_->chassis_ == body) {
         return static_cast<std::ptrdiff_t>(i);
@@ -118,37 +118,33 @@ std::vector<SimWorld::RobotContact> SimWorld::robot_contacts() const {
     }
     return -1;
   };
+  struct Found {
+    std::ptrdiff_t a, b;
+    double impulse_n_s;
+  };
+  std::vector<Found> found;
   for (const b2Contact* c = world_.world_->GetContactList(); c != nullptr; c = c->GetNext()) {
     if (!c->IsTouching()) {
       continue;
     }
-    std::ptrdiff_t a = robot_of(c->GetFixtureA()->GetBody());
-    std::ptrdiff_t b = robot_of(c->GetFixtureB()->GetBody());
+    const std::ptrdiff_t a = index_of(c->GetFixtureA()->GetBody());
+    const std::ptrdiff_t b = index_of(c->GetFixtureB()->GetBody());
     if (a < 0 || b < 0) {
       continue;
-    }
-    if (a > b) {
-      std::swap(a, b);
     }
     double impulse = 0.0;
     const b2Manifold* manifold = c->GetManifold();
     for (int k = 0; k < manifold->pointCount; ++k) {
       impulse += manifold->points[k].normalImpulse;
     }
-    out.push_back({robots_[static_cast<std::size_t>(a)].robot.get(), robots_[static_cast<std::size_t>(b)].robot.get(),
-                   impulse});
+    found.push_back({std::min(a, b), std::max(a, b), impulse});
   }
-  std::sort(out.begin(), out.end(), [this](const RobotContact& x, const RobotContact& y) {
-    const auto index = [this](const SimRobot* r) {
-      for (std::size_t i = 0; i < robots_.size(); ++i) {
-        if (robots_[i].robot.get() == r) {
-          return i;
-        }
-      }
-      return robots_.size();
-    };
-    return std::pair(index(x.a), index(x.b)) < std::pair(index(y.a), index(y.b));
-  });
+  std::sort(found.begin(), found.end(),
+            [](const Found& x, const Found& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
+  for (const Found& f : found) {
+    out.push_back({robots_[static_cast<std::size_t>(f.a)].robot.get(), robots_[static_cast<std::size_t>(f.b)].robot.get(),
+                   f.impulse_n_s});
+  }
   return out;
 }
 

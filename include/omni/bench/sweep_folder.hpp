@@ -64,10 +64,13 @@ struct ResumePoint {
 /// order, copied line for line, sweep.json from the merged rows, scenario.yaml and robot.yaml of
 /// the first shard. Refuses, naming the folders: a folder that is not a finished shard, shards of
 /// another scenario, robot, master seed, run count or shard count, a shard given twice, a shard
-/// missing, a row out of its place. Returns the merged plan.
+/// missing, a row out of its place.
 /// @throws std::invalid_argument for what is refused, std::runtime_error for what cannot be read.
-SweepPlan merge_sweeps(const std::vector<std::filesystem::path>& shards,
-                       const std::filesystem::path& out);
+struct MergedSweep {
+  SweepPlan plan;  ///< the whole sweep's
+  RunStats stats;  ///< of its rows, as its sweep.json has them
+};
+MergedSweep merge_sweeps(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& out);
 
 /// A shard from "I/K" (--shard). @throws std::invalid_argument naming the option.
 [[nodiscard]] SweepShard parse_shard(const std::string& text, const std::string& option = "--shard");
