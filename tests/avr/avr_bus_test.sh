@@ -12,9 +12,13 @@ start_bus_test "$1" "$2" "$3"
 sim=$!
 pids+=($sim)
 sleep 0.5
+# A lockstep request waits --link-timeout for its reply: 3 s, as the other lockstep tests, since
+# under a loaded CI the default 0.5 s once ran out on a reset (the stop-35 CI run).
 "$bin/omni-bench" run fig9-forward --link lcm --lockstep --name board --lcm-url "$url" --seed 3 \
-  --json > "$work/lcm.json" 2>"$work/lcm.err"
-check "a lockstep run against omni-sim --avr completes" test $? -eq 0
+  --link-timeout 3 --json > "$work/lcm.json" 2>"$work/lcm.err"
+rc=$?
+[ $rc -eq 0 ] || cat "$work/lcm.err"
+check "a lockstep run against omni-sim --avr completes" test $rc -eq 0
 "$bin/omni-bench" run fig9-forward --link avr --seed 3 --json > "$work/inproc.json" 2>"$work/inproc.err"
 check "the same run in process completes" test $? -eq 0
 check "over LCM in lockstep it gives the in-process metrics exactly (the board.* ones stay in process)" \
@@ -29,7 +33,7 @@ PY
 check "omni-sim says which firmware it runs" grep -q "emulated ATmega2560" "$work/sim.log"
 # Four cases: four resets, each a fresh board booted from reset, as in process.
 "$bin/omni-bench" run table3-limits --link lcm --lockstep --name board --lcm-url "$url" \
-  --json > "$work/lcm3.json" 2>"$work/lcm3.err"
+  --link-timeout 3 --json > "$work/lcm3.json" 2>"$work/lcm3.err" || cat "$work/lcm3.err"
 "$bin/omni-bench" run table3-limits --link avr --json > "$work/inproc3.json" 2>"$work/inproc3.err"
 check "a reset over the bus starts a fresh board: table3-limits' four cases equal the in-process ones" \
   python3 - "$work/lcm3.json" "$work/inproc3.json" <<'PY'
