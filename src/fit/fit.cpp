@@ -20,6 +20,8 @@
 #include "omni/link/sim_link.hpp"
 #include "omni/rig/rig.hpp"
 
+#include "fit_shared.hpp"
+
 namespace omni::fit {
 namespace {
 
@@ -31,9 +33,6 @@ constexpr double kFirstStep = 0.05;
 // Restarts of the simplex from its best, while a restart lowers the cost by this share or more.
 constexpr int kRestarts = 8;
 constexpr double kRestartGain = 0.005;
-// A direction the records cannot see: the scaled normal matrix's least eigenvalue below this share
-// of its greatest.
-constexpr double kFlatShare = 1e-8;
 // The length of the blocks the replays' score is cut into for its covariance: long beside the
 // residuals' memory (lag 50 ticks correlation 0.26), short beside a record (blocks of 0.25-1 s gave
 // the same errors; 2 s, five blocks a record, too small ones).
@@ -43,10 +42,6 @@ constexpr double kBlockS = 1.0;
 double scale_of(const plant::FreeParameter& p, double start) {
   const double span = p.bounds.hi - p.bounds.lo;
   return std::abs(start) > 1e-12 ? std::abs(start) : 1e-2 * span;
-}
-
-double lower_of(const plant::FreeParameter& p) {
-  return p.bounds.lo_open ? p.bounds.lo + 1e-6 * (p.bounds.hi - p.bounds.lo) : p.bounds.lo;
 }
 
 const char* nlopt_words(nlopt_result r) {

@@ -14,15 +14,14 @@
 #include "omni/core/checks.hpp"
 #include "omni/plant/dc_motor.hpp"
 
+#include "fit_shared.hpp"
+
 namespace omni::fit {
 namespace {
 
 // A pair of intervals is dropped where the current may have reached this share of the driver's
 // limit (the plant then holds the current, not the voltage).
 constexpr double kCurrentShare = 0.9;
-// The regression's scaled normal matrix: a least eigenvalue below this share of the greatest is a
-// direction the records do not excite (one speed only: kS and kV not told apart).
-constexpr double kFlatShare = 1e-8;
 // Passes of the instrumental-variable refinement after least squares (converged by the third).
 constexpr int kInstrumentPasses = 4;
 // The least speed a row's intervals need, in counts per period as well as kMinSpeedRadPerS: above
@@ -59,10 +58,6 @@ KeyParts split_key(const std::string& key) {
     parts.mirror = std::stoi(key.substr(tilde + 1)) - 1;
   }
   return parts;
-}
-
-double lower_of(const plant::FreeParameter& p) {
-  return p.bounds.lo_open ? p.bounds.lo + 1e-6 * (p.bounds.hi - p.bounds.lo) : p.bounds.lo;
 }
 
 // Wheel w's series in a record on a stand; robot its case's robot, instance that robot's.
