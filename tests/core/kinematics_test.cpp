@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -11,15 +10,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+
 namespace omni {
 namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
+using omni::testing::kPi;
 constexpr double kPaperTol = 0.01;  // the paper prints two decimals
-constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 TEST(OmniKinematicsTest, Section42InverseGivesThePapersWheelSpeeds) {

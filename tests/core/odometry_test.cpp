@@ -2,19 +2,20 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "../support/constants.hpp"
 
 namespace omni {
 namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kExactTol = 1e-12;
-constexpr double kPi = std::numbers::pi;
+using omni::testing::kExactTol;
+using omni::testing::kPi;
 constexpr double kCpr = 550.0;  // 11 pulses per motor turn x 50 gear ratio
 
 // Drives the robot with a constant body twist for about t seconds (a whole number of steps h), producing the integer

@@ -2,17 +2,18 @@
 #include "omni/core/random.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+
 namespace omni {
 namespace {
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
+using omni::testing::kPi;
 constexpr double kIntegratedTol = 1e-9;
-constexpr double kPi = std::numbers::pi;
 
 void expect_pose_near(const Pose2& actual, const Pose2& expected, double tol) {
   EXPECT_NEAR(actual.x, expected.x, tol);

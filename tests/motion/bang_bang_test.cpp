@@ -9,10 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include "plan_tolerance.hpp"
+
 namespace omni::motion {
 namespace {
 
-constexpr double kExactTol = 1e-9;
+using omni::motion::testing::kExactTol;
 constexpr int kCases = 5000;
 
 using Traj = BangBang1D<double>;
@@ -64,7 +66,7 @@ TEST(BangBang1DTest, FromRestItTakesTheClosedFormMinimumTime) {
     EXPECT_NEAR(dut.position(dut.duration()), s1, kExactTol);
     EXPECT_EQ(dut.velocity(dut.duration()), 0.0);
     expect_well_formed(dut, 0.0, v_max, a_max);
-    if (testing::Test::HasFatalFailure()) {
+    if (::testing::Test::HasFatalFailure()) {
       return;
     }
   }
@@ -93,7 +95,7 @@ TEST(BangBang1DTest, FromAnyStartVelocityItEndsAtRestOnTheGoal) {
     const double stop_t = std::abs(v0) / a_max;
     const double stop_s = s0 + v0 * stop_t - 0.5 * (v0 > 0 ? a_max : -a_max) * stop_t * stop_t;
     EXPECT_LE(dut.duration(), stop_t + rest_to_rest_time(s1 - stop_s, v_max, a_max) + 1e-9);
-    if (testing::Test::HasFatalFailure()) {
+    if (::testing::Test::HasFatalFailure()) {
       return;
     }
   }

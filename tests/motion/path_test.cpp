@@ -10,11 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+#include "plan_tolerance.hpp"
+
 namespace omni::motion {
 namespace {
 
-constexpr double kExactTol = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
+using omni::motion::testing::kExactTol;
+using omni::testing::kPi;
 
 TEST(SpeedProfileTest, ReachesItsEndSpeedOverItsDistanceInTheClosedFormTime) {
   // 2 m from 0.2 to 0.4 m/s under v 1, a 0.5: peak sqrt(0.5 * 2 + (0.04 + 0.16) / 2) = 1.049 > 1,

@@ -13,12 +13,14 @@
 
 #include "omni/core/se2.hpp"
 
+#include "../support/constants.hpp"
+
 namespace omni::motion {
 namespace {
 
 using S = State2<double>;
-constexpr double kTickS = 0.015;
-constexpr double kPi = 3.14159265358979323846;
+using omni::testing::kPi;
+using omni::testing::kTickS;
 const Limits<double> kLimits{1.0, 0.8, 6.0, 6.0};
 const TrackerGains<double> kGains{4.0, 4.0};
 

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+
 namespace omni::plant {
 namespace {
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 
 TEST(DcMotorTest, StallCurrentAndTorqueFollowOhmsLaw) {
   const DcMotorParams p;  // K 0.54, R 8, eta 0.7, I_max 2 A
