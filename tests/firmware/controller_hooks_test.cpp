@@ -12,29 +12,19 @@
 
 #include "omni/core/kinematics.hpp"
 #include "omni/firmware/firmware_core.hpp"
-#include "omni/motion/settings.hpp"
 
 #include "core_fixtures.hpp"
 
 namespace omni::firmware {
 namespace {
 
-// The wheels turn at the last PWM times a gain (a crude motor, tick()), counters quantised.
+// The wheels turn at the last PWM times a gain (a crude motor, tick_crude_motor()), counters quantised.
 using LoopHal = testing::AngleHal;
 
-using Core = FirmwareCore<double, LoopHal>;
-
-Core::Config paper_config() {
-  Core::Config c;
-  testing::set_paper_maps(c);
-  motion::Settings settings;
-  settings.lead_s = 0.0;
-  c.motion = settings.follower<double>(c.period_s);
-  return c;
-}
+using testing::AngleCore;
 
 // One period of the crude motor, then a tick.
-void tick(Core& dut, LoopHal& hal) {
+void tick_crude_motor(AngleCore& dut, LoopHal& hal) {
   for (int i = 0; i < 3; ++i) {
     hal.angle[i] += 0.08 * hal.pwm[i] * dut.config().period_s;
   }
@@ -77,12 +67,12 @@ struct PiCopy final : WheelController<double> {
 TEST(ControllerHooksTest, AWheelControllerIsCalledWithTheSetpointsMeasuredSpeedsAndSettings) {
   LoopHal hal;
   Recorder mine;
-  Core dut(paper_config(), hal, &mine);
+  AngleCore dut(testing::paper_motion_config(), hal, &mine);
   ASSERT_EQ(dut.on_command(make_command(Mode::kWheelSpeeds, 5.0, -5.0, 2.0, 1)), CommandStatus::kAccepted);
   mine.output[0] = 40.0;
   mine.output[1] = -40.0;
   mine.output[2] = 10.4;
-  tick(dut, hal);
+  tick_crude_motor(dut, hal);
   ASSERT_EQ(mine.inputs.size(), 1u);
   const WheelControlInput<double>& in = mine.inputs.back();
   EXPECT_EQ(in.setpoint_rad_s[0], 5.0);
@@ -97,13 +87,13 @@ TEST(ControllerHooksTest, AWheelControllerIsCalledWithTheSetpointsMeasuredSpeeds
   EXPECT_EQ(hal.pwm[1], -40);
   EXPECT_EQ(hal.pwm[2], 10);
   // The wheels turned at the PWM: the next tick measures it.
-  tick(dut, hal);
+  tick_crude_motor(dut, hal);
   EXPECT_GT(mine.inputs.back().measured_rad_s[0], 2.0);
   EXPECT_LT(mine.inputs.back().measured_rad_s[1], -2.0);
   EXPECT_EQ(mine.inputs.back().measured_rad_s[0], dut.telemetry().measured_rad_s[0]);
   // New gains reach it.
   ASSERT_TRUE(dut.set_gains(0.5, 0.7));
-  tick(dut, hal);
+  tick_crude_motor(dut, hal);
   EXPECT_EQ(mine.inputs.back().kp, 0.5);
   EXPECT_EQ(mine.inputs.back().ki, 0.7);
 }
@@ -111,12 +101,12 @@ TEST(ControllerHooksTest, AWheelControllerIsCalledWithTheSetpointsMeasuredSpeeds
 TEST(ControllerHooksTest, ItsOutputIsClampedToThePwmLimitAndANanStopsItsWheel) {
   LoopHal hal;
   Recorder mine;
-  Core dut(paper_config(), hal, &mine);
+  AngleCore dut(testing::paper_motion_config(), hal, &mine);
   ASSERT_EQ(dut.on_command(make_command(Mode::kWheelSpeeds, 5.0, 5.0, 5.0, 1)), CommandStatus::kAccepted);
   mine.output[0] = 1e9;
   mine.output[1] = -300.0;
   mine.output[2] = std::numeric_limits<double>::quiet_NaN();
-  tick(dut, hal);
+  tick_crude_motor(dut, hal);
   EXPECT_EQ(hal.pwm[0], 255);
   EXPECT_EQ(hal.pwm[1], -255);
   EXPECT_EQ(hal.pwm[2], 0);
@@ -125,13 +115,13 @@ TEST(ControllerHooksTest, ItsOutputIsClampedToThePwmLimitAndANanStopsItsWheel) {
 TEST(ControllerHooksTest, ItIsResetWhereThePiIsAndNotCalledOutsideTheClosedLoopModes) {
   LoopHal hal;
   Recorder mine;
-  Core dut(paper_config(), hal, &mine);
+  AngleCore dut(testing::paper_motion_config(), hal, &mine);
   const int at_start = mine.resets;
-  tick(dut, hal);  // stopped: a stop resets, the controller is not stepped
+  tick_crude_motor(dut, hal);  // stopped: a stop resets, the controller is not stepped
   EXPECT_TRUE(mine.inputs.empty());
   EXPECT_GT(mine.resets, at_start);
   ASSERT_EQ(dut.on_command(make_command(Mode::kWheelSpeeds, 1.0, 1.0, 1.0, 1)), CommandStatus::kAccepted);
-  tick(dut, hal);
+  tick_crude_motor(dut, hal);
   const int before = mine.resets;
   ASSERT_EQ(dut.on_command(make_command(Mode::kBodyTwist, 0.1, 0.0, 0.0, 2)), CommandStatus::kAccepted);
   EXPECT_EQ(mine.resets, before + 1);  // another mode family
@@ -141,7 +131,7 @@ TEST(ControllerHooksTest, ItIsResetWhereThePiIsAndNotCalledOutsideTheClosedLoopM
   EXPECT_EQ(mine.resets, before + 2);
   const std::size_t steps = mine.inputs.size();
   ASSERT_EQ(dut.on_command(make_command(Mode::kRawPwm, 30.0, 30.0, 30.0, 4)), CommandStatus::kAccepted);
-  tick(dut, hal);
+  tick_crude_motor(dut, hal);
   EXPECT_EQ(mine.inputs.size(), steps);  // raw PWM is open loop
   EXPECT_EQ(hal.pwm[0], 30);
 }
@@ -150,8 +140,8 @@ TEST(ControllerHooksTest, ThePiWrittenAsOnesOwnGivesTheBuiltInNumbersExactly) {
   LoopHal hal_a;
   LoopHal hal_b;
   PiCopy mine;
-  Core builtin(paper_config(), hal_a);
-  Core own(paper_config(), hal_b, &mine);
+  AngleCore builtin(testing::paper_motion_config(), hal_a);
+  AngleCore own(testing::paper_motion_config(), hal_b, &mine);
   const Command<double> commands[] = {make_command(Mode::kWheelSpeeds, 6.0, -3.0, 1.0, 1),
                                       make_command(Mode::kBodyTwist, 0.2, 0.1, 0.5, 2),
                                       make_command(Mode::kStop, 0.0, 0.0, 0.0, 3),
@@ -160,8 +150,8 @@ TEST(ControllerHooksTest, ThePiWrittenAsOnesOwnGivesTheBuiltInNumbersExactly) {
     for (int n = 0; n < 80; ++n) {
       ASSERT_EQ(builtin.on_command(c), CommandStatus::kAccepted);  // sent every tick, as a bench does
       ASSERT_EQ(own.on_command(c), CommandStatus::kAccepted);
-      tick(builtin, hal_a);
-      tick(own, hal_b);
+      tick_crude_motor(builtin, hal_a);
+      tick_crude_motor(own, hal_b);
       for (int i = 0; i < 3; ++i) {
         ASSERT_EQ(hal_a.pwm[i], hal_b.pwm[i]) << "command " << c.sequence << " tick " << n;
       }
@@ -186,12 +176,12 @@ struct FixedTwist final : motion::BodyController<double> {
 TEST(ControllerHooksTest, ABodyControllerReplacesTheTrackerInTheMotionModes) {
   LoopHal hal;
   FixedTwist mine;
-  Core dut(paper_config(), hal, nullptr, &mine);
+  AngleCore dut(testing::paper_motion_config(), hal, nullptr, &mine);
   ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   ASSERT_EQ(dut.on_command(make_command(Mode::kGoto, 0.0, 1.0, 0.0, 1)), CommandStatus::kAccepted);
   EXPECT_GE(mine.resets, 1);  // the goal's segment began
   for (int n = 0; n < 20; ++n) {
-    tick(dut, hal);
+    tick_crude_motor(dut, hal);
   }
   EXPECT_GE(mine.calls, 20);
   // The wheels follow the twist it chose (0.05 m/s along x), not the goal's (along y).
@@ -202,7 +192,7 @@ TEST(ControllerHooksTest, ABodyControllerReplacesTheTrackerInTheMotionModes) {
   }
   EXPECT_EQ(mine.last.hold_s, 0.015);
   EXPECT_GT(mine.last.reference_pose.y, 0.0);  // the plan it is given heads for the goal
-  EXPECT_EQ(mine.last.gains.k_position, paper_config().motion.gains.k_position);
+  EXPECT_EQ(mine.last.gains.k_position, testing::paper_motion_config().motion.gains.k_position);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
-// What the firmware core's tests share: the paper robot's maps for a FirmwareConfig, and a HAL whose
-// encoders count the wheel angles a test turns (quantised as the robot's are).
+// What the firmware core's tests share: the paper robot's maps for a FirmwareConfig and its
+// configurations with and without the motion modes, and a HAL whose encoders count the wheel angles
+// a test turns (quantised as the robot's are), with the core on it.
 
 #include <cmath>
 #include <cstdint>
@@ -8,6 +9,7 @@
 
 #include "omni/core/kinematics.hpp"
 #include "omni/firmware/firmware_core.hpp"
+#include "omni/motion/settings.hpp"
 
 namespace omni::firmware::testing {
 
@@ -21,6 +23,24 @@ inline void set_paper_maps(FirmwareConfig<double>& c) {
       c.odometry_map.m[i][j] = kin.forward_matrix()(i, j) * 2.0 * std::numbers::pi / c.counts_per_rev;
     }
   }
+}
+
+/// The paper robot's firmware configuration: its maps (set_paper_maps), the rest the defaults; the
+/// motion modes off.
+inline FirmwareConfig<double> paper_config() {
+  FirmwareConfig<double> c;
+  set_paper_maps(c);
+  return c;
+}
+
+/// paper_config() with the motion modes on: the default motion settings at its period, without the
+/// lead (it makes up for the wheels' lag, which the tests' plants do not have).
+inline FirmwareConfig<double> paper_motion_config() {
+  FirmwareConfig<double> c = paper_config();
+  motion::Settings settings;
+  settings.lead_s = 0.0;
+  c.motion = settings.follower<double>(c.period_s);
+  return c;
 }
 
 /// Wheel angles a test turns, counted by floor(angle / 2 pi x counts_per_rev); the last PWM kept.
@@ -42,5 +62,8 @@ struct AngleHal {
   uint32_t micros() { return now_us; }
   double battery_v() { return 12.0; }
 };
+
+/// The firmware core on wheels a test turns.
+using AngleCore = FirmwareCore<double, AngleHal>;
 
 }  // namespace omni::firmware::testing

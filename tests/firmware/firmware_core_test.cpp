@@ -12,12 +12,13 @@
 
 #include "omni/core/kinematics.hpp"
 
+#include "../support/constants.hpp"
 #include "core_fixtures.hpp"
 
 namespace omni::firmware {
 namespace {
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 
 // A HAL with a hand-driven clock and counters, recording the last PWM.
 struct FakeHal {
@@ -43,12 +44,6 @@ struct FakeHal {
 
 using Core = FirmwareCore<double, FakeHal>;
 
-Core::Config paper_config() {
-  Core::Config c;
-  testing::set_paper_maps(c);
-  return c;
-}
-
 Command<double> command(Mode mode, double a, double b, double c, uint32_t sequence = 1) {
   return make_command(mode, a, b, c, sequence);
 }
@@ -61,7 +56,7 @@ void tick(Core& dut, FakeHal& hal) {
 
 TEST(FirmwareCoreTest, StartsStoppedWithZeroPwm) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   tick(dut, hal);
   EXPECT_EQ(dut.telemetry().mode, Mode::kStop);
   EXPECT_EQ(hal.pwm[0], 0);
@@ -71,7 +66,7 @@ TEST(FirmwareCoreTest, StartsStoppedWithZeroPwm) {
 
 TEST(FirmwareCoreTest, WheelSpeedModeRunsThePiOnMeasuredCounts) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   ASSERT_EQ(dut.on_command(command(Mode::kWheelSpeeds, 15.0, 0.0, -15.0)),
             CommandStatus::kAccepted);
   // No counts yet: e = 15, u1 = 0.1 * 15 + 0.3 * 15 = 6 PWM; wheel 2 has a zero setpoint: cut to 0.
@@ -92,7 +87,7 @@ TEST(FirmwareCoreTest, WheelSpeedModeRunsThePiOnMeasuredCounts) {
 
 TEST(FirmwareCoreTest, BodyTwistGoesThroughTheMatrix) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   (void)dut.on_command(command(Mode::kBodyTwist, 0.5, 0.0, 0.0));
   tick(dut, hal);
   // Section 4.2: (0.5, 0, 0) -> (0, -8.4904, 8.4904) rad/s.
@@ -103,7 +98,7 @@ TEST(FirmwareCoreTest, BodyTwistGoesThroughTheMatrix) {
 
 TEST(FirmwareCoreTest, RawPwmIsOpenLoopAndClamped) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   EXPECT_EQ(dut.on_command(command(Mode::kRawPwm, 255.0, -100.4, 400.0)),
             CommandStatus::kAccepted);
   tick(dut, hal);
@@ -117,7 +112,7 @@ TEST(FirmwareCoreTest, RawPwmIsOpenLoopAndClamped) {
 
 TEST(FirmwareCoreTest, AbsurdSetpointsAreScaledBackTogether) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   (void)dut.on_command(command(Mode::kWheelSpeeds, 60.0, -30.0, 0.0));
   tick(dut, hal);
   // max_wheel_speed 30: scaled by 0.5, keeping the ratio.
@@ -128,7 +123,7 @@ TEST(FirmwareCoreTest, AbsurdSetpointsAreScaledBackTogether) {
 
 TEST(FirmwareCoreTest, NonFiniteOrUnknownCommandsAreRejectedAndTheLastHolds) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   (void)dut.on_command(command(Mode::kRawPwm, 50.0, 50.0, 50.0, 7));
   EXPECT_EQ(dut.on_command(command(Mode::kRawPwm, std::numeric_limits<double>::quiet_NaN(), 0,
                                    0, 8)),
@@ -144,7 +139,7 @@ TEST(FirmwareCoreTest, NonFiniteOrUnknownCommandsAreRejectedAndTheLastHolds) {
 
 TEST(FirmwareCoreTest, WatchdogCutsThePwmAfterTheTimeoutAndANewCommandClearsIt) {
   FakeHal hal;
-  Core dut(paper_config(), hal);  // timeout 0.5 s
+  Core dut(testing::paper_config(), hal);  // timeout 0.5 s
   (void)dut.on_command(command(Mode::kRawPwm, 100.0, 100.0, 100.0));
   for (int k = 0; k < 33; ++k) {  // 33 * 15 ms = 495 ms: still in time
     tick(dut, hal);
@@ -163,7 +158,7 @@ TEST(FirmwareCoreTest, WatchdogCutsThePwmAfterTheTimeoutAndANewCommandClearsIt) 
 TEST(FirmwareCoreTest, WatchdogSurvivesClockWrap) {
   FakeHal hal;
   hal.now_us = 0xFFFFFFFFu - 100000u;  // 0.1 s before the 32-bit clock wraps
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   (void)dut.on_command(command(Mode::kRawPwm, 100.0, 100.0, 100.0));
   for (int k = 0; k < 20; ++k) {  // 0.3 s, across the wrap
     tick(dut, hal);
@@ -177,7 +172,7 @@ TEST(FirmwareCoreTest, WatchdogSurvivesClockWrap) {
 
 TEST(FirmwareCoreTest, ZeroTimeoutDisablesTheWatchdog) {
   FakeHal hal;
-  Core::Config c = paper_config();
+  Core::Config c = testing::paper_config();
   c.command_timeout_s = 0.0;
   Core dut(c, hal);
   (void)dut.on_command(command(Mode::kRawPwm, 100.0, 100.0, 100.0));
@@ -190,7 +185,7 @@ TEST(FirmwareCoreTest, ZeroTimeoutDisablesTheWatchdog) {
 
 TEST(FirmwareCoreTest, PollTicksOncePerPeriod) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   int ticks = 0;
   for (uint32_t t = 0; t <= 150000; t += 500) {  // a 2 kHz loop() for 150 ms
     hal.now_us = t;
@@ -203,7 +198,7 @@ TEST(FirmwareCoreTest, ALoopHeldUpTicksOnceAndKeepsThePeriodAfter) {
   // The sketch planning a figure-eight held its loop up 343 ms; the missed ticks then ran one after
   // another as fast as the loop came round, each 11 ms after the last where the speeds take 15.
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   hal.now_us = 0;
   ASSERT_TRUE(dut.poll());
   hal.now_us = 343000;  // held up
@@ -221,7 +216,7 @@ TEST(FirmwareCoreTest, ALoopHeldUpTicksOnceAndKeepsThePeriodAfter) {
 
 TEST(FirmwareCoreTest, SetGainsRefusesBadGains) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   EXPECT_TRUE(dut.set_gains(0.2, 0.4));
   EXPECT_EQ(dut.config().ki, 0.4);
   EXPECT_FALSE(dut.set_gains(-1.0, 0.4));
@@ -250,9 +245,9 @@ TEST(FirmwareCoreTest, CheckRefusesEachBadField) {
       {[](Core::Config& c) { c.twist_map.m[1][2] = INFINITY; }, FirmwareConfigError::kTwistMap,
        "firmware.twist_map"},
   };
-  EXPECT_EQ(Core::check(paper_config()), FirmwareConfigError::kNone);
+  EXPECT_EQ(Core::check(testing::paper_config()), FirmwareConfigError::kNone);
   for (const Case& k : cases) {
-    Core::Config c = paper_config();
+    Core::Config c = testing::paper_config();
     k.spoil(c);
     EXPECT_EQ(Core::check(c), k.error) << k.field;
     EXPECT_STREQ(rule_of(Core::check(c)).field, k.field);
@@ -279,7 +274,7 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
        [](Core::Config& c, double v) { c.max_wheel_speed_rad_s = v; }},
   };
   const auto check_with = [](const Case& k, double v) {
-    Core::Config c = paper_config();
+    Core::Config c = testing::paper_config();
     k.set(c, v);
     return Core::check(c);
   };
@@ -292,7 +287,7 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
     EXPECT_EQ(check_with(k, k.rule.hi), FirmwareConfigError::kNone);
     EXPECT_EQ(check_with(k, std::nextafter(k.rule.hi, INFINITY)), k.error);
   }
-  Core::Config c = paper_config();
+  Core::Config c = testing::paper_config();
   c.pwm_limit = static_cast<int16_t>(kPwmLimitRule.lo);
   EXPECT_EQ(Core::check(c), FirmwareConfigError::kNone);
   c.pwm_limit = static_cast<int16_t>(kPwmLimitRule.lo - 1.0);
@@ -300,7 +295,7 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
   EXPECT_EQ(kPwmLimitRule.hi, 32767.0);  // the largest int16_t: FirmwareConfig cannot hold more
 
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   EXPECT_TRUE(dut.set_period(kPeriodRule.hi));
   EXPECT_FALSE(dut.set_period(std::nextafter(kPeriodRule.hi, INFINITY)));
   EXPECT_TRUE(dut.set_gains(kKpRule.hi, kKiRule.hi));
@@ -309,7 +304,7 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
 
 TEST(FirmwareCoreTest, ANewPeriodTakesEffectAndAnAbsurdOneIsRefused) {
   FakeHal hal;
-  Core dut(paper_config(), hal);
+  Core dut(testing::paper_config(), hal);
   EXPECT_EQ(dut.period_us(), 15000u);  // period_s 0.015 s
   EXPECT_FALSE(dut.set_period(0.0));
   EXPECT_FALSE(dut.set_period(2.0));

@@ -9,31 +9,18 @@
 
 #include "omni/core/kinematics.hpp"
 #include "omni/firmware/firmware_core.hpp"
-#include "omni/motion/settings.hpp"
 
 #include "core_fixtures.hpp"
 
 namespace omni::firmware {
 namespace {
 
-using IdealHal = testing::AngleHal;  // the wheels turn exactly at the setpoints (tick())
+using IdealHal = testing::AngleHal;  // the wheels turn exactly at the setpoints (tick_ideal())
 
-using Core = FirmwareCore<double, IdealHal>;
-
-Core::Config config(bool with_motion = true) {
-  Core::Config c;
-  testing::set_paper_maps(c);
-  if (with_motion) {
-    // No lead: the lead makes up for the wheels' lag, which this plant does not have.
-    motion::Settings settings;
-    settings.lead_s = 0.0;
-    c.motion = settings.follower<double>(c.period_s);
-  }
-  return c;
-}
+using testing::AngleCore;
 
 // One period: the wheels turned at the setpoints of the last tick, then the firmware ticks.
-void tick(Core& dut, IdealHal& hal) {
+void tick_ideal(AngleCore& dut, IdealHal& hal) {
   const double period_s = dut.config().period_s;
   for (int i = 0; i < 3; ++i) {
     hal.angle[i] += dut.telemetry().setpoint_rad_s[i] * period_s;
@@ -44,11 +31,11 @@ void tick(Core& dut, IdealHal& hal) {
 
 // Ticks, sending `command` again every tick as a bench does, until the reference has ended and the
 // pose is within 1 cm and 1 deg of goal (or max_ticks).
-int run_until_there(Core& dut, IdealHal& hal, const Command<double>& command, double gx, double gy,
+int run_until_there(AngleCore& dut, IdealHal& hal, const Command<double>& command, double gx, double gy,
                     double gtheta, int max_ticks) {
   for (int n = 1; n <= max_ticks; ++n) {
     EXPECT_EQ(dut.on_command(command), CommandStatus::kAccepted);
-    tick(dut, hal);
+    tick_ideal(dut, hal);
     const Telemetry<double>& t = dut.telemetry();
     if (t.motion_state == MotionState::kEnded && std::hypot(t.pose[0] - gx, t.pose[1] - gy) < 0.01 &&
         std::abs(t.pose[2] - gtheta) < 1.0 * std::numbers::pi / 180.0) {
@@ -60,31 +47,31 @@ int run_until_there(Core& dut, IdealHal& hal, const Command<double>& command, do
 
 TEST(MotionModeTest, IsRefusedByARobotWithoutMotionSettings) {
   IdealHal hal;
-  Core dut(config(false), hal);
+  AngleCore dut(testing::paper_config(), hal);
   EXPECT_EQ(dut.on_command(make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1)), CommandStatus::kRejected);
   EXPECT_EQ(dut.telemetry().commands_rejected, 1u);
-  tick(dut, hal);
+  tick_ideal(dut, hal);
   EXPECT_EQ(dut.telemetry().mode, Mode::kStop);
   EXPECT_EQ(dut.telemetry().motion_state, MotionState::kIdle);
 }
 
 TEST(MotionModeTest, IsRefusedBeforeAPoseGivesTheOdometryItsFrame) {
   IdealHal hal;
-  Core dut(config(), hal);
+  AngleCore dut(testing::paper_motion_config(), hal);
   hal.angle[1] = 3.0;  // the robot moves before anyone gives it a pose: the odometry does not run
-  tick(dut, hal);
+  tick_ideal(dut, hal);
   EXPECT_EQ(dut.on_command(make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1)), CommandStatus::kRejected);
   ASSERT_TRUE(dut.set_pose(2.0, 0.0, 0.0));
-  tick(dut, hal);  // no count moved since the pose: the pose stays
+  tick_ideal(dut, hal);  // no count moved since the pose: the pose stays
   EXPECT_EQ(dut.on_command(make_command(Mode::kGoto, 2.0, 0.0, 0.0, 2)), CommandStatus::kAccepted);
-  tick(dut, hal);
+  tick_ideal(dut, hal);
   EXPECT_NEAR(dut.telemetry().pose[0], 2.0, 1e-12);
   EXPECT_EQ(dut.telemetry().motion_state, MotionState::kEnded);
 }
 
 TEST(MotionModeTest, AGotoOnAnIdealPlantEndsAtItsGoalInTheFrameAPoseSet) {
   IdealHal hal;
-  Core dut(config(), hal);
+  AngleCore dut(testing::paper_motion_config(), hal);
   ASSERT_TRUE(dut.set_pose(1.0, 1.0, 0.0));
   EXPECT_FALSE(dut.set_pose(NAN, 0.0, 0.0));
   const Command<double> go = make_command(Mode::kGoto, 1.5, 0.7, std::numbers::pi / 2.0, 1);
@@ -103,20 +90,20 @@ TEST(MotionModeTest, AGotoOnAnIdealPlantEndsAtItsGoalInTheFrameAPoseSet) {
 
 TEST(MotionModeTest, TheSameCommandAgainKeepsThePlanAndANewOnePlansFromThePoseNow) {
   IdealHal hal;
-  Core dut(config(), hal);
+  AngleCore dut(testing::paper_motion_config(), hal);
   ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   const Command<double> go = make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1);
   ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);
   for (int n = 0; n < 40; ++n) {
     (void)dut.on_command(make_command(Mode::kGoto, 1.0, 0.0, 0.0, static_cast<uint32_t>(n + 2)));
-    tick(dut, hal);
+    tick_ideal(dut, hal);
   }
   const double x_ref = dut.telemetry().reference[0];
   EXPECT_GT(x_ref, 0.1);  // 0.6 s into the plan, not started again each tick
   EXPECT_EQ(dut.telemetry().motion_state, MotionState::kFollowing);
   // Another goal: planned from the pose now, so its reference starts where the robot is.
   (void)dut.on_command(make_command(Mode::kGoto, 0.0, 1.0, 0.0, 99));
-  tick(dut, hal);
+  tick_ideal(dut, hal);
   EXPECT_NEAR(dut.telemetry().reference[0], dut.telemetry().pose[0], 0.01);
   EXPECT_NEAR(dut.telemetry().reference[0], x_ref, 0.03);
   EXPECT_EQ(dut.telemetry().replans, 0u);
@@ -124,7 +111,7 @@ TEST(MotionModeTest, TheSameCommandAgainKeepsThePlanAndANewOnePlansFromThePoseNo
 
 TEST(MotionModeTest, APathNeedsAllItsWaypointsAndPassesThemAll) {
   IdealHal hal;
-  Core dut(config(), hal);
+  AngleCore dut(testing::paper_motion_config(), hal);
   ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   const double first[2][2] = {{0.5, 0.0}, {0.5, 0.5}};
   const double last[1][2] = {{0.0, 0.5}};
@@ -143,7 +130,7 @@ TEST(MotionModeTest, APathNeedsAllItsWaypointsAndPassesThemAll) {
 
 TEST(MotionModeTest, ACircleComesBackToWhereItStarted) {
   IdealHal hal;
-  Core dut(config(), hal);
+  AngleCore dut(testing::paper_motion_config(), hal);
   ASSERT_TRUE(dut.set_pose(0.2, -0.1, 0.3));
   const int ticks = run_until_there(dut, hal, make_command(Mode::kCircle, 0.5, 0.3, 1.0, 1), 0.2, -0.1,
                                     0.3, 4000);
@@ -154,18 +141,18 @@ TEST(MotionModeTest, ACircleComesBackToWhereItStarted) {
 
 TEST(MotionModeTest, TheWatchdogStopsAMotionAndTheNextCommandPlansAgain) {
   IdealHal hal;
-  Core dut(config(), hal);
+  AngleCore dut(testing::paper_motion_config(), hal);
   ASSERT_TRUE(dut.set_pose(0.0, 0.0, 0.0));
   const Command<double> go = make_command(Mode::kGoto, 1.0, 0.0, 0.0, 1);
   ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);
   for (int n = 0; n < 60; ++n) {  // 0.9 s without a command: the watchdog (0.5 s) trips
-    tick(dut, hal);
+    tick_ideal(dut, hal);
   }
   EXPECT_TRUE(dut.telemetry().watchdog_tripped);
   EXPECT_EQ(dut.telemetry().setpoint_rad_s[1], 0.0);
   const double x_stopped = dut.telemetry().pose[0];
   ASSERT_EQ(dut.on_command(go), CommandStatus::kAccepted);  // the same goal: a fresh plan
-  tick(dut, hal);
+  tick_ideal(dut, hal);
   EXPECT_NEAR(dut.telemetry().reference[0], x_stopped, 0.01);
   EXPECT_EQ(dut.telemetry().motion_state, MotionState::kFollowing);
 }

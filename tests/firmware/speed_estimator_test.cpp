@@ -8,10 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+
 namespace omni::firmware {
 namespace {
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 constexpr double kCpr = 550.0;
 constexpr double kPeriodS = 0.015;
 // One count in one period: 2 pi / (550 * 0.015) = 6.283185 / 8.25 = 0.761598 rad/s.

@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+
 namespace omni::firmware {
 namespace {
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 using Pi = VelocityPi<double>;
 
 Pi::Config paper_gains() {
