@@ -13,21 +13,13 @@
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/link/sim_link.hpp"
+#include "../support/sim_factory.hpp"
 #include "../support/stub_link.hpp"
 
 namespace omni::bench {
 namespace {
 
-LinkFactory sim_factory(plant::RobotConfig base = {}) {
-  return [base](const Case& c, std::uint64_t seed) {
-    plant::RobotConfig config = base;
-    config.sim.seed = seed;
-    if (c.overrides.lifted) {
-      config.sim.lifted = *c.overrides.lifted;
-    }
-    return std::unique_ptr<link::RobotLink>(new link::SimLink(config));
-  };
-}
+using omni::testing::sim_factory;
 
 Segment segment(CommandKind kind, std::array<double, 3> values, EndKind until, double value) {
   Segment s;
@@ -312,15 +304,6 @@ TEST(RunnerTest, TheTickCallbackSeesEveryTickInOrderWhetherTheRunKeepsThemOrNot)
   EXPECT_EQ(seen_by_callback(false), kept);
 }
 
-// A robot that answers to its name and never sends a tick.
-class SilentLink final : public testing::StubLink {
- public:
-  explicit SilentLink(link::RobotInfo info) : StubLink(std::move(info)) {}
-
- protected:
-  std::optional<link::TickSample> make_tick(int) override { return std::nullopt; }
-};
-
 // A simulated robot that shows the run's first command in force, with its ground truth, and is
 // never heard of again.
 class OneTickLink final : public testing::StubLink {
@@ -389,7 +372,7 @@ void expect_every_shipped_scenario_ends_incomplete(MakeLink make, IncompleteCaus
 
 TEST(RunScenarioTest, EveryShippedScenarioOnARobotThatNeverSendsATickEndsIncompleteWithReasons) {
   expect_every_shipped_scenario_ends_incomplete(
-      [](const link::RobotInfo& info) { return std::unique_ptr<link::RobotLink>(new SilentLink(info)); },
+      [](const link::RobotInfo& info) { return std::unique_ptr<link::RobotLink>(new testing::SilentLink(info)); },
       IncompleteCause::kNoTelemetry);
 }
 

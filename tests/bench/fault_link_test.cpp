@@ -10,16 +10,12 @@
 #include "omni/bench/experiment.hpp"
 #include "omni/link/sim_link.hpp"
 
+#include "../support/sim_factory.hpp"
+
 namespace omni::bench {
 namespace {
 
-LinkFactory sim_factory() {
-  return [](const Case&, std::uint64_t seed) {
-    plant::RobotConfig config;
-    config.sim.seed = seed;
-    return std::unique_ptr<link::RobotLink>(new link::SimLink(config));
-  };
-}
+using omni::testing::sim_factory;
 
 Scenario forward(double seconds) {
   Scenario s;

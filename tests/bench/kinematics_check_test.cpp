@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
+
 namespace omni::bench {
 namespace {
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 
 TEST(KinematicsCheckTest, PapersCaseRoundTrips) {
   const OmniKinematics kin;

@@ -12,6 +12,7 @@
 
 #include "omni/bench/experiment.hpp"
 #include "omni/core/random.hpp"
+#include "../support/constants.hpp"
 #include "../support/metrics_soup.hpp"
 #include "omni/bench/runner.hpp"
 #include "omni/link/sim_link.hpp"
@@ -20,7 +21,7 @@ namespace omni::bench {
 namespace {
 
 constexpr double kDt = 0.001;
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 
 // y(t) = sp (1 - exp(-t / tau)), sampled every kDt for `seconds`.
 void first_order(double sp, double tau, double seconds, std::vector<double>& t,

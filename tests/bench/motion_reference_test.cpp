@@ -14,10 +14,14 @@
 #include "omni/config/robot_file.hpp"
 #include "omni/link/sim_link.hpp"
 
+#include "../support/constants.hpp"
+#include "../support/sim_factory.hpp"
+
 namespace omni::bench {
 namespace {
 
-constexpr double kTickS = 0.015;
+using omni::testing::kTickS;
+using omni::testing::sim_factory;
 
 Segment motion_segment(CommandKind kind) {
   Segment s;
@@ -146,14 +150,6 @@ TEST(MotionReferenceTest, ATargetThatOutrunsTheRobotHasNoPlanAndIsNeverReached) 
   EXPECT_FALSE(dut.planned());
   EXPECT_TRUE(std::isnan(dut.sample(0.0).plan_time_s));
   EXPECT_FALSE(dut.reached(1.0, Pose2{}));
-}
-
-LinkFactory sim_factory() {
-  return [](const Case&, std::uint64_t seed) {
-    plant::RobotConfig config;
-    config.sim.seed = seed;
-    return std::unique_ptr<link::RobotLink>(new link::SimLink(config));
-  };
 }
 
 Scenario goto_and_turn() {

@@ -11,21 +11,13 @@
 
 #include "omni/bench/experiment.hpp"
 #include "omni/link/sim_link.hpp"
+#include "../support/constants.hpp"
 #include "../support/stub_link.hpp"
 
 namespace omni::bench {
 namespace {
 
-constexpr double kTickS = 0.015;
-
-// A robot that never sends a tick.
-class SilentLink final : public testing::StubLink {
- public:
-  explicit SilentLink(link::RobotInfo info) : StubLink(std::move(info)) {}
-
- protected:
-  std::optional<link::TickSample> make_tick(int) override { return std::nullopt; }
-};
+using omni::testing::kTickS;
 
 TEST(PoseEstimatorTest, TheOdometrySourceIsTheOdometry) {
   PoseEstimator dut(PoseSource::kOdometry, CameraSpec{}, 1);
@@ -115,7 +107,7 @@ TEST(PoseEstimatorTest, ACameraRunOnARobotWithoutGroundTruthIsRefused) {
   info.simulated = false;
   info.source = "omni-bridge";
   const LinkFactory make = [&info](const Case&, std::uint64_t) {
-    return std::unique_ptr<link::RobotLink>(new SilentLink(info));
+    return std::unique_ptr<link::RobotLink>(new testing::SilentLink(info));
   };
   try {
     (void)run_scenario(camera_goto(), make, 1, options);

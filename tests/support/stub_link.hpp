@@ -1,7 +1,7 @@
 #pragma once
 // A robot for tests of what drives a RobotLink: it answers to its info, remembers the last
 // command's sequence, takes no gains or period, and gives as ticks whatever make_tick() makes of
-// the number of the call (nothing: the link is lost).
+// the number of the call (nothing: the link is lost); and one that never sends a tick.
 
 #include <cstdint>
 #include <optional>
@@ -43,6 +43,15 @@ class StubLink : public link::RobotLink {
  private:
   int calls_ = 0;
   std::uint32_t last_command_ = 0;
+};
+
+/// A robot that answers to its name and never sends a tick.
+class SilentLink final : public StubLink {
+ public:
+  explicit SilentLink(link::RobotInfo info) : StubLink(std::move(info)) {}
+
+ protected:
+  std::optional<link::TickSample> make_tick(int) override { return std::nullopt; }
 };
 
 }  // namespace omni::testing
