@@ -18,7 +18,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::string refusal(const std::string& yaml) {
+std::string measurements_refusal(const std::string& yaml) {
   return omni::testing::refusal_of(
       [](const std::string& text) { (void)parse_measurements(text, "m.yaml"); }, yaml);
 }
@@ -50,28 +50,28 @@ TEST(MeasurementsFileTest, ReadsValuesAndSeries) {
 }
 
 TEST(MeasurementsFileTest, RefusesBadFilesWithLineAndKey) {
-  EXPECT_THAT(refusal("values: {fig9.drift: 0.1}\n"),
+  EXPECT_THAT(measurements_refusal("values: {fig9.drift: 0.1}\n"),
               AllOf(StartsWith("m.yaml:1:10: values.fig9.drift"), HasSubstr("not a report id"),
                     HasSubstr("fig9.drift_y_m")));
-  EXPECT_THAT(refusal("values: {fig9.drift_y_m: wide}\n"),
+  EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: wide}\n"),
               AllOf(StartsWith("m.yaml:1:26: values.fig9.drift_y_m"), HasSubstr("expected a number")));
-  EXPECT_THAT(refusal("values: {fig9.drift_y_m: .inf}\n"), HasSubstr("expected a finite number"));
-  EXPECT_THAT(refusal("series: {table2.cycle_error_cm: [3, -1]}\n"),
+  EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: .inf}\n"), HasSubstr("expected a finite number"));
+  EXPECT_THAT(measurements_refusal("series: {table2.cycle_error_cm: [3, -1]}\n"),
               AllOf(HasSubstr("series.table2.cycle_error_cm[1]"), HasSubstr(">= 0 cm")));
-  EXPECT_THAT(refusal("series: {table2.cycle_error_cm: []}\n"), HasSubstr("1 to 10000 numbers"));
-  EXPECT_THAT(refusal("series: {table2.errors: [3]}\n"), HasSubstr("not a series"));
-  EXPECT_THAT(refusal("source: x\n"), HasSubstr("no measurements"));
-  EXPECT_THAT(refusal("values: {fig9.drift_y_m: 0.1}\nresolution: {fig9.drift_y_m: 0}\n"),
+  EXPECT_THAT(measurements_refusal("series: {table2.cycle_error_cm: []}\n"), HasSubstr("1 to 10000 numbers"));
+  EXPECT_THAT(measurements_refusal("series: {table2.errors: [3]}\n"), HasSubstr("not a series"));
+  EXPECT_THAT(measurements_refusal("source: x\n"), HasSubstr("no measurements"));
+  EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: 0.1}\nresolution: {fig9.drift_y_m: 0}\n"),
               AllOf(HasSubstr("resolution.fig9.drift_y_m"), HasSubstr("expected a finite number > 0")));
-  EXPECT_THAT(refusal("values: {fig9.drift_y_m: 0.1}\nresolution: {fig9.drift: 0.01}\n"),
+  EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: 0.1}\nresolution: {fig9.drift: 0.01}\n"),
               AllOf(HasSubstr("resolution.fig9.drift"), HasSubstr("not a report id or series")));
-  EXPECT_THAT(refusal("valuez: {}\n"), HasSubstr("valuez: unknown key"));
-  EXPECT_THAT(refusal("values: [1, 2\n"), HasSubstr("(syntax)"));
-  EXPECT_THAT(refusal("- 1\n"), HasSubstr("expected a map"));
+  EXPECT_THAT(measurements_refusal("valuez: {}\n"), HasSubstr("valuez: unknown key"));
+  EXPECT_THAT(measurements_refusal("values: [1, 2\n"), HasSubstr("(syntax)"));
+  EXPECT_THAT(measurements_refusal("- 1\n"), HasSubstr("expected a map"));
 }
 
 TEST(MeasurementsFileTest, RefusesADuplicateId) {
-  EXPECT_THAT(refusal("values:\n  fig9.drift_y_m: 0.1\n  fig9.drift_y_m: 0.2\n"),
+  EXPECT_THAT(measurements_refusal("values:\n  fig9.drift_y_m: 0.1\n  fig9.drift_y_m: 0.2\n"),
               StartsWith("m.yaml:3:3: values.fig9.drift_y_m: duplicate key (first at line 2)"));
 }
 

@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/constants.hpp"
 #include "../support/refusal.hpp"
 
 #include "omni/plant/controllers.hpp"
@@ -24,9 +25,9 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-constexpr double kExactTol = 1e-12;
+using omni::testing::kExactTol;
 
-std::string refusal(const std::string& yaml) {
+std::string robot_refusal(const std::string& yaml) {
   return omni::testing::refusal_of(
       [](const std::string& text) { (void)parse_robot_config(text, "bad.yaml"); }, yaml);
 }
@@ -130,14 +131,14 @@ TEST(RobotFileTest, CountsPerRevCanBeGivenAsTheDatasheetStatesThem) {
 }
 
 TEST(RobotFileTest, RefusesCountsPerRevBesidePulsesOrQuadrature) {
-  EXPECT_THAT(refusal("encoder:\n  counts_per_rev: 1440\n  pulses_per_motor_rev: 12\n"),
+  EXPECT_THAT(robot_refusal("encoder:\n  counts_per_rev: 1440\n  pulses_per_motor_rev: 12\n"),
               AllOf(StartsWith("bad.yaml:3:3: encoder.pulses_per_motor_rev: give "
                                "encoder.counts_per_rev or pulses_per_motor_rev, not both"),
                     HasSubstr("keep counts_per_rev")));
-  EXPECT_THAT(refusal("encoder: {quadrature: true, counts_per_rev: 1440}\n"),
+  EXPECT_THAT(robot_refusal("encoder: {quadrature: true, counts_per_rev: 1440}\n"),
               StartsWith("bad.yaml:1:11: encoder.quadrature: give encoder.counts_per_rev or "
                          "quadrature, not both"));
-  EXPECT_THAT(refusal("encoder: {counts_per_rev: 0.5}\n"),
+  EXPECT_THAT(robot_refusal("encoder: {counts_per_rev: 0.5}\n"),
               StartsWith("bad.yaml:1:27: encoder.counts_per_rev: encoder.counts_per_rev = 0.5: "
                          "must be in [1, 1e+07] counts"));
 }
@@ -164,20 +165,20 @@ TEST(RobotFileTest, AMotorCanBeGivenByItsDatasheet) {
 }
 
 TEST(RobotFileTest, RefusesADatasheetMixedWithKAndROrIncomplete) {
-  EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  resistance_ohm: 8\n"),
+  EXPECT_THAT(robot_refusal(std::string(kDatasheetMotor) + "  resistance_ohm: 8\n"),
               StartsWith("bad.yaml:5:3: motor.resistance_ohm: give resistance_ohm or the datasheet "
                          "numbers (here motor.rated_voltage_v), not both"));
-  EXPECT_THAT(refusal("motor:\n  rated_voltage_v: 12\n  stall_torque_nm: 0.5\n"),
+  EXPECT_THAT(robot_refusal("motor:\n  rated_voltage_v: 12\n  stall_torque_nm: 0.5\n"),
               StartsWith("bad.yaml:2:3: motor: the datasheet numbers need rated_voltage_v, "
                          "no_load_speed_rad_s and one of stall_current_a or stall_torque_nm; "
                          "missing: no_load_speed_rad_s"));
-  EXPECT_THAT(refusal(std::string(kDatasheetMotor) + "  stall_torque_nm: 0.5\n"),
+  EXPECT_THAT(robot_refusal(std::string(kDatasheetMotor) + "  stall_torque_nm: 0.5\n"),
               StartsWith("bad.yaml:5:20: motor.stall_torque_nm: give stall_current_a or "
                          "stall_torque_nm, not both"));
-  EXPECT_THAT(refusal("motor: {rated_voltage_v: 12, no_load_speed_rad_s: 0.1, stall_current_a: 1}\n"),
+  EXPECT_THAT(robot_refusal("motor: {rated_voltage_v: 12, no_load_speed_rad_s: 0.1, stall_current_a: 1}\n"),
               StartsWith("bad.yaml:1:51: motor.no_load_speed_rad_s: motor.torque_constant_nm_per_a = "
                          "120: must be in (0, 100] N m/A (derived from the datasheet numbers)"));
-  EXPECT_THAT(refusal("motor: {rated_voltage_v: -12, no_load_speed_rad_s: 20, stall_current_a: 1}\n"),
+  EXPECT_THAT(robot_refusal("motor: {rated_voltage_v: -12, no_load_speed_rad_s: 20, stall_current_a: 1}\n"),
               StartsWith("bad.yaml:1:26: motor.rated_voltage_v: motor.rated_voltage_v = -12: must be "
                          "in (0, 50] V"));
 }
@@ -249,57 +250,57 @@ TEST(RobotFileTest, PerWheelRadiiAreReadWrittenBackAndTheInstanceScalesThem) {
   const plant::RobotConfig plain = parse_robot_config("geometry: {wheel_radius_m: 0.05}\n", "plain.yaml");
   EXPECT_FALSE(plain.geometry.wheel_radii_m.has_value());
   EXPECT_EQ(to_yaml(plain).find("wheel_radii_m"), std::string::npos);
-  EXPECT_THAT(refusal("geometry: {wheel_radii_m: [0.05, 0.05]}\n"),
+  EXPECT_THAT(robot_refusal("geometry: {wheel_radii_m: [0.05, 0.05]}\n"),
               HasSubstr("geometry.wheel_radii_m: expected a list of 3 numbers"));
-  EXPECT_THAT(refusal("geometry: {wheel_radii_m: [0.05, 0.05, 1.5]}\n"),
+  EXPECT_THAT(robot_refusal("geometry: {wheel_radii_m: [0.05, 0.05, 1.5]}\n"),
               AllOf(HasSubstr("geometry.wheel_radii_m[2]"), HasSubstr("must be in (0, 1]")));
 }
 
 TEST(RobotFileTest, RefusesUnknownKeysNamingWhereAndWhatIsAllowed) {
-  EXPECT_THAT(refusal("motor:\n  resistanse_ohm: 8\n"),
+  EXPECT_THAT(robot_refusal("motor:\n  resistanse_ohm: 8\n"),
               AllOf(StartsWith("bad.yaml:2:3: motor.resistanse_ohm: unknown key"),
                     HasSubstr("resistance_ohm")));
-  EXPECT_THAT(refusal("wheels: 3\n"), StartsWith("bad.yaml:1:1: wheels: unknown key"));
+  EXPECT_THAT(robot_refusal("wheels: 3\n"), StartsWith("bad.yaml:1:1: wheels: unknown key"));
 }
 
 TEST(RobotFileTest, RefusesWrongTypes) {
-  EXPECT_THAT(refusal("motor:\n  resistance_ohm: eight\n"),
+  EXPECT_THAT(robot_refusal("motor:\n  resistance_ohm: eight\n"),
               StartsWith("bad.yaml:2:19: motor.resistance_ohm: expected a number, got 'eight'"));
-  EXPECT_THAT(refusal("encoder: {pulses_per_motor_rev: 11.5}\n"),
+  EXPECT_THAT(robot_refusal("encoder: {pulses_per_motor_rev: 11.5}\n"),
               HasSubstr("encoder.pulses_per_motor_rev: expected a whole number"));
-  EXPECT_THAT(refusal("sim: {lifted: maybe}\n"), HasSubstr("sim.lifted: expected true or false"));
-  EXPECT_THAT(refusal("sim: {seed: -3}\n"), HasSubstr("sim.seed: expected a whole number"));
-  EXPECT_THAT(refusal("geometry: {wheel_angles_deg: [0, 120]}\n"),
+  EXPECT_THAT(robot_refusal("sim: {lifted: maybe}\n"), HasSubstr("sim.lifted: expected true or false"));
+  EXPECT_THAT(robot_refusal("sim: {seed: -3}\n"), HasSubstr("sim.seed: expected a whole number"));
+  EXPECT_THAT(robot_refusal("geometry: {wheel_angles_deg: [0, 120]}\n"),
               HasSubstr("geometry.wheel_angles_deg: expected a list of 3 numbers"));
-  EXPECT_THAT(refusal("motor: 3\n"), HasSubstr("motor: expected a map of keys"));
-  EXPECT_THAT(refusal("motor: {zero_pwm: float}\n"),
+  EXPECT_THAT(robot_refusal("motor: 3\n"), HasSubstr("motor: expected a map of keys"));
+  EXPECT_THAT(robot_refusal("motor: {zero_pwm: float}\n"),
               StartsWith("bad.yaml:1:19: motor.zero_pwm: 'float': allowed brake, coast"));
   EXPECT_EQ(parse_robot_config("motor: {zero_pwm: coast}\n", "ok.yaml").motor.zero_pwm,
             plant::ZeroPwm::kCoast);
 }
 
 TEST(RobotFileTest, RefusesOutOfRangeAndNanWithLineAndRange) {
-  EXPECT_THAT(refusal("\nmotor:\n  resistance_ohm: -8\n"),
+  EXPECT_THAT(robot_refusal("\nmotor:\n  resistance_ohm: -8\n"),
               StartsWith("bad.yaml:3:19: motor.resistance_ohm: motor.resistance_ohm = -8: must be "
                          "in (0, 1000] ohm"));
-  EXPECT_THAT(refusal("traction: {mu: .nan}\n"),
+  EXPECT_THAT(robot_refusal("traction: {mu: .nan}\n"),
               AllOf(HasSubstr("bad.yaml:1:16: traction.mu"), HasSubstr("= nan: must be in (0, 2]")));
-  EXPECT_THAT(refusal("tolerances: {wheel_radius_scale: [1, 1, 2]}\n"),
+  EXPECT_THAT(robot_refusal("tolerances: {wheel_radius_scale: [1, 1, 2]}\n"),
               AllOf(HasSubstr("bad.yaml:1:41: tolerances.wheel_radius_scale[2]"),
                     HasSubstr("must be in [0.8, 1.2]")));
-  EXPECT_THAT(refusal("geometry: {wheel_angles_deg: [0, 120, 120]}\n"),
+  EXPECT_THAT(robot_refusal("geometry: {wheel_angles_deg: [0, 120, 120]}\n"),
               AllOf(HasSubstr("bad.yaml:1:39: geometry.wheel_angles_deg[2]: geometry.wheel_angles_deg[2] = 120 deg"),
                     HasSubstr("at least 1 deg")));
 }
 
 TEST(RobotFileTest, RefusesAPeriodThatIsNotAWholeNumberOfSteps) {
-  EXPECT_THAT(refusal("firmware: {period_s: 0.015}\nsim: {physics_dt_s: 0.002}\n"),
+  EXPECT_THAT(robot_refusal("firmware: {period_s: 0.015}\nsim: {physics_dt_s: 0.002}\n"),
               AllOf(StartsWith("bad.yaml:1:22: firmware.period_s"),
                     HasSubstr("whole multiple of sim.physics_dt_s = 0.002 s (it is 7.5 steps)")));
 }
 
 TEST(RobotFileTest, RefusesABadFirmwareGainInTheFirmwaresWords) {
-  EXPECT_THAT(refusal("firmware: {ki: 2000}\n"),
+  EXPECT_THAT(robot_refusal("firmware: {ki: 2000}\n"),
               AllOf(StartsWith("bad.yaml:1:16: firmware.ki"),
                     HasSubstr("firmware.ki = 2000: must be finite and in [0, 1000]")));
 }
@@ -307,22 +308,22 @@ TEST(RobotFileTest, RefusesABadFirmwareGainInTheFirmwaresWords) {
 TEST(RobotFileTest, RefusesADuplicateKeyAtAnyDepthNamingBothLines) {
   // yaml-cpp keeps the first of two equal keys without a word: a second motor block or a second
   // kp would be dropped silently.
-  EXPECT_THAT(refusal("motor:\n  gear_ratio: 50\nsim: {seed: 2}\nmotor:\n  gear_ratio: 30\n"),
+  EXPECT_THAT(robot_refusal("motor:\n  gear_ratio: 50\nsim: {seed: 2}\nmotor:\n  gear_ratio: 30\n"),
               StartsWith("bad.yaml:4:1: motor: duplicate key (first at line 1)"));
-  EXPECT_THAT(refusal("name: a\nfirmware: {kp: 0.1, kp: 5}\n"),
+  EXPECT_THAT(robot_refusal("name: a\nfirmware: {kp: 0.1, kp: 5}\n"),
               StartsWith("bad.yaml:2:21: firmware.kp: duplicate key (first at line 2, column 12)"));
-  EXPECT_THAT(refusal("arena:\n  boxes:\n    - {x_m: 1, y_m: 2, x_m: 3}\n"),
+  EXPECT_THAT(robot_refusal("arena:\n  boxes:\n    - {x_m: 1, y_m: 2, x_m: 3}\n"),
               StartsWith("bad.yaml:3:24: arena.boxes[0].x_m: duplicate key (first at line 3, column 8)"));
 }
 
 // A guard for the duplicate-key walk, which visits every node: an alias that contains itself must
 // end in a refusal, not an endless walk (it passed before the walk existed too).
 TEST(RobotFileTest, AnAliasCycleIsRefusedNotWalkedForever) {
-  EXPECT_THAT(refusal("arena: &a {boxes: [*a]}\n"), StartsWith("bad.yaml:"));
+  EXPECT_THAT(robot_refusal("arena: &a {boxes: [*a]}\n"), StartsWith("bad.yaml:"));
 }
 
 TEST(RobotFileTest, RefusesSyntaxErrorsWithTheirLine) {
-  EXPECT_THAT(refusal("motor:\n  resistance_ohm: [8\n"), StartsWith("bad.yaml:"));
+  EXPECT_THAT(robot_refusal("motor:\n  resistance_ohm: [8\n"), StartsWith("bad.yaml:"));
 }
 
 // The key table of docs/robot-config.md is the one the field tables give: keys, units, defaults,
@@ -357,7 +358,7 @@ TEST(RobotFileTest, EveryNumberInTheShippedRobotIsCheckedWhereItStands) {
   ASSERT_GT(lines.size(), 40u);  // the file was read: observed 71 lines (2026-12-16)
   // The seed is any whole number: tested on its own.
   const int fields = testing::expect_every_value_refused(
-      lines, "bad.yaml", [](const std::string& t) { return refusal(t); },
+      lines, "bad.yaml", [](const std::string& t) { return robot_refusal(t); },
       [](const std::string& key) { return key == "seed"; });
   EXPECT_GE(fields, 35);  // regression guard: observed 39 values (2026-12-16), a floor
 }
@@ -371,14 +372,14 @@ namespace {
 // A controller of one's own named in a robot file: refused where the program does not know it,
 // with the file, line and key; read and written back with its parameters once registered.
 TEST(RobotFileControllersTest, AnUnknownControllerOrParameterIsRefusedAtItsLine) {
-  EXPECT_THAT(refusal("firmware:\n  wheel_controller: pi-nope\n"),
+  EXPECT_THAT(robot_refusal("firmware:\n  wheel_controller: pi-nope\n"),
               AllOf(StartsWith("bad.yaml:2:21: firmware.wheel_controller"),
                     HasSubstr("'pi-nope' is not a controller this program knows (it knows pi")));
-  EXPECT_THAT(refusal("firmware: {controller_params: {kff: 1}}\n"),
+  EXPECT_THAT(robot_refusal("firmware: {controller_params: {kff: 1}}\n"),
               StartsWith("bad.yaml:1:37: firmware.controller_params.kff: is not a parameter"));
-  EXPECT_THAT(refusal("firmware: {controller_params: [1, 2]}\n"),
+  EXPECT_THAT(robot_refusal("firmware: {controller_params: [1, 2]}\n"),
               HasSubstr("firmware.controller_params: expected a map of numbers by name"));
-  EXPECT_THAT(refusal("firmware: {controller_params: {kff: fast}}\n"),
+  EXPECT_THAT(robot_refusal("firmware: {controller_params: {kff: fast}}\n"),
               StartsWith("bad.yaml:1:37: firmware.controller_params.kff"));
 }
 
@@ -396,7 +397,7 @@ TEST(RobotFileControllersTest, ARegisteredControllerAndItsParametersReadBackAsTh
   EXPECT_THAT(text, HasSubstr("wheel_controller: \"file-ff\""));
   EXPECT_THAT(text, HasSubstr("controller_params: {kff: 2.5}"));
   EXPECT_EQ(to_yaml(parse_robot_config(text, "again.yaml")), text);
-  EXPECT_THAT(refusal("firmware: {wheel_controller: file-ff, controller_params: {kff: 11}}\n"),
+  EXPECT_THAT(robot_refusal("firmware: {wheel_controller: file-ff, controller_params: {kff: 11}}\n"),
               HasSubstr("firmware.controller_params.kff = 11: must be"));
 }
 

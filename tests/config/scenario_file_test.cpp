@@ -25,7 +25,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::string refusal(const std::string& yaml) {
+std::string scenario_refusal(const std::string& yaml) {
   return omni::testing::refusal_of(
       [](const std::string& text) { (void)parse_scenario(text, "s.yaml"); }, yaml);
 }
@@ -58,11 +58,11 @@ metrics: {return_error: true}
   EXPECT_TRUE(s.metrics.return_error);
   EXPECT_FALSE(s.metrics.cycle_error);
   EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s);  // written back as read
-  EXPECT_THAT(refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\ncases: [{name: a, cycles: 0}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\ncases: [{name: a, cycles: 0}]\n"),
               HasSubstr("cases[0].cycles = 0: must be in [1, 10000]"));
-  EXPECT_THAT(refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\ncases: [{name: a, cycles: 1.5}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\ncases: [{name: a, cycles: 1.5}]\n"),
               HasSubstr("cases[0].cycles"));
-  EXPECT_THAT(refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\nmetrics: {return_error: maybe}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\nmetrics: {return_error: maybe}\n"),
               HasSubstr("metrics.return_error"));
 }
 
@@ -88,14 +88,14 @@ expect:
   EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s);
 
   const std::string base = "name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\n";
-  EXPECT_THAT(refusal(base + "expect: {cycle_error.true.mean_cm: [0, 4.5]}\n"),
+  EXPECT_THAT(scenario_refusal(base + "expect: {cycle_error.true.mean_cm: [0, 4.5]}\n"),
               HasSubstr("s.yaml:3:36: expect.cycle_error.true.mean_cm: not a metric of case default"));
-  EXPECT_THAT(refusal(base + "expect: {duration_s: [5, 1]}\n"), HasSubstr("lo <= hi"));
-  EXPECT_THAT(refusal(base + "expect: {duration_s: 3}\n"), HasSubstr("expect.duration_s: expected [lo, hi]"));
-  EXPECT_THAT(refusal(base + "expect: {duration_s: [0, .nan]}\n"), HasSubstr("two finite numbers"));
-  EXPECT_THAT(refusal(base + "expect: {p95: [0, 1]}\n"), HasSubstr("expect.p95: expected a map"));
-  EXPECT_THAT(refusal(base + "expect: {p95: {nope: [0, 1]}}\n"), HasSubstr("expect.p95.nope: not a metric"));
-  EXPECT_THAT(refusal(base + "cases: [{name: a, expect: {nope: [0, 1]}}]\n"),
+  EXPECT_THAT(scenario_refusal(base + "expect: {duration_s: [5, 1]}\n"), HasSubstr("lo <= hi"));
+  EXPECT_THAT(scenario_refusal(base + "expect: {duration_s: 3}\n"), HasSubstr("expect.duration_s: expected [lo, hi]"));
+  EXPECT_THAT(scenario_refusal(base + "expect: {duration_s: [0, .nan]}\n"), HasSubstr("two finite numbers"));
+  EXPECT_THAT(scenario_refusal(base + "expect: {p95: [0, 1]}\n"), HasSubstr("expect.p95: expected a map"));
+  EXPECT_THAT(scenario_refusal(base + "expect: {p95: {nope: [0, 1]}}\n"), HasSubstr("expect.p95.nope: not a metric"));
+  EXPECT_THAT(scenario_refusal(base + "cases: [{name: a, expect: {nope: [0, 1]}}]\n"),
               HasSubstr("cases[0].expect.nope: not a metric of case a"));
 }
 
@@ -131,27 +131,27 @@ metrics: {step_response: {wheel: 2}, cycle_error: true}
 }
 
 TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: fly, until: {duration_s: 1}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: fly, until: {duration_s: 1}}\n"),
               AllOf(StartsWith("s.yaml:3:15: sequence[0].command"), HasSubstr("'fly' is not a command")));
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, x_m: 2}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, x_m: 2}}\n"),
               HasSubstr("give exactly one of duration_s, distance_m, x_m, y_m, settled"));
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: -1}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: -1}}\n"),
               AllOf(StartsWith("s.yaml:3:41: sequence[0].until.duration_s"), HasSubstr("[0, 86400] s")));
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: raw_pwm, until: {duration_s: 1}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: raw_pwm, until: {duration_s: 1}}\n"),
               HasSubstr("sequence[0].values: missing"));
-  EXPECT_THAT(refusal("name: x\ncycles: 0\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\ncycles: 0\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               AllOf(StartsWith("s.yaml:2:9: cycles"), HasSubstr("[1, 10000]")));
-  EXPECT_THAT(refusal("name: x\nsequence: []\n"), HasSubstr("sequence: must hold at least one segment"));
-  EXPECT_THAT(refusal("name: x\nsequense: []\n"), HasSubstr("sequense: unknown key"));
-  EXPECT_THAT(refusal("sequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence: []\n"), HasSubstr("sequence: must hold at least one segment"));
+  EXPECT_THAT(scenario_refusal("name: x\nsequense: []\n"), HasSubstr("sequense: unknown key"));
+  EXPECT_THAT(scenario_refusal("sequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("name: must not be empty"));
-  EXPECT_THAT(refusal("name: x\nvariation: {battery_sd_v: .nan}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nvariation: {battery_sd_v: .nan}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("variation.battery_sd_v = nan"));
-  EXPECT_THAT(refusal("name: x\ncases: [{name: a}, {name: a}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\ncases: [{name: a}, {name: a}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("'a' names two cases"));
-  EXPECT_THAT(refusal("name: x\ncases: [{name: a/b}, {name: a_b}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\ncases: [{name: a/b}, {name: a_b}]\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("cases[1].name: 'a_b' would share the folder 'a_b' with case 'a/b'"));
-  EXPECT_THAT(refusal("name: x\nmetrics: {step_response: {wheel: 4}}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nmetrics: {step_response: {wheel: 4}}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("metrics.step_response.wheel = 4: must be in [1, 3]"));
 }
 
@@ -193,22 +193,22 @@ sequence:
 
 TEST(ScenarioFileTest, ReadsTheTrackerAndRefusesWhatTheRobotCannotTrack) {
   const std::string go = "sequence:\n  - {goto: {x_m: 1}}\n";
-  EXPECT_THAT(refusal("name: x\ntracker: firmware\n" + go),
+  EXPECT_THAT(scenario_refusal("name: x\ntracker: firmware\n" + go),
               AllOf(StartsWith("s.yaml:2:"), HasSubstr("tracker: 'firmware' is not a tracker; allowed: bench, robot")));
-  EXPECT_THAT(refusal("name: x\ntracker: robot\npose_source: camera\n" + go),
+  EXPECT_THAT(scenario_refusal("name: x\ntracker: robot\npose_source: camera\n" + go),
               AllOf(StartsWith("s.yaml:2:"), HasSubstr("tracker: robot tracks on the firmware's own odometry: it needs pose_source odometry")));
-  EXPECT_THAT(refusal("name: x\ntracker: robot\nsequence:\n  - {name: ball, intercept: {target: {x_m: 1}}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\ntracker: robot\nsequence:\n  - {name: ball, intercept: {target: {x_m: 1}}}\n"),
               HasSubstr("tracker: robot cannot run segment ball: an intercept needs the target"));
-  EXPECT_THAT(refusal("name: x\ntracker: robot\nsequence:\n  - {goto: {x_m: 1}}\n  - {intercept: {target: {x_m: 1}}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\ntracker: robot\nsequence:\n  - {goto: {x_m: 1}}\n  - {intercept: {target: {x_m: 1}}}\n"),
               HasSubstr("tracker: robot cannot run segment sequence[1]: an intercept"));
-  EXPECT_THAT(refusal("name: x\ncases:\n  - {name: a, pose_source: camera, tracker: robot}\n" + go),
+  EXPECT_THAT(scenario_refusal("name: x\ncases:\n  - {name: a, pose_source: camera, tracker: robot}\n" + go),
               AllOf(StartsWith("s.yaml:3:"), HasSubstr("cases[0].tracker: robot tracks on the firmware's own odometry")));
-  EXPECT_THAT(refusal("name: x\ncases:\n  - {name: a, tracker: onboard}\n" + go),
+  EXPECT_THAT(scenario_refusal("name: x\ncases:\n  - {name: a, tracker: onboard}\n" + go),
               HasSubstr("cases[0].tracker: 'onboard' is not a tracker; allowed: bench, robot"));
 }
 
 TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
-  const auto one = [](const std::string& segment) { return refusal("name: x\nsequence:\n  - " + segment + "\n"); };
+  const auto one = [](const std::string& segment) { return scenario_refusal("name: x\nsequence:\n  - " + segment + "\n"); };
   // A goto steers its own heading: a turn to end it is refused (it had run to its 60 s timeout).
   EXPECT_THAT(one("{goto: {x_m: 0.5, theta_deg: 0}, until: {theta_deg: 90}}"),
               AllOf(StartsWith("s.yaml:3:"), HasSubstr("sequence[0].until.theta_deg: "),
@@ -265,10 +265,10 @@ TEST(ScenarioFileTest, TextThatIsNotUtf8IsRefusedAtItsKey) {
   // Found by fuzz_scenario_file: a stray byte in a description did not read back as itself once
   // written (the run folder's scenario.yaml).
   const std::string head = "name: t\nsequence:\n  - {command: stop, until: {duration_s: 1}}\n";
-  EXPECT_THAT(refusal(head + "description: \"ar\xE9 the\"\n"),
+  EXPECT_THAT(scenario_refusal(head + "description: \"ar\xE9 the\"\n"),
               HasSubstr("s.yaml:4:14: description: expected UTF-8 text; byte 0xE9 at character 3 is not"));
-  EXPECT_THAT(refusal(head + "description: \"cut \xE2\x82\"\n"), HasSubstr("byte 0xE2 at character 5"));
-  EXPECT_THAT(refusal(head + "description: \"overlong \xC0\xAF\"\n"), HasSubstr("byte 0xC0"));
+  EXPECT_THAT(scenario_refusal(head + "description: \"cut \xE2\x82\"\n"), HasSubstr("byte 0xE2 at character 5"));
+  EXPECT_THAT(scenario_refusal(head + "description: \"overlong \xC0\xAF\"\n"), HasSubstr("byte 0xC0"));
   // Real UTF-8 (an en dash, a degree sign, an emoji) reads as it is.
   const bench::Scenario s = parse_scenario(head + "description: \"1\xE2\x80\x93" "2 m at 65\xC2\xB0 \xF0\x9F\x9A\x80\"\n", "s.yaml");
   EXPECT_EQ(s.description, "1\xE2\x80\x93" "2 m at 65\xC2\xB0 \xF0\x9F\x9A\x80");
@@ -276,10 +276,10 @@ TEST(ScenarioFileTest, TextThatIsNotUtf8IsRefusedAtItsKey) {
 }
 
 TEST(ScenarioFileTest, RefusesADuplicateKeyAtAnyDepth) {
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, duration_s: 5}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1, duration_s: 5}}\n"),
               StartsWith("s.yaml:3:44: sequence[0].until.duration_s: duplicate key (first at line 3, "
                          "column 29)"));
-  EXPECT_THAT(refusal("name: x\nseed: 1\nseed: 2\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nseed: 1\nseed: 2\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               StartsWith("s.yaml:3:1: seed: duplicate key (first at line 2)"));
 }
 
@@ -306,17 +306,17 @@ TEST(ScenarioFileTest, ReadsAndChecksFaults) {
   EXPECT_EQ(s.faults.battery_min_v, 10.0);
   EXPECT_TRUE(s.faults.any());
   const std::string tail = "sequence: [{command: stop, until: {duration_s: 1}}]\n";
-  EXPECT_THAT(refusal("name: x\nfaults: {command_loss_pct: 120}\n" + tail),
+  EXPECT_THAT(scenario_refusal("name: x\nfaults: {command_loss_pct: 120}\n" + tail),
               AllOf(StartsWith("s.yaml:2:28: faults.command_loss_pct"), HasSubstr("[0, 100] %")));
-  EXPECT_THAT(refusal("name: x\nfaults: {motor_open: {wheel: 4}}\n" + tail),
+  EXPECT_THAT(scenario_refusal("name: x\nfaults: {motor_open: {wheel: 4}}\n" + tail),
               AllOf(HasSubstr("faults.motor_open.wheel = 4"), HasSubstr("1, 2 or 3")));
-  EXPECT_THAT(refusal("name: x\nfaults: {motor_open: {at_s: 1}}\n" + tail),
+  EXPECT_THAT(scenario_refusal("name: x\nfaults: {motor_open: {at_s: 1}}\n" + tail),
               HasSubstr("faults.motor_open.wheel: missing"));
-  EXPECT_THAT(refusal("name: x\nfaults: {cut: {at_s: 1, duration_s: -2}}\n" + tail),
+  EXPECT_THAT(scenario_refusal("name: x\nfaults: {cut: {at_s: 1, duration_s: -2}}\n" + tail),
               HasSubstr("faults.cut.duration_s = -2"));
-  EXPECT_THAT(refusal("name: x\nfaults: {loss_pct: 1}\n" + tail),
+  EXPECT_THAT(scenario_refusal("name: x\nfaults: {loss_pct: 1}\n" + tail),
               AllOf(HasSubstr("faults.loss_pct: unknown key"), HasSubstr("command_loss_pct")));
-  EXPECT_THAT(refusal("name: x\nfaults: {delay_s: .nan}\n" + tail), HasSubstr("faults.delay_s = nan"));
+  EXPECT_THAT(scenario_refusal("name: x\nfaults: {delay_s: .nan}\n" + tail), HasSubstr("faults.delay_s = nan"));
 }
 
 TEST(ScenarioFileTest, UnknownScenarioNameListsTheShippedOnes) {
@@ -395,10 +395,10 @@ metrics:
     at_x_m: 4.0)";
 
 TEST(ScenarioFileTest, AStopTakesNoValuesAndASpinNeedsNoSpeed) {
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: stop, values: [1, 2, 3], until: {duration_s: 1}}\n"),
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: stop, values: [1, 2, 3], until: {duration_s: 1}}\n"),
               StartsWith("s.yaml:3:21: sequence[0].values: stop takes no values"));
   // omega_rad_s alone was dropped without a word beside values; alone it is the polar form.
-  EXPECT_THAT(refusal("name: x\nsequence:\n  - {command: body_twist, values: [1, 0, 0], omega_rad_s: 2, "
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: body_twist, values: [1, 0, 0], omega_rad_s: 2, "
                       "until: {duration_s: 1}}\n"),
               HasSubstr("give values or speed_mps/direction_deg/omega_rad_s, not both"));
   const bench::Scenario spin = parse_scenario(
@@ -625,7 +625,7 @@ TEST(ScenarioFileTest, EveryNumberOfEveryFieldIsCheckedWhereItStands) {
   }
   EXPECT_NO_THROW((void)parse_scenario(testing::joined(lines), "s.yaml"));
   const int fields = testing::expect_every_value_refused(
-      lines, "s.yaml", [](const std::string& t) { return refusal(t); },
+      lines, "s.yaml", [](const std::string& t) { return scenario_refusal(t); },
       [](const std::string&) { return false; });
   EXPECT_GE(fields, 38);  // regression guard: observed 38 (2026-12-16), no slack: one lost fails
 }

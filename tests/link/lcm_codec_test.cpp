@@ -4,7 +4,6 @@
 #include "omni/link/lcm_codec.hpp"
 #include "omni/core/random.hpp"
 
-#include <cstring>
 #include <random>
 #include <string>
 
@@ -17,6 +16,8 @@
 #include "omni/params_t.hpp"
 #include "omni/step_reply_t.hpp"
 #include "omni/step_request_t.hpp"
+
+#include "../support/same_bits.hpp"
 
 namespace omni::link {
 namespace {
@@ -52,7 +53,7 @@ Message through_lcm(const Message& m) {
   return catcher.got;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using omni::testing::same_bits;
 
 TEST(LcmCodecTest, CommandRoundTripsThroughMemq) {
   std::mt19937_64 rng(1);

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -20,6 +19,8 @@
 #include "omni/params_t.hpp"
 #include "omni/step_request_t.hpp"
 #include "omni/plant/sim_robot.hpp"
+
+#include "../support/same_bits.hpp"
 
 namespace omni::link {
 namespace {
@@ -135,7 +136,7 @@ bench::Scenario onboard_goto_and_path() {
   return s;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using omni::testing::same_bits;
 
 TEST(LcmLinkTest, AnOnboardGotoAndPathOverLcmInLockstepEqualInProcessBitForBit) {
   // The pose and the waypoints go over POSE and WAYPOINTS before the step request that must see

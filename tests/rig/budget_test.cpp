@@ -11,12 +11,12 @@
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 
+#include "../support/paper_robot.hpp"
+
 namespace omni::rig {
 namespace {
 
-plant::RobotConfig paper_robot() {
-  return config::load_robot_file(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml").config;
-}
+using omni::testing::paper_robot;
 
 // Straight legs and a turn on the spot, so that every cause has a way in (an error in heading
 // carries into position) and the simulator's own chassis step (exact for a pure translation or a

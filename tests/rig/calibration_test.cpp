@@ -16,12 +16,12 @@
 #include "omni/plant/sim_robot.hpp"
 #include "omni/rig/rig.hpp"
 
+#include "../support/paper_robot.hpp"
+
 namespace omni::rig {
 namespace {
 
-plant::RobotConfig paper_robot() {
-  return config::load_robot_file(std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml").config;
-}
+using omni::testing::paper_robot;
 
 bench::Scenario umbmark() {
   return config::load_scenario(std::string(OMNI_SOURCE_DIR) + "/scenarios/umbmark-omni.yaml");
