@@ -254,6 +254,11 @@ if(OMNI_BUILD_APPS)
 
   # expect: bands as a CI gate: run/sweep --check exit codes, JUnit reports valid against their schema.
   omni_tool(OMNI_XMLLINT xmllint)
+  add_test(NAME cli.team_run
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/team_run_test.sh $<TARGET_FILE_DIR:omni-bench>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/team_run)
+  set_tests_properties(cli.team_run PROPERTIES LABELS cli TIMEOUT 120)
+
   add_test(NAME cli.gate
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/gate_test.sh ${OMNI_XMLLINT_PATH} $<TARGET_FILE_DIR:omni-bench>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gate)

@@ -32,6 +32,8 @@
 #include "omni/config/robot_file_warnings.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/rig/budget.hpp"
+#include "omni/rig/team.hpp"
+#include "omni/bench/team.hpp"
 
 namespace omni::apps {
 namespace fs = std::filesystem;
@@ -196,7 +198,8 @@ void expect_bands(const Loaded& l, bool sweep, bool asked) {
     }
   };
   count(l.scenario.expect);
-  for (const bench::Case& c : l.scenario.cases) {
+  count(l.scenario.team_expect);
+  for (const bench::Case& c : bench::cases_of(l.scenario)) {
     count(c.expect);
   }
   if (!any) {
@@ -251,10 +254,99 @@ int list_command() {
   return 0;
 }
 
+namespace {
+
+// A team scenario's run: every member's robot (its own file, else the scenario's; its start pose)
+// in one team world, in process (docs/scenarios.md, "Teams").
+bench::ScenarioResult run_team_scenario(const Loaded& l, std::uint64_t seed, const std::string& out_dir,
+                                        const std::atomic<bool>& interrupted) {
+  std::vector<plant::RobotConfig> robots;
+  std::vector<config::RobotFile> files;
+  std::vector<std::pair<std::string, std::string>> case_yaml;
+  for (const bench::TeamMember& m : l.scenario.team) {
+    files.push_back(m.robot.empty() ? l.robot_file
+                                    : config::load_robot_file(config::resolve_robot_path(m.robot, l.path)));
+    plant::RobotConfig c = files.back().config;
+    if (m.start_pose) {
+      c.sim.start_pose = {m.start_pose->x_m, m.start_pose->y_m, deg_to_rad(m.start_pose->theta_deg)};
+    }
+    robots.push_back(c);
+  }
+  std::optional<rig::BallPlacement> ball;
+  if (l.scenario.ball) {
+    const bench::BallSpec& b = *l.scenario.ball;
+    ball = rig::BallPlacement{{b.mass_kg, b.radius_m, b.rolling_resistance, b.restitution, b.friction}, b.x_m, b.y_m};
+  }
+  const std::unique_ptr<bench::TeamWorld> world = rig::make_team_world(robots, ball);
+  bench::ScenarioOptions options;
+  options.cancel = &interrupted;
+  options.keep_ticks = false;
+  options.motion = rig::motion_setup(l.robot);
+  std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
+  if (!out_dir.empty()) {
+    options.tick_callback_for = [&](const bench::Case& c) {
+      const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
+      fs::create_directories(folder);
+      writers.push_back(std::make_unique<bench::TelemetryCsvWriter>(folder / "telemetry.csv"));
+      return writers.back()->callback();
+    };
+  }
+  const std::vector<bench::Case> members = bench::cases_of(l.scenario);
+  const std::vector<std::uint64_t> seeds = bench::team_seeds(l.scenario, seed);
+  bench::ScenarioResult result = bench::run_team(l.scenario, members, seeds, *world, seed, options);
+  result.firmware = "the host build of the firmware core, in process, a robot for each of the team";
+  if (!out_dir.empty()) {
+    for (const auto& w : writers) {
+      w->finish();
+    }
+    // The robot on record: each member's robot that ran in its folder (robot.yaml); and, for a
+    // member of its own robot file, that file as read beside it (robot-file.yaml), which the
+    // folder's scenario.yaml names, so that the folder reruns to the same numbers.
+    Loaded as_run = l;
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      case_yaml.emplace_back(members[i].name, config::to_yaml(rig::case_robot(robots[i], members[i], seeds[i])));
+      if (!l.scenario.team[i].robot.empty()) {
+        const fs::path folder = bench::case_folder(out_dir, l.scenario, members[i].name);
+        bench::write_file_atomic(folder / "robot-file.yaml", config::to_yaml(files[i]));
+        as_run.scenario.team[i].robot = (folder.filename() / "robot-file.yaml").string();
+      }
+    }
+    bench::write_run_folder(out_dir, result, {config::to_yaml(l.robot_file), l.robot_path, case_yaml,
+                                              scenario_as_run(as_run, seed), {}});
+  }
+  return result;
+}
+
+}  // namespace
+
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
+  if (!loaded.scenario.team.empty()) {
+    if (link.kind != "sim") {
+      throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
+                                  " is a team's; a team runs in process only so far");
+    }
+    expect_bands(loaded, false, args.check || !args.junit.empty());
+    if (!args.out_dir.empty()) {
+      bench::prepare_run_folder(args.out_dir, args.force, "--out");
+    }
+    const auto started = std::chrono::steady_clock::now();
+    const bench::ScenarioResult result =
+        run_team_scenario(loaded, args.seed.value_or(loaded.scenario.seed), args.out_dir, interrupted);
+    report_incomplete(result);
+    if (args.json) {
+      std::cout << bench::metrics_json(result);
+    } else {
+      print_metrics(result);
+    }
+    bool within = true;
+    if (args.check || !args.junit.empty()) {
+      within = report_checks(bench::check_run(result), loaded.scenario.name, args.junit, args.json, started);
+    }
+    return result.complete() && (within || !args.check) ? 0 : kExitFailed;
+  }
   // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
   // would give other numbers without a word.
   const fs::path kept_elf = fs::path(loaded.path).parent_path() / "firmware.elf";
@@ -353,6 +445,10 @@ bench::SweepResult judged_sweep(const bench::SweepPlan& plan, const bench::RunSt
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
+  if (!loaded.scenario.team.empty()) {
+    throw std::invalid_argument(loaded.path + ": team: a team's sweep is not built yet (each run would need the "
+                                "whole team in one world); run it with omni-bench run, a seed at a time");
+  }
   say_what_was_assumed(loaded);
   expect_bands(loaded, true, args.check || !args.junit.empty());
   const auto started = std::chrono::steady_clock::now();

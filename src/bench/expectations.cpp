@@ -96,15 +96,44 @@ std::vector<std::string> metric_names(const Scenario& scenario, const Case& c) {
   return names;
 }
 
+std::vector<std::string> team_metric_names(const Scenario& scenario) {
+  if (scenario.team.empty()) {
+    return {};
+  }
+  std::vector<std::string> names = {"least_separation_m", "robot_contacts.count", "robot_contacts.time_s",
+                                    "robot_contacts.max_impulse_n_s"};
+  if (scenario.ball) {
+    names.insert(names.end(), {"ball.distance_m", "ball.touches"});
+    for (const TeamMember& m : scenario.team) {
+      names.push_back("ball.touches." + m.name);
+    }
+  }
+  return names;
+}
+
+namespace {
+
+// The bands a case of the result is judged by: the scenario's and its own; a team's own case
+// ("team") by the scenario's team_expect alone.
+std::vector<Expectation> bands_of(const Scenario& scenario, const std::string& case_name) {
+  if (!scenario.team.empty() && case_name == "team") {
+    return scenario.team_expect;
+  }
+  std::vector<Expectation> bands = scenario.expect;
+  for (const Case& spec : cases_of(scenario)) {
+    if (spec.name == case_name) {
+      bands.insert(bands.end(), spec.expect.begin(), spec.expect.end());
+    }
+  }
+  return bands;
+}
+
+}  // namespace
+
 std::vector<BandCheck> check_run(const ScenarioResult& result) {
   std::vector<BandCheck> out;
   for (const CaseResult& c : result.cases) {
-    std::vector<Expectation> bands = result.scenario.expect;
-    for (const Case& spec : result.scenario.cases) {
-      if (spec.name == c.run.case_name) {
-        bands.insert(bands.end(), spec.expect.begin(), spec.expect.end());
-      }
-    }
+    const std::vector<Expectation> bands = bands_of(result.scenario, c.run.case_name);
     for (const Expectation& band : bands) {
       if (!band.statistic.empty()) {
         continue;
@@ -123,12 +152,7 @@ std::vector<BandCheck> check_run(const ScenarioResult& result) {
 std::vector<BandCheck> check_sweep(const Scenario& scenario, const SweepResult& sweep) {
   std::vector<BandCheck> out;
   for (const std::string& case_name : sweep.case_names) {
-    std::vector<Expectation> bands = scenario.expect;
-    for (const Case& spec : scenario.cases) {
-      if (spec.name == case_name) {
-        bands.insert(bands.end(), spec.expect.begin(), spec.expect.end());
-      }
-    }
+    const std::vector<Expectation> bands = bands_of(scenario, case_name);
     for (const Expectation& band : bands) {
       if (band.statistic.empty()) {
         continue;

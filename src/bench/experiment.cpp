@@ -1,5 +1,7 @@
 #include "omni/bench/experiment.hpp"
 
+#include <stdexcept>
+
 #include "async_runs.hpp"
 #include "omni/bench/fault_link.hpp"
 
@@ -100,8 +102,17 @@ Task<ScenarioResult> run_scenario_async(const Scenario& scenario, LinkFactory ma
   co_return result;
 }
 
+void refuse_team(const Scenario& scenario) {
+  if (!scenario.team.empty()) {
+    throw std::invalid_argument("scenario " + scenario.name + " is a team's (team:): its robots run at once in one "
+                                "world, with omni-bench run in process (a team's sweep, or a team over a link, "
+                                "is not built yet)");
+  }
+}
+
 ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
                             std::uint64_t seed, const ScenarioOptions& options) {
+  refuse_team(scenario);
   return run_scenario_async(scenario, make_link, seed, options).run_sync();
 }
 

@@ -211,10 +211,24 @@ void check_expectations(const Scenario& s) {
     for (const Expectation& e : s.expect) {
       check(e, "expect.");
     }
-    if (!s.cases.empty()) {
+    if (!s.cases.empty() || !s.team.empty()) {
       for (const Expectation& e : c.expect) {
-        check(e, at("cases", i) + ".expect.");
+        check(e, at(s.team.empty() ? "cases" : "team", i) + ".expect.");
       }
+    }
+  }
+  if (!s.team_expect.empty() && s.team.empty()) {
+    refuse("team_expect", "bands for a team's own metrics: only with team:");
+  }
+  const std::vector<std::string> team_names = team_metric_names(s);
+  for (const Expectation& e : s.team_expect) {
+    if (std::find(team_names.begin(), team_names.end(), e.metric) == team_names.end()) {
+      std::string known;
+      for (const std::string& n : team_names) {
+        known += (known.empty() ? "" : ", ") + n;
+      }
+      refuse("team_expect." + (e.statistic.empty() ? "" : e.statistic + ".") + e.metric,
+             "not a metric of the team (" + std::string(s.ball ? "" : "no ball: ") + "it has " + known + ")");
     }
   }
 }
@@ -239,9 +253,12 @@ void validate(const Scenario& s) {
   }
   check_fields("faults.battery_sag", f, table(kBatterySagFields));
   if (!s.kinematics_check && s.sequence.empty()) {
-    bool all_have_own = !s.cases.empty();
+    bool all_have_own = !s.cases.empty() || !s.team.empty();
     for (const Case& c : s.cases) {
       all_have_own = all_have_own && !c.sequence.empty();
+    }
+    for (const TeamMember& m : s.team) {
+      all_have_own = all_have_own && !m.sequence.empty();
     }
     if (!all_have_own) {
       refuse("sequence", "must hold at least one segment (or every case its own sequence)");
@@ -290,6 +307,39 @@ void validate(const Scenario& s) {
   if (s.kinematics_check) {
     check_fields("kinematics_check", *s.kinematics_check, table(kKinematicsCheckFields));
   }
+  if (!s.team.empty()) {
+    if (!s.cases.empty()) {
+      refuse("team", "a team's robots are its cases: give team: or cases:, not both");
+    }
+    if (s.kinematics_check) {
+      refuse("team", "a kinematics check has no robots to team");
+    }
+  }
+  for (std::size_t i = 0; i < s.team.size(); ++i) {
+    const TeamMember& m = s.team[i];
+    const std::string here = at("team", i);
+    if (m.name.empty()) {
+      refuse(here + ".name", "must not be empty");
+    }
+    if (m.name == "team") {
+      refuse(here + ".name", "'team' names the team's own metrics; choose another name");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (s.team[j].name == m.name || case_folder_name(s.team[j].name) == case_folder_name(m.name)) {
+        refuse(here + ".name", "'" + m.name + "' names two robots of the team (or their folders)");
+      }
+    }
+    if (m.start_pose) {
+      check_fields(here + ".start_pose", *m.start_pose, table(kTeamPoseFields));
+    }
+    check_sequence(here + ".sequence", m.sequence);
+  }
+  if (s.ball) {
+    if (s.team.empty()) {
+      refuse("ball", "only with team: (a ball is on a team's floor)");
+    }
+    check_fields("ball", *s.ball, table(kBallFields));
+  }
   check_fields("camera", s.camera, table(kCameraFields));
   check_trackers(s);
   check_expectations(s);
@@ -298,6 +348,13 @@ void validate(const Scenario& s) {
 std::vector<Case> cases_of(const Scenario& s) {
   if (!s.cases.empty()) {
     return s.cases;
+  }
+  if (!s.team.empty()) {
+    std::vector<Case> out;
+    for (const TeamMember& m : s.team) {
+      out.push_back(Case{m.name, {}, m.sequence, m.expect});
+    }
+    return out;
   }
   return {Case{"default", {}, {}, {}}};
 }

@@ -55,6 +55,7 @@ RunRow SweepRows::row(const SweepRun& run) {
 
 SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
                       const SweepOptions& o, const SweepRunSink& sink) {
+  refuse_team(scenario);
   const int todo = std::max(0, o.shard.size(o.runs) - o.skip);
   const std::atomic<bool>* interrupted = o.interrupted;
   std::atomic<int> next{0};  // the next of the todo runs to start

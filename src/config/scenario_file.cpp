@@ -412,7 +412,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   std::vector<std::string> top = detail::keys_of(bench::table(bench::kScenarioFields));
   top.insert(top.end(),
              {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check", "pose_source",
-              "camera", "tracker", "expect"});
+              "camera", "tracker", "expect", "team", "ball", "team_expect"});
   r.expect_map(root, "", top);
   detail::read_present(r, root, "", s, bench::table(bench::kScenarioFields), nullptr);
   r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
@@ -487,6 +487,45 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
       s.cases.push_back(c);
     }
   }
+  if (const YAML::Node team = root["team"]) {
+    if (!team.IsSequence() || team.size() == 0) {
+      r.fail(team.Mark(), "team", "expected a list of the team's robots (name, robot, seed, start_pose, "
+                                  "sequence, expect)");
+    }
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      const YAML::Node n = team[i];
+      const std::string here = "team[" + std::to_string(i) + "]";
+      r.expect_map(n, here, {"name", "robot", "seed", "start_pose", "sequence", "expect"});
+      bench::TeamMember m;
+      r.text(n, here, "name", m.name);
+      r.remember(here + ".name", n["name"] ? n["name"].Mark() : n.Mark());
+      if (n["robot"]) {
+        r.text(n, here, "robot", m.robot);
+      }
+      if (n["seed"]) {
+        std::uint64_t seed = 0;
+        r.seed(n, here, "seed", seed);
+        m.seed = seed;
+      }
+      if (const YAML::Node pose = n["start_pose"]) {
+        bench::TeamPose p;
+        detail::read_fields(r, pose, here + ".start_pose", p, bench::table(bench::kTeamPoseFields), nullptr);
+        m.start_pose = p;
+      }
+      if (n["sequence"]) {
+        m.sequence = read_sequence(r, n["sequence"], here + ".sequence");
+      }
+      if (n["expect"]) {
+        m.expect = read_expect(r, n["expect"], here + ".expect");
+      }
+      s.team.push_back(m);
+    }
+  }
+  if (const YAML::Node ball = root["ball"]) {
+    bench::BallSpec b;
+    detail::read_fields(r, ball, "ball", b, bench::table(bench::kBallFields), nullptr);
+    s.ball = b;
+  }
   if (const YAML::Node m = root["metrics"]) {
     r.expect_map(m, "metrics",
                  {"step_response", "cycle_error", "return_error", "drift", "direction", "speed_limits"});
@@ -504,6 +543,9 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   if (const YAML::Node expect = root["expect"]) {
     s.expect = read_expect(r, expect, "expect");
   }
+  if (const YAML::Node expect = root["team_expect"]) {
+    s.team_expect = read_expect(r, expect, "team_expect");
+  }
 }
 
 // Writing: every field, in the order a person reads a scenario.
@@ -516,11 +558,12 @@ std::string flow(const T& spec, std::span<const bench::ScenarioField<T>> fields)
 }
 
 // expect: as read, the run's bands first, then each statistic's (nothing when there are none).
-void write_expect(std::ostringstream& y, const std::vector<bench::Expectation>& expect, const std::string& indent) {
+void write_expect(std::ostringstream& y, const std::vector<bench::Expectation>& expect, const std::string& indent,
+                  const char* key = "expect") {
   if (expect.empty()) {
     return;
   }
-  y << indent << "expect:\n";
+  y << indent << key << ":\n";
   const auto line = [&](const bench::Expectation& e, const std::string& more) {
     y << indent << more << "  " << detail::quoted(e.metric) << ": [" << num(e.lo) << ", " << num(e.hi) << "]\n";
   };
@@ -673,6 +716,29 @@ std::string to_yaml(const bench::Scenario& s) {
     }
     write_expect(y, c.expect, "    ");
   }
+  if (!s.team.empty()) {
+    y << "team:\n";
+  }
+  for (const bench::TeamMember& m : s.team) {
+    y << "  - name: " << detail::quoted(m.name) << "\n";
+    if (!m.robot.empty()) {
+      y << "    robot: " << detail::quoted(m.robot) << "\n";
+    }
+    if (m.seed) {
+      y << "    seed: " << *m.seed << "\n";
+    }
+    if (m.start_pose) {
+      y << "    start_pose: " << flow(*m.start_pose, bench::table(bench::kTeamPoseFields)) << "\n";
+    }
+    if (!m.sequence.empty()) {
+      y << "    sequence:\n";
+      write_sequence(y, m.sequence, "      ");
+    }
+    write_expect(y, m.expect, "    ");
+  }
+  if (s.ball) {
+    y << "ball: " << flow(*s.ball, bench::table(bench::kBallFields)) << "\n";
+  }
   y << "sequence:" << (s.sequence.empty() ? " []" : "") << "\n";
   write_sequence(y, s.sequence, "  ");
   const bench::MetricsSpec& m = s.metrics;
@@ -696,6 +762,7 @@ std::string to_yaml(const bench::Scenario& s) {
       << "\n";
   }
   write_expect(y, s.expect, "");
+  write_expect(y, s.team_expect, "", "team_expect");
   return y.str();
 }
 
@@ -739,6 +806,10 @@ std::string scenario_keys_markdown() {
   detail::doc_rows(out, "intercept.target", motion.target, bench::table(bench::kTargetFields));
   detail::doc_rows(out, "intercept.target.bounds", motion.target, bench::table(bench::kTargetBoundsFields));
   detail::doc_rows(out, "tolerance", motion.tolerance, bench::table(bench::kToleranceFields));
+  section("team[]", "a team's robots, in one world (docs/scenarios.md, \"Teams\")");
+  detail::doc_rows(out, "team[].start_pose", bench::TeamPose{}, bench::table(bench::kTeamPoseFields));
+  section("ball", "a ball on a team's floor; the defaults are the RoboCup SSL ball");
+  detail::doc_rows(out, "ball", bench::BallSpec{}, bench::table(bench::kBallFields));
   return out.str();
 }
 

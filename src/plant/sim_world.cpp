@@ -105,19 +105,39 @@ std::vector<const SimRobot*> SimWorld::robots() const {
   return out;
 }
 
+std::ptrdiff_t SimWorld::robot_index(const b2Body* body) const {
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    if (robots_[i].robot->plant_->chassis_ == body) {
+      return static_cast<std::ptrdiff_t>(i);
+    }
+  }
+  return -1;
+}
+
+std::vector<SimWorld::BallContact> SimWorld::ball_contacts() const {
+  std::vector<BallContact> out;
+  for (const std::unique_ptr<Ball>& ball : balls_) {
+    std::vector<std::ptrdiff_t> touching;
+    for (const b2ContactEdge* e = ball->body_->GetContactList(); e != nullptr; e = e->next) {
+      const std::ptrdiff_t i = e->contact->IsTouching() ? robot_index(e->other) : -1;
+      if (i >= 0 && std::find(touching.begin(), touching.end(), i) == touching.end()) {
+        touching.push_back(i);
+      }
+    }
+    std::sort(touching.begin(), touching.end());
+    for (const std::ptrdiff_t i : touching) {
+      out.push_back({ball.get(), robots_[static_cast<std::size_t>(i)].robot.get()});
+    }
+  }
+  return out;
+}
+
 std::vector<SimWorld::RobotContact> SimWorld::robot_contacts() const {
   std::vector<RobotContact> out;
   if (!world_.robots_collide()) {
     return out;
   }
-  const auto index_of = [this](const b2Body* body) -> std::ptrdiff_t {
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-      if (robots_[i].robot->plant_->chassis_ == body) {
-        return static_cast<std::ptrdiff_t>(i);
-      }
-    }
-    return -1;
-  };
+  const auto index_of = [this](const b2Body* body) { return robot_index(body); };
   struct Found {
     std::ptrdiff_t a, b;
     double impulse_n_s;

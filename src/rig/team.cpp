@@ -39,6 +39,8 @@ class SimTeam final : public bench::TeamWorld {
 
   std::unique_ptr<link::RobotLink> make_link(std::size_t member, const bench::Case& c, std::uint64_t seed) override {
     auto link = std::make_unique<link::SimLink>(case_robot(members_.at(member), c, seed), *world_);
+    names_.resize(std::max(names_.size(), member + 1));
+    names_[member] = c.name;
     if (ball_ && world_->balls().empty() && world_->robots().size() == members_.size()) {
       (void)world_->add_ball(ball_->ball, ball_->x_m, ball_->y_m);  // once every robot is in
     }
@@ -67,6 +69,16 @@ class SimTeam final : public bench::TeamWorld {
     }
     contact_time_s_ += touching.empty() ? 0.0 : world_->physics_dt_s();
     touching_ = std::move(touching);
+    // A robot's touches of the ball: its contacts with it that began (as Ball counts them all).
+    std::set<const plant::SimRobot*> on_ball;
+    for (const plant::SimWorld::BallContact& c : world_->ball_contacts()) {
+      on_ball.insert(c.robot);
+    }
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      ball_touches_.resize(robots.size());
+      ball_touches_[i] += on_ball.count(robots[i]) == 1 && on_ball_.count(robots[i]) == 0 ? 1 : 0;
+    }
+    on_ball_ = std::move(on_ball);
   }
 
   [[nodiscard]] bench::Metrics metrics() const override {
@@ -82,7 +94,13 @@ class SimTeam final : public bench::TeamWorld {
     if (!world_->balls().empty()) {
       const plant::Ball& b = *world_->balls().front();
       m.set("ball.distance_m", b.distance_m());
-      m.set("ball.touches", static_cast<double>(b.robot_touches()));
+      int touches = 0;  // every robot's, each counted as its own (two at once are two)
+      for (std::size_t i = 0; i < names_.size(); ++i) {
+        const int mine = i < ball_touches_.size() ? ball_touches_[i] : 0;
+        m.set("ball.touches." + names_[i], static_cast<double>(mine));
+        touches += mine;
+      }
+      m.set("ball.touches", static_cast<double>(touches));
     }
     return m;
   }
@@ -96,6 +114,9 @@ class SimTeam final : public bench::TeamWorld {
   double contact_time_s_ = 0.0;
   double max_impulse_n_s_ = 0.0;
   std::set<std::pair<const plant::SimRobot*, const plant::SimRobot*>> touching_;
+  std::vector<std::string> names_;           // each member's case name, by member
+  std::vector<int> ball_touches_;            // each robot's touches of the ball, in world order
+  std::set<const plant::SimRobot*> on_ball_;  // the robots touching the ball after the last step
 };
 
 }  // namespace

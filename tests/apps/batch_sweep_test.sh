@@ -24,7 +24,18 @@ compare() {  # NAME ARGS...
   fi
 }
 for f in "$src"/scenarios/*.yaml; do
-  compare "$(basename "$f" .yaml)" "$(basename "$f" .yaml)"
+  name=$(basename "$f" .yaml)
+  if grep -q '^team:' "$f"; then
+    # A team's sweep is not built yet: it is refused, saying so (never run as robots alone).
+    if "$bin/omni-bench" sweep "$name" --runs 3 > /dev/null 2>"$work/$name.err" ||
+       ! grep -q "a team's sweep" "$work/$name.err"; then
+      echo "FAILED: omni-bench sweep $name (a team's) was not refused:"; cat "$work/$name.err"; status=1
+    else
+      echo "ok: $name (a team's) refused: $(head -1 "$work/$name.err")"
+    fi
+    continue
+  fi
+  compare "$name" "$name"
 done
 # Walls the robot of table2 drives near: a box across its path and a post.
 cp "$src/robots/paper.yaml" "$work/walled.yaml"

@@ -4,12 +4,15 @@
 #include <memory>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "omni/bench/paper_report.hpp"
+#include "omni/bench/team.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/link/sim_link.hpp"
@@ -356,6 +359,20 @@ bool counted_or_set(const std::string& name) {
 
 // Every shipped scenario on a robot of the paper's kind behind `make`: it returns, incomplete with
 // `cause`, every metric a number only if it is a count or a setting, and NaN with a reason otherwise.
+// A team's world in which nothing moves: each member's link is make(info)'s.
+template <typename MakeLink>
+class StillTeam final : public TeamWorld {
+ public:
+  StillTeam(MakeLink make, link::RobotInfo info) : make_(make), info_(std::move(info)) {}
+  std::unique_ptr<link::RobotLink> make_link(std::size_t, const Case&, std::uint64_t) override { return make_(info_); }
+  void step() override {}
+  [[nodiscard]] Metrics metrics() const override { return {}; }
+
+ private:
+  MakeLink make_;
+  link::RobotInfo info_;
+};
+
 template <typename MakeLink>
 void expect_every_shipped_scenario_ends_incomplete(MakeLink make, IncompleteCause cause) {
   for (const std::string& name : config::shipped_scenarios()) {
@@ -366,6 +383,22 @@ void expect_every_shipped_scenario_ends_incomplete(MakeLink make, IncompleteCaus
     const link::RobotInfo info = link::robot_info(robot);
     ScenarioOptions options;
     options.motion = MotionSetup{robot.motion, robot.firmware.pwm_limit};
+    if (!s.team.empty()) {
+      // A team: every member on such a robot, in a world that never moves; each ends incomplete.
+      EXPECT_THROW((void)run_scenario(s, [&info, &make](const Case&, std::uint64_t) { return make(info); }, s.seed,
+                                      options),
+                   std::invalid_argument);
+      StillTeam<MakeLink> world(make, info);
+      const ScenarioResult r = run_team(s, cases_of(s), world, s.seed, options);
+      EXPECT_FALSE(r.complete());
+      ASSERT_EQ(r.cases.size(), s.team.size() + 1);  // and the team's own
+      for (std::size_t i = 0; i < s.team.size(); ++i) {
+        EXPECT_FALSE(r.cases[i].run.complete) << s.team[i].name;
+        EXPECT_EQ(r.cases[i].run.case_name, s.team[i].name);
+      }
+      EXPECT_EQ(r.incomplete_cause(), cause);
+      continue;
+    }
     const ScenarioResult r = run_scenario(
         s, [&info, &make](const Case&, std::uint64_t) { return make(info); }, s.seed, options);
     if (s.kinematics_check) {

@@ -32,7 +32,7 @@ std::string refusal(const std::string& yaml) {
 
 TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
   const auto names = shipped_scenarios();
-  EXPECT_EQ(names.size(), 11u);  // the paper's six experiments, four motion ones and umbmark-omni
+  EXPECT_EQ(names.size(), 12u);  // the paper's six experiments, four motion ones, umbmark-omni, team-cross
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const bench::Scenario s = load_scenario(resolve_scenario_path(name));
@@ -128,6 +128,64 @@ metrics: {step_response: {wheel: 2}, cycle_error: true}
   EXPECT_FALSE(s.cases[0].overrides.ki.has_value());
   EXPECT_EQ(s.metrics.step_response->wheel, 2);
   EXPECT_TRUE(s.metrics.cycle_error);
+}
+
+// A team: its robots (each a case of its name), their own poses, seeds and sequences, a ball, and
+// bands for the team's own metrics; written back as read.
+TEST(ScenarioFileTest, ATeamsRobotsBallAndBandsReadAndWriteBack) {
+  const bench::Scenario s = parse_scenario(R"(name: two
+robot: paper
+team:
+  - name: a
+    seed: 11
+    start_pose: {x_m: -1, y_m: 0.5, theta_deg: 90}
+    sequence: [{command: stop, until: {duration_s: 1}}]
+    expect: {duration_s: [0.9, 1.1]}
+  - name: b
+    robot: my-robot
+ball: {x_m: 0.3, mass_kg: 0.05}
+team_expect:
+  least_separation_m: [0.1, 10]
+  ball.touches.b: [0, 0]
+sequence: [{command: stop, until: {duration_s: 2}}]
+)",
+                                           "s.yaml");
+  ASSERT_EQ(s.team.size(), 2u);
+  EXPECT_EQ(*s.team[0].seed, 11u);
+  EXPECT_EQ(s.team[0].start_pose->theta_deg, 90.0);
+  EXPECT_EQ(s.team[0].sequence.size(), 1u);
+  EXPECT_EQ(s.team[1].robot, "my-robot");
+  EXPECT_FALSE(s.team[1].start_pose.has_value());
+  EXPECT_EQ(s.ball->x_m, 0.3);
+  EXPECT_EQ(s.ball->radius_m, 0.0215);  // the SSL ball's, where the file is silent
+  ASSERT_EQ(s.team_expect.size(), 2u);
+  const std::vector<bench::Case> cases = bench::cases_of(s);
+  ASSERT_EQ(cases.size(), 2u);
+  EXPECT_EQ(cases[0].name, "a");
+  EXPECT_EQ(cases[0].expect.size(), 1u);
+  EXPECT_TRUE(cases[1].sequence.empty());  // b runs the scenario's
+  EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s) << to_yaml(s);
+}
+
+TEST(ScenarioFileTest, RefusesABadTeamWithLineAndKey) {
+  const std::string stop = "sequence: [{command: stop, until: {duration_s: 1}}]\n";
+  EXPECT_THAT(refusal("name: x\nteam:\n  - {name: a, start_pose: {theta_deg: 400}}\n" + stop),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("team[0].start_pose.theta_deg = 400: must be in [-360, 360] deg")));
+  EXPECT_THAT(refusal("name: x\nteam:\n  - {name: a, pose: {x_m: 1}}\n" + stop),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("team[0].pose: unknown key")));
+  EXPECT_THAT(refusal("name: x\nteam:\n  - {name: a}\n  - {name: a}\n" + stop),
+              AllOf(StartsWith("s.yaml:4:"), HasSubstr("team[1].name: 'a' names two robots of the team")));
+  EXPECT_THAT(refusal("name: x\nteam:\n  - {name: team}\n" + stop), HasSubstr("'team' names the team's own metrics"));
+  EXPECT_THAT(refusal("name: x\nteam: []\n" + stop), AllOf(StartsWith("s.yaml:2:"), HasSubstr("team: expected a list")));
+  EXPECT_THAT(refusal("name: x\nteam: [{name: a}]\ncases: [{name: c}]\n" + stop), HasSubstr("give team: or cases:, not both"));
+  EXPECT_THAT(refusal("name: x\nball: {x_m: 1}\n" + stop), HasSubstr("ball: only with team:"));
+  EXPECT_THAT(refusal("name: x\nteam: [{name: a}]\nball: {mass_kg: 0}\n" + stop),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("ball.mass_kg = 0: must be in (0, 10] kg")));
+  EXPECT_THAT(refusal("name: x\nteam: [{name: a}]\nteam_expect: {ball.touches: [0, 1]}\n" + stop),
+              AllOf(StartsWith("s.yaml:3:"), HasSubstr("team_expect.ball.touches: not a metric of the team (no ball")));
+  EXPECT_THAT(refusal("name: x\nteam_expect: {least_separation_m: [0, 1]}\n" + stop), HasSubstr("team_expect: bands for a team's own metrics: only with team:"));
+  EXPECT_THAT(refusal("name: x\nteam: [{name: a, expect: {nope: [0, 1]}}]\n" + stop),
+              AllOf(StartsWith("s.yaml:2:"), HasSubstr("team[0].expect.nope: not a metric of case a")));
 }
 
 TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {

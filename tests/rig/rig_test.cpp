@@ -166,6 +166,10 @@ TEST(RigTest, EveryShippedScenarioAgainstARobotThatNeverTicksEndsIncompleteWithR
     const Rig dut(spec, plant::RobotConfig{}, "robots/x.yaml", pair.bus);
     bench::ScenarioOptions run_options;
     run_options.motion = motion_setup(plant::RobotConfig{});
+    if (!s.team.empty()) {  // a team's robots run in one world, never alone: refused
+      EXPECT_THROW((void)bench::run_scenario(s, dut.factory(), s.seed, run_options), std::invalid_argument) << name;
+      continue;
+    }
     const bench::ScenarioResult r = bench::run_scenario(s, dut.factory(), s.seed, run_options);
     if (s.kinematics_check) {
       continue;  // needs no telemetry

@@ -1,6 +1,7 @@
 // A team in one world (omni/bench/team.hpp on omni/rig/team.hpp): a team of one gives the numbers
 // the robot gives alone, bit for bit; two robots driven at each other meet, and the team's metrics
-// count it; a robot drives a ball; members of another arena or physics step are refused.
+// count it; a robot drives a ball (the touches its own); members of another arena or physics step
+// are refused.
 
 #include "omni/rig/team.hpp"
 
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "omni/bench/expectations.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/rig/rig.hpp"
 
@@ -92,13 +94,41 @@ TEST(TeamTest, TwoRobotsDrivenAtEachOtherMeetAndTheTeamsMetricsSaySo) {
   EXPECT_GT(far.cases[2].metrics.get("least_separation_m"), 1.0);
 }
 
-TEST(TeamTest, ARobotDrivingIntoABallMovesItAndTouchesIt) {
-  const bench::Scenario s = forward(0.5, 1.5);
+// A team scenario's bands: the scenario's on every robot, a robot's own on it, the team's
+// (team_expect) on the team's case alone; a collision falls outside a separation band.
+TEST(TeamTest, TheTeamsBandsJudgeTheTeamAndEachRobotsItsOwn) {
+  bench::Scenario s = forward(0.5, 2.0);
+  s.team = {{"west", "", {}, {}, {}, {{"duration_s", 0.0, 100.0, ""}}}, {"east", "", {}, {}, {}, {}}};
+  s.expect = {{"energy_j", 0.0, 1e6, ""}};
+  s.team_expect = {{"least_separation_m", 0.1, 10.0, ""}, {"robot_contacts.count", 0.0, 0.0, ""}};
+  bench::validate(s);
   const std::unique_ptr<bench::TeamWorld> world =
-      make_team_world({robot_at(0.0, 0.0, 0.0)}, BallPlacement{plant::BallConfig{}, 0.4, 0.0});
-  const bench::ScenarioResult r = bench::run_team(s, bench::cases_of(s), *world, 1, bench::ScenarioOptions{});
+      make_team_world({robot_at(-0.5, 0.0, 0.0), robot_at(0.5, 0.02, std::numbers::pi)});
+  const std::vector<bench::BandCheck> checks =
+      bench::check_run(bench::run_team(s, bench::cases_of(s), *world, 3, bench::ScenarioOptions{}));
+  ASSERT_EQ(checks.size(), 5u);  // west: energy, duration; east: energy; team: two
+  EXPECT_EQ(checks[0].case_name, "west");
+  EXPECT_EQ(checks[1].band.metric, "duration_s");
+  EXPECT_EQ(checks[2].case_name, "east");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(checks[i].passed) << checks[i].case_name << " " << checks[i].band.metric;
+  }
+  EXPECT_EQ(checks[3].case_name, "team");
+  EXPECT_FALSE(checks[3].passed);  // they met head-on
+  EXPECT_FALSE(checks[4].passed);
+  EXPECT_GE(checks[4].value, 1.0);
+}
+
+TEST(TeamTest, ARobotDrivingIntoABallMovesItAndTouchesItAndTheOtherDoesNot) {
+  const bench::Scenario s = forward(0.5, 1.5);
+  const std::vector<bench::Case> members = {{"striker", {}, {}, {}}, {"keeper", {}, {}, {}}};
+  const std::unique_ptr<bench::TeamWorld> world = make_team_world(
+      {robot_at(0.0, 0.0, 0.0), robot_at(0.0, 2.0, 0.0)}, BallPlacement{plant::BallConfig{}, 0.4, 0.0});
+  const bench::ScenarioResult r = bench::run_team(s, members, *world, 1, bench::ScenarioOptions{});
   const bench::Metrics& team = r.cases.back().metrics;
-  EXPECT_GE(team.get("ball.touches"), 1.0);
+  EXPECT_GE(team.get("ball.touches.striker"), 1.0);
+  EXPECT_EQ(team.get("ball.touches.keeper"), 0.0);  // it drove alongside, 2 m off the ball's line
+  EXPECT_EQ(team.get("ball.touches"), team.get("ball.touches.striker"));
   EXPECT_GT(team.get("ball.distance_m"), 0.3);
 }
 

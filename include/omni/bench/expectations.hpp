@@ -18,6 +18,11 @@ namespace omni::bench {
 /// not listed: they depend on the link.
 [[nodiscard]] std::vector<std::string> metric_names(const Scenario& scenario, const Case& c);
 
+/// The team's own metrics (its result's case "team"): least_separation_m, robot_contacts.count,
+/// .time_s, .max_impulse_n_s; with a ball ball.distance_m, ball.touches and ball.touches.<robot>
+/// for each robot of the team. Empty for a scenario that is not a team's.
+[[nodiscard]] std::vector<std::string> team_metric_names(const Scenario& scenario);
+
 /// One band judged.
 struct BandCheck {
   std::string case_name;

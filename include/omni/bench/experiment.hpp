@@ -64,6 +64,8 @@ struct ScenarioOptions {
 
 /// Runs every case of the scenario on a robot of its own, seeded with `seed`, its metrics taken
 /// tick by tick as it runs (MetricsAccumulator), so that a run need not keep its ticks.
+/// @throws std::invalid_argument for a team's scenario (team:): it runs with run_team, every robot
+/// in one world.
 [[nodiscard]] ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
                                           std::uint64_t seed, const ScenarioOptions& options);
 
@@ -71,5 +73,9 @@ struct ScenarioOptions {
 [[nodiscard]] ScenarioResult run_scenario(const Scenario& scenario, const LinkFactory& make_link,
                                           std::uint64_t seed, const Progress& progress = {},
                                           const std::atomic<bool>* cancel = nullptr);
+
+/// @throws std::invalid_argument, saying so, if the scenario is a team's (team:): its robots run at
+/// once in one world (run_team), not case after case on robots of their own.
+void refuse_team(const Scenario& scenario);
 
 }  // namespace omni::bench

@@ -251,6 +251,38 @@ struct Faults {
   friend bool operator==(const Faults&, const Faults&) = default;
 };
 
+/// Where a team's robot starts, as scenario files give it.
+struct TeamPose {
+  double x_m = 0.0;        ///< [-1e4, 1e4] m
+  double y_m = 0.0;        ///< [-1e4, 1e4] m
+  double theta_deg = 0.0;  ///< [-360, 360] deg
+  friend bool operator==(const TeamPose&, const TeamPose&) = default;
+};
+
+/// A robot of a team (a scenario's team: list): it runs at once with the others in one world, its
+/// results a case of its name (docs/scenarios.md, "Teams").
+struct TeamMember {
+  std::string name;
+  std::string robot;                  ///< a robot file (a name in robots/ or a path); empty: the scenario's
+  std::optional<std::uint64_t> seed;  ///< empty: team_seed(the run's seed, its place in the team)
+  std::optional<TeamPose> start_pose; ///< empty: its robot file's sim.start_pose
+  std::vector<Segment> sequence;      ///< empty: the scenario's sequence
+  std::vector<Expectation> expect;    ///< its bands, beside the scenario's
+  friend bool operator==(const TeamMember&, const TeamMember&) = default;
+};
+
+/// A ball on a team's floor and where it starts. The defaults are the RoboCup SSL ball.
+struct BallSpec {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double mass_kg = 0.046;
+  double radius_m = 0.0215;
+  double rolling_resistance = 0.04;
+  double restitution = 0.6;
+  double friction = 0.3;
+  friend bool operator==(const BallSpec&, const BallSpec&) = default;
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -268,13 +300,17 @@ struct Scenario {
   std::optional<KinematicsCheckSpec> kinematics_check;
   std::string notes;              ///< what the scenario chose where the paper is silent
   std::vector<Expectation> expect;  ///< bands for every case
+  std::vector<TeamMember> team;     ///< a team: its robots run at once in one world (no cases then)
+  std::optional<BallSpec> ball;     ///< a team's ball
+  std::vector<Expectation> team_expect;  ///< bands for the team's own metrics (team_metric_names)
   friend bool operator==(const Scenario&, const Scenario&) = default;
 };
 
 /// Checks every rule. @throws omni::ConfigError naming the field and the allowed range.
 void validate(const Scenario& scenario);
 
-/// The cases to run: scenario.cases, or one default case.
+/// The cases to run: scenario.cases, or a team's members (a case each, of its name, sequence and
+/// bands), or one default case.
 [[nodiscard]] std::vector<Case> cases_of(const Scenario& scenario);
 
 /// The folder a case's files go in (a run folder's DIR/CASE): its name with each '/', '\\' and

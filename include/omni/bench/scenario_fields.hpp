@@ -132,6 +132,22 @@ inline constexpr ScenarioField<CameraSpec> kCameraFields[] = {
     {"gain", &CameraSpec::gain, "", above(0, 1), "the share of a frame's disagreement with the estimate the filter takes"},
 };
 
+inline constexpr ScenarioField<TeamPose> kTeamPoseFields[] = {
+    {"x_m", &TeamPose::x_m, "m", closed(-1e4, 1e4), "where the robot starts, world frame"},
+    {"y_m", &TeamPose::y_m, "m", closed(-1e4, 1e4), ""},
+    {"theta_deg", &TeamPose::theta_deg, "deg", closed(-360, 360), "its heading"},
+};
+
+inline constexpr ScenarioField<BallSpec> kBallFields[] = {
+    {"x_m", &BallSpec::x_m, "m", closed(-1e4, 1e4), "where the ball starts, at rest"},
+    {"y_m", &BallSpec::y_m, "m", closed(-1e4, 1e4), ""},
+    {"mass_kg", &BallSpec::mass_kg, "kg", above(0, 10), "the SSL ball's 46 g by default"},
+    {"radius_m", &BallSpec::radius_m, "m", above(0, 1), "43 mm across by default"},
+    {"rolling_resistance", &BallSpec::rolling_resistance, "", closed(0, 1), "it slows by this times g while it rolls"},
+    {"restitution", &BallSpec::restitution, "", closed(0, 1), "of its bounces (down to 0.1 m/s)"},
+    {"friction", &BallSpec::friction, "", closed(0, 2), "against robots and walls"},
+};
+
 inline constexpr ScenarioField<Tolerance> kToleranceFields[] = {
     {"position_m", &Tolerance::position_m, "m", above(0, 10), "a motion segment has reached its goal within this distance ..."},
     {"heading_deg", &Tolerance::heading_deg, "deg", above(0, 180), "... and this heading error (an intercept: within position_m of the target)"},

@@ -36,4 +36,12 @@ class TeamWorld {
 [[nodiscard]] ScenarioResult run_team(const Scenario& scenario, const std::vector<Case>& members, TeamWorld& world,
                                       std::uint64_t seed, const ScenarioOptions& options);
 
+/// The same with each member's seed given (a team file's seed: keys; team_seed for the others).
+[[nodiscard]] ScenarioResult run_team(const Scenario& scenario, const std::vector<Case>& members,
+                                      const std::vector<std::uint64_t>& seeds, TeamWorld& world, std::uint64_t seed,
+                                      const ScenarioOptions& options);
+
+/// Each member's seed of a team scenario's run of seed `seed`: its own seed:, else team_seed.
+[[nodiscard]] std::vector<std::uint64_t> team_seeds(const Scenario& scenario, std::uint64_t seed);
+
 }  // namespace omni::bench

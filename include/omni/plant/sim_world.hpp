@@ -60,6 +60,13 @@ class SimWorld {
   };
   /// The robots touching each other now (none but in a team's world).
   [[nodiscard]] std::vector<RobotContact> robot_contacts() const;
+  /// A ball touching a robot after the last step.
+  struct BallContact {
+    const Ball* ball;
+    const SimRobot* robot;
+  };
+  /// The balls touching robots now, by ball then robot in the order they were added.
+  [[nodiscard]] std::vector<BallContact> ball_contacts() const;
   /// The robots, in the order they were added.
   [[nodiscard]] std::vector<const SimRobot*> robots() const;
 
@@ -84,6 +91,7 @@ class SimWorld {
     std::shared_ptr<OnTick> on_tick;  // shared: a step's list keeps it while a callback removes it
   };
   SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first, bool robots_collide);
+  [[nodiscard]] std::ptrdiff_t robot_index(const b2Body* body) const;  // -1: not a robot's chassis
   PlantWorld world_;
   double dt_s_;
   std::optional<ArenaConfig> arena_after_first_;  // for_one: the arena, added after the robot

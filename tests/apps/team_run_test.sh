@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# A team's scenario from the command line (docs/scenarios.md, "Teams"): omni-bench run team-cross
+# --check passes its bands and writes a folder per robot; the folder's scenario.yaml reruns to the
+# same numbers, also for a member of its own robot file (kept in the folder); a team over a link, a
+# team's sweep and a bad team file are refused, naming why, and leave no folder.
+# Usage: team_run_test.sh BIN_DIR SOURCE_DIR WORK_DIR
+set -uo pipefail
+bench="$1/omni-bench"
+src=$2
+work=$3
+rm -rf "$work" && mkdir -p "$work"
+source "$src/tests/apps/check_lib.sh"
+passed=0
+failed=0
+
+"$bench" run team-cross --check --out "$work/cross" > "$work/cross.out" 2> "$work/cross.err"
+check "run team-cross --check passes its bands" test $? -eq 0
+check "the check judged the team's two bands" grep -q "check: 2 bands, 0 outside" "$work/cross.out"
+for robot in north southwest southeast; do
+  check "$robot has its folder: the robot that ran and its telemetry" \
+    test -s "$work/cross/$robot/robot.yaml" -a -s "$work/cross/$robot/telemetry.csv"
+done
+"$bench" run team-cross --json > "$work/a.json" 2> /dev/null
+"$bench" run "$work/cross/scenario.yaml" --json > "$work/b.json" 2> "$work/b.err"
+check "the folder's scenario.yaml reruns to the same numbers" \
+  python3 "$src/tests/golden/compare.py" "$work/a.json" "$work/b.json"
+
+# A team of two makes: the second robot its own file (its wheels 2 mm smaller in radius), kept in the folder.
+mkdir -p "$work/mine"
+sed -e 's/^  wheel_radius_m: 0.051/  wheel_radius_m: 0.049/' "$src/robots/paper.yaml" > "$work/mine/small.yaml"
+check "the test's robot file differs from the paper's" grep -q "wheel_radius_m: 0.049" "$work/mine/small.yaml"
+cat > "$work/mine/pair.yaml" <<'YAML'
+name: pair
+robot: paper
+team:
+  - name: big
+    start_pose: {x_m: 0, y_m: 0, theta_deg: 0}
+  - name: small
+    robot: small.yaml
+    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}
+sequence:
+  - {command: body_twist, values: [0.4, 0, 0], until: {duration_s: 2}}
+YAML
+"$bench" run "$work/mine/pair.yaml" --out "$work/pair" --json > "$work/pair.json" 2> "$work/pair.err"
+check "a team of two robot files runs" test $? -eq 0
+check "the second's robot file is kept in its folder" grep -q "wheel_radius_m: 0.049" "$work/pair/small/robot-file.yaml"
+check "and named by the folder's scenario.yaml" grep -q 'robot: "small/robot-file.yaml"' "$work/pair/scenario.yaml"
+"$bench" run "$work/pair/scenario.yaml" --json > "$work/pair-again.json" 2> "$work/pair-again.err"
+check "the folder reruns to the same numbers" python3 "$src/tests/golden/compare.py" "$work/pair.json" "$work/pair-again.json"
+check "the two makes drove apart differently: their energies differ" python3 - "$work/pair.json" <<'PY'
+import json, sys
+cases = {c["name"]: c["metrics"] for c in json.load(open(sys.argv[1]))["cases"]}
+print(cases["big"]["energy_j"], cases["small"]["energy_j"])
+sys.exit(0 if cases["big"]["energy_j"] != cases["small"]["energy_j"] else 1)
+PY
+
+refused() {  # WHAT PATTERN COMMAND...
+  local what=$1 pattern=$2
+  shift 2
+  "$@" > /dev/null 2> "$work/refused.err"
+  local rc=$?
+  check "$what: refused (exit $rc)" test $rc -ne 0
+  check "$what: saying why" grep -q "$pattern" "$work/refused.err"
+}
+refused "a team over LCM" "a team runs in process only" "$bench" run team-cross --link lcm --out "$work/lcm"
+check "and no folder is left" test ! -e "$work/lcm"
+refused "a team's sweep" "a team's sweep is not built yet" "$bench" sweep team-cross --runs 2
+sed -e 's/theta_deg: 0}$/theta_deg: 400}/' "$work/mine/pair.yaml" > "$work/mine/bad.yaml"
+refused "a bad start pose" "bad.yaml:5:.*team\[0\].start_pose.theta_deg = 400" \
+  "$bench" run "$work/mine/bad.yaml" --out "$work/bad"
+check "and no folder is left" test ! -e "$work/bad"
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
