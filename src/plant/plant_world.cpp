@@ -1,6 +1,17 @@
 #include "omni/plant/plant_world.hpp"
 
+#include <box2d/b2_timer.h>
 #include <box2d/box2d.h>
+
+// Box2D's profile timer, made free. Box2D 2.4 times every step and every island's solve with a
+// b2Timer (gettimeofday) to fill b2World::GetProfile(), which omnibench never reads: four calls an
+// island a step, one island a robot. These definitions stand in for the library's (an executable's
+// definition of a symbol comes before a shared library's, and libbox2d calls these through its
+// PLT), so the timer reads 0 and costs nothing. Measured: 16 robots in a team's world stepped
+// 1.9x faster (docs/performance.md); no number of the simulation changes (the timer feeds nothing
+// else). PlantWorldTest checks they are the ones that run.
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
 
 namespace omni::plant {
 namespace {

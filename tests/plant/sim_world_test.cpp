@@ -1,16 +1,20 @@
 // Many robots in one Box2D world (omni/plant/sim_world.hpp): each robot's numbers are the ones it
 // gives alone, bit for bit, with walls, corners and robots on top of each other; robots join and
-// leave mid-run; a robot that does not fit the world is refused.
+// leave mid-run; a robot that does not fit the world is refused; Box2D's profile timer is free.
 #include "omni/plant/sim_world.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
+#include <box2d/b2_timer.h>
+#include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
 #include "omni/plant/sim_robot.hpp"
@@ -278,6 +282,35 @@ TEST(SimWorldTest, TwoRobotsDrivenHeadOnInATeamsWorldCollideAndStop) {
     EXPECT_LT(std::hypot(gb.twist_B.vx, gb.twist_B.vy), 0.05);
     EXPECT_GT(ga.contact_impulse_n_s, 0.5);
   }
+}
+
+}  // namespace
+}  // namespace omni::plant
+
+namespace omni::plant {
+namespace {
+
+// Box2D's profile timer is plant_world.cpp's, which costs nothing: Box2D itself calls it (a world's
+// step profile reads 0 after steps that took time), and it never reads the clock.
+TEST(Box2dTimerTest, Box2dsOwnCallsTakeTheFreeTimer) {
+  b2World world(b2Vec2(0.0f, 0.0f));
+  for (int i = 0; i < 50; ++i) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position.Set(0.5f * static_cast<float>(i), 0.0f);
+    b2CircleShape circle;
+    circle.m_radius = 0.2f;
+    world.CreateBody(&def)->CreateFixture(&circle, 1.0f);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(20)) {
+    world.Step(0.001f, 8, 3);
+  }
+  EXPECT_EQ(world.GetProfile().step, 0.0f);  // the library's timer: about 20 ms over the last steps' sum
+  EXPECT_EQ(world.GetProfile().solve, 0.0f);
+  const b2Timer timer;
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(timer.GetMilliseconds(), 0.0f);
 }
 
 }  // namespace
