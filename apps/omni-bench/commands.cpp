@@ -256,28 +256,63 @@ int list_command() {
 
 namespace {
 
-// A team scenario's run: every member's robot (its own file, else the scenario's; its start pose)
-// in one team world, in process (docs/scenarios.md, "Teams").
-bench::ScenarioResult run_team_scenario(const Loaded& l, std::uint64_t seed, const std::string& out_dir,
-                                        const std::atomic<bool>& interrupted) {
-  std::vector<plant::RobotConfig> robots;
+// A team scenario's robots: each member's robot file as read (its own, else the scenario's) and
+// the robot it starts as (its start pose set), and the ball (docs/scenarios.md, "Teams").
+struct TeamSetup {
   std::vector<config::RobotFile> files;
-  std::vector<std::pair<std::string, std::string>> case_yaml;
+  std::vector<plant::RobotConfig> robots;
+  std::optional<rig::BallPlacement> ball;
+
+  [[nodiscard]] std::unique_ptr<bench::TeamWorld> make_world() const { return rig::make_team_world(robots, ball); }
+};
+
+TeamSetup team_setup(const Loaded& l) {
+  TeamSetup t;
   for (const bench::TeamMember& m : l.scenario.team) {
-    files.push_back(m.robot.empty() ? l.robot_file
-                                    : config::load_robot_file(config::resolve_robot_path(m.robot, l.path)));
-    plant::RobotConfig c = files.back().config;
+    t.files.push_back(m.robot.empty() ? l.robot_file
+                                      : config::load_robot_file(config::resolve_robot_path(m.robot, l.path)));
+    plant::RobotConfig c = t.files.back().config;
     if (m.start_pose) {
       c.sim.start_pose = {m.start_pose->x_m, m.start_pose->y_m, deg_to_rad(m.start_pose->theta_deg)};
     }
-    robots.push_back(c);
+    t.robots.push_back(c);
   }
-  std::optional<rig::BallPlacement> ball;
   if (l.scenario.ball) {
     const bench::BallSpec& b = *l.scenario.ball;
-    ball = rig::BallPlacement{{b.mass_kg, b.radius_m, b.rolling_resistance, b.restitution, b.friction}, b.x_m, b.y_m};
+    t.ball = rig::BallPlacement{{b.mass_kg, b.radius_m, b.rolling_resistance, b.restitution, b.friction}, b.x_m, b.y_m};
   }
-  const std::unique_ptr<bench::TeamWorld> world = rig::make_team_world(robots, ball);
+  return t;
+}
+
+// The robot on record for a folder of a team's run or sweep: a member of its own robot file keeps
+// that file, as read, in its folder (DIR/MEMBER/robot-file.yaml, written by keep_member_robots),
+// and the scenario as it ran (the folder's scenario.yaml) names it there, so that the folder reruns
+// to the same numbers.
+Loaded with_member_robots_kept(const Loaded& l) {
+  Loaded as_run = l;
+  for (bench::TeamMember& m : as_run.scenario.team) {
+    if (!m.robot.empty()) {
+      m.robot = (bench::case_folder(fs::path(), l.scenario, m.name) / "robot-file.yaml").string();
+    }
+  }
+  return as_run;
+}
+
+void keep_member_robots(const Loaded& l, const TeamSetup& t, const fs::path& dir) {
+  for (std::size_t i = 0; i < l.scenario.team.size(); ++i) {
+    if (!l.scenario.team[i].robot.empty()) {
+      const fs::path folder = bench::case_folder(dir, l.scenario, l.scenario.team[i].name);
+      fs::create_directories(folder);
+      bench::write_file_atomic(folder / "robot-file.yaml", config::to_yaml(t.files[i]));
+    }
+  }
+}
+
+// A team scenario's run: every member's robot in one team world, in process.
+bench::ScenarioResult run_team_scenario(const Loaded& l, std::uint64_t seed, const std::string& out_dir,
+                                        const std::atomic<bool>& interrupted) {
+  const TeamSetup team = team_setup(l);
+  const std::unique_ptr<bench::TeamWorld> world = team.make_world();
   bench::ScenarioOptions options;
   options.cancel = &interrupted;
   options.keep_ticks = false;
@@ -299,20 +334,14 @@ bench::ScenarioResult run_team_scenario(const Loaded& l, std::uint64_t seed, con
     for (const auto& w : writers) {
       w->finish();
     }
-    // The robot on record: each member's robot that ran in its folder (robot.yaml); and, for a
-    // member of its own robot file, that file as read beside it (robot-file.yaml), which the
-    // folder's scenario.yaml names, so that the folder reruns to the same numbers.
-    Loaded as_run = l;
+    // Each member's robot that ran in its folder (robot.yaml), its own file beside it.
+    std::vector<std::pair<std::string, std::string>> case_yaml;
     for (std::size_t i = 0; i < members.size(); ++i) {
-      case_yaml.emplace_back(members[i].name, config::to_yaml(rig::case_robot(robots[i], members[i], seeds[i])));
-      if (!l.scenario.team[i].robot.empty()) {
-        const fs::path folder = bench::case_folder(out_dir, l.scenario, members[i].name);
-        bench::write_file_atomic(folder / "robot-file.yaml", config::to_yaml(files[i]));
-        as_run.scenario.team[i].robot = (folder.filename() / "robot-file.yaml").string();
-      }
+      case_yaml.emplace_back(members[i].name, config::to_yaml(rig::case_robot(team.robots[i], members[i], seeds[i])));
     }
+    keep_member_robots(l, team, out_dir);
     bench::write_run_folder(out_dir, result, {config::to_yaml(l.robot_file), l.robot_path, case_yaml,
-                                              scenario_as_run(as_run, seed), {}});
+                                              scenario_as_run(with_member_robots_kept(l), seed), {}});
   }
   return result;
 }
@@ -445,9 +474,10 @@ bench::SweepResult judged_sweep(const bench::SweepPlan& plan, const bench::RunSt
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
-  if (!loaded.scenario.team.empty()) {
-    throw std::invalid_argument(loaded.path + ": team: a team's sweep is not built yet (each run would need the "
-                                "whole team in one world); run it with omni-bench run, a seed at a time");
+  const bool team = !loaded.scenario.team.empty();
+  if (team && link.kind != "sim") {
+    throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
+                                " is a team's; a team runs in process only so far");
   }
   say_what_was_assumed(loaded);
   expect_bands(loaded, true, args.check || !args.junit.empty());
@@ -472,18 +502,21 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
                                 ": with --link lcm one robot runs one run at a time; use --jobs 1");
   }
   // What the folder says ran: the scenario (its robot: robot.yaml beside it) and the resolved robot.
-  const std::string scenario_yaml = scenario_as_run(loaded, args.seed);
+  const std::optional<TeamSetup> team_robots = team ? std::optional(team_setup(loaded)) : std::nullopt;
+  const std::string scenario_yaml = scenario_as_run(team ? with_member_robots_kept(loaded) : loaded, args.seed);
   const std::string robot_yaml = config::to_yaml(loaded.robot_file);
+  std::string robots_yaml = robot_yaml;  // what the robot hash covers: a team's own robot files too
+  for (std::size_t i = 0; team && i < loaded.scenario.team.size(); ++i) {
+    robots_yaml += loaded.scenario.team[i].robot.empty() ? std::string() : config::to_yaml(team_robots->files[i]);
+  }
   bench::SweepPlan plan;
   plan.scenario = loaded.scenario.name;
   plan.master_seed = args.seed;
   plan.runs = args.runs;
   plan.shard = shard;
   plan.scenario_hash = link::config_hash(scenario_yaml);
-  plan.robot_hash = link::config_hash(robot_yaml);
-  for (const bench::Case& c : bench::cases_of(loaded.scenario)) {
-    plan.case_names.push_back(c.name);
-  }
+  plan.robot_hash = link::config_hash(robots_yaml);
+  plan.case_names = bench::result_case_names(loaded.scenario);
   plan.rerun = "omni-bench run " + shell_word(args.scenario);
   if (!args.robot_config.empty()) {
     plan.rerun += " --robot-config " + shell_word(args.robot_config);
@@ -542,6 +575,9 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   }
   bench::write_file_atomic(dir / "scenario.yaml", scenario_yaml);
   bench::write_file_atomic(dir / "robot.yaml", "# " + loaded.robot_path + "\n" + robot_yaml);
+  if (team) {
+    keep_member_robots(loaded, *team_robots, dir);
+  }
   bench::write_file_atomic(dir / "sweep.json", bench::sweep_json(plan, {}, {}));
 
   const int todo = shard.size(args.runs) - resume.recorded;
@@ -570,6 +606,9 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   options.interrupted = &interrupted;
   options.motion = rig::motion_setup(loaded.robot);
   options.batch = rig->batch(args.batch);
+  if (team) {
+    options.make_team = [&team_robots]() { return team_robots->make_world(); };
+  }
   bench::SweepRows rows(plan.case_names, resume.columns);
   std::unique_ptr<bench::RunTableWriter> writer;  // opened with the first row (it names the columns)
   if (!resume.columns.empty()) {

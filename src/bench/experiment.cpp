@@ -105,8 +105,7 @@ Task<ScenarioResult> run_scenario_async(const Scenario& scenario, LinkFactory ma
 void refuse_team(const Scenario& scenario) {
   if (!scenario.team.empty()) {
     throw std::invalid_argument("scenario " + scenario.name + " is a team's (team:): its robots run at once in one "
-                                "world, with omni-bench run in process (a team's sweep, or a team over a link, "
-                                "is not built yet)");
+                                "world (bench::run_team; omni-bench run and sweep, in process)");
   }
 }
 

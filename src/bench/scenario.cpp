@@ -359,6 +359,17 @@ std::vector<Case> cases_of(const Scenario& s) {
   return {Case{"default", {}, {}, {}}};
 }
 
+std::vector<std::string> result_case_names(const Scenario& s) {
+  std::vector<std::string> names;
+  for (const Case& c : cases_of(s)) {
+    names.push_back(c.name);
+  }
+  if (!s.team.empty()) {
+    names.emplace_back("team");
+  }
+  return names;
+}
+
 const std::vector<Segment>& sequence_of(const Scenario& s, const Case& c) {
   return c.sequence.empty() ? s.sequence : c.sequence;
 }

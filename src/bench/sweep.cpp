@@ -55,7 +55,10 @@ RunRow SweepRows::row(const SweepRun& run) {
 
 SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
                       const SweepOptions& o, const SweepRunSink& sink) {
-  refuse_team(scenario);
+  if (!scenario.team.empty() && !o.make_team) {
+    throw std::invalid_argument("scenario " + scenario.name + " is a team's (team:): its sweep needs a world of "
+                                "its robots for each run (SweepOptions::make_team)");
+  }
   const int todo = std::max(0, o.shard.size(o.runs) - o.skip);
   const std::atomic<bool>* interrupted = o.interrupted;
   std::atomic<int> next{0};  // the next of the todo runs to start
@@ -116,9 +119,15 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
       o.progress(finished, todo);
     }
   };
+  const std::vector<Case> members = cases_of(scenario);
   const auto worker = [&]() {
     for (int j = take_run(); j >= 0; j = take_run()) {
-      store(j, run_scenario(scenario, make_link, seed_of(j), options));
+      if (scenario.team.empty()) {
+        store(j, run_scenario(scenario, make_link, seed_of(j), options));
+      } else {  // the whole team in a world of its own
+        const std::unique_ptr<TeamWorld> world = o.make_team();
+        store(j, run_team(scenario, members, team_seeds(scenario, seed_of(j)), *world, seed_of(j), options));
+      }
     }
   };
   // Batched: up to runs_per_world runs at once on this thread, each a task that waits for its
@@ -160,7 +169,7 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
       }
     }
   };
-  const bool batched = o.batch && o.batch->make_worlds && !scenario.faults.any();
+  const bool batched = o.batch && o.batch->make_worlds && !scenario.faults.any() && scenario.team.empty();
   std::vector<std::thread> threads;
   const int workers = std::max(1, std::min(o.jobs, todo));
   for (int t = 1; t < workers; ++t) {
@@ -189,9 +198,7 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
                   const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion,
                   const std::optional<SweepBatch>& batch) {
   SweepResult out;
-  for (const Case& c : cases_of(scenario)) {
-    out.case_names.push_back(c.name);
-  }
+  out.case_names = result_case_names(scenario);
   out.seeds.resize(static_cast<std::size_t>(runs));
   out.metrics.resize(static_cast<std::size_t>(runs));
   for (int k = 0; k < runs; ++k) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every shipped scenario swept with its runs batched in one Box2D world per thread (--batch 3, one
-# thread) gives the sweep.json a world per run gives (--batch 1, two threads), byte for byte; and
+# thread) gives the sweep.json a world per run gives (--batch 1, two threads), byte for byte (a
+# team's runs, each its team in a world of its own, on one thread and on two); and
 # a robot with walls (each run in a world of its own, stepped with the others) the same.
 # Usage: batch_sweep_test.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -uo pipefail
@@ -25,16 +26,6 @@ compare() {  # NAME ARGS...
 }
 for f in "$src"/scenarios/*.yaml; do
   name=$(basename "$f" .yaml)
-  if grep -q '^team:' "$f"; then
-    # A team's sweep is not built yet: it is refused, saying so (never run as robots alone).
-    if "$bin/omni-bench" sweep "$name" --runs 3 > /dev/null 2>"$work/$name.err" ||
-       ! grep -q "a team's sweep" "$work/$name.err"; then
-      echo "FAILED: omni-bench sweep $name (a team's) was not refused:"; cat "$work/$name.err"; status=1
-    else
-      echo "ok: $name (a team's) refused: $(head -1 "$work/$name.err")"
-    fi
-    continue
-  fi
   compare "$name" "$name"
 done
 # Walls the robot of table2 drives near: a box across its path and a post.

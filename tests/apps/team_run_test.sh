@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A team's scenario from the command line (docs/scenarios.md, "Teams"): omni-bench run team-cross
 # --check passes its bands and writes a folder per robot; the folder's scenario.yaml reruns to the
-# same numbers, also for a member of its own robot file (kept in the folder); a team over a link, a
-# team's sweep and a bad team file are refused, naming why, and leave no folder.
+# same numbers, also for a member of its own robot file (kept in the folder); a team's sweep
+# summarises the team's metrics and keeps the robot files too; a team over a link and a bad team
+# file are refused, naming why, and leave no folder.
 # Usage: team_run_test.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -uo pipefail
 bench="$1/omni-bench"
@@ -64,7 +65,23 @@ refused() {  # WHAT PATTERN COMMAND...
 }
 refused "a team over LCM" "a team runs in process only" "$bench" run team-cross --link lcm --out "$work/lcm"
 check "and no folder is left" test ! -e "$work/lcm"
-refused "a team's sweep" "a team's sweep is not built yet" "$bench" sweep team-cross --runs 2
+# A team's sweep: each run its whole team in a world of its own; the team's metrics summarised too.
+"$bench" sweep team-cross --runs 3 --jobs 2 --out "$work/sweep" --json > "$work/sweep.json" 2> "$work/sweep.err"
+check "sweep team-cross runs" test $? -eq 0
+check "its summaries hold the team's and every robot's" python3 - "$work/sweep.json" <<'PY'
+import json, sys
+names = {s["name"] for s in json.load(open(sys.argv[1]))["summaries"]}
+want = {"team/least_separation_m", "team/robot_contacts.count", "north/duration_s", "southeast/energy_j"}
+print(sorted(want - names))
+sys.exit(0 if want <= names else 1)
+PY
+check "its runs.csv has a column of the team's" grep -q "team/least_separation_m" "$work/sweep/runs.csv"
+"$bench" sweep "$work/mine/pair.yaml" --runs 2 --out "$work/pair-sweep" > /dev/null 2> "$work/pair-sweep.err"
+check "a team of two robot files sweeps" test $? -eq 0
+check "the sweep folder keeps the second's robot file" \
+  grep -q "wheel_radius_m: 0.049" "$work/pair-sweep/small/robot-file.yaml"
+check "and its scenario.yaml names it" grep -q 'robot: "small/robot-file.yaml"' "$work/pair-sweep/scenario.yaml"
+refused "a team's sweep over LCM" "a team runs in process only" "$bench" sweep team-cross --runs 2 --link lcm
 sed -e 's/theta_deg: 0}$/theta_deg: 400}/' "$work/mine/pair.yaml" > "$work/mine/bad.yaml"
 refused "a bad start pose" "bad.yaml:5:.*team\[0\].start_pose.theta_deg = 400" \
   "$bench" run "$work/mine/bad.yaml" --out "$work/bad"

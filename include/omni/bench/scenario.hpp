@@ -313,6 +313,9 @@ void validate(const Scenario& scenario);
 /// bands), or one default case.
 [[nodiscard]] std::vector<Case> cases_of(const Scenario& scenario);
 
+/// The names of a run's result cases: cases_of's, then "team" for a team's (run_team's result).
+[[nodiscard]] std::vector<std::string> result_case_names(const Scenario& scenario);
+
 /// The folder a case's files go in (a run folder's DIR/CASE): its name with each '/', '\\' and
 /// control character as '_', and "." or ".." as "_." or "_.." ("0.3 m/s" -> "0.3 m_s").
 [[nodiscard]] std::string case_folder_name(const std::string& case_name);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/team.hpp"
 #include "omni/bench/run_table.hpp"
 
 namespace omni::bench {
@@ -116,6 +117,9 @@ struct SweepOptions {
   const std::atomic<bool>* interrupted = nullptr;
   std::optional<MotionSetup> motion;  ///< see ScenarioOptions::motion
   std::optional<SweepBatch> batch;    ///< many runs per thread in shared worlds (not with faults)
+  /// For a team's scenario (team:): a fresh world of its robots for each run (run_team), called
+  /// from several threads at once. make_link and batch are not used then.
+  std::function<std::unique_ptr<TeamWorld>()> make_team;
 };
 
 /// Runs the shard's runs after its first skip, seeds sweep_seed(master, i), on jobs threads, and
