@@ -352,29 +352,10 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
-  if (!loaded.scenario.team.empty()) {
-    if (link.kind != "sim") {
-      throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
-                                  " is a team's; a team runs in process only so far");
-    }
-    expect_bands(loaded, false, args.check || !args.junit.empty());
-    if (!args.out_dir.empty()) {
-      bench::prepare_run_folder(args.out_dir, args.force, "--out");
-    }
-    const auto started = std::chrono::steady_clock::now();
-    const bench::ScenarioResult result =
-        run_team_scenario(loaded, args.seed.value_or(loaded.scenario.seed), args.out_dir, interrupted);
-    report_incomplete(result);
-    if (args.json) {
-      std::cout << bench::metrics_json(result);
-    } else {
-      print_metrics(result);
-    }
-    bool within = true;
-    if (args.check || !args.junit.empty()) {
-      within = report_checks(bench::check_run(result), loaded.scenario.name, args.junit, args.json, started);
-    }
-    return result.complete() && (within || !args.check) ? 0 : kExitFailed;
+  const bool team = !loaded.scenario.team.empty();
+  if (team && link.kind != "sim") {
+    throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
+                                " is a team's; a team runs in process only so far");
   }
   // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
   // would give other numbers without a word.
@@ -391,9 +372,9 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
   const auto started = std::chrono::steady_clock::now();
-  const auto rig = make_rig(loaded, link);
-  const bench::ScenarioResult result =
-      execute(loaded, *rig, args.seed.value_or(loaded.scenario.seed), args.out_dir, interrupted);
+  const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);
+  const bench::ScenarioResult result = team ? run_team_scenario(loaded, seed, args.out_dir, interrupted)
+                                            : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
   report_incomplete(result);
   if (args.json) {
     std::cout << bench::metrics_json(result);

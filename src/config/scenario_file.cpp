@@ -408,6 +408,17 @@ std::vector<bench::Expectation> read_expect(Reader& r, const YAML::Node& node, c
   return out;
 }
 
+// A case's or a team member's own sequence and bands, where the map n (at here) gives them.
+void read_own_run(Reader& r, const YAML::Node& n, const std::string& here, std::vector<bench::Segment>& sequence,
+                  std::vector<bench::Expectation>& expect) {
+  if (n["sequence"]) {
+    sequence = read_sequence(r, n["sequence"], here + ".sequence");
+  }
+  if (n["expect"]) {
+    expect = read_expect(r, n["expect"], here + ".expect");
+  }
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   std::vector<std::string> top = detail::keys_of(bench::table(bench::kScenarioFields));
   top.insert(top.end(),
@@ -478,12 +489,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
         r.integer(n, here, "cycles", cycles);
         c.overrides.cycles = cycles;
       }
-      if (n["sequence"]) {
-        c.sequence = read_sequence(r, n["sequence"], here + ".sequence");
-      }
-      if (n["expect"]) {
-        c.expect = read_expect(r, n["expect"], here + ".expect");
-      }
+      read_own_run(r, n, here, c.sequence, c.expect);
       s.cases.push_back(c);
     }
   }
@@ -512,12 +518,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
         detail::read_fields(r, pose, here + ".start_pose", p, bench::table(bench::kTeamPoseFields), nullptr);
         m.start_pose = p;
       }
-      if (n["sequence"]) {
-        m.sequence = read_sequence(r, n["sequence"], here + ".sequence");
-      }
-      if (n["expect"]) {
-        m.expect = read_expect(r, n["expect"], here + ".expect");
-      }
+      read_own_run(r, n, here, m.sequence, m.expect);
       s.team.push_back(m);
     }
   }
