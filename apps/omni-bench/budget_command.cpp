@@ -156,6 +156,7 @@ std::string scenario_argument(const std::string& arg) {
 
 int budget_command(const BudgetArgs& args, const std::atomic<bool>& interrupted) {
   const Loaded loaded = load(scenario_argument(args.scenario), args.robot_config);
+  refuse_team_for(loaded.path, loaded.scenario, "budget");
   say_what_was_assumed(loaded);
   if (loaded.scenario.kinematics_check) {
     throw std::invalid_argument(loaded.path + ": a kinematics_check scenario drives nothing, so its odometry "

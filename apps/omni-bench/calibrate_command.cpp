@@ -244,6 +244,7 @@ int calibrate_command(const CalibrateArgs& args, const std::atomic<bool>& interr
   Loaded loaded;
   try {
     loaded = load(scenario_name, args.robot_config);
+    refuse_team_for(loaded.path, loaded.scenario, "calibrate");
   } catch (const std::exception& e) {
     if (scenario_from.empty()) {
       throw;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,15 +26,16 @@
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
 #include "omni/bench/sweep_folder.hpp"
+#include "omni/bench/team.hpp"
 #include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/config/scenario_warnings.hpp"
 #include "omni/config/robot_file_warnings.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/plant/plant_world.hpp"
 #include "omni/rig/budget.hpp"
 #include "omni/rig/team.hpp"
-#include "omni/bench/team.hpp"
 
 namespace omni::apps {
 namespace fs = std::filesystem;
@@ -98,6 +100,13 @@ std::string firmware_of(const rig::Rig& rig, const bench::ScenarioResult* result
 }
 
 }  // namespace
+
+void refuse_team_for(const std::string& path, const bench::Scenario& scenario, const char* command) {
+  if (!scenario.team.empty()) {
+    throw std::invalid_argument(path + ": a team's scenario (team:); omni-bench " + command +
+                                " takes a robot's scenario, not a team's (a team runs with omni-bench run and sweep)");
+  }
+}
 
 std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
   bench::Scenario s = l.scenario;
@@ -266,14 +275,54 @@ struct TeamSetup {
   [[nodiscard]] std::unique_ptr<bench::TeamWorld> make_world() const { return rig::make_team_world(robots, ball); }
 };
 
+// @throws naming the scenario file and the member (team[i], its name): a robot file that is not
+// there, robots that cannot share the world (another arena or physics step), robots that start
+// overlapping.
 TeamSetup team_setup(const Loaded& l) {
   TeamSetup t;
-  for (const bench::TeamMember& m : l.scenario.team) {
-    t.files.push_back(m.robot.empty() ? l.robot_file
-                                      : config::load_robot_file(config::resolve_robot_path(m.robot, l.path)));
+  const auto member = [&l](std::size_t i) {
+    return l.path + ": team[" + std::to_string(i) + "] (" + l.scenario.team[i].name + ")";
+  };
+  for (std::size_t i = 0; i < l.scenario.team.size(); ++i) {
+    const bench::TeamMember& m = l.scenario.team[i];
+    if (m.robot.empty()) {
+      t.files.push_back(l.robot_file);
+    } else {
+      std::string path;
+      try {
+        path = config::resolve_robot_path(m.robot, l.path);
+      } catch (const std::exception&) {
+        throw FileError(member(i) + ".robot: '" + m.robot + "' names no robot file (a name in robots/ or a "
+                        "path from the scenario's folder)");
+      }
+      t.files.push_back(config::load_robot_file(path));
+    }
     plant::RobotConfig c = t.files.back().config;
     if (m.start_pose) {
       c.sim.start_pose = {m.start_pose->x_m, m.start_pose->y_m, deg_to_rad(m.start_pose->theta_deg)};
+    }
+    const plant::RobotConfig& first = i == 0 ? c : t.robots.front();
+    if (c.sim.physics_dt_s != first.sim.physics_dt_s) {
+      char steps[96];
+      std::snprintf(steps, sizeof steps, "(%g s) is not team[0]'s (%g s)", c.sim.physics_dt_s, first.sim.physics_dt_s);
+      throw std::invalid_argument(member(i) + ": its robot's sim.physics_dt_s " + steps +
+                                  ": a team steps together; give its robots one physics step");
+    }
+    if (!plant::same_arena(c.arena, first.arena)) {
+      throw std::invalid_argument(member(i) + ": its robot's arena is not team[0]'s: a team shares one floor; give "
+                                  "its robots the same arena");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const plant::RobotConfig& o = t.robots[j];
+      const double apart = std::hypot(c.sim.start_pose.x - o.sim.start_pose.x, c.sim.start_pose.y - o.sim.start_pose.y);
+      const double room = c.chassis.collision_radius_m + o.chassis.collision_radius_m;
+      if (apart < room) {
+        char numbers[160];
+        std::snprintf(numbers, sizeof numbers, "%.3g m from team[%zu]'s centre, less than their collision radii's %.3g m",
+                      apart, j, room);
+        throw std::invalid_argument(member(i) + ".start_pose: " + numbers + ": they would start overlapping (" +
+                                    l.scenario.team[j].name + ")");
+      }
     }
     t.robots.push_back(c);
   }
@@ -309,9 +358,8 @@ void keep_member_robots(const Loaded& l, const TeamSetup& t, const fs::path& dir
 }
 
 // A team scenario's run: every member's robot in one team world, in process.
-bench::ScenarioResult run_team_scenario(const Loaded& l, std::uint64_t seed, const std::string& out_dir,
-                                        const std::atomic<bool>& interrupted) {
-  const TeamSetup team = team_setup(l);
+bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
+                                        const std::string& out_dir, const std::atomic<bool>& interrupted) {
   const std::unique_ptr<bench::TeamWorld> world = team.make_world();
   bench::ScenarioOptions options;
   options.cancel = &interrupted;
@@ -357,6 +405,7 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
     throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
                                 " is a team's; a team runs in process only so far");
   }
+  const std::optional<TeamSetup> team_robots = team ? std::optional(team_setup(loaded)) : std::nullopt;
   // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
   // would give other numbers without a word.
   const fs::path kept_elf = fs::path(loaded.path).parent_path() / "firmware.elf";
@@ -373,7 +422,7 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
   }
   const auto started = std::chrono::steady_clock::now();
   const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);
-  const bench::ScenarioResult result = team ? run_team_scenario(loaded, seed, args.out_dir, interrupted)
+  const bench::ScenarioResult result = team ? run_team_scenario(loaded, *team_robots, seed, args.out_dir, interrupted)
                                             : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
   report_incomplete(result);
   if (args.json) {
@@ -752,6 +801,7 @@ int analyze_command(const AnalyzeArgs& args) {
     }
     const std::string scenario_path = config::resolve_scenario_path(args.scenario);
     scenario = config::load_scenario(scenario_path);
+    refuse_team_for(scenario_path, scenario, "analyze");
     if (bench::cases_of(scenario).size() != 1) {
       throw std::invalid_argument(scenario_path + ": " + std::to_string(bench::cases_of(scenario).size()) +
                                   " cases; analyze takes one: give the telemetry.csv of a case "

@@ -27,6 +27,10 @@ struct Loaded {
 /// @throws as the loaders do, naming the file, line and key.
 [[nodiscard]] Loaded load(const std::string& name_or_path, const std::string& robot_override);
 
+/// @throws std::invalid_argument, naming the file and the command, for a team's scenario (team:):
+/// the command takes a robot's (docs/scenarios.md, "Teams").
+void refuse_team_for(const std::string& path, const bench::Scenario& scenario, const char* command);
+
 /// What is legal but unlikely, and what the file left to the defaults: said once, on stderr, before
 /// the run (a 6 V robot without sim.battery_v once ran at 12 V without a word).
 void say_what_was_assumed(const Loaded& l);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -76,8 +77,10 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
   options.motion = o.motion;
   const auto seed_of = [&](int j) { return sweep_seed(master, o.shard.global(o.skip + j)); };
   // The next run to start (a position in the todo runs), or -1 when there is none.
+  std::atomic<bool> failed{false};  // a run threw: no run starts; the first exception is rethrown
+  std::exception_ptr failure;        // under report
   const auto take_run = [&]() -> int {
-    if (interrupted != nullptr && interrupted->load()) {
+    if ((interrupted != nullptr && interrupted->load()) || failed.load()) {
       return -1;
     }
     const int j = next++;
@@ -170,22 +173,34 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
     }
   };
   const bool batched = o.batch && o.batch->make_worlds && !scenario.faults.any() && scenario.team.empty();
+  // A thread's exception (a world that cannot be made, a robot refused) ends the sweep: it must
+  // not escape the thread (std::terminate) nor leave the others running.
+  const auto guarded = [&]() {
+    try {
+      if (batched) {
+        batched_worker();
+      } else {
+        worker();
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(report);
+      if (!failure) {
+        failure = std::current_exception();
+      }
+      failed = true;
+    }
+  };
   std::vector<std::thread> threads;
   const int workers = std::max(1, std::min(o.jobs, todo));
   for (int t = 1; t < workers; ++t) {
-    if (batched) {
-      threads.emplace_back(batched_worker);
-    } else {
-      threads.emplace_back(worker);
-    }
+    threads.emplace_back(guarded);
   }
-  if (batched) {
-    batched_worker();
-  } else {
-    worker();
-  }
+  guarded();
   for (std::thread& t : threads) {
     t.join();
+  }
+  if (failure) {
+    std::rethrow_exception(failure);
   }
   const int started = std::min(next.load(), todo);
   counts.runs_not_started = todo - started;

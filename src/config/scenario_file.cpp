@@ -494,6 +494,7 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
     }
   }
   if (const YAML::Node team = root["team"]) {
+    r.remember("team", team.Mark());
     if (!team.IsSequence() || team.size() == 0) {
       r.fail(team.Mark(), "team", "expected a list of the team's robots (name, robot, seed, start_pose, "
                                   "sequence, expect)");

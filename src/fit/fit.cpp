@@ -360,6 +360,7 @@ Record load_log_record(const std::string& log, const std::string& scenario_file,
   }
   const std::string scenario_path = config::resolve_scenario_path(scenario_file);
   const bench::Scenario scenario = config::load_scenario(scenario_path);
+  bench::refuse_team(scenario);
   const std::vector<bench::Case> cases = bench::cases_of(scenario);
   if (cases.size() != 1) {
     throw std::invalid_argument(scenario_path + ": " + std::to_string(cases.size()) +

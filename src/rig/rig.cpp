@@ -384,6 +384,11 @@ CsvRecord open_csv_record(const std::string& csv, const std::string& scenario_fi
     throw std::invalid_argument(csv + ": no scenario.yaml beside it or one folder up; give --scenario");
   }
   out.scenario = config::load_scenario(out.scenario_path);
+  if (!out.scenario.team.empty()) {
+    throw std::invalid_argument(csv + ": a robot's record of a team's run (" + out.scenario_path +
+                                ", team:): it ran among the others, and replayed alone it would not be the run "
+                                "that was; a record here must be a robot's run of its own");
+  }
   const std::vector<bench::Case> cases = bench::cases_of(out.scenario);
   if (cases.size() != 1) {
     // A case folder of a run of several cases: that case alone.

@@ -86,5 +86,33 @@ sed -e 's/theta_deg: 0}$/theta_deg: 400}/' "$work/mine/pair.yaml" > "$work/mine/
 refused "a bad start pose" "bad.yaml:5:.*team\[0\].start_pose.theta_deg = 400" \
   "$bench" run "$work/mine/bad.yaml" --out "$work/bad"
 check "and no folder is left" test ! -e "$work/bad"
+# Members that cannot share a world, found before anything is written (run and sweep alike).
+sed -e 's/^    robot: small.yaml/    robot: nosuch.yaml/' "$work/mine/pair.yaml" > "$work/mine/norobot.yaml"
+refused "a member's robot file that is not there" "norobot.yaml: team\[1\] (small).robot: 'nosuch.yaml' names no robot file" \
+  "$bench" run "$work/mine/norobot.yaml" --out "$work/norobot"
+check "and no folder is left" test ! -e "$work/norobot"
+sed -e 's/^  physics_dt_s: .*/  physics_dt_s: 0.0005/' "$work/mine/small.yaml" > "$work/mine/fine.yaml"
+check "the test's fine-stepped robot differs" grep -q "physics_dt_s: 0.0005" "$work/mine/fine.yaml"
+sed -e 's/^    robot: small.yaml/    robot: fine.yaml/' "$work/mine/pair.yaml" > "$work/mine/steps.yaml"
+refused "members of two physics steps" "steps.yaml: team\[1\] (small): its robot's sim.physics_dt_s (0.0005 s)" \
+  "$bench" run "$work/mine/steps.yaml" --out "$work/steps"
+check "and no folder is left" test ! -e "$work/steps"
+"$bench" sweep "$work/mine/steps.yaml" --runs 4 --jobs 2 --out "$work/steps-sweep" > /dev/null 2> "$work/refused.err"
+check "sweeping them is refused as a bad input (exit 2, not a crash)" test $? -eq 2
+check "saying why" grep -q "a team steps together" "$work/refused.err"
+check "and no folder is left" test ! -e "$work/steps-sweep"
+sed -e 's/y_m: 1, theta_deg: 0}/y_m: 0.2, theta_deg: 0}/' "$work/mine/pair.yaml" > "$work/mine/overlap.yaml"
+refused "robots that start overlapping" "team\[1\] (small).start_pose: 0.2 m from team\[0\]'s centre" \
+  "$bench" run "$work/mine/overlap.yaml"
+
+# A robot's record of a team's run is not a robot's run of its own: analyze, fit and budget say so.
+refused "analyze of a member's telemetry" "a robot's record of a team's run" \
+  "$bench" analyze "$work/cross/north/telemetry.csv"
+refused "fit on a member's telemetry" "a robot's record of a team's run" \
+  "$bench" fit --record "$work/cross/north/telemetry.csv" --free traction.mu --out "$work/fit"
+check "and no folder is left" test ! -e "$work/fit"
+refused "budget of a team's scenario" "omni-bench budget takes a robot's scenario, not a team's" \
+  "$bench" budget team-cross --out "$work/budget"
+check "and no folder is left" test ! -e "$work/budget"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

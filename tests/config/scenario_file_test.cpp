@@ -177,7 +177,8 @@ TEST(ScenarioFileTest, RefusesABadTeamWithLineAndKey) {
               AllOf(StartsWith("s.yaml:4:"), HasSubstr("team[1].name: 'a' names two robots of the team")));
   EXPECT_THAT(refusal("name: x\nteam:\n  - {name: team}\n" + stop), HasSubstr("'team' names the team's own metrics"));
   EXPECT_THAT(refusal("name: x\nteam: []\n" + stop), AllOf(StartsWith("s.yaml:2:"), HasSubstr("team: expected a list")));
-  EXPECT_THAT(refusal("name: x\nteam: [{name: a}]\ncases: [{name: c}]\n" + stop), HasSubstr("give team: or cases:, not both"));
+  EXPECT_THAT(refusal("name: x\nteam: [{name: a}]\ncases: [{name: c}]\n" + stop),
+              AllOf(StartsWith("s.yaml:2:"), HasSubstr("give team: or cases:, not both")));
   EXPECT_THAT(refusal("name: x\nball: {x_m: 1}\n" + stop), HasSubstr("ball: only with team:"));
   EXPECT_THAT(refusal("name: x\nteam: [{name: a}]\nball: {mass_kg: 0}\n" + stop),
               AllOf(StartsWith("s.yaml:3:"), HasSubstr("ball.mass_kg = 0: must be in (0, 10] kg")));
