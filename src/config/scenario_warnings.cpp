@@ -45,6 +45,21 @@ WheelVector asked(const bench::Segment& s, const OmniKinematics& kinematics) {
   return WheelVector::Zero();
 }
 
+// A heading in radians where the key wants degrees: 1.5708 for 90 deg and the like (a multiple of
+// 45 deg, written in radians, not a whole number).
+void check_degrees(const std::string& key, double theta_deg, const char* what, std::vector<plant::ConfigWarning>& out) {
+  if (theta_deg == std::round(theta_deg)) {
+    return;
+  }
+  const double eighths = theta_deg / (std::numbers::pi / 4.0);
+  if (std::abs(theta_deg) <= 2.0 * std::numbers::pi + 1e-3 && std::round(eighths) != 0.0 &&
+      std::abs(eighths - std::round(eighths)) < 1e-3) {
+    out.push_back({key, format_value(theta_deg) + " deg is " + plant::warning_number(std::round(eighths) * 45.0) +
+                            " deg written in radians? The key is in degrees: as written " + what + " is " +
+                            format_value(theta_deg) + " deg"});
+  }
+}
+
 void check_sequence(const std::string& path, const std::vector<bench::Segment>& sequence,
                     const OmniKinematics& kinematics, double max_rad_s, const motion::Settings& motion,
                     std::vector<plant::ConfigWarning>& out) {
@@ -65,17 +80,8 @@ void check_sequence(const std::string& path, const std::vector<bench::Segment>& 
     if (s.command == bench::CommandKind::kPath && s.motion.corner_speed_mps > v_max) {
       too_fast("corner_speed_mps", s.motion.corner_speed_mps);
     }
-    // A heading in radians where the key wants degrees: 1.5708 for 90 deg and the like.
-    if (s.command == bench::CommandKind::kGoto && s.motion.theta_deg != std::round(s.motion.theta_deg)) {
-      const double eighths = s.motion.theta_deg / (std::numbers::pi / 4.0);
-      if (std::abs(s.motion.theta_deg) <= 2.0 * std::numbers::pi + 1e-3 && std::round(eighths) != 0.0 &&
-          std::abs(eighths - std::round(eighths)) < 1e-3) {
-        out.push_back({here + ".theta_deg",
-                       format_value(s.motion.theta_deg) + " deg is " +
-                           plant::warning_number(std::round(eighths) * 45.0) +
-                           " deg written in radians? The key is in degrees: as written the goal heading is " +
-                           format_value(s.motion.theta_deg) + " deg"});
-      }
+    if (s.command == bench::CommandKind::kGoto) {
+      check_degrees(here + ".theta_deg", s.motion.theta_deg, "the goal heading", out);
     }
     const WheelVector speeds = asked(s, kinematics);
     int wheel = 0;
@@ -105,6 +111,15 @@ std::vector<plant::ConfigWarning> scenario_warnings(const bench::Scenario& scena
   for (std::size_t i = 0; i < scenario.cases.size(); ++i) {
     check_sequence("cases[" + std::to_string(i) + "].sequence", scenario.cases[i].sequence,
                    kinematics, max_rad_s, robot.motion, out);
+  }
+  // A team's members, on the scenario's robot (a member of its own robot file is judged on this
+  // one too: the warnings are of the scenario).
+  for (std::size_t i = 0; i < scenario.team.size(); ++i) {
+    const std::string here = "team[" + std::to_string(i) + "]";
+    check_sequence(here + ".sequence", scenario.team[i].sequence, kinematics, max_rad_s, robot.motion, out);
+    if (scenario.team[i].start_pose) {
+      check_degrees(here + ".start_pose.theta_deg", scenario.team[i].start_pose->theta_deg, "the start heading", out);
+    }
   }
   // A body controller of one's own is the firmware's: motion tracked on the bench does not use it.
   if (robot.firmware.body_controller != plant::kBuiltInBodyController) {

@@ -124,6 +124,22 @@ sequence:
   EXPECT_THAT(dut[1].text, HasSubstr("is -180 deg written in radians?"));
 }
 
+TEST(ScenarioWarningsTest, ATeamMembersStartHeadingInRadiansAndItsSequenceAreJudged) {
+  // Found by the new-user trial: start_pose.theta_deg: 1.5708 started the robot at 1.6 deg unsaid.
+  const bench::Scenario s = parse_scenario(R"(
+name: rad
+team:
+  - {name: a, start_pose: {theta_deg: 1.5708}}
+  - {name: b, start_pose: {x_m: 1, theta_deg: 90}, sequence: [{goto: {x_m: 2, theta_deg: 3.1416}}]}
+sequence: [{command: stop, until: {duration_s: 1}}]
+)",
+                                           "rad.yaml");
+  const auto dut = scenario_warnings(s, plant::RobotConfig{});
+  EXPECT_THAT(fields_of(dut), ElementsAre("team[0].start_pose.theta_deg", "team[1].sequence[0].goto.theta_deg"));
+  EXPECT_THAT(dut[0].text, HasSubstr("1.5708 deg is 90 deg written in radians? The key is in degrees: as written "
+                                     "the start heading is 1.5708 deg"));
+}
+
 TEST(ScenarioWarningsTest, AWorldTwistIsJudgedAtItsWorstHeading) {
   bench::Scenario s;
   s.name = "w";
