@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,13 +26,16 @@
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
 #include "omni/bench/sweep_folder.hpp"
+#include "omni/bench/team.hpp"
 #include "omni/config/measurements_file.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
 #include "omni/config/scenario_warnings.hpp"
 #include "omni/config/robot_file_warnings.hpp"
 #include "omni/link/sim_link.hpp"
+#include "omni/plant/plant_world.hpp"
 #include "omni/rig/budget.hpp"
+#include "omni/rig/team.hpp"
 
 namespace omni::apps {
 namespace fs = std::filesystem;
@@ -96,6 +100,13 @@ std::string firmware_of(const rig::Rig& rig, const bench::ScenarioResult* result
 }
 
 }  // namespace
+
+void refuse_team_for(const std::string& path, const bench::Scenario& scenario, const char* command) {
+  if (!scenario.team.empty()) {
+    throw std::invalid_argument(path + ": a team's scenario (team:); omni-bench " + command +
+                                " takes a robot's scenario, not a team's (a team runs with omni-bench run and sweep)");
+  }
+}
 
 std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
   bench::Scenario s = l.scenario;
@@ -196,7 +207,8 @@ void expect_bands(const Loaded& l, bool sweep, bool asked) {
     }
   };
   count(l.scenario.expect);
-  for (const bench::Case& c : l.scenario.cases) {
+  count(l.scenario.team_expect);
+  for (const bench::Case& c : bench::cases_of(l.scenario)) {
     count(c.expect);
   }
   if (!any) {
@@ -251,10 +263,149 @@ int list_command() {
   return 0;
 }
 
+namespace {
+
+// A team scenario's robots: each member's robot file as read (its own, else the scenario's) and
+// the robot it starts as (its start pose set), and the ball (docs/scenarios.md, "Teams").
+struct TeamSetup {
+  std::vector<config::RobotFile> files;
+  std::vector<plant::RobotConfig> robots;
+  std::optional<rig::BallPlacement> ball;
+
+  [[nodiscard]] std::unique_ptr<bench::TeamWorld> make_world() const { return rig::make_team_world(robots, ball); }
+};
+
+// @throws naming the scenario file and the member (team[i], its name): a robot file that is not
+// there, robots that cannot share the world (another arena or physics step), robots that start
+// overlapping.
+TeamSetup team_setup(const Loaded& l) {
+  TeamSetup t;
+  const auto member = [&l](std::size_t i) {
+    return l.path + ": team[" + std::to_string(i) + "] (" + l.scenario.team[i].name + ")";
+  };
+  for (std::size_t i = 0; i < l.scenario.team.size(); ++i) {
+    const bench::TeamMember& m = l.scenario.team[i];
+    if (m.robot.empty()) {
+      t.files.push_back(l.robot_file);
+    } else {
+      std::string path;
+      try {
+        path = config::resolve_robot_path(m.robot, l.path);
+      } catch (const std::exception&) {
+        throw FileError(member(i) + ".robot: '" + m.robot + "' names no robot file (a name in robots/ or a "
+                        "path from the scenario's folder)");
+      }
+      t.files.push_back(config::load_robot_file(path));
+    }
+    plant::RobotConfig c = t.files.back().config;
+    if (m.start_pose) {
+      c.sim.start_pose = {m.start_pose->x_m, m.start_pose->y_m, deg_to_rad(m.start_pose->theta_deg)};
+    }
+    const plant::RobotConfig& first = i == 0 ? c : t.robots.front();
+    if (c.sim.physics_dt_s != first.sim.physics_dt_s) {
+      char steps[96];
+      std::snprintf(steps, sizeof steps, "(%g s) is not team[0]'s (%g s)", c.sim.physics_dt_s, first.sim.physics_dt_s);
+      throw std::invalid_argument(member(i) + ": its robot's sim.physics_dt_s " + steps +
+                                  ": a team steps together; give its robots one physics step");
+    }
+    if (!plant::same_arena(c.arena, first.arena)) {
+      throw std::invalid_argument(member(i) + ": its robot's arena is not team[0]'s: a team shares one floor; give "
+                                  "its robots the same arena");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const plant::RobotConfig& o = t.robots[j];
+      const double apart = std::hypot(c.sim.start_pose.x - o.sim.start_pose.x, c.sim.start_pose.y - o.sim.start_pose.y);
+      const double room = c.chassis.collision_radius_m + o.chassis.collision_radius_m;
+      if (apart < room) {
+        char numbers[160];
+        std::snprintf(numbers, sizeof numbers, "%.3g m from team[%zu]'s centre, less than their collision radii's %.3g m",
+                      apart, j, room);
+        throw std::invalid_argument(member(i) + ".start_pose: " + numbers + ": they would start overlapping (" +
+                                    l.scenario.team[j].name + ")");
+      }
+    }
+    t.robots.push_back(c);
+  }
+  if (l.scenario.ball) {
+    const bench::BallSpec& b = *l.scenario.ball;
+    t.ball = rig::BallPlacement{{b.mass_kg, b.radius_m, b.rolling_resistance, b.restitution, b.friction}, b.x_m, b.y_m};
+  }
+  return t;
+}
+
+// The robot on record for a folder of a team's run or sweep: a member of its own robot file keeps
+// that file, as read, in its folder (DIR/MEMBER/robot-file.yaml, written by keep_member_robots),
+// and the scenario as it ran (the folder's scenario.yaml) names it there, so that the folder reruns
+// to the same numbers.
+Loaded with_member_robots_kept(const Loaded& l) {
+  Loaded as_run = l;
+  for (bench::TeamMember& m : as_run.scenario.team) {
+    if (!m.robot.empty()) {
+      m.robot = (bench::case_folder(fs::path(), l.scenario, m.name) / "robot-file.yaml").string();
+    }
+  }
+  return as_run;
+}
+
+void keep_member_robots(const Loaded& l, const TeamSetup& t, const fs::path& dir) {
+  for (std::size_t i = 0; i < l.scenario.team.size(); ++i) {
+    if (!l.scenario.team[i].robot.empty()) {
+      const fs::path folder = bench::case_folder(dir, l.scenario, l.scenario.team[i].name);
+      fs::create_directories(folder);
+      bench::write_file_atomic(folder / "robot-file.yaml", config::to_yaml(t.files[i]));
+    }
+  }
+}
+
+// A team scenario's run: every member's robot in one team world, in process.
+bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
+                                        const std::string& out_dir, const std::atomic<bool>& interrupted) {
+  const std::unique_ptr<bench::TeamWorld> world = team.make_world();
+  bench::ScenarioOptions options;
+  options.cancel = &interrupted;
+  options.keep_ticks = false;
+  options.motion = rig::motion_setup(l.robot);
+  std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
+  if (!out_dir.empty()) {
+    options.tick_callback_for = [&](const bench::Case& c) {
+      const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
+      fs::create_directories(folder);
+      writers.push_back(std::make_unique<bench::TelemetryCsvWriter>(folder / "telemetry.csv"));
+      return writers.back()->callback();
+    };
+  }
+  const std::vector<bench::Case> members = bench::cases_of(l.scenario);
+  const std::vector<std::uint64_t> seeds = bench::team_seeds(l.scenario, seed);
+  bench::ScenarioResult result = bench::run_team(l.scenario, members, seeds, *world, seed, options);
+  result.firmware = "the host build of the firmware core, in process, a robot for each of the team";
+  if (!out_dir.empty()) {
+    for (const auto& w : writers) {
+      w->finish();
+    }
+    // Each member's robot that ran in its folder (robot.yaml), its own file beside it.
+    std::vector<std::pair<std::string, std::string>> case_yaml;
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      case_yaml.emplace_back(members[i].name, config::to_yaml(rig::case_robot(team.robots[i], members[i], seeds[i])));
+    }
+    keep_member_robots(l, team, out_dir);
+    bench::write_run_folder(out_dir, result, {config::to_yaml(l.robot_file), l.robot_path, case_yaml,
+                                              scenario_as_run(with_member_robots_kept(l), seed), {}});
+  }
+  return result;
+}
+
+}  // namespace
+
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
+  const bool team = !loaded.scenario.team.empty();
+  if (team && link.kind != "sim") {
+    throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
+                                " is a team's; a team runs in process only so far");
+  }
+  const std::optional<TeamSetup> team_robots = team ? std::optional(team_setup(loaded)) : std::nullopt;
   // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
   // would give other numbers without a word.
   const fs::path kept_elf = fs::path(loaded.path).parent_path() / "firmware.elf";
@@ -270,9 +421,9 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
   const auto started = std::chrono::steady_clock::now();
-  const auto rig = make_rig(loaded, link);
-  const bench::ScenarioResult result =
-      execute(loaded, *rig, args.seed.value_or(loaded.scenario.seed), args.out_dir, interrupted);
+  const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);
+  const bench::ScenarioResult result = team ? run_team_scenario(loaded, *team_robots, seed, args.out_dir, interrupted)
+                                            : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
   report_incomplete(result);
   if (args.json) {
     std::cout << bench::metrics_json(result);
@@ -353,6 +504,11 @@ bench::SweepResult judged_sweep(const bench::SweepPlan& plan, const bench::RunSt
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
+  const bool team = !loaded.scenario.team.empty();
+  if (team && link.kind != "sim") {
+    throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
+                                " is a team's; a team runs in process only so far");
+  }
   say_what_was_assumed(loaded);
   expect_bands(loaded, true, args.check || !args.junit.empty());
   const auto started = std::chrono::steady_clock::now();
@@ -376,18 +532,21 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
                                 ": with --link lcm one robot runs one run at a time; use --jobs 1");
   }
   // What the folder says ran: the scenario (its robot: robot.yaml beside it) and the resolved robot.
-  const std::string scenario_yaml = scenario_as_run(loaded, args.seed);
+  const std::optional<TeamSetup> team_robots = team ? std::optional(team_setup(loaded)) : std::nullopt;
+  const std::string scenario_yaml = scenario_as_run(team ? with_member_robots_kept(loaded) : loaded, args.seed);
   const std::string robot_yaml = config::to_yaml(loaded.robot_file);
+  std::string robots_yaml = robot_yaml;  // what the robot hash covers: a team's own robot files too
+  for (std::size_t i = 0; team && i < loaded.scenario.team.size(); ++i) {
+    robots_yaml += loaded.scenario.team[i].robot.empty() ? std::string() : config::to_yaml(team_robots->files[i]);
+  }
   bench::SweepPlan plan;
   plan.scenario = loaded.scenario.name;
   plan.master_seed = args.seed;
   plan.runs = args.runs;
   plan.shard = shard;
   plan.scenario_hash = link::config_hash(scenario_yaml);
-  plan.robot_hash = link::config_hash(robot_yaml);
-  for (const bench::Case& c : bench::cases_of(loaded.scenario)) {
-    plan.case_names.push_back(c.name);
-  }
+  plan.robot_hash = link::config_hash(robots_yaml);
+  plan.case_names = bench::result_case_names(loaded.scenario);
   plan.rerun = "omni-bench run " + shell_word(args.scenario);
   if (!args.robot_config.empty()) {
     plan.rerun += " --robot-config " + shell_word(args.robot_config);
@@ -446,6 +605,9 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   }
   bench::write_file_atomic(dir / "scenario.yaml", scenario_yaml);
   bench::write_file_atomic(dir / "robot.yaml", "# " + loaded.robot_path + "\n" + robot_yaml);
+  if (team) {
+    keep_member_robots(loaded, *team_robots, dir);
+  }
   bench::write_file_atomic(dir / "sweep.json", bench::sweep_json(plan, {}, {}));
 
   const int todo = shard.size(args.runs) - resume.recorded;
@@ -474,6 +636,9 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   options.interrupted = &interrupted;
   options.motion = rig::motion_setup(loaded.robot);
   options.batch = rig->batch(args.batch);
+  if (team) {
+    options.make_team = [&team_robots]() { return team_robots->make_world(); };
+  }
   bench::SweepRows rows(plan.case_names, resume.columns);
   std::unique_ptr<bench::RunTableWriter> writer;  // opened with the first row (it names the columns)
   if (!resume.columns.empty()) {
@@ -636,6 +801,7 @@ int analyze_command(const AnalyzeArgs& args) {
     }
     const std::string scenario_path = config::resolve_scenario_path(args.scenario);
     scenario = config::load_scenario(scenario_path);
+    refuse_team_for(scenario_path, scenario, "analyze");
     if (bench::cases_of(scenario).size() != 1) {
       throw std::invalid_argument(scenario_path + ": " + std::to_string(bench::cases_of(scenario).size()) +
                                   " cases; analyze takes one: give the telemetry.csv of a case "

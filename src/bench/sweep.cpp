@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -55,6 +56,10 @@ RunRow SweepRows::row(const SweepRun& run) {
 
 SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, std::uint64_t master,
                       const SweepOptions& o, const SweepRunSink& sink) {
+  if (!scenario.team.empty() && !o.make_team) {
+    throw std::invalid_argument("scenario " + scenario.name + " is a team's (team:): its sweep needs a world of "
+                                "its robots for each run (SweepOptions::make_team)");
+  }
   const int todo = std::max(0, o.shard.size(o.runs) - o.skip);
   const std::atomic<bool>* interrupted = o.interrupted;
   std::atomic<int> next{0};  // the next of the todo runs to start
@@ -72,8 +77,10 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
   options.motion = o.motion;
   const auto seed_of = [&](int j) { return sweep_seed(master, o.shard.global(o.skip + j)); };
   // The next run to start (a position in the todo runs), or -1 when there is none.
+  std::atomic<bool> failed{false};  // a run threw: no run starts; the first exception is rethrown
+  std::exception_ptr failure;        // under report
   const auto take_run = [&]() -> int {
-    if (interrupted != nullptr && interrupted->load()) {
+    if ((interrupted != nullptr && interrupted->load()) || failed.load()) {
       return -1;
     }
     const int j = next++;
@@ -115,9 +122,15 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
       o.progress(finished, todo);
     }
   };
+  const std::vector<Case> members = cases_of(scenario);
   const auto worker = [&]() {
     for (int j = take_run(); j >= 0; j = take_run()) {
-      store(j, run_scenario(scenario, make_link, seed_of(j), options));
+      if (scenario.team.empty()) {
+        store(j, run_scenario(scenario, make_link, seed_of(j), options));
+      } else {  // the whole team in a world of its own
+        const std::unique_ptr<TeamWorld> world = o.make_team();
+        store(j, run_team(scenario, members, team_seeds(scenario, seed_of(j)), *world, seed_of(j), options));
+      }
     }
   };
   // Batched: up to runs_per_world runs at once on this thread, each a task that waits for its
@@ -159,23 +172,35 @@ SweepCounts run_sweep(const Scenario& scenario, const LinkFactory& make_link, st
       }
     }
   };
-  const bool batched = o.batch && o.batch->make_worlds && !scenario.faults.any();
+  const bool batched = o.batch && o.batch->make_worlds && !scenario.faults.any() && scenario.team.empty();
+  // A thread's exception (a world that cannot be made, a robot refused) ends the sweep: it must
+  // not escape the thread (std::terminate) nor leave the others running.
+  const auto guarded = [&]() {
+    try {
+      if (batched) {
+        batched_worker();
+      } else {
+        worker();
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(report);
+      if (!failure) {
+        failure = std::current_exception();
+      }
+      failed = true;
+    }
+  };
   std::vector<std::thread> threads;
   const int workers = std::max(1, std::min(o.jobs, todo));
   for (int t = 1; t < workers; ++t) {
-    if (batched) {
-      threads.emplace_back(batched_worker);
-    } else {
-      threads.emplace_back(worker);
-    }
+    threads.emplace_back(guarded);
   }
-  if (batched) {
-    batched_worker();
-  } else {
-    worker();
-  }
+  guarded();
   for (std::thread& t : threads) {
     t.join();
+  }
+  if (failure) {
+    std::rethrow_exception(failure);
   }
   const int started = std::min(next.load(), todo);
   counts.runs_not_started = todo - started;
@@ -188,9 +213,7 @@ SweepResult sweep(const Scenario& scenario, const LinkFactory& make_link, std::u
                   const std::atomic<bool>* interrupted, const std::optional<MotionSetup>& motion,
                   const std::optional<SweepBatch>& batch) {
   SweepResult out;
-  for (const Case& c : cases_of(scenario)) {
-    out.case_names.push_back(c.name);
-  }
+  out.case_names = result_case_names(scenario);
   out.seeds.resize(static_cast<std::size_t>(runs));
   out.metrics.resize(static_cast<std::size_t>(runs));
   for (int k = 0; k < runs; ++k) {

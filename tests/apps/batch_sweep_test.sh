@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every shipped scenario swept with its runs batched in one Box2D world per thread (--batch 3, one
-# thread) gives the sweep.json a world per run gives (--batch 1, two threads), byte for byte; and
+# thread) gives the sweep.json a world per run gives (--batch 1, two threads), byte for byte (a
+# team's runs, each its team in a world of its own, on one thread and on two); and
 # a robot with walls (each run in a world of its own, stepped with the others) the same.
 # Usage: batch_sweep_test.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -uo pipefail
@@ -24,7 +25,8 @@ compare() {  # NAME ARGS...
   fi
 }
 for f in "$src"/scenarios/*.yaml; do
-  compare "$(basename "$f" .yaml)" "$(basename "$f" .yaml)"
+  name=$(basename "$f" .yaml)
+  compare "$name" "$name"
 done
 # Walls the robot of table2 drives near: a box across its path and a post.
 cp "$src/robots/paper.yaml" "$work/walled.yaml"
