@@ -39,7 +39,12 @@ target_compile_options(omni_warnings INTERFACE
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   # g++ 12 with the sanitizers reports std::optional<double>'s payload as maybe uninitialized when
   # value_or() is inlined (GCC bug 80635, the optional's engaged flag not followed): a false positive.
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>
+  # A unity build (the asan preset's) includes each .cpp into one file, so g++ takes a type of a
+  # .cpp's anonymous namespace used by a member of a class for one declared in a header
+  # (-Wsubobject-linkage: MetricsAccumulator::Impl, run_case_async's coroutine frame); each is in
+  # one translation unit still.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<BOOL:${CMAKE_UNITY_BUILD}>>:-Wno-subobject-linkage>)
 
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)

@@ -10,12 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_number.hpp"
 #include "omni/core/checks.hpp"
 
 namespace omni::bench {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 // The shortest text that reads back as the same double: analyze on the file recomputes the run's
 // metrics exactly.
@@ -273,13 +272,13 @@ std::string metrics_json(const ScenarioResult& result) {
     }
     j["metrics"] = nlohmann::json::object();
     for (const auto& [name, value] : c.metrics.values) {
-      j["metrics"][name] = number(value);
+      j["metrics"][name] = json_number(value);
     }
     j["series"] = nlohmann::json::object();
     for (const auto& [name, values] : c.metrics.series) {
       nlohmann::json list = nlohmann::json::array();
       for (double v : values) {
-        list.push_back(number(v));
+        list.push_back(json_number(v));
       }
       j["series"][name] = list;
     }

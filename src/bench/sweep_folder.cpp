@@ -11,13 +11,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_number.hpp"
 #include "omni/bench/run_output.hpp"
 
 namespace omni::bench {
 namespace fs = std::filesystem;
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 nlohmann::json extreme(int run, std::uint64_t seed, const std::string& rerun) {
   return {{"run", run}, {"seed", seed}, {"command", rerun + " --seed " + std::to_string(seed)}};
@@ -48,10 +47,10 @@ std::string sweep_json(const SweepPlan& plan, const RunStats& stats, const Sweep
   out["runs_not_started"] = counts.runs_not_started;
   out["summaries"] = nlohmann::json::array();
   for (const Summary& s : stats.summaries) {
-    out["summaries"].push_back({{"name", s.name}, {"count", s.count}, {"mean", number(s.mean)},
-                                {"sd", number(s.sd)}, {"min", number(s.min)}, {"p5", number(s.p5)},
-                                {"p50", number(s.p50)}, {"p95", number(s.p95)},
-                                {"max", number(s.max)},
+    out["summaries"].push_back({{"name", s.name}, {"count", s.count}, {"mean", json_number(s.mean)},
+                                {"sd", json_number(s.sd)}, {"min", json_number(s.min)}, {"p5", json_number(s.p5)},
+                                {"p50", json_number(s.p50)}, {"p95", json_number(s.p95)},
+                                {"max", json_number(s.max)},
                                 {"min_run", extreme(s.min_run, s.min_seed, plan.rerun)},
                                 {"max_run", extreme(s.max_run, s.max_seed, plan.rerun)}});
   }
