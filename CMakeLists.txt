@@ -100,7 +100,7 @@ omni_part(NAME plant
   SOURCES src/plant/box_lcp.cpp src/plant/ball.cpp src/plant/plant_world.cpp src/plant/sim_world.cpp
           src/plant/dc_motor.cpp src/plant/firmware_bridge.cpp src/plant/hall_encoder.cpp
           src/plant/omni_plant.cpp src/plant/robot_config.cpp src/plant/robot_warnings.cpp
-          src/plant/sim_robot.cpp src/plant/free_parameters.cpp src/plant/controllers.cpp
+          src/plant/sim_robot.cpp src/plant/team_tally.cpp src/plant/free_parameters.cpp src/plant/controllers.cpp
   PUBLIC omni::core omni::firmware
   PRIVATE box2d::box2d)
 

@@ -10,6 +10,7 @@
 
 #include "omni/link/sim_link.hpp"
 #include "omni/plant/sim_world.hpp"
+#include "omni/plant/team_tally.hpp"
 #include "omni/rig/rig.hpp"
 
 namespace omni::rig {
@@ -49,56 +50,25 @@ class SimTeam final : public bench::TeamWorld {
 
   void step() override {
     world_->step();
-    const std::vector<const plant::SimRobot*> robots = world_->robots();
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      const Pose2 a = robots[i]->ground_truth().X_WB;
-      for (std::size_t j = i + 1; j < robots.size(); ++j) {
-        const Pose2 b = robots[j]->ground_truth().X_WB;
-        const double gap = std::hypot(a.x - b.x, a.y - b.y) - robots[i]->config().chassis.collision_radius_m -
-                           robots[j]->config().chassis.collision_radius_m;
-        least_separation_m_ = std::min(least_separation_m_, gap);
-      }
-    }
-    std::set<std::pair<const plant::SimRobot*, const plant::SimRobot*>> touching;
-    for (const plant::SimWorld::RobotContact& c : world_->robot_contacts()) {
-      touching.emplace(c.a, c.b);
-      max_impulse_n_s_ = std::max(max_impulse_n_s_, c.impulse_n_s);
-    }
-    for (const auto& pair : touching) {
-      contacts_ += touching_.count(pair) == 0 ? 1 : 0;
-    }
-    contact_time_s_ += touching.empty() ? 0.0 : world_->physics_dt_s();
-    touching_ = std::move(touching);
-    // A robot's touches of the ball: its contacts with it that began (as Ball counts them all).
-    std::set<const plant::SimRobot*> on_ball;
-    for (const plant::SimWorld::BallContact& c : world_->ball_contacts()) {
-      on_ball.insert(c.robot);
-    }
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      ball_touches_.resize(robots.size());
-      ball_touches_[i] += on_ball.count(robots[i]) == 1 && on_ball_.count(robots[i]) == 0 ? 1 : 0;
-    }
-    on_ball_ = std::move(on_ball);
+    tally_.observe(*world_);
   }
 
   [[nodiscard]] bench::Metrics metrics() const override {
     bench::Metrics m;
     if (world_->robots().size() > 1) {
-      m.set("least_separation_m", least_separation_m_);
+      m.set("least_separation_m", tally_.least_separation_m());
     } else {
       m.set_missing("least_separation_m", "a team of one robot");
     }
-    m.set("robot_contacts.count", static_cast<double>(contacts_));
-    m.set("robot_contacts.time_s", contact_time_s_);
-    m.set("robot_contacts.max_impulse_n_s", max_impulse_n_s_);
+    m.set("robot_contacts.count", static_cast<double>(tally_.robot_contacts()));
+    m.set("robot_contacts.time_s", tally_.robot_contact_time_s());
+    m.set("robot_contacts.max_impulse_n_s", tally_.max_impulse_n_s());
     if (!world_->balls().empty()) {
-      const plant::Ball& b = *world_->balls().front();
-      m.set("ball.distance_m", b.distance_m());
+      m.set("ball.distance_m", world_->balls().front()->distance_m());
       int touches = 0;  // every robot's, each counted as its own (two at once are two)
       for (std::size_t i = 0; i < names_.size(); ++i) {
-        const int mine = i < ball_touches_.size() ? ball_touches_[i] : 0;
-        m.set("ball.touches." + names_[i], static_cast<double>(mine));
-        touches += mine;
+        m.set("ball.touches." + names_[i], static_cast<double>(tally_.ball_touches(i)));
+        touches += tally_.ball_touches(i);
       }
       m.set("ball.touches", static_cast<double>(touches));
     }
@@ -109,14 +79,8 @@ class SimTeam final : public bench::TeamWorld {
   std::vector<plant::RobotConfig> members_;
   std::optional<BallPlacement> ball_;
   std::unique_ptr<plant::SimWorld> world_;
-  double least_separation_m_ = std::numeric_limits<double>::infinity();
-  int contacts_ = 0;
-  double contact_time_s_ = 0.0;
-  double max_impulse_n_s_ = 0.0;
-  std::set<std::pair<const plant::SimRobot*, const plant::SimRobot*>> touching_;
-  std::vector<std::string> names_;           // each member's case name, by member
-  std::vector<int> ball_touches_;            // each robot's touches of the ball, in world order
-  std::set<const plant::SimRobot*> on_ball_;  // the robots touching the ball after the last step
+  plant::TeamTally tally_;
+  std::vector<std::string> names_;  // each member's case name, by member
 };
 
 }  // namespace
