@@ -117,6 +117,27 @@ std::string scenario_as_run(const Loaded& l, std::uint64_t seed) {
 
 namespace {
 
+// A run's options: its metrics taken as it goes (no tick kept), each case's telemetry streamed as
+// it comes into its folder of out_dir (when given) by a writer kept in writers, which must outlive
+// the run.
+bench::ScenarioOptions streaming_options(const Loaded& l, const std::string& out_dir,
+                                         const std::atomic<bool>& interrupted,
+                                         std::vector<std::unique_ptr<bench::TelemetryCsvWriter>>& writers) {
+  bench::ScenarioOptions options;
+  options.cancel = &interrupted;
+  options.keep_ticks = false;
+  options.motion = rig::motion_setup(l.robot);
+  if (!out_dir.empty()) {
+    options.tick_callback_for = [&l, out_dir, &writers](const bench::Case& c) {
+      const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
+      fs::create_directories(folder);
+      writers.push_back(std::make_unique<bench::TelemetryCsvWriter>(folder / "telemetry.csv"));
+      return writers.back()->callback();
+    };
+  }
+  return options;
+}
+
 // Runs a loaded scenario on its rig, its telemetry streamed into out_dir's run folder (when given)
 // as it comes, then the folder's other files; prints the rig's warnings. With budgets, on the
 // built-in simulator, each case's odometry budget too (rig::run_with_budget: the same run).
@@ -125,19 +146,8 @@ bench::ScenarioResult execute(const Loaded& l, const rig::Rig& rig, std::uint64_
                               std::vector<rig::CaseBudget>* budgets = nullptr) {
   std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
   RunProgress progress(l.scenario.name, l.robot.firmware.period_s);
-  bench::ScenarioOptions options;
+  bench::ScenarioOptions options = streaming_options(l, out_dir, interrupted, writers);
   options.progress = progress.callback();
-  options.cancel = &interrupted;
-  options.keep_ticks = false;  // the metrics are taken as the run goes; the CSV streams
-  options.motion = rig::motion_setup(l.robot);
-  if (!out_dir.empty()) {
-    options.tick_callback_for = [&](const bench::Case& c) {
-      const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
-      fs::create_directories(folder);
-      writers.push_back(std::make_unique<bench::TelemetryCsvWriter>(folder / "telemetry.csv"));
-      return writers.back()->callback();
-    };
-  }
   bench::ScenarioResult result;
   if (budgets != nullptr && rig.spec().kind == rig::LinkSpec::Kind::kSim && !l.scenario.kinematics_check) {
     rig::BudgetedRun run = rig::run_with_budget(l.scenario, l.robot, seed, options);
@@ -361,19 +371,8 @@ void keep_member_robots(const Loaded& l, const TeamSetup& t, const fs::path& dir
 bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
                                         const std::string& out_dir, const std::atomic<bool>& interrupted) {
   const std::unique_ptr<bench::TeamWorld> world = team.make_world();
-  bench::ScenarioOptions options;
-  options.cancel = &interrupted;
-  options.keep_ticks = false;
-  options.motion = rig::motion_setup(l.robot);
   std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
-  if (!out_dir.empty()) {
-    options.tick_callback_for = [&](const bench::Case& c) {
-      const fs::path folder = bench::case_folder(out_dir, l.scenario, c.name);
-      fs::create_directories(folder);
-      writers.push_back(std::make_unique<bench::TelemetryCsvWriter>(folder / "telemetry.csv"));
-      return writers.back()->callback();
-    };
-  }
+  const bench::ScenarioOptions options = streaming_options(l, out_dir, interrupted, writers);
   const std::vector<bench::Case> members = bench::cases_of(l.scenario);
   const std::vector<std::uint64_t> seeds = bench::team_seeds(l.scenario, seed);
   bench::ScenarioResult result = bench::run_team(l.scenario, members, seeds, *world, seed, options);
