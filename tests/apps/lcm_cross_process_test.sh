@@ -67,8 +67,11 @@ lcm-logger --lcm-url="$url" -c 'rec/.*' -f "$work/run.lcmlog" 2>"$work/logger.lo
 logger=$!
 pids+=($logger)
 sleep 1.5  # lcm-logger must be listening before the run's first command
+# --link-timeout 3: at the end of a full ctest -j2, among hundreds of short test processes, the
+# first telemetry once took over 1 s to reach the bench (2026-12-17, twice in a row).
 "$bin/omni-bench" run fig9-forward --json --link lcm --name rec --lcm-url "$url" \
-  --link-timeout 1 > "$work/live.json" 2>"$work/live.err"
+  --link-timeout 3 > "$work/live.json" 2>"$work/live.err"
+[[ -s "$work/live.json" ]] && grep -q '"complete": true' "$work/live.json" || { echo "the live run said:"; cat "$work/live.err"; }
 sleep 0.3
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 "$bin/omni-bench" analyze "$work/run.lcmlog" --scenario fig9-forward --name rec --json \
@@ -171,8 +174,9 @@ pace_logger=$!
 pids+=($pace_logger)
 sleep 1.0
 "$bin/omni-bench" run "$work/pace30.yaml" --json --link lcm --name pace --lcm-url "$url" \
-  --link-timeout 1 > "$work/pace.json" 2>"$work/pace.err"
+  --link-timeout 3 > "$work/pace.json" 2>"$work/pace.err"
 status=$?
+[[ $status -eq 0 ]] || { echo "the paced run said:"; cat "$work/pace.err"; }
 sleep 0.2
 kill -INT "$pace_logger"; wait "$pace_logger" 2>/dev/null
 check "the 30 ms real-time run exits 0" test "$status" -eq 0
