@@ -10,6 +10,34 @@ option(OMNI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${OMNI_TOP_LE
 option(OMNI_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 option(OMNI_WARNINGS_AS_ERRORS "Treat compiler warnings on project code as errors" OFF)
 
+# python: the module omnibench (pybind11; docs/python.md), on where Python's headers and pybind11
+# are. Debian's pybind11-dev and python3-numpy are for Debian's interpreter: it is taken first.
+# The module is a shared object that links the parts' static libraries, so they are built as
+# position-independent code (with -fno-semantic-interposition, GCC, so that the code is as
+# inlined as in an executable: no number moves, the golden metrics say so).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+set(OMNI_PYTHON_DEFAULT OFF)
+if(Python3_FOUND AND pybind11_FOUND AND OMNI_TOP_LEVEL)
+  set(OMNI_PYTHON_DEFAULT ON)
+endif()
+option(OMNI_BUILD_PYTHON "Build the Python module omnibench (needs pybind11-dev, python3-dev)" ${OMNI_PYTHON_DEFAULT})
+if(OMNI_BUILD_PYTHON)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "OMNI_BUILD_PYTHON is on but Python's headers or pybind11 were not found "
+                        "(Debian: python3-dev pybind11-dev; bash scripts/setup.sh installs them)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -273,7 +301,7 @@ endif()
 # rig: how a bench reaches its robot (in process or over LCM) and records the robot that ran; the
 # wiring the apps share.
 omni_part(NAME rig
-  SOURCES src/rig/rig.cpp src/rig/budget.cpp src/rig/calibration.cpp src/rig/team.cpp
+  SOURCES src/rig/rig.cpp src/rig/budget.cpp src/rig/calibration.cpp src/rig/team.cpp src/rig/loaded.cpp
   PUBLIC omni::bench omni::sim_link omni::lcm_link omni::config)
 if(OMNI_BUILD_AVR)
   target_link_libraries(omni_rig PRIVATE omni::avr)
@@ -303,6 +331,10 @@ endif()
 
 if(OMNI_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+if(OMNI_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(OMNI_BUILD_TESTS)

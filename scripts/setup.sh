@@ -14,7 +14,24 @@ for pkg in "${wanted[@]}"; do
   [[ "${status}" == "installed" ]] || missing+=("${pkg}")
 done
 
+# The Python tests' own packages (python/requirements-test.txt, from the package index) in a virtual
+# environment over Debian's python3, build/python-venv: made or brought up to date when the list
+# is newer than what it holds. ctest runs the Python tests with its interpreter (docs/python.md).
+python_venv() {
+  local venv="${here}/../build/python-venv"
+  local wanted_list="${here}/../python/requirements-test.txt"
+  [[ -x /usr/bin/python3 && -f "${wanted_list}" ]] || return 0
+  if [[ -f "${venv}/.requirements" ]] && cmp -s "${wanted_list}" "${venv}/.requirements"; then
+    return 0
+  fi
+  echo "setup.sh: the Python tests' packages into build/python-venv"
+  /usr/bin/python3 -m venv --system-site-packages "${venv}"
+  "${venv}/bin/python" -m pip install --quiet --disable-pip-version-check -r "${wanted_list}"
+  cp "${wanted_list}" "${venv}/.requirements"
+}
+
 if [[ ${#missing[@]} -eq 0 ]]; then
+  python_venv
   exit 0
 fi
 
@@ -38,3 +55,4 @@ export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 echo "setup.sh: done"
+python_venv

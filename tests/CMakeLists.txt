@@ -384,3 +384,36 @@ if(OMNI_BUILD_APPS)
     set_tests_properties(lcm.spy_starts PROPERTIES LABELS lcm TIMEOUT 60 SKIP_RETURN_CODE 77)
   endif()
 endif()
+
+# The Python module (label python, docs/python.md): pytest against the build's omni-bench, and the
+# checked-in stub against the built module (mypy's stubtest), with the interpreter of
+# build/python-venv (scripts/setup.sh: Debian's python3 with the tests' packages).
+if(OMNI_BUILD_PYTHON)
+  set(OMNI_PYTHON_TEST_VENV ${PROJECT_SOURCE_DIR}/build/python-venv CACHE PATH
+      "The virtual environment the Python tests run in (scripts/setup.sh makes it)")
+  if(EXISTS ${OMNI_PYTHON_TEST_VENV}/bin/python)
+    set(OMNI_PYTEST ${OMNI_PYTHON_TEST_VENV}/bin/python)
+  elseif(OMNI_REQUIRE_TEST_TOOLS)
+    message(FATAL_ERROR "${OMNI_PYTHON_TEST_VENV} is missing (bash scripts/setup.sh makes it)")
+  else()
+    message(STATUS "${OMNI_PYTHON_TEST_VENV} not found: the Python tests will be skipped")
+    set(OMNI_PYTEST bash ${CMAKE_CURRENT_SOURCE_DIR}/skip_missing.sh "build/python-venv (bash scripts/setup.sh)")
+  endif()
+  set(OMNI_PYTHON_TEST_ENV PYTHONPATH=${OMNI_PYTHON_DIR} OMNI_BENCH=$<TARGET_FILE:omni-bench>
+                           OMNI_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
+                           MYPY_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mypy-cache)
+  foreach(suite IN ITEMS module gym)
+    add_test(NAME python.${suite}
+      COMMAND ${CMAKE_COMMAND} -E env ${OMNI_PYTHON_TEST_ENV}
+              ${OMNI_PYTEST} -m pytest -q -p no:cacheprovider -W error ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+    set_tests_properties(python.${suite} PROPERTIES LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endforeach()
+  add_test(NAME python.stubs
+    COMMAND ${CMAKE_COMMAND} -E env ${OMNI_PYTHON_TEST_ENV}
+            ${OMNI_PYTEST} -m mypy.stubtest --mypy-config-file /dev/null
+            --allowlist ${PROJECT_SOURCE_DIR}/python/stubtest-allowlist.txt omnibench._core)
+  add_test(NAME python.types
+    COMMAND ${CMAKE_COMMAND} -E env ${OMNI_PYTHON_TEST_ENV}
+            ${OMNI_PYTEST} -m mypy --config-file /dev/null --strict -p omnibench)
+  set_tests_properties(python.stubs python.types PROPERTIES LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

@@ -10,22 +10,14 @@
 #include "omni/bench/experiment.hpp"
 #include "omni/config/robot_file.hpp"
 #include "omni/plant/robot_config.hpp"
+#include "omni/rig/loaded.hpp"
 #include "omni/rig/rig.hpp"
 
 namespace omni::apps {
 
-/// A scenario ready to run: the file, its parsed content and the robot it runs on.
-struct Loaded {
-  std::string path;
-  bench::Scenario scenario;
-  std::string robot_path;
-  config::RobotFile robot_file;  ///< as read: which keys came from the defaults
-  plant::RobotConfig robot;
-};
-
-/// Reads a scenario (a shipped name or a file) and its robot (robot_override when not empty).
-/// @throws as the loaders do, naming the file, line and key.
-[[nodiscard]] Loaded load(const std::string& name_or_path, const std::string& robot_override);
+/// A scenario ready to run, and how it is read (omni/rig/loaded.hpp: the Python module's too).
+using rig::Loaded;
+using rig::load;
 
 /// @throws std::invalid_argument, naming the file and the command, for a team's scenario (team:):
 /// the command takes a robot's (docs/scenarios.md, "Teams").

@@ -1,0 +1,105 @@
+#include "omni/rig/loaded.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+#include "omni/config/scenario_file.hpp"
+#include "omni/core/se2.hpp"
+#include "omni/plant/plant_world.hpp"
+#include "omni/rig/rig.hpp"
+
+namespace omni::rig {
+
+Loaded load(const std::string& name_or_path, const std::string& robot_override) {
+  Loaded l;
+  l.path = config::resolve_scenario_path(name_or_path);
+  l.scenario = config::load_scenario(l.path);
+  l.robot_path = robot_override.empty() ? config::resolve_robot_path(l.scenario.robot, l.path)
+                                        : robot_override;
+  l.robot_file = config::load_robot_file(l.robot_path);
+  l.robot = l.robot_file.config;
+  return l;
+}
+
+TeamSetup team_setup(const Loaded& l) {
+  TeamSetup t;
+  const auto member = [&l](std::size_t i) {
+    return l.path + ": team[" + std::to_string(i) + "] (" + l.scenario.team[i].name + ")";
+  };
+  for (std::size_t i = 0; i < l.scenario.team.size(); ++i) {
+    const bench::TeamMember& m = l.scenario.team[i];
+    if (m.robot.empty()) {
+      t.files.push_back(l.robot_file);
+    } else {
+      std::string path;
+      try {
+        path = config::resolve_robot_path(m.robot, l.path);
+      } catch (const std::exception&) {
+        throw config::FileError(member(i) + ".robot: '" + m.robot + "' names no robot file (a name in robots/ or a "
+                        "path from the scenario's folder)");
+      }
+      t.files.push_back(config::load_robot_file(path));
+    }
+    plant::RobotConfig c = t.files.back().config;
+    if (m.start_pose) {
+      c.sim.start_pose = {m.start_pose->x_m, m.start_pose->y_m, deg_to_rad(m.start_pose->theta_deg)};
+    }
+    const plant::RobotConfig& first = i == 0 ? c : t.robots.front();
+    if (c.sim.physics_dt_s != first.sim.physics_dt_s) {
+      char steps[96];
+      std::snprintf(steps, sizeof steps, "(%g s) is not team[0]'s (%g s)", c.sim.physics_dt_s, first.sim.physics_dt_s);
+      throw std::invalid_argument(member(i) + ": its robot's sim.physics_dt_s " + steps +
+                                  ": a team steps together; give its robots one physics step");
+    }
+    if (!plant::same_arena(c.arena, first.arena)) {
+      throw std::invalid_argument(member(i) + ": its robot's arena is not team[0]'s: a team shares one floor; give "
+                                  "its robots the same arena");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const plant::RobotConfig& o = t.robots[j];
+      const double apart = std::hypot(c.sim.start_pose.x - o.sim.start_pose.x, c.sim.start_pose.y - o.sim.start_pose.y);
+      const double room = c.chassis.collision_radius_m + o.chassis.collision_radius_m;
+      if (apart < room) {
+        char numbers[160];
+        std::snprintf(numbers, sizeof numbers, "%.3g m from team[%zu]'s centre, less than their collision radii's %.3g m",
+                      apart, j, room);
+        throw std::invalid_argument(member(i) + ".start_pose: " + numbers + ": they would start overlapping (" +
+                                    l.scenario.team[j].name + ")");
+      }
+    }
+    t.robots.push_back(c);
+  }
+  if (l.scenario.ball) {
+    const bench::BallSpec& b = *l.scenario.ball;
+    t.ball = BallPlacement{{b.mass_kg, b.radius_m, b.rolling_resistance, b.restitution, b.friction}, b.x_m, b.y_m};
+  }
+  return t;
+}
+
+bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
+                                        const bench::ScenarioOptions& options) {
+  const std::unique_ptr<bench::TeamWorld> world = team.make_world();
+  const std::vector<bench::Case> members = bench::cases_of(l.scenario);
+  const std::vector<std::uint64_t> seeds = bench::team_seeds(l.scenario, seed);
+  bench::ScenarioResult result = bench::run_team(l.scenario, members, seeds, *world, seed, options);
+  result.firmware = "the host build of the firmware core, in process, a robot for each of the team";
+  return result;
+}
+
+bench::ScenarioResult run_in_process(const Loaded& l, std::uint64_t seed, bench::ScenarioOptions options) {
+  if (!options.motion) {
+    options.motion = motion_setup(l.robot);
+  }
+  if (!l.scenario.team.empty()) {
+    return run_team_scenario(l, team_setup(l), seed, options);
+  }
+  const Rig rig(LinkSpec{}, l.robot_file);
+  bench::ScenarioResult result = bench::run_scenario(l.scenario, rig.factory(), seed, options);
+  result.warnings = rig.warnings(result);
+  result.firmware = "the host build of the firmware core, in process";
+  return result;
+}
+
+}  // namespace omni::rig
