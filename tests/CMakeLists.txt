@@ -402,7 +402,7 @@ if(OMNI_BUILD_PYTHON)
   set(OMNI_PYTHON_TEST_ENV PYTHONPATH=${OMNI_PYTHON_DIR} OMNI_BENCH=$<TARGET_FILE:omni-bench>
                            OMNI_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
                            MYPY_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mypy-cache)
-  foreach(suite IN ITEMS module gym)
+  foreach(suite IN ITEMS module gym examples)
     add_test(NAME python.${suite}
       COMMAND ${CMAKE_COMMAND} -E env ${OMNI_PYTHON_TEST_ENV}
               ${OMNI_PYTEST} -m pytest -q -p no:cacheprovider -W error ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)

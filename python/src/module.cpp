@@ -341,6 +341,17 @@ class PySimRobot {
     return py::make_tuple(telemetry, truth);
   }
 
+  void skip(std::int64_t n_ticks) {
+    if (n_ticks < 0) {
+      throw std::invalid_argument("skip(n_ticks): n_ticks is " + std::to_string(n_ticks) + "; give 0 or more");
+    }
+    py::gil_scoped_release release;
+    for (std::int64_t i = 0; i < n_ticks; ++i) {
+      robot_->advance_tick();
+      odometry_->update(robot_->telemetry());
+    }
+  }
+
   [[nodiscard]] py::object telemetry() const {
     py::array_t<TelemetryRow> one(1);
     std::memset(one.mutable_data(), 0, sizeof(TelemetryRow));
@@ -579,6 +590,8 @@ PYBIND11_MODULE(_core, m) {
       .def("advance", &PySimRobot::advance, py::arg("n_ticks"),
            "Runs n_ticks firmware ticks (the GIL released); returns (telemetry, truth), NumPy structured "
            "arrays of a row per tick.")
+      .def("skip", &PySimRobot::skip, py::arg("n_ticks"),
+           "Runs n_ticks firmware ticks as advance does, keeping no row (the GIL released).")
       .def_property_readonly("telemetry", &PySimRobot::telemetry, "The last tick's telemetry (a row as advance gives).")
       .def_property_readonly("truth", &PySimRobot::truth, "Ground truth now (a row as advance gives).")
       .def_property_readonly("odometry", &PySimRobot::odometry,

@@ -153,6 +153,11 @@ def test_advance_tick_and_advance_are_the_same_loop():
         b.advance_tick()
     assert b.telemetry.tobytes() == telemetry[-1].tobytes()
     assert b.truth.tobytes() == truth[-1].tobytes()
+    c = omnibench.SimRobot(config, seed=4)
+    c.send(omnibench.Mode.BODY_TWIST, (0.2, 0.1, 0.5))
+    c.skip(49)
+    assert c.ticks == 50 and c.advance(1)[0][0].tobytes() == telemetry[-1].tobytes()
+    assert c.odometry == b.odometry
 
 
 def test_gains_and_conditions_change_the_run_and_are_checked():
@@ -260,3 +265,16 @@ def test_a_scenario_and_robot_say_what_they_are():
     table1 = omnibench.Scenario.load("table1-pi-tuning")
     assert not table1.is_team and len(table1.case_names) == 6
     assert "name: \"table1-pi-tuning\"" in table1.to_yaml()
+
+
+def test_ticks_become_a_data_frame_a_column_per_number():
+    run = omnibench.run("fig9-forward", keep_ticks=True)
+    ticks = run.ticks(run.case_names[0])
+    frame = omnibench.ticks_frame(ticks)
+    assert len(frame) == ticks.shape[0]
+    assert {"t_s", "counts_1", "counts_3", "odometry_theta", "true_pose_x", "true_twist_B_omega"} <= set(frame.columns)
+    assert (frame["true_pose_x"].to_numpy() == ticks["true_pose"][:, 0]).all()
+    assert (frame["counts_2"].to_numpy() == ticks["counts"][:, 1]).all()
+    robot = omnibench.SimRobot(omnibench.RobotConfig.load("paper"))
+    telemetry, truth = robot.advance(5)
+    assert list(omnibench.ticks_frame(truth).columns[:4]) == ["time_s", "pose_x", "pose_y", "pose_theta"]
