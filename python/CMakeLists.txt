@@ -23,3 +23,13 @@ foreach(source IN LISTS OMNI_PYTHON_SOURCES)
   list(APPEND OMNI_PYTHON_COPIES ${OMNI_PYTHON_PACKAGE_DIR}/${name})
 endforeach()
 add_custom_target(omnibench_python ALL DEPENDS ${OMNI_PYTHON_COPIES} omnibench_core)
+
+# The wheel (pyproject.toml: `pip install .`): the package at the wheel's root, the shipped robots
+# and scenarios in omnibench/data, which the package's __init__ points the loaders at.
+option(OMNI_PYTHON_WHEEL "Install the Python package as a wheel's content (set by pyproject.toml)" OFF)
+if(OMNI_PYTHON_WHEEL)
+  install(TARGETS omnibench_core LIBRARY DESTINATION omnibench COMPONENT python)
+  install(FILES ${OMNI_PYTHON_SOURCES} DESTINATION omnibench COMPONENT python)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots ${PROJECT_SOURCE_DIR}/scenarios DESTINATION omnibench/data
+          COMPONENT python)
+endif()

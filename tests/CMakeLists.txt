@@ -416,4 +416,10 @@ if(OMNI_BUILD_PYTHON)
     COMMAND ${CMAKE_COMMAND} -E env ${OMNI_PYTHON_TEST_ENV}
             ${OMNI_PYTEST} -m mypy --config-file /dev/null --strict -p omnibench)
   set_tests_properties(python.stubs python.types PROPERTIES LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # pip install . (pyproject.toml) into a fresh environment, its build in this build tree.
+  add_test(NAME python.pip_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install_test.sh ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:omni-bench> ${CMAKE_CURRENT_BINARY_DIR}/pip-install)
+  set_tests_properties(python.pip_install PROPERTIES LABELS python TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "ran [0-9]+ shipped scenarios to omni-bench's metrics.json, byte for byte")
 endif()
