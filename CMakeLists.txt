@@ -325,6 +325,20 @@ omni_part(NAME view
   PUBLIC omni::bench omni::sim_link Threads::Threads
   PRIVATE omni::lcm_link omni::config omni::rig)
 
+# view_floor: the floor as omni-view draws it, on a Dear ImGui draw list, and rendered into an image
+# on the CPU without a display (Debian's libimgui-dev; no GLFW, no OpenGL): omni-view and the Python
+# module's render. Built where Dear ImGui is found.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IMGUI QUIET IMPORTED_TARGET GLOBAL imgui)
+endif()
+if(IMGUI_FOUND)
+  omni_part(NAME view_floor
+    SOURCES src/view/floor_draw.cpp
+    PUBLIC omni::view PkgConfig::IMGUI)
+  list(REMOVE_ITEM OMNI_EXPORTED_TARGETS omni_view_floor)  # not installed: Debian's imgui has no package to find
+endif()
+
 if(OMNI_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -37,9 +37,6 @@ set_target_properties(omni-fake-firmware PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${P
 find_package(PkgConfig QUIET)
 find_package(glfw3 3.3 QUIET CONFIG)
 find_package(OpenGL QUIET)
-if(PkgConfig_FOUND)
-  pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
-endif()
 find_library(OMNI_STB_LIBRARY stb)
 set(OMNI_VIEWER_DEPS_FOUND OFF)
 if(IMGUI_FOUND AND glfw3_FOUND AND OPENGL_FOUND AND OMNI_STB_LIBRARY)
@@ -55,7 +52,7 @@ if(OMNI_BUILD_VIEWER)
   # The backends' headers sit in backends/ beside imgui.h.
   find_path(OMNI_IMGUI_BACKENDS imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
   target_include_directories(omni-view SYSTEM PRIVATE ${OMNI_IMGUI_BACKENDS})
-  target_link_libraries(omni-view PRIVATE omni::view omni::bench omni::config omni::rig omni::sim_link omni::lcm_link
+  target_link_libraries(omni-view PRIVATE omni::view omni::view_floor omni::bench omni::config omni::rig omni::sim_link omni::lcm_link
                                           PkgConfig::IMGUI glfw OpenGL::GL ${OMNI_STB_LIBRARY}
                                           CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
                                           omni::warnings)

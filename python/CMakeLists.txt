@@ -10,6 +10,11 @@ set_target_properties(omnibench_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${OMNI_PYTHON_PACKAGE_DIR})
 target_link_libraries(omnibench_core PRIVATE omni::rig omni::config omni::bench omni::sim_link omni::plant
                                              omni::warnings)
+# SimRobot.render: the viewer's floor drawing, rendered on the CPU (where Dear ImGui is found).
+if(TARGET omni_view_floor)
+  target_link_libraries(omnibench_core PRIVATE omni::view_floor)
+  target_compile_definitions(omnibench_core PRIVATE OMNI_PYTHON_HAVE_VIEW)
+endif()
 
 # The package's Python files beside the module, copied whenever they change.
 file(GLOB OMNI_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/omnibench/*.py

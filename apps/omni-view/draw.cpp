@@ -16,25 +16,6 @@
 namespace omni::view::app {
 namespace {
 
-ImU32 colour(Rgb c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
-
-ImVec2 on_screen(const Projection& p, double x_m, double y_m) {
-  const auto q = p.to_screen(x_m, y_m);
-  return {static_cast<float>(q[0]), static_cast<float>(q[1])};
-}
-
-void draw_arena(ImDrawList& dl, const Projection& p, const plant::ArenaConfig& arena) {
-  for (const plant::StaticBox& box : arena.boxes) {
-    const auto c = box_corners(box);
-    dl.AddQuadFilled(on_screen(p, c[0][0], c[0][1]), on_screen(p, c[1][0], c[1][1]),
-                     on_screen(p, c[2][0], c[2][1]), on_screen(p, c[3][0], c[3][1]), colour(kWall));
-  }
-  for (const plant::StaticCircle& post : arena.circles) {
-    dl.AddCircleFilled(on_screen(p, post.x_m, post.y_m),
-                       static_cast<float>(post.radius_m * p.pixels_per_m), colour(kWall), 48);
-  }
-}
-
 // One wheel's speeds over the history: setpoint, measured and (where simulated) true, against an
 // axis in rad/s with its tick labels on the left.
 void draw_wheel_plot(const ViewState& s, std::size_t wheel, float height_px) {
@@ -220,85 +201,6 @@ void follow_run(const ViewState& state, PanelValues& values) {
   values.kp = static_cast<float>(state.run().config.firmware.kp);
   values.ki = static_cast<float>(state.run().config.firmware.ki);
   values.period_ms = static_cast<int>(std::lround(state.info().period_s * 1000.0));
-}
-
-void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
-  const ImVec2 lo(static_cast<float>(p.region_x_px), static_cast<float>(p.region_y_px));
-  const ImVec2 hi(static_cast<float>(p.region_x_px + p.region_w_px),
-                  static_cast<float>(p.region_y_px + p.region_h_px));
-  dl.AddRectFilled(lo, hi, colour(kBackground));
-  // A 0.5 m grid.
-  const auto a = p.to_floor(lo.x, hi.y);
-  const auto b = p.to_floor(hi.x, lo.y);
-  for (double x = std::floor(a[0] * 2.0) / 2.0; x <= b[0]; x += 0.5) {
-    const float sx = on_screen(p, x, a[1]).x;
-    dl.AddLine(ImVec2(sx, lo.y), ImVec2(sx, hi.y), colour(kGrid));
-  }
-  for (double y = std::floor(a[1] * 2.0) / 2.0; y <= b[1]; y += 0.5) {
-    const float sy = on_screen(p, a[0], y).y;
-    dl.AddLine(ImVec2(lo.x, sy), ImVec2(hi.x, sy), colour(kGrid));
-  }
-  draw_arena(dl, p, s.run().config.arena);
-  const auto trace = [&dl, &p](const std::vector<Pose2>& points, Rgb c) {
-    std::vector<ImVec2> pts;
-    pts.reserve(points.size());
-    for (const Pose2& q : points) {
-      pts.push_back(on_screen(p, q.x, q.y));
-    }
-    if (pts.size() > 1) {
-      dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), colour(c), 0, 2.0F);
-    }
-  };
-  trace(s.reference_trace(), kReference);
-  if (s.plan_ahead() && s.plan_ahead()->size() > 1) {  // where the reference goes from here, thin
-    std::vector<ImVec2> pts;
-    pts.reserve(s.plan_ahead()->size());
-    for (const auto& q : *s.plan_ahead()) {
-      pts.push_back(on_screen(p, q[0], q[1]));
-    }
-    dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), colour(kPlan), 0, 1.0F);
-  }
-  trace(s.odometry_trace(), kOdometryTrace);
-  trace(s.truth_trace(), kTruthTrace);
-  if (s.goal()) {  // a cross where the motion segment's reference ends
-    const ImVec2 g = on_screen(p, s.goal()->x, s.goal()->y);
-    dl.AddLine(ImVec2(g.x - 7, g.y - 7), ImVec2(g.x + 7, g.y + 7), colour(kReference), 2.0F);
-    dl.AddLine(ImVec2(g.x - 7, g.y + 7), ImVec2(g.x + 7, g.y - 7), colour(kReference), 2.0F);
-  }
-  if (s.target()) {  // an intercept's ball
-    dl.AddCircleFilled(on_screen(p, (*s.target())[0], (*s.target())[1]), 6.0F, colour(kTarget), 20);
-  }
-
-  // The robot: its body, a heading mark, and each wheel coloured by its PWM.
-  const Pose2 pose = s.robot_pose();
-  const double base = s.info().geometry.base_radius_m;
-  dl.AddCircleFilled(on_screen(p, pose.x, pose.y), static_cast<float>(base * 1.15 * p.pixels_per_m),
-                     colour(kRobot), 48);
-  const auto at = [&](double along, double across) {  // a body-frame point on the screen
-    return on_screen(p, pose.x + std::cos(pose.theta) * along - std::sin(pose.theta) * across,
-                     pose.y + std::sin(pose.theta) * along + std::cos(pose.theta) * across);
-  };
-  // "Forward" in the paper is -x of the body frame (docs/kinematics.md).
-  dl.AddLine(at(-0.5 * base, 0.0), at(-1.1 * base, 0.0), IM_COL32(20, 20, 20, 255), 3.0F);
-  const auto& telemetry = s.telemetry();
-  const double r = s.info().geometry.wheel_radius_m;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double alpha = s.info().geometry.wheel_angles_rad[i];
-    const double cx = base * std::cos(alpha);
-    const double cy = base * std::sin(alpha);
-    // The wheel lies along its drive direction, (-sin a, cos a).
-    const double dx = -std::sin(alpha) * r;
-    const double dy = std::cos(alpha) * r;
-    const Rgb wc = pwm_colour(telemetry ? telemetry->pwm[i] : 0.0);
-    dl.AddLine(at(cx - dx, cy - dy), at(cx + dx, cy + dy), colour(wc), 7.0F);
-    // Slip (where simulated): a line along the drive direction, 0.3 m per m/s of slip.
-    if (const auto& truth = s.truth()) {
-      const double slip = truth->slip_m_s[i] * 0.3 / r;
-      if (std::abs(slip * r) > 0.002) {
-        dl.AddLine(at(cx, cy), at(cx + dx * slip, cy + dy * slip), colour(kSlip), 3.0F);
-      }
-    }
-  }
 }
 
 int draw_panel(float x_px, float width_px, TickSource& source, const ViewState& state,

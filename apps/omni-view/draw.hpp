@@ -11,6 +11,7 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
+#include "omni/view/floor_draw.hpp"
 #include "omni/view/scenario_list.hpp"
 #include "omni/view/tick_source.hpp"
 #include "omni/view/view_model.hpp"
@@ -49,8 +50,8 @@ void update_projection(Projection& p, float view_w_px, const ViewState& state, P
 /// once per run.
 void follow_run(const ViewState& state, PanelValues& values);
 
-/// The floor, the arena's walls and obstacles, the traces and the robot, on dl in p's region.
-void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& state);
+/// The floor, the arena's walls and obstacles, the traces and the robot (omni/view/floor_draw.hpp).
+using omni::view::draw_floor;
 
 /// The side panel at x_px, width_px wide and the window's height: the source's status, the pose,
 /// the scenario list (when scenarios is not null), pause and step, gains, period, teleop speed and

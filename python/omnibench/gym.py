@@ -23,6 +23,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from . import Mode, RobotConfig, SimRobot
+from ._core import has_view
 
 __all__ = ["GoalReachEnv"]
 
@@ -93,6 +94,7 @@ class GoalReachEnv(gymnasium.Env[npt.NDArray[np.float32], npt.NDArray[np.float32
         self.observation_space = spaces.Box(-obs_high, obs_high, dtype=np.float32)
         self._robot: Optional[SimRobot] = None
         self._goal = np.zeros(2)
+        self._start = np.zeros(2)
         self._distance = 0.0
 
     # What the robot knows, and the goal in its frame.
@@ -126,8 +128,10 @@ class GoalReachEnv(gymnasium.Env[npt.NDArray[np.float32], npt.NDArray[np.float32
               options: Optional[dict[str, Any]] = None) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
         super().reset(seed=seed)
         instance_seed = int(self.np_random.integers(1, 2**63 - 1))
-        self._robot = SimRobot(self.config, seed=instance_seed)
+        self._robot = SimRobot(self.config, seed=instance_seed,
+                               record_view=self.render_mode == "rgb_array" and has_view)
         start = np.array(self._robot.truth["pose"], dtype=np.float64)
+        self._start = start[:2].copy()
         if options is not None and "goal" in options:
             goal = np.asarray(options["goal"], dtype=np.float64)
             if goal.shape != (2,) or not np.all(np.isfinite(goal)):
@@ -153,26 +157,32 @@ class GoalReachEnv(gymnasium.Env[npt.NDArray[np.float32], npt.NDArray[np.float32
         return self._observation(), float(reward), bool(terminated), False, self._info(pose)
 
     def render(self) -> Optional[npt.NDArray[np.uint8]]:
-        """A top view (rgb_array, 240 x 240): the robot's true disc and heading, the goal, 2 m wide
-        around the start."""
+        """A top view (rgb_array, 240 x 240), the goal_radius_m disc around the start across it: the
+        floor as omni-view draws it (the arena, the true and odometry traces, the robot with its
+        wheels' PWM, the goal as a cross), rendered on the CPU without a display; where the module
+        was built without the viewer's drawing (has_view false), a plain drawing of the robot's
+        disc, its heading and the goal."""
         if self.render_mode != "rgb_array":
             return None
         if self._robot is None:
             raise RuntimeError("render() before reset(): call reset() first")
         size = 240
         scale = size / (2.0 * max(self.goal_radius_m, 1.0) + 0.5)
+        if has_view:
+            return self._robot.render(size, size, centre=(float(self._start[0]), float(self._start[1])),
+                                      pixels_per_m=scale, goal=(float(self._goal[0]), float(self._goal[1])))
         image = np.full((size, size, 3), 245, dtype=np.uint8)
         rows, cols = np.mgrid[0:size, 0:size]
-        x_m = (cols - size / 2) / scale
-        y_m = (size / 2 - rows) / scale
+        x_m = self._start[0] + (cols - size / 2) / scale
+        y_m = self._start[1] + (size / 2 - rows) / scale
         gx, gy = self._goal
         image[(x_m - gx) ** 2 + (y_m - gy) ** 2 <= max(self.tolerance_m, 0.03) ** 2] = (40, 160, 40)
         x, y, theta = self._robot.truth["pose"]
         radius = self.config.collision_radius_m
         image[(x_m - x) ** 2 + (y_m - y) ** 2 <= radius ** 2] = (60, 90, 200)
         for k in np.linspace(0.0, radius, 40):
-            col = int(round(size / 2 + (x + k * math.cos(theta)) * scale))
-            row = int(round(size / 2 - (y + k * math.sin(theta)) * scale))
+            col = int(round(size / 2 + (x + k * math.cos(theta) - self._start[0]) * scale))
+            row = int(round(size / 2 - (y + k * math.sin(theta) - self._start[1]) * scale))
             if 0 <= row < size and 0 <= col < size:
                 image[row, col] = (230, 230, 230)
         return image

@@ -37,6 +37,9 @@
 #include "omni/plant/sim_robot.hpp"
 #include "omni/rig/loaded.hpp"
 #include "omni/rig/rig.hpp"
+#ifdef OMNI_PYTHON_HAVE_VIEW
+#include "omni/view/floor_draw.hpp"
+#endif
 
 namespace py = pybind11;
 
@@ -298,7 +301,7 @@ struct PyRun {
 // The simulated robot, stepped from Python: plant::SimRobot and the bench's odometry of its counts.
 class PySimRobot {
  public:
-  PySimRobot(const PyRobotConfig& config, std::optional<std::uint64_t> seed)
+  PySimRobot(const PyRobotConfig& config, std::optional<std::uint64_t> seed, bool record_view)
       : config_(config.file.config) {
     if (seed) {
       config_.sim.seed = *seed;
@@ -306,6 +309,24 @@ class PySimRobot {
     robot_ = std::make_unique<plant::SimRobot>(config_);
     odometry_ = std::make_unique<link::OdometryTracker>(link::robot_info(config_));
     odometry_->start(robot_->telemetry(), robot_->ground_truth().X_WB);
+#ifdef OMNI_PYTHON_HAVE_VIEW
+    auto run = std::make_shared<view::RunInfo>();
+    run->number = 1;
+    run->info = link::robot_info(config_);
+    run->config = config_;
+    run->config_known = true;
+    run->label = "Python";
+    run_ = run;
+    if (record_view) {
+      view_ = std::make_unique<view::ViewState>(run_);
+      view_tick();
+    }
+#else
+    if (record_view) {
+      throw std::invalid_argument("SimRobot(record_view=True): this module was built without the viewer's "
+                                  "drawing (Dear ImGui, Debian's libimgui-dev)");
+    }
+#endif
   }
 
   bool send(firmware::Mode mode, std::array<double, 3> values) {
@@ -317,6 +338,7 @@ class PySimRobot {
   void advance_tick() {
     robot_->advance_tick();
     odometry_->update(robot_->telemetry());
+    view_tick();
   }
 
   py::tuple advance(std::int64_t n_ticks) {
@@ -334,6 +356,7 @@ class PySimRobot {
       for (std::int64_t i = 0; i < n_ticks; ++i) {
         robot_->advance_tick();
         odometry_->update(robot_->telemetry());
+        view_tick();
         fill(t[i], robot_->telemetry(), odometry_->pose());
         fill(g[i], robot_->ground_truth());
       }
@@ -349,7 +372,57 @@ class PySimRobot {
     for (std::int64_t i = 0; i < n_ticks; ++i) {
       robot_->advance_tick();
       odometry_->update(robot_->telemetry());
+      view_tick();
     }
+  }
+
+  // The floor as omni-view draws it: the robot now, its traces when recorded, a goal cross.
+  py::array_t<std::uint8_t> render(int width, int height, std::optional<std::array<double, 2>> centre,
+                                   std::optional<double> pixels_per_m, std::optional<std::array<double, 2>> goal) {
+#ifdef OMNI_PYTHON_HAVE_VIEW
+    if (!image_ || image_->width() != width || image_->height() != height) {
+      image_ = std::make_unique<view::FloorImage>(width, height);
+    }
+    view::ViewState state = view_ ? *view_ : view::ViewState(run_);
+    if (!view_ || goal) {  // the tick that draws the robot now and, as a motion goal, the cross
+      view::Tick tick;
+      tick.telemetry = robot_->telemetry();
+      tick.truth = robot_->ground_truth();
+      tick.run = run_;
+      if (goal) {
+        bench::MotionSample m;
+        m.reference = robot_->ground_truth().X_WB;
+        m.goal = Pose2{(*goal)[0], (*goal)[1], 0.0};
+        tick.motion = m;
+      }
+      if (view_) {
+        tick.telemetry.sequence += 1;  // a tick after the recorded ones (no count moves), not a duplicate
+      }
+      state.on_tick(tick);
+    }
+    view::Projection p;
+    const Pose2 pose = robot_->ground_truth().X_WB;
+    p.centre_x_m = centre ? (*centre)[0] : pose.x;
+    p.centre_y_m = centre ? (*centre)[1] : pose.y;
+    p.pixels_per_m = pixels_per_m.value_or(static_cast<double>(std::min(width, height)) / 3.0);
+    if (!std::isfinite(p.pixels_per_m) || p.pixels_per_m <= 0.0) {
+      throw std::invalid_argument("render(pixels_per_m=" + std::to_string(p.pixels_per_m) + "): give a positive scale");
+    }
+    p.region_w_px = width;
+    p.region_h_px = height;
+    std::vector<std::uint8_t> rgb;
+    {
+      py::gil_scoped_release release;
+      rgb = image_->render(state, p);
+    }
+    py::array_t<std::uint8_t> out({height, width, 3});
+    std::memcpy(out.mutable_data(), rgb.data(), rgb.size());
+    return out;
+#else
+    (void)width, (void)height, (void)centre, (void)pixels_per_m, (void)goal;
+    throw std::invalid_argument("render(): this module was built without the viewer's drawing (Dear ImGui, "
+                                "Debian's libimgui-dev)");
+#endif
   }
 
   [[nodiscard]] py::object telemetry() const {
@@ -404,10 +477,24 @@ class PySimRobot {
   [[nodiscard]] std::uint64_t seed() const { return config_.sim.seed; }
 
  private:
+  // The tick just run, to the view's state when one is recorded.
+  void view_tick() {
+#ifdef OMNI_PYTHON_HAVE_VIEW
+    if (view_) {
+      view_->on_tick({robot_->telemetry(), robot_->ground_truth(), run_, std::nullopt});
+    }
+#endif
+  }
+
   plant::RobotConfig config_;
   std::unique_ptr<plant::SimRobot> robot_;
   std::unique_ptr<link::OdometryTracker> odometry_;
   std::uint32_t sequence_ = 0;
+#ifdef OMNI_PYTHON_HAVE_VIEW
+  std::shared_ptr<const view::RunInfo> run_;
+  std::unique_ptr<view::ViewState> view_;
+  std::unique_ptr<view::FloorImage> image_;
+#endif
 };
 
 // The scenario and robot to run: a Scenario or a name or path; a RobotConfig, a path, or None
@@ -579,10 +666,11 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<PySimRobot>(m, "SimRobot",
                          "The simulated robot: the plant and the firmware core, stepped a firmware tick at a time.")
-      .def(py::init<const PyRobotConfig&, std::optional<std::uint64_t>>(), py::arg("config"),
-           py::arg("seed") = py::none(),
+      .def(py::init<const PyRobotConfig&, std::optional<std::uint64_t>, bool>(), py::arg("config"),
+           py::arg("seed") = py::none(), py::arg("record_view") = false,
            "Builds the robot (its instance from seed, else from the robot file's sim.seed) and runs the "
-           "firmware's first tick at t = 0. Raises ConfigError naming a field out of range.")
+           "firmware's first tick at t = 0; with record_view, every tick also goes to the view's state "
+           "(the traces render draws). Raises ConfigError naming a field out of range.")
       .def("send", &PySimRobot::send, py::arg("mode"), py::arg("values") = std::array<double, 3>{0, 0, 0},
            "Hands a command to the firmware, in force from the next tick; False when the firmware rejects it "
            "(a value that is not finite).")
@@ -592,6 +680,11 @@ PYBIND11_MODULE(_core, m) {
            "arrays of a row per tick.")
       .def("skip", &PySimRobot::skip, py::arg("n_ticks"),
            "Runs n_ticks firmware ticks as advance does, keeping no row (the GIL released).")
+      .def("render", &PySimRobot::render, py::arg("width") = 240, py::arg("height") = 240,
+           py::arg("centre") = py::none(), py::arg("pixels_per_m") = py::none(), py::arg("goal") = py::none(),
+           "The floor as omni-view draws it (arena, traces when recorded, the robot with its wheels' PWM, "
+           "a goal's cross), rendered on the CPU without a display: an (height, width, 3) uint8 array; "
+           "centred on centre (m, world), else on the robot, at pixels_per_m (default: 3 m across).")
       .def_property_readonly("telemetry", &PySimRobot::telemetry, "The last tick's telemetry (a row as advance gives).")
       .def_property_readonly("truth", &PySimRobot::truth, "Ground truth now (a row as advance gives).")
       .def_property_readonly("odometry", &PySimRobot::odometry,
@@ -620,6 +713,11 @@ PYBIND11_MODULE(_core, m) {
       .def("ticks", &PyRun::ticks, py::arg("case"),
            "The case's ticks as a NumPy structured array (run(..., keep_ticks=True)).");
 
+#ifdef OMNI_PYTHON_HAVE_VIEW
+  m.attr("has_view") = true;
+#else
+  m.attr("has_view") = false;
+#endif
   m.def("run", &run, py::arg("scenario"), py::arg("robot") = py::none(), py::arg("seed") = py::none(),
         py::arg("keep_ticks") = false,
         "Runs a scenario (a Scenario, a shipped name or a path) in process, as `omni-bench run` does, on its "

@@ -25,6 +25,13 @@ def test_the_render_is_an_image_and_the_checker_takes_it():
     image = env.render()
     assert image.shape == (240, 240, 3) and image.dtype == np.uint8
     assert len(np.unique(image.reshape(-1, 3), axis=0)) >= 3  # floor, robot, goal
+    assert omnibench._core.has_view  # this build has the viewer's drawing: its colours
+    colours = {tuple(c) for c in image.reshape(-1, 3)}
+    assert (255, 140, 0) in colours and (24, 26, 30) in colours  # the robot, the floor
+    for _ in range(100):
+        env.step(np.array([1.0, 0.0, 0.0], dtype=np.float32))
+    colours = {tuple(c) for c in env.render().reshape(-1, 3)}
+    assert (80, 220, 100) in colours  # the true trace, recorded as it went
 
 
 def rollout(env, seed, steps=200):

@@ -278,3 +278,34 @@ def test_ticks_become_a_data_frame_a_column_per_number():
     robot = omnibench.SimRobot(omnibench.RobotConfig.load("paper"))
     telemetry, truth = robot.advance(5)
     assert list(omnibench.ticks_frame(truth).columns[:4]) == ["time_s", "pose_x", "pose_y", "pose_theta"]
+
+
+def test_render_draws_the_floor_as_the_viewer_does():
+    assert omnibench._core.has_view
+    config = omnibench.RobotConfig.load("paper")
+    robot = omnibench.SimRobot(config, seed=1, record_view=True)
+    plain = omnibench.SimRobot(config, seed=1)
+    for r in (robot, plain):
+        for _ in range(200):
+            r.send(omnibench.Mode.BODY_TWIST, (0.3, 0.0, 0.0))
+            r.advance_tick()
+    scale = 100.0
+    image = robot.render(320, 200, centre=(0.0, 0.0), pixels_per_m=scale, goal=(-1.0, 0.5))
+    assert image.shape == (200, 320, 3) and image.dtype == np.uint8
+    x, y, _ = robot.truth["pose"]
+
+    def pixel(x_m, y_m):
+        return tuple(image[int(100 - y_m * scale), int(160 + x_m * scale)])
+
+    assert pixel(x, y) == (255, 140, 0)           # the robot's body where it truly is
+    assert pixel(-1.0 + 0.005, 0.5 + 0.005) == (235, 235, 235)  # the goal's cross
+    assert tuple(image[2, 2]) == (24, 26, 30)     # the floor
+    colours = {tuple(c) for c in image.reshape(-1, 3)}
+    assert (80, 220, 100) in colours              # the true trace
+    unrecorded = {tuple(c) for c in plain.render(320, 200, centre=(0.0, 0.0), pixels_per_m=scale).reshape(-1, 3)}
+    assert (80, 220, 100) not in unrecorded and (255, 140, 0) in unrecorded
+    # The same state renders to the same bytes; the recording changes no number of the run.
+    assert robot.render(320, 200, centre=(0.0, 0.0), pixels_per_m=scale, goal=(-1.0, 0.5)).tobytes() == image.tobytes()
+    assert robot.truth.tobytes() == plain.truth.tobytes()
+    with pytest.raises(ValueError, match=r"\[16, 4096\]"):
+        robot.render(8, 8)
