@@ -43,16 +43,8 @@ using rig::TeamSetup;
 using rig::team_setup;
 
 void say_what_was_assumed(const Loaded& l) {
-  if (const std::string line = config::defaults_line(l.robot_file); !line.empty()) {
+  for (const std::string& line : rig::assumptions(l)) {
     std::fprintf(stderr, "omni-bench: %s\n", line.c_str());
-  }
-  for (const plant::ConfigWarning& w : config::robot_file_warnings(l.robot_file)) {
-    std::fprintf(stderr, "omni-bench: warning: %s: %s: %s\n", l.robot_path.c_str(), w.field.c_str(),
-                 w.text.c_str());
-  }
-  for (const plant::ConfigWarning& w : config::scenario_warnings(l.scenario, l.robot)) {
-    std::fprintf(stderr, "omni-bench: warning: %s: %s: %s\n", l.path.c_str(), w.field.c_str(),
-                 w.text.c_str());
   }
 }
 

@@ -5,10 +5,8 @@ omni-bench command line, so a run here gives the numbers `omni-bench run` gives,
 docs/python.md has the whole API; omnibench.gym has a Gymnasium environment.
 """
 
-from __future__ import annotations
-
 import os as _os
-from typing import Any
+import typing as _typing
 
 try:
     import numpy as _np
@@ -25,6 +23,7 @@ from ._core import (  # noqa: E402
     ConfigError,
     FileError,
     Mode,
+    OmnibenchWarning,
     RobotConfig,
     Run,
     Scenario,
@@ -33,10 +32,13 @@ from ._core import (  # noqa: E402
     sweep,
 )
 
+__version__ = "0.1.0"
+
 __all__ = [
     "ConfigError",
     "FileError",
     "Mode",
+    "OmnibenchWarning",
     "RobotConfig",
     "Run",
     "Scenario",
@@ -51,7 +53,7 @@ _POSE = ("x", "y", "theta")
 _TWIST = ("vx", "vy", "omega")
 
 
-def ticks_frame(ticks: Any) -> Any:
+def ticks_frame(ticks: _typing.Any) -> _typing.Any:
     """Rows of ticks (Run.ticks(case), or either array SimRobot.advance returns) as a pandas
     DataFrame, a column per number: a 3-vector field becomes three columns, NAME_x, NAME_y,
     NAME_theta for a pose (odometry, pose, true_pose), NAME_vx, NAME_vy, NAME_omega for a twist,
@@ -60,8 +62,12 @@ def ticks_frame(ticks: Any) -> Any:
         import pandas  # type: ignore[import-untyped]
     except ImportError as error:
         raise ImportError("ticks_frame needs pandas (Debian: python3-pandas; or pip install pandas)") from error
-    columns: dict[str, Any] = {}
-    for name in ticks.dtype.names:
+    names = getattr(getattr(ticks, "dtype", None), "names", None)
+    if not names:
+        raise TypeError("ticks_frame(ticks): give rows with named fields (Run.ticks(case), or an array "
+                        f"SimRobot.advance returns), not {type(ticks).__name__}")
+    columns: dict[str, _typing.Any] = {}
+    for name in names:
         values = ticks[name]
         if values.ndim == 1:
             columns[name] = values

@@ -15,9 +15,13 @@ docs/python.md gives the spaces, the reward and the options.
 from __future__ import annotations
 
 import math
+import os
 from typing import Any, Optional
 
-import gymnasium
+try:
+    import gymnasium
+except ImportError as _error:
+    raise ImportError("omnibench.gym needs Gymnasium: pip install gymnasium (or: pip install 'omnibench[gym]')") from _error
 import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
@@ -52,7 +56,7 @@ class GoalReachEnv(gymnasium.Env[npt.NDArray[np.float32], npt.NDArray[np.float32
 
     def __init__(
         self,
-        robot: str | RobotConfig = "paper",
+        robot: "str | os.PathLike[str] | RobotConfig" = "paper",
         action: str = "twist",
         goal_radius_m: float = 1.5,
         tolerance_m: float = 0.05,

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "omni/bench/experiment.hpp"
+#include "omni/bench/metrics.hpp"
 #include "omni/bench/run_output.hpp"
 #include "omni/bench/sweep.hpp"
 #include "omni/bench/team.hpp"
@@ -172,26 +173,73 @@ void fill(TickRow& row, const bench::TickRecord& r) {
   row.energy_j = row.has_truth ? g.energy_j : nan;
 }
 
+// A path argument: a str or any os.PathLike (pathlib.Path). @throws TypeError naming the argument.
+std::string path_arg(const py::handle& value, const char* argument) {
+  if (py::isinstance<py::str>(value)) {
+    return value.cast<std::string>();
+  }
+  if (py::hasattr(value, "__fspath__")) {
+    py::object path = py::module_::import("os").attr("fspath")(value);
+    if (py::isinstance<py::str>(path)) {
+      return path.cast<std::string>();
+    }
+  }
+  throw py::type_error(std::string(argument) + ": give a path (a str or a pathlib.Path), not " +
+                       py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+}
+
+// omnibench.OmnibenchWarning: what the apps say on stderr before and after a run.
+PyObject* warning_category = nullptr;
+
+// Each line as a Python warning of that category (raised, where warnings are errors).
+void warn(const std::vector<std::string>& lines) {
+  for (const std::string& line : lines) {
+    if (PyErr_WarnEx(warning_category, line.c_str(), 1) < 0) {
+      throw py::error_already_set();
+    }
+  }
+}
+
+// A number as %g gives it: for messages.
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 // A robot file as read: where from, and what it says (config::RobotFile keeps which keys came
 // from the defaults, for the warnings).
 struct PyRobotConfig {
   std::string path;
   config::RobotFile file;
 
+  // A path, or a shipped robot's name (no '/', no .yaml): as a scenario's robot: names it.
   static PyRobotConfig load(const std::string& path_or_name) {
     std::string path = path_or_name;
-    if (!std::filesystem::exists(path) && path.find('/') == std::string::npos) {
-      path = config::resolve_robot_path(path_or_name, "");  // a shipped robot's name
+    const bool is_name = path.find('/') == std::string::npos && !path.ends_with(".yaml") && !path.ends_with(".yml");
+    if (is_name && !std::filesystem::exists(path)) {
+      const std::string shipped = config::data_dir() + "/robots/" + path_or_name + ".yaml";
+      if (!std::filesystem::exists(shipped)) {
+        throw FileError("'" + path_or_name + "': no such robot file, nor a shipped robot of that name (" +
+                        config::data_dir() + "/robots/)");
+      }
+      path = shipped;
     }
     return {path, config::load_robot_file(path)};
   }
+  static PyRobotConfig load_arg(const py::object& path) { return load(path_arg(path, "RobotConfig.load(path)")); }
+
+  // What the file left to the defaults and what in it is unlikely, as omni-bench says them.
+  [[nodiscard]] std::vector<std::string> warnings() const { return rig::robot_assumptions(path, file); }
 };
 
 // A scenario file as read, with the robot it names (rig::Loaded).
 struct PyScenario {
   rig::Loaded loaded;
 
-  static PyScenario load(const std::string& name_or_path) { return {rig::load(name_or_path, "")}; }
+  static PyScenario load(const py::object& name_or_path) {
+    return {rig::load(path_arg(name_or_path, "Scenario.load(name_or_path)"), "")};
+  }
 };
 
 // Runs fn on a thread of its own with the GIL released, polling the calling thread for Ctrl-C
@@ -232,42 +280,35 @@ void run_interruptibly(std::atomic<bool>& cancel, Fn&& fn) {
   }
 }
 
+using bench::Metrics;
+
 // A scenario's run: its metrics per case, metrics.json's text, and each case's ticks if kept.
 struct PyRun {
   bench::ScenarioResult result;
 
-  [[nodiscard]] py::dict metrics() const {
+  // {case: {name: as_python(value)}} of each case's list (values, series or reasons).
+  template <typename List, typename Convert>
+  [[nodiscard]] py::dict per_case(List Metrics::*list, Convert as_python) const {
     py::dict out;
     for (const bench::CaseResult& c : result.cases) {
       py::dict values;
-      for (const auto& [name, value] : c.metrics.values) {
-        values[py::str(name)] = value;
+      for (const auto& [name, value] : c.metrics.*list) {
+        values[py::str(name)] = as_python(value);
       }
       out[py::str(c.run.case_name)] = values;
     }
     return out;
+  }
+  [[nodiscard]] py::dict metrics() const {
+    return per_case(&Metrics::values, [](double v) { return py::float_(v); });
   }
   [[nodiscard]] py::dict series() const {
-    py::dict out;
-    for (const bench::CaseResult& c : result.cases) {
-      py::dict values;
-      for (const auto& [name, list] : c.metrics.series) {
-        values[py::str(name)] = py::array_t<double>(static_cast<py::ssize_t>(list.size()), list.data());
-      }
-      out[py::str(c.run.case_name)] = values;
-    }
-    return out;
+    return per_case(&Metrics::series, [](const std::vector<double>& v) {
+      return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+    });
   }
   [[nodiscard]] py::dict reasons() const {
-    py::dict out;
-    for (const bench::CaseResult& c : result.cases) {
-      py::dict values;
-      for (const auto& [name, why] : c.metrics.reasons) {
-        values[py::str(name)] = why;
-      }
-      out[py::str(c.run.case_name)] = values;
-    }
-    return out;
+    return per_case(&Metrics::reasons, [](const std::string& why) { return py::str(why); });
   }
   [[nodiscard]] std::vector<std::string> case_names() const {
     std::vector<std::string> names;
@@ -276,7 +317,7 @@ struct PyRun {
     }
     return names;
   }
-  [[nodiscard]] py::array_t<TickRow> ticks(const std::string& case_name) const {
+  [[nodiscard]] py::array ticks(const std::string& case_name) const {
     const bench::CaseResult* c = result.find(case_name);
     if (c == nullptr) {
       std::string known;
@@ -303,6 +344,7 @@ class PySimRobot {
  public:
   PySimRobot(const PyRobotConfig& config, std::optional<std::uint64_t> seed, bool record_view)
       : config_(config.file.config) {
+    warn(config.warnings());
     if (seed) {
       config_.sim.seed = *seed;
     }
@@ -351,16 +393,13 @@ class PySimRobot {
     TruthRow* g = truth.mutable_data();
     std::memset(t, 0, sizeof(TelemetryRow) * static_cast<std::size_t>(n_ticks));  // the padding too: rows
     std::memset(g, 0, sizeof(TruthRow) * static_cast<std::size_t>(n_ticks));      // compare as bytes
-    {
-      py::gil_scoped_release release;
-      for (std::int64_t i = 0; i < n_ticks; ++i) {
-        robot_->advance_tick();
-        odometry_->update(robot_->telemetry());
-        view_tick();
-        fill(t[i], robot_->telemetry(), odometry_->pose());
-        fill(g[i], robot_->ground_truth());
-      }
-    }
+    in_chunks(n_ticks, [&](std::int64_t i) {
+      robot_->advance_tick();
+      odometry_->update(robot_->telemetry());
+      view_tick();
+      fill(t[i], robot_->telemetry(), odometry_->pose());
+      fill(g[i], robot_->ground_truth());
+    });
     return py::make_tuple(telemetry, truth);
   }
 
@@ -368,12 +407,11 @@ class PySimRobot {
     if (n_ticks < 0) {
       throw std::invalid_argument("skip(n_ticks): n_ticks is " + std::to_string(n_ticks) + "; give 0 or more");
     }
-    py::gil_scoped_release release;
-    for (std::int64_t i = 0; i < n_ticks; ++i) {
+    in_chunks(n_ticks, [&](std::int64_t) {
       robot_->advance_tick();
       odometry_->update(robot_->telemetry());
       view_tick();
-    }
+    });
   }
 
   // The floor as omni-view draws it: the robot now, its traces when recorded, a goal cross.
@@ -406,7 +444,7 @@ class PySimRobot {
     p.centre_y_m = centre ? (*centre)[1] : pose.y;
     p.pixels_per_m = pixels_per_m.value_or(static_cast<double>(std::min(width, height)) / 3.0);
     if (!std::isfinite(p.pixels_per_m) || p.pixels_per_m <= 0.0) {
-      throw std::invalid_argument("render(pixels_per_m=" + std::to_string(p.pixels_per_m) + "): give a positive scale");
+      throw std::invalid_argument("render(pixels_per_m=" + number(p.pixels_per_m) + "): give a positive scale");
     }
     p.region_w_px = width;
     p.region_h_px = height;
@@ -444,7 +482,7 @@ class PySimRobot {
 
   void set_gains(double kp, double ki) {
     if (!robot_->set_gains(kp, ki)) {
-      throw std::invalid_argument("set_gains(kp=" + std::to_string(kp) + ", ki=" + std::to_string(ki) +
+      throw std::invalid_argument("set_gains(kp=" + number(kp) + ", ki=" + number(ki) +
                                   "): each gain must be finite, in [0, 1000]");
     }
   }
@@ -452,7 +490,7 @@ class PySimRobot {
   void set_conditions(std::optional<double> battery_v, std::optional<std::array<double, 3>> rolling_resistance_scale) {
     if (battery_v) {
       if (!std::isfinite(*battery_v) || *battery_v < 0.0 || *battery_v > 100.0) {
-        throw std::invalid_argument("set_conditions(battery_v=" + std::to_string(*battery_v) +
+        throw std::invalid_argument("set_conditions(battery_v=" + number(*battery_v) +
                                     "): the supply voltage must be in [0, 100] V");
       }
       robot_->plant().set_battery_voltage(*battery_v);
@@ -462,7 +500,7 @@ class PySimRobot {
         const double s = (*rolling_resistance_scale)[static_cast<std::size_t>(i)];
         if (!std::isfinite(s) || s < 0.0 || s > 100.0) {
           throw std::invalid_argument("set_conditions(rolling_resistance_scale[" + std::to_string(i) + "]=" +
-                                      std::to_string(s) + "): a scale must be in [0, 100]");
+                                      number(s) + "): a scale must be in [0, 100]");
         }
       }
       for (int i = 0; i < 3; ++i) {
@@ -477,6 +515,25 @@ class PySimRobot {
   [[nodiscard]] std::uint64_t seed() const { return config_.sim.seed; }
 
  private:
+  // tick(i) for i in [0, n), the GIL released, a chunk of ticks at a time: between chunks the
+  // calling thread's signals are checked, so that Ctrl-C raises KeyboardInterrupt (the robot then
+  // stands after the ticks run so far).
+  template <typename Tick>
+  static void in_chunks(std::int64_t n, Tick&& tick) {
+    constexpr std::int64_t kChunk = 4096;  // about 20 ms of the paper's robot
+    for (std::int64_t first = 0; first < n; first += kChunk) {
+      {
+        py::gil_scoped_release release;
+        for (std::int64_t i = first; i < std::min(n, first + kChunk); ++i) {
+          tick(i);
+        }
+      }
+      if (PyErr_CheckSignals() != 0) {
+        throw py::error_already_set();
+      }
+    }
+  }
+
   // The tick just run, to the view's state when one is recorded.
   void view_tick() {
 #ifdef OMNI_PYTHON_HAVE_VIEW
@@ -501,10 +558,10 @@ class PySimRobot {
 // for the scenario's own robot.
 rig::Loaded loaded_of(const py::object& scenario, const py::object& robot) {
   rig::Loaded l = py::isinstance<PyScenario>(scenario) ? scenario.cast<const PyScenario&>().loaded
-                                                     : rig::load(scenario.cast<std::string>(), "");
+                                                     : rig::load(path_arg(scenario, "scenario"), "");
   if (!robot.is_none()) {
     const PyRobotConfig r = py::isinstance<PyRobotConfig>(robot) ? robot.cast<PyRobotConfig>()
-                                                                : PyRobotConfig::load(robot.cast<std::string>());
+                                                                : PyRobotConfig::load(path_arg(robot, "robot"));
     l.robot_path = r.path;
     l.robot_file = r.file;
     l.robot = r.file.config;
@@ -518,8 +575,14 @@ PyRun run(const py::object& scenario, const py::object& robot, std::optional<std
   bench::ScenarioOptions options;
   options.keep_ticks = keep_ticks;
   options.cancel = &cancel;
+  warn(rig::assumptions(l));
   PyRun out;
   run_interruptibly(cancel, [&]() { out.result = rig::run_in_process(l, seed.value_or(l.scenario.seed), options); });
+  std::vector<std::string> after;
+  for (const std::string& w : out.result.warnings) {
+    after.push_back("warning: " + w);
+  }
+  warn(after);
   return out;
 }
 
@@ -536,6 +599,7 @@ py::dict sweep(const py::object& scenario, int runs, std::uint64_t seed, int job
     throw std::invalid_argument("sweep(batch=" + std::to_string(batch) + "): give at least 1 run per world");
   }
   const rig::Loaded l = loaded_of(scenario, robot);
+  warn(rig::assumptions(l));
   std::optional<rig::TeamSetup> team;
   if (!l.scenario.team.empty()) {
     team = rig::team_setup(l);
@@ -604,6 +668,19 @@ PYBIND11_MODULE(_core, m) {
   // value's out of range (naming the field). Both are ValueErrors.
   static py::exception<omni::FileError> file_error(m, "FileError", PyExc_ValueError);
   static py::exception<omni::ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
+  file_error.attr("__doc__") = "A robot or scenario file that cannot be used: the message names the file, line and "
+                               "key and says what is allowed, in omni-bench's words. A ValueError.";
+  config_error.attr("__doc__") = "A robot's value out of its range outside a file: the message names the field. "
+                                 "A ValueError.";
+  warning_category = PyErr_NewExceptionWithDoc(
+      "omnibench._core.OmnibenchWarning",
+      "What omni-bench says on stderr about a run: what the robot file left to the defaults, what in the "
+      "files is legal but unlikely, what the bench noticed about the robot that ran.",
+      PyExc_UserWarning, nullptr);
+  if (warning_category == nullptr) {
+    throw py::error_already_set();
+  }
+  m.attr("OmnibenchWarning") = py::handle(warning_category);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) {
@@ -624,10 +701,13 @@ PYBIND11_MODULE(_core, m) {
       .value("RAW_PWM", omni::firmware::Mode::kRawPwm, "PWM counts per wheel, open loop");
 
   py::class_<PyRobotConfig>(m, "RobotConfig", "A robot file as read (docs/robot-config.md).")
-      .def_static("load", &PyRobotConfig::load, py::arg("path"),
+      .def_static("load", &PyRobotConfig::load_arg, py::arg("path"),
                   "Reads a robot file (a path, or a shipped robot's name such as 'paper'). Raises FileError "
                   "naming the file, line and key.")
       .def_readonly("path", &PyRobotConfig::path, "The file read.")
+      .def_property_readonly("warnings", &PyRobotConfig::warnings,
+                             "What the file left to the defaults and what in it is legal but unlikely, each a line "
+                             "as omni-bench says it (SimRobot, run and sweep give them as OmnibenchWarning).")
       .def_property_readonly("name", [](const PyRobotConfig& r) { return r.file.config.name; })
       .def_property_readonly("period_s", [](const PyRobotConfig& r) { return r.file.config.firmware.period_s; },
                              "The firmware's sample period T, s.")
@@ -673,11 +753,16 @@ PYBIND11_MODULE(_core, m) {
            "(the traces render draws). Raises ConfigError naming a field out of range.")
       .def("send", &PySimRobot::send, py::arg("mode"), py::arg("values") = std::array<double, 3>{0, 0, 0},
            "Hands a command to the firmware, in force from the next tick; False when the firmware rejects it "
-           "(a value that is not finite).")
+           "(a value that is not finite). The firmware's watchdog (firmware.command_timeout_s, 0.5 s for the "
+           "paper's robot) stops a robot that is not sent a command again within it: send every tick.")
       .def("advance_tick", &PySimRobot::advance_tick, "Runs to the next firmware tick.")
       .def("advance", &PySimRobot::advance, py::arg("n_ticks"),
-           "Runs n_ticks firmware ticks (the GIL released); returns (telemetry, truth), NumPy structured "
-           "arrays of a row per tick.")
+           "Runs n_ticks firmware ticks (the GIL released, Ctrl-C checked every 4096 ticks); returns "
+           "(telemetry, truth), NumPy structured arrays of a row per tick. Telemetry: time_s, sequence, "
+           "counts[3], measured_rad_s[3], setpoint_rad_s[3], pwm[3], battery_v, mode, watchdog_tripped, "
+           "command_sequence, commands_clamped, commands_rejected, odometry[3] (x m, y m, theta rad). Truth: "
+           "time_s, pose[3] (world), twist_B[3] (vx, vy m/s, omega rad/s, body), wheel_speed_rad_s[3], "
+           "slip_m_s[3], current_a[3], voltage_v[3], energy_j, contact, contact_impulse_n_s.")
       .def("skip", &PySimRobot::skip, py::arg("n_ticks"),
            "Runs n_ticks firmware ticks as advance does, keeping no row (the GIL released).")
       .def("render", &PySimRobot::render, py::arg("width") = 240, py::arg("height") = 240,
@@ -703,11 +788,14 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("metrics", &PyRun::metrics, "{case: {metric: value}}; NaN where there is no number.")
       .def_property_readonly("series", &PyRun::series, "{case: {metric: array per cycle}}.")
       .def_property_readonly("reasons", &PyRun::reasons, "{case: {metric: why it is NaN}}.")
-      .def_property_readonly("case_names", &PyRun::case_names)
-      .def_property_readonly("complete", [](const PyRun& r) { return r.result.complete(); })
-      .def_property_readonly("incomplete_reason", [](const PyRun& r) { return r.result.incomplete_reason(); })
-      .def_property_readonly("seed", [](const PyRun& r) { return r.result.seed; })
-      .def_property_readonly("warnings", [](const PyRun& r) { return r.result.warnings; })
+      .def_property_readonly("case_names", &PyRun::case_names, "The cases run, in order.")
+      .def_property_readonly("complete", [](const PyRun& r) { return r.result.complete(); },
+                             "Every case ran to its end.")
+      .def_property_readonly("incomplete_reason", [](const PyRun& r) { return r.result.incomplete_reason(); },
+                             "Why the first incomplete case ended early, in a sentence; empty when complete.")
+      .def_property_readonly("seed", [](const PyRun& r) { return r.result.seed; }, "The seed the run ran at.")
+      .def_property_readonly("warnings", [](const PyRun& r) { return r.result.warnings; },
+                             "What the bench noticed about the robot that ran (metrics.json's warnings).")
       .def("to_json", [](const PyRun& r) { return omni::bench::metrics_json(r.result); },
            "The run's metrics.json, as `omni-bench run --out` writes it.")
       .def("ticks", &PyRun::ticks, py::arg("case"),

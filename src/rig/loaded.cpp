@@ -5,7 +5,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "omni/config/robot_file_warnings.hpp"
 #include "omni/config/scenario_file.hpp"
+#include "omni/config/scenario_warnings.hpp"
 #include "omni/core/se2.hpp"
 #include "omni/plant/plant_world.hpp"
 #include "omni/rig/rig.hpp"
@@ -21,6 +23,25 @@ Loaded load(const std::string& name_or_path, const std::string& robot_override) 
   l.robot_file = config::load_robot_file(l.robot_path);
   l.robot = l.robot_file.config;
   return l;
+}
+
+std::vector<std::string> robot_assumptions(const std::string& robot_path, const config::RobotFile& file) {
+  std::vector<std::string> lines;
+  if (std::string line = config::defaults_line(file); !line.empty()) {
+    lines.push_back(std::move(line));
+  }
+  for (const plant::ConfigWarning& w : config::robot_file_warnings(file)) {
+    lines.push_back("warning: " + robot_path + ": " + w.field + ": " + w.text);
+  }
+  return lines;
+}
+
+std::vector<std::string> assumptions(const Loaded& l) {
+  std::vector<std::string> lines = robot_assumptions(l.robot_path, l.robot_file);
+  for (const plant::ConfigWarning& w : config::scenario_warnings(l.scenario, l.robot)) {
+    lines.push_back("warning: " + l.path + ": " + w.field + ": " + w.text);
+  }
+  return lines;
 }
 
 TeamSetup team_setup(const Loaded& l) {

@@ -4,7 +4,11 @@ its arrays' shapes, types and units; its errors in the command line's words."""
 import json
 import math
 import pathlib
+import signal
+import subprocess
+import sys
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -181,7 +185,7 @@ def test_gains_and_conditions_change_the_run_and_are_checked():
     _, low = final_speed(battery_v=9.0)
     assert volts == pytest.approx(12.0, abs=0.5) and low == pytest.approx(9.0, abs=0.5)
     robot = omnibench.SimRobot(config)
-    with pytest.raises(ValueError, match=r"set_gains\(kp=-1.0+, ki=0.3.*\[0, 1000\]"):
+    with pytest.raises(ValueError, match=r"set_gains\(kp=-1, ki=0.3\): each gain must be finite, in \[0, 1000\]"):
         robot.set_gains(-1.0, 0.3)
     with pytest.raises(ValueError, match=r"battery_v=.*\[0, 100\] V"):
         robot.set_conditions(battery_v=float("nan"))
@@ -309,3 +313,81 @@ def test_render_draws_the_floor_as_the_viewer_does():
     assert robot.truth.tobytes() == plain.truth.tobytes()
     with pytest.raises(ValueError, match=r"\[16, 4096\]"):
         robot.render(8, 8)
+
+
+def cli_says(omni_bench, *args) -> list[str]:
+    """What omni-bench says on stderr about a run (after its name), progress lines left out."""
+    done = run_cli(omni_bench, *args, check=False)
+    return [line[len("omni-bench: "):] for line in done.stderr.splitlines()
+            if line.startswith("omni-bench: ") and ("warning:" in line or "defaults" in line)]
+
+
+def test_what_the_cli_warns_of_python_warns_of_in_the_same_words(omni_bench, tmp_path, source_dir):
+    robot = tmp_path / "sparse.yaml"  # a robot file that leaves keys to the defaults
+    robot.write_text("name: sparse\ngeometry: {wheel_radius_m: 0.03, base_radius_m: 0.09}\n")
+    fast = tmp_path / "fast.yaml"  # a twist beyond what its wheels can do
+    fast.write_text(textwrap.dedent("""\
+        name: fast
+        robot: paper
+        sequence:
+          - {command: body_twist, values: [2.0, 0, 0], until: {duration_s: 1}}
+        """))
+    for scenario, robot_args in ((fast, []), ("fig9-forward", ["--robot-config", str(robot)])):
+        said = cli_says(omni_bench, "run", str(scenario), "--json", *robot_args)
+        assert said, (scenario, "the CLI says something of this run")
+        with pytest.warns(omnibench.OmnibenchWarning) as caught:
+            omnibench.run(str(scenario), robot=str(robot) if robot_args else None)
+        assert [str(w.message) for w in caught] == said
+    assert omnibench.RobotConfig.load(robot).warnings == cli_says(omni_bench, "run", "fig9-forward", "--json",
+                                                                  "--robot-config", str(robot))
+    with pytest.warns(omnibench.OmnibenchWarning, match="defaults"):
+        omnibench.SimRobot(omnibench.RobotConfig.load(robot))
+    assert omnibench.RobotConfig.load("paper").warnings == []
+
+
+def test_paths_are_strs_or_pathlib_paths(omni_bench, source_dir):
+    scenario = source_dir / "scenarios" / "fig9-forward.yaml"
+    robot = source_dir / "robots" / "paper.yaml"
+    assert omnibench.RobotConfig.load(robot).path == str(robot)
+    assert omnibench.Scenario.load(scenario).name == "fig9-forward"
+    expected = omnibench.run("fig9-forward").to_json()
+    assert omnibench.run(scenario, robot=robot).to_json() == expected
+    assert omnibench.sweep(scenario, runs=2, robot=robot)["values"].shape[0] == 2
+    with pytest.raises(TypeError, match=r"robot: give a path \(a str or a pathlib.Path\), not int"):
+        omnibench.run("fig9-forward", robot=123)
+    with pytest.raises(TypeError, match=r"RobotConfig.load\(path\): give a path"):
+        omnibench.RobotConfig.load(1.5)
+
+
+def test_a_missing_robot_is_named(tmp_path):
+    with pytest.raises(omnibench.FileError, match=r"^'nosuch': no such robot file, nor a shipped robot"):
+        omnibench.RobotConfig.load("nosuch")
+    with pytest.raises(omnibench.FileError, match=r"nosuch.yaml"):
+        omnibench.RobotConfig.load("nosuch.yaml")
+
+
+def test_ctrl_c_stops_a_long_advance_or_skip(tmp_path):
+    script = tmp_path / "long.py"
+    script.write_text(textwrap.dedent("""\
+        import sys, omnibench
+        robot = omnibench.SimRobot(omnibench.RobotConfig.load("paper"))
+        print("started", flush=True)
+        try:
+            getattr(robot, sys.argv[1])(10**9)
+        except KeyboardInterrupt:
+            print("interrupted after", robot.ticks, "ticks", flush=True)
+        """))
+    for method in ("skip",):  # advance(10**9) would not fit in memory: skip is its loop, keeping no row
+        child = subprocess.Popen([sys.executable, str(script), method], stdout=subprocess.PIPE, text=True)
+        assert child.stdout.readline().strip() == "started"
+        time.sleep(0.5)
+        child.send_signal(signal.SIGINT)
+        out, _ = child.communicate(timeout=10)
+        assert child.returncode == 0 and "interrupted after" in out, out
+
+
+def test_ticks_frame_refuses_what_is_not_rows():
+    with pytest.raises(TypeError, match="named fields"):
+        omnibench.ticks_frame([1, 2, 3])
+    with pytest.raises(TypeError, match="named fields"):
+        omnibench.ticks_frame(np.zeros(3))

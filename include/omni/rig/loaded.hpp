@@ -30,6 +30,14 @@ struct Loaded {
 /// @throws as the loaders do, naming the file, line and key.
 [[nodiscard]] Loaded load(const std::string& name_or_path, const std::string& robot_override);
 
+/// What the files left to the defaults, and what in them is legal but unlikely (a robot file's
+/// warnings, the scenario's against its robot): each a line as omni-bench says it on stderr after
+/// its name, before a run ("defaults used for ...", "warning: FILE: FIELD: TEXT"). The Python
+/// module gives the same lines as Python warnings.
+[[nodiscard]] std::vector<std::string> assumptions(const Loaded& l);
+/// The robot file's own of those lines.
+[[nodiscard]] std::vector<std::string> robot_assumptions(const std::string& robot_path, const config::RobotFile& file);
+
 /// A team scenario's robots: each member's robot file as read (its own, else the scenario's) and
 /// the robot it starts as (its start pose set), and the ball (docs/scenarios.md, "Teams").
 struct TeamSetup {
