@@ -636,12 +636,46 @@ py::dict sweep(const py::object& scenario, int runs, std::uint64_t seed, int job
       v(i, k) = r.values[static_cast<std::size_t>(k)];
     }
   }
+  // The statistics as omni-bench sweep gives them (sweep.json's summaries): bench::summarize.
+  const bench::RunStats stats = bench::summarize(bench::RunTable{rows.columns(), recorded});
+  py::dict summary;
+  for (const bench::Summary& m : stats.summaries) {
+    py::dict one;
+    one["count"] = m.count;
+    one["mean"] = m.mean;
+    one["sd"] = m.sd;
+    one["min"] = m.min;
+    one["p5"] = m.p5;
+    one["p50"] = m.p50;
+    one["p95"] = m.p95;
+    one["max"] = m.max;
+    one["min_run"] = m.min_run;
+    one["max_run"] = m.max_run;
+    one["min_seed"] = m.min_seed;
+    one["max_seed"] = m.max_seed;
+    summary[py::str(m.name)] = one;
+  }
+  py::dict unmeasured;
+  for (const bench::Unmeasured& u : stats.unmeasured) {
+    unmeasured[py::str(u.name)] = u.reason;
+  }
+  py::list reasons;
+  for (const bench::RunRow& r : recorded) {
+    py::dict why;
+    for (const auto& [column, text] : r.reasons) {
+      why[py::str(column)] = text;
+    }
+    reasons.append(why);
+  }
   py::dict out;
   out["columns"] = rows.columns();
   out["values"] = values;
   out["seeds"] = seeds;
   out["complete"] = complete;
   out["incomplete_runs"] = counts.incomplete_runs;
+  out["reasons"] = reasons;
+  out["summary"] = summary;
+  out["unmeasured"] = unmeasured;
   return out;
 }
 
@@ -814,6 +848,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("sweep", &sweep, py::arg("scenario"), py::arg("runs") = 100, py::arg("seed") = 1, py::arg("jobs") = 1,
         py::arg("robot") = py::none(), py::arg("batch") = 16,
         "Runs a sweep as `omni-bench sweep` does, on jobs threads (the GIL released): a dict of 'columns' "
-        "(runs.csv's, '<case>/<metric>'), 'values' (a row per run), 'seeds', 'complete' and "
-        "'incomplete_runs'.");
+        "(runs.csv's, '<case>/<metric>'), 'values' (a row per run), 'seeds', 'complete', 'incomplete_runs', "
+        "'reasons' (per run, {column: why it is NaN}), 'summary' ({column: count, mean, sd, min, p5, p50, "
+        "p95, max, min_run, max_run, min_seed, max_seed} over the complete runs, as sweep.json's) and "
+        "'unmeasured' ({column: why no run gave a number}).");
 }

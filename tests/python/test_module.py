@@ -83,6 +83,17 @@ def test_a_sweep_equals_the_clis_runs_csv(omni_bench, tmp_path):
             else:
                 assert ours["values"][i, j] == float(cell), (column, i)
     assert [int(r[header.index("seed")]) for r in rows] == list(ours["seeds"])
+    # The statistics are sweep.json's, each the same double, and name the runs to rerun.
+    plan = json.loads((out / "sweep.json").read_text())
+    assert len(plan["summaries"]) == len(ours["summary"]) > 5
+    for theirs in plan["summaries"]:
+        mine = ours["summary"][theirs["name"]]
+        for key in ("count", "mean", "sd", "min", "p5", "p50", "p95", "max"):
+            assert mine[key] == theirs[key], (theirs["name"], key)
+        assert mine["max_run"] == theirs["max_run"]["run"] and mine["max_seed"] == theirs["max_run"]["seed"]
+        assert mine["min_run"] == theirs["min_run"]["run"] and mine["min_seed"] == theirs["min_run"]["seed"]
+    assert {u["name"]: u["reason"] for u in plan["unmeasured"]} == ours["unmeasured"]
+    assert len(ours["reasons"]) == 12
     # Nothing depends on the threads or the batching.
     one = omnibench.sweep("table2-repeatability", runs=12, seed=3, jobs=1, batch=1)
     assert np.array_equal(one["values"], ours["values"], equal_nan=True)
