@@ -9,6 +9,7 @@
 // motors, traction, encoders, the firmware every 15 ms and its telemetry.
 // BM_WorldStepPerRobot/N: N of those robots in one SimWorld, one Box2D step for all of them.
 // BM_TeamWorldStepPerRobot/N: the same in a team's world, where they collide with each other.
+// BM_TeamWorldTalliedPerRobot/N: and the team's tally after every step, as a team's run keeps it.
 // Reported per step; real_time_factor = simulated seconds per wall-clock second.
 
 #include <benchmark/benchmark.h>
@@ -20,6 +21,7 @@
 #include "cruising.hpp"
 #include "omni/plant/sim_robot.hpp"
 #include "omni/plant/sim_world.hpp"
+#include "omni/plant/team_tally.hpp"
 
 namespace {
 
@@ -89,7 +91,8 @@ BENCHMARK(BM_SimRobotStep);
 // N cruising robots (each its own seed; on a grid 0.5 m apart when spread) in the world, stepped
 // past their run-up, then one SimWorld::step an iteration; reported per robot step (robot_step_ns)
 // and as the world's real_time_factor (its simulated time over wall time).
-void step_robots_in(benchmark::State& state, omni::plant::SimWorld& world, bool spread) {
+void step_robots_in(benchmark::State& state, omni::plant::SimWorld& world, bool spread,
+                    omni::plant::TeamTally* tally = nullptr) {
   const auto n = static_cast<int>(state.range(0));
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   for (int i = 0; i < n; ++i) {
@@ -109,6 +112,9 @@ void step_robots_in(benchmark::State& state, omni::plant::SimWorld& world, bool 
   }
   for (auto _ : state) {
     world.step();
+    if (tally != nullptr) {
+      tally->observe(world);
+    }
   }
   const double robot_steps = static_cast<double>(n) * static_cast<double>(state.iterations());
   state.counters["robot_step_ns"] =
@@ -132,6 +138,16 @@ void BM_TeamWorldStepPerRobot(benchmark::State& state) {
   step_robots_in(state, *world, true);
 }
 BENCHMARK(BM_TeamWorldStepPerRobot)->Arg(1)->Arg(4)->Arg(16)->Arg(64);
+
+// BM_TeamWorldTalliedPerRobot/N: the same, and the team's tally (plant::TeamTally: least
+// separation, robot contacts, ball touches) taken after every step, as a team's run takes it.
+void BM_TeamWorldTalliedPerRobot(benchmark::State& state) {
+  const std::unique_ptr<omni::plant::SimWorld> world = omni::plant::SimWorld::team(omni::plant::ArenaConfig{}, kDtS);
+  omni::plant::TeamTally tally;
+  step_robots_in(state, *world, true, &tally);
+  benchmark::DoNotOptimize(tally.least_separation_m());
+}
+BENCHMARK(BM_TeamWorldTalliedPerRobot)->Arg(4)->Arg(16)->Arg(64);
 
 }  // namespace
 

@@ -51,7 +51,7 @@ omni_add_gtest(NAME plant_test
   SOURCES plant/box_lcp_test.cpp plant/sim_world_test.cpp plant/ball_test.cpp plant/dc_motor_test.cpp
           plant/hall_encoder_test.cpp plant/sim_robot_test.cpp
           plant/robot_config_test.cpp plant/robot_warnings_test.cpp plant/free_parameters_test.cpp
-          plant/controllers_test.cpp
+          plant/controllers_test.cpp plant/team_tally_test.cpp
   LIBS omni::plant)
 
 omni_add_gtest(NAME link_test

@@ -69,6 +69,8 @@ class SimWorld {
   [[nodiscard]] std::vector<BallContact> ball_contacts() const;
   /// The robots, in the order they were added.
   [[nodiscard]] std::vector<const SimRobot*> robots() const;
+  /// Robot i (< size()) in that order.
+  [[nodiscard]] const SimRobot& robot(std::size_t i) const noexcept { return *robots_[i].robot; }
 
   /// One physics step of every robot in the world: their motors and wheel contacts and the balls'
   /// rolling resistance, one Box2D step, then their wall contacts, encoders and, where due,

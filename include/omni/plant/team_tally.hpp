@@ -5,7 +5,6 @@
 
 #include <cstddef>
 #include <limits>
-#include <set>
 #include <utility>
 #include <vector>
 
@@ -39,8 +38,14 @@ class TeamTally {
   double contact_time_s_ = 0.0;
   double max_impulse_n_s_ = 0.0;
   std::vector<int> ball_touches_;
-  std::set<std::pair<const SimRobot*, const SimRobot*>> touching_;  // after the last step
-  std::set<const SimRobot*> on_ball_;                                // robots on a ball, likewise
+  // After the last step, each sorted and without repeats: the pairs touching, the robots on a ball.
+  std::vector<std::pair<const SimRobot*, const SimRobot*>> touching_;
+  std::vector<const SimRobot*> on_ball_;
+  // Scratch of observe(), kept so that a step allocates nothing once the team has run a while.
+  std::vector<Pose2> poses_;
+  std::vector<double> radii_;
+  std::vector<std::pair<const SimRobot*, const SimRobot*>> touching_now_;
+  std::vector<const SimRobot*> on_ball_now_;
 };
 
 }  // namespace omni::plant
