@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -107,9 +106,9 @@ void copy3(T (&to)[N], const T* from) {
   std::memcpy(to, from, sizeof(T) * 3);
 }
 
-void fill(TelemetryRow& row, const link::Telemetry& t, const Pose2& odometry) {
-  row.time_s = static_cast<double>(t.time_us) * 1e-6;
-  row.sequence = t.sequence;
+// The telemetry's fields that a TelemetryRow and a TickRow share, and the odometry beside them.
+template <typename Row>
+void fill_telemetry(Row& row, const link::Telemetry& t, const Pose2& odometry) {
   copy3(row.counts, t.counts);
   copy3(row.measured_rad_s, t.measured_rad_s);
   copy3(row.setpoint_rad_s, t.setpoint_rad_s);
@@ -117,12 +116,18 @@ void fill(TelemetryRow& row, const link::Telemetry& t, const Pose2& odometry) {
   row.battery_v = t.battery_v;
   row.mode = static_cast<std::uint8_t>(t.mode);
   row.watchdog_tripped = t.watchdog_tripped;
-  row.command_sequence = t.command_sequence;
-  row.commands_clamped = t.commands_clamped;
-  row.commands_rejected = t.commands_rejected;
   row.odometry[0] = odometry.x;
   row.odometry[1] = odometry.y;
   row.odometry[2] = odometry.theta;
+}
+
+void fill(TelemetryRow& row, const link::Telemetry& t, const Pose2& odometry) {
+  row.time_s = static_cast<double>(t.time_us) * 1e-6;
+  row.sequence = t.sequence;
+  fill_telemetry(row, t, odometry);
+  row.command_sequence = t.command_sequence;
+  row.commands_clamped = t.commands_clamped;
+  row.commands_rejected = t.commands_rejected;
 }
 
 void fill(TruthRow& row, const GroundTruth& g) {
@@ -148,16 +153,7 @@ void fill(TickRow& row, const bench::TickRecord& r) {
   row.cycle = r.cycle;
   row.segment = r.segment;
   row.tick = r.tick;
-  copy3(row.counts, t.counts);
-  copy3(row.measured_rad_s, t.measured_rad_s);
-  copy3(row.setpoint_rad_s, t.setpoint_rad_s);
-  copy3(row.pwm, t.pwm);
-  row.battery_v = t.battery_v;
-  row.mode = static_cast<std::uint8_t>(t.mode);
-  row.watchdog_tripped = t.watchdog_tripped;
-  row.odometry[0] = r.odometry.x;
-  row.odometry[1] = r.odometry.y;
-  row.odometry[2] = r.odometry.theta;
+  fill_telemetry(row, t, r.odometry);
   row.command = static_cast<std::uint8_t>(r.command);
   copy3(row.command_values, r.command_values.data());
   row.has_truth = r.truth.has_value();
@@ -213,18 +209,9 @@ struct PyRobotConfig {
   std::string path;
   config::RobotFile file;
 
-  // A path, or a shipped robot's name (no '/', no .yaml): as a scenario's robot: names it.
+  // A path, or a shipped robot's name, as a scenario's robot: names it (config::resolve_robot_path).
   static PyRobotConfig load(const std::string& path_or_name) {
-    std::string path = path_or_name;
-    const bool is_name = path.find('/') == std::string::npos && !path.ends_with(".yaml") && !path.ends_with(".yml");
-    if (is_name && !std::filesystem::exists(path)) {
-      const std::string shipped = config::data_dir() + "/robots/" + path_or_name + ".yaml";
-      if (!std::filesystem::exists(shipped)) {
-        throw FileError("'" + path_or_name + "': no such robot file, nor a shipped robot of that name (" +
-                        config::data_dir() + "/robots/)");
-      }
-      path = shipped;
-    }
+    const std::string path = config::resolve_robot_path(path_or_name, "");
     return {path, config::load_robot_file(path)};
   }
   static PyRobotConfig load_arg(const py::object& path) { return load(path_arg(path, "RobotConfig.load(path)")); }

@@ -839,8 +839,7 @@ std::string resolve_scenario_path(const std::string& name_or_path) {
 }
 
 std::string resolve_robot_path(const std::string& robot, const std::string& scenario_path) {
-  const bool is_path = robot.find('/') != std::string::npos ||
-                       (robot.size() > 5 && robot.compare(robot.size() - 5, 5, ".yaml") == 0);
+  const bool is_path = robot.find('/') != std::string::npos || robot.ends_with(".yaml") || robot.ends_with(".yml");
   std::string path;
   if (!is_path) {
     path = data_dir() + "/robots/" + robot + ".yaml";
@@ -850,6 +849,10 @@ std::string resolve_robot_path(const std::string& robot, const std::string& scen
     path = (std::filesystem::path(scenario_path).parent_path() / robot).string();
   }
   if (!exists(path)) {
+    if (scenario_path.empty()) {  // a robot asked for by itself (the Python module's RobotConfig.load)
+      throw FileError("'" + robot + "': no such robot file, nor a shipped robot of that name (looked for " +
+                      path + ")");
+    }
     throw FileError(scenario_path + ": robot: '" + robot + "' names no robot file (looked for " +
                     path + ")");
   }

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -39,6 +40,21 @@ TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
     EXPECT_EQ(s.name, name);
     EXPECT_NO_THROW((void)resolve_robot_path(s.robot, resolve_scenario_path(name)));
   }
+}
+
+// A robot reference ending in .yml is a path beside the scenario, as one in .yaml is (it was
+// taken for a shipped robot's name); a robot asked for without a scenario is named by itself.
+TEST(ScenarioFileTest, ARobotPathInYmlIsAPathAndAMissingRobotIsNamed) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "yml_robot";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "mine.yml") << "name: mine\n";
+  const std::string scenario = (dir / "s.yaml").string();
+  EXPECT_EQ(resolve_robot_path("mine.yml", scenario), (dir / "mine.yml").string());
+  EXPECT_THAT([&] { (void)resolve_robot_path("other.yml", scenario); },
+              ::testing::ThrowsMessage<FileError>(::testing::StartsWith(scenario + ": robot: 'other.yml'")));
+  EXPECT_THAT([] { (void)resolve_robot_path("nosuch", ""); },
+              ::testing::ThrowsMessage<FileError>(
+                  ::testing::StartsWith("'nosuch': no such robot file, nor a shipped robot of that name")));
 }
 
 TEST(ScenarioFileTest, ACaseMayRunItsOwnCyclesAndReturnErrorsAreAMetric) {

@@ -35,8 +35,10 @@ namespace omni::config {
 /// shipped scenario in <data_dir>/scenarios/. @throws FileError if there is no such file.
 [[nodiscard]] std::string resolve_scenario_path(const std::string& name_or_path);
 
-/// A robot reference of a scenario: a shipped robot name in <data_dir>/robots/, or a path
-/// (relative paths are taken from the scenario file's folder).
+/// A robot reference of a scenario: a shipped robot name in <data_dir>/robots/, or a path (it
+/// contains '/' or ends in .yaml or .yml; relative paths are taken from the scenario file's
+/// folder, or the working folder when scenario_path is empty). @throws FileError if there is no
+/// such file.
 [[nodiscard]] std::string resolve_robot_path(const std::string& robot, const std::string& scenario_path);
 
 /// Names of the shipped scenarios, sorted.
