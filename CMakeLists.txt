@@ -164,7 +164,7 @@ else()
 endif()
 find_program(OMNI_LCM_GEN lcm-gen REQUIRED)
 set(OMNI_LCM_TYPES command_t telemetry_t ground_truth_t params_t step_request_t step_reply_t
-                   status_t pose_t waypoints_t)
+                   status_t pose_t waypoints_t world_step_t world_t)
 set(OMNI_LCM_SOURCES "")
 set(OMNI_LCM_HEADERS "")
 foreach(type IN LISTS OMNI_LCM_TYPES)
@@ -235,7 +235,7 @@ omni_part(NAME serial_bridge
 
 # sim_node: a simulated robot on the LCM bus (what omni-sim runs).
 omni_part(NAME sim_node
-  SOURCES src/link/sim_node.cpp src/link/pacer.cpp
+  SOURCES src/link/sim_node.cpp src/link/world_node.cpp src/link/pacer.cpp
   PUBLIC omni::lcm_link omni::sim_link)
 
 

@@ -13,7 +13,7 @@ target_link_libraries(omni-bench PRIVATE omni::cli omni::warnings)
 set_target_properties(omni-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(omni-sim omni-sim/main.cpp)
-target_link_libraries(omni-sim PRIVATE omni::sim_node omni::config CLI11::CLI11 omni::warnings)
+target_link_libraries(omni-sim PRIVATE omni::sim_node omni::rig omni::config CLI11::CLI11 omni::warnings)
 if(OMNI_BUILD_AVR)
   target_link_libraries(omni-sim PRIVATE omni::avr)
   target_compile_definitions(omni-sim PRIVATE OMNI_HAVE_AVR)

@@ -76,6 +76,7 @@ target_compile_definitions(bench_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_
 
 omni_add_gtest(NAME rig_test
   SOURCES rig/rig_test.cpp rig/budget_test.cpp rig/calibration_test.cpp rig/team_test.cpp
+          rig/lcm_team_test.cpp
   LIBS omni::rig omni::sim_node omni::config)
 target_compile_definitions(rig_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -351,6 +352,12 @@ if(OMNI_BUILD_APPS)
             $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/hardware_path)
   set_tests_properties(lcm.hardware_path PROPERTIES LABELS lcm TIMEOUT 90 SKIP_RETURN_CODE 77
+    RESOURCE_LOCK wall_clock)
+  # A team's world: omni-sim --world against the bench, in lockstep (equal to in process) and real time.
+  add_test(NAME lcm.team_world
+    COMMAND ${OMNI_UNSHARE} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lcm_team_world_test.sh
+            $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_team_world)
+  set_tests_properties(lcm.team_world PROPERTIES LABELS lcm TIMEOUT 180 SKIP_RETURN_CODE 77
     RESOURCE_LOCK wall_clock)
   # Ten minutes; outside the default set (the test presets exclude the label): ctest --preset soak.
   add_test(NAME soak.lcm_lockstep_loss

@@ -19,6 +19,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <lcm/lcm-cpp.hpp>
+
 #include "../app_main.hpp"
 #include "console.hpp"
 #include "omni/bench/expectations.hpp"
@@ -285,20 +287,37 @@ void keep_member_robots(const Loaded& l, const TeamSetup& t, const fs::path& dir
 // A team scenario's run: every member's robot in one team world, in process, each member's
 // telemetry streamed into out_dir's run folder (when given), then the folder's other files.
 bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
-                                        const std::string& out_dir, const std::atomic<bool>& interrupted) {
+                                        const std::string& out_dir, const std::atomic<bool>& interrupted,
+                                        const LinkArgs& link) {
   std::vector<std::unique_ptr<bench::TelemetryCsvWriter>> writers;
   const bench::ScenarioOptions options = streaming_options(l, out_dir, interrupted, writers);
-  bench::ScenarioResult result = rig::run_team_scenario(l, team, seed, options);
+  std::unique_ptr<lcm::LCM> bus;
+  std::unique_ptr<bench::TeamWorld> world;  // over LCM: the team's world that omni-sim --world serves
+  if (link.kind == "lcm") {
+    bus = std::make_unique<lcm::LCM>(link.spec.url);
+    if (!bus->good()) {
+      throw std::invalid_argument("--lcm-url " + link.spec.url + ": cannot open this LCM provider");
+    }
+    world = rig::make_lcm_team_world(
+        *bus, rig::lcm_team_spec(l, team, link.spec.name, link.spec.lockstep, link.spec.timeout_s));
+  }
+  bench::ScenarioResult result = rig::run_team_scenario(l, team, seed, options, world.get());
+  for (const std::string& w : result.warnings) {
+    std::fprintf(stderr, "omni-bench: warning: %s\n", w.c_str());
+  }
   const std::vector<bench::Case> members = bench::cases_of(l.scenario);
   const std::vector<std::uint64_t> seeds = bench::team_seeds(l.scenario, seed);
   if (!out_dir.empty()) {
     for (const auto& w : writers) {
       w->finish();
     }
-    // Each member's robot that ran in its folder (robot.yaml), its own file beside it.
+    // Each member's robot that ran in its folder (robot.yaml): over LCM as the robot described
+    // itself, else as built; its own file beside it.
     std::vector<std::pair<std::string, std::string>> case_yaml;
     for (std::size_t i = 0; i < members.size(); ++i) {
-      case_yaml.emplace_back(members[i].name, config::to_yaml(rig::case_robot(team.robots[i], members[i], seeds[i])));
+      const std::string& told = i < result.cases.size() ? result.cases[i].run.info.config_yaml : std::string();
+      case_yaml.emplace_back(members[i].name, !told.empty() ? told
+                                                : config::to_yaml(rig::case_robot(team.robots[i], members[i], seeds[i])));
     }
     keep_member_robots(l, team, out_dir);
     bench::write_run_folder(out_dir, result, {config::to_yaml(l.robot_file), l.robot_path, case_yaml,
@@ -314,9 +333,10 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
   const bool team = !loaded.scenario.team.empty();
-  if (team && link.kind != "sim") {
-    throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
-                                " is a team's; a team runs in process only so far");
+  if (team && link.kind == "avr") {
+    throw std::invalid_argument("--link avr: " + loaded.path +
+                                " is a team's; a team runs in process or on the bus (omni-sim --world), not on "
+                                "emulated boards");
   }
   const std::optional<TeamSetup> team_robots = team ? std::optional(team_setup(loaded)) : std::nullopt;
   // A run folder of a run on the emulated board keeps its firmware: rerun on anything else, it
@@ -330,13 +350,24 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
                  link.kind == "lcm" ? "the robot on the bus" : "the built-in simulator");
   }
   expect_bands(loaded, false, args.check || !args.junit.empty());
+  const bool made_folder = !args.out_dir.empty() && !fs::exists(args.out_dir);
   if (!args.out_dir.empty()) {
     bench::prepare_run_folder(args.out_dir, args.force, "--out");
   }
   const auto started = std::chrono::steady_clock::now();
   const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);
-  const bench::ScenarioResult result = team ? run_team_scenario(loaded, *team_robots, seed, args.out_dir, interrupted)
-                                            : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
+  bench::ScenarioResult result;
+  try {
+    result = team ? run_team_scenario(loaded, *team_robots, seed, args.out_dir, interrupted, link)
+                  : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
+  } catch (...) {
+    // A run that never began (no robot answered, another robot on the bus) leaves no empty folder.
+    std::error_code ignored;
+    if (made_folder && fs::is_empty(args.out_dir, ignored)) {
+      fs::remove(args.out_dir, ignored);
+    }
+    throw;
+  }
   report_incomplete(result);
   if (args.json) {
     std::cout << bench::metrics_json(result);
@@ -420,7 +451,8 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   const bool team = !loaded.scenario.team.empty();
   if (team && link.kind != "sim") {
     throw std::invalid_argument("--link " + link.kind + ": " + loaded.path +
-                                " is a team's; a team runs in process only so far");
+                                " is a team's; a team's sweep runs in process only (a team runs over LCM with "
+                                "omni-bench run)");
   }
   say_what_was_assumed(loaded);
   expect_bands(loaded, true, args.check || !args.junit.empty());

@@ -11,6 +11,15 @@ Channels channels_for(const std::string& name) {
           prefix + "WAYPOINTS"};
 }
 
+std::string member_channel_name(const std::string& world, const std::string& member) {
+  return world.empty() ? member : world + "/" + member;
+}
+
+WorldChannels world_channels_for(const std::string& world) {
+  const std::string prefix = world.empty() ? std::string() : world + "/";
+  return {prefix + "WORLD_STEP", prefix + "WORLD"};
+}
+
 omni::command_t encode_command(const Command& command, std::int64_t utime, std::int64_t client) {
   omni::command_t m{};
   m.utime = utime;
@@ -177,6 +186,7 @@ void encode_info(const RobotInfo& info, omni::status_t& m) {
   m.source = info.source;
   m.config_yaml = info.config_yaml;
   m.config_source = info.config_source;
+  m.world = info.world;
   m.config_hash = info.config_yaml.empty() ? std::string() : config_hash(info.config_yaml);
   m.simulated = info.simulated;
   m.lockstep = info.lockstep;
@@ -197,6 +207,7 @@ RobotInfo decode_info(const omni::status_t& m) {
   info.source = m.source;
   info.config_yaml = m.config_yaml;
   info.config_source = m.config_source;
+  info.world = m.world;
   info.config_hash = m.config_hash;
   info.simulated = m.simulated != 0;
   info.lockstep = m.lockstep != 0;

@@ -71,10 +71,24 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
                          " s ago): two benches cannot drive one robot; give each its own robot "
                          "(omni-sim --name) and --name, or wait for the other run to end");
   }
+  // Before any reset: one meant for a robot alone would rebuild a team's world under its bench.
+  const std::string who = "the robot on " + channels_.status + " ('" + info_.name + "')";
+  if (!options_.watch && !info_.world.empty() && !options_.world_member) {
+    throw LinkSetupError(who + " is a member of the team's world '" + info_.world +
+                         "' (omni-sim --world): its world steps it with the others, never alone; run the "
+                         "world's team scenario (omni-bench run TEAM.yaml --link lcm), or serve the robot "
+                         "alone (omni-sim --name)");
+  }
+  if (options_.world_member && info_.world.empty()) {
+    throw LinkSetupError(who + " is a robot alone, not a member of a team's world: serve the team with "
+                                 "omni-sim --world TEAM.yaml");
+  }
   if (options_.reset && !options_.watch) {
+    const std::int32_t before = epoch_;
     omni::params_t reset = params_message();
     encode_setup(*options_.reset, reset);
     ask(reset, "the robot did not answer its reset");
+    reset_applied_ = epoch_ > before;
   }
   check_identity_after_handshake();
   fresh_.reset();  // telemetry from before the first command is not the run's
@@ -157,7 +171,13 @@ LinkStatus LcmLink::next(TickSample& tick) {
   if (!conflict_.empty()) {
     return LinkStatus::kLost;
   }
-  if (options_.lockstep) {
+  if (options_.world_member) {
+    // The world's step brought the tick (telemetry, then ground truth, then the world's answer).
+    if (!gate_.ready || !fresh_) {
+      return LinkStatus::kLost;
+    }
+    gate_.ready = false;
+  } else if (options_.lockstep) {
     omni::step_request_t request{};
     request.utime = wall_utime();
     request.client = options_.client;
@@ -177,7 +197,7 @@ LinkStatus LcmLink::next(TickSample& tick) {
   tick.utime_us = static_cast<std::uint64_t>(fresh_utime_);
   delivered_sequence_ = static_cast<std::int32_t>(fresh_->sequence);
   fresh_.reset();
-  if (!options_.lockstep && info_.simulated) {
+  if (!options_.lockstep && !options_.world_member && info_.simulated) {
     // A simulator publishes a tick's ground truth right after its telemetry and before the next
     // tick's: wait for it until the next telemetry shows (then it was lost) or the deadline. (A
     // fixed 20 ms wait lost the truth of a tick on a loaded machine under ASan.)

@@ -147,7 +147,7 @@ void RobotServer::on_params(const lcm::ReceiveBuffer* rbuf, const std::string& /
 
 void RobotServer::on_step(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   omni::step_request_t m{};
-  if (!options_.lockstep || !decode_bytes(rbuf->data, rbuf->data_size, m) || m.ticks < 1 ||
+  if (!options_.lockstep || options_.world_member || !decode_bytes(rbuf->data, rbuf->data_size, m) || m.ticks < 1 ||
       m.ticks > kMaxTicksPerStep) {
     ++dropped_;
     return;

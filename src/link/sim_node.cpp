@@ -1,9 +1,6 @@
 #include "omni/link/sim_node.hpp"
 
-#include <sys/select.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <vector>
 
 #include "omni/link/pacer.hpp"
@@ -12,57 +9,6 @@ namespace omni::link {
 namespace {
 
 using Clock = RealTimePacer::Clock;
-
-// Handles the bus's messages until `until` or stop: microsecond resolution through select on its
-// file descriptor where the provider has one, milliseconds through handleTimeout where not (memq).
-void handle_until(lcm::LCM& bus, Clock::time_point until, const std::atomic<bool>& stop) {
-  const int fd = bus.getFileno();
-  while (!stop) {
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(until - Clock::now());
-    if (left.count() <= 0) {
-      return;
-    }
-    if (fd < 0) {
-      (void)bus.handleTimeout(static_cast<int>(std::max<long long>(1, left.count() / 1000)));
-      continue;
-    }
-    fd_set fds;
-    FD_ZERO(&fds);
-    FD_SET(fd, &fds);
-    timeval tv{static_cast<time_t>(left.count() / 1000000),
-               static_cast<suseconds_t>(left.count() % 1000000)};
-    const int ready = select(fd + 1, &fds, nullptr, nullptr, &tv);
-    if (ready > 0) {
-      bus.handle();
-    } else if (ready < 0 && errno != EINTR) {
-      return;
-    }
-  }
-}
-
-// Handles what the bus holds now, without waiting.
-void handle_pending(lcm::LCM& bus) {
-  const int fd = bus.getFileno();
-  if (fd < 0) {
-    while (bus.handleTimeout(0) > 0) {
-    }
-    return;
-  }
-  for (;;) {
-    fd_set fds;
-    FD_ZERO(&fds);
-    FD_SET(fd, &fds);
-    timeval none{0, 0};
-    if (select(fd + 1, &fds, nullptr, nullptr, &none) <= 0) {
-      return;
-    }
-    bus.handle();
-  }
-}
-
-// The real-time loop leaves select this long before a tick and sleeps to the tick's absolute
-// instant (clock_nanosleep), so that a late return from select or a handler makes no tick late.
-constexpr auto kWakeEarly = std::chrono::microseconds(300);
 
 std::unique_ptr<RobotLink> build(const SimNode::Options& options, const plant::RobotConfig& config) {
   if (options.make_robot) {
@@ -115,8 +61,7 @@ void SimNode::run(const std::atomic<bool>& stop, double duration_s) {
     // The last stretch: an absolute sleep to the tick, what came meanwhile, then the tick.
     sleep_until(deadline);
     handle_pending(bus);
-    lateness_us_[lateness_count_++ % lateness_us_.size()] =
-        std::chrono::duration<float, std::micro>(Clock::now() - deadline).count();
+    lateness_.record(std::chrono::duration<float, std::micro>(Clock::now() - deadline).count());
     tick();
     pacer.ticked(period_s());  // the period in force now: a reset may have changed it
   }
@@ -124,19 +69,8 @@ void SimNode::run(const std::atomic<bool>& stop, double duration_s) {
 }
 
 SimNode::Pacing SimNode::pacing() const {
-  Pacing p;
-  const std::size_t n = std::min<std::size_t>(lateness_count_, lateness_us_.size());
-  p.ticks = static_cast<std::int64_t>(n);
-  if (n == 0) {
-    return p;
-  }
-  std::vector<float> v(lateness_us_.begin(), lateness_us_.begin() + static_cast<std::ptrdiff_t>(n));
-  std::sort(v.begin(), v.end());
-  const auto at = [&v](double q) { return static_cast<double>(v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]); };
-  p.p50_us = at(0.5);
-  p.p99_us = at(0.99);
-  p.max_us = static_cast<double>(v.back());
-  return p;
+  const Lateness::Summary s = lateness_.summary();
+  return {s.count, s.p50_us, s.p99_us, s.max_us};
 }
 
 void SimNode::publish_current() {

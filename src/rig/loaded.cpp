@@ -9,6 +9,7 @@
 #include "omni/config/scenario_file.hpp"
 #include "omni/config/scenario_warnings.hpp"
 #include "omni/core/se2.hpp"
+#include "omni/link/sim_link.hpp"
 #include "omni/plant/plant_world.hpp"
 #include "omni/rig/rig.hpp"
 
@@ -53,6 +54,7 @@ TeamSetup team_setup(const Loaded& l) {
     const bench::TeamMember& m = l.scenario.team[i];
     if (m.robot.empty()) {
       t.files.push_back(l.robot_file);
+      t.robot_paths.push_back(l.robot_path);
     } else {
       std::string path;
       try {
@@ -62,6 +64,7 @@ TeamSetup team_setup(const Loaded& l) {
                         "path from the scenario's folder)");
       }
       t.files.push_back(config::load_robot_file(path));
+      t.robot_paths.push_back(path);
     }
     plant::RobotConfig c = t.files.back().config;
     if (m.start_pose) {
@@ -99,13 +102,44 @@ TeamSetup team_setup(const Loaded& l) {
   return t;
 }
 
+LcmTeamSpec lcm_team_spec(const Loaded& l, const TeamSetup& team, const std::string& world, bool lockstep,
+                          double timeout_s) {
+  LcmTeamSpec spec;
+  spec.world = world;
+  spec.lockstep = lockstep;
+  spec.timeout_s = timeout_s;
+  for (const bench::TeamMember& m : l.scenario.team) {
+    spec.members.push_back(m.name);
+  }
+  spec.robots = team.robots;
+  spec.robot_files = team.robot_paths;
+  return spec;
+}
+
 bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
-                                        const bench::ScenarioOptions& options) {
-  const std::unique_ptr<bench::TeamWorld> world = team.make_world();
+                                        const bench::ScenarioOptions& options, bench::TeamWorld* world) {
+  const std::unique_ptr<bench::TeamWorld> own = world == nullptr ? team.make_world() : nullptr;
   const std::vector<bench::Case> members = bench::cases_of(l.scenario);
   const std::vector<std::uint64_t> seeds = bench::team_seeds(l.scenario, seed);
-  bench::ScenarioResult result = bench::run_team(l.scenario, members, seeds, *world, seed, options);
-  result.firmware = "the host build of the firmware core, in process, a robot for each of the team";
+  bench::ScenarioResult result =
+      bench::run_team(l.scenario, members, seeds, world == nullptr ? *own : *world, seed, options);
+  if (world == nullptr) {
+    result.firmware = "the host build of the firmware core, in process, a robot for each of the team";
+  } else {
+    result.firmware = "a team's world on the bus";
+    if (!result.cases.empty() && !result.cases.front().run.info.source.empty()) {
+      result.firmware += ", served by " + result.cases.front().run.info.source;
+    }
+    // What the robots that answered say of themselves against the scenario's (as Rig::warnings).
+    for (std::size_t i = 0; i < members.size() && i < result.cases.size(); ++i) {
+      const plant::RobotConfig ran = case_robot(team.robots[i], members[i], seeds[i]);
+      link::RobotInfo want = link::robot_info(ran);
+      want.config_yaml = config::to_yaml(ran);
+      for (const std::string& w : compare_robots(want, result.cases[i].run.info, team.robot_paths[i]).warnings) {
+        result.warnings.push_back("case " + members[i].name + ": " + w);
+      }
+    }
+  }
   return result;
 }
 

@@ -118,6 +118,23 @@ bench::MotionSetup motion_setup(const plant::RobotConfig& robot) {
   return {robot.motion, robot.firmware.pwm_limit};
 }
 
+void refuse_another_robot(const link::RobotInfo& expected, const link::RobotInfo& actual,
+                          const std::string& robot_file) {
+  const IdentityCheck check = compare_robots(expected, actual, robot_file);
+  if (check.refusals.empty()) {
+    return;
+  }
+  std::string text = "the robot on the bus (" + describe(actual) + ") has ";
+  for (std::size_t i = 0; i < check.refusals.size(); ++i) {
+    text += (i ? ", " : "") + check.refusals[i];
+  }
+  const std::string server = actual.source.empty() ? std::string("omni-sim") : actual.source;
+  throw std::invalid_argument(text + ": it is not the scenario's robot (" + robot_file +
+                              ") and its telemetry would be read as another's. Start the robot with that robot "
+                              "file (" + server + " --robot-config), or give the bench the robot's own "
+                              "(--robot-config)");
+}
+
 IdentityCheck compare_robots(const link::RobotInfo& expected, const link::RobotInfo& actual,
                              const std::string& robot_file) {
   IdentityCheck out;
@@ -247,19 +264,7 @@ bench::LinkFactory Rig::factory() const {
     if (!lcm_link->info().simulated) {
       want.config_yaml = yaml_for(base_);  // a bridge sends its robot file as it is
     }
-    const IdentityCheck check = compare_robots(want, lcm_link->info(), robot_file_);
-    if (!check.refusals.empty()) {
-      std::string text = "the robot on the bus (" + describe(lcm_link->info()) + ") has ";
-      for (std::size_t i = 0; i < check.refusals.size(); ++i) {
-        text += (i ? ", " : "") + check.refusals[i];
-      }
-      const std::string server =
-          lcm_link->info().source.empty() ? std::string("omni-sim") : lcm_link->info().source;
-      throw std::invalid_argument(
-          text + ": it is not the scenario's robot (" + robot_file_ +
-          ") and its telemetry would be read as another's. Start the robot with that robot file (" +
-          server + " --robot-config), or give the bench the robot's own (--robot-config)");
-    }
+    refuse_another_robot(want, lcm_link->info(), robot_file_);
     return lcm_link;
   };
 }

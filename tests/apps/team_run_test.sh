@@ -63,7 +63,8 @@ refused() {  # WHAT PATTERN COMMAND...
   check "$what: refused (exit $rc)" test $rc -ne 0
   check "$what: saying why" grep -q "$pattern" "$work/refused.err"
 }
-refused "a team over LCM" "a team runs in process only" "$bench" run team-cross --link lcm --out "$work/lcm"
+refused "a team over LCM with no world on the bus" "no robot answered on north/STATUS" \
+  "$bench" run team-cross --link lcm --lcm-url memq:// --link-timeout 0.2 --out "$work/lcm"
 check "and no folder is left" test ! -e "$work/lcm"
 # A team's sweep: each run its whole team in a world of its own; the team's metrics summarised too.
 "$bench" sweep team-cross --runs 3 --jobs 2 --out "$work/sweep" --json > "$work/sweep.json" 2> "$work/sweep.err"
@@ -81,7 +82,7 @@ check "a team of two robot files sweeps" test $? -eq 0
 check "the sweep folder keeps the second's robot file" \
   grep -q "wheel_radius_m: 0.049" "$work/pair-sweep/small/robot-file.yaml"
 check "and its scenario.yaml names it" grep -q 'robot: "small/robot-file.yaml"' "$work/pair-sweep/scenario.yaml"
-refused "a team's sweep over LCM" "a team runs in process only" "$bench" sweep team-cross --runs 2 --link lcm
+refused "a team's sweep over LCM" "a team's sweep runs in process only" "$bench" sweep team-cross --runs 2 --link lcm
 sed -e 's/theta_deg: 0}$/theta_deg: 400}/' "$work/mine/pair.yaml" > "$work/mine/bad.yaml"
 refused "a bad start pose" "bad.yaml:5:.*team\[0\].start_pose.theta_deg = 400" \
   "$bench" run "$work/mine/bad.yaml" --out "$work/bad"

@@ -57,7 +57,7 @@ template <typename Message>
 template <>
 [[nodiscard]] inline bool decode_bytes<omni::status_t>(const void* data, std::size_t size,
                                                        omni::status_t& m) noexcept {
-  constexpr int kStrings = 6;  // name, robot, source, config_hash, config_yaml, config_source
+  constexpr int kStrings = 7;  // name, robot, source, config_hash, config_yaml, config_source, world
   if (size > static_cast<std::size_t>(INT32_MAX)) {
     return false;
   }
@@ -84,6 +84,18 @@ template <>
 
 /// The channels of the robot called name ("" for the default robot).
 [[nodiscard]] Channels channels_for(const std::string& name);
+
+/// The channel prefix of member `member` of the world called `world`: "<world>/<member>", or the
+/// member's name alone for a world without a name.
+[[nodiscard]] std::string member_channel_name(const std::string& world, const std::string& member);
+/// The world's own channels: <world>/WORLD_STEP and <world>/WORLD ("WORLD_STEP", "WORLD" without a name).
+struct WorldChannels {
+  std::string step;
+  std::string world;
+};
+[[nodiscard]] WorldChannels world_channels_for(const std::string& world);
+/// A world_step_t asks for at most this many physics steps.
+inline constexpr std::int32_t kMaxWorldSteps = 100000;
 
 /// Command <-> command_t. utime is the sender's clock, client its id.
 [[nodiscard]] omni::command_t encode_command(const Command& command, std::int64_t utime,

@@ -45,6 +45,10 @@ class LcmLink final : public RobotLink {
     /// and when the robot is reset (a new epoch) the link follows it into the new one, its info()
     /// from the new epoch's status.
     bool watch = false;
+    /// A member of a team's world (omni-sim --world, WorldNode): no step request of its own; the
+    /// world's step (rig's team world over LCM) brings its ticks and opens tick_gate(), and next()
+    /// takes the tick that came.
+    bool world_member = false;
   };
 
   /// Subscribes on bus (which must outlive the link), asks who is there (an empty params_t, which
@@ -64,6 +68,8 @@ class LcmLink final : public RobotLink {
   [[nodiscard]] const RobotInfo& info() const override { return info_; }
   LinkStatus send(const Command& command) override;
   LinkStatus next(TickSample& tick) override;
+  /// A world member's gate (Options::world_member), else none.
+  [[nodiscard]] TickGate* tick_gate() noexcept override { return options_.world_member ? &gate_ : nullptr; }
   /// New PI gains for the robot (params_t), from its next tick on; true once sent (the robot
   /// counts a refusal in its status).
   bool set_gains(double kp, double ki) override;
@@ -89,6 +95,9 @@ class LcmLink final : public RobotLink {
   /// Watching: the robot's resets followed so far (a view clears its traces at each).
   [[nodiscard]] std::int32_t resets_followed() const noexcept { return resets_followed_; }
   [[nodiscard]] std::int64_t client() const noexcept { return options_.client; }
+  /// The reset the link was built with started the robot afresh (a new epoch): a world's member
+  /// refuses one out of member order.
+  [[nodiscard]] bool reset_applied() const noexcept { return reset_applied_; }
 
  private:
   void on_telemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
@@ -131,6 +140,8 @@ class LcmLink final : public RobotLink {
   std::int64_t stale_ = 0;
   std::int64_t foreign_ = 0;
   std::int32_t resets_followed_ = 0;
+  bool reset_applied_ = false;
+  TickGate gate_;  ///< a world member's
   Subscriptions subscriptions_;
 };
 

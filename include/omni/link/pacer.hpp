@@ -3,8 +3,16 @@
 // may change from one tick to the next (a reset to another case, a period update), and the pace
 // follows it from the tick it changes, as the hardware's timer would.
 
+#include <array>
+#include <atomic>
 #include <chrono>
+#include <cstddef>
+#include <cstdint>
 #include <string>
+
+namespace lcm {
+class LCM;
+}
 
 namespace omni::link {
 
@@ -17,6 +25,34 @@ void sleep_until(std::chrono::steady_clock::time_point t) noexcept;
 /// leaves the scheduler alone. Says what the thread got, for a start line: "SCHED_FIFO priority
 /// 10", or the default class and why (the error the kernel gave).
 [[nodiscard]] std::string use_realtime_scheduling(int priority);
+
+/// A real-time loop leaves the bus's wait this long before a tick and sleeps to the tick's absolute
+/// instant (sleep_until), so that a late return from select or a handler makes no tick late.
+inline constexpr auto kWakeEarly = std::chrono::microseconds(300);
+
+/// Handles the bus's messages until `until` (steady_clock) or stop: microsecond resolution through
+/// select on its file descriptor where the provider has one, milliseconds through handleTimeout
+/// where not (memq).
+void handle_until(lcm::LCM& bus, std::chrono::steady_clock::time_point until, const std::atomic<bool>& stop);
+/// Handles what the bus holds now, without waiting.
+void handle_pending(lcm::LCM& bus);
+
+/// How late a real-time loop's ticks began after their instants, over the last 8192 of them.
+class Lateness {
+ public:
+  struct Summary {
+    std::int64_t count = 0;  ///< ticks the figures are over (0: none yet)
+    double p50_us = 0.0;
+    double p99_us = 0.0;
+    double max_us = 0.0;
+  };
+  void record(float late_us) noexcept { us_[count_++ % us_.size()] = late_us; }
+  [[nodiscard]] Summary summary() const;
+
+ private:
+  std::array<float, 8192> us_{};  // a ring
+  std::size_t count_ = 0;
+};
 
 class RealTimePacer {
  public:

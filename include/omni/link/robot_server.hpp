@@ -59,6 +59,9 @@ class RobotServer {
     std::string name;          ///< the robot's channel prefix ("" for the default robot)
     bool lockstep = false;     ///< advance only on step requests (real-time robots drop them)
     std::string source;        ///< "omni-sim", "omni-bridge", ...
+    /// A team world's member (WorldNode): its own step requests are dropped and counted (the world
+    /// steps every member at once).
+    bool world_member = false;
   };
 
   /// Subscribes on bus (which must outlive the server) for backend (likewise).

@@ -13,6 +13,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "omni/link/pacer.hpp"
 #include "omni/link/robot_server.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/plant/robot_config.hpp"
@@ -97,8 +98,7 @@ class SimNode final : private RobotBackend {
   std::string config_yaml_;     ///< describe_config(running_)
   std::unique_ptr<RobotLink> robot_;
   RobotServer server_;
-  std::array<float, 8192> lateness_us_{};  // run()'s ticks, a ring
-  std::size_t lateness_count_ = 0;
+  Lateness lateness_;  // run()'s ticks
 };
 
 }  // namespace omni::link

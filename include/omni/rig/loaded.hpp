@@ -42,6 +42,7 @@ struct Loaded {
 /// the robot it starts as (its start pose set), and the ball (docs/scenarios.md, "Teams").
 struct TeamSetup {
   std::vector<config::RobotFile> files;
+  std::vector<std::string> robot_paths;  ///< each member's robot file: its own, else the scenario's
   std::vector<plant::RobotConfig> robots;
   std::optional<BallPlacement> ball;
 
@@ -54,10 +55,17 @@ struct TeamSetup {
 /// overlapping.
 [[nodiscard]] TeamSetup team_setup(const Loaded& l);
 
-/// A team scenario's run: every member's robot in one team world, in process (bench::run_team, the
-/// members' seeds from seed), its firmware said.
+/// The team on an LCM bus as omni-sim --world serves this scenario: each member by its name under
+/// the world's (make_lcm_team_world).
+[[nodiscard]] LcmTeamSpec lcm_team_spec(const Loaded& l, const TeamSetup& team, const std::string& world,
+                                        bool lockstep, double timeout_s);
+
+/// A team scenario's run: every member's robot in one team world (bench::run_team, the members'
+/// seeds from seed), its firmware said: in process, or in `world` when given (a team's world on the
+/// bus, make_lcm_team_world).
 [[nodiscard]] bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, std::uint64_t seed,
-                                                      const bench::ScenarioOptions& options);
+                                                      const bench::ScenarioOptions& options,
+                                                      bench::TeamWorld* world = nullptr);
 
 /// A loaded scenario's run on the built-in simulator, in process, as `omni-bench run` runs it
 /// without --out: a robot's on Rig's simulated robots, a team's in one world (team_setup first);

@@ -74,6 +74,11 @@ struct IdentityCheck {
                                            const link::RobotInfo& actual,
                                            const std::string& robot_file);
 
+/// Refuses the robot that answered where compare_robots has refusals.
+/// @throws std::invalid_argument naming them, the robot and the scenario's robot file, and what to do.
+void refuse_another_robot(const link::RobotInfo& expected, const link::RobotInfo& actual,
+                          const std::string& robot_file);
+
 /// What a run folder records of the robot: the robot file that reruns the run (robot.yaml), where it
 /// comes from (its opening comment), and, where the cases ran on different configurations over LCM,
 /// each case's own.

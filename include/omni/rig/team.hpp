@@ -3,11 +3,16 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "omni/bench/team.hpp"
 #include "omni/plant/ball.hpp"
 #include "omni/plant/robot_config.hpp"
+
+namespace lcm {
+class LCM;
+}
 
 namespace omni::rig {
 
@@ -25,5 +30,27 @@ struct BallPlacement {
 /// omni::ConfigError for a bad ball.
 [[nodiscard]] std::unique_ptr<bench::TeamWorld> make_team_world(std::vector<plant::RobotConfig> members,
                                                                 std::optional<BallPlacement> ball = std::nullopt);
+
+/// A team's world on an LCM bus, served by omni-sim --world: member i is the robot on channels
+/// link::member_channel_name(world, members[i]), robots[i] its robot as the scenario has it (its
+/// start pose set; robot_files[i] names it in errors).
+struct LcmTeamSpec {
+  std::string world;                       ///< the world's name (--name), "" for none
+  bool lockstep = true;                    ///< step the world with world_step_t; else it runs in real time
+  double timeout_s = 0.5;                  ///< link timeout
+  std::vector<std::string> members;        ///< member names, in member order
+  std::vector<plant::RobotConfig> robots;
+  std::vector<std::string> robot_files;
+};
+
+/// The team's world on the bus (which must outlive it): member i's link resets its robot (member 0's
+/// starting a new world, the others joining in order) and checks it is the scenario's robot; step()
+/// steps the whole world (in lockstep with a world_step_t; in real time it waits for the world's
+/// next tick) and opens the gates of the members that ticked, in member order. In lockstep a run
+/// gives the numbers of the same run in process, bit for bit.
+/// @throws std::invalid_argument when members, robots and files do not match. Its make_link throws
+/// what LcmLink throws, std::invalid_argument for another robot on the bus, std::runtime_error for a
+/// reset refused; step() std::runtime_error when the world does not answer in time.
+[[nodiscard]] std::unique_ptr<bench::TeamWorld> make_lcm_team_world(lcm::LCM& bus, LcmTeamSpec spec);
 
 }  // namespace omni::rig
