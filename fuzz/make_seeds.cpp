@@ -17,6 +17,7 @@
 #include "omni/params_t.hpp"
 #include "omni/status_t.hpp"
 #include "omni/step_request_t.hpp"
+#include "omni/world_step_t.hpp"
 
 namespace fs = std::filesystem;
 namespace serial = omni::firmware::serial;
@@ -83,6 +84,11 @@ int main(int argc, char** argv) {
   step.client = 7;
   step.ticks = 2;
   write(dir / "fuzz_lcm_command" / "step", with_channel(2, step));
+  omni::world_step_t world_step{};  // a team's world: a step request, member 0's reset
+  world_step.client = 7;
+  world_step.max_steps = 40;
+  write(dir / "fuzz_lcm_command" / "world-step", with_channel(3, world_step));
+  write(dir / "fuzz_lcm_command" / "world-reset", with_channel(4, params));
 
   // An LCM log of a short run, as lcm-logger writes it: status, the first command, 20 ticks.
   const fs::path log = dir / "fuzz_lcm_log" / "run.lcmlog";
