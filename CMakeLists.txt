@@ -235,7 +235,7 @@ omni_part(NAME serial_bridge
 
 # sim_node: a simulated robot on the LCM bus (what omni-sim runs).
 omni_part(NAME sim_node
-  SOURCES src/link/sim_node.cpp src/link/world_node.cpp src/link/pacer.cpp
+  SOURCES src/link/sim_node.cpp src/link/world_node.cpp src/link/bus_wait.cpp src/link/pacer.cpp
   PUBLIC omni::lcm_link omni::sim_link)
 
 

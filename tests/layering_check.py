@@ -14,7 +14,7 @@ LINK_UNITS = {
     "lcm_codec": "lcm_link", "lcm_link": "lcm_link", "log_replay": "lcm_link",
     "robot_server": "lcm_link", "lcm_bus": "lcm_link",
     "serial_bridge": "serial_bridge",
-    "sim_node": "sim_node",
+    "sim_node": "sim_node", "world_node": "sim_node", "bus_wait": "sim_node",
 }
 
 # What each unit may include (itself always). The generated LCM types are "lcmtypes".

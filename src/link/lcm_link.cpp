@@ -83,6 +83,7 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
     throw LinkSetupError(who + " is a robot alone, not a member of a team's world: serve the team with "
                                  "omni-sim --world TEAM.yaml");
   }
+  check_identity_after_handshake();  // before the reset too: a refused bench changes nothing
   if (options_.reset && !options_.watch) {
     const std::int32_t before = epoch_;
     omni::params_t reset = params_message();
@@ -90,7 +91,6 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
     ask(reset, "the robot did not answer its reset");
     reset_applied_ = epoch_ > before;
   }
-  check_identity_after_handshake();
   fresh_.reset();  // telemetry from before the first command is not the run's
   started_ = true;
 }

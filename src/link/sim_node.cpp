@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "omni/link/bus_wait.hpp"
 #include "omni/link/pacer.hpp"
 
 namespace omni::link {

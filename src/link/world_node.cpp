@@ -4,6 +4,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "omni/link/bus_wait.hpp"
 #include "omni/link/pacer.hpp"
 #include "omni/world_step_t.hpp"
 

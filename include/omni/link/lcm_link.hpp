@@ -53,10 +53,12 @@ class LcmLink final : public RobotLink {
 
   /// Subscribes on bus (which must outlive the link), asks who is there (an empty params_t, which
   /// every robot answers with its status) and waits up to timeout_s for the answer; refuses a robot
-  /// another client drove less than kBusyS ago, before anything changes it; then sends the reset,
-  /// if any, and takes the robot's identity, geometry, encoder, period and epoch from its answer.
+  /// another client drove less than kBusyS ago, and a robot it cannot run as asked (below), before
+  /// anything changes it; then sends the reset, if any, and takes the robot's identity, geometry,
+  /// encoder, period and epoch from its answer.
   /// @throws LinkSetupError when the robot runs in lockstep and the link not, or the other way round,
-  /// or when another bench is driving it.
+  /// when another bench is driving it, when it is a team world's member and the link not
+  /// (Options::world_member), or the other way round.
   /// @throws LinkSetupError when a reset that asks for a lifted robot or another period reaches a
   /// robot that is not simulated. @throws std::runtime_error when no status arrives in time.
   LcmLink(lcm::LCM& bus, Options options);

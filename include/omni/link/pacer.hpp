@@ -4,15 +4,10 @@
 // follows it from the tick it changes, as the hardware's timer would.
 
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string>
-
-namespace lcm {
-class LCM;
-}
 
 namespace omni::link {
 
@@ -29,13 +24,6 @@ void sleep_until(std::chrono::steady_clock::time_point t) noexcept;
 /// A real-time loop leaves the bus's wait this long before a tick and sleeps to the tick's absolute
 /// instant (sleep_until), so that a late return from select or a handler makes no tick late.
 inline constexpr auto kWakeEarly = std::chrono::microseconds(300);
-
-/// Handles the bus's messages until `until` (steady_clock) or stop: microsecond resolution through
-/// select on its file descriptor where the provider has one, milliseconds through handleTimeout
-/// where not (memq).
-void handle_until(lcm::LCM& bus, std::chrono::steady_clock::time_point until, const std::atomic<bool>& stop);
-/// Handles what the bus holds now, without waiting.
-void handle_pending(lcm::LCM& bus);
 
 /// How late a real-time loop's ticks began after their instants, over the last 8192 of them.
 class Lateness {
