@@ -177,7 +177,7 @@ LinkStatus LcmLink::next(TickSample& tick) {
       return LinkStatus::kLost;
     }
     gate_.ready = false;
-  } else if (options_.lockstep) {
+  } else if (options_.lockstep && info_.world.empty()) {  // a world's member watched: its world steps it
     omni::step_request_t request{};
     request.utime = wall_utime();
     request.client = options_.client;
@@ -197,7 +197,7 @@ LinkStatus LcmLink::next(TickSample& tick) {
   tick.utime_us = static_cast<std::uint64_t>(fresh_utime_);
   delivered_sequence_ = static_cast<std::int32_t>(fresh_->sequence);
   fresh_.reset();
-  if (!options_.lockstep && !options_.world_member && info_.simulated) {
+  if ((!options_.lockstep || !info_.world.empty()) && !options_.world_member && info_.simulated) {
     // A simulator publishes a tick's ground truth right after its telemetry and before the next
     // tick's: wait for it until the next telemetry shows (then it was lost) or the deadline. (A
     // fixed 20 ms wait lost the truth of a tick on a loaded machine under ASan.)

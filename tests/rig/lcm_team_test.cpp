@@ -131,6 +131,28 @@ TEST(LcmTeamTest, AMemberIsNeverSteppedOrDrivenAlone) {
   EXPECT_EQ(node.steps(), 0);
 }
 
+// A viewer watches a member: the world's steps bring its ticks; it sends no step request of its own.
+TEST(LcmTeamTest, AWatchedMemberIsWaitedForNotStepped) {
+  const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
+  const TeamSetup t = team_setup(l);
+  lcm::LCM bus("memq://");
+  link::WorldNode node(bus, world_members(l, t), world_options(t, ""));
+  link::LcmLink::Options o{l.scenario.team[0].name, false, 1.0, std::nullopt, 0};
+  o.watch = true;
+  link::LcmLink watcher(bus, o);
+  omni::world_step_t step{};
+  step.client = 9;
+  step.sequence = 1;
+  step.max_steps = 100;
+  bus.publish("WORLD_STEP", &step);
+  link::TickSample tick;
+  ASSERT_EQ(watcher.next(tick), link::LinkStatus::kOk);
+  EXPECT_EQ(tick.telemetry.sequence, 2u);  // the tick after the one at t = 0
+  EXPECT_TRUE(tick.truth.has_value());
+  EXPECT_EQ(node.server(0).messages_dropped(), 0);  // no step request of its own
+  EXPECT_EQ(node.steps(), 15);                      // one firmware period of 15 physics steps
+}
+
 TEST(LcmTeamTest, AMemberThatJoinsOutOfOrderIsRefusedAndABadStepRequestDropped) {
   const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
   const TeamSetup t = team_setup(l);

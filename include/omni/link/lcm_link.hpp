@@ -41,7 +41,8 @@ class LcmLink final : public RobotLink {
     std::optional<RobotSetup> reset; ///< sent with the first parameter update
     std::int64_t client = 0;         ///< this bench's id on the bus; 0: the process's, drawn once
     /// Watch the robot rather than run it (omni-view): no reset is sent, other clients' commands are
-    /// no conflict, lockstep is as the robot runs (a lockstep robot is stepped a tick per next()),
+    /// no conflict, lockstep is as the robot runs (a lockstep robot is stepped a tick per next(), but
+    /// a team world's member, which its world steps, is waited for as a real-time robot is),
     /// and when the robot is reset (a new epoch) the link follows it into the new one, its info()
     /// from the new epoch's status.
     bool watch = false;
