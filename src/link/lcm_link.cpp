@@ -55,14 +55,14 @@ LcmLink::LcmLink(lcm::LCM& bus, Options options)
   subscriptions_.add(channels_.waypoints, &LcmLink::on_waypoints, this);
   // Any parameter update is answered with a status: an empty one asks who is there, and changes
   // nothing, so that a robot another bench drives is not reset under it.
-  ask(params_message(), "no robot answered");
+  ask(params_message(), "no robot answered", true);
   const auto busy = [this] {
     return !options_.watch && driver_client_ != 0 && driver_client_ != options_.client &&
            driver_idle_s_ >= 0.0 && driver_idle_s_ < kBusyS;
   };
   if (busy()) {  // perhaps a bench that ended without a word: once its commands are a second old
     std::this_thread::sleep_for(std::chrono::duration<double>(kBusyS - driver_idle_s_ + 0.05));
-    ask(params_message(), "no robot answered");
+    ask(params_message(), "no robot answered", true);
   }
   if (busy()) {
     throw LinkSetupError("the robot on " + channels_.status + " ('" + info_.name +
@@ -103,11 +103,19 @@ LcmLink::~LcmLink() {
   }
 }
 
-void LcmLink::ask(omni::params_t m, const char* what) {
+void LcmLink::ask(omni::params_t m, const char* what, bool again) {
   answered_ = false;
   hello_sequence_ = m.sequence;
   bus_.publish(channels_.params, &m);
-  if (!wait([this] { return answered_; }, after(options_.timeout_s))) {
+  const auto deadline = after(options_.timeout_s);
+  // An update that changes nothing goes again every 0.2 s until answered: a robot that was still
+  // starting (omni-sim started with the bench) did not hear the first. A reset goes once.
+  while (again && !answered_ && std::chrono::steady_clock::now() < deadline) {
+    if (!wait([this] { return answered_; }, std::min(deadline, after(0.2))) && !answered_) {
+      bus_.publish(channels_.params, &m);
+    }
+  }
+  if (!wait([this] { return answered_; }, deadline)) {
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%g", options_.timeout_s);
     throw std::runtime_error(std::string(what) + " on " + channels_.status + " within " + seconds +

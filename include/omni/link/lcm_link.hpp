@@ -117,7 +117,9 @@ class LcmLink final : public RobotLink {
   template <typename Done>
   bool wait(Done done, std::chrono::steady_clock::time_point deadline);
   omni::params_t params_message();
-  void ask(omni::params_t m, const char* what);
+  // Publishes m and waits for the status that answers it (again: publishes it anew every 0.2 s
+  // until then, for an update that changes nothing). @throws std::runtime_error saying what.
+  void ask(omni::params_t m, const char* what, bool again = false);
   void check_identity_after_handshake();
 
   lcm::LCM& bus_;
