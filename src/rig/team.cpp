@@ -18,8 +18,8 @@ namespace {
 
 class SimTeam final : public bench::TeamWorld {
  public:
-  SimTeam(std::vector<plant::RobotConfig> members, const std::optional<BallPlacement>& ball)
-      : members_(std::move(members)) {
+  SimTeam(std::vector<plant::RobotConfig> members, const std::optional<BallPlacement>& ball, TeamStepWatch watch)
+      : members_(std::move(members)), watch_(std::move(watch)) {
     if (members_.empty()) {
       throw std::invalid_argument("a team: no members");
     }
@@ -51,6 +51,9 @@ class SimTeam final : public bench::TeamWorld {
   void step() override {
     world_->step();
     tally_.observe(*world_);
+    if (watch_) {
+      watch_(*world_);
+    }
   }
 
   [[nodiscard]] bench::Metrics metrics() const override {
@@ -78,6 +81,7 @@ class SimTeam final : public bench::TeamWorld {
  private:
   std::vector<plant::RobotConfig> members_;
   std::optional<BallPlacement> ball_;
+  TeamStepWatch watch_;
   std::unique_ptr<plant::SimWorld> world_;
   plant::TeamTally tally_;
   std::vector<std::string> names_;  // each member's case name, by member
@@ -86,11 +90,11 @@ class SimTeam final : public bench::TeamWorld {
 }  // namespace
 
 std::unique_ptr<bench::TeamWorld> make_team_world(std::vector<plant::RobotConfig> members,
-                                                  std::optional<BallPlacement> ball) {
+                                                  std::optional<BallPlacement> ball, TeamStepWatch watch) {
   if (ball) {
     plant::validate(ball->ball);
   }
-  return std::make_unique<SimTeam>(std::move(members), ball);
+  return std::make_unique<SimTeam>(std::move(members), ball, std::move(watch));
 }
 
 }  // namespace omni::rig
