@@ -322,8 +322,8 @@ omni_part(NAME fit
 omni_part(NAME view
   SOURCES src/view/playback.cpp src/view/scenario_list.cpp src/view/tick_source.cpp
           src/view/viewed_robot.cpp
-  PUBLIC omni::bench omni::sim_link Threads::Threads
-  PRIVATE omni::lcm_link omni::config omni::rig)
+  PUBLIC omni::bench omni::sim_link omni::rig Threads::Threads
+  PRIVATE omni::lcm_link omni::config)
 
 # view_floor: the floor as omni-view draws it, on a Dear ImGui draw list, and rendered into an image
 # on the CPU without a display (Debian's libimgui-dev; no GLFW, no OpenGL): omni-view and the Python

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -100,7 +101,10 @@ void fill(std::vector<float>& image, int width, int height, const ImDrawVert& a,
 
 }  // namespace
 
-void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
+namespace {
+
+// The floor's region: the background, a 0.5 m grid, the arena's walls and obstacles.
+void draw_ground(ImDrawList& dl, const Projection& p, const plant::ArenaConfig& arena) {
   const ImVec2 lo(static_cast<float>(p.region_x_px), static_cast<float>(p.region_y_px));
   const ImVec2 hi(static_cast<float>(p.region_x_px + p.region_w_px),
                   static_cast<float>(p.region_y_px + p.region_h_px));
@@ -116,7 +120,11 @@ void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
     const float sy = on_screen(p, a[0], y).y;
     dl.AddLine(ImVec2(lo.x, sy), ImVec2(hi.x, sy), colour(kGrid));
   }
-  draw_arena(dl, p, s.run().config.arena);
+  draw_arena(dl, p, arena);
+}
+
+// One robot's traces: its motion reference and plan, its odometry's path and its true path.
+void draw_traces(ImDrawList& dl, const Projection& p, const ViewState& s) {
   const auto trace = [&dl, &p](const std::vector<Pose2>& points, Rgb c) {
     std::vector<ImVec2> pts;
     pts.reserve(points.size());
@@ -146,12 +154,14 @@ void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
   if (s.target()) {  // an intercept's ball
     dl.AddCircleFilled(on_screen(p, (*s.target())[0], (*s.target())[1]), 6.0F, colour(kTarget), 20);
   }
+}
 
-  // The robot: its body, a heading mark, and each wheel coloured by its PWM.
+// The robot: its body in body_colour, a heading mark, and each wheel coloured by its PWM.
+void draw_robot(ImDrawList& dl, const Projection& p, const ViewState& s, Rgb body_colour) {
   const Pose2 pose = s.robot_pose();
   const double base = s.info().geometry.base_radius_m;
   dl.AddCircleFilled(on_screen(p, pose.x, pose.y), static_cast<float>(base * 1.15 * p.pixels_per_m),
-                     colour(kRobot), 48);
+                     colour(body_colour), 48);
   const auto at = [&](double along, double across) {  // a body-frame point on the screen
     return on_screen(p, pose.x + std::cos(pose.theta) * along - std::sin(pose.theta) * across,
                      pose.y + std::sin(pose.theta) * along + std::cos(pose.theta) * across);
@@ -179,6 +189,59 @@ void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
   }
 }
 
+}  // namespace
+
+void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& s) {
+  draw_ground(dl, p, s.run().config.arena);
+  draw_traces(dl, p, s);
+  draw_robot(dl, p, s, kRobot);
+}
+
+void draw_floor(ImDrawList& dl, const Projection& p, const TeamView& team) {
+  draw_ground(dl, p, team.shown().run().config.arena);  // a team shares one arena
+  // A member not heard from yet (its world just began) is not drawn; a robot alone always is.
+  const auto drawn = [&team](std::size_t i) { return team.size() == 1 || team.member(i).ticks() > 0; };
+  for (std::size_t i = 0; i < team.size(); ++i) {
+    if (drawn(i)) {
+      draw_traces(dl, p, team.member(i));
+    }
+  }
+  if (team.ball_trace().size() > 1) {
+    std::vector<ImVec2> pts;
+    pts.reserve(team.ball_trace().size());
+    for (const FloorPoint& q : team.ball_trace()) {
+      pts.push_back(on_screen(p, q[0], q[1]));
+    }
+    dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), colour(kBall, 160), 0, 1.5F);
+  }
+  for (std::size_t i = 0; i < team.size(); ++i) {
+    if (drawn(i)) {
+      draw_robot(dl, p, team.member(i), member_colour(i));
+    }
+  }
+  if (team.size() > 1) {  // each member's name above it, the selected one ringed
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      if (!drawn(i)) {
+        continue;
+      }
+      const ViewState& m = team.member(i);
+      const Pose2 pose = m.robot_pose();
+      const float body_px = static_cast<float>(m.info().geometry.base_radius_m * 1.15 * p.pixels_per_m);
+      const ImVec2 c = on_screen(p, pose.x, pose.y);
+      if (i == team.selected()) {
+        dl.AddCircle(c, body_px + 4.0F, colour(kSelected), 48, 2.0F);
+      }
+      const std::string name = team.name(i);
+      const ImVec2 size = ImGui::CalcTextSize(name.c_str());
+      dl.AddText(ImVec2(c.x - size.x / 2.0F, c.y - body_px - 8.0F - size.y), colour(member_colour(i)), name.c_str());
+    }
+  }
+  if (const auto& ball = team.ball()) {
+    dl.AddCircleFilled(on_screen(p, ball->x_m, ball->y_m),
+                       std::max(3.0F, static_cast<float>(ball->radius_m * p.pixels_per_m)), colour(kBall), 24);
+  }
+}
+
 FloorImage::FloorImage(int width, int height) : width_(width), height_(height) {
   if (width < 16 || width > 4096 || height < 16 || height > 4096) {
     throw std::invalid_argument("an image of " + std::to_string(width) + " x " + std::to_string(height) +
@@ -203,6 +266,14 @@ FloorImage::~FloorImage() {
 }
 
 std::vector<std::uint8_t> FloorImage::render(const ViewState& state, const Projection& p) {
+  return render_with([&](ImDrawList& dl) { draw_floor(dl, p, state); });
+}
+
+std::vector<std::uint8_t> FloorImage::render(const TeamView& team, const Projection& p) {
+  return render_with([&](ImDrawList& dl) { draw_floor(dl, p, team); });
+}
+
+std::vector<std::uint8_t> FloorImage::render_with(const std::function<void(ImDrawList&)>& draw) {
   const std::lock_guard<std::mutex> lock(imgui_lock());
   ImGuiContext* before = ImGui::GetCurrentContext();
   ImGui::SetCurrentContext(context_);
@@ -210,7 +281,7 @@ std::vector<std::uint8_t> FloorImage::render(const ViewState& state, const Proje
   io.DisplaySize = ImVec2(static_cast<float>(width_), static_cast<float>(height_));
   io.DeltaTime = 1.0F / 30.0F;
   ImGui::NewFrame();
-  draw_floor(*ImGui::GetBackgroundDrawList(), p, state);
+  draw(*ImGui::GetBackgroundDrawList());
   ImGui::Render();
   Atlas atlas;
   unsigned char* pixels = nullptr;

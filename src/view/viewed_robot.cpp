@@ -2,6 +2,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
@@ -12,6 +14,8 @@
 #include "omni/link/log_replay.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/plant/sim_robot.hpp"
+#include "omni/bench/team.hpp"
+#include "omni/rig/loaded.hpp"
 #include "omni/rig/rig.hpp"
 
 namespace omni::view {
@@ -78,6 +82,41 @@ ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name, do
   out.controls.resets_followed = [raw] { return raw->resets_followed(); };
   out.link = std::move(lcm_link);
   out.keep_alive = std::move(bus);
+  out.name = name;
+  return out;
+}
+
+std::vector<ViewedRobot> lcm_robots(const std::shared_ptr<lcm::LCM>& bus, const std::vector<std::string>& names,
+                                    double answer_timeout_s, double tick_timeout_s,
+                                    const plant::RobotConfig& fallback, const std::string& fallback_file) {
+  if (names.empty()) {
+    throw std::invalid_argument("robots to watch on the bus: no names");
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i]) {
+        throw std::invalid_argument("--name " + names[i] + ": given twice; each robot on the bus is watched once");
+      }
+    }
+  }
+  std::vector<ViewedRobot> out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                 std::chrono::duration<double>(answer_timeout_s));
+    while (true) {
+      try {
+        out.push_back(lcm_robot(bus, names[i], tick_timeout_s, fallback, fallback_file));
+        break;
+      } catch (const std::runtime_error&) {  // no answer yet (a robot that cannot be watched throws
+                                             // LinkSetupError, an invalid_argument: no second try)
+        if (std::chrono::steady_clock::now() >= deadline) {
+          char seconds[32];
+          std::snprintf(seconds, sizeof seconds, "%g", answer_timeout_s);
+          throw std::runtime_error("no robot '" + names[i] + "' answered on the bus within " + seconds + " s");
+        }
+      }
+    }
+  }
   return out;
 }
 
@@ -89,6 +128,24 @@ ViewedRobot log_robot(const std::string& path, const std::string& name,
   out.origin = "recorded in " + path;
   out.command_from_start = false;
   out.end_when_lost = true;
+  return out;
+}
+
+ViewedTeam sim_team(const std::string& name_or_path, const std::string& robot_override) {
+  const rig::Loaded l = rig::load(name_or_path, robot_override);
+  if (l.scenario.team.empty()) {
+    throw std::invalid_argument(l.path + ": no team: list: not a team's scenario (a robot alone runs with --scenario)");
+  }
+  rig::TeamSetup setup = rig::team_setup(l);
+  ViewedTeam out;
+  out.scenario = l.scenario;
+  out.members = bench::cases_of(l.scenario);
+  out.seed = l.scenario.seed;
+  out.seeds = bench::team_seeds(l.scenario, out.seed);
+  out.robots = std::move(setup.robots);
+  out.ball = setup.ball;
+  out.motion = rig::motion_setup(l.robot);
+  out.source = "the team's robot files (" + l.path + ")";
   return out;
 }
 

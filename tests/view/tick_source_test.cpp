@@ -7,9 +7,14 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <thread>
@@ -19,6 +24,8 @@
 
 #include "omni/config/robot_file.hpp"
 #include "omni/link/sim_node.hpp"
+#include "omni/rig/loaded.hpp"
+#include "omni/view/view_model.hpp"
 
 namespace omni::view {
 namespace {
@@ -278,6 +285,181 @@ TEST(TickSourceTest, ARecordingEndsTheSource) {
   EXPECT_TRUE(dut.ended());
   EXPECT_EQ(ticks.size(), 4u);
   EXPECT_EQ(dut.status(), "at the end of the recording");
+}
+
+// Whether two doubles are the same number, bit for bit (NaN included).
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The ticks of member `member` among ticks.
+std::vector<const Tick*> of_member(const std::vector<Tick>& ticks, std::size_t member) {
+  std::vector<const Tick*> out;
+  for (const Tick& t : ticks) {
+    if (t.run->member == member) {
+      out.push_back(&t);
+    }
+  }
+  return out;
+}
+
+// team-cross in the view: through bench::run_team in the rig's world, paced, it gives the numbers
+// omni-bench run gives (rig::run_in_process), every case's every metric bit for bit; each member's
+// ticks are a run of its own in one world; then the world stands and the teleop drives the
+// selected member only.
+TEST(TickSourceTest, ATeamRunsToOmniBenchsNumbersThenStandsForTeleopOfTheSelectedMember) {
+  const rig::Loaded loaded = rig::load("team-cross", "");
+  const bench::ScenarioResult want = rig::run_in_process(loaded, loaded.scenario.seed, {});
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{1000.0});
+  dut.run_team(sim_team("team-cross", ""));
+  auto ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.result().has_value(); }, 120.0);
+  const std::optional<bench::ScenarioResult> got = dut.result();
+  ASSERT_TRUE(got.has_value());
+  ASSERT_TRUE(got->complete());
+  ASSERT_EQ(got->cases.size(), want.cases.size());  // north, southwest, southeast, team
+  for (std::size_t c = 0; c < want.cases.size(); ++c) {
+    EXPECT_EQ(got->cases[c].run.case_name, want.cases[c].run.case_name);
+    const auto& a = got->cases[c].metrics.values;
+    const auto& b = want.cases[c].metrics.values;
+    ASSERT_EQ(a.size(), b.size()) << want.cases[c].run.case_name;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].first, b[i].first);
+      EXPECT_TRUE(same_bits(a[i].second, b[i].second))
+          << want.cases[c].run.case_name << " " << a[i].first << ": " << a[i].second << " vs " << b[i].second;
+    }
+  }
+  EXPECT_EQ(dut.status(), "team-cross (done): teleop");
+  // Three members of one world, each a run of its own; 9.5 s of 15 ms ticks each: 633 at least.
+  ASSERT_FALSE(ticks.empty());
+  const std::uint32_t world = ticks.back().run->world;
+  std::vector<std::uint32_t> numbers;
+  for (std::size_t m = 0; m < 3; ++m) {
+    const auto mine = of_member(ticks, m);
+    ASSERT_GE(mine.size(), 633u) << m;
+    EXPECT_EQ(mine.back()->run->world, world);
+    EXPECT_EQ(mine.back()->run->members, 3u);
+    EXPECT_EQ(mine.back()->run->member_name, want.cases[m].run.case_name);
+    EXPECT_TRUE(mine.back()->truth.has_value());
+    numbers.push_back(mine.back()->run->number);
+  }
+  EXPECT_NE(numbers[0], numbers[1]);
+  EXPECT_NE(numbers[1], numbers[2]);
+  EXPECT_FALSE(ticks.back().ball.has_value());  // team-cross has no ball
+
+  // Standing: southwest (member 1) driven forward (-x of its body), the others stopped.
+  TeamView view(ticks.front().run);
+  for (const Tick& t : ticks) {
+    view.on_tick(t);
+  }
+  const Pose2 sw0 = view.member(1).robot_pose();
+  const Pose2 n0 = view.member(0).robot_pose();
+  dut.select_member(1);
+  dut.teleop(-0.4, 0.0, 0.0);
+  const auto more = take_until(dut, [](const std::vector<Tick>& t) { return t.size() >= 3 * 120; }, 30.0);
+  for (const Tick& t : more) {
+    view.on_tick(t);
+  }
+  ASSERT_GE(more.size(), 3u * 120);  // 1.8 s of each member's ticks
+  EXPECT_EQ(more.back().run->world, world);  // the same world, its robots where the run left them
+  const Pose2 sw1 = view.member(1).robot_pose();
+  EXPECT_GT(std::hypot(sw1.x - sw0.x, sw1.y - sw0.y), 0.3);  // 0.4 m/s for 1.8 s, less the run-up
+  const Pose2 n1 = view.member(0).robot_pose();
+  EXPECT_LT(std::hypot(n1.x - n0.x, n1.y - n0.y), 1e-3);  // stopped, and nothing came near it
+}
+
+// A team scenario file of two robots and a ball: standing at its start, the selected robot
+// driven into the ball pushes it; the other stays; every tick carries the ball.
+TEST(TickSourceTest, AStandingTeamsSelectedRobotPushesTheBallAndTheOtherStays) {
+  const std::string path = ::testing::TempDir() + "omni_view_team_ball.yaml";
+  {
+    std::ofstream f(path);
+    f << "name: push\n"
+         "robot: paper\n"
+         "team:\n"
+         "  - name: keeper\n"
+         "    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}\n"
+         "  - name: pusher\n"
+         "    start_pose: {x_m: 1, y_m: 0, theta_deg: 0}\n"
+         "ball: {x_m: 0.5, y_m: 0}\n"
+         "sequence:\n"
+         "  - {command: stop, until: {duration_s: 1}}\n";
+  }
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{100.0});
+  dut.select_member(1);
+  dut.teleop(-0.5, 0.0, 0.0);  // the paper's forward, -x of the body: along -x of the world
+  dut.stand_team(sim_team(path, ""));
+  // 2 s of each member's 15 ms ticks.
+  const auto team_ticks = [](const std::vector<Tick>& all) {  // not the teleop robot's, from before
+    std::vector<Tick> out;
+    std::copy_if(all.begin(), all.end(), std::back_inserter(out), [](const Tick& t) { return t.run->members == 2; });
+    return out;
+  };
+  const auto ticks = team_ticks(
+      take_until(dut, [&](const std::vector<Tick>& t) { return team_ticks(t).size() >= 2 * 134; }, 30.0));
+  ASSERT_GE(ticks.size(), 2u * 134);
+  EXPECT_EQ(dut.status(), "push: teleop");
+  TeamView view(ticks.front().run);
+  for (const Tick& t : ticks) {
+    ASSERT_TRUE(t.ball.has_value());
+    view.on_tick(t);
+  }
+  ASSERT_EQ(view.size(), 2u);
+  EXPECT_EQ(view.name(0), "keeper");
+  EXPECT_EQ(view.name(1), "pusher");
+  const Pose2 keeper = view.member(0).robot_pose();
+  EXPECT_LT(std::hypot(keeper.x - 0.0, keeper.y - 1.0), 1e-3);  // stopped where it started
+  const Pose2 pusher = view.member(1).robot_pose();
+  EXPECT_LT(pusher.x, 0.4);  // about 0.9 m along -x in 2 s at 0.5 m/s, less the run-up
+  ASSERT_TRUE(view.ball().has_value());
+  // The ball starts 0.5 m ahead of the pusher's centre; their radii, 0.16 m and 0.0215 m, meet
+  // after 0.32 m, and from then on the pusher drives it: it is ahead of the pusher, along -x.
+  EXPECT_LT(view.ball()->x_m, 0.4);
+  EXPECT_LT(view.ball()->x_m, pusher.x);
+  EXPECT_DOUBLE_EQ(view.ball()->radius_m, 0.0215);  // the SSL ball's default
+  EXPECT_GT(view.ball_trace().size(), 10u);
+}
+
+// Two lockstep robots on one bus, watched at once: each a member of one world, both stepped at the
+// first's pace; the teleop reaches the selected one only.
+TEST(TickSourceTest, SeveralRobotsOnTheBusAreWatchedAtOnceAndTheTeleopDrivesTheSelectedOne) {
+  auto bus = std::make_shared<lcm::LCM>("memq://");
+  link::SimNode a(*bus, plant::RobotConfig{}, link::SimNode::Options{"a", true, "test", {}, {}});
+  link::SimNode b(*bus, plant::RobotConfig{}, link::SimNode::Options{"b", true, "test", {}, {}});
+  std::vector<Tick> ticks;
+  double elapsed_s = 0.0;
+  {
+    TickSource dut(lcm_robots(bus, {"a", "b"}, 0.5, 0.25, plant::RobotConfig{}, "robots/paper.yaml"),
+                   TickSource::Options{1.0});
+    EXPECT_TRUE(dut.can_pause());
+    EXPECT_EQ(dut.status(), "watching 2 robots");
+    dut.select_member(1);
+    dut.teleop(-0.3, 0.0, 0.0);
+    const auto start = Clock::now();
+    ticks = take_until(dut, at_least(22));
+    elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  }  // the worker stops: the nodes are the test's again
+  ASSERT_GE(ticks.size(), 22u);
+  EXPECT_GE(elapsed_s, 10 * kPeriodS - 0.002);  // 11 ticks each, at the wall clock's pace
+  const auto of_a = of_member(ticks, 0);
+  const auto of_b = of_member(ticks, 1);
+  ASSERT_GE(of_a.size(), 10u);
+  ASSERT_GE(of_b.size(), 10u);
+  EXPECT_EQ(of_a.back()->run->member_name, "a");
+  EXPECT_EQ(of_b.back()->run->member_name, "b");
+  EXPECT_EQ(of_a.back()->run->world, of_b.back()->run->world);
+  EXPECT_EQ(of_b.back()->run->members, 2u);
+  EXPECT_NE(of_a.back()->run->number, of_b.back()->run->number);
+  EXPECT_EQ(a.commands_received(), 0);  // watched only
+  EXPECT_GT(b.commands_received(), 0);  // the selected one, driven
+}
+
+TEST(TickSourceTest, AWatchListOfARobotTwiceOrOfNoneIsRefused) {
+  auto bus = std::make_shared<lcm::LCM>("memq://");
+  EXPECT_THROW((void)lcm_robots(bus, {"a", "a"}, 0.1, 0.1, plant::RobotConfig{}, "x"), std::invalid_argument);
+  EXPECT_THROW((void)lcm_robots(bus, {}, 0.1, 0.1, plant::RobotConfig{}, "x"), std::invalid_argument);
+  EXPECT_THROW((void)lcm_robots(bus, {"nobody"}, 0.2, 0.05, plant::RobotConfig{}, "x"), std::runtime_error);
+}
+
+TEST(TickSourceTest, AScenarioThatIsNoTeamsIsRefusedAsATeam) {
+  EXPECT_THROW((void)sim_team("fig9-forward", ""), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 
 #include "omni/view/view_model.hpp"
 
+#include <cstdlib>
 #include <memory>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -277,6 +279,86 @@ TEST(ArenaTest, BoxCornersAreTheCentrePlusTheRotatedHalfSizes) {
   EXPECT_NEAR(dut[0][1], 1.5, kTol);
   EXPECT_NEAR(dut[2][0], 0.9, kTol);
   EXPECT_NEAR(dut[2][1], 2.5, kTol);
+}
+
+// A run of member `member` of a world of `members` robots.
+std::shared_ptr<const RunInfo> member_run(std::uint32_t number, std::uint32_t world, std::size_t member,
+                                          std::size_t members, const std::string& name) {
+  auto run = std::make_shared<RunInfo>();
+  run->number = number;
+  run->world = world;
+  run->member = member;
+  run->members = members;
+  run->member_name = name;
+  return run;
+}
+
+// A tick of run with ground truth at (x, y), sequence seq.
+Tick truth_tick(const std::shared_ptr<const RunInfo>& run, std::uint32_t seq, double x_m, double y_m) {
+  Tick t{link::Telemetry{}, link::TruthSample{}, run};
+  t.telemetry.sequence = seq;
+  t.truth->X_WB = {x_m, y_m, 0.0};
+  return t;
+}
+
+TEST(TeamViewTest, EachMembersTicksGoToItsOwnStateAndTheBallToItsPath) {
+  const auto a = member_run(1, 1, 0, 2, "a");
+  const auto b = member_run(2, 1, 1, 2, "b");
+  TeamView dut(a);
+  ASSERT_EQ(dut.size(), 2u);  // the world's two, before any tick
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    Tick ta = truth_tick(a, k, 0.01 * k, 0.0);  // a drives along +x, 1 cm a tick
+    ta.ball = BallSample{0.5, 0.02 * k, 0.0215};  // the ball rolls along +y, 2 cm a tick
+    dut.on_tick(ta);
+    dut.on_tick(truth_tick(b, k, 1.0, -0.01 * k));  // b along -y
+  }
+  EXPECT_EQ(dut.member(0).ticks(), 4);
+  EXPECT_EQ(dut.member(1).ticks(), 4);
+  EXPECT_DOUBLE_EQ(dut.member(0).robot_pose().x, 0.03);  // its last tick's truth: 3 x 1 cm
+  EXPECT_DOUBLE_EQ(dut.member(1).robot_pose().y, -0.03);
+  EXPECT_EQ(dut.member(1).truth_trace().size(), 4u);  // 1 cm apart: every one a point
+  EXPECT_EQ(dut.name(0), "a");
+  EXPECT_EQ(dut.name(1), "b");
+  ASSERT_TRUE(dut.ball().has_value());
+  EXPECT_DOUBLE_EQ(dut.ball()->y_m, 0.06);  // 3 x 2 cm
+  EXPECT_EQ(dut.ball_trace().size(), 4u);
+  EXPECT_EQ(dut.selected(), 0u);
+  dut.select(1);
+  EXPECT_DOUBLE_EQ(dut.shown().robot_pose().x, 1.0);  // b's
+}
+
+TEST(TeamViewTest, ATickOfAnotherWorldEmptiesItAndTheSelectionStaysWithinTheMembers) {
+  const auto a = member_run(1, 1, 0, 3, "a");
+  const auto c = member_run(3, 1, 2, 3, "c");
+  TeamView dut(a);
+  Tick ball_tick = truth_tick(c, 0, 2.0, 0.0);
+  ball_tick.ball = BallSample{0.1, 0.1, 0.02};
+  dut.on_tick(ball_tick);
+  dut.select(2);
+  EXPECT_EQ(dut.selected(), 2u);
+  EXPECT_DOUBLE_EQ(dut.shown().robot_pose().x, 2.0);
+  // A robot alone (a single robot's scenario: a world of its own) comes next.
+  const auto alone = member_run(4, 2, 0, 1, "");
+  dut.on_tick(truth_tick(alone, 0, -1.0, 0.0));
+  EXPECT_EQ(dut.world(), 2u);
+  EXPECT_EQ(dut.size(), 1u);
+  EXPECT_EQ(dut.selected(), 0u);  // 2 is past the one member
+  EXPECT_DOUBLE_EQ(dut.shown().robot_pose().x, -1.0);
+  EXPECT_FALSE(dut.ball().has_value());  // the team's ball went with its world
+  EXPECT_TRUE(dut.ball_trace().empty());
+}
+
+TEST(TeamViewTest, MemberColoursStartAtTheRobotsOwnAndDiffer) {
+  EXPECT_EQ(member_colour(0).r, kRobot.r);
+  EXPECT_EQ(member_colour(0).g, kRobot.g);
+  EXPECT_EQ(member_colour(0).b, kRobot.b);
+  for (std::size_t i = 0; i < 6; ++i) {
+    for (std::size_t j = i + 1; j < 6; ++j) {
+      const Rgb x = member_colour(i);
+      const Rgb y = member_colour(j);
+      EXPECT_GT(std::abs(x.r - y.r) + std::abs(x.g - y.g) + std::abs(x.b - y.b), 60) << i << " " << j;
+    }
+  }
 }
 
 }  // namespace

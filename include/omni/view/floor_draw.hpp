@@ -5,6 +5,7 @@
 // ImGui (Debian's libimgui-dev), nothing of GLFW or OpenGL.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -25,6 +26,11 @@ namespace omni::view {
 
 /// The floor, the arena's walls and obstacles, the traces and the robot, on dl in p's region.
 void draw_floor(ImDrawList& dl, const Projection& p, const ViewState& state);
+/// The same for a world of robots: every member's traces, then the ball's path (kBall), every
+/// member's robot in its member_colour, the ball; in a team of more than one, each member's name
+/// above it in its colour and a ring (kSelected) around the selected one. A member without a tick
+/// yet is not drawn.
+void draw_floor(ImDrawList& dl, const Projection& p, const TeamView& team);
 
 /// The floor drawn by draw_floor into a width x height RGB image, rasterised on the CPU (a Dear
 /// ImGui context of its own, used under a lock: any thread may render).
@@ -38,11 +44,14 @@ class FloorImage {
 
   /// The state drawn with p (its region should be the image's), as rows of RGB bytes, top first.
   [[nodiscard]] std::vector<std::uint8_t> render(const ViewState& state, const Projection& p);
+  /// The team drawn with p, as render's.
+  [[nodiscard]] std::vector<std::uint8_t> render(const TeamView& team, const Projection& p);
 
   [[nodiscard]] int width() const noexcept { return width_; }
   [[nodiscard]] int height() const noexcept { return height_; }
 
  private:
+  std::vector<std::uint8_t> render_with(const std::function<void(ImDrawList&)>& draw);
   int width_;
   int height_;
   ImGuiContext* context_ = nullptr;

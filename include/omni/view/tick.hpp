@@ -1,8 +1,10 @@
 #pragma once
 // What a tick source hands the view: each firmware tick of the robot (telemetry and, where
 // simulated, ground truth) with the run it belongs to, so that the view knows when a fresh robot
-// starts (a scenario's next case, a reset of a robot on the bus) and which robot it is.
+// starts (a scenario's next case, a reset of a robot on the bus), which robot it is and, for a
+// team, which member of which world (and where the world's ball is).
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -27,6 +29,19 @@ struct RunInfo {
   bool config_known = false;  ///< config is the robot's own, not the stand-in robot file
   std::string config_source;  ///< where config comes from, in words ("gains unknown: ..." if not known)
   std::string label;          ///< what drives the robot: "teleop", "<scenario>: <case>", ...
+  /// The world the robot is in: 1 for the source's first, +1 for every fresh one (a robot of its
+  /// own is a world of its own; a team's members share theirs).
+  std::uint32_t world = 0;
+  std::size_t member = 0;     ///< its place in its world's team, from 0 (0 for a robot alone)
+  std::size_t members = 1;    ///< the robots in its world
+  std::string member_name;    ///< a team member's name (its case's); empty for a robot alone
+};
+
+/// A ball after a physics step of a team's world: where it is, world frame.
+struct BallSample {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.0;
 };
 
 /// One firmware tick as the view gets it.
@@ -37,6 +52,8 @@ struct Tick {
   /// A motion segment's reference at this tick, when the view runs a scenario and the bench's
   /// runner recorded it before the view took the tick (it is recorded just after the tick arrives).
   std::optional<bench::MotionSample> motion = std::nullopt;
+  /// The world's ball after the physics step that made this tick, where the world has one.
+  std::optional<BallSample> ball = std::nullopt;
 };
 
 }  // namespace omni::view

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <memory>
@@ -44,6 +45,20 @@ inline constexpr Rgb kTrueLine{80, 220, 100};      ///< wheel plots: the true sp
 inline constexpr Rgb kReference{235, 235, 235};    ///< a motion segment's reference path and goal
 inline constexpr Rgb kTarget{230, 80, 200};        ///< an intercept's target
 inline constexpr Rgb kPlan{150, 150, 160};         ///< the plan ahead of the robot (thin)
+inline constexpr Rgb kBall{240, 50, 50};           ///< a team's ball and its path
+inline constexpr Rgb kSelected{255, 255, 255};     ///< the ring around a team's selected robot
+
+/// A team member's colour, by its place in the team: member 0 is kRobot (a robot alone looks as it
+/// always has), the next ones each their own, then round again.
+[[nodiscard]] inline Rgb member_colour(std::size_t member) {
+  constexpr std::array<Rgb, 6> kMembers{{{255, 140, 0},    // kRobot, orange
+                                         {160, 110, 255},  // violet
+                                         {235, 215, 40},   // yellow
+                                         {255, 120, 200},  // pink
+                                         {170, 110, 60},   // brown
+                                         {130, 160, 200}}};  // grey-blue
+  return kMembers[member % kMembers.size()];
+}
 
 /// PWM as a colour: grey at rest, towards red forward and blue backward with |pwm| / full_scale.
 [[nodiscard]] inline Rgb pwm_colour(double pwm, double full_scale = 255.0) {
@@ -264,6 +279,76 @@ class ViewState {
   std::shared_ptr<const std::vector<std::array<double, 2>>> plan_ahead_;
   std::deque<PlotSample> plots_;
   std::int64_t ticks_ = 0;
+};
+
+/// What the view draws of a world: a ViewState per robot in it (a robot alone is a team of one),
+/// the ball's path, and which member the side panel shows. Fed one tick at a time; a tick of
+/// another world (a fresh robot or a fresh team) first empties it for that world.
+class TeamView {
+ public:
+  /// An empty view of run's world (run not null), its member run->member empty for run's robot.
+  explicit TeamView(std::shared_ptr<const RunInfo> run, std::size_t history = 600)
+      : world_(run->world), history_(history) {
+    members_.resize(std::max<std::size_t>(run->members, run->member + 1), ViewState(run, history));
+  }
+
+  /// Takes one tick: into its member's ViewState (grown to the world's members as they come), the
+  /// ball's position onto its path. A tick of another world (RunInfo::world) empties the view first;
+  /// the selection stays where it was, within the new world's members.
+  void on_tick(const Tick& tick) {
+    if (!tick.run) {
+      return;
+    }
+    const RunInfo& run = *tick.run;
+    if (run.world != world_) {
+      world_ = run.world;
+      members_.clear();
+      ball_.reset();
+      ball_trace_.clear();
+    }
+    const std::size_t n = std::max<std::size_t>(run.members, run.member + 1);
+    while (members_.size() < n) {
+      members_.emplace_back(tick.run, history_);
+    }
+    members_[run.member].on_tick(tick);
+    if (tick.ball) {
+      ball_ = tick.ball;
+      if (ball_trace_.empty() || std::hypot(tick.ball->x_m - ball_trace_.back()[0],
+                                            tick.ball->y_m - ball_trace_.back()[1]) >= 0.005) {
+        ball_trace_.push_back({tick.ball->x_m, tick.ball->y_m});
+      }
+    }
+  }
+
+  /// Chooses the member the panel shows (and the teleop drives); clamped to the members there are.
+  void select(std::size_t member) noexcept { selected_ = member; }
+  /// The selected member, within the members there are.
+  [[nodiscard]] std::size_t selected() const noexcept { return std::min(selected_, members_.size() - 1); }
+  /// The selected member's state.
+  [[nodiscard]] const ViewState& shown() const { return members_[selected()]; }
+  /// Member i's state (i < size()).
+  [[nodiscard]] const ViewState& member(std::size_t i) const { return members_.at(i); }
+  /// The robots of the world, at least 1.
+  [[nodiscard]] std::size_t size() const noexcept { return members_.size(); }
+  /// A member's name: its team name, else its robot's name.
+  [[nodiscard]] std::string name(std::size_t i) const {
+    const RunInfo& r = members_.at(i).run();
+    return r.member_name.empty() ? r.info.name : r.member_name;
+  }
+  /// The ball after the last tick that carried it; empty in a world without one.
+  [[nodiscard]] const std::optional<BallSample>& ball() const noexcept { return ball_; }
+  /// The ball's path so far (a point every 5 mm or more).
+  [[nodiscard]] const std::vector<FloorPoint>& ball_trace() const noexcept { return ball_trace_; }
+  /// The world shown (RunInfo::world).
+  [[nodiscard]] std::uint32_t world() const noexcept { return world_; }
+
+ private:
+  std::uint32_t world_;
+  std::size_t history_;
+  std::vector<ViewState> members_;  // never empty
+  std::size_t selected_ = 0;
+  std::optional<BallSample> ball_;
+  std::vector<FloorPoint> ball_trace_;
 };
 
 }  // namespace omni::view

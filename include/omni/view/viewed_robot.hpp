@@ -7,11 +7,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "omni/bench/experiment.hpp"
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
+#include "omni/rig/team.hpp"
 
 namespace lcm {
 class LCM;
@@ -57,6 +60,8 @@ struct ViewedRobot {
   bool command_from_start = true;
   /// A lost link is the end of the robot (a recording at its end), not a pause in its telemetry.
   bool end_when_lost = false;
+  /// Its name on the bus (its channel prefix) where it is on one: a watched member's label.
+  std::string name;
 };
 
 /// Makes the robot for one case of a scenario with the given seed (bench::LinkFactory, with the
@@ -87,9 +92,39 @@ using ViewedRobotFactory = std::function<ViewedRobot(const bench::Case& c, std::
                                     double timeout_s, const plant::RobotConfig& fallback,
                                     const std::string& fallback_file);
 
+/// The robots on the bus called names, each watched as lcm_robot watches one, for a TickSource that
+/// watches them at once. Each link waits up to tick_timeout_s for each tick, so that a robot fallen
+/// silent holds the others' turns no longer than that; each robot has answer_timeout_s to answer
+/// at start (asked again every tick_timeout_s).
+/// @throws std::invalid_argument for no names or a name given twice; std::runtime_error naming a
+/// robot that does not answer in time.
+[[nodiscard]] std::vector<ViewedRobot> lcm_robots(const std::shared_ptr<lcm::LCM>& bus,
+                                                  const std::vector<std::string>& names, double answer_timeout_s,
+                                                  double tick_timeout_s, const plant::RobotConfig& fallback,
+                                                  const std::string& fallback_file);
+
 /// The robot called name in an LCM log, replayed (link::LogReplayLink); it ends with the recording.
 /// @throws std::runtime_error naming the file when it cannot be read or holds no run of the robot.
 [[nodiscard]] ViewedRobot log_robot(const std::string& path, const std::string& name,
                                     const plant::RobotConfig& fallback, const std::string& fallback_file);
+
+/// A team's world for the view to run or stand: a team scenario (team:) with its robots and ball as
+/// omni-bench runs it (rig::load, rig::team_setup, bench::cases_of, bench::team_seeds).
+struct ViewedTeam {
+  bench::Scenario scenario;
+  std::vector<bench::Case> members;         ///< each member's case, in the team's order
+  std::vector<std::uint64_t> seeds;         ///< each member's seed for the run's seed
+  std::uint64_t seed = 0;                   ///< the run's seed (the scenario's)
+  std::vector<plant::RobotConfig> robots;   ///< each member's robot file with its start pose
+  std::optional<rig::BallPlacement> ball;
+  bench::MotionSetup motion;                ///< the scenario's robot's motion settings
+  std::string source;                       ///< where the robots come from, in words
+};
+
+/// The team scenario name_or_path (a shipped name or a file) on its robots, robot_override standing
+/// in for its robot: (as omni-bench run --robot-config).
+/// @throws as rig::load and rig::team_setup (naming the file, the member, the key);
+/// std::invalid_argument for a scenario that is no team's.
+[[nodiscard]] ViewedTeam sim_team(const std::string& name_or_path, const std::string& robot_override);
 
 }  // namespace omni::view
