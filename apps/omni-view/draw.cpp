@@ -203,13 +203,33 @@ void follow_run(const ViewState& state, PanelValues& values) {
   values.period_ms = static_cast<int>(std::lround(state.info().period_s * 1000.0));
 }
 
-int draw_panel(float x_px, float width_px, TickSource& source, const ViewState& state,
+int draw_panel(float x_px, float width_px, TickSource& source, TeamView& team,
                PanelValues& v, ScenarioList* scenarios) {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(x_px, 0));
   ImGui::SetNextWindowSize(ImVec2(width_px, io.DisplaySize.y));
   ImGui::Begin("omni-view", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (team.size() > 1) {  // which member the panel shows and the teleop drives
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      names.push_back(team.name(i));
+    }
+    std::vector<const char*> labels;
+    for (const std::string& n : names) {
+      labels.push_back(n.c_str());
+    }
+    int selected = static_cast<int>(team.selected());
+    ImGui::SetNextItemWidth(width_px - 130.0F);
+    if (ImGui::Combo("robot shown", &selected, labels.data(), static_cast<int>(labels.size()))) {
+      team.select(static_cast<std::size_t>(selected));
+    }
+    const Rgb c = member_colour(team.selected());
+    ImGui::SameLine();
+    ImGui::ColorButton("##colour", ImVec4(c.r / 255.0F, c.g / 255.0F, c.b / 255.0F, 1.0F), ImGuiColorEditFlags_NoTooltip);
+  }
+  source.select_member(team.selected());
+  const ViewState& state = team.shown();
   ImGui::TextWrapped("'%s' %s: %s", state.info().name.c_str(), state.run().origin.c_str(),
                      source.status().c_str());
   const Pose2 pose = state.robot_pose();
@@ -275,7 +295,8 @@ int draw_panel(float x_px, float width_px, TickSource& source, const ViewState& 
 }
 
 bool write_screenshot(const std::string& path, int width, int height, const Projection& p,
-                      const ViewState& s, const PanelValues& values, const nlohmann::json& extra) {
+                      const TeamView& team, const PanelValues& values, const nlohmann::json& extra) {
+  const ViewState& s = team.shown();
   std::vector<unsigned char> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_BACK);
@@ -299,7 +320,31 @@ bool write_screenshot(const std::string& path, int width, int height, const Proj
   j["ticks"] = s.ticks();
   j["robot_pose"] = {pose.x, pose.y, pose.theta};
   j["robot_pixel"] = {px[0], px[1]};
-  j["robot_colour"] = {kRobot.r, kRobot.g, kRobot.b};
+  const Rgb shown = team.size() > 1 ? member_colour(team.selected()) : kRobot;
+  j["robot_colour"] = {shown.r, shown.g, shown.b};
+  j["selected"] = team.selected();
+  j["members"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < team.size(); ++i) {
+    const ViewState& m = team.member(i);
+    const Pose2 q = m.robot_pose();
+    const auto qx = p.to_screen(q.x, q.y);
+    const Rgb c = team.size() > 1 ? member_colour(i) : kRobot;
+    j["members"].push_back({{"name", team.name(i)},
+                            {"pose", {q.x, q.y, q.theta}},
+                            {"pixel", {qx[0], qx[1]}},
+                            {"colour", {c.r, c.g, c.b}},
+                            {"ticks", m.ticks()},
+                            {"truth_points", m.truth_trace().size()},
+                            {"odometry_points", m.odometry_trace().size()}});
+  }
+  if (const auto& ball = team.ball()) {
+    const auto bx = p.to_screen(ball->x_m, ball->y_m);
+    j["ball"] = {{"position", {ball->x_m, ball->y_m}},
+                 {"radius_m", ball->radius_m},
+                 {"pixel", {bx[0], bx[1]}},
+                 {"colour", {kBall.r, kBall.g, kBall.b}},
+                 {"path_points", team.ball_trace().size()}};
+  }
   j["wall_colour"] = {kWall.r, kWall.g, kWall.b};
   j["gains"] = {{"kp", values.kp}, {"ki", values.ki}, {"known", s.run().config_known}};
   j["projection"] = {{"centre_m", {p.centre_x_m, p.centre_y_m}},

@@ -53,17 +53,20 @@ void follow_run(const ViewState& state, PanelValues& values);
 /// The floor, the arena's walls and obstacles, the traces and the robot (omni/view/floor_draw.hpp).
 using omni::view::draw_floor;
 
-/// The side panel at x_px, width_px wide and the window's height: the source's status, the pose,
-/// the scenario list (when scenarios is not null), pause and step, gains, period, teleop speed and
-/// the wheel plots. Sends what the user changes to source. @returns the index of the scenario
+/// The side panel at x_px, width_px wide and the window's height: in a team, the member it shows
+/// (a combo; the choice goes to team and source); the source's status, the shown robot's pose, the
+/// scenario list (when scenarios is not null), pause and step, gains, period, teleop speed and
+/// its wheel plots. Sends what the user changes to source. @returns the index of the scenario
 /// whose "run" was pressed, or -1.
-int draw_panel(float x_px, float width_px, TickSource& source, const ViewState& state,
+int draw_panel(float x_px, float width_px, TickSource& source, TeamView& team,
                PanelValues& values, ScenarioList* scenarios);
 
 /// Writes the window's back buffer (width x height) as a PNG at path and, beside it, path.json with
-/// the robot's pose, its pixel and colour, the projection's parameters, the wall colour, the
-/// selected scenario and the gains the sliders hold, and extra's keys. False if it cannot write.
+/// the shown robot's pose, its pixel and colour, every member's (name, pose, pixel, colour, ticks)
+/// and the ball's (where there is one), the selected member, the projection's parameters, the wall
+/// colour, the selected scenario and the gains the sliders hold, and extra's keys. False if it
+/// cannot write.
 bool write_screenshot(const std::string& path, int width, int height, const Projection& p,
-                      const ViewState& state, const PanelValues& values, const nlohmann::json& extra);
+                      const TeamView& team, const PanelValues& values, const nlohmann::json& extra);
 
 }  // namespace omni::view::app

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # omni-view under Xvfb: it starts, runs a scenario for a few seconds and writes a screenshot; the
 # image is not blank and the robot is drawn where its pose says (the pixel at its projected position
-# has the robot's colour). A user's own scenario file on its own robot file: the list selects it,
+# has the robot's colour). A team's scenario: every member and the ball drawn where they are, each
+# member in its own colour; its world standing for teleop. Two robots on the bus watched at once. A user's own scenario file on its own robot file: the list selects it,
 # the sliders start at that robot's gains, and its arena wall is drawn where the file puts it. Also
 # attached to omni-sim over LCM (real time and lockstep) and replaying an LCM log.
 # Usage: viewer_test.sh BIN_DIR DATA_DIR WORK_DIR   (ctest runs it under unshare -n)
@@ -117,12 +118,125 @@ sleep 0.3
 view --link lcm --name ls --lcm-url "$url" --frames 60 --screenshot "$work/lockstep.png" >"$work/lockstep.log" 2>&1
 check "omni-view steps a lockstep robot" check_image "$work/lockstep.png" 10
 
+# 2c. Several robots on the bus watched at once (--name twice): each drawn in its own colour where
+# its pose says (two omni-sim, real time, started 1.2 m apart).
+printf 'sim:\n  start_pose: {x_m: -0.6, y_m: 0.3, theta_deg: 0}\n' >"$work/left.yaml"
+printf 'sim:\n  start_pose: {x_m: 0.6, y_m: -0.3, theta_deg: 90}\n' >"$work/right.yaml"
+"$bin/omni-sim" --realtime --name left --robot-config "$work/left.yaml" --lcm-url "$url" 2>"$work/omni-sim-left.log" &
+pids+=($!)
+"$bin/omni-sim" --realtime --name right --robot-config "$work/right.yaml" --lcm-url "$url" 2>"$work/omni-sim-right.log" &
+pids+=($!)
+sleep 0.3
+view --link lcm --name left --name right --lcm-url "$url" --no-follow --frames 60 --screenshot "$work/two.png" >"$work/two.log" 2>&1
+check "omni-view --link lcm --name a --name b exits 0" test $? -eq 0
+check "the bus view of two robots shows each in its colour where it is" /usr/bin/python3 - "$work/two.png" <<'PY'
+import json, sys
+import matplotlib.image as mpimg
+png = sys.argv[1]
+img = (mpimg.imread(png)[:, :, :3] * 255).round().astype(int)
+m = json.load(open(png + ".json"))
+p = m["projection"]
+rx, ry, rw, rh = p["region_px"]
+near = lambda c, want: all(abs(int(a) - int(b)) <= 8 for a, b in zip(c, want))
+ms = m["members"]
+assert [x["name"] for x in ms] == ["left", "right"], ms
+assert ms[0]["colour"] != ms[1]["colour"]
+for x, at in zip(ms, [(-0.6, 0.3), (0.6, -0.3)]):
+    assert x["ticks"] > 5, x
+    assert abs(x["pose"][0] - at[0]) < 0.01 and abs(x["pose"][1] - at[1]) < 0.01, x
+    px = int(round(rx + rw / 2 + (x["pose"][0] - p["centre_m"][0]) * p["pixels_per_m"]))
+    py = int(round(ry + rh / 2 - (x["pose"][1] - p["centre_m"][1]) * p["pixels_per_m"]))
+    assert near(img[py, px], x["colour"]), f"{x['name']} at {px},{py} is {list(img[py, px])}, its colour {x['colour']}"
+print(png, [(x["name"], x["ticks"]) for x in ms])
+PY
+
 # 3. A recorded log.
 view --log "$data/fuzz/corpus/fuzz_lcm_log/run.lcmlog" --name r --frames 60 --screenshot "$work/log.png" >"$work/log.log" 2>&1
 check "omni-view --log exits 0" test $? -eq 0
 check "the log view shows the robot" check_image "$work/log.png" 20
 
-# 4. Bad input.
+# 4. A team in one world: every member drawn in its own colour where its pose says, the ball too,
+# and the selected member's on the panel; then the same world standing for teleop (--team).
+cat >"$work/team.yaml" <<'YAML'
+name: trio
+robot: paper
+team:
+  - name: striker
+    start_pose: {x_m: -1.2, y_m: 0, theta_deg: 0}
+    sequence:
+      - {command: body_twist, values: [0.4, 0, 0], until: {duration_s: 1.5}}
+      - {command: stop, until: {duration_s: 600}}
+  - name: keeper
+    start_pose: {x_m: 1.0, y_m: 0.8, theta_deg: 90}
+  - name: wing
+    start_pose: {x_m: 0, y_m: -0.8, theta_deg: 0}
+    sequence:
+      - {command: body_twist, values: [0, 0.3, 0], until: {duration_s: 1}}
+      - {command: stop, until: {duration_s: 600}}
+ball: {x_m: -0.7, y_m: 0}
+sequence:
+  - {command: stop, until: {duration_s: 600}}
+YAML
+check_team() {  # check_team PNG: every member's colour at its pixel, the ball's at its, all apart
+  /usr/bin/python3 - "$1" <<'PY'
+import json, sys
+import matplotlib.image as mpimg
+png = sys.argv[1]
+img = (mpimg.imread(png)[:, :, :3] * 255).round().astype(int)
+m = json.load(open(png + ".json"))
+p = m["projection"]
+rx, ry, rw, rh = p["region_px"]
+def pixel(x, y):  # the projection of docs/viewer.md, worked from its parameters
+    return (int(round(rx + rw / 2 + (x - p["centre_m"][0]) * p["pixels_per_m"])),
+            int(round(ry + rh / 2 - (y - p["centre_m"][1]) * p["pixels_per_m"])))
+near = lambda c, want: all(abs(int(a) - int(b)) <= 8 for a, b in zip(c, want))
+members = m["members"]
+assert len(members) == 3, [x["name"] for x in members]
+assert [x["name"] for x in members] == ["striker", "keeper", "wing"], members
+colours = [tuple(x["colour"]) for x in members]
+assert len(set(colours)) == 3, colours
+for x in members:
+    assert x["ticks"] > 10, x
+    px, py = pixel(x["pose"][0], x["pose"][1])
+    got = img[py, px]
+    assert near(got, x["colour"]), f"{x['name']} at {px},{py} is {list(got)}, its colour {x['colour']}"
+    for other in colours:  # no other member's colour at its centre
+        if other != tuple(x["colour"]):
+            assert not near(got, other), x["name"]
+ball = m.get("ball")
+assert ball, "no ball in the screenshot's record"
+bx, by = pixel(*ball["position"])
+assert near(img[by, bx], ball["colour"]), f"the ball at {bx},{by} is {list(img[by, bx])}, its colour {ball['colour']}"
+print(png, [(x["name"], x["ticks"]) for x in members], "ball", ball["position"])
+PY
+}
+view --sim --scenario "$work/team.yaml" --no-follow --frames 150 --screenshot "$work/team.png" >"$work/team.log" 2>&1
+check "omni-view --sim --scenario TEAM exits 0" test $? -eq 0
+check "the team's screenshot shows every robot and the ball where they are" check_team "$work/team.png"
+check "the team's movers moved, the striker pushed the ball, their true paths are drawn" /usr/bin/python3 -c "
+import json; m = json.load(open('$work/team.png.json')); s, k, w = m['members']
+assert s['pose'][0] > -1.0 and w['pose'][1] > -0.77, (s['pose'], w['pose'])  # omni-bench run: -0.856, -0.714
+assert abs(k['pose'][0] - 1.0) < 1e-3 and abs(k['pose'][1] - 0.8) < 1e-3, k['pose']
+assert m['ball']['position'][0] > -0.65, m['ball']
+assert s['truth_points'] > 10 and s['odometry_points'] > 10 and m['ball']['path_points'] > 2, m
+assert m['selected'] == 0 and m['robot_colour'] == s['colour'], m['selected']"
+view --sim --team "$work/team.yaml" --no-follow --frames 30 --screenshot "$work/stand.png" >"$work/stand.log" 2>&1
+check "omni-view --sim --team FILE exits 0" test $? -eq 0
+check "the standing team's screenshot shows every robot and the ball" check_team "$work/stand.png"
+check "the standing team is at its start poses" /usr/bin/python3 -c "
+import json; m = json.load(open('$work/stand.png.json')); s, k, w = m['members']
+assert abs(s['pose'][0] + 1.2) < 1e-3 and abs(w['pose'][1] + 0.8) < 1e-3, (s['pose'], w['pose'])
+assert abs(m['ball']['position'][0] + 0.7) < 1e-6, m['ball']"
+
+# 5. Bad input.
+check "a scenario over --link lcm is exit 2 saying in process only" bash -c \
+  "timeout 20 '$bin/omni-view' --link lcm --name x --scenario team-cross 2>&1 >/dev/null | grep -q 'in process only'; test \${PIPESTATUS[0]} -eq 2"
+check "--team over --log is exit 2 saying in process only" bash -c \
+  "timeout 20 '$bin/omni-view' --log '$work/team.yaml' --team team-cross 2>&1 >/dev/null | grep -q 'in process only'; test \${PIPESTATUS[0]} -eq 2"
+check "--log with two --name is exit 2" bash -c \
+  "timeout 20 '$bin/omni-view' --log '$work/team.yaml' --name a --name b 2>&1 >/dev/null | grep -q 'one robot'; test \${PIPESTATUS[0]} -eq 2"
+check "--team of a robot's scenario is exit 2 saying it is no team's" bash -c \
+  "timeout 20 '$bin/omni-view' --sim --team fig9-forward 2>&1 >/dev/null | grep -q 'not a team'; test \${PIPESTATUS[0]} -eq 2"
 check "an unknown scenario is exit 2 naming it" bash -c \
   "timeout 20 '$bin/omni-view' --sim --scenario nowhere 2>&1 >/dev/null | grep -q nowhere; test \${PIPESTATUS[0]} -eq 2"
 check "--screenshot without --frames is exit 2" bash -c \
