@@ -324,7 +324,7 @@ class TickSource::PacedTeam final : public bench::TeamWorld {
   }
 
   void step() override {
-    if (!owner_.stop_) {
+    if (!owner_.stop_ && !members_.empty()) {
       std::size_t selected = 0;
       {
         const std::lock_guard<std::mutex> lock(owner_.mutex_);
@@ -336,6 +336,9 @@ class TickSource::PacedTeam final : public bench::TeamWorld {
     }
     world_->step();
     for (std::size_t i = 0; i < members_.size(); ++i) {  // the ticks no run waited for
+      if (!members_[i].link) {
+        continue;
+      }
       const link::TickGate* gate = members_[i].link->tick_gate();
       if (gate != nullptr && gate->ready) {
         link::TickSample t;
@@ -409,6 +412,9 @@ class TickSource::PacedTeam final : public bench::TeamWorld {
       selected = std::min(owner_.member_, members_.size() - 1);
     }
     Member& m = members_[i];
+    if (!m.link) {
+      return;
+    }
     (void)m.link->send(i == selected ? firmware::make_command(firmware::Mode::kBodyTwist, twist[0], twist[1],
                                                               twist[2], ++m.sequence)
                                      : firmware::make_command(firmware::Mode::kStop, 0.0, 0.0, 0.0, ++m.sequence));

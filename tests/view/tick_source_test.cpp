@@ -458,6 +458,35 @@ TEST(TickSourceTest, AWatchListOfARobotTwiceOrOfNoneIsRefused) {
   EXPECT_THROW((void)lcm_robots(bus, {"nobody"}, 0.2, 0.05, plant::RobotConfig{}, "x"), std::runtime_error);
 }
 
+// A member whose case ends first stays in the world, stopped, and its ticks still come: the view
+// draws it as it is until the team's run ends.
+TEST(TickSourceTest, AMemberWhoseCaseEndsFirstStillTicksUntilTheTeamsRunEnds) {
+  const std::string path = ::testing::TempDir() + "omni_view_team_early.yaml";
+  {
+    std::ofstream f(path);
+    f << "name: early\n"
+         "robot: paper\n"
+         "team:\n"
+         "  - name: brief\n"
+         "    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}\n"
+         "    sequence: [{command: stop, until: {duration_s: 0.3}}]\n"
+         "  - name: long\n"
+         "    start_pose: {x_m: 0, y_m: -1, theta_deg: 0}\n"
+         "    sequence: [{command: stop, until: {duration_s: 1.5}}]\n";
+  }
+  TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{200.0});
+  dut.run_team(sim_team(path, ""));
+  std::vector<Tick> ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.result().has_value(); }, 60.0);
+  ASSERT_TRUE(dut.result().has_value());
+  std::erase_if(ticks, [](const Tick& t) { return t.run->members != 2; });  // the teleop robot's, from before
+  const auto brief = of_member(ticks, 0);
+  const auto lasting = of_member(ticks, 1);
+  // 1.5 s of 15 ms ticks: 100 of each, the brief one's past its 0.3 s (20) too.
+  EXPECT_GE(lasting.size(), 100u);
+  EXPECT_GE(brief.size() + 1, lasting.size());
+  EXPECT_NEAR(dut.result()->cases[0].metrics.get("duration_s"), 0.3, 1e-9);  // its case ended at 0.3 s
+}
+
 TEST(TickSourceTest, AScenarioThatIsNoTeamsIsRefusedAsATeam) {
   EXPECT_THROW((void)sim_team("fig9-forward", ""), std::invalid_argument);
 }
