@@ -349,10 +349,15 @@ TEST(TickSourceTest, ATeamRunsToOmniBenchsNumbersThenStandsForTeleopOfTheSelecte
   for (const Tick& t : ticks) {
     view.on_tick(t);
   }
-  const Pose2 sw0 = view.member(1).robot_pose();
-  const Pose2 n0 = view.member(0).robot_pose();
   dut.select_member(1);
   dut.teleop(-0.4, 0.0, 0.0);
+  // The world stood at 1000 x real time while the test looked: what it queued until now is taken
+  // first, so that the ticks below all come after the teleop.
+  for (const Tick& t : dut.take()) {
+    view.on_tick(t);
+  }
+  const Pose2 sw0 = view.member(1).robot_pose();
+  const Pose2 n0 = view.member(0).robot_pose();
   const auto more = take_until(dut, [](const std::vector<Tick>& t) { return t.size() >= 3 * 120; }, 30.0);
   for (const Tick& t : more) {
     view.on_tick(t);
