@@ -138,7 +138,15 @@ void SerialBridge::on_bytes(const std::uint8_t* data, long n) {
       server_.new_epoch();
       have_time_ = false;
       wraps_ = 0;
+      kicks_ = 0;
+      last_kick_bits_ = 0;
     }
+    // The frame carries the kicks modulo 16 (docs/serial-protocol.md): count them on. A kicker
+    // fires at most once a recharge time, so 16 cannot pass between two frames that arrive.
+    const auto bits = static_cast<std::uint16_t>(t.kicks & 15U);
+    kicks_ = static_cast<std::uint16_t>(kicks_ + ((bits - last_kick_bits_) & 15U));
+    last_kick_bits_ = bits;
+    t.kicks = kicks_;
     // The firmware's clock is 32 bits of microseconds: unwrap it.
     if (have_time_ && t.time_us < last_time_us_) {
       ++wraps_;

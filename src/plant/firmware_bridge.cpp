@@ -109,6 +109,9 @@ void check_firmware_config(const firmware::FirmwareConfig<double>& fw,
     case E::kMaxWheelSpeed:
       value = s.max_wheel_speed_rad_s;
       break;
+    case E::kKickRecharge:
+      value = fw.kick_recharge_s;  // the robot file's kicker.recharge_s, checked there first
+      break;
     case E::kTwistMap:
     case E::kOdometryMap:
     case E::kMotion:

@@ -272,6 +272,8 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
        [](Core::Config& c, double v) { c.command_timeout_s = v; }},
       {kMaxWheelSpeedRule, FirmwareConfigError::kMaxWheelSpeed,
        [](Core::Config& c, double v) { c.max_wheel_speed_rad_s = v; }},
+      {kKickRechargeRule, FirmwareConfigError::kKickRecharge,
+       [](Core::Config& c, double v) { c.kick_recharge_s = v; }},
   };
   const auto check_with = [](const Case& k, double v) {
     Core::Config c = testing::paper_config();
@@ -300,6 +302,79 @@ TEST(FirmwareCoreTest, EachRuleStatesTheRangeThatCheckEnforces) {
   EXPECT_FALSE(dut.set_period(std::nextafter(kPeriodRule.hi, INFINITY)));
   EXPECT_TRUE(dut.set_gains(kKpRule.hi, kKiRule.hi));
   EXPECT_FALSE(dut.set_gains(kKpRule.hi, std::nextafter(kKiRule.hi, INFINITY)));
+}
+
+// A command with a kick request fires the kicker at the next tick (charged from the start), then no
+// more until kick_recharge_s has passed, however many requests come; telemetry says which.
+TEST(FirmwareCoreTest, AKickFiresWhenChargedAndTheRechargeTimeLimitsTheRate) {
+  FakeHal hal;
+  Core::Config config = testing::paper_config();
+  config.kick_recharge_s = 0.1;  // 100 ms: 6.67 periods of 15 ms
+  Core dut(config, hal);
+  tick(dut, hal);
+  EXPECT_EQ(dut.telemetry().kicker, KickerState::kReady);
+  EXPECT_EQ(dut.telemetry().kicks, 0u);
+  Command<double> kick = command(Mode::kStop, 0.0, 0.0, 0.0, 2);
+  kick.kick = true;
+  ASSERT_EQ(dut.on_command(kick), CommandStatus::kAccepted);
+  tick(dut, hal);  // t = 30 ms: fires
+  EXPECT_EQ(dut.telemetry().kicks, 1u);
+  EXPECT_EQ(dut.telemetry().kicker, KickerState::kCharging);
+  std::vector<uint32_t> fired_at_us;
+  uint16_t kicks = dut.telemetry().kicks;
+  for (int k = 0; k < 30; ++k) {  // the request holds (resent every tick), to t = 480 ms
+    kick.sequence = 3 + static_cast<uint32_t>(k);
+    (void)dut.on_command(kick);
+    tick(dut, hal);
+    if (dut.telemetry().kicks != kicks) {
+      fired_at_us.push_back(hal.now_us);
+      kicks = dut.telemetry().kicks;
+    }
+  }
+  // The first tick 100 ms or more after 30 ms is at 135 ms (30 + 7 x 15), then 240, 345, 450.
+  EXPECT_EQ(fired_at_us, (std::vector<uint32_t>{135000u, 240000u, 345000u, 450000u}));
+  EXPECT_EQ(dut.telemetry().kicks, 5u);
+  (void)dut.on_command(command(Mode::kStop, 0.0, 0.0, 0.0, 99));  // no request: it charges and waits
+  for (int k = 0; k < 10; ++k) {
+    tick(dut, hal);
+  }
+  EXPECT_EQ(dut.telemetry().kicks, 5u);
+  EXPECT_EQ(dut.telemetry().kicker, KickerState::kReady);
+}
+
+TEST(FirmwareCoreTest, AKickRequestIsIgnoredWithoutAKickerOrOnceTheWatchdogTripped) {
+  FakeHal hal;
+  Core dut(testing::paper_config(), hal);  // kick_recharge_s 0: no kicker
+  Command<double> kick = command(Mode::kBodyTwist, 0.1, 0.0, 0.0);
+  kick.kick = true;
+  (void)dut.on_command(kick);
+  for (int k = 0; k < 5; ++k) {
+    tick(dut, hal);
+  }
+  EXPECT_EQ(dut.telemetry().kicker, KickerState::kNone);
+  EXPECT_EQ(dut.telemetry().kicks, 0u);
+
+  FakeHal hal2;
+  Core::Config config = testing::paper_config();
+  config.kick_recharge_s = 0.1;
+  Core fitted(config, hal2);
+  (void)fitted.on_command(command(Mode::kStop, 0.0, 0.0, 0.0));
+  for (int k = 0; k < 34; ++k) {  // 510 ms without a command: the watchdog (0.5 s) trips
+    tick(fitted, hal2);
+  }
+  ASSERT_TRUE(fitted.telemetry().watchdog_tripped);
+  Command<double> late = kick;
+  late.sequence = 7;
+  (void)fitted.on_command(late);  // clears the watchdog: this one fires
+  tick(fitted, hal2);
+  EXPECT_EQ(fitted.telemetry().kicks, 1u);
+  for (int k = 0; k < 50; ++k) {  // the request holds, no command comes: the watchdog trips again
+    tick(fitted, hal2);
+  }
+  EXPECT_TRUE(fitted.telemetry().watchdog_tripped);
+  // Fired 15 ms after the command, then every 7 ticks (105 ms): 120, 225, 330, 435 ms; the
+  // watchdog trips at 510 ms (0.5 s, 34 ticks), before 540.
+  EXPECT_EQ(fitted.telemetry().kicks, 5u);
 }
 
 TEST(FirmwareCoreTest, ANewPeriodTakesEffectAndAnAbsurdOneIsRefused) {

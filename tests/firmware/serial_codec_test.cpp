@@ -96,6 +96,51 @@ TEST(SerialCodecTest, CommandAndTelemetryRoundTripThroughTheDecoder) {
   EXPECT_EQ(dut.errors(), 0u);
 }
 
+// A kick request adds a flags byte (18 bytes of payload); a command without one keeps the 17-byte
+// frame, byte for byte. Telemetry carries the kicker's state and its kicks modulo 16 in the flags.
+TEST(SerialCodecTest, AKickRequestAndTheKickerStateCrossTheWire) {
+  Command<double> c = make_command(Mode::kBodyTwist, -0.5, 0.0, 0.0, 9u);
+  uint8_t plain[kMaxEncoded];
+  const int n_plain = encode_command(c, plain);
+  c.kick = true;
+  uint8_t wire[kMaxEncoded];
+  const int n = encode_command(c, wire);
+  FrameDecoder dut;
+  bool done = false;
+  for (int i = 0; i < n; ++i) {
+    done = dut.feed(wire[i]);
+  }
+  ASSERT_TRUE(done);
+  EXPECT_EQ(dut.payload_size(), kKickCommandPayload);
+  Command<double> back;
+  ASSERT_TRUE(decode_command(dut.payload(), dut.payload_size(), back));
+  EXPECT_TRUE(back.kick);
+  EXPECT_EQ(back.values[0], -0.5);
+  for (int i = 0; i < n_plain; ++i) {
+    done = dut.feed(plain[i]);
+  }
+  ASSERT_TRUE(done);
+  EXPECT_EQ(dut.payload_size(), kCommandPayload);
+  ASSERT_TRUE(decode_command(dut.payload(), dut.payload_size(), back));
+  EXPECT_FALSE(back.kick);
+
+  Telemetry<double> t;
+  t.watchdog_tripped = true;
+  t.kicker = KickerState::kCharging;
+  t.kicks = 35;  // 35 mod 16 = 3 on the wire
+  const int m = encode_telemetry(t, wire);
+  for (int i = 0; i < m; ++i) {
+    done = dut.feed(wire[i]);
+  }
+  ASSERT_TRUE(done);
+  EXPECT_EQ(dut.payload_size(), kBaseTelemetryPayload);
+  Telemetry<double> tb;
+  ASSERT_TRUE(decode_telemetry(dut.payload(), dut.payload_size(), tb));
+  EXPECT_TRUE(tb.watchdog_tripped);
+  EXPECT_EQ(tb.kicker, KickerState::kCharging);
+  EXPECT_EQ(tb.kicks, 3u);
+}
+
 TEST(SerialCodecTest, DecoderResynchronisesAfterGarbageAndCountsCorruptFrames) {
   uint8_t frame[kMaxEncoded];
   const int n = encode_params(0.1f, 0.3f, frame);

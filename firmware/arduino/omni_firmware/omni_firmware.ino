@@ -59,6 +59,9 @@ ArduinoHal g_hal;
 fw::FirmwareCore<float, ArduinoHal>* g_core = nullptr;
 fw::serial::FrameDecoder g_decoder;
 uint8_t g_frame[fw::serial::kMaxEncoded];
+uint16_t g_kicks = 0;          // the firmware's kicks the solenoid has struck
+bool g_kicking = false;        // the solenoid is on ...
+unsigned long g_kick_us = 0;   // ... since then
 
 }  // namespace
 
@@ -73,6 +76,8 @@ void setup() {
     pinMode(pins::kEnable[i], OUTPUT);
     digitalWrite(pins::kEnable[i], HIGH);
   }
+  pinMode(pins::kKicker, OUTPUT);
+  digitalWrite(pins::kKicker, LOW);
   attachInterrupt(digitalPinToInterrupt(pins::kEncoderA[0]), on_edge_0, RISING);
   attachInterrupt(digitalPinToInterrupt(pins::kEncoderA[1]), on_edge_1, RISING);
   attachInterrupt(digitalPinToInterrupt(pins::kEncoderA[2]), on_edge_2, RISING);
@@ -104,5 +109,16 @@ void loop() {
     const int n = fw::serial::encode_telemetry(g_core->telemetry(), g_frame);
     Serial.write(g_frame, static_cast<size_t>(n));
     g_core->finish_tick();  // the odometry's step and the tracker: after the frame is on its way
+    // The firmware fired its kicker at this tick (its kicks moved on): the solenoid's pulse.
+    if (g_core->telemetry().kicks != g_kicks) {
+      g_kicks = g_core->telemetry().kicks;
+      digitalWrite(pins::kKicker, HIGH);
+      g_kicking = true;
+      g_kick_us = micros();
+    }
+  }
+  if (g_kicking && micros() - g_kick_us >= pins::kKickPulseUs) {
+    digitalWrite(pins::kKicker, LOW);
+    g_kicking = false;
   }
 }

@@ -24,6 +24,11 @@ static const uint8_t kEnable[3] = {22, 24, 26};
 static const uint8_t kBattery = A0;
 static const float kBatteryScale = 5.0f / 1023.0f * 3.0f;
 
+// Kicker: the gate of the solenoid's MOSFET, high for kKickPulseUs when the firmware fires
+// (robot.hpp's kick_recharge_s above 0; without a kicker the pin stays low).
+static const uint8_t kKicker = 30;
+static const unsigned long kKickPulseUs = 10000;
+
 static const unsigned long kBaud = 115200;
 
 }  // namespace pins

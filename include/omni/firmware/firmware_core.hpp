@@ -41,6 +41,7 @@ enum class FirmwareConfigError : uint8_t {
   kTwistMap,
   kOdometryMap,
   kMotion,
+  kKickRecharge,
 };
 
 /// What a rule allows: a finite number, a whole number, or something else said in words.
@@ -85,6 +86,11 @@ constexpr FieldRule kMotionRule = {"motion", RuleKind::kOther, 0.0, 0.0, false, 
                                    "lead and replanning threshold finite and not negative, and "
                                    "each gain times the period at most 1"};
 
+/// The kicker's recharge time: 0 for a robot without a kicker, else how long after a kick the
+/// firmware fires no other (the solenoid's capacitor charging).
+constexpr FieldRule kKickRechargeRule = {"kicker.recharge_s", RuleKind::kNumber, 0.0, 60.0, false,
+                                         "s", "0: no kicker"};
+
 /// True when value keeps a kNumber or kWholeNumber rule's range (and is finite).
 template <typename Scalar>
 inline bool obeys(const FieldRule& rule, Scalar value) {
@@ -117,6 +123,8 @@ inline FieldRule rule_of(FirmwareConfigError error) {
       return kOdometryMapRule;
     case FirmwareConfigError::kMotion:
       return kMotionRule;
+    case FirmwareConfigError::kKickRecharge:
+      return kKickRechargeRule;
   }
   const FieldRule valid = {"", RuleKind::kOther, 0.0, 0.0, false, "", "valid"};
   return valid;
@@ -140,6 +148,10 @@ struct FirmwareConfig {
   /// refuses motion modes.
   motion::FollowerConfig<Scalar> motion = {{Scalar(0), Scalar(0), Scalar(0), Scalar(0)},
                                            {Scalar(0), Scalar(0)}, Scalar(0), Scalar(0), Scalar(0)};
+  /// The kicker (kKickRechargeRule): 0, none fitted (kick requests are ignored); else the time
+  /// after a kick before the next may fire, s. Last, so that the fields before it keep their
+  /// places in the sketch's RAM (omni::avr reads them there).
+  Scalar kick_recharge_s = Scalar(0);
 };
 
 /// True when a motion config is all zero: motion modes off.
@@ -216,6 +228,9 @@ class FirmwareCore {
     if (!motion_off(c.motion) && !motion_valid(c.motion, c.period_s)) {
       return FirmwareConfigError::kMotion;
     }
+    if (!obeys(kKickRechargeRule, c.kick_recharge_s)) {
+      return FirmwareConfigError::kKickRecharge;
+    }
     return FirmwareConfigError::kNone;
   }
 
@@ -229,6 +244,7 @@ class FirmwareCore {
         wheels_(wheels),
         period_us_(static_cast<uint32_t>(config.period_s * Scalar(1e6) + Scalar(0.5))),
         timeout_us_(static_cast<uint32_t>(config.command_timeout_s * Scalar(1e6) + Scalar(0.5))),
+        kick_recharge_us_(static_cast<uint32_t>(config.kick_recharge_s * Scalar(1e6) + Scalar(0.5))),
         pi_{VelocityPi<Scalar>(pi_config(config)), VelocityPi<Scalar>(pi_config(config)),
             VelocityPi<Scalar>(pi_config(config))},
         estimator_{SpeedEstimator<Scalar>(config.counts_per_rev, config.period_s),
@@ -418,6 +434,7 @@ class FirmwareCore {
       last_clamped_sequence_ = command_.sequence;
     }
     hal_.write_pwm(pwm);
+    run_kicker(now);
     // After the PWM is out, so that its trigonometry does not delay it; outside a motion mode not
     // before the telemetry is out either (finish_tick()).
     for (int i = 0; i < kWheels; ++i) {
@@ -679,6 +696,26 @@ class FirmwareCore {
     held_twist_[2] = Scalar(0);
   }
 
+  // The kicker, after the PWM is out: fires at this tick when the command in force asks for a kick
+  // (and the watchdog has not tripped) and it is charged: kick_recharge_us_ or more since the last
+  // kick (charged from the start). The host or the sketch sees the kick as telemetry's kicks
+  // moving on, and strikes (the plant's impulse, the sketch's solenoid pin).
+  void run_kicker(uint32_t now) {
+    if (kick_recharge_us_ == 0) {
+      telemetry_.kicker = KickerState::kNone;
+      return;
+    }
+    if (!kick_charged_ && static_cast<uint32_t>(now - last_kick_us_) >= kick_recharge_us_) {
+      kick_charged_ = true;  // latched: the clock's wrap cannot uncharge it
+    }
+    if (kick_charged_ && command_.kick && !telemetry_.watchdog_tripped) {
+      ++telemetry_.kicks;
+      kick_charged_ = false;
+      last_kick_us_ = now;
+    }
+    telemetry_.kicker = kick_charged_ ? KickerState::kReady : KickerState::kCharging;
+  }
+
   void report_idle() {
     for (int i = 0; i < 3; ++i) {
       telemetry_.reference[i] = telemetry_.pose[i];
@@ -692,6 +729,7 @@ class FirmwareCore {
   WheelController<Scalar>* wheels_;  // 0: the built-in PI
   uint32_t period_us_;
   uint32_t timeout_us_;
+  uint32_t kick_recharge_us_;  // 0: no kicker
   VelocityPi<Scalar> pi_[kWheels];
   SpeedEstimator<Scalar> estimator_[kWheels];
   Command<Scalar> command_;
@@ -714,6 +752,8 @@ class FirmwareCore {
   bool odometry_on_ = false;               // from the first pose message on: the odometry's frame
   bool twist_pending_ = false;             // the tracker's twist for the next tick is still to come
   Scalar pending_t_s_ = Scalar(0);         // at this time into the plan
+  bool kick_charged_ = true;               // the kicker may fire
+  uint32_t last_kick_us_ = 0;              // when it last fired
 };
 
 }  // namespace firmware

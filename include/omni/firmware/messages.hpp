@@ -50,6 +50,13 @@ enum class MotionState : uint8_t {
   kNoPlan = 3,     ///< the command could not be planned: the robot holds the pose it had
 };
 
+/// Where a robot's kicker is, as telemetry reports it.
+enum class KickerState : uint8_t {
+  kNone = 0,      ///< no kicker fitted (FirmwareConfig::kick_recharge_s 0)
+  kCharging = 1,  ///< fired less than kick_recharge_s ago: a kick request waits
+  kReady = 2,     ///< charged: a kick request fires at the next tick
+};
+
 /// One command. It takes effect at the next firmware tick and holds until the next command or
 /// until the watchdog trips.
 template <typename Scalar>
@@ -57,6 +64,9 @@ struct Command {
   Mode mode = Mode::kStop;
   Scalar values[kWheels] = {Scalar(0), Scalar(0), Scalar(0)};
   uint32_t sequence = 0;  ///< chosen by the sender, echoed in telemetry
+  /// A kick request, beside the mode: while a command with it holds, the firmware fires the
+  /// kicker at each tick it finds it charged (none fitted: ignored). Any mode may carry it.
+  bool kick = false;
 };
 
 /// A command from its mode, three values and a sequence number.
@@ -104,6 +114,8 @@ struct Telemetry {
   Scalar reference[3] = {Scalar(0), Scalar(0), Scalar(0)};
   MotionState motion_state = MotionState::kIdle;
   uint16_t replans = 0;                 ///< the motion mode's plans made again from the pose
+  KickerState kicker = KickerState::kNone;  ///< after the tick's kick, if it fired one
+  uint16_t kicks = 0;                   ///< running count of kicks fired (one at this tick: +1)
 };
 
 }  // namespace firmware

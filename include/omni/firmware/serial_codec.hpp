@@ -28,6 +28,7 @@ static const int kMaxPayload = 96;              ///< bytes
 static const int kMaxFrame = kMaxPayload + 4;   ///< id, length, payload, CRC
 static const int kMaxEncoded = kMaxFrame + kMaxFrame / 254 + 2;  ///< COBS overhead and delimiter
 static const int kCommandPayload = 17;          ///< mode u8, sequence u32, 3 x f32
+static const int kKickCommandPayload = 18;      ///< then flags u8 (bit 0: kick), when it asks one
 static const int kTelemetryPayload = 91;        ///< in a motion mode: kBaseTelemetryPayload, then
                                                 ///< pose and reference 6 x f32, motion u8, replans u16
 static const int kBaseTelemetryPayload = 64;    ///< outside the motion modes
@@ -152,19 +153,24 @@ inline int encode_frame(MessageId id, const uint8_t* payload, int n, uint8_t* ou
 /// Command payload.
 template <typename Scalar>
 inline int encode_command(const Command<Scalar>& c, uint8_t* out) {
-  uint8_t payload[kCommandPayload];
+  uint8_t payload[kKickCommandPayload];
   uint8_t* p = payload;
   put_u8(p, static_cast<uint8_t>(c.mode));
   put_u32(p, c.sequence);
   for (int i = 0; i < kWheels; ++i) {
     put_f32(p, static_cast<float>(c.values[i]));
   }
-  return encode_frame(MessageId::kCommand, payload, kCommandPayload, out);
+  // A command without a kick keeps the 17-byte frame: the wire (and a board's timing) as before.
+  if (!c.kick) {
+    return encode_frame(MessageId::kCommand, payload, kCommandPayload, out);
+  }
+  put_u8(p, 1);
+  return encode_frame(MessageId::kCommand, payload, kKickCommandPayload, out);
 }
 
 template <typename Scalar>
 inline bool decode_command(const uint8_t* payload, int n, Command<Scalar>& c) {
-  if (n != kCommandPayload) {
+  if (n != kCommandPayload && n != kKickCommandPayload) {
     return false;
   }
   const uint8_t* p = payload;
@@ -177,6 +183,7 @@ inline bool decode_command(const uint8_t* payload, int n, Command<Scalar>& c) {
   for (int i = 0; i < kWheels; ++i) {
     c.values[i] = static_cast<Scalar>(get_f32(p));
   }
+  c.kick = n == kKickCommandPayload && (get_u8(p) & 1U) != 0;
   return true;
 }
 
@@ -201,7 +208,11 @@ inline int encode_telemetry(const Telemetry<Scalar>& t, uint8_t* out) {
   }
   put_f32(p, static_cast<float>(t.battery_v));
   put_u8(p, static_cast<uint8_t>(t.mode));
-  put_u8(p, t.watchdog_tripped ? 1 : 0);
+  // flags: bit 0 the watchdog, bits 1-2 the kicker's state, bits 4-7 its kicks modulo 16 (a robot
+  // without a kicker sends 0 there: its frames as before).
+  put_u8(p, static_cast<uint8_t>((t.watchdog_tripped ? 1U : 0U) |
+                                 ((static_cast<uint32_t>(t.kicker) & 3U) << 1U) |
+                                 ((static_cast<uint32_t>(t.kicks) & 15U) << 4U)));
   put_u32(p, t.command_sequence);
   put_u16(p, t.commands_clamped);
   put_u16(p, t.commands_rejected);
@@ -246,7 +257,12 @@ inline bool decode_telemetry(const uint8_t* payload, int n, Telemetry<Scalar>& t
   t.battery_v = static_cast<Scalar>(get_f32(p));
   const uint8_t mode = get_u8(p);
   t.mode = is_valid_mode(mode) ? static_cast<Mode>(mode) : Mode::kStop;
-  t.watchdog_tripped = get_u8(p) != 0;
+  const uint8_t flags = get_u8(p);
+  t.watchdog_tripped = (flags & 1U) != 0;
+  const uint8_t kicker = static_cast<uint8_t>((flags >> 1U) & 3U);
+  t.kicker = kicker <= static_cast<uint8_t>(KickerState::kReady) ? static_cast<KickerState>(kicker)
+                                                                 : KickerState::kNone;
+  t.kicks = static_cast<uint16_t>(flags >> 4U);  // modulo 16: a reader that keeps count unwraps it
   t.command_sequence = get_u32(p);
   t.commands_clamped = get_u16(p);
   t.commands_rejected = get_u16(p);

@@ -87,6 +87,8 @@ class SerialBridge final : private RobotBackend {
   std::uint32_t last_time_us_ = 0;
   std::uint32_t last_sequence_ = 0;
   std::int64_t wraps_ = 0;
+  std::uint16_t kicks_ = 0;           // the firmware's kicks, counted on from the frames' 4 bits
+  std::uint16_t last_kick_bits_ = 0;  // the last frame's
   std::int32_t reconnects_ = 0;
   bool ever_open_ = false;
   std::chrono::steady_clock::time_point next_status_ = std::chrono::steady_clock::now();
