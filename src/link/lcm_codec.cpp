@@ -20,6 +20,7 @@ omni::command_t encode_command(const Command& command, std::int64_t utime, std::
   for (int i = 0; i < 3; ++i) {
     m.values[i] = command.values[i];
   }
+  m.kick = command.kick;
   return m;
 }
 
@@ -32,6 +33,7 @@ bool decode_command(const omni::command_t& m, Command& out) {
   for (int i = 0; i < 3; ++i) {
     out.values[i] = m.values[i];
   }
+  out.kick = m.kick;
   return true;
 }
 
@@ -58,6 +60,8 @@ omni::telemetry_t encode_telemetry(const Telemetry& t, std::int64_t utime, std::
   }
   m.motion_state = static_cast<std::int8_t>(t.motion_state);
   m.replans = t.replans;
+  m.kicker = static_cast<std::int8_t>(t.kicker);
+  m.kicks = t.kicks;
   return m;
 }
 
@@ -88,6 +92,10 @@ Telemetry decode_telemetry(const omni::telemetry_t& m) {
                        ? static_cast<firmware::MotionState>(m.motion_state)
                        : firmware::MotionState::kIdle;
   t.replans = static_cast<std::uint16_t>(m.replans);
+  t.kicker = m.kicker >= 0 && m.kicker <= static_cast<std::int8_t>(firmware::KickerState::kReady)
+                 ? static_cast<firmware::KickerState>(m.kicker)
+                 : firmware::KickerState::kNone;
+  t.kicks = static_cast<std::uint16_t>(m.kicks);
   return t;
 }
 

@@ -60,12 +60,14 @@ TEST(LcmCodecTest, CommandRoundTripsThroughMemq) {
   for (int k = 0; k < 200; ++k) {
     Command c = firmware::make_command(static_cast<firmware::Mode>(k % 8), odd_double(rng),
                                        odd_double(rng), odd_double(rng), static_cast<std::uint32_t>(k * 7919));
+    c.kick = (k % 3) == 0;
     const omni::command_t wire = through_lcm(encode_command(c, 123456789012LL + k));
     EXPECT_EQ(wire.utime, 123456789012LL + k);
     Command back;
     ASSERT_TRUE(decode_command(wire, back));
     EXPECT_EQ(back.mode, c.mode);
     EXPECT_EQ(back.sequence, c.sequence);
+    EXPECT_EQ(back.kick, c.kick);
     for (int i = 0; i < 3; ++i) {
       EXPECT_TRUE(same_bits(back.values[i], c.values[i])) << back.values[i] << " vs " << c.values[i];
     }
@@ -96,6 +98,8 @@ TEST(LcmCodecTest, TelemetryRoundTripsThroughMemq) {
     }
     t.motion_state = static_cast<firmware::MotionState>(k % 4);
     t.replans = static_cast<std::uint16_t>(65535 - k);
+    t.kicker = static_cast<firmware::KickerState>(k % 3);
+    t.kicks = static_cast<std::uint16_t>(65535 - 3 * k);
     const Telemetry back = decode_telemetry(through_lcm(encode_telemetry(t, k * 15000LL)));
     EXPECT_EQ(back.time_us, t.time_us);
     EXPECT_EQ(back.sequence, t.sequence);
@@ -117,6 +121,8 @@ TEST(LcmCodecTest, TelemetryRoundTripsThroughMemq) {
     }
     EXPECT_EQ(back.motion_state, t.motion_state);
     EXPECT_EQ(back.replans, t.replans);
+    EXPECT_EQ(back.kicker, t.kicker);
+    EXPECT_EQ(back.kicks, t.kicks);
   }
 }
 
