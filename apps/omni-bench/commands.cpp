@@ -850,6 +850,9 @@ int sketch_config_command(const SketchConfigArgs& args) {
   h += "  c.motion.lead_s = " + float_literal(f.lead_s) + ";\n";
   h += "  c.motion.replan_threshold_m = " + float_literal(f.replan_threshold_m) + ";\n";
   h += "  c.motion.period_s = " + float_literal(f.period_s) + ";\n";
+  if (c.kicker) {  // else 0, no kicker: a robot without one writes as before
+    h += "  c.kick_recharge_s = " + float_literal(c.kicker->recharge_s) + ";  // the kicker's\n";
+  }
   h += "  return c;\n}\n\n}  // namespace robot\n";
   if (args.out.empty()) {
     std::cout << h;

@@ -20,8 +20,8 @@ bool near(double a, double b) { return std::abs(a - b) <= kFloatTol * std::max(1
 
 // sizeof(FirmwareConfig<float>) under avr-gcc (byte-aligned): six floats, a bool and an int16
 // (27 bytes), the twist map (36: 63), the odometry map (36: 99), the FollowerConfig's nine floats
-// (36: 135).
-constexpr std::size_t kConfigBytes = 6 * 4 + 1 + 2 + 9 * 4 + 9 * 4 + 9 * 4;
+// (36: 135), the kicker's recharge time (4: 139).
+constexpr std::size_t kConfigBytes = 6 * 4 + 1 + 2 + 9 * 4 + 9 * 4 + 9 * 4 + 4;
 
 }  // namespace
 
@@ -43,6 +43,10 @@ std::vector<std::string> sketch_differences(const plant::RobotConfig& config,
   }
   if (!near(config.firmware.command_timeout_s, sketch.command_timeout_s)) {
     differ("firmware.command_timeout_s", config.firmware.command_timeout_s, sketch.command_timeout_s);
+  }
+  if (const double recharge = config.kicker ? config.kicker->recharge_s : 0.0;
+      !near(recharge, sketch.kick_recharge_s)) {
+    differ("kicker.recharge_s", recharge, sketch.kick_recharge_s);
   }
   if (!near(config.firmware.max_wheel_speed_rad_s, sketch.max_wheel_speed_rad_s)) {
     differ("firmware.max_wheel_speed_rad_s", config.firmware.max_wheel_speed_rad_s,
@@ -165,6 +169,7 @@ std::optional<firmware::FirmwareConfig<float>> read_firmware_config(const AvrBoa
   c.motion.lead_s = f32();
   c.motion.replan_threshold_m = f32();
   c.motion.period_s = f32();
+  c.kick_recharge_s = f32();
   return c;
 }
 

@@ -109,6 +109,7 @@ void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
   std::vector<std::string>* defaulted = &file.defaulted_keys;
   std::vector<std::string> top = {"name"};
   plant::for_each_section([&top](const auto& section) { top.emplace_back(section.key); });
+  top.emplace_back(plant::kKickerSectionKey);
   r.expect_map(root, "", top);
   if (root["name"]) {
     r.text(root, "", "name", c.name);
@@ -127,6 +128,12 @@ void read_config(Reader& r, const YAML::Node& root, RobotFile& file) {
       detail::record_defaults(section.key, table(section), defaulted);
     }
   });
+  // The kicker is a part a robot has or has not: a section left out is no kicker, not defaults.
+  if (const YAML::Node n = root[plant::kKickerSectionKey]) {
+    c.kicker.emplace();
+    detail::read_fields(r, n, plant::kKickerSectionKey, *c.kicker,
+                        plant::fields_of<plant::KickerConfig>(), defaulted);
+  }
   if (const YAML::Node motor = root["motor"]) {
     read_datasheet(r, motor, file);
   }
@@ -180,6 +187,11 @@ std::string write_robot(const RobotConfig& c, const std::set<std::string>& defau
     detail::write_fields(y, c.*section.member, defaults.*section.member, table(section),
                          section.key, "  ", defaulted, replaced, notes);
   });
+  if (c.kicker) {
+    y << plant::kKickerSectionKey << ":\n";
+    detail::write_fields(y, *c.kicker, plant::KickerConfig{}, plant::fields_of<plant::KickerConfig>(),
+                         plant::kKickerSectionKey, "  ", defaulted, replaced, notes);
+  }
   return y.str();
 }
 
@@ -293,6 +305,9 @@ std::string robot_keys_markdown() {
                        plant::fields_of<plant::MotorDatasheet>());
     }
   });
+  out << "| **" << plant::kKickerSectionKey << "** | | | | " << plant::kKickerSectionDoc << " |\n";
+  detail::doc_rows(out, plant::kKickerSectionKey, plant::KickerConfig{},
+                   plant::fields_of<plant::KickerConfig>());
   return out.str();
 }
 

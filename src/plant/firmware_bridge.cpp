@@ -55,6 +55,7 @@ firmware::FirmwareConfig<double> make_firmware_config(const RobotConfig& c,
     }
   }
   fw.motion = c.motion.follower<double>(fw.period_s);
+  fw.kick_recharge_s = c.kicker ? c.kicker->recharge_s : 0.0;
   return fw;
 }
 

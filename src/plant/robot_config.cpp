@@ -108,6 +108,9 @@ int RobotConfig::steps_per_tick() const noexcept {
 void validate(const RobotConfig& c) {
   validate(c.geometry);  // core's rules, which the geometry table states
   for_each_section([&c](const auto& section) { check_fields(section.key, c.*section.member); });
+  if (c.kicker) {
+    check_fields(kKickerSectionKey, *c.kicker);
+  }
 
   // Rules across fields.
   for (std::size_t i = 0; i < c.chassis.com_offset_m.size(); ++i) {

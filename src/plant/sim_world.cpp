@@ -1,6 +1,7 @@
 #include "omni/plant/sim_world.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <utility>
 
@@ -182,8 +183,11 @@ void SimWorld::step() {
   due_.clear();
   for (const Member& m : robots_) {
     m.robot->plant_->end_step();
-    if (m.robot->finish_step() && *m.on_tick) {
-      due_.push_back(m.on_tick);
+    if (m.robot->finish_step()) {
+      strike(*m.robot);
+      if (*m.on_tick) {
+        due_.push_back(m.on_tick);
+      }
     }
   }
   // The callbacks may add and remove robots: they run after the step, from a list of their own.
@@ -198,6 +202,39 @@ void SimWorld::step() {
   }
   due.clear();
   due_.swap(due);  // keeps the capacity
+}
+
+void SimWorld::strike(SimRobot& robot) {
+  const std::uint16_t kicks = robot.telemetry().kicks;
+  if (kicks == robot.kicks_struck_) {
+    return;
+  }
+  robot.kicks_struck_ = kicks;
+  const std::optional<KickerConfig>& kicker = robot.config().kicker;
+  if (!kicker) {
+    return;
+  }
+  b2Body* chassis = robot.plant_->chassis_;
+  const Pose2 X_WB = robot.plant_->pose();
+  const double front_x = -std::cos(X_WB.theta);  // -x_B in the world frame: the robot's front
+  const double front_y = -std::sin(X_WB.theta);
+  for (const std::unique_ptr<Ball>& ball : balls_) {
+    const double dx = ball->x_m() - X_WB.x;
+    const double dy = ball->y_m() - X_WB.y;
+    const double ahead = dx * front_x + dy * front_y;    // along -x_B
+    const double across = -dx * front_y + dy * front_x;  // along y_B, up to its sign
+    const double reach = robot.config().chassis.collision_radius_m + ball->config().radius_m +
+                         kicker->reach_m;
+    if (!(ahead > 0.0 && ahead <= reach && std::abs(across) <= 0.5 * kicker->width_m)) {
+      continue;
+    }
+    const auto j_x = static_cast<float>(kicker->impulse_n_s * front_x);
+    const auto j_y = static_cast<float>(kicker->impulse_n_s * front_y);
+    ball->body_->ApplyLinearImpulseToCenter(b2Vec2(j_x, j_y), true);
+    chassis->ApplyLinearImpulse(b2Vec2(-j_x, -j_y), ball->body_->GetPosition(), true);
+    ++ball->kicks_;
+    return;  // one plunger strikes one ball
+  }
 }
 
 SimWorld& SimWorldPool::world_for(const RobotConfig& config) {

@@ -343,6 +343,45 @@ TEST(RobotFileTest, TheDocsKeyTableIsTheFieldTable) {
          "docs/robot-config.md";
 }
 
+// The kicker is a part: a file without a `kicker:` section has none and writes none back (every
+// robot written before the kicker writes as it did); one with it reads, writes back and refuses a
+// bad value as every section does.
+TEST(RobotFileTest, AKickerSectionIsReadWrittenBackAndAbsentMeansNone) {
+  const RobotFile paper = load_robot_file(OMNI_SOURCE_DIR "/robots/paper.yaml");
+  EXPECT_FALSE(paper.config.kicker.has_value());
+  EXPECT_EQ(to_yaml(paper).find("kicker"), std::string::npos);
+  EXPECT_EQ(to_yaml(load_robot_file_or_default("")).find("kicker"), std::string::npos);
+
+  const RobotFile dut = parse_robot_file("kicker: {impulse_n_s: 0.2, reach_m: 0.01}\n", "k.yaml");
+  ASSERT_TRUE(dut.config.kicker.has_value());
+  EXPECT_EQ(dut.config.kicker->impulse_n_s, 0.2);
+  EXPECT_EQ(dut.config.kicker->reach_m, 0.01);
+  EXPECT_EQ(dut.config.kicker->recharge_s, plant::KickerConfig{}.recharge_s);
+  const std::string text = to_yaml(dut);
+  EXPECT_THAT(text, HasSubstr("kicker:\n  impulse_n_s: 0.2\n  recharge_s: 1  # default\n"
+                              "  reach_m: 0.01\n  width_m: 0.08  # default\n"));
+  const plant::RobotConfig back = parse_robot_config(text, "again.yaml");
+  ASSERT_TRUE(back.kicker.has_value());
+  EXPECT_EQ(back.kicker->impulse_n_s, 0.2);
+  EXPECT_EQ(to_yaml(back), to_yaml(dut.config));
+
+  const RobotFile shipped = load_robot_file(OMNI_SOURCE_DIR "/robots/paper-kicker.yaml");
+  ASSERT_TRUE(shipped.config.kicker.has_value());
+  EXPECT_THAT(shipped.defaulted_keys, ::testing::IsEmpty());
+  // The shipped kicker robot is the paper robot, number for number, with a kicker.
+  plant::RobotConfig without = shipped.config;
+  without.kicker.reset();
+  without.name = paper.config.name;
+  EXPECT_EQ(to_yaml(without), to_yaml(paper.config));
+
+  EXPECT_THAT(robot_refusal("kicker:\n  recharge_s: 0\n"),
+              StartsWith("bad.yaml:2:15: kicker.recharge_s: kicker.recharge_s = 0: must be in (0, 60] s"));
+  EXPECT_THAT(robot_refusal("kicker: {impulse_n_s: 11}\n"),
+              HasSubstr("kicker.impulse_n_s = 11: must be in (0, 10] N s"));
+  EXPECT_THAT(robot_refusal("kicker: {width_m: -1}\n"), HasSubstr("kicker.width_m = -1: must be in (0, 2] m"));
+  EXPECT_THAT(robot_refusal("kicker: {reach: 1}\n"), HasSubstr("kicker.reach"));
+}
+
 TEST(RobotFileTest, UnreadableFileIsAFileError) {
   EXPECT_THROW((void)load_robot_config("/nonexistent/robot.yaml"), FileError);
 }

@@ -42,6 +42,8 @@ class Ball {
   [[nodiscard]] double distance_m() const noexcept { return distance_m_; }
   /// Contacts with a robot that began, since it was placed.
   [[nodiscard]] int robot_touches() const noexcept { return robot_touches_; }
+  /// Kicks that struck it (it lay in a firing kicker's zone), since it was placed.
+  [[nodiscard]] int kicks() const noexcept { return kicks_; }
 
   /// Sets where it is and how fast it moves (a kick-off, a throw-in).
   void place(double x_m, double y_m, double vx_m_s = 0.0, double vy_m_s = 0.0) noexcept;
@@ -59,6 +61,7 @@ class Ball {
   double last_y_ = 0.0;
   int robot_touches_ = 0;
   int robots_touching_ = 0;
+  int kicks_ = 0;
 };
 
 }  // namespace omni::plant

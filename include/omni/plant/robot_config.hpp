@@ -165,6 +165,18 @@ struct ArenaConfig {
   std::vector<StaticCircle> circles;
 };
 
+/// A kicker (an optional part, the robot file's `kicker:` section): a solenoid whose plunger
+/// strikes a ball lying just ahead of the robot's front, -x_B (the paper's "forward",
+/// docs/kinematics.md). The firmware fires it (firmware::Command::kick, charged again after
+/// recharge_s); the plant gives the ball in its zone impulse_n_s along -x_B and the chassis the
+/// opposite impulse (docs/simulator.md, "A kicker").
+struct KickerConfig {
+  double impulse_n_s = 0.1;  ///< given to the ball along -x_B; (0, 10] N s
+  double recharge_s = 1.0;   ///< after a kick, the firmware fires no other for this long; (0, 60] s
+  double reach_m = 0.02;     ///< the ball's surface at most this far ahead of the chassis' circle; [0, 1] m
+  double width_m = 0.08;     ///< the zone's width across x_B, centred on it; (0, 2] m
+};
+
 /// Everything about one simulated robot.
 struct RobotConfig {
   /// A label for reports. The built-in defaults are not a robot anyone built: their name says so
@@ -180,6 +192,7 @@ struct RobotConfig {
   SimSettings sim;
   ArenaConfig arena;
   motion::Settings motion;  ///< what the bench's tracker keeps to (docs/motion.md)
+  std::optional<KickerConfig> kicker;  ///< none unless the robot file has a `kicker:` section
 
   /// Encoder counts per wheel revolution: encoder.counts_per_rev when given, else pulses x gear
   /// ratio (x4 with quadrature).

@@ -220,6 +220,12 @@ inline constexpr RobotField<motion::Settings> kMotionFields[] = {
     {"lead_s", &motion::Settings::lead_s, "s", closed(0, 5), "the feedforward velocity is the reference's this far ahead: the lag of the wheels' velocity loop"},
     {"replan_threshold_m", &motion::Settings::replan_threshold_m, "m", above(0, 100), "a goal or an intercept is planned again from the estimate when the reference is this far from it"},
 };
+inline constexpr RobotField<KickerConfig> kKickerFields[] = {
+    {"impulse_n_s", &KickerConfig::impulse_n_s, "N s", above(0, 10), "given to a ball in the zone along the robot's front, -x_B (the chassis takes the opposite)"},
+    {"recharge_s", &KickerConfig::recharge_s, "s", above(0, 60), "after a kick the firmware fires no other for this long"},
+    {"reach_m", &KickerConfig::reach_m, "m", closed(0, 1), "the zone's depth: the ball's surface at most this far ahead of the chassis' collision circle"},
+    {"width_m", &KickerConfig::width_m, "m", above(0, 2), "the zone's width across x_B, centred on it"},
+};
 // clang-format on
 
 /// The table of a struct that robot files hold (a section, a start pose, a box, a circle).
@@ -253,6 +259,15 @@ template <>
 constexpr std::span<const RobotField<ArenaConfig>> fields_of() { return kArenaFields; }
 template <>
 constexpr std::span<const RobotField<motion::Settings>> fields_of() { return kMotionFields; }
+template <>
+constexpr std::span<const RobotField<KickerConfig>> fields_of() { return kKickerFields; }
+
+/// The optional `kicker:` section: absent from a robot file (and from what one writes back) when
+/// the robot has none, so no robot without a kicker reads or writes differently.
+inline constexpr const char* kKickerSectionKey = "kicker";
+inline constexpr const char* kKickerSectionDoc =
+    "an optional solenoid kicker at the robot's front, -x_B (docs/simulator.md, \"A kicker\"); "
+    "left out: the robot has none";
 
 /// One section of a robot file: its key, what it is, and where RobotConfig holds it.
 template <typename S>

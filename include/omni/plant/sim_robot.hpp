@@ -115,6 +115,7 @@ class SimRobot {
   std::uint64_t dt_us_ = 0;
   int steps_per_tick_ = 1;
   int steps_since_tick_ = 0;  // physics steps since the firmware last ran
+  std::uint16_t kicks_struck_ = 0;  // the firmware's kicks the world has acted on (SimWorld::strike)
   StepObserver step_observer_;
 };
 

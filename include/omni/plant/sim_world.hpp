@@ -74,7 +74,8 @@ class SimWorld {
 
   /// One physics step of every robot in the world: their motors and wheel contacts and the balls'
   /// rolling resistance, one Box2D step, then their wall contacts, encoders and, where due,
-  /// firmware ticks; then, in the order the robots were added, the on_tick of each robot that ticked.
+  /// firmware ticks (a tick that fired a robot's kicker strikes the ball in its zone: strike());
+  /// then, in the order the robots were added, the on_tick of each robot that ticked.
   void step();
 
   [[nodiscard]] std::size_t size() const noexcept { return robots_.size(); }
@@ -94,6 +95,10 @@ class SimWorld {
   };
   SimWorld(double physics_dt_s, const ArenaConfig& arena_after_first, bool robots_collide);
   [[nodiscard]] std::ptrdiff_t robot_index(const b2Body* body) const;  // -1: not a robot's chassis
+  // After a tick whose firmware fired the robot's kicker (its telemetry's kicks moved on): the first
+  // ball in the kicker's zone takes impulse_n_s along the robot's -x_B, the chassis the opposite
+  // at the ball's centre; they act in the next Box2D step.
+  void strike(SimRobot& robot);
   PlantWorld world_;
   double dt_s_;
   std::optional<ArenaConfig> arena_after_first_;  // for_one: the arena, added after the robot
