@@ -103,7 +103,7 @@ std::vector<std::string> team_metric_names(const Scenario& scenario) {
   std::vector<std::string> names = {"least_separation_m", "robot_contacts.count", "robot_contacts.time_s",
                                     "robot_contacts.max_impulse_n_s"};
   if (scenario.ball) {
-    names.insert(names.end(), {"ball.distance_m", "ball.touches"});
+    names.insert(names.end(), {"ball.distance_m", "ball.touches", "ball.kicks", "ball.end.x_m", "ball.end.y_m"});
     for (const TeamMember& m : scenario.team) {
       names.push_back("ball.touches." + m.name);
     }

@@ -229,6 +229,30 @@ class ContactFamily {
   std::int64_t ticks_ = 0;
 };
 
+// The kicks the robot's firmware fired (its telemetry's running count), where a segment asks for
+// one: a scenario without kicks lists no such metric.
+class KickFamily {
+ public:
+  void add(const TickRecord& t) {
+    if (!first_) {
+      first_ = t.telemetry.kicks;
+    }
+    last_ = t.telemetry.kicks;
+  }
+
+  void put(const Why& why, Metrics& out) const {
+    if (!first_) {
+      out.set_missing("kicks", why.no_ticks);
+      return;
+    }
+    out.set("kicks", static_cast<double>(static_cast<std::uint16_t>(last_ - *first_)));
+  }
+
+ private:
+  std::optional<std::uint16_t> first_;
+  std::uint16_t last_ = 0;
+};
+
 // Step response and reactivity of one wheel over the first segment: keeps that segment's samples.
 class StepFamily {
  public:
@@ -1080,6 +1104,9 @@ struct MetricsAccumulator::Impl {
       if (is_motion(seg.command) && !tracking) {
         tracking.emplace();
       }
+      if (seg.kick && !kick) {
+        kick.emplace();
+      }
     }
   }
 
@@ -1092,6 +1119,7 @@ struct MetricsAccumulator::Impl {
   std::optional<DirectionFamily> direction;
   std::optional<LimitsFamily> limits;
   std::optional<TrackingFamily> tracking;
+  std::optional<KickFamily> kick;
   int timed_out = 0;
 };
 
@@ -1144,6 +1172,9 @@ void MetricsAccumulator::add(const TickRecord& tick) {
   }
   if (m.tracking) {
     m.tracking->add(tick);
+  }
+  if (m.kick) {
+    m.kick->add(tick);
   }
   m.run.last = tick;
   ++m.run.ticks;
@@ -1198,6 +1229,9 @@ Metrics MetricsAccumulator::finish(const CaseRun& counters) const {
   }
   out.set("segments_timed_out", m.timed_out);
   m.contact.put(m.run, why, out);
+  if (m.kick) {
+    m.kick->put(why, out);
+  }
   return out;
 }
 

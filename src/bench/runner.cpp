@@ -318,8 +318,11 @@ class CaseRunner {
       } else {
         values = values_to_send(seg, odometry_.pose().theta);
       }
-      (void)link_.send(firmware::make_command(onboard ? onboard_mode(seg.command) : mode_of(seg.command),
-                                              values[0], values[1], values[2], ++sequence_number_));
+      firmware::Command<double> command =
+          firmware::make_command(onboard ? onboard_mode(seg.command) : mode_of(seg.command), values[0],
+                                 values[1], values[2], ++sequence_number_);
+      command.kick = seg.kick;
+      (void)link_.send(command);
       if (options_.cancel != nullptr && options_.cancel->load()) {
         lose(IncompleteCause::kInterrupted, "interrupted (Ctrl-C)");
         end_span(span);

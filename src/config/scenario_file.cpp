@@ -185,11 +185,12 @@ std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, con
     const YAML::Node n = node[i];
     const std::string here = path + "[" + std::to_string(i) + "]";
     std::vector<std::string> keys = {"name", "command", "values", "speed_mps", "direction_deg",
-                                     "omega_rad_s", "until", "tolerance"};
+                                     "omega_rad_s", "until", "tolerance", "kick"};
     keys.insert(keys.end(), std::begin(kMotionKeys), std::end(kMotionKeys));
     r.expect_map(n, here, keys);
     bench::Segment seg;
     r.text(n, here, "name", seg.name);
+    r.boolean(n, here, "kick", seg.kick);
     // A motion key names its command: `goto: {...}` alone is `command: goto` with it.
     const char* motion_key = nullptr;
     for (const char* key : kMotionKeys) {
@@ -654,6 +655,9 @@ void write_sequence(std::ostream& y, const std::vector<bench::Segment>& sequence
       y << more << "values: " << detail::list(seg.values, false) << "\n";
     }
     y << more << "until: " << until_text(seg.until) << "\n";
+    if (seg.kick) {  // written only where asked: a scenario without kicks writes as before
+      y << more << "kick: true\n";
+    }
   }
 }
 

@@ -71,6 +71,10 @@ class SimTeam final : public bench::TeamWorld {
         touches += tally_.ball_touches(i);
       }
       m.set("ball.touches", static_cast<double>(touches));
+      const plant::Ball& ball = *world_->balls().front();
+      m.set("ball.kicks", static_cast<double>(ball.kicks()));
+      m.set("ball.end.x_m", ball.x_m());
+      m.set("ball.end.y_m", ball.y_m());
     }
     return m;
   }

@@ -105,6 +105,9 @@ struct Segment {
   std::array<double, 3> values{0.0, 0.0, 0.0};
   MotionSpec motion;  ///< motion commands only
   EndCondition until;
+  /// Every command of the segment asks for a kick (firmware::Command::kick): the robot's firmware
+  /// fires its kicker at each tick it finds it charged while the segment runs.
+  bool kick = false;
   friend bool operator==(const Segment&, const Segment&) = default;
 };
 
