@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A team's scenario from the command line (docs/scenarios.md, "Teams"): omni-bench run team-cross
-# --check passes its bands and writes a folder per robot; the folder's scenario.yaml reruns to the
+# --check passes its bands and writes a folder per robot (ball-push, a robot with a kicker, its); the folder's scenario.yaml reruns to the
 # same numbers, also for a member of its own robot file (kept in the folder); a team's sweep
 # summarises the team's metrics and keeps the robot files too; a team over a link and a bad team
 # file are refused, naming why, and leave no folder.
@@ -25,6 +25,18 @@ done
 "$bench" run "$work/cross/scenario.yaml" --json > "$work/b.json" 2> "$work/b.err"
 check "the folder's scenario.yaml reruns to the same numbers" \
   python3 "$src/tests/golden/compare.py" "$work/a.json" "$work/b.json"
+
+# A robot with a kicker (robots/paper-kicker.yaml) pushes the ball and kicks it: its bands hold,
+# its folder's robot.yaml keeps the kicker, and the folder reruns to the same numbers.
+"$bench" run ball-push --check --out "$work/push" > "$work/push.out" 2> "$work/push.err"
+check "run ball-push --check passes its bands" test $? -eq 0
+check "the check judged its six bands" grep -q "check: 6 bands, 0 outside" "$work/push.out"
+check "the robot that ran has its kicker" grep -q "^kicker:" "$work/push/robot.yaml"
+check "its scenario.yaml keeps the kick" grep -q "kick: true" "$work/push/scenario.yaml"
+"$bench" run ball-push --json > "$work/p1.json" 2> /dev/null
+"$bench" run "$work/push/scenario.yaml" --json > "$work/p2.json" 2> "$work/p2.err"
+check "ball-push's folder reruns to the same numbers" \
+  python3 "$src/tests/golden/compare.py" "$work/p1.json" "$work/p2.json"
 
 # A team of two makes: the second robot its own file (its wheels 2 mm smaller in radius), kept in the folder.
 mkdir -p "$work/mine"

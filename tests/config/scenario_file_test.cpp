@@ -33,7 +33,8 @@ std::string scenario_refusal(const std::string& yaml) {
 
 TEST(ScenarioFileTest, EveryShippedScenarioLoads) {
   const auto names = shipped_scenarios();
-  EXPECT_EQ(names.size(), 12u);  // the paper's six experiments, four motion ones, umbmark-omni, team-cross
+  EXPECT_EQ(names.size(), 13u);  // the paper's six experiments, four motion ones, umbmark-omni,
+                                 // team-cross, ball-push
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const bench::Scenario s = load_scenario(resolve_scenario_path(name));
@@ -181,6 +182,41 @@ sequence: [{command: stop, until: {duration_s: 2}}]
   EXPECT_EQ(cases[0].expect.size(), 1u);
   EXPECT_TRUE(cases[1].sequence.empty());  // b runs the scenario's
   EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s) << to_yaml(s);
+}
+
+// `kick: true` on a segment asks for a kick with each of its commands; it is written back only
+// where given, so a scenario without kicks writes as before; it lists a `kicks` metric, and a
+// team with a ball the ball's kicks and where it ends.
+TEST(ScenarioFileTest, AKickOnASegmentReadsWritesBackAndGivesTheKicksMetric) {
+  const std::string file = R"(name: k
+team:
+  - name: a
+    sequence:
+      - {command: body_twist, values: [-0.5, 0, 0], until: {duration_s: 1}}
+      - {command: stop, kick: true, until: {duration_s: 0.1}}
+ball: {x_m: -0.2}
+)";
+  const bench::Scenario s = parse_scenario(file, "s.yaml");
+  const std::vector<bench::Segment>& seq = s.team[0].sequence;
+  ASSERT_EQ(seq.size(), 2u);
+  EXPECT_FALSE(seq[0].kick);
+  EXPECT_TRUE(seq[1].kick);
+  const std::string text = to_yaml(s);
+  EXPECT_EQ(text.find("kick: true"), text.rfind("kick: true"));  // once: the second segment's
+  EXPECT_NE(text.find("kick: true"), std::string::npos);
+  EXPECT_EQ(parse_scenario(text, "again.yaml"), s) << text;
+  // Its bands are on metrics it gives: the member's kicks, the ball's kicks and where it ends.
+  EXPECT_NO_THROW((void)parse_scenario(
+      file + "expect: {kicks: [1, 1]}\nteam_expect: {ball.kicks: [1, 1], ball.end.x_m: [-9, -1], "
+             "ball.end.y_m: [-1, 1]}\n",
+      "bands.yaml"));
+  const bench::Scenario fig9 = load_scenario(resolve_scenario_path("fig9-forward"));
+  EXPECT_EQ(to_yaml(fig9).find("kick"), std::string::npos);
+  const std::string base = "name: x\nsequence: [{command: stop, until: {duration_s: 1}}]\n";
+  EXPECT_THAT(scenario_refusal(base + "expect: {kicks: [0, 0]}\n"),
+              HasSubstr("expect.kicks: not a metric of case default"));
+  EXPECT_THAT(scenario_refusal("name: x\nsequence: [{command: stop, kick: 3, until: {duration_s: 1}}]\n"),
+              HasSubstr("sequence[0].kick"));
 }
 
 TEST(ScenarioFileTest, RefusesABadTeamWithLineAndKey) {

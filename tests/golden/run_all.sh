@@ -20,9 +20,10 @@ runs=(
   "table1-pi-tuning -" "table2-repeatability -" "table2-repeatability 7" "table3-limits -"
   "goto-square -" "track-circle -" "track-figure8 -" "intercept-ball -" "umbmark-omni -"
 )
-# A team's scenario runs in process only so far (since 2026-12-17).
+# A team's scenario runs in process only so far (since 2026-12-17); ball-push since the kicker
+# (2026-12-18).
 if [[ ${#link[@]} -eq 0 ]]; then
-  runs+=("team-cross -")
+  runs+=("team-cross -" "ball-push -")
 fi
 for entry in "${runs[@]}"; do
   read -r name seed <<< "$entry"
