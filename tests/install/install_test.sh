@@ -83,7 +83,7 @@ for call in "NAME a SCENARIO fig9-forward LINK usb|LINK must be sim, lcm or avr,
             "NAME a SCENARIO missing/s.yaml|SCENARIO $tmp/bad/missing/s.yaml: no such file" \
             "NAME a SCENARIO fig9-forward ROBOTS r.yaml|unknown arguments ROBOTS;r.yaml" \
             "SCENARIO fig9-forward|NAME and SCENARIO are required" \
-            "NAME a SCENARIO fig9-forwrd|SCENARIO fig9-forwrd: not a file and not a shipped one (shipped: fig10-manoeuvre" \
+            "NAME a SCENARIO fig9-forwrd|SCENARIO fig9-forwrd: not a file and not a shipped one (shipped: ball-push, fig10-manoeuvre" \
             "NAME a SCENARIO fig9-forward COMMAND my-bnch|COMMAND my-bnch: not a target defined before this call" \
             "NAME a SCENARIO fig9-forward SEED|SEED given without a value" \
             "NAME a SCENARIO fig9-forward RUNS 0|RUNS must be a whole number from 1, not '0'"; do
