@@ -233,6 +233,7 @@ void WorldNode::publish_world(std::int64_t client, std::int32_t sequence, std::i
     w.ball_x_m = b.x_m();
     w.ball_y_m = b.y_m();
     w.ball_distance_m = b.distance_m();
+    w.ball_kicks = b.kicks();
   }
   bus_.publish(channels_.world, &w);
 }

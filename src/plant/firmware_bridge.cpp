@@ -55,6 +55,7 @@ firmware::FirmwareConfig<double> make_firmware_config(const RobotConfig& c,
     }
   }
   fw.motion = c.motion.follower<double>(fw.period_s);
+  fw.kick_recharge_s = c.kicker ? c.kicker->recharge_s : 0.0;
   return fw;
 }
 
@@ -108,6 +109,9 @@ void check_firmware_config(const firmware::FirmwareConfig<double>& fw,
       break;
     case E::kMaxWheelSpeed:
       value = s.max_wheel_speed_rad_s;
+      break;
+    case E::kKickRecharge:
+      value = fw.kick_recharge_s;  // the robot file's kicker.recharge_s, checked there first
       break;
     case E::kTwistMap:
     case E::kOdometryMap:

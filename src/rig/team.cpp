@@ -34,6 +34,9 @@ struct TeamFigures {
   double robot_contact_time_s = 0.0;
   double max_impulse_n_s = 0.0;
   std::optional<double> ball_distance_m;  // where there is a ball
+  int ball_kicks = 0;
+  double ball_x_m = 0.0;                  // where it is now
+  double ball_y_m = 0.0;
   std::vector<int> ball_touches;          // by member
 };
 
@@ -57,6 +60,9 @@ bench::Metrics team_metrics(const TeamFigures& f, const std::vector<std::string>
       touches += t;
     }
     m.set("ball.touches", static_cast<double>(touches));
+    m.set("ball.kicks", static_cast<double>(f.ball_kicks));
+    m.set("ball.end.x_m", f.ball_x_m);
+    m.set("ball.end.y_m", f.ball_y_m);
   }
   return m;
 }
@@ -109,7 +115,11 @@ class SimTeam final : public bench::TeamWorld {
     f.robot_contact_time_s = tally_.robot_contact_time_s();
     f.max_impulse_n_s = tally_.max_impulse_n_s();
     if (!world_->balls().empty()) {
-      f.ball_distance_m = world_->balls().front()->distance_m();
+      const plant::Ball& ball = *world_->balls().front();
+      f.ball_distance_m = ball.distance_m();
+      f.ball_kicks = ball.kicks();
+      f.ball_x_m = ball.x_m();
+      f.ball_y_m = ball.y_m();
     }
     for (std::size_t i = 0; i < names_.size(); ++i) {
       f.ball_touches.push_back(tally_.ball_touches(i));
@@ -212,6 +222,9 @@ class LcmTeam final : public bench::TeamWorld {
     f.max_impulse_n_s = last_.max_impulse_n_s;
     if (last_.ball) {
       f.ball_distance_m = last_.ball_distance_m;
+      f.ball_kicks = last_.ball_kicks;
+      f.ball_x_m = last_.ball_x_m;
+      f.ball_y_m = last_.ball_y_m;
     }
     f.ball_touches.assign(last_.ball_touches.begin(), last_.ball_touches.end());
     return team_metrics(f, names_);

@@ -86,6 +86,10 @@ TEST(LcmTeamTest, TeamCrossInLockstepGivesTheInProcessNumbersBitForBit) {
   same_over_lcm("team-cross.yaml", "field", 5);  // a named world, another seed
 }
 
+// A robot with a kicker pushes the ball and kicks it: the kick travels in command_t, the ball's
+// kicks and end in world_t.
+TEST(LcmTeamTest, BallPushsKickGivesTheInProcessNumbersBitForBit) { same_over_lcm("ball-push.yaml", "", 1); }
+
 // A team of two with a ball: its touches and distance travel in world_t.
 TEST(LcmTeamTest, ABallsFiguresComeOverTheBusAsInProcess) {
   const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
