@@ -374,7 +374,10 @@ if(OMNI_BUILD_APPS)
     add_test(NAME viewer.screenshot
       COMMAND ${OMNI_UNSHARE_FOR_VIEWER} -n bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_test.sh
               $<TARGET_FILE_DIR:omni-bench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer)
-    set_tests_properties(viewer.screenshot PROPERTIES LABELS viewer TIMEOUT 240 SKIP_RETURN_CODE 77)
+    # Its runs are paced by the wall clock (and it watches real-time omni-sim): not beside the other
+    # wall-clock tests (a team's movers had not moved far enough once under a parallel LCM test).
+    set_tests_properties(viewer.screenshot PROPERTIES LABELS viewer TIMEOUT 240 SKIP_RETURN_CODE 77
+      RESOURCE_LOCK wall_clock)
     # Mesa's GL driver (dlopen'd by libGL, unloaded before LeakSanitizer symbolises) leaks 112 bytes
     # at exit, reported from "<unknown module>", which no suppression can name. Leak checking is off
     # for this one test under ASan; everything else (and the viewer's own model, view_test) keeps it.

@@ -277,7 +277,7 @@ void WorldNode::run(const std::atomic<bool>& stop, double duration_s) {
     const float late = std::chrono::duration<float, std::micro>(Clock::now() - next_step).count();
     if (complete() && step()) {
       lateness_.record(late);
-      publish_world();
+      publish_world(0, 0, 1);  // one step ran: unlike the once-a-second status, its ticks are new
     }
     next_step += dt;  // behind, it catches up step by step: world time keeps to wall time
   }

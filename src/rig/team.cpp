@@ -236,7 +236,9 @@ class LcmTeam final : public bench::TeamWorld {
     if (!link::decode_bytes(rbuf->data, rbuf->data_size, m) || m.members != static_cast<std::int16_t>(links_.size())) {
       return;
     }
-    if (spec_.lockstep ? (m.client == client_ && m.sequence == sequence_) : (m.client == 0 && m.steps_done == 0)) {
+    // In lockstep the answer to this bench's request; in real time the world's word after a step
+    // (not its once-a-second status, which repeats the last step's ticks: they were taken).
+    if (spec_.lockstep ? (m.client == client_ && m.sequence == sequence_) : (m.client == 0 && m.steps_done > 0)) {
       last_ = std::move(m);
       answered_ = spec_.lockstep ? last_.sequence : answered_ + 1;
     }

@@ -157,6 +157,36 @@ TEST(LcmTeamTest, AWatchedMemberIsWaitedForNotStepped) {
   EXPECT_EQ(node.steps(), 15);                      // one firmware period of 15 physics steps
 }
 
+// In real time the bench takes its members' ticks from the world's word after each step, never from
+// its once-a-second status (which repeats the last step's ticks, already taken: found when a
+// real-time team run lost a member "before the first segment").
+TEST(LcmTeamTest, InRealTimeTheWorldsStatusOpensNoGate) {
+  const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
+  const TeamSetup t = team_setup(l);
+  lcm::LCM bus("memq://");
+  link::WorldNode::Options options = world_options(t, "");
+  options.lockstep = false;
+  link::WorldNode node(bus, world_members(l, t), options);
+  const std::unique_ptr<bench::TeamWorld> team = make_lcm_team_world(bus, lcm_team_spec(l, t, "", false, 1.0));
+  std::vector<std::unique_ptr<link::RobotLink>> links;
+  for (std::size_t i = 0; i < t.robots.size(); ++i) {
+    links.push_back(team->make_link(i, bench::Case{l.scenario.team[i].name, {}, {}, {}}, 1));
+  }
+  for (int k = 0; k < 3; ++k) {
+    while (!node.step()) {
+    }
+    node.publish_world(0, 0, 1);  // after the step, as run() does
+    node.publish_world();         // the status, with the same ticks
+    team->step();
+    for (const auto& link : links) {
+      ASSERT_TRUE(link->tick_gate()->ready) << k;
+      link::TickSample tick;
+      EXPECT_EQ(link->next(tick), link::LinkStatus::kOk) << k;
+      EXPECT_EQ(tick.telemetry.sequence, static_cast<std::uint32_t>(k + 2));
+    }
+  }
+}
+
 TEST(LcmTeamTest, AMemberThatJoinsOutOfOrderIsRefusedAndABadStepRequestDropped) {
   const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
   const TeamSetup t = team_setup(l);

@@ -66,7 +66,8 @@ class WorldNode {
   /// status and the world_t once a second and, in real time, the physics steps at the wall clock's
   /// pace (each at its absolute instant), with a world_t after every step in which a member ticked.
   void run(const std::atomic<bool>& stop, double duration_s = 0.0);
-  /// Publishes world_t (an answer to request `sequence` of client, or not: 0 and 0).
+  /// Publishes world_t: an answer to request `sequence` of client after steps_done steps; in real
+  /// time after a step (0, 0, 1); the once-a-second status (0, 0, 0).
   void publish_world(std::int64_t client = 0, std::int32_t sequence = 0, std::int32_t steps_done = 0);
 
   [[nodiscard]] std::size_t size() const noexcept { return members_.size(); }
