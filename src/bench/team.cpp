@@ -50,6 +50,14 @@ ScenarioResult run_team(const Scenario& scenario, const std::vector<Case>& membe
   CaseResult team;
   team.run.case_name = "team";
   team.run.complete = true;
+  // The team's figures cover the whole run only when every member's run was whole.
+  for (const CaseResult& c : result.cases) {
+    if (!c.run.complete && team.run.complete) {
+      team.run.complete = false;
+      team.run.incomplete_cause = c.run.incomplete_cause;
+      team.run.incomplete_reason = "member " + c.run.case_name + "'s run ended early: " + c.run.incomplete_reason;
+    }
+  }
   team.metrics = world.metrics();
   result.cases.push_back(std::move(team));
   return result;

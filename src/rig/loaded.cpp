@@ -1,5 +1,6 @@
 #include "omni/rig/loaded.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -41,6 +42,27 @@ std::vector<std::string> assumptions(const Loaded& l) {
   std::vector<std::string> lines = robot_assumptions(l.robot_path, l.robot_file);
   for (const plant::ConfigWarning& w : config::scenario_warnings(l.scenario, l.robot)) {
     lines.push_back("warning: " + l.path + ": " + w.field + ": " + w.text);
+  }
+  // A team member's own robot file, each once (one that is not there is team_setup's to refuse).
+  std::vector<std::string> seen = {l.robot_path};
+  for (const bench::TeamMember& m : l.scenario.team) {
+    if (m.robot.empty()) {
+      continue;
+    }
+    std::string path;
+    try {
+      path = config::resolve_robot_path(m.robot, l.path);
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (std::find(seen.begin(), seen.end(), path) != seen.end()) {
+      continue;
+    }
+    seen.push_back(path);
+    const config::RobotFile file = config::load_robot_file(path);
+    for (std::string& line : robot_assumptions(path, file)) {
+      lines.push_back(std::move(line));
+    }
   }
   return lines;
 }
@@ -98,6 +120,18 @@ TeamSetup team_setup(const Loaded& l) {
   if (l.scenario.ball) {
     const bench::BallSpec& b = *l.scenario.ball;
     t.ball = BallPlacement{{b.mass_kg, b.radius_m, b.rolling_resistance, b.restitution, b.friction}, b.x_m, b.y_m};
+    for (std::size_t i = 0; i < t.robots.size(); ++i) {  // Box2D would push it out, a path that never was
+      const plant::RobotConfig& c = t.robots[i];
+      const double apart = std::hypot(b.x_m - c.sim.start_pose.x, b.y_m - c.sim.start_pose.y);
+      const double room = c.chassis.collision_radius_m + b.radius_m;
+      if (apart < room) {
+        char numbers[200];
+        std::snprintf(numbers, sizeof numbers, "the ball at (%g, %g) m is %.3g m from team[%zu]'s centre, less than "
+                      "its collision radius and the ball's radius, %.3g m", b.x_m, b.y_m, apart, i, room);
+        throw std::invalid_argument(l.path + ": ball: " + numbers + ": they would start overlapping (" +
+                                    l.scenario.team[i].name + ")");
+      }
+    }
   }
   return t;
 }

@@ -188,18 +188,28 @@ class LcmTeam final : public bench::TeamWorld {
       bus_.publish(channels_.step, &request);
     }
     const auto arrived = [&] { return spec_.lockstep ? answered_ == sequence_ : answered_ != last; };
-    while (!arrived()) {
+    std::string lost;
+    while (!arrived() && lost.empty()) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) {
-        throw std::runtime_error("the team's world on " + channels_.world + " did not answer within " +
-                                 std::to_string(spec_.timeout_s).substr(0, 4) + " s (--link-timeout): is omni-sim "
-                                 "--world still running?");
+        lost = "the team's world on " + channels_.world + " did not answer within " +
+               std::to_string(spec_.timeout_s).substr(0, 4) + " s (--link-timeout): is omni-sim --world still running?";
+      } else {
+        (void)bus_.handleTimeout(static_cast<int>(left.count()));
       }
-      (void)bus_.handleTimeout(static_cast<int>(left.count()));
     }
-    if (!last_.complete) {
-      throw std::runtime_error("the team's world on " + channels_.world + " is not complete: a member's reset did "
-                               "not reach it (is another bench resetting this world?)");
+    if (lost.empty() && !last_.complete) {
+      lost = "the team's world on " + channels_.world + " is not complete: a member's reset did not reach it (is "
+             "another bench resetting this world?)";
+    }
+    if (!lost.empty()) {  // every member's run ends, each with what it has (a stop, INCOMPLETE)
+      for (link::LcmLink* l : links_) {
+        if (l != nullptr) {
+          l->mark_lost(lost);
+        }
+      }
+      std::fill(last_.ticked.begin(), last_.ticked.end(), std::int8_t{1});
+      last_.ticked.resize(links_.size(), 1);
     }
     // Each member that ticked takes its tick, in member order, as the world's on_tick calls in process.
     for (std::size_t i = 0; i < links_.size() && i < last_.ticked.size(); ++i) {

@@ -50,6 +50,18 @@ check "a team's real-time run over LCM holds its bands" test $status -eq 0
 kill -INT "${pids[-1]}"; wait "${pids[-1]}" 2>/dev/null
 check "omni-sim --world said its real-time pace" grep -q "steps with a tick began after their instants" "$work/sim-rt.log"
 
+# The world stops mid-run: the bench stops within its link timeout and writes what it has.
+"$bin/omni-sim" --world team-cross --lcm-url "$url" 2>"$work/sim-gone.log" &
+gone=$!
+pids+=($gone)
+( sleep 3; kill -INT "$gone" ) &
+"$bin/omni-bench" run team-cross --link lcm --lcm-url "$url" --link-timeout 1 --out "$work/gone" \
+  > "$work/gone.out" 2>"$work/gone.err"
+check "a run whose world stops exits 1" test $? -eq 1
+check "it says the world stopped answering" grep -q "did not answer within" "$work/gone.err"
+check "and writes what it has, marked INCOMPLETE" bash -c "test -e '$work/gone/INCOMPLETE' && test -s '$work/gone/metrics.json' && test -s '$work/gone/north/telemetry.csv'"
+wait "$gone" 2>/dev/null
+
 # 3. Refusals.
 "$bin/omni-sim" --world fig9-forward --lcm-url "$url" --duration 1 2>"$work/notteam.err"
 check "a world that is not a team's is refused" test $? -ne 0

@@ -117,6 +117,16 @@ check "and no folder is left" test ! -e "$work/steps-sweep"
 sed -e 's/y_m: 1, theta_deg: 0}/y_m: 0.2, theta_deg: 0}/' "$work/mine/pair.yaml" > "$work/mine/overlap.yaml"
 refused "robots that start overlapping" "team\[1\] (small).start_pose: 0.2 m from team\[0\]'s centre" \
   "$bench" run "$work/mine/overlap.yaml"
+{ cat "$work/mine/pair.yaml"; echo "ball: {x_m: 0.05, y_m: 0}"; } > "$work/mine/ball-inside.yaml"
+refused "a ball that starts inside a robot" "ball-inside.yaml: ball: the ball at (0.05, 0) m is 0.05 m from team\[0\]'s centre" \
+  "$bench" run "$work/mine/ball-inside.yaml"
+# A member's own robot file is read for what it left to the defaults and what is unlikely in it,
+# as the scenario's robot is (found by the new-user trial: a coarse encoder said nothing).
+sed -e "s/^  pulses_per_motor_rev: .*/  pulses_per_motor_rev: 1/" "$work/mine/small.yaml" > "$work/mine/coarse.yaml"
+check "the test's coarse robot differs" grep -q "pulses_per_motor_rev: 1$" "$work/mine/coarse.yaml"
+sed -e 's/^    robot: small.yaml/    robot: coarse.yaml/' "$work/mine/pair.yaml" > "$work/mine/coarse-pair.yaml"
+"$bench" run "$work/mine/coarse-pair.yaml" > /dev/null 2> "$work/coarse.err"
+check "a member's own robot file's warnings are said" grep -q "warning: .*coarse.yaml: encoder: at the motor.s top speed" "$work/coarse.err"
 
 # A robot's record of a team's run is not a robot's run of its own: analyze, fit and budget say so.
 refused "analyze of a member's telemetry" "a robot's record of a team's run" \

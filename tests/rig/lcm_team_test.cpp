@@ -187,6 +187,30 @@ TEST(LcmTeamTest, InRealTimeTheWorldsStatusOpensNoGate) {
   }
 }
 
+// The world goes away mid-run (omni-sim --world stopped): every member's run ends lost, saying why,
+// rather than the whole run throwing away what it had (found by the new-user trial: a run folder
+// left empty).
+TEST(LcmTeamTest, AWorldThatStopsAnsweringEndsEveryMembersRunSayingWhy) {
+  const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
+  const TeamSetup t = team_setup(l);
+  lcm::LCM bus("memq://");
+  auto node = std::make_unique<link::WorldNode>(bus, world_members(l, t), world_options(t, ""));
+  const std::unique_ptr<bench::TeamWorld> team = make_lcm_team_world(bus, lcm_team_spec(l, t, "", true, 0.2));
+  std::vector<std::unique_ptr<link::RobotLink>> links;
+  for (std::size_t i = 0; i < t.robots.size(); ++i) {
+    links.push_back(team->make_link(i, bench::Case{l.scenario.team[i].name, {}, {}, {}}, 1));
+  }
+  node.reset();  // the world is gone
+  team->step();
+  for (const auto& link : links) {
+    ASSERT_TRUE(link->tick_gate()->ready);
+    link::TickSample tick;
+    EXPECT_EQ(link->next(tick), link::LinkStatus::kLost);
+    EXPECT_NE(link->why_lost().find("the team's world on WORLD did not answer within 0.20 s"), std::string::npos)
+        << link->why_lost();
+  }
+}
+
 TEST(LcmTeamTest, AMemberThatJoinsOutOfOrderIsRefusedAndABadStepRequestDropped) {
   const Loaded l = load(std::string(OMNI_SOURCE_DIR) + "/scenarios/team-cross.yaml", "");
   const TeamSetup t = team_setup(l);

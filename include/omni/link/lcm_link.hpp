@@ -88,6 +88,13 @@ class LcmLink final : public RobotLink {
   bool set_period(double period_s) override;
   bool set_conditions(const Conditions& conditions) override;
   [[nodiscard]] std::string why_lost() const override { return conflict_; }
+  /// Ends the link's run: next() reports it lost, and why_lost() says why (a team's world that
+  /// stopped answering, say), unless it already had a reason.
+  void mark_lost(const std::string& why) {
+    if (conflict_.empty()) {
+      conflict_ = why;
+    }
+  }
 
   /// Telemetry that arrived with a sequence already seen or out of order (duplicates, reordering).
   [[nodiscard]] std::int64_t stale_telemetry() const noexcept { return stale_; }

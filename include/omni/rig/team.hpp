@@ -60,7 +60,8 @@ struct LcmTeamSpec {
 /// gives the numbers of the same run in process, bit for bit.
 /// @throws std::invalid_argument when members, robots and files do not match. Its make_link throws
 /// what LcmLink throws, std::invalid_argument for another robot on the bus, std::runtime_error for a
-/// reset refused; step() std::runtime_error when the world does not answer in time.
+/// reset refused. When the world does not answer a step in time (or is not complete), step() ends
+/// every member's run: each link is lost, saying why, and each run writes what it has.
 [[nodiscard]] std::unique_ptr<bench::TeamWorld> make_lcm_team_world(lcm::LCM& bus, LcmTeamSpec spec);
 
 }  // namespace omni::rig
