@@ -9,6 +9,8 @@
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 start_bus_test "$1" "$2" "$3"
+# The checks' shared reading of a screenshot (viewer_png.py, beside this script).
+export PYTHONPATH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)${PYTHONPATH:+:$PYTHONPATH}"
 view() { timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" "$bin/omni-view" "$@"; }
 
 check_image() {  # check_image PNG MIN_TICKS: not blank, robot colour at its projected pixel
@@ -80,18 +82,12 @@ import json; m = json.load(open('$work/square.png.json'))
 assert m['scenario_path'] == '$work/square.yaml' and m['scenario'].startswith('square'), (m['scenario'], m['scenario_path'])
 g = m['gains']; assert g['known'] and abs(g['kp'] - 0.2) < 1e-6 and abs(g['ki'] - 0.4) < 1e-6, g"
 check "the robot file's wall is drawn where it stands" /usr/bin/python3 - "$work/square.png" <<'PY'
-import json, sys
-import matplotlib.image as mpimg
-png = sys.argv[1]
-img = (mpimg.imread(png)[:, :, :3] * 255).round().astype(int)
-m = json.load(open(png + ".json"))
-p = m["projection"]
-rx, ry, rw, rh = p["region_px"]
-def pixel(x, y):  # the projection of docs/viewer.md, worked from its parameters
-    return (int(round(rx + rw / 2 + (x - p["centre_m"][0]) * p["pixels_per_m"])),
-            int(round(ry + rh / 2 - (y - p["centre_m"][1]) * p["pixels_per_m"])))
+import sys
+from viewer_png import load, near, projector
+img, m = load(sys.argv[1])
+pixel = projector(m)
 want = m["wall_colour"]
-is_wall = lambda c: all(abs(int(a) - int(b)) <= 8 for a, b in zip(c, want))
+is_wall = lambda c: near(c, want)
 for x in (-1.2, 0.0, 1.2):  # along the wall, from the file: y = -1.0, 3 m long
     px, py = pixel(x, -1.0)
     assert is_wall(img[py, px]), f"({x}, -1.0) at {px},{py} is {list(img[py, px])}, the wall is {want}"
@@ -130,22 +126,18 @@ sleep 0.3
 view --link lcm --name left --name right --lcm-url "$url" --no-follow --frames 60 --screenshot "$work/two.png" >"$work/two.log" 2>&1
 check "omni-view --link lcm --name a --name b exits 0" test $? -eq 0
 check "the bus view of two robots shows each in its colour where it is" /usr/bin/python3 - "$work/two.png" <<'PY'
-import json, sys
-import matplotlib.image as mpimg
+import sys
+from viewer_png import load, near, projector
 png = sys.argv[1]
-img = (mpimg.imread(png)[:, :, :3] * 255).round().astype(int)
-m = json.load(open(png + ".json"))
-p = m["projection"]
-rx, ry, rw, rh = p["region_px"]
-near = lambda c, want: all(abs(int(a) - int(b)) <= 8 for a, b in zip(c, want))
+img, m = load(png)
+pixel = projector(m)
 ms = m["members"]
 assert [x["name"] for x in ms] == ["left", "right"], ms
 assert ms[0]["colour"] != ms[1]["colour"]
 for x, at in zip(ms, [(-0.6, 0.3), (0.6, -0.3)]):
     assert x["ticks"] > 5, x
     assert abs(x["pose"][0] - at[0]) < 0.01 and abs(x["pose"][1] - at[1]) < 0.01, x
-    px = int(round(rx + rw / 2 + (x["pose"][0] - p["centre_m"][0]) * p["pixels_per_m"]))
-    py = int(round(ry + rh / 2 - (x["pose"][1] - p["centre_m"][1]) * p["pixels_per_m"]))
+    px, py = pixel(x["pose"][0], x["pose"][1])
     assert near(img[py, px], x["colour"]), f"{x['name']} at {px},{py} is {list(img[py, px])}, its colour {x['colour']}"
 print(png, [(x["name"], x["ticks"]) for x in ms])
 PY
@@ -179,17 +171,11 @@ sequence:
 YAML
 check_team() {  # check_team PNG: every member's colour at its pixel, the ball's at its, all apart
   /usr/bin/python3 - "$1" <<'PY'
-import json, sys
-import matplotlib.image as mpimg
+import sys
+from viewer_png import load, near, projector
 png = sys.argv[1]
-img = (mpimg.imread(png)[:, :, :3] * 255).round().astype(int)
-m = json.load(open(png + ".json"))
-p = m["projection"]
-rx, ry, rw, rh = p["region_px"]
-def pixel(x, y):  # the projection of docs/viewer.md, worked from its parameters
-    return (int(round(rx + rw / 2 + (x - p["centre_m"][0]) * p["pixels_per_m"])),
-            int(round(ry + rh / 2 - (y - p["centre_m"][1]) * p["pixels_per_m"])))
-near = lambda c, want: all(abs(int(a) - int(b)) <= 8 for a, b in zip(c, want))
+img, m = load(png)
+pixel = projector(m)
 members = m["members"]
 assert len(members) == 3, [x["name"] for x in members]
 assert [x["name"] for x in members] == ["striker", "keeper", "wing"], members
