@@ -239,12 +239,12 @@ void WorldNode::publish_world(std::int64_t client, std::int32_t sequence, std::i
 }
 
 void WorldNode::run(const std::atomic<bool>& stop, double duration_s) {
-  using Clock = RealTimePacer::Clock;
-  const auto start = Clock::now();
-  const auto end = duration_s > 0.0 ? start + std::chrono::duration_cast<Clock::duration>(
+  using WorldClock = RealTimePacer::Clock;  // not Clock: a unity build meets sim_node.cpp's
+  const auto start = WorldClock::now();
+  const auto end = duration_s > 0.0 ? start + std::chrono::duration_cast<WorldClock::duration>(
                                                   std::chrono::duration<double>(duration_s))
-                                    : Clock::time_point::max();
-  const auto dt = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(world_->physics_dt_s()));
+                                    : WorldClock::time_point::max();
+  const auto dt = std::chrono::duration_cast<WorldClock::duration>(std::chrono::duration<double>(world_->physics_dt_s()));
   auto next_status = start;
   auto next_step = start + dt;
   const auto publish_statuses = [this] {
@@ -253,28 +253,28 @@ void WorldNode::run(const std::atomic<bool>& stop, double duration_s) {
     }
     publish_world();
   };
-  while (!stop && Clock::now() < end) {
-    if (Clock::now() >= next_status) {
+  while (!stop && WorldClock::now() < end) {
+    if (WorldClock::now() >= next_status) {
       publish_statuses();
       next_status += std::chrono::seconds(1);
     }
     if (options_.lockstep) {
-      handle_until(bus_, std::min({next_status, end, Clock::now() + std::chrono::milliseconds(100)}), stop);
+      handle_until(bus_, std::min({next_status, end, WorldClock::now() + std::chrono::milliseconds(100)}), stop);
       continue;
     }
     if (!complete()) {  // a rebuild under way: the world waits for its members, then starts afresh
-      handle_until(bus_, std::min({next_status, end, Clock::now() + std::chrono::milliseconds(10)}), stop);
-      next_step = Clock::now() + dt;
+      handle_until(bus_, std::min({next_status, end, WorldClock::now() + std::chrono::milliseconds(10)}), stop);
+      next_step = WorldClock::now() + dt;
       continue;
     }
     handle_until(bus_, std::min({next_status, end, next_step - kWakeEarly}), stop);
-    const auto now = Clock::now();
+    const auto now = WorldClock::now();
     if (stop || now >= end || now >= next_status || now < next_step - kWakeEarly || !complete()) {
       continue;
     }
     sleep_until(next_step);
     handle_pending(bus_);
-    const float late = std::chrono::duration<float, std::micro>(Clock::now() - next_step).count();
+    const float late = std::chrono::duration<float, std::micro>(WorldClock::now() - next_step).count();
     if (complete() && step()) {
       lateness_.record(late);
       publish_world(0, 0, 1);  // one step ran: unlike the once-a-second status, its ticks are new
