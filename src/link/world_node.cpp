@@ -107,16 +107,15 @@ WorldNode::WorldNode(lcm::LCM& bus, std::vector<Member> members, Options options
     if (!names.insert(members[i].name).second) {
       throw std::invalid_argument("a team's world: two members called '" + members[i].name + "'");
     }
-    if (i > 0 && !plant::same_arena(members[i].robot.arena, members[0].robot.arena)) {
-      throw std::invalid_argument("team member " + std::to_string(i + 1) + " (" + members[i].name +
-                                  "): arena: not the first member's; a team shares one arena");
-    }
-    if (i > 0 && members[i].robot.sim.physics_dt_s != members[0].robot.sim.physics_dt_s) {
-      throw std::invalid_argument("team member " + std::to_string(i + 1) + " (" + members[i].name +
-                                  "): sim.physics_dt_s: not the first member's; a team steps together");
-    }
     plant::validate(members[i].robot);
   }
+  std::vector<plant::RobotConfig> robots;
+  std::vector<std::string> member_names;
+  for (const Member& m : members) {
+    robots.push_back(m.robot);
+    member_names.push_back(m.name);
+  }
+  plant::check_team(robots, member_names);
   if (options_.ball) {
     plant::validate(options_.ball->config);
   }

@@ -3,13 +3,26 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <box2d/box2d.h>
-#include <stdexcept>
-#include <string>
 
 namespace omni::plant {
+
+void check_team(const std::vector<RobotConfig>& robots, const std::vector<std::string>& names) {
+  for (std::size_t i = 1; i < robots.size(); ++i) {
+    const std::string who = "team member " + std::to_string(i + 1) + " (" +
+                            (i < names.size() ? names[i] : robots[i].name) + ")";
+    if (!same_arena(robots[i].arena, robots.front().arena)) {
+      throw std::invalid_argument(who + ": arena: not the first member's; a team shares one arena");
+    }
+    if (robots[i].sim.physics_dt_s != robots.front().sim.physics_dt_s) {
+      throw std::invalid_argument(who + ": sim.physics_dt_s: not the first member's; a team steps together");
+    }
+  }
+}
 
 SimWorld::SimWorld(const ArenaConfig& arena, double physics_dt_s)
     : world_(arena), dt_s_(physics_dt_s) {}

@@ -74,17 +74,8 @@ class SimTeam final : public bench::TeamWorld {
     if (members_.empty()) {
       throw std::invalid_argument("a team: no members");
     }
+    plant::check_team(members_);
     const plant::RobotConfig& first = members_.front();
-    for (std::size_t i = 1; i < members_.size(); ++i) {
-      if (!plant::same_arena(members_[i].arena, first.arena)) {
-        throw std::invalid_argument("team member " + std::to_string(i + 1) + " (" + members_[i].name +
-                                    "): arena: not the first member's; a team shares one arena");
-      }
-      if (members_[i].sim.physics_dt_s != first.sim.physics_dt_s) {
-        throw std::invalid_argument("team member " + std::to_string(i + 1) + " (" + members_[i].name +
-                                    "): sim.physics_dt_s: not the first member's; a team steps together");
-      }
-    }
     world_ = plant::SimWorld::team(first.arena, first.sim.physics_dt_s);
     ball_ = ball;
   }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "omni/plant/ball.hpp"
@@ -17,6 +18,11 @@
 #include "omni/plant/sim_robot.hpp"
 
 namespace omni::plant {
+
+/// Checks that robots can share one team's world: every one of the first's arena and physics step.
+/// names[i] (robot i's name when names is short) is how an error names it.
+/// @throws std::invalid_argument naming the member, its place and the field.
+void check_team(const std::vector<RobotConfig>& robots, const std::vector<std::string>& names = {});
 
 class SimWorld {
  public:
