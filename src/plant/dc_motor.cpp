@@ -5,11 +5,6 @@
 
 namespace omni::plant {
 
-double terminal_voltage(double duty, double battery_v, double drop_v) noexcept {
-  const double magnitude = std::max(0.0, std::abs(duty) * battery_v - drop_v);
-  return duty < 0.0 ? -magnitude : magnitude;
-}
-
 double motor_current(const DcMotorParams& p, double v, double omega_rad_s) noexcept {
   const double i = (v - p.torque_constant * omega_rad_s) / p.resistance_ohm;
   return std::clamp(i, -p.current_limit_a, p.current_limit_a);

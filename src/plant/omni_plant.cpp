@@ -73,8 +73,17 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, P
     w.implicit_inertia =
         w.inertia + h_ * (w.motor.efficiency * k * k / w.motor.resistance_ohm + viscous_nm_s_);
     w.step_inertia = w.implicit_inertia;
+    w.drive_gain_h = h_ * (w.motor.efficiency * k / w.motor.resistance_ohm);
+    w.roller_cap = roller_resistance_ * w.normal_n * h_;
+    // The roller impulse is clamp(-slide / L M^-1 L^T, -cap, cap). Where |slide| is over
+    // cap L M^-1 L^T by a relative 1e-9, the exact quotient is beyond the cap by as much, and its
+    // rounding (a relative 1.1e-16, the product's here likewise) cannot bring it back: the clamp
+    // gives the cap, and the step need not wait for the division.
+    w.roller_sure = w.roller_cap * w.lateral_mass_inv * (1.0 + 1e-9);
+    w.traction_cap = mu_ * w.normal_n * h_;
   }
   update_drive_mass();
+  update_friction();
 
   encoders_.reserve(kNumWheels);
   for (int i = 0; i < kNumWheels; ++i) {
@@ -97,6 +106,9 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, P
                    static_cast<float>(config.sim.start_pose.y));
   def.angle = static_cast<float>(config.sim.start_pose.theta);
   chassis_ = world_->world_->CreateBody(&def);
+  if (lifted_) {
+    world_->count_toi_body(1);
+  }
   b2CircleShape hull;
   hull.m_radius = static_cast<float>(config.chassis.collision_radius_m);
   b2FixtureDef fixture;
@@ -105,6 +117,7 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, P
   fixture.friction = 0.3f;
   // Robots sharing a world never collide, but for a team's (0: Box2D's default, everything collides).
   fixture.filter.groupIndex = world_->robots_collide_ ? std::int16_t{0} : kRobotGroup;
+  fixture.userData.pointer = reinterpret_cast<std::uintptr_t>(&touching_);
   chassis_->CreateFixture(&fixture);
   if (!lifted_) {
     b2MassData mass;
@@ -125,8 +138,20 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, P
 OmniPlant::~OmniPlant() {
   if (own_world_ == nullptr) {  // a shared world goes on without it
     world_->world_->DestroyBody(chassis_);
+    if (lifted_) {
+      world_->count_toi_body(-1);
+    }
   }
   --world_->robots_;
+}
+
+void OmniPlant::update_friction() noexcept {
+  for (std::size_t k = 0; k < params_.size(); ++k) {
+    WheelParams& p = params_[k];
+    p.friction_cap =
+        (coulomb_nm_ + rolling_resistance_ * rolling_scale_[k] * p.normal_n * p.radius_m) * h_;
+    p.friction_dw = p.friction_cap / p.step_inertia;
+  }
 }
 
 void OmniPlant::update_drive_mass() noexcept {
@@ -204,6 +229,7 @@ void OmniPlant::set_duty(const std::array<double, kNumWheels>& duty) noexcept {
 void OmniPlant::set_rolling_resistance_scale(int wheel, double scale) noexcept {
   if (wheel >= 0 && wheel < kNumWheels && std::isfinite(scale) && scale >= 0.0) {
     rolling_scale_[static_cast<std::size_t>(wheel)] = scale;
+    update_friction();
   }
 }
 
@@ -237,8 +263,7 @@ void OmniPlant::begin_step() noexcept {
     WheelState& w = wheels_[i];
     const double k = p.motor.torque_constant;
     const double v = terminal_voltage(duty_[i], battery_v_, drop_v_);
-    const double gain = p.motor.efficiency * k / p.motor.resistance_ohm;  // N m per V
-    double omega = (p.inertia * w.omega_rad_s + h_ * gain * v) / p.implicit_inertia;
+    double omega = (p.inertia * w.omega_rad_s + p.drive_gain_h * v) / p.implicit_inertia;
     double current = (v - k * omega) / p.motor.resistance_ohm;
     // A bridge that coasts at zero duty leaves the motor open: no current, no back-EMF braking.
     // A failed motor (motor_open_) is open whatever the duty.
@@ -268,6 +293,7 @@ void OmniPlant::begin_step() noexcept {
   }
   if (limit_changed) {
     update_drive_mass();
+    update_friction();
   }
 
   // 2. Traction, in the body frame at the centre of mass.
@@ -287,9 +313,12 @@ void OmniPlant::begin_step() noexcept {
 }
 
 void OmniPlant::end_step() noexcept {
-  // 3. Box2D has moved the chassis and resolved its contacts (PlantWorld::step).
+  // 3. Box2D has moved the chassis and resolved its contacts (PlantWorld::step). Only touching
+  //    ones count, and with none touching (touching_, kept by the world) there is nothing to walk:
+  //    in a team the list holds a contact for every robot near enough, most of them apart.
   in_contact_ = false;
-  for (const b2ContactEdge* edge = chassis_->GetContactList(); edge != nullptr; edge = edge->next) {
+  const b2ContactEdge* first = touching_ > 0 ? chassis_->GetContactList() : nullptr;
+  for (const b2ContactEdge* edge = first; edge != nullptr; edge = edge->next) {
     const b2Contact* contact = edge->contact;
     if (!contact->IsTouching()) {
       continue;
@@ -327,8 +356,10 @@ void OmniPlant::solve_contacts(double v[3]) noexcept {
   for (std::size_t i = 0; i < params_.size(); ++i) {
     const WheelParams& p = params_[i];
     const double slide = p.lateral[0] * v[0] + p.lateral[1] * v[1] + p.lateral[2] * v[2];
-    const double cap = roller_resistance_ * p.normal_n * h_;
-    const double impulse = std::clamp(-slide / p.lateral_mass_inv, -cap, cap);
+    const double cap = p.roller_cap;
+    const double impulse = slide < -p.roller_sure ? cap
+                           : slide > p.roller_sure ? -cap
+                                                   : std::clamp(-slide / p.lateral_mass_inv, -cap, cap);
     v[0] += p.lateral[0] * impulse * mass_inv_;
     v[1] += p.lateral[1] * impulse * mass_inv_;
     v[2] += p.lateral[2] * impulse * inertia_inv_;
@@ -347,8 +378,7 @@ void OmniPlant::solve_contacts(double v[3]) noexcept {
     const auto k = static_cast<std::size_t>(i);
     const WheelParams& p = params_[k];
     w_star[i] = wheels_[k].omega_rad_s;
-    friction_cap[i] =
-        (coulomb_nm_ + rolling_resistance_ * rolling_scale_[k] * p.normal_n * p.radius_m) * h_;
+    friction_cap[i] = p.friction_cap;
     j_v[i] = p.drive[0] * v[0] + p.drive[1] * v[1] + p.drive[2] * v[2];
   }
   unsigned mask = stick_mask_;
@@ -362,14 +392,16 @@ void OmniPlant::solve_contacts(double v[3]) noexcept {
         rhs[i] = -j_v[i];  // the wheel is held: r w = 0
       } else {
         const double sigma = sign(p.step_inertia * w_star[i]);
-        rhs[i] = p.radius_m * (w_star[i] - sigma * friction_cap[i] / p.step_inertia) - j_v[i];
+        // sigma (cap / J') is (sigma cap) / J' to the bit: sigma is +-1, and a quotient's sign
+        // does not change its rounding.
+        rhs[i] = p.radius_m * (w_star[i] - sigma * p.friction_dw) - j_v[i];
       }
     }
     const auto& a_inv = drive_mass_inv_by_mask_[mask];
     bool over_cap = false;
     for (int i = 0; i < 3; ++i) {
       lambda[i] = a_inv[i][0] * rhs[0] + a_inv[i][1] * rhs[1] + a_inv[i][2] * rhs[2];
-      over_cap = over_cap || std::abs(lambda[i]) > mu_ * params_[static_cast<std::size_t>(i)].normal_n * h_;
+      over_cap = over_cap || std::abs(lambda[i]) > params_[static_cast<std::size_t>(i)].traction_cap;
     }
     unsigned next_mask = 0;
     bool consistent = true;
@@ -438,7 +470,7 @@ void OmniPlant::solve_contacts_skidding(double v[3], const double w_star[3],
   lcp.n = 6;
   for (int i = 0; i < 3; ++i) {
     const WheelParams& p = params_[static_cast<std::size_t>(i)];
-    const double cap = mu_ * p.normal_n * h_;
+    const double cap = p.traction_cap;
     for (int j = 0; j < 3; ++j) {
       lcp.w[i][j] = drive_mass_[i][j];
     }

@@ -21,8 +21,36 @@ constexpr int kBox2dPositionIterations = 3;
 
 }  // namespace
 
+// A fixture whose user data is set points at a count of its touching contacts (a chassis's:
+// OmniPlant). Box2D calls BeginContact when a contact starts touching and EndContact when it stops
+// or is destroyed touching, so the count is the number of its contacts whose IsTouching() holds.
+class PlantWorld::TouchCounter final : public b2ContactListener {
+ public:
+  void BeginContact(b2Contact* contact) override { count(contact, 1); }
+  void EndContact(b2Contact* contact) override { count(contact, -1); }
+
+ private:
+  static void count(b2Contact* contact, int change) {
+    for (b2Fixture* fixture : {contact->GetFixtureA(), contact->GetFixtureB()}) {
+      if (auto* touching = reinterpret_cast<int*>(fixture->GetUserData().pointer)) {
+        *touching += change;
+      }
+    }
+  }
+};
+
 PlantWorld::PlantWorld(bool robots_collide)
-    : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))), robots_collide_(robots_collide) {}
+    : touches_(std::make_unique<TouchCounter>()),
+      world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))),
+      robots_collide_(robots_collide) {
+  world_->SetContactListener(touches_.get());
+  world_->SetContinuousPhysics(false);  // until a body needs it (count_toi_body)
+}
+
+void PlantWorld::count_toi_body(int change) noexcept {
+  toi_bodies_ += change;
+  world_->SetContinuousPhysics(toi_bodies_ > 0);
+}
 
 PlantWorld::PlantWorld(const ArenaConfig& arena, bool robots_collide) : PlantWorld(robots_collide) {
   add_arena(arena);
@@ -40,6 +68,7 @@ void PlantWorld::add_arena(const ArenaConfig& arena) {
     b2PolygonShape shape;
     shape.SetAsBox(static_cast<float>(box.half_width_m), static_cast<float>(box.half_height_m));
     body->CreateFixture(&shape, 0.0f);
+    count_toi_body(1);
   }
   for (const StaticCircle& circle : arena.circles) {
     b2BodyDef post;
@@ -48,6 +77,7 @@ void PlantWorld::add_arena(const ArenaConfig& arena) {
     b2CircleShape shape;
     shape.m_radius = static_cast<float>(circle.radius_m);
     body->CreateFixture(&shape, 0.0f);
+    count_toi_body(1);
   }
 }
 

@@ -88,6 +88,7 @@ Ball& SimWorld::add_ball(const BallConfig& config, double x_m, double y_m) {
   def.position.Set(static_cast<float>(x_m), static_cast<float>(y_m));
   def.userData.pointer = 1;   // a ball, not a robot (Ball::after_step counts robots)
   b2Body* body = world_.world_->CreateBody(&def);
+  world_.count_toi_body(1);  // a bullet
   b2CircleShape shape;
   shape.m_radius = static_cast<float>(config.radius_m);
   b2FixtureDef fixture;

@@ -284,6 +284,45 @@ TEST(SimWorldTest, TwoRobotsDrivenHeadOnInATeamsWorldCollideAndStop) {
   }
 }
 
+// A robot's contact flag is kept from a count of its touching contacts (Box2D's begin and end of
+// each), not a walk of every contact it has: three robots driven into each other in a team's world
+// show the flag exactly while the world lists them touching, and when one is taken away while it
+// touches, the one it pushed is free of it at the next step.
+TEST(SimWorldTest, ARobotsContactFlagFollowsItsTouchingContacts) {
+  const std::unique_ptr<SimWorld> world = SimWorld::team(ArenaConfig{}, 0.001);
+  std::vector<SimRobot*> robots;
+  const Pose2 starts[] = {{-0.45, 0.0, 0.0}, {0.45, 0.0, std::numbers::pi}, {0.0, 0.5, -0.5 * std::numbers::pi}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    RobotConfig c;
+    c.firmware.command_timeout_s = 0.0;
+    c.sim.seed = i + 1;
+    c.sim.start_pose = starts[i];
+    robots.push_back(&world->add(c));
+    (void)robots.back()->send(firmware::make_command(Mode::kBodyTwist, 0.4, 0.0, 0.0, 1));  // to the middle
+  }
+  int touching_steps = 0;
+  for (int step = 0; step < 3000; ++step) {
+    world->step();
+    std::vector<bool> listed(robots.size(), false);
+    for (const SimWorld::RobotContact& c : world->robot_contacts()) {
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        listed[i] = listed[i] || c.a == robots[i] || c.b == robots[i];
+      }
+    }
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      ASSERT_EQ(robots[i]->ground_truth().contact, listed[i]) << "robot " << i << ", step " << step;
+    }
+    touching_steps += listed[0] ? 1 : 0;
+  }
+  EXPECT_GT(touching_steps, 1000);  // they met and kept pushing
+  ASSERT_TRUE(robots[0]->ground_truth().contact);
+  // Take away all but the first while they touch it: it walks nothing touching from the next step.
+  world->remove(*robots[2]);
+  world->remove(*robots[1]);
+  world->step();
+  EXPECT_FALSE(robots[0]->ground_truth().contact);
+}
+
 }  // namespace
 }  // namespace omni::plant
 

@@ -4,6 +4,9 @@
 //   I = clamp((V - K omega) / R, -I_max, I_max),   tau = eta K I
 // with the driver's average terminal voltage V = duty V_batt less the bridge drop.
 
+#include <algorithm>
+#include <cmath>
+
 namespace omni::plant {
 
 /// Parameters of one motor as built, wheel side.
@@ -16,7 +19,11 @@ struct DcMotorParams {
 
 /// Average terminal voltage of an H-bridge at duty in [-1, 1]: sign(duty) max(0, |duty| V_batt -
 /// drop). Slow decay (the bridge shorts the motor in the off phase), so zero duty brakes.
-[[nodiscard]] double terminal_voltage(double duty, double battery_v, double drop_v) noexcept;
+/// Inline: a physics step takes it for every wheel.
+[[nodiscard]] inline double terminal_voltage(double duty, double battery_v, double drop_v) noexcept {
+  const double magnitude = std::max(0.0, std::abs(duty) * battery_v - drop_v);
+  return duty < 0.0 ? -magnitude : magnitude;
+}
 
 /// Armature current, A, at terminal voltage v and wheel speed omega_rad_s (current-limited).
 [[nodiscard]] double motor_current(const DcMotorParams& p, double v, double omega_rad_s) noexcept;

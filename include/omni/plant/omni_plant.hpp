@@ -127,6 +127,7 @@ class OmniPlant {
                                const double j_v[3], unsigned mask_guess,
                                const double lambda_guess[3]) noexcept;
   void update_drive_mass() noexcept;
+  void update_friction() noexcept;
 
   struct WheelParams {
     DcMotorParams motor;
@@ -139,6 +140,14 @@ class OmniPlant {
     double drive[3] = {0, 0, 0};    // chassis Jacobian of the drive direction (dx, dy, q x d)
     double lateral[3] = {0, 0, 0};  // chassis Jacobian across the wheel (nx, ny, q x n)
     double lateral_mass_inv = 0.0;  // L M^-1 L^T
+    // What a step uses that changes only with the parameters above, kept as each step would compute
+    // it, so that a step computes it the same to the bit:
+    double drive_gain_h = 0.0;  // h eta K / R: the drive impulse of a volt for one step
+    double roller_cap = 0.0;    // c_roll N h: the rollers' largest impulse
+    double roller_sure = 0.0;   // a slide beyond this meets roller_cap however its quotient rounds
+    double traction_cap = 0.0;  // mu N h: the largest drive impulse before the wheel skids
+    double friction_cap = 0.0;  // (c + c_rr s N r) h: the dry friction inside the wheel (update_friction)
+    double friction_dw = 0.0;   // friction_cap / step_inertia
   };
 
   double h_;
@@ -174,6 +183,7 @@ class OmniPlant {
   std::vector<HallEncoder> encoders_;
   double energy_j_ = 0.0;
   bool in_contact_ = false;
+  int touching_ = 0;  // the chassis's contacts touching now, kept by its world (PlantWorld)
   double contact_impulse_n_s_ = 0.0;
   OmniPlant(const RobotConfig& config, const RobotInstance& instance, PlantWorld* shared);
   std::unique_ptr<PlantWorld> own_world_;  // null in a shared world

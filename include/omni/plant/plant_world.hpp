@@ -39,10 +39,20 @@ class PlantWorld {
   // No arena yet: a plant of its own adds it after its chassis (add_arena).
   explicit PlantWorld(bool robots_collide = false);
   void add_arena(const ArenaConfig& arena);
+  // A body that a time-of-impact pass can stop (static: a wall, a post, a lifted chassis) or that
+  // takes one (a bullet: a ball) joins (+1) or leaves (-1). Box2D's continuous pass runs only while
+  // there is one: without, it finds no event (it looks only at contacts with such a body) and
+  // changes nothing, so skipping it changes no number (docs/performance.md).
+  void count_toi_body(int change) noexcept;
 
+  // Counts each chassis's touching contacts as Box2D begins and ends them, so that a step need not
+  // walk a contact list with none touching (OmniPlant::end_step). Before world_: it outlives it.
+  class TouchCounter;
+  std::unique_ptr<TouchCounter> touches_;
   ArenaConfig arena_;
   std::unique_ptr<b2World> world_;
   std::size_t robots_ = 0;
+  int toi_bodies_ = 0;
   bool robots_collide_ = false;
 };
 
