@@ -97,6 +97,7 @@ add_executable(view_test view/view_model_test.cpp view/playback_test.cpp view/sc
                          view/tick_source_test.cpp view/viewed_robot_test.cpp)
 target_link_libraries(view_test PRIVATE omni::view omni::sim_node omni::config GTest::gtest_main
                                         GTest::gmock omni::warnings)
+target_compile_definitions(view_test PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(view_test DISCOVERY_MODE PRE_TEST TEST_PREFIX view. PROPERTIES LABELS unit)
 
 # The layering of DESIGN.md's table on every include of include/ and src/ (and a self-test that a bench

@@ -59,7 +59,7 @@ class WorldNode::MemberNode final : private RobotBackend {
     if (!config_yaml_.empty()) {
       info.config_source = world_.options_.source + ": the simulated robot's resolved configuration";
     }
-    info.world = world_.options_.name.empty() ? std::string("(unnamed)") : world_.options_.name;
+    info.world = world_.options_.name.empty() ? std::string(kUnnamedWorld) : world_.options_.name;
     return info;
   }
   void command(const Command& command) override {
@@ -231,6 +231,7 @@ void WorldNode::publish_world(std::int64_t client, std::int32_t sequence, std::i
     const plant::Ball& b = *world_->balls().front();
     w.ball_x_m = b.x_m();
     w.ball_y_m = b.y_m();
+    w.ball_radius_m = b.config().radius_m;
     w.ball_distance_m = b.distance_m();
     w.ball_kicks = b.kicks();
   }

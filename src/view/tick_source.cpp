@@ -554,6 +554,9 @@ link::LinkStatus TickSource::paced_next(PacedLink& paced, link::TickSample& samp
     }
   }
   Tick tick{sample.telemetry, sample.truth, paced.run_};
+  if (robot.ball) {
+    tick.ball = robot.ball();  // a member of a team's world on the bus
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   if (holds) {
     const auto due = playback_.on_tick(sample.utime_us, Playback::Clock::now());

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -17,6 +18,7 @@
 #include "omni/bench/team.hpp"
 #include "omni/rig/loaded.hpp"
 #include "omni/rig/rig.hpp"
+#include "omni/world_t.hpp"
 
 namespace omni::view {
 namespace {
@@ -61,6 +63,41 @@ ViewedRobotFactory sim_case_factory(const plant::RobotConfig& base) {
   };
 }
 
+namespace {
+
+// The ball of a team's world on the bus, as its world_t on <world>/WORLD last said. The handler runs
+// whenever the bus is read: inside the member's link, on the thread that drives it.
+class WorldBall {
+ public:
+  WorldBall(std::shared_ptr<lcm::LCM> bus, const std::string& world)
+      : bus_(std::move(bus)), subscriptions_(*bus_) {
+    subscriptions_.add(link::world_channels_for(world == link::kUnnamedWorld ? std::string() : world).world,
+                       &WorldBall::on_world, this);
+  }
+
+  [[nodiscard]] std::optional<BallSample> ball() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return ball_;
+  }
+
+ private:
+  void on_world(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+    omni::world_t m{};
+    if (!link::decode_bytes(rbuf->data, rbuf->data_size, m)) {
+      return;
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ball_ = m.ball ? std::optional<BallSample>(BallSample{m.ball_x_m, m.ball_y_m, m.ball_radius_m}) : std::nullopt;
+  }
+
+  std::shared_ptr<lcm::LCM> bus_;
+  mutable std::mutex mutex_;
+  std::optional<BallSample> ball_;
+  link::Subscriptions subscriptions_;  // last: it unsubscribes before the rest goes
+};
+
+}  // namespace
+
 ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name, double timeout_s,
                       const plant::RobotConfig& fallback, const std::string& fallback_file) {
   link::LcmLink::Options options;
@@ -80,6 +117,10 @@ ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name, do
   out.controls.set_gains = [raw](double kp, double ki) { return raw->set_gains(kp, ki); };
   out.controls.set_period = [raw](double period_s) { return raw->set_period(period_s); };
   out.controls.resets_followed = [raw] { return raw->resets_followed(); };
+  if (!raw->info().world.empty()) {
+    auto world = std::make_shared<WorldBall>(bus, raw->info().world);
+    out.ball = [world] { return world->ball(); };
+  }
   out.link = std::move(lcm_link);
   out.keep_alive = std::move(bus);
   out.name = name;

@@ -19,6 +19,10 @@
 #include "omni/link/lcm_codec.hpp"
 #include "omni/link/sim_link.hpp"
 #include "omni/link/sim_node.hpp"
+#include "omni/link/world_node.hpp"
+#include "omni/rig/loaded.hpp"
+#include "omni/rig/team.hpp"
+#include "omni/world_step_t.hpp"
 
 namespace omni::view {
 namespace {
@@ -114,6 +118,45 @@ TEST(ViewedRobotTest, ALockstepRobotOnTheBusIsSteppedByTheViewAndTakesItsPeriod)
   ASSERT_EQ(dut.link->next(t), link::LinkStatus::kOk);  // the update arrives before the step
   EXPECT_DOUBLE_EQ(node.period_s(), 0.03);
   EXPECT_EQ(dut.controls.resets_followed(), 0);
+}
+
+// A member of a team's world on the bus (omni-sim --world serving ball-push) brings the world's
+// ball, as its world_t says after each step: where the scenario put it, with its radius. A robot
+// alone brings none.
+TEST(ViewedRobotTest, AMemberOfATeamsWorldOnTheBusBringsTheWorldsBall) {
+  const rig::Loaded l = rig::load(std::string(OMNI_SOURCE_DIR) + "/scenarios/ball-push.yaml", "");
+  const rig::TeamSetup t = rig::team_setup(l);
+  ASSERT_TRUE(t.ball.has_value());
+  auto bus = std::make_shared<lcm::LCM>("memq://");
+  std::vector<link::WorldNode::Member> members;
+  for (std::size_t i = 0; i < t.robots.size(); ++i) {
+    members.push_back({l.scenario.team[i].name, t.robots[i]});
+  }
+  link::WorldNode::Options options;
+  options.name = "field";
+  options.lockstep = true;
+  options.ball = link::WorldNode::Ball{t.ball->ball, t.ball->x_m, t.ball->y_m};
+  link::WorldNode world(*bus, members, options);
+  ViewedRobot dut = lcm_robot(bus, "field/" + l.scenario.team[0].name, kTimeoutS, plant::RobotConfig{}, "x");
+  ASSERT_TRUE(dut.ball);
+  EXPECT_EQ(dut.link->info().world, "field");
+  EXPECT_FALSE(dut.ball().has_value());  // the world has not said yet
+  omni::world_step_t step{};
+  step.client = 9;
+  step.sequence = 1;
+  step.max_steps = 100;
+  bus->publish("field/WORLD_STEP", &step);
+  link::TickSample tick;
+  ASSERT_EQ(dut.link->next(tick), link::LinkStatus::kOk);  // the watcher waits for the world's step
+  (void)bus->handleTimeout(50);  // the world's answer, after the tick's telemetry
+  const std::optional<BallSample> ball = dut.ball();
+  ASSERT_TRUE(ball.has_value());
+  EXPECT_NEAR(ball->x_m, t.ball->x_m, 1e-6);  // at rest where it was put, one period on
+  EXPECT_NEAR(ball->y_m, t.ball->y_m, 1e-6);
+  EXPECT_EQ(ball->radius_m, t.ball->ball.radius_m);
+
+  link::SimNode alone(*bus, plant::RobotConfig{}, node_options(true));
+  EXPECT_FALSE(lcm_robot(bus, "r", kTimeoutS, plant::RobotConfig{}, "x").ball);
 }
 
 TEST(ViewedRobotTest, ARealTimeRobotOnTheBusKeepsItsOwnTime) {

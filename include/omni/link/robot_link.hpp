@@ -35,10 +35,13 @@ struct RobotInfo {
   std::string config_yaml;      ///< its resolved configuration as a robot file, when it says
   std::string config_source;    ///< where config_yaml comes from, in words
   std::string config_hash;      ///< config_hash(config_yaml), or empty
-  /// The team's world it is a member of (omni-sim --world: the world's name, or "(unnamed)"),
+  /// The team's world it is a member of (omni-sim --world: the world's name, or kUnnamedWorld),
   /// stepped by the world and never alone; empty for a robot alone.
   std::string world;
 };
+
+/// RobotInfo::world of a member of a world without a name (whose channels have no prefix).
+inline constexpr const char* kUnnamedWorld = "(unnamed)";
 
 /// FNV-1a 64 of a robot's resolved configuration text, as 16 hex digits: a robot's identity on the
 /// bus. Equal texts give equal hashes; the text is written by omni::config::to_yaml.

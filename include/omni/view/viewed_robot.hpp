@@ -15,6 +15,7 @@
 #include "omni/link/robot_link.hpp"
 #include "omni/plant/robot_config.hpp"
 #include "omni/rig/team.hpp"
+#include "omni/view/tick.hpp"
 
 namespace lcm {
 class LCM;
@@ -62,6 +63,10 @@ struct ViewedRobot {
   bool end_when_lost = false;
   /// Its name on the bus (its channel prefix) where it is on one: a watched member's label.
   std::string name;
+  /// For a member of a team's world on the bus (omni-sim --world): where the world's ball is, as
+  /// the world last said (its world_t, read whenever the link reads the bus); empty before it said,
+  /// in a world without a ball. No function for a robot alone.
+  std::function<std::optional<BallSample>()> ball;
 };
 
 /// Makes the robot for one case of a scenario with the given seed (bench::LinkFactory, with the
@@ -86,6 +91,7 @@ using ViewedRobotFactory = std::function<ViewedRobot(const bench::Case& c, std::
 /// benches minded not, its resets followed). Its lockstep or real-time mode is taken from its
 /// answer: a lockstep robot is stepped one tick per next() (paced by the view), a real-time one
 /// is self-paced. Gains go as params_t (LcmLink::set_gains), a period as params_t with set_period.
+/// A member of a team's world also gets its world's ball (ViewedRobot::ball).
 /// The link waits up to timeout_s for the robot's answer and for each tick.
 /// @throws std::runtime_error when no robot answers within timeout_s.
 [[nodiscard]] ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name,
