@@ -2,7 +2,8 @@
 # omni-view under Xvfb: it starts, runs a scenario for a few seconds and writes a screenshot; the
 # image is not blank and the robot is drawn where its pose says (the pixel at its projected position
 # has the robot's colour). A team's scenario: every member and the ball drawn where they are, each
-# member in its own colour; its world standing for teleop. Two robots on the bus watched at once. A user's own scenario file on its own robot file: the list selects it,
+# member in its own colour; its world standing for teleop, and served on the bus (omni-sim --world) with
+# its ball. Two robots on the bus watched at once. A user's own scenario file on its own robot file: the list selects it,
 # the sliders start at that robot's gains, and its arena wall is drawn where the file puts it. Also
 # attached to omni-sim over LCM (real time and lockstep) and replaying an LCM log.
 # Usage: viewer_test.sh BIN_DIR DATA_DIR WORK_DIR   (ctest runs it under unshare -n)
@@ -196,7 +197,9 @@ assert near(img[by, bx], ball["colour"]), f"the ball at {bx},{by} is {list(img[b
 print(png, [(x["name"], x["ticks"]) for x in members], "ball", ball["position"])
 PY
 }
-view --sim --scenario "$work/team.yaml" --no-follow --frames 150 --screenshot "$work/team.png" >"$work/team.log" 2>&1
+# At 4x real time: 150 frames drawn as fast as Xvfb takes them (about 110 a second here) are then
+# 5 s of the robots' time or more, past the striker's push (it reaches the ball at about 1.4 s).
+view --sim --scenario "$work/team.yaml" --speed 4 --no-follow --frames 150 --screenshot "$work/team.png" >"$work/team.log" 2>&1
 check "omni-view --sim --scenario TEAM exits 0" test $? -eq 0
 check "the team's screenshot shows every robot and the ball where they are" check_team "$work/team.png"
 check "the team's movers moved, the striker pushed the ball, their true paths are drawn" /usr/bin/python3 -c "
@@ -213,6 +216,36 @@ check "the standing team is at its start poses" /usr/bin/python3 -c "
 import json; m = json.load(open('$work/stand.png.json')); s, k, w = m['members']
 assert abs(s['pose'][0] + 1.2) < 1e-3 and abs(w['pose'][1] + 0.8) < 1e-3, (s['pose'], w['pose'])
 assert abs(m['ball']['position'][0] + 0.7) < 1e-6, m['ball']"
+
+# 4b. The same team's world served on the bus (omni-sim --world, real time, no bench driving it),
+# its three members watched at once: each in its colour where it stands, and the world's ball, read
+# from the world's world_t, where the file puts it.
+"$bin/omni-sim" --world "$work/team.yaml" --name field --lcm-url "$url" 2>"$work/omni-sim-world.log" &
+pids+=($!)
+sleep 0.5
+view --link lcm --name field/striker --name field/keeper --name field/wing --lcm-url "$url" --no-follow \
+  --frames 60 --screenshot "$work/world.png" >"$work/world.log" 2>&1
+check "omni-view watching a world's three members on the bus exits 0" test $? -eq 0
+check "the bus view of a team's world shows its members and its ball where they stand" /usr/bin/python3 - "$work/world.png" <<'PY'
+import sys
+from viewer_png import load, near, projector
+png = sys.argv[1]
+img, m = load(png)
+pixel = projector(m)
+ms = m["members"]
+assert [x["name"] for x in ms] == ["field/striker", "field/keeper", "field/wing"], ms
+for x, at in zip(ms, [(-1.2, 0.0), (1.0, 0.8), (0.0, -0.8)]):
+    assert x["ticks"] > 5, x
+    assert abs(x["pose"][0] - at[0]) < 0.01 and abs(x["pose"][1] - at[1]) < 0.01, x
+    px, py = pixel(x["pose"][0], x["pose"][1])
+    assert near(img[py, px], x["colour"]), f"{x['name']} at {px},{py} is {list(img[py, px])}"
+ball = m.get("ball")
+assert ball, "no ball in the screenshot's record"
+assert abs(ball["position"][0] + 0.7) < 1e-3 and abs(ball["position"][1]) < 1e-3, ball
+bx, by = pixel(*ball["position"])
+assert near(img[by, bx], ball["colour"]), f"the ball at {bx},{by} is {list(img[by, bx])}"
+print(png, [(x["name"], x["ticks"]) for x in ms], "ball", ball["position"])
+PY
 
 # 5. Bad input.
 check "a scenario over --link lcm is exit 2 saying in process only" bash -c \
