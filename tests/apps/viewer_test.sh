@@ -128,19 +128,8 @@ view --link lcm --name left --name right --lcm-url "$url" --no-follow --frames 6
 check "omni-view --link lcm --name a --name b exits 0" test $? -eq 0
 check "the bus view of two robots shows each in its colour where it is" /usr/bin/python3 - "$work/two.png" <<'PY'
 import sys
-from viewer_png import load, near, projector
-png = sys.argv[1]
-img, m = load(png)
-pixel = projector(m)
-ms = m["members"]
-assert [x["name"] for x in ms] == ["left", "right"], ms
-assert ms[0]["colour"] != ms[1]["colour"]
-for x, at in zip(ms, [(-0.6, 0.3), (0.6, -0.3)]):
-    assert x["ticks"] > 5, x
-    assert abs(x["pose"][0] - at[0]) < 0.01 and abs(x["pose"][1] - at[1]) < 0.01, x
-    px, py = pixel(x["pose"][0], x["pose"][1])
-    assert near(img[py, px], x["colour"]), f"{x['name']} at {px},{py} is {list(img[py, px])}, its colour {x['colour']}"
-print(png, [(x["name"], x["ticks"]) for x in ms])
+from viewer_png import members_where
+members_where(sys.argv[1], ["left", "right"], [(-0.6, 0.3), (0.6, -0.3)])
 PY
 
 # 3. A recorded log.
@@ -228,23 +217,15 @@ view --link lcm --name field/striker --name field/keeper --name field/wing --lcm
 check "omni-view watching a world's three members on the bus exits 0" test $? -eq 0
 check "the bus view of a team's world shows its members and its ball where they stand" /usr/bin/python3 - "$work/world.png" <<'PY'
 import sys
-from viewer_png import load, near, projector
-png = sys.argv[1]
-img, m = load(png)
-pixel = projector(m)
-ms = m["members"]
-assert [x["name"] for x in ms] == ["field/striker", "field/keeper", "field/wing"], ms
-for x, at in zip(ms, [(-1.2, 0.0), (1.0, 0.8), (0.0, -0.8)]):
-    assert x["ticks"] > 5, x
-    assert abs(x["pose"][0] - at[0]) < 0.01 and abs(x["pose"][1] - at[1]) < 0.01, x
-    px, py = pixel(x["pose"][0], x["pose"][1])
-    assert near(img[py, px], x["colour"]), f"{x['name']} at {px},{py} is {list(img[py, px])}"
+from viewer_png import members_where, near
+img, m, pixel = members_where(sys.argv[1], ["field/striker", "field/keeper", "field/wing"],
+                              [(-1.2, 0.0), (1.0, 0.8), (0.0, -0.8)])
 ball = m.get("ball")
 assert ball, "no ball in the screenshot's record"
 assert abs(ball["position"][0] + 0.7) < 1e-3 and abs(ball["position"][1]) < 1e-3, ball
 bx, by = pixel(*ball["position"])
 assert near(img[by, bx], ball["colour"]), f"the ball at {bx},{by} is {list(img[by, bx])}"
-print(png, [(x["name"], x["ticks"]) for x in ms], "ball", ball["position"])
+print("ball", ball["position"])
 PY
 
 # 5. Bad input.
