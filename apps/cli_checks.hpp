@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "omni/config/scenario_file.hpp"
+
 namespace omni::apps {
 
 /// A finite number within [lo, hi] unit.
@@ -58,6 +60,22 @@ inline CLI::Validator lcm_url() {
           }
         }
         return "'" + text + "' is not " + allowed;
+      },
+      allowed);
+}
+
+/// A robot file as a scenario's robot: takes one: a path (it has a '/' or ends in .yaml or .yml)
+/// or the name of a shipped robot (robots/NAME.yaml); the option then holds the file's path.
+inline CLI::Validator robot_file() {
+  const std::string allowed = "FILE or a shipped robot's name";
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          text = config::resolve_robot_path(text, "");
+        } catch (const std::exception& e) {
+          return e.what();
+        }
+        return {};
       },
       allowed);
 }

@@ -75,7 +75,7 @@ int omni::apps::bench_main(int argc, char** argv) {
       ->capture_default_str()->check(finite_in(-3600.0, 3600.0, "deg"));
   check->add_option("--robot-config", kin.robot_config,
                     "the robot whose nominal geometry to use (default: the shipped robots/paper.yaml)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   check->add_flag("--json", kin.json,
                   "print JSON: {\"wheel_speeds_rad_s\": [3], \"twist_recovered\": [vx, vy, omega], ...}");
 
@@ -86,7 +86,7 @@ int omni::apps::bench_main(int argc, char** argv) {
       "map of its nominal geometry (scripts/build-sketch.sh builds the sketch with it; docs/arduino.md).");
   sketch->add_option("--robot-config", sketch_args.robot_config,
                      "the robot (default: the shipped robots/paper.yaml)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   sketch->add_option("--out", sketch_args.out, "write here instead of standard output");
 
   CLI::App* list = app.add_subcommand("list", "List the shipped scenarios.");
@@ -99,7 +99,7 @@ int omni::apps::bench_main(int argc, char** argv) {
              "simulator, or a robot on the bus, and print its metrics.");
   run->add_option("scenario", run_args.scenario, "scenario name or file")->required();
   run->add_option("--robot-config", run_args.robot_config, "robot file instead of the scenario's robot")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   add_seed(run, run_args.seed, "master seed instead of the scenario's");
   run->add_option("--out", run_args.out_dir,
                   "write telemetry.csv, metrics.json, robot.yaml, scenario.yaml here (docs/metrics.md)");
@@ -129,7 +129,7 @@ int omni::apps::bench_main(int argc, char** argv) {
   sweep->add_option("--seed", sweep_args.seed, "master seed; run k uses a seed derived from it and k")
       ->check(seed_value())->capture_default_str();
   sweep->add_option("--robot-config", sweep_args.robot_config, "robot file instead of the scenario's robot")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   sweep->add_option("--out", sweep_args.out_dir, "write sweep.json, runs.csv (a row per run), scenario.yaml "
                                                  "and robot.yaml here");
   sweep->add_flag("--force", sweep_args.force, "write into a folder that holds an earlier sweep");
@@ -165,7 +165,7 @@ int omni::apps::bench_main(int argc, char** argv) {
       ->required()->check(CLI::ExistingFile);
   analyze->add_option("--robot-config", analyze_args.robot_config,
                       "with a telemetry.csv: the robot that ran (default: its run folder's robot.yaml)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   analyze->add_option("--scenario", analyze_args.scenario,
                       "the scenario that ran (name or file); default for a telemetry.csv: the "
                       "scenario.yaml of its run folder");
@@ -200,7 +200,7 @@ int omni::apps::bench_main(int argc, char** argv) {
   paper->add_option("--robot-config", paper_args.robot_config,
                     "run the experiments on this robot instead of robots/paper.yaml (the bands stay "
                     "the paper's)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   add_link_options(paper, paper_link);
 
   omni::apps::FitArgs fit_args;
@@ -229,7 +229,7 @@ int omni::apps::bench_main(int argc, char** argv) {
   fit->add_option("--robot-config", fit_args.robot_config,
                   "the robot to start from (default: the first record's robot.yaml; with --measured "
                   "alone, the paper scenarios' robot)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   fit->add_option("--validate", fit_args.validate, "held-out records, scored before and after the fit")
       ->check(CLI::ExistingFile);
   fit->add_option("--out", fit_args.out_dir, "write robot.yaml and fit.json here");
@@ -250,7 +250,7 @@ int omni::apps::bench_main(int argc, char** argv) {
   budget->add_option("scenario", budget_args.scenario, "scenario name or file, or a run folder written by run --out")
       ->required();
   budget->add_option("--robot-config", budget_args.robot_config, "robot file instead of the scenario's robot")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   add_seed(budget, budget_args.seed, "master seed instead of the scenario's (a run folder's: the run's)");
   budget->add_option("--out", budget_args.out_dir,
                      "write budget.json, budget.png and the run's metrics.json, robot.yaml, scenario.yaml here");
@@ -268,7 +268,7 @@ int omni::apps::bench_main(int argc, char** argv) {
   calibrate->add_option("scenario", calibrate_args.scenario,
                         "the calibration scenario (default umbmark-omni; with --measured, its return_errors.scenario)");
   calibrate->add_option("--robot-config", calibrate_args.robot_config, "robot file instead of the scenario's robot")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   calibrate->add_option("--measured", calibrate_args.measured,
                         "a measurements file whose return_errors give each run's error on the floor (tape): "
                         "nothing is simulated")

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "robot name: channels are prefixed NAME/");
   app.add_option("--robot-config", robot_file,
                  "the robot's file: geometry, encoder and period for the bench (default: the shipped robots/paper.yaml)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   if (const auto status = omni::apps::parse(app, argc, argv)) {
     return *status;
   }

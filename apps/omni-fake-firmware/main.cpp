@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
   std::string elf;
   app.add_option("--link", link_path, "make this path a symlink to the pseudo-terminal")->required();
   app.add_option("--robot-config", robot_file, "robot file (default: the shipped robots/paper.yaml)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   app.add_option("--duration", duration_s, "stop after this many seconds (0: until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));
   app.add_option("--avr", elf,

@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   app.add_option("--robot-config", robot_file,
                                       "robot file (default: the shipped robots/paper.yaml); with --world, the "
                                       "robot of the members that name none")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   auto* seed_option = app.add_option("--seed", seed, "master seed instead of the robot file's")
                           ->check(omni::apps::seed_value())
                           ->each([&seed_given](const std::string&) { seed_given = true; });

@@ -58,12 +58,13 @@ int main(int argc, char** argv) {
   link_opt->excludes(log_opt);
   app.add_option("--name", names,
                  "with --link lcm or --log: the robot's name (channel prefix); with --link lcm, give it again "
-                 "for each of several robots watched at once");
+                 "for each of several robots watched at once (a team's world, omni-sim --world --name WORLD: "
+                 "each member as WORLD/MEMBER, and the world's ball is drawn)");
   app.add_option("--lcm-url", url, "with --link lcm: the LCM provider")->check(omni::apps::lcm_url())->capture_default_str();
   app.add_option("--robot-config", robot_file,
                  "the simulator's robot (and a scenario's, as omni-bench run takes it); with --link lcm or "
                  "--log, the robot assumed where it sends no configuration (default: robots/paper.yaml)")
-      ->check(CLI::ExistingFile);
+      ->transform(omni::apps::robot_file());
   auto* scenario_opt =
       app.add_option("--scenario", scenario_arg, "with --sim: run this scenario (a name or a file) at start");
   auto* team_opt = app.add_option("--team", team_arg,

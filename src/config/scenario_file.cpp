@@ -496,9 +496,13 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
   }
   if (const YAML::Node team = root["team"]) {
     r.remember("team", team.Mark());
-    if (!team.IsSequence() || team.size() == 0) {
+    if (!team.IsSequence()) {
       r.fail(team.Mark(), "team", "expected a list of the team's robots (name, robot, seed, start_pose, "
                                   "sequence, expect)");
+    }
+    if (team.size() == 0) {
+      r.fail(team.Mark(), "team", "an empty list: a team has at least one robot (name, robot, seed, start_pose, "
+                                  "sequence, expect); for a robot alone leave team: out");
     }
     for (std::size_t i = 0; i < team.size(); ++i) {
       const YAML::Node n = team[i];
@@ -853,9 +857,9 @@ std::string resolve_robot_path(const std::string& robot, const std::string& scen
     path = (std::filesystem::path(scenario_path).parent_path() / robot).string();
   }
   if (!exists(path)) {
-    if (scenario_path.empty()) {  // a robot asked for by itself (the Python module's RobotConfig.load)
-      throw FileError("'" + robot + "': no such robot file, nor a shipped robot of that name (looked for " +
-                      path + ")");
+    if (scenario_path.empty()) {  // a robot asked for by itself (--robot-config, RobotConfig.load)
+      throw FileError("'" + robot + "': no such robot file" +
+                      (is_path ? std::string() : ", nor a shipped robot of that name") + " (looked for " + path + ")");
     }
     throw FileError(scenario_path + ": robot: '" + robot + "' names no robot file (looked for " +
                     path + ")");

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -106,6 +107,13 @@ LcmLink::~LcmLink() {
 void LcmLink::ask(omni::params_t m, const char* what, bool again) {
   answered_ = false;
   hello_sequence_ = m.sequence;
+  // Who else is on the bus, for the message when no robot answers to this name: every robot's
+  // status (a robot alone's, a team world member's) comes at least once a second.
+  std::optional<Subscriptions> others;
+  if (again) {
+    others.emplace(bus_);
+    others->add(".*STATUS", &LcmLink::on_other_status, this);
+  }
   bus_.publish(channels_.params, &m);
   const auto deadline = after(options_.timeout_s);
   // An update that changes nothing goes again every 0.2 s until answered: a robot that was still
@@ -118,8 +126,27 @@ void LcmLink::ask(omni::params_t m, const char* what, bool again) {
   if (!wait([this] { return answered_; }, deadline)) {
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%g", options_.timeout_s);
-    throw std::runtime_error(std::string(what) + " on " + channels_.status + " within " + seconds +
-                             " s (--link-timeout)");
+    std::sort(heard_.begin(), heard_.end());
+    std::string heard;
+    for (const std::string& name : heard_) {
+      heard += (heard.empty() ? "" : ", ") + (name.empty() ? std::string("(no name)") : name);
+    }
+    throw std::runtime_error(std::string(what) + " on " + channels_.status + " within " + seconds + " s" +
+                             (options_.timeout_option.empty() ? std::string() : " (" + options_.timeout_option + ")") +
+                             (heard.empty() ? std::string()
+                                            : "; robots heard on the bus, by the name to give: " + heard));
+  }
+  heard_.clear();
+}
+
+void LcmLink::on_other_status(const lcm::ReceiveBuffer* /*rbuf*/, const std::string& channel) {
+  if (channel == channels_.status) {
+    return;
+  }
+  const std::string prefix = channel.size() > 7 ? channel.substr(0, channel.size() - 7) : std::string();  // "/STATUS"
+  if ((channel == "STATUS" || channel.ends_with("/STATUS")) &&
+      std::find(heard_.begin(), heard_.end(), prefix) == heard_.end()) {
+    heard_.push_back(prefix);
   }
 }
 

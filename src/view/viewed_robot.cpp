@@ -104,6 +104,7 @@ ViewedRobot lcm_robot(std::shared_ptr<lcm::LCM> bus, const std::string& name, do
   options.name = name;
   options.timeout_s = timeout_s;
   options.watch = true;
+  options.timeout_option.clear();  // omni-view waits 2 s: it has no option for it
   // A watcher runs the robot as it is: stepped a tick per next() if it is a lockstep robot.
   auto lcm_link = std::make_unique<link::LcmLink>(*bus, options);
   link::LcmLink* raw = lcm_link.get();
@@ -148,12 +149,16 @@ std::vector<ViewedRobot> lcm_robots(const std::shared_ptr<lcm::LCM>& bus, const 
       try {
         out.push_back(lcm_robot(bus, names[i], tick_timeout_s, fallback, fallback_file));
         break;
-      } catch (const std::runtime_error&) {  // no answer yet (a robot that cannot be watched throws
-                                             // LinkSetupError, an invalid_argument: no second try)
+      } catch (const std::runtime_error& e) {  // no answer yet (a robot that cannot be watched throws
+                                                 // LinkSetupError, an invalid_argument: no second try)
         if (std::chrono::steady_clock::now() >= deadline) {
           char seconds[32];
           std::snprintf(seconds, sizeof seconds, "%g", answer_timeout_s);
-          throw std::runtime_error("no robot '" + names[i] + "' answered on the bus within " + seconds + " s");
+          // The link's last word says which robots it heard instead.
+          const std::string last = e.what();
+          const std::size_t heard = last.find("; robots heard");
+          throw std::runtime_error("no robot '" + names[i] + "' answered on the bus within " + seconds + " s" +
+                                   (heard == std::string::npos ? std::string() : last.substr(heard)));
         }
       }
     }

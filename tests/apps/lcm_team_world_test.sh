@@ -36,6 +36,13 @@ check "the world's members are named in omni-sim's start line" grep -q "field/" 
   --link-timeout 2 > /dev/null 2>"$work/alone.err"
 check "a member run alone is refused" test $? -ne 0
 check "the refusal says it is a member of the world" grep -q "is a member of the team's world 'field'" "$work/alone.err"
+# A robot's run given the world's name, not a member's: no robot answers to it, and the refusal
+# names the members heard on the bus, as --name takes them.
+"$bin/omni-bench" run fig9-forward --link lcm --name field --lockstep --lcm-url "$url" \
+  --link-timeout 1.5 > /dev/null 2>"$work/world-name.err"
+check "a run on the world's name is refused" test $? -ne 0
+check "the refusal names the members heard on the bus" \
+  grep -q "robots heard on the bus, by the name to give: field/north, field/southeast, field/southwest" "$work/world-name.err"
 kill "${pids[-1]}"; wait "${pids[-1]}" 2>/dev/null
 check "omni-sim --world stopped cleanly" grep -q "stopped after" "$work/sim.log"
 

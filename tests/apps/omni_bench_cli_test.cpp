@@ -411,6 +411,22 @@ TEST(OmniBenchCliTest, RunWithTheSameSeedPrintsTheSameNumbers) {
   EXPECT_EQ(nlohmann::json::parse(a.out)["seed"], 3);
 }
 
+// --robot-config takes a robot file as a scenario's robot: takes one: a path, or a shipped robot's
+// name (the run on that robot's file, its numbers the same as by its path).
+TEST(OmniBenchCliTest, RobotConfigTakesAShippedRobotsNameOrAPath) {
+  const CliRun by_name = run_cli("run fig9-forward --json --robot-config paper");
+  const CliRun by_path = run_cli("run fig9-forward --json --robot-config " + std::string(OMNI_SOURCE_DIR) + "/robots/paper.yaml");
+  ASSERT_EQ(by_name.exit_code, 0) << by_name.err;
+  ASSERT_EQ(by_path.exit_code, 0) << by_path.err;
+  EXPECT_EQ(nlohmann::json::parse(by_name.out)["cases"], nlohmann::json::parse(by_path.out)["cases"]);
+  const CliRun no_name = run_cli("run fig9-forward --robot-config nosuch");
+  EXPECT_EQ(no_name.exit_code, 2);
+  EXPECT_THAT(no_name.err, HasSubstr("--robot-config: 'nosuch': no such robot file, nor a shipped robot of that name"));
+  const CliRun no_file = run_cli("run fig9-forward --robot-config ./nosuch.yaml");
+  EXPECT_EQ(no_file.exit_code, 2);
+  EXPECT_THAT(no_file.err, HasSubstr("--robot-config: './nosuch.yaml': no such robot file (looked for ./nosuch.yaml)"));
+}
+
 TEST(OmniBenchCliTest, RunRefusesAnUnknownScenarioOrABadFile) {
   const CliRun unknown = run_cli("run table9");
   EXPECT_EQ(unknown.exit_code, 2);

@@ -228,7 +228,9 @@ TEST(ScenarioFileTest, RefusesABadTeamWithLineAndKey) {
   EXPECT_THAT(scenario_refusal("name: x\nteam:\n  - {name: a}\n  - {name: a}\n" + stop),
               AllOf(StartsWith("s.yaml:4:"), HasSubstr("team[1].name: 'a' names two robots of the team")));
   EXPECT_THAT(scenario_refusal("name: x\nteam:\n  - {name: team}\n" + stop), HasSubstr("'team' names the team's own metrics"));
-  EXPECT_THAT(scenario_refusal("name: x\nteam: []\n" + stop), AllOf(StartsWith("s.yaml:2:"), HasSubstr("team: expected a list")));
+  EXPECT_THAT(scenario_refusal("name: x\nteam: []\n" + stop),
+              AllOf(StartsWith("s.yaml:2:"), HasSubstr("team: an empty list: a team has at least one robot")));
+  EXPECT_THAT(scenario_refusal("name: x\nteam: {name: a}\n" + stop), AllOf(StartsWith("s.yaml:2:"), HasSubstr("team: expected a list")));
   EXPECT_THAT(scenario_refusal("name: x\nteam: [{name: a}]\ncases: [{name: c}]\n" + stop),
               AllOf(StartsWith("s.yaml:2:"), HasSubstr("give team: or cases:, not both")));
   EXPECT_THAT(scenario_refusal("name: x\nball: {x_m: 1}\n" + stop), HasSubstr("ball: only with team:"));

@@ -50,6 +50,8 @@ class LcmLink final : public RobotLink {
     /// world's step (rig's team world over LCM) brings its ticks and opens tick_gate(), and next()
     /// takes the tick that came.
     bool world_member = false;
+    /// The option that sets timeout_s, named when no robot answers (empty: the app has none).
+    std::string timeout_option = "--link-timeout";
   };
 
   /// Subscribes on bus (which must outlive the link), asks who is there (an empty params_t, which
@@ -127,6 +129,9 @@ class LcmLink final : public RobotLink {
   // Publishes m and waits for the status that answers it (again: publishes it anew every 0.2 s
   // until then, for an update that changes nothing). @throws std::runtime_error saying what.
   void ask(omni::params_t m, const char* what, bool again = false);
+  // While no robot answers: the other robots whose status is heard, by their channel prefix.
+  void on_other_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  std::vector<std::string> heard_;
   void check_identity_after_handshake();
 
   lcm::LCM& bus_;
