@@ -127,16 +127,21 @@ void LcmLink::ask(omni::params_t m, const char* what, bool again) {
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%g", options_.timeout_s);
     std::sort(heard_.begin(), heard_.end());
-    std::string heard;
-    for (const std::string& name : heard_) {
-      heard += (heard.empty() ? "" : ", ") + (name.empty() ? std::string("(no name)") : name);
-    }
-    throw std::runtime_error(std::string(what) + " on " + channels_.status + " within " + seconds + " s" +
-                             (options_.timeout_option.empty() ? std::string() : " (" + options_.timeout_option + ")") +
-                             (heard.empty() ? std::string()
-                                            : "; robots heard on the bus, by the name to give: " + heard));
+    const std::string message =
+        std::string(what) + " on " + channels_.status + " within " + seconds + " s" +
+        (options_.timeout_option.empty() ? std::string() : " (" + options_.timeout_option + ")") +
+        heard_on_the_bus(heard_);
+    throw NoAnswerError(message, std::move(heard_));
   }
   heard_.clear();
+}
+
+std::string heard_on_the_bus(const std::vector<std::string>& heard) {
+  std::string names;
+  for (const std::string& name : heard) {
+    names += (names.empty() ? "" : ", ") + (name.empty() ? std::string("(no name)") : name);
+  }
+  return names.empty() ? std::string() : "; robots heard on the bus, by the name to give: " + names;
 }
 
 void LcmLink::on_other_status(const lcm::ReceiveBuffer* /*rbuf*/, const std::string& channel) {

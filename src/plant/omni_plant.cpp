@@ -83,7 +83,6 @@ OmniPlant::OmniPlant(const RobotConfig& config, const RobotInstance& instance, P
     w.traction_cap = mu_ * w.normal_n * h_;
   }
   update_drive_mass();
-  update_friction();
 
   encoders_.reserve(kNumWheels);
   for (int i = 0; i < kNumWheels; ++i) {
@@ -191,6 +190,7 @@ void OmniPlant::update_drive_mass() noexcept {
       }
     }
   }
+  update_friction();  // friction_dw is over the step inertia too
 }
 
 GroundTruth OmniPlant::ground_truth(std::uint64_t time_us) const noexcept {
@@ -293,7 +293,6 @@ void OmniPlant::begin_step() noexcept {
   }
   if (limit_changed) {
     update_drive_mass();
-    update_friction();
   }
 
   // 2. Traction, in the body frame at the centre of mass.

@@ -149,16 +149,13 @@ std::vector<ViewedRobot> lcm_robots(const std::shared_ptr<lcm::LCM>& bus, const 
       try {
         out.push_back(lcm_robot(bus, names[i], tick_timeout_s, fallback, fallback_file));
         break;
-      } catch (const std::runtime_error& e) {  // no answer yet (a robot that cannot be watched throws
-                                                 // LinkSetupError, an invalid_argument: no second try)
+      } catch (const link::NoAnswerError& e) {  // no answer yet (a robot that cannot be watched throws
+                                                  // LinkSetupError: no second try)
         if (std::chrono::steady_clock::now() >= deadline) {
           char seconds[32];
           std::snprintf(seconds, sizeof seconds, "%g", answer_timeout_s);
-          // The link's last word says which robots it heard instead.
-          const std::string last = e.what();
-          const std::size_t heard = last.find("; robots heard");
           throw std::runtime_error("no robot '" + names[i] + "' answered on the bus within " + seconds + " s" +
-                                   (heard == std::string::npos ? std::string() : last.substr(heard)));
+                                   link::heard_on_the_bus(e.heard()));
         }
       }
     }

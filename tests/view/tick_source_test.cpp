@@ -55,6 +55,13 @@ std::function<bool(const std::vector<Tick>&)> at_least(std::size_t n) {
   return [n](const std::vector<Tick>& ticks) { return ticks.size() >= n; };
 }
 
+// A scenario file written for a test (a team's, here), in the test's temporary folder; its path.
+std::string scenario_file(const std::string& name, const std::string& yaml) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << yaml;
+  return path;
+}
+
 // A robot that ticks whenever asked, its clock 15 ms a tick, its resets followed from outside.
 class CountingLink final : public testing::StubLink {
  protected:
@@ -373,20 +380,17 @@ TEST(TickSourceTest, ATeamRunsToOmniBenchsNumbersThenStandsForTeleopOfTheSelecte
 // A team scenario file of two robots and a ball: standing at its start, the selected robot
 // driven into the ball pushes it; the other stays; every tick carries the ball.
 TEST(TickSourceTest, AStandingTeamsSelectedRobotPushesTheBallAndTheOtherStays) {
-  const std::string path = ::testing::TempDir() + "omni_view_team_ball.yaml";
-  {
-    std::ofstream f(path);
-    f << "name: push\n"
-         "robot: paper\n"
-         "team:\n"
-         "  - name: keeper\n"
-         "    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}\n"
-         "  - name: pusher\n"
-         "    start_pose: {x_m: 1, y_m: 0, theta_deg: 0}\n"
-         "ball: {x_m: 0.5, y_m: 0}\n"
-         "sequence:\n"
-         "  - {command: stop, until: {duration_s: 1}}\n";
-  }
+  const std::string path = scenario_file("omni_view_team_ball.yaml",
+                                         "name: push\n"
+                                         "robot: paper\n"
+                                         "team:\n"
+                                         "  - name: keeper\n"
+                                         "    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}\n"
+                                         "  - name: pusher\n"
+                                         "    start_pose: {x_m: 1, y_m: 0, theta_deg: 0}\n"
+                                         "ball: {x_m: 0.5, y_m: 0}\n"
+                                         "sequence:\n"
+                                         "  - {command: stop, until: {duration_s: 1}}\n");
   TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{100.0});
   dut.select_member(1);
   dut.teleop(-0.5, 0.0, 0.0);  // the paper's forward, -x of the body: along -x of the world
@@ -466,19 +470,16 @@ TEST(TickSourceTest, AWatchListOfARobotTwiceOrOfNoneIsRefused) {
 // A member whose case ends first stays in the world, stopped, and its ticks still come: the view
 // draws it as it is until the team's run ends.
 TEST(TickSourceTest, AMemberWhoseCaseEndsFirstStillTicksUntilTheTeamsRunEnds) {
-  const std::string path = ::testing::TempDir() + "omni_view_team_early.yaml";
-  {
-    std::ofstream f(path);
-    f << "name: early\n"
-         "robot: paper\n"
-         "team:\n"
-         "  - name: brief\n"
-         "    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}\n"
-         "    sequence: [{command: stop, until: {duration_s: 0.3}}]\n"
-         "  - name: long\n"
-         "    start_pose: {x_m: 0, y_m: -1, theta_deg: 0}\n"
-         "    sequence: [{command: stop, until: {duration_s: 1.5}}]\n";
-  }
+  const std::string path = scenario_file("omni_view_team_early.yaml",
+                                         "name: early\n"
+                                         "robot: paper\n"
+                                         "team:\n"
+                                         "  - name: brief\n"
+                                         "    start_pose: {x_m: 0, y_m: 1, theta_deg: 0}\n"
+                                         "    sequence: [{command: stop, until: {duration_s: 0.3}}]\n"
+                                         "  - name: long\n"
+                                         "    start_pose: {x_m: 0, y_m: -1, theta_deg: 0}\n"
+                                         "    sequence: [{command: stop, until: {duration_s: 1.5}}]\n");
   TickSource dut(sim_robot(plant::RobotConfig{}), TickSource::Options{200.0});
   dut.run_team(sim_team(path, ""));
   std::vector<Tick> ticks = take_until(dut, [&dut](const std::vector<Tick>&) { return dut.result().has_value(); }, 60.0);

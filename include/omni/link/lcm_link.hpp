@@ -29,6 +29,21 @@ class LinkSetupError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// No robot answered on the link's channels in time. heard(): the channel prefixes (the --name each
+/// takes) of the other robots whose status came meanwhile, sorted; the message names them too.
+class NoAnswerError : public std::runtime_error {
+ public:
+  NoAnswerError(const std::string& what, std::vector<std::string> heard)
+      : std::runtime_error(what), heard_(std::move(heard)) {}
+  [[nodiscard]] const std::vector<std::string>& heard() const noexcept { return heard_; }
+
+ private:
+  std::vector<std::string> heard_;
+};
+
+/// "; robots heard on the bus, by the name to give: a, b" for heard, or nothing when it is empty.
+[[nodiscard]] std::string heard_on_the_bus(const std::vector<std::string>& heard);
+
 class LcmLink final : public RobotLink {
  public:
   /// A robot whose last command or step from another client is younger than this is in use.

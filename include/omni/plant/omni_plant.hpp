@@ -126,6 +126,8 @@ class OmniPlant {
   void solve_contacts_skidding(double v[3], const double w_star[3], const double friction_cap[3],
                                const double j_v[3], unsigned mask_guess,
                                const double lambda_guess[3]) noexcept;
+  // What a change of a wheel's step inertia changes: the drive mass matrices, and (through it,
+  // update_friction) the friction caps over the step inertia; update_friction alone for the caps.
   void update_drive_mass() noexcept;
   void update_friction() noexcept;
 
