@@ -82,7 +82,13 @@ void PlantWorld::add_arena(const ArenaConfig& arena) {
 }
 
 void PlantWorld::step(double h) noexcept {
-  world_->Step(static_cast<float>(h), kBox2dVelocityIterations, kBox2dPositionIterations);
+  // A world of one body (a robot alone on an open floor) has no contact and no joint: a contact
+  // needs two bodies, and so does a joint. Box2D's velocity iterations solve only those, so one
+  // iteration gives the bits that eight do (Box2dIterationsTest), for about 3 % of a run's
+  // instructions (docs/performance.md). With more bodies the count stays, since a contact a step
+  // begins it solves in that step.
+  const int velocity_iterations = world_->GetBodyCount() == 1 ? 1 : kBox2dVelocityIterations;
+  world_->Step(static_cast<float>(h), velocity_iterations, kBox2dPositionIterations);
 }
 
 bool same_arena(const ArenaConfig& a, const ArenaConfig& b) noexcept {

@@ -1,6 +1,7 @@
 // Many robots in one Box2D world (omni/plant/sim_world.hpp): each robot's numbers are the ones it
 // gives alone, bit for bit, with walls, corners and robots on top of each other; robots join and
-// leave mid-run; a robot that does not fit the world is refused; Box2D's profile timer is free.
+// leave mid-run; a robot that does not fit the world is refused; Box2D's profile timer is free,
+// and one body needs one velocity iteration.
 #include "omni/plant/sim_world.hpp"
 
 #include <chrono>
@@ -350,6 +351,48 @@ TEST(Box2dTimerTest, Box2dsOwnCallsTakeTheFreeTimer) {
   const b2Timer timer;
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(timer.GetMilliseconds(), 0.0f);
+}
+
+
+// Why PlantWorld steps a world of one body with one velocity iteration: Box2D's iterations solve
+// contacts and joints, and one body has neither, so one iteration and eight give the same bits. A
+// body driven as a chassis is (its velocity set before each step, spinning), 2000 steps; the same
+// two bodies in one world, where their contact is iterated, part after they touch.
+TEST(Box2dIterationsTest, OneBodyStepsTheSameWithOneVelocityIterationAsWithEight) {
+  const auto run = [](int velocity_iterations, bool two) {
+    b2World world(b2Vec2(0.0f, 0.0f));
+    world.SetContinuousPhysics(false);
+    std::vector<b2Body*> bodies;
+    for (int i = 0; i < (two ? 2 : 1); ++i) {
+      b2BodyDef def;
+      def.type = b2_dynamicBody;
+      def.position.Set(0.3f * static_cast<float>(i), 0.0f);
+      b2CircleShape circle;
+      circle.m_radius = 0.16f;
+      bodies.push_back(world.CreateBody(&def));
+      bodies.back()->CreateFixture(&circle, 1.0f);
+    }
+    std::vector<float> trace;
+    for (int k = 0; k < 2000; ++k) {
+      const float t = 0.001f * static_cast<float>(k);
+      bodies[0]->SetLinearVelocity(b2Vec2(0.4f * std::cos(3.0f * t), 0.3f * std::sin(2.0f * t)));
+      bodies[0]->SetAngularVelocity(2.0f * std::sin(t));
+      world.Step(0.001f, velocity_iterations, 3);
+      for (const b2Body* b : bodies) {
+        trace.insert(trace.end(), {b->GetPosition().x, b->GetPosition().y, b->GetAngle(),
+                                   b->GetLinearVelocity().x, b->GetAngularVelocity()});
+      }
+    }
+    return trace;
+  };
+  const std::vector<float> eight = run(8, false);
+  const std::vector<float> one = run(1, false);
+  ASSERT_EQ(one.size(), eight.size());
+  EXPECT_EQ(std::memcmp(one.data(), eight.data(), one.size() * sizeof(float)), 0);
+  // The check can fail: with a contact to solve, the count moves the numbers.
+  const std::vector<float> two_eight = run(8, true);
+  const std::vector<float> two_one = run(1, true);
+  EXPECT_NE(std::memcmp(two_one.data(), two_eight.data(), two_one.size() * sizeof(float)), 0);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ class PlantWorld {
   [[nodiscard]] bool robots_collide() const noexcept { return robots_collide_; }
 
   /// Advances every body one step of h seconds (b2World::Step, 8 velocity and 3 position
-  /// iterations).
+  /// iterations; one velocity iteration for a world of one body, which has nothing to iterate).
   void step(double h) noexcept;
 
  private:
