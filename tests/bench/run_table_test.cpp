@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <system_error>
 
 #include <gtest/gtest.h>
 
@@ -20,8 +21,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// This process's scratch folder, removed when its tests end (each ctest entry is a process).
+fs::path scratch_dir() { return fs::temp_directory_path() / ("omni-run-table-" + std::to_string(::getpid())); }
+
+class ScratchCleanup final : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(scratch_dir(), ec);
+  }
+};
+const ::testing::Environment* const kScratchCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
 fs::path temp_file(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("omni-run-table-" + std::to_string(::getpid()));
+  const fs::path dir = scratch_dir();
   fs::create_directories(dir);
   return dir / name;
 }
