@@ -162,6 +162,70 @@ else()
   pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
   set(OMNI_LCM_LIBRARY PkgConfig::LCM)
 endif()
+
+# NLopt (fit) and simavr (the sketch's own binary, optional) are found here too: with LCM they are
+# the libraries loaded on demand (ondemand, below).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+pkg_check_modules(SIMAVR QUIET IMPORTED_TARGET simavr)
+option(OMNI_BUILD_AVR "Build the firmware-in-the-loop part (needs libsimavr-dev)" ${SIMAVR_FOUND})
+if(OMNI_BUILD_AVR AND NOT SIMAVR_FOUND)
+  message(FATAL_ERROR "OMNI_BUILD_AVR is on but simavr was not found (Debian: libsimavr-dev libelf-dev)")
+endif()
+
+# omni_soname(VAR NAME [HINTS dir ...]): VAR is the soname of the shared library libNAME.so (its
+# DT_SONAME, what dlopen is to be given: liblcm.so.1, not the development symlink), VAR_PACKAGE the
+# Debian package that installs that file (dpkg -S; else the name Debian gives it, liblcm1).
+function(omni_soname VAR NAME)
+  cmake_parse_arguments(ARG "" "" "HINTS" ${ARGN})
+  find_library(OMNI_${NAME}_SHARED_LIBRARY NAMES ${NAME} HINTS ${ARG_HINTS} REQUIRED)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${OMNI_${NAME}_SHARED_LIBRARY}
+                  OUTPUT_VARIABLE dump RESULT_VARIABLE failed)
+  if(failed OR NOT dump MATCHES "SONAME +([^\n ]+)")
+    message(FATAL_ERROR "${OMNI_${NAME}_SHARED_LIBRARY}: no soname found (${CMAKE_OBJDUMP} -p)")
+  endif()
+  set(soname ${CMAKE_MATCH_1})
+  get_filename_component(dir ${OMNI_${NAME}_SHARED_LIBRARY} DIRECTORY)
+  string(REGEX REPLACE "\\.so\\.([0-9]+).*$" "\\1" package "${soname}")
+  string(REGEX REPLACE "\\.so\\..*$" "" stem "${soname}")
+  set(package "${stem}${package}")
+  execute_process(COMMAND dpkg -S ${dir}/${soname} OUTPUT_VARIABLE owner RESULT_VARIABLE failed
+                  ERROR_QUIET)
+  if(NOT failed AND owner MATCHES "^([^:, ]+)")
+    set(package ${CMAKE_MATCH_1})
+  endif()
+  set(${VAR} ${soname} PARENT_SCOPE)
+  set(${VAR}_PACKAGE ${package} PARENT_SCOPE)
+endfunction()
+
+# ondemand: LCM, NLopt and simavr loaded by the first call that needs them (docs/performance.md):
+# their functions that omnibench calls, each forwarding to the library's own. Everything links
+# this part instead of those libraries, so a plain in-process run maps and binds none of them.
+omni_soname(OMNI_LCM_SONAME lcm HINTS ${LCM_LIBRARY_DIRS})
+omni_soname(OMNI_NLOPT_SONAME nlopt HINTS ${NLOPT_LIBRARY_DIRS})
+set(OMNI_ONDEMAND_SOURCES src/ondemand/library.cpp src/ondemand/lcm.cpp src/ondemand/nlopt.cpp)
+if(OMNI_BUILD_AVR)
+  omni_soname(OMNI_SIMAVR_SONAME simavr HINTS ${SIMAVR_LIBRARY_DIRS})
+  list(APPEND OMNI_ONDEMAND_SOURCES src/ondemand/simavr.cpp)
+endif()
+omni_part(NAME ondemand
+  SOURCES ${OMNI_ONDEMAND_SOURCES}
+  PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(omni_ondemand SYSTEM PRIVATE
+  $<TARGET_PROPERTY:${OMNI_LCM_LIBRARY},INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:PkgConfig::NLOPT,INTERFACE_INCLUDE_DIRECTORIES>
+  $<$<BOOL:${OMNI_BUILD_AVR}>:$<TARGET_PROPERTY:PkgConfig::SIMAVR,INTERFACE_INCLUDE_DIRECTORIES>>)
+# With the Debian packages that install them, for the error when one is missing (and the Debian
+# package's Depends, below: dpkg-shlibdeps sees only the libraries a program links).
+target_compile_definitions(omni_ondemand PRIVATE
+  OMNI_LCM_SONAME="${OMNI_LCM_SONAME}" OMNI_LCM_PACKAGE="${OMNI_LCM_SONAME_PACKAGE}"
+  OMNI_NLOPT_SONAME="${OMNI_NLOPT_SONAME}" OMNI_NLOPT_PACKAGE="${OMNI_NLOPT_SONAME_PACKAGE}"
+  $<$<BOOL:${OMNI_BUILD_AVR}>:OMNI_SIMAVR_SONAME="${OMNI_SIMAVR_SONAME}" OMNI_SIMAVR_PACKAGE="${OMNI_SIMAVR_SONAME_PACKAGE}">)
+set(OMNI_ONDEMAND_PACKAGES "${OMNI_LCM_SONAME_PACKAGE}, ${OMNI_NLOPT_SONAME_PACKAGE}")
+if(OMNI_BUILD_AVR)
+  string(APPEND OMNI_ONDEMAND_PACKAGES ", ${OMNI_SIMAVR_SONAME_PACKAGE}")
+endif()
+
 find_program(OMNI_LCM_GEN lcm-gen REQUIRED)
 set(OMNI_LCM_TYPES command_t telemetry_t ground_truth_t params_t step_request_t step_reply_t
                    status_t pose_t waypoints_t world_step_t world_t)
@@ -184,7 +248,10 @@ add_dependencies(omni_lcmtypes omni_lcmtypes_gen)
 target_include_directories(omni_lcmtypes SYSTEM INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/lcmtypes> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 omni_export(omni_lcmtypes lcmtypes)
-target_link_libraries(omni_lcmtypes INTERFACE ${OMNI_LCM_LIBRARY})
+# LCM's headers; its functions from ondemand.
+target_include_directories(omni_lcmtypes SYSTEM INTERFACE
+  $<TARGET_PROPERTY:${OMNI_LCM_LIBRARY},INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(omni_lcmtypes INTERFACE omni::ondemand)
 # lcm_coretypes.h decodes float and double by type-punning through pointers: with strict aliasing
 # g++ 12 at -O2 reorders it and decodes garbage. Every target that includes the generated headers
 # gets this flag; tests/link/lcm_codec_test.cpp proves the decode at the build's optimisation.
@@ -284,18 +351,14 @@ omni_part(NAME config
   PRIVATE yaml-cpp ${OMNI_PATHS})
 
 # avr: the sketch's own ELF on simavr's ATmega2560, joined to the plant (firmware-in-the-loop).
-# Debian's libsimavr-dev (static, with libelf); off where it is missing.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SIMAVR QUIET IMPORTED_TARGET simavr)
-option(OMNI_BUILD_AVR "Build the firmware-in-the-loop part (needs libsimavr-dev)" ${SIMAVR_FOUND})
+# Debian's libsimavr-dev (its headers; the library from ondemand); off where it is missing.
 if(OMNI_BUILD_AVR)
-  if(NOT SIMAVR_FOUND)
-    message(FATAL_ERROR "OMNI_BUILD_AVR is on but simavr was not found (Debian: libsimavr-dev libelf-dev)")
-  endif()
   omni_part(NAME avr
     SOURCES src/avr/avr_board.cpp src/avr/avr_robot.cpp src/avr/avr_link.cpp
     PUBLIC omni::link omni::plant omni::sim_link
-    PRIVATE PkgConfig::SIMAVR ${OMNI_PATHS})
+    PRIVATE omni::ondemand ${OMNI_PATHS})
+  target_include_directories(omni_avr SYSTEM PRIVATE
+    $<TARGET_PROPERTY:PkgConfig::SIMAVR,INTERFACE_INCLUDE_DIRECTORIES>)
 endif()
 
 # rig: how a bench reaches its robot (in process or over LCM) and records the robot that ran; the
@@ -309,13 +372,12 @@ if(OMNI_BUILD_AVR)
 endif()
 
 # fit: the simulator fitted to recorded runs (docs/fit.md), minimised by NLopt (Debian's
-# libnlopt-dev; its C API, found by pkg-config as LCM is).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# libnlopt-dev; its C API, found by pkg-config as LCM is; the library from ondemand).
 omni_part(NAME fit
   SOURCES src/fit/fit.cpp src/fit/sysid.cpp
   PUBLIC omni::bench omni::plant omni::rig
-  PRIVATE PkgConfig::NLOPT)
+  PRIVATE omni::ondemand)
+target_include_directories(omni_fit SYSTEM PRIVATE $<TARGET_PROPERTY:PkgConfig::NLOPT,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # view: what omni-view draws and drives, without a display: the tick source that drives any robot
 # for the view (threads, pacing, pause and step), the robots it drives, its model and scenario list.
@@ -407,7 +469,8 @@ install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The Debian package: `cpack -G DEB` in the build directory writes omnibench_<version>_<arch>.deb,
 # installed under /usr, its dependencies the Debian packages of the shared libraries it links
-# (dpkg-shlibdeps), the -dev packages a project building against it needs as recommendations.
+# (dpkg-shlibdeps) and of those it loads on demand (ondemand), the -dev packages a project building
+# against it needs as recommendations.
 set(CPACK_PACKAGE_NAME omnibench)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
@@ -417,7 +480,7 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, ${OMNI_ONDEMAND_PACKAGES}")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
     "python3-matplotlib, cmake, pkg-config, libeigen3-dev, libbox2d-dev, libyaml-cpp-dev, liblcm-dev, libglib2.0-dev, libnlopt-dev, libsimavr-dev, libelf-dev")
 include(CPack)

@@ -54,6 +54,14 @@ omni_add_gtest(NAME plant_test
           plant/controllers_test.cpp plant/team_tally_test.cpp
   LIBS omni::plant)
 
+omni_add_gtest(NAME ondemand_test
+  SOURCES ondemand/library_test.cpp
+  LIBS omni::ondemand omni::lcmtypes)
+target_include_directories(ondemand_test SYSTEM PRIVATE
+  $<TARGET_PROPERTY:PkgConfig::NLOPT,INTERFACE_INCLUDE_DIRECTORIES>
+  $<$<BOOL:${OMNI_BUILD_AVR}>:$<TARGET_PROPERTY:PkgConfig::SIMAVR,INTERFACE_INCLUDE_DIRECTORIES>>)
+target_compile_definitions(ondemand_test PRIVATE $<$<BOOL:${OMNI_BUILD_AVR}>:OMNI_HAVE_AVR>)
+
 omni_add_gtest(NAME link_test
   SOURCES link/lcm_codec_test.cpp link/lcm_link_test.cpp link/log_replay_test.cpp link/pacer_test.cpp
   LIBS omni::lcm_link omni::sim_node omni::bench)

@@ -31,6 +31,7 @@ ALLOWED = {
     "sim_node": BASE | {"link", "lcm_link", "sim_link", "plant", "lcmtypes"},
     "bench": BASE | {"link", "bench"},
     "paths": {"paths"},  # where the shipped files are: the standard library only
+    "ondemand": {"ondemand"},  # LCM, NLopt and simavr by dlopen: their headers only
     "config": BASE | {"link", "plant", "bench", "config", "paths"},
     "avr": BASE | {"link", "sim_link", "plant", "avr", "paths"},
     "rig": BASE | {"link", "sim_link", "lcm_link", "plant", "bench", "config", "rig", "lcmtypes", "avr"},
@@ -44,8 +45,8 @@ ALLOWED = {
 # Third-party headers, and the units that may include them.
 SYSTEM = {
     "box2d/": {"plant"},
-    "simavr/": {"avr"},
-    "lcm/": {"lcm_link", "serial_bridge", "sim_node", "rig", "view"},
+    "simavr/": {"avr", "ondemand"},
+    "lcm/": {"lcm_link", "serial_bridge", "sim_node", "rig", "view", "ondemand"},
     "yaml-cpp/": {"config"},
     "Eigen/": {"core", "plant", "link", "bench", "config", "rig", "view", "sim_link", "lcm_link",
                "sim_node", "fit"},
