@@ -5,15 +5,6 @@
 
 #include "omni/ondemand/library.hpp"
 
-namespace omni::ondemand {
-
-Library& lcm() {
-  static Library library(OMNI_LCM_SONAME, OMNI_LCM_PACKAGE, "a robot on the LCM bus");
-  return library;
-}
-
-}  // namespace omni::ondemand
-
 extern "C" {
 
 lcm_t* lcm_create(const char* provider) {

@@ -38,4 +38,23 @@ void* Library::symbol(const char* name) {
   return address;
 }
 
+// The libraries, with their sonames and Debian packages as configuring found them
+// (CMakeLists.txt, omni_soname).
+Library& lcm() {
+  static Library library(OMNI_LCM_SONAME, OMNI_LCM_PACKAGE, "a robot on the LCM bus");
+  return library;
+}
+
+Library& nlopt() {
+  static Library library(OMNI_NLOPT_SONAME, OMNI_NLOPT_PACKAGE, "a fit (NLopt)");
+  return library;
+}
+
+#ifdef OMNI_SIMAVR_SONAME
+Library& simavr() {
+  static Library library(OMNI_SIMAVR_SONAME, OMNI_SIMAVR_PACKAGE, "the sketch's own binary (--link avr)");
+  return library;
+}
+#endif
+
 }  // namespace omni::ondemand

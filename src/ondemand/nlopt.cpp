@@ -4,15 +4,6 @@
 
 #include "omni/ondemand/library.hpp"
 
-namespace omni::ondemand {
-
-Library& nlopt() {
-  static Library library(OMNI_NLOPT_SONAME, OMNI_NLOPT_PACKAGE, "a fit (NLopt)");
-  return library;
-}
-
-}  // namespace omni::ondemand
-
 extern "C" {
 
 nlopt_opt nlopt_create(nlopt_algorithm algorithm, unsigned n) {

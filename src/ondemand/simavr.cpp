@@ -8,15 +8,6 @@
 
 #include "omni/ondemand/library.hpp"
 
-namespace omni::ondemand {
-
-Library& simavr() {
-  static Library library(OMNI_SIMAVR_SONAME, OMNI_SIMAVR_PACKAGE, "the sketch's own binary (--link avr)");
-  return library;
-}
-
-}  // namespace omni::ondemand
-
 extern "C" {
 
 avr_t* avr_make_mcu_by_name(const char* name) {
