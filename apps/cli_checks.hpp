@@ -51,7 +51,7 @@ inline CLI::Validator seed_value() {
 
 /// An LCM URL with a provider LCM 1.3 has (LCM itself would print its own complaint first).
 inline CLI::Validator lcm_url() {
-  const std::string allowed = "an LCM URL: udpm://, mpudpm://, tcpq://, memq:// or file://";
+  const std::string allowed = "an LCM URL (udpm://, mpudpm://, tcpq://, memq:// or file://)";
   return CLI::Validator(
       [allowed](std::string& text) -> std::string {
         for (const char* provider : {"udpm://", "mpudpm://", "tcpq://", "memq://", "file://"}) {

@@ -39,7 +39,8 @@ void add_link_options(CLI::App* cmd, omni::apps::LinkArgs& link) {
       ->capture_default_str();
   cmd->add_flag("--lockstep", link.spec.lockstep, "with --link lcm: advance the robot tick by tick");
   cmd->add_option("--link-timeout", link.spec.timeout_s,
-                  "with --link lcm: seconds without telemetry before the run stops")
+                  "with --link lcm: seconds to wait for the robot to answer, and without telemetry "
+                  "before the run stops")
       ->check(finite_in(0.01, 3600.0, "s"))
       ->capture_default_str();
 }

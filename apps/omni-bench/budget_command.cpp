@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -162,11 +163,12 @@ int budget_command(const BudgetArgs& args, const std::atomic<bool>& interrupted)
     throw std::invalid_argument(loaded.path + ": a kinematics_check scenario drives nothing, so its odometry "
                                               "has no error to split");
   }
+  std::optional<bench::OutFolder> out;  // gone again if the budget is not written
   if (!args.out_dir.empty()) {
     if (fs::is_directory(args.scenario) && fs::exists(args.out_dir) && fs::equivalent(args.scenario, args.out_dir)) {
       throw std::invalid_argument("--out " + args.out_dir + ": the run folder the budget reads; write it elsewhere");
     }
-    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+    out.emplace(args.out_dir, args.force, "--out");
   }
   const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);
   RunProgress progress(loaded.scenario.name, loaded.robot.firmware.period_s);
@@ -185,6 +187,7 @@ int budget_command(const BudgetArgs& args, const std::atomic<bool>& interrupted)
     bench::write_run_folder(args.out_dir, run.result,
                             {robot.yaml, robot.source, robot.case_yaml, scenario_as_run(loaded, seed), fs::path()});
     bench::write_file_atomic(fs::path(args.out_dir) / "budget.json", json);
+    out->keep();
   }
   if (args.json) {
     std::cout << json;

@@ -414,7 +414,7 @@ int calibrate_command(const CalibrateArgs& args, const std::atomic<bool>& interr
       {"umbmark", {{"e_max_syst_cm", json_number(100.0 * e_max)}, {"largest_cm", json_number(100.0 * largest)}, {"corrected", j_after}}},
       {"cases", cases_json}};
   if (!args.out_dir.empty()) {
-    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+    bench::OutFolder out(args.out_dir, args.force, "--out");  // gone again if a file cannot be written
     const std::string head = "# " + robot.name + " with its odometry calibrated by omni-bench calibrate from " +
                              source +
                              ": geometry.wheel_radii_m and geometry.base_radius_m are the firmware's corrected "
@@ -422,6 +422,7 @@ int calibrate_command(const CalibrateArgs& args, const std::atomic<bool>& interr
                              "built (docs/kinematics.md)\n";
     bench::write_file_atomic(fs::path(args.out_dir) / "robot.yaml", head + config::to_yaml(fixed));
     bench::write_file_atomic(fs::path(args.out_dir) / "calibration.json", j.dump(2) + "\n");
+    out.keep();
     std::fflush(stdout);
     std::fprintf(stderr, "omni-bench: wrote %s/robot.yaml and calibration.json; `omni-bench sketch-config --robot-config %s/robot.yaml` "
                 "gives the sketch its corrected kinematics\n",

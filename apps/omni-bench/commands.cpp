@@ -52,15 +52,31 @@ void say_what_was_assumed(const Loaded& l) {
 
 namespace {
 
+// Refuses a link's option that the link takes no part of (std::invalid_argument): the LCM ones
+// without --link lcm, --elf without --link avr. A value given as its default is not told apart.
+void check_link(const LinkArgs& link) {
+  const rig::LinkSpec defaults;
+  if (link.kind != "lcm") {
+    const char* given = link.spec.lockstep                        ? "--lockstep"
+                        : !link.spec.name.empty()                 ? "--name"
+                        : link.spec.url != defaults.url           ? "--lcm-url"
+                        : link.spec.timeout_s != defaults.timeout_s ? "--link-timeout"
+                                                                  : nullptr;
+    if (given != nullptr) {
+      throw std::invalid_argument(std::string(given) + ": only with --link lcm (this is --link " + link.kind + ")");
+    }
+  }
+  if (link.kind != "avr" && !link.spec.elf.empty()) {
+    throw std::invalid_argument("--elf " + link.spec.elf + ": only with --link avr");
+  }
+}
+
 std::unique_ptr<rig::Rig> make_rig(const Loaded& l, const LinkArgs& link) {
   rig::LinkSpec spec = link.spec;
   spec.kind = link.kind == "lcm"   ? rig::LinkSpec::Kind::kLcm
               : link.kind == "avr" ? rig::LinkSpec::Kind::kAvr
                                    : rig::LinkSpec::Kind::kSim;
-  if (spec.kind != rig::LinkSpec::Kind::kAvr && !spec.elf.empty()) {
-    throw std::invalid_argument("--elf " + spec.elf + ": only with --link avr");
-  }
-  return std::make_unique<rig::Rig>(spec, l.robot_file);
+  return std::make_unique<rig::Rig>(spec, l.robot_file);  // its options checked (check_link)
 }
 
 // What ran the firmware, in words: for the report's head.
@@ -329,6 +345,7 @@ bench::ScenarioResult run_team_scenario(const Loaded& l, const TeamSetup& team, 
 }  // namespace
 
 int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  check_link(link);
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   say_what_was_assumed(loaded);
@@ -350,23 +367,18 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
                  link.kind == "lcm" ? "the robot on the bus" : "the built-in simulator");
   }
   expect_bands(loaded, false, args.check || !args.junit.empty());
-  const bool made_folder = !args.out_dir.empty() && !fs::exists(args.out_dir);
+  // A run that never began (no robot answered, another robot on the bus) leaves no folder.
+  std::optional<bench::OutFolder> out;
   if (!args.out_dir.empty()) {
-    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+    out.emplace(args.out_dir, args.force, "--out");
   }
   const auto started = std::chrono::steady_clock::now();
   const std::uint64_t seed = args.seed.value_or(loaded.scenario.seed);
-  bench::ScenarioResult result;
-  try {
-    result = team ? run_team_scenario(loaded, *team_robots, seed, args.out_dir, interrupted, link)
-                  : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
-  } catch (...) {
-    // A run that never began (no robot answered, another robot on the bus) leaves no empty folder.
-    std::error_code ignored;
-    if (made_folder && fs::is_empty(args.out_dir, ignored)) {
-      fs::remove(args.out_dir, ignored);
-    }
-    throw;
+  const bench::ScenarioResult result =
+      team ? run_team_scenario(loaded, *team_robots, seed, args.out_dir, interrupted, link)
+           : execute(loaded, *make_rig(loaded, link), seed, args.out_dir, interrupted);
+  if (out) {
+    out->keep();
   }
   report_incomplete(result);
   if (args.json) {
@@ -446,6 +458,7 @@ bench::SweepResult judged_sweep(const bench::SweepPlan& plan, const bench::RunSt
 }  // namespace
 
 int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  check_link(link);
   clear_junit(args.junit);
   const Loaded loaded = load(args.scenario, args.robot_config);
   const bool team = !loaded.scenario.team.empty();
@@ -510,6 +523,7 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   }
 
   std::optional<TempFolder> temp;
+  std::optional<bench::OutFolder> out;
   fs::path dir;
   bench::ResumePoint resume;
   if (args.out_dir.empty()) {
@@ -536,7 +550,9 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
         throw std::invalid_argument("--out " + dir.string() + ": holds a sweep that did not finish; --resume goes on with it, "
                                     "--force starts over");
       }
-      bench::prepare_run_folder(dir, args.force, "--out");
+      // A sweep that fails before its first run is recorded (no robot answered, a library
+      // missing) leaves no unfinished sweep behind for the next one to be refused by.
+      out.emplace(dir, args.force, "--out");
     }
   }
   const fs::path partial = bench::runs_file(dir, false);
@@ -594,9 +610,15 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
         const bench::RunRow row = rows.row(run);
         if (!writer) {
           writer = std::make_unique<bench::RunTableWriter>(partial, rows.columns(), 0);
+          if (out) {
+            out->keep();  // a recorded run: resumable from here on
+          }
         }
         writer->write(row);
       });
+  if (out) {
+    out->keep();  // interrupted or finished: sweep.json says which
+  }
   if (writer) {
     writer->close();
   }
@@ -649,13 +671,15 @@ int merge_command(const MergeArgs& args) {
 }
 
 int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic<bool>& interrupted) {
+  check_link(link);
   clear_junit(args.junit);
   std::optional<bench::Measurements> measured;
   if (!args.measured_file.empty()) {
     measured = config::load_measurements(args.measured_file);  // refused before any run
   }
+  std::optional<bench::OutFolder> out;  // gone again if the report is not made
   if (!args.out_dir.empty()) {
-    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+    out.emplace(args.out_dir, args.force, "--out");
   }
   std::vector<bench::ScenarioResult> results;
   std::vector<Loaded> loaded;
@@ -712,6 +736,7 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
       std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
                            "bash scripts/setup.sh installs it)\n");
     }
+    out->keep();
   }
   if (interrupted) {
     return kExitFailed;

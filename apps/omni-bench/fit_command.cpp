@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -162,6 +163,7 @@ int fit_command(const FitArgs& args) {
   for (const fit::Record& r : held_out) {
     fit::check_same_robot(r, start);
   }
+  std::optional<bench::OutFolder> out_folder;
   if (!args.out_dir.empty()) {
     // A record's own folder (or a case folder under it) is not a place for the fit: its robot.yaml
     // is the record's robot, which analyze and later fits read.
@@ -175,7 +177,7 @@ int fit_command(const FitArgs& args) {
         }
       }
     }
-    bench::prepare_run_folder(args.out_dir, args.force, "--out");
+    out_folder.emplace(args.out_dir, args.force, "--out");  // gone again if the fit fails
   }
   fit::Options options;
   options.threads = args.jobs;
@@ -308,6 +310,7 @@ int fit_command(const FitArgs& args) {
       std::fprintf(stderr, "omni-bench: the figures were not drawn (python3 with matplotlib: "
                            "bash scripts/setup.sh installs it)\n");
     }
+    out_folder->keep();
   }
   return 0;
 }

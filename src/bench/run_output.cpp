@@ -351,6 +351,18 @@ void prepare_run_folder(const std::filesystem::path& dir, bool force, const std:
   std::filesystem::remove(dir / "INCOMPLETE", ignored);  // a mark of the run it held, not this one's
 }
 
+OutFolder::OutFolder(const std::filesystem::path& dir, bool force, const std::string& option)
+    : dir_(dir), made_(!std::filesystem::exists(dir)) {
+  prepare_run_folder(dir, force, option);
+}
+
+OutFolder::~OutFolder() {
+  if (made_) {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+}
+
 void write_run_folder(const std::filesystem::path& dir, const ScenarioResult& result,
                       const RunFolderFiles& files) {
   std::filesystem::create_directories(dir);

@@ -24,6 +24,13 @@ nlohmann::json extreme(int run, std::uint64_t seed, const std::string& rerun) {
 
 std::string describe(const SweepShard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
 
+// The link a plan's runs ran on, as its rerun command ends: "" (the built-in simulator) or
+// "--link lcm --name ...".
+std::string link_of(const std::string& rerun) {
+  const std::size_t at = rerun.find(" --link ");
+  return at == std::string::npos ? std::string() : rerun.substr(at + 1);
+}
+
 }  // namespace
 
 fs::path runs_file(const fs::path& dir, bool finished) {
@@ -123,6 +130,13 @@ ResumePoint resume_point(const fs::path& dir, const SweepPlan& plan) {
   std::vector<std::string> diff = plan_differences(kept, plan);
   if (kept.shard.index != plan.shard.index) {
     diff.push_back("shard " + describe(kept.shard) + " vs " + describe(plan.shard));
+  }
+  // The rest of the runs on the robot the first ran on: the same link, to the same robot.
+  const std::string kept_link = link_of(kept.rerun);
+  const std::string link = link_of(plan.rerun);
+  if (kept_link != link) {
+    diff.push_back("link " + (kept_link.empty() ? std::string("sim") : kept_link) + " vs " +
+                   (link.empty() ? std::string("sim") : link));
   }
   if (!diff.empty()) {
     std::string text;

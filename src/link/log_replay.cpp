@@ -109,7 +109,9 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
   bool have_status = false;
   std::string channel;
   std::vector<std::uint8_t> bytes;
+  std::size_t events = 0;
   while (log.next(channel, bytes)) {
+    ++events;
     const std::uint8_t* data = bytes.data();
     const std::size_t size = bytes.size();
     if (channel == channels.command && !started) {
@@ -142,6 +144,9 @@ LogReplayLink::LogReplayLink(const std::string& path, const std::string& name) {
         ticks_.push_back({decode_telemetry(m), static_cast<std::uint64_t>(m.utime), std::nullopt});
       }
     }
+  }
+  if (events == 0) {
+    throw FileError(path + ": not an LCM log: it holds no event (each begins with the sync word 0xEDA1DA01)");
   }
   if (ticks_.empty()) {
     throw FileError(path + ": no telemetry on " + channels.telemetry +

@@ -52,7 +52,7 @@ Library& nlopt() {
 
 #ifdef OMNI_SIMAVR_SONAME
 Library& simavr() {
-  static Library library(OMNI_SIMAVR_SONAME, OMNI_SIMAVR_PACKAGE, "the sketch's own binary (--link avr)");
+  static Library library(OMNI_SIMAVR_SONAME, OMNI_SIMAVR_PACKAGE, "the sketch's own binary on an emulated board");
   return library;
 }
 #endif

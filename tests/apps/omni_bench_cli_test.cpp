@@ -202,6 +202,32 @@ std::string fresh_dir(const std::string& name) {
   return dir;
 }
 
+// A command that fails before it has a result takes its --out folder away again: a sweep that no
+// robot answers leaves no unfinished sweep that the next sweep into the folder would be refused by
+// (memq:// in a process of its own: no robot is there).
+TEST(OmniBenchCliTest, ACommandThatNoRobotAnswersLeavesNoOutFolder) {
+  for (const std::string command : {"sweep fig9-forward --runs 2", "run fig9-forward", "paper"}) {
+    const std::string dir = fresh_dir("no_robot");
+    const CliRun r = run_cli(command + " --link lcm --lcm-url memq:// --link-timeout 0.05 --out " + dir);
+    EXPECT_EQ(r.exit_code, 1) << command << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr("no robot")) << command;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << command << ": " << dir << " is left";
+  }
+}
+
+// An option of the LCM link without --link lcm is refused, not ignored.
+TEST(OmniBenchCliTest, AnLcmOptionWithoutLinkLcmIsRefused) {
+  for (const std::string option : {"--lockstep", "--name robot", "--link-timeout 3", "--lcm-url memq://"}) {
+    const CliRun r = run_cli("run sec42-kinematics " + option);
+    EXPECT_EQ(r.exit_code, 2) << option;
+    EXPECT_THAT(r.err, HasSubstr(option.substr(0, option.find(' ')) + ": only with --link lcm (this is --link sim)"))
+        << option;
+  }
+  const CliRun avr = run_cli("sweep table2-repeatability --runs 2 --link avr --lockstep");
+  EXPECT_EQ(avr.exit_code, 2);
+  EXPECT_THAT(avr.err, HasSubstr("--lockstep: only with --link lcm (this is --link avr)"));
+}
+
 TEST(OmniBenchCliTest, RunWritesItsFilesAndRefusesToOverwriteThem) {
   const std::string dir = fresh_dir("run_out");
   const CliRun r = run_cli("run fig9-forward --out " + dir);

@@ -2,8 +2,9 @@
 # A sweep split into shards and merged is the unsharded sweep, byte for byte (sweep.json, runs.csv,
 # scenario.yaml, robot.yaml): K = 1, 2, 3, 7 for 10 runs, and 4 shards run by GNU parallel. A
 # missing, doubled, foreign or unfinished shard is refused by name; a shard killed mid-sweep and
-# resumed gives the same result; the Slurm and Kubernetes variables give the shard, and an array
-# whose ids are not 0..COUNT-1 is refused; a run named as a min reruns to that number.
+# resumed gives the same result (and is refused on another link); the Slurm and Kubernetes
+# variables give the shard, and an array whose ids are not 0..COUNT-1 is refused; a run named as a
+# min reruns to that number.
 # Usage: shard_sweep_test.sh BIN_DIR WORK_DIR PARALLEL
 set -uo pipefail
 bin=$1
@@ -98,6 +99,9 @@ for f in sweep.json runs.csv; do
 done
 refused "--resume of another sweep's folder" "its sweep is another one (runs 40 vs 30" \
   sweep $scenario --runs 30 --shard 1/2 --out "$work/killed" --resume
+# The rest of a sweep runs on the robot its first runs ran on: another link is another sweep.
+refused "--resume on another link" "its sweep is another one (link sim vs --link lcm --lcm-url memq://" \
+  sweep $scenario --runs 40 --shard 1/2 --out "$work/killed" --resume --link lcm --lcm-url memq://
 
 # An unfinished sweep's folder without --resume: refused, pointing at --resume (--force would lose it).
 "$bench" sweep $scenario --runs 40 --jobs 1 --out "$work/stopped" > /dev/null 2>&1 &

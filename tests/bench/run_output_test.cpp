@@ -155,6 +155,34 @@ TEST(TelemetryCsvWriterTest, AFolderThatCannotBeWrittenIsNamed) {
   }
 }
 
+// A command's --out folder that it made goes again, with what it wrote, unless kept; one that was
+// there before stays, whatever the command wrote.
+TEST(OutFolderTest, AFolderTheCommandMadeGoesAgainUnlessKept) {
+  const fs::path base = fresh_dir();
+  {
+    OutFolder out(base / "failed", false, "--out");
+    ASSERT_TRUE(fs::is_directory(base / "failed"));
+    write_file_atomic(base / "failed" / "sweep.json", "{}\n");
+  }
+  EXPECT_FALSE(fs::exists(base / "failed"));
+  {
+    OutFolder out(base / "kept", false, "--out");
+    write_file_atomic(base / "kept" / "sweep.json", "{}\n");
+    out.keep();
+  }
+  EXPECT_TRUE(fs::exists(base / "kept" / "sweep.json"));
+  fs::create_directories(base / "there");
+  {
+    OutFolder out(base / "there", false, "--out");
+    write_file_atomic(base / "there" / "sweep.json", "{}\n");
+  }
+  EXPECT_TRUE(fs::exists(base / "there" / "sweep.json"));
+  // Refused (an earlier run's folder without force): nothing made, nothing taken away.
+  write_file_atomic(base / "kept" / "metrics.json", "{}\n");
+  EXPECT_THROW(OutFolder(base / "kept", false, "--out"), std::invalid_argument);
+  EXPECT_TRUE(fs::exists(base / "kept" / "metrics.json"));
+}
+
 TEST(TelemetryCsvTest, TheAddedColumnsComeAfterTheOldOnesInTheirOrder) {
   const std::string old_header =
       "time_s,cycle,segment,counts_1,counts_2,counts_3,measured_1_rad_s,measured_2_rad_s,"

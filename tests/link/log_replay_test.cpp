@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "../support/lcm_log.hpp"
@@ -208,6 +209,28 @@ TEST(LogReplayLinkTest, AnOnboardRunReplaysFromItsRecordingToTheLiveMetrics) {
 
 TEST(LogReplayLinkTest, RefusesAnUnreadableFile) {
   EXPECT_THROW(LogReplayLink("/nonexistent/x.lcmlog", "r"), std::runtime_error);
+}
+
+// A file that is not an LCM log at all (text, random bytes) is told so, not asked whether the
+// recording began late (which a log with events but none of the run's is asked).
+TEST(LogReplayLinkTest, AFileWithNoEventIsNotAnLcmLog) {
+  const std::string path = record({4, 5, 6});
+  for (const std::string& text : {std::string("time,x,y\n0,1,2\n"), std::string(4096, '\x5a')}) {
+    spit(path, text);
+    try {
+      LogReplayLink dut(path, "r");
+      ADD_FAILURE() << "read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(path + ": not an LCM log: it holds no event"));
+    }
+  }
+  spit(path, slurp(record({4, 5, 6})));
+  try {
+    LogReplayLink dut(path, "other");  // events, none on this robot's channels
+    ADD_FAILURE() << "read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("was the recording started after the run?"));
+  }
 }
 
 }  // namespace

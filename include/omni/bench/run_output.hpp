@@ -106,6 +106,27 @@ struct RunFolderFiles {
 /// Refuses (std::invalid_argument naming `option` and dir) a folder that holds an earlier run's
 /// results unless force; creates it.
 void prepare_run_folder(const std::filesystem::path& dir, bool force, const std::string& option);
+
+/// A command's output folder, prepared by prepare_run_folder. Where the command made it and ends
+/// without keep() (an exception: no robot answered, a library missing, a refusal), the folder goes
+/// again with what the command wrote into it, so that a command that failed leaves nothing a rerun
+/// would take for an earlier run (a sweep's unfinished folder, an empty one). A folder that was
+/// there before is left as it is.
+class OutFolder {
+ public:
+  OutFolder(const std::filesystem::path& dir, bool force, const std::string& option);
+  ~OutFolder();
+  OutFolder(const OutFolder&) = delete;
+  OutFolder& operator=(const OutFolder&) = delete;
+
+  /// The command has results in it: the folder stays.
+  void keep() noexcept { made_ = false; }
+
+ private:
+  std::filesystem::path dir_;
+  bool made_;
+};
+
 /// The same refusal, creating nothing: for a command that checks its input before it makes the
 /// folder, so that a refused input leaves no empty folder behind.
 void check_run_folder(const std::filesystem::path& dir, bool force, const std::string& option);
