@@ -226,7 +226,7 @@ def main(argv):
     if written == 0:
         print(f"plot_fit.py: {folder}: no replay to draw (no replay-<k>.csv beside fit.json)")
     else:
-        print(f"wrote {written} plots in {folder}")
+        print(f"wrote {written} plot{'' if written == 1 else 's'} in {folder}")
     return 0
 
 

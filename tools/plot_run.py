@@ -385,7 +385,7 @@ def main(argv):
     else:
         for job in jobs:
             progress(plot_folder(job))
-    print(f"wrote {written} plots under {root}")
+    print(f"wrote {written} plot{'' if written == 1 else 's'} under {root}")
     return 0
 
 

@@ -215,9 +215,14 @@ void RunProgress::report(std::size_t done, std::size_t total) {
   }
   const double robot_s = static_cast<double>(done) * period_s_;
   const double wall_s = std::chrono::duration<double>(now - started_).count();
-  std::fprintf(stderr, "%s%s: %zu / ~%zu ticks, %.0f s of robot time in %.0f s%s",
-               tty_ ? "\r\033[K" : "", name_.c_str(), done, total, robot_s, wall_s,
-               tty_ ? "" : "\n");
+  // The total is an estimate (a run over LCM may take more ticks than its segments' sum): once
+  // passed, the count is said alone.
+  char of_total[32] = "";
+  if (done < total) {
+    std::snprintf(of_total, sizeof of_total, " / ~%zu", total);
+  }
+  std::fprintf(stderr, "%s%s: %zu%s ticks, %.0f s of robot time in %.0f s%s", tty_ ? "\r\033[K" : "",
+               name_.c_str(), done, of_total, robot_s, wall_s, tty_ ? "" : "\n");
   shown_ = true;
   next_line_ = tty_ ? now : now + kLogLineEvery;
 }

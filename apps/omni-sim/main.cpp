@@ -122,12 +122,13 @@ int main(int argc, char** argv) {
   auto* ls = app.add_flag("--lockstep", lockstep, "advance one firmware tick per step request");
   auto* rt = app.add_flag("--realtime", realtime, "tick by the wall clock, as the hardware (default)");
   ls->excludes(rt);
-  app.add_option("--rt-priority", rt_priority,
+  auto* rt_priority_option = app.add_option("--rt-priority", rt_priority,
                  "in real time: run in the real-time scheduling class (SCHED_FIFO) at this priority, "
                  "where the user may (root, CAP_SYS_NICE, an rtprio limit), to keep the hardware's "
                  "pace on a loaded machine; 0: the default class (run the bench in that class too: "
                  "docs/lcm.md)")
       ->capture_default_str()->check(CLI::Range(0, 99));
+  rt_priority_option->excludes(ls);  // lockstep is paced by the bench's step requests, not the clock
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: run until signalled)")
       ->check(omni::apps::finite_in(0.0, 1e7, "s"));
   app.add_option("--avr", elf,
@@ -184,9 +185,10 @@ int main(int argc, char** argv) {
                  lockstep ? "lockstep" : "real time", scheduling.c_str(),
                  elf.empty() ? "" : (", firmware: the ELF " + elf + " on an emulated ATmega2560").c_str());
     node.run(g_stop, duration_s);
-    std::fprintf(stderr, "omni-sim: stopped after %lld ticks, %d commands, %d messages dropped\n",
-                 static_cast<long long>(node.ticks()), node.commands_received(),
-                 node.messages_dropped());
+    std::fprintf(stderr, "omni-sim: stopped after %lld tick%s, %d command%s, %d message%s dropped\n",
+                 static_cast<long long>(node.ticks()), node.ticks() == 1 ? "" : "s", node.commands_received(),
+                 node.commands_received() == 1 ? "" : "s", node.messages_dropped(),
+                 node.messages_dropped() == 1 ? "" : "s");
     if (const omni::link::SimNode::Pacing p = node.pacing(); p.ticks > 0) {
       std::fprintf(stderr, "omni-sim: ticks began after their instants by p50 %.0f us, p99 %.0f us, "
                    "max %.0f us (the last %lld ticks)\n", p.p50_us, p.p99_us, p.max_us,

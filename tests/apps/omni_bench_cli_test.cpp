@@ -167,6 +167,7 @@ TEST(OmniBenchCliTest, TheOtherAppsRefuseBadValuesToo) {
       {"omni-sim", "--lcm-url nowhere", "--lcm-url"},
       {"omni-sim", "--robot-config /nonexistent.yaml", "--robot-config"},
       {"omni-sim", "--lockstep --realtime", "--lockstep"},
+      {"omni-sim", "--lockstep --rt-priority 10", "--rt-priority"},
       {"omni-bridge", "--port /dev/null --baud 1234", "--baud"},
       {"omni-bridge", "--port /dev/null --lcm-url nowhere", "--lcm-url"},
       {"omni-bridge", "", "--port"},
