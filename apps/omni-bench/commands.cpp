@@ -853,8 +853,9 @@ std::string float_literal(double value) {
 }  // namespace
 
 int sketch_config_command(const SketchConfigArgs& args) {
-  const std::string path = robot_file_or_default(args.robot_config);
-  const plant::RobotConfig c = config::load_robot_config(path);
+  const config::RobotFile robot = load_robot_saying("omni-bench", args.robot_config);
+  const std::string& path = robot.source;
+  const plant::RobotConfig& c = robot.config;
   const OmniKinematics nominal(c.geometry);
   std::string h;
   h += "#pragma once\n";
@@ -920,8 +921,7 @@ int sketch_config_command(const SketchConfigArgs& args) {
 }
 
 int kinematics_command(const KinematicsArgs& args) {
-  const OmniGeometry geometry =
-      config::load_robot_config(robot_file_or_default(args.robot_config)).geometry;
+  const OmniGeometry geometry = load_robot_saying("omni-bench", args.robot_config).config.geometry;
   const OmniKinematics kinematics(geometry);
   const auto result = bench::check_kinematics(kinematics, {args.vx, args.vy, args.omega},
                                               deg_to_rad(args.theta_deg));

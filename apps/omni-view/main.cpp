@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
 
+#include "../app_main.hpp"
 #include "../cli_checks.hpp"
 #include "draw.hpp"
 #include "omni/config/robot_file.hpp"
@@ -35,7 +36,7 @@ void run_scenario_file(omni::view::TickSource& source, omni::view::ScenarioList&
   }
   const std::string robot =
       robot_override.empty() ? omni::config::resolve_robot_path(scenario.robot, path) : robot_override;
-  const omni::plant::RobotConfig config = omni::config::load_robot_config(robot);
+  const omni::plant::RobotConfig config = omni::apps::load_robot_saying("omni-view", robot).config;
   source.run(scenario, omni::view::sim_case_factory(config), scenario.seed, omni::rig::motion_setup(config));
   list.select_file(path, label);
 }
@@ -101,8 +102,9 @@ int main(int argc, char** argv) {
   omni::view::ScenarioList scenarios(in_process ? omni::config::shipped_scenarios() : std::vector<std::string>{},
                                      omni::config::data_dir() + "/scenarios");
   try {
-    const std::string robot_path = robot_file.empty() ? omni::config::data_dir() + "/robots/paper.yaml" : robot_file;
-    const omni::plant::RobotConfig robot = omni::config::load_robot_config(robot_path);
+    const omni::config::RobotFile robot_on_file = omni::apps::load_robot_saying("omni-view", robot_file);
+    const std::string& robot_path = robot_on_file.source;
+    const omni::plant::RobotConfig& robot = robot_on_file.config;
     const std::string name = names.empty() ? std::string() : names.front();
     omni::view::ViewedRobot viewed;
     if (link == "lcm") {

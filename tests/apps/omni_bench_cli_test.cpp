@@ -758,6 +758,13 @@ TEST(OmniBenchCliTest, ARobotFileThatLeavesKeysOutSaysWhichCameFromTheDefaults) 
   EXPECT_THAT(r.err, HasSubstr("defaults used for"));
   EXPECT_THAT(r.err, HasSubstr("sim"));
   EXPECT_THAT(slurp(dir + "/out/robot.yaml"), HasSubstr("battery_v: 12  # default"));
+  // Every command that reads a robot says so: those that only read its geometry too.
+  for (const std::string command : {"check-kinematics --vx 0.5", "sketch-config"}) {
+    SCOPED_TRACE(command);
+    const CliRun other = run_cli(command + " --robot-config " + dir + "/six.yaml");
+    ASSERT_EQ(other.exit_code, 0) << other.err;
+    EXPECT_THAT(other.err, HasSubstr("defaults used for"));
+  }
 }
 
 TEST(OmniBenchCliTest, LongPerCycleSeriesPrintSummarised) {
