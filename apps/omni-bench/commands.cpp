@@ -395,19 +395,6 @@ int run_command(const RunArgs& args, const LinkArgs& link, const std::atomic<boo
 
 namespace {
 
-// A word of a command line as a shell reads it back.
-std::string shell_word(const std::string& word) {
-  if (!word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=+-") ==
-                           std::string::npos) {
-    return word;
-  }
-  std::string out = "'";
-  for (const char c : word) {
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  }
-  return out + "'";
-}
-
 // The shard this sweep runs: --shard, else the engine's environment, else the whole sweep.
 bench::SweepShard sweep_shard(const SweepArgs& args) {
   if (!args.shard.empty()) {
@@ -640,7 +627,7 @@ int sweep_command(const SweepArgs& args, const LinkArgs& link, const std::atomic
   if (args.json) {
     std::cout << json;
   } else {
-    print_sweep(plan, stats, left, !args.out_dir.empty());
+    print_sweep(plan, stats, left, args.out_dir);
   }
   bool within = true;
   if (args.check || !args.junit.empty()) {
@@ -664,7 +651,7 @@ int merge_command(const MergeArgs& args) {
     std::ifstream in(fs::path(args.out_dir) / "sweep.json");
     std::cout << in.rdbuf();
   } else {
-    print_sweep(merged.plan, stats, {});
+    print_sweep(merged.plan, stats, {}, args.out_dir);
     std::printf("merged %zu shards: %d runs into %s\n", shards.size(), stats.rows, args.out_dir.c_str());
   }
   return stats.incomplete_runs == 0 ? 0 : kExitFailed;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <iostream>
 #include <numbers>
@@ -118,8 +119,21 @@ void print_metrics(const bench::ScenarioResult& result) {
   }
 }
 
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=+-") ==
+                           std::string::npos) {
+    return word;
+  }
+  std::string out = "'";
+  for (const char c : word) {
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  }
+  return out + "'";
+}
+
 void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& r, const bench::SweepFolderCounts& counts,
-                 bool resumable) {
+                 const std::string& folder) {
+  const bool resumable = !folder.empty();
   std::printf("%-52s %6s %11s %11s %11s %11s %11s %11s %11s %7s %7s\n", "metric", "count", "mean", "sd",
               "min", "p5", "p50", "p95", "max", "min run", "max run");
   std::map<int, std::uint64_t> extremes;  // run -> seed
@@ -139,6 +153,13 @@ void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& r, const b
       runs += (runs.empty() ? "" : ", ") + std::to_string(run) + " (seed " + std::to_string(seed) + ")";
     }
     std::printf("the runs at a min or max: %s\nrerun one: %s --seed SEED\n", runs.c_str(), plan.rerun.c_str());
+    if (!folder.empty()) {
+      // The command above reads the files as they are now; the folder's copies are what ran.
+      const std::size_t link = plan.rerun.find(" --link ");
+      std::printf("  or as it ran, from the folder's copies: omni-bench run %s%s --seed SEED\n",
+                  shell_word((std::filesystem::path(folder) / "scenario.yaml").string()).c_str(),
+                  link == std::string::npos ? "" : plan.rerun.substr(link).c_str());
+    }
   }
   if (!plan.finished) {
     std::printf("not finished: %d of the %d runs%s recorded%s\n", r.rows, plan.shard.size(plan.runs),

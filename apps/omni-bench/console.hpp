@@ -21,9 +21,12 @@ void print_kinematics(const bench::KinematicsCheck& check, const OmniGeometry& g
 /// A scenario's metrics as a table: a value per line, NaN with its reason, long series summarised.
 void print_metrics(const bench::ScenarioResult& result);
 /// A sweep's summaries, the metrics no run measured and the runs that did not complete.
-/// A sweep's table; resumable: it has a folder that --resume goes on in.
+/// A sweep's table. folder: the sweep's folder ("" for none), which --resume goes on in and whose
+/// copies of the scenario and robot rerun a run as it ran.
 void print_sweep(const bench::SweepPlan& plan, const bench::RunStats& stats,
-                 const bench::SweepFolderCounts& counts, bool resumable = true);
+                 const bench::SweepFolderCounts& counts, const std::string& folder);
+/// A word of a command line as a shell reads it back.
+[[nodiscard]] std::string shell_word(const std::string& word);
 /// The paper report's rows.
 void print_report(const std::vector<bench::ReportRow>& rows);
 /// The bands judged: "check: N bands, F outside" and a line for each, on out.

@@ -97,7 +97,6 @@ void check_sequence(const std::string& path, const std::vector<Segment>& sequenc
       check_in_range(at(here + ".values", k), s.values[k], -limit, limit, "");
     }
     const EndCondition& u = s.until;
-    check_in_range(here + ".until.timeout_s", u.timeout_s, 0.0, 86400.0, "s", true);
     switch (u.kind) {
       case EndKind::kDuration:
         check_in_range(here + ".until.duration_s", u.value, 0.0, 86400.0, "s");
@@ -144,6 +143,8 @@ void check_sequence(const std::string& path, const std::vector<Segment>& sequenc
         }
         break;
     }
+    // After the condition: a file's timeout defaults to a longer duration_s, checked first.
+    check_in_range(here + ".until.timeout_s", u.timeout_s, 0.0, 86400.0, "s", true);
     if (is_motion(s.command)) {
       check_motion(here, s.command, s.motion);
     }

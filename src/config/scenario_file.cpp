@@ -174,6 +174,11 @@ void read_until(Reader& r, const YAML::Node& node, const std::string& path, bool
     r.number(s, here, "hold_s", u.hold_s, path + ".hold_s");
   }
   r.number(node, path, "timeout_s", u.timeout_s);
+  // A duration ends its segment itself: the default timeout does not cut a longer one short (a
+  // timeout given shorter than it is warned of: config::scenario_warnings).
+  if (u.kind == EndKind::kDuration && !node["timeout_s"]) {
+    u.timeout_s = std::max(u.timeout_s, u.value);
+  }
 }
 
 std::vector<bench::Segment> read_sequence(Reader& r, const YAML::Node& node, const std::string& path) {

@@ -83,6 +83,15 @@ void check_sequence(const std::string& path, const std::vector<bench::Segment>& 
     if (s.command == bench::CommandKind::kGoto) {
       check_degrees(here + ".theta_deg", s.motion.theta_deg, "the goal heading", out);
     }
+    const std::string until = path + "[" + std::to_string(i) + "].until";
+    if (s.until.kind == bench::EndKind::kTurned) {
+      check_degrees(until + ".theta_deg", s.until.value, "the turn", out);
+    }
+    if (s.until.kind == bench::EndKind::kDuration && s.until.timeout_s < s.until.value) {
+      out.push_back({until + ".timeout_s", plant::warning_number(s.until.timeout_s) + " s is shorter than its duration_s " +
+                                               plant::warning_number(s.until.value) + " s: the segment ends there, timed out, "
+                                               "every run (leave timeout_s out: a duration ends its segment itself)"});
+    }
     const WheelVector speeds = asked(s, kinematics);
     int wheel = 0;
     const double peak = speeds.maxCoeff(&wheel);

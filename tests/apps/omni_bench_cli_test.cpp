@@ -811,4 +811,40 @@ TEST(OmniBenchCliTest, SweepPrintsSummariesAndRefusesBadCounts) {
   EXPECT_EQ(run_cli("sweep fig9-forward --jobs x").exit_code, 2);
 }
 
+TEST(OmniBenchCliTest, ASweepSaysHowToRerunARunAsItRanFromItsFolder) {
+  // Found by a user: the robot file edited after the sweep, its rerun command gave other numbers.
+  const std::string dir = fresh_dir("sweep_rerun");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  const auto write_robot = [&dir](const char* kp) {
+    std::ofstream f(dir + "/mine.yaml");
+    f << "name: mine\nfirmware: {kp: " << kp << "}\n";
+  };
+  write_robot("0.1");
+  const CliRun r = run_cli("sweep fig9-forward --runs 2 --robot-config " + dir + "/mine.yaml --out " + dir + "/sweep");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("or as it ran, from the folder's copies: omni-bench run " + dir +
+                               "/sweep/scenario.yaml --seed SEED"));
+  const nlohmann::json sweep = nlohmann::json::parse(slurp(dir + "/sweep/sweep.json"));
+  double max = 0.0;
+  std::uint64_t seed = 0;
+  for (const auto& s : sweep["summaries"]) {
+    if (s["name"] == "default/drift.true.lateral_m") {
+      max = s["max"].get<double>();
+      seed = s["max_run"]["seed"].get<std::uint64_t>();
+    }
+  }
+  ASSERT_NE(seed, 0u);
+  write_robot("0.2");  // the file as it is now is not the robot that ran
+  const auto drift = [](const CliRun& run) {
+    return nlohmann::json::parse(run.out)["cases"][0]["metrics"]["drift.true.lateral_m"].get<double>();
+  };
+  const CliRun as_ran = run_cli("run " + dir + "/sweep/scenario.yaml --seed " + std::to_string(seed) + " --json");
+  ASSERT_EQ(as_ran.exit_code, 0) << as_ran.err;
+  EXPECT_EQ(drift(as_ran), max);
+  const CliRun as_now = run_cli("run fig9-forward --robot-config " + dir + "/mine.yaml --seed " + std::to_string(seed) +
+                                " --json");
+  ASSERT_EQ(as_now.exit_code, 0) << as_now.err;
+  EXPECT_NE(drift(as_now), max);
+}
+
 }  // namespace

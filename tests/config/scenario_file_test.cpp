@@ -320,6 +320,21 @@ TEST(ScenarioFileTest, ReadsTheTrackerAndRefusesWhatTheRobotCannotTrack) {
               HasSubstr("cases[0].tracker: 'onboard' is not a tracker; allowed: bench, robot"));
 }
 
+TEST(ScenarioFileTest, ADurationIsNotCutShortByTheDefaultTimeout) {
+  // Found by a user: until: {duration_s: 120} ran 60 s and was counted as timed out.
+  const bench::Scenario s = parse_scenario(
+      "name: x\nsequence:\n  - {command: stop, until: {duration_s: 120}}\n"
+      "  - {command: stop, until: {duration_s: 5}}\n  - {command: stop, until: {duration_s: 5, timeout_s: 5}}\n",
+      "s.yaml");
+  EXPECT_EQ(s.sequence[0].until.timeout_s, 120.0);
+  EXPECT_EQ(s.sequence[1].until.timeout_s, bench::EndCondition{}.timeout_s);  // a shorter one keeps the default
+  EXPECT_EQ(s.sequence[2].until.timeout_s, 5.0);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "again.yaml"), s);
+  // A duration beyond the timeout's range is refused as the duration it is.
+  EXPECT_THAT(scenario_refusal("name: x\nsequence:\n  - {command: stop, until: {duration_s: 1e9}}\n"),
+              HasSubstr("sequence[0].until.duration_s"));
+}
+
 TEST(ScenarioFileTest, RefusesBadMotionCommandsWithLineAndKey) {
   const auto one = [](const std::string& segment) { return scenario_refusal("name: x\nsequence:\n  - " + segment + "\n"); };
   // A goto steers its own heading: a turn to end it is refused (it had run to its 60 s timeout).

@@ -124,6 +124,25 @@ sequence:
   EXPECT_THAT(dut[1].text, HasSubstr("is -180 deg written in radians?"));
 }
 
+TEST(ScenarioWarningsTest, ATurnInRadiansAndATimeoutBeforeItsDurationAreNamed) {
+  // Found by a new-user trial: until: {theta_deg: 6.2832} turned 6 deg; a duration_s of 120 s
+  // with a timeout_s of 60 s ended every run at 60 s, timed out.
+  const bench::Scenario s = parse_scenario(R"(
+name: until
+sequence:
+  - {command: body_twist, values: [0, 0, 1], until: {theta_deg: 6.2832}}
+  - {command: body_twist, values: [0, 0, 1], until: {theta_deg: 360}}
+  - {command: stop, until: {duration_s: 120, timeout_s: 60}}
+  - {command: stop, until: {duration_s: 120}}
+  - {command: stop, until: {duration_s: 10, timeout_s: 10}}
+)",
+                                           "until.yaml");
+  const auto dut = scenario_warnings(s, plant::RobotConfig{});
+  EXPECT_THAT(fields_of(dut), ElementsAre("sequence[0].until.theta_deg", "sequence[2].until.timeout_s"));
+  EXPECT_THAT(dut[0].text, HasSubstr("6.2832 deg is 360 deg written in radians?"));
+  EXPECT_THAT(dut[1].text, HasSubstr("60 s is shorter than its duration_s 120 s"));
+}
+
 TEST(ScenarioWarningsTest, ATeamMembersStartHeadingInRadiansAndItsSequenceAreJudged) {
   // Found by the new-user trial: start_pose.theta_deg: 1.5708 started the robot at 1.6 deg unsaid.
   const bench::Scenario s = parse_scenario(R"(
