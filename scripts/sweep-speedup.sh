@@ -52,7 +52,8 @@ for ((p = 1; p <= pairs; ++p)); do
   printf '%-5s %-5s %9s %9s %9s\n' "$p" 1 "$w1" "$c1" "$st1"
   read -r w2 c2 st2 < <(one_run 2)
   printf '%-5s %-5s %9s %9s %9s\n' "$p" 2 "$w2" "$c2" "$st2"
-  if ! cmp -s "$work/out_1.txt" "$work/out_2.txt"; then
+  # The same but for the folder each names (its rerun-as-it-ran line).
+  if ! cmp -s <(sed "s#$work/sweep_1#DIR#" "$work/out_1.txt") <(sed "s#$work/sweep_2#DIR#" "$work/out_2.txt"); then
     echo "sweep-speedup.sh: pair $p: the --jobs 1 and --jobs 2 summaries differ" >&2
     exit 1
   fi

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -674,10 +675,13 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   std::map<std::string, bench::OdometryBudget> budgets;  // Fig. 9's and Fig. 10's, in process
   std::vector<std::string> names = bench::paper_scenarios();
   names.insert(names.end(), bench::motion_scenarios().begin(), bench::motion_scenarios().end());
+  std::set<std::string> said;  // the robot's lines once, each scenario's warnings against it
   for (const std::string& name : names) {
     loaded.push_back(load(name, args.robot_config));
-    if (loaded.size() == 1) {
-      say_what_was_assumed(loaded.back());
+    for (const std::string& line : rig::assumptions(loaded.back())) {
+      if (said.insert(line).second) {
+        std::fprintf(stderr, "omni-bench: %s\n", line.c_str());
+      }
     }
     const auto rig = make_rig(loaded.back(), link);
     const std::string dir = args.out_dir.empty() ? std::string() : (fs::path(args.out_dir) / name).string();
@@ -692,7 +696,11 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
       std::fprintf(stderr, "omni-bench: interrupted during %s\n", name.c_str());
     }
   }
-  auto rows = bench::paper_rows(results);
+  // The shipped robot, as read: the notes that speak of its fitted wheels hold for it alone.
+  const bool paper_robot =
+      !loaded.empty() && config::to_yaml(loaded.front().robot) ==
+                             config::to_yaml(config::load_robot_config(config::resolve_robot_path("paper", "")));
+  auto rows = bench::paper_rows(results, paper_robot);
   bench::note_odometry_budgets(rows, budgets);
   if (measured) {
     bench::apply_measurements(rows, *measured);
@@ -700,8 +708,8 @@ int paper_command(const PaperArgs& args, const LinkArgs& link, const std::atomic
   for (bench::ReportRow& row : bench::motion_rows(results)) {
     rows.push_back(std::move(row));
   }
-  const bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path,
-                                 args.measured_file, results.empty() ? std::string() : results.front().firmware};
+  const bench::ReportRobot robot{loaded.front().robot.name, loaded.front().robot_path, args.measured_file,
+                                 results.empty() ? std::string() : results.front().firmware, paper_robot};
   std::printf("robot: %s (%s)%s\n", robot.name.c_str(), robot.file.c_str(),
               args.robot_config.empty() ? "" : "; the bands are the paper's, for the paper's robot");
   std::printf("firmware: %s\n", robot.firmware.c_str());

@@ -39,14 +39,20 @@ std::pair<double, double> relative(double value, double fraction) {
   return {value * (1.0 - fraction), value * (1.0 + fraction)};
 }
 
-// The true value where the robot is simulated, else the odometry's, and which one it was.
-std::pair<double, const char*> best(const Metrics& m, const std::string& true_name,
+// The true value where the robot is simulated, else the odometry's, and which one it was; where
+// neither was measured, NaN and why the true one was not.
+std::pair<double, std::string> best(const Metrics& m, const std::string& true_name,
                                     const std::string& odometry_name) {
   const double t = m.get(true_name);
   if (std::isfinite(t)) {
     return {t, "ground truth"};
   }
-  return {m.get(odometry_name), "odometry (no ground truth)"};
+  const double o = m.get(odometry_name);
+  if (std::isfinite(o)) {
+    return {o, "odometry (no ground truth)"};
+  }
+  const std::string why = m.reason(true_name);
+  return {NAN, "not measured: " + (why.empty() ? std::string("the run gave no value") : why)};
 }
 
 void kinematics_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
@@ -124,7 +130,7 @@ void table1_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   }
 }
 
-void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+void table2_rows(const ScenarioResult& r, bool paper_robot, std::vector<ReportRow>& rows) {
   if (r.cases.empty()) {
     return;
   }
@@ -135,9 +141,11 @@ void table2_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   // Table 2: 3.75 3.5 3.25 4.5 4 3.75 3.9 3 3.25 4.25 -> mean 3.715, max 4.5.
   rows.push_back(row("table2.mean_error_cm", "mean end-point error over the cycles", "cm", 3.715,
                      mean_cm, std::pair{3.0, 4.5},
-                     std::string("from ") + source +
-                         "; the paper used a tape on the floor; the wheel deviations of robots/paper.yaml "
-                         "(the default robot) were fitted to this row and Fig. 9 together"));
+                     "from " + source +
+                         "; the paper used a tape on the floor" +
+                         (paper_robot ? "; the wheel deviations of robots/paper.yaml (the default robot) were "
+                                        "fitted to this row and Fig. 9 together"
+                                      : "")));
   rows.push_back(row("table2.max_error_cm", "largest end-point error", "cm", 4.5, max_cm,
                      std::pair{0.0, 6.0}, "band: every cycle under 6 cm"));
 }
@@ -186,18 +194,21 @@ void table3_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
                      spin_note));
 }
 
-void fig9_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
+void fig9_rows(const ScenarioResult& r, bool paper_robot, std::vector<ReportRow>& rows) {
   if (r.cases.empty()) {
     return;
   }
   const Metrics& m = r.cases.front().metrics;
   const auto [drift, source] = best(m, "drift.true.lateral_m", "drift.odometry.lateral_m");
-  char note[256];
-  std::snprintf(note, sizeof note,
-                "|lateral drift| at 2.5 m along, from %s; the robot's odometry sees %.3f m; the "
-                "wheel deviations of robots/paper.yaml were fitted to this row and Table 2",
-                source,
-                std::abs(m.get("drift.odometry.lateral_m")));
+  std::string note = "|lateral drift| at 2.5 m along, from " + source;
+  if (std::isfinite(drift)) {
+    char seen[64];
+    std::snprintf(seen, sizeof seen, "; the robot's odometry sees %.3f m", std::abs(m.get("drift.odometry.lateral_m")));
+    note += seen;
+  }
+  if (paper_robot) {
+    note += "; the wheel deviations of robots/paper.yaml were fitted to this row and Table 2";
+  }
   rows.push_back(row("fig9.drift_y_m", "drift across the direction of travel after 2.5 m", "m",
                      0.15, std::abs(drift), std::pair{0.10, 0.20}, note));
 }
@@ -212,11 +223,14 @@ void fig10_rows(const ScenarioResult& r, std::vector<ReportRow>& rows) {
   const auto [error, source2] =
       best(m, "direction.true.angle_error_deg", "direction.odometry.angle_error_deg");
   (void)source2;
-  char note[240];
-  std::snprintf(note, sizeof note,
-                "from %s at x = 4 m; y there %.2f m (paper 9 m); the robot's odometry says %.1f deg",
-                source, best(m, "direction.true.y_m", "direction.odometry.y_m").first,
-                m.get("direction.odometry.direction_deg"));
+  std::string note = source;
+  if (std::isfinite(direction)) {
+    char where[160];
+    std::snprintf(where, sizeof where, "from %s at x = 4 m; y there %.2f m (paper 9 m); the robot's odometry says %.1f deg",
+                  source.c_str(), best(m, "direction.true.y_m", "direction.odometry.y_m").first,
+                  m.get("direction.odometry.direction_deg"));
+    note = where;
+  }
   rows.push_back(row("fig10.direction_deg", "actual direction of travel, commanded 65 deg", "deg",
                      66.0, direction, std::pair{63.0, 69.0}, note));
   rows.push_back(row("fig10.angle_error_deg", "direction error", "deg", 1.0, error, std::nullopt,
@@ -279,6 +293,9 @@ void note_odometry_budgets(std::vector<ReportRow>& rows, const std::map<std::str
               share_of(b.one_kept[static_cast<std::size_t>(c)]) + ", ";
     }
     note += "slip " + share_of(b.slip) + " (omni-bench budget " + scenario + ")";
+    if (b.total.position_m() < 0.001) {
+      note += "; the position error is under a millimetre: its shares are the noise of small numbers";
+    }
     for (ReportRow& row : rows) {
       if (row.id == it->second) {
         row.note += note;
@@ -349,7 +366,7 @@ std::vector<ReportRow> motion_rows(const std::vector<ScenarioResult>& results) {
   return rows;
 }
 
-std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results) {
+std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results, bool paper_robot) {
   std::vector<ReportRow> rows;
   if (const ScenarioResult* r = find(results, "sec42-kinematics")) {
     kinematics_rows(*r, rows);
@@ -358,13 +375,13 @@ std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results) {
     table1_rows(*r, rows);
   }
   if (const ScenarioResult* r = find(results, "table2-repeatability")) {
-    table2_rows(*r, rows);
+    table2_rows(*r, paper_robot, rows);
   }
   if (const ScenarioResult* r = find(results, "table3-limits")) {
     table3_rows(*r, rows);
   }
   if (const ScenarioResult* r = find(results, "fig9-forward")) {
-    fig9_rows(*r, rows);
+    fig9_rows(*r, paper_robot, rows);
   }
   if (const ScenarioResult* r = find(results, "fig10-manoeuvre")) {
     fig10_rows(*r, rows);
@@ -528,6 +545,10 @@ std::string report_markdown(const std::vector<ReportRow>& rows,
   }
   md << "\n" << within << " of " << judged << " judged results within their bands.\n\n";
   md << "## What each scenario chose\n\n";
+  if (!robot.paper_robot) {
+    md << "The scenarios' own notes, written for the paper's robot (robots/paper.yaml); this report's robot is "
+       << cell(robot.name) << ".\n\n";
+  }
   for (const ScenarioResult& r : results) {
     md << "### " << r.scenario.name << " (seed " << r.seed << ")\n\n" << r.scenario.description
        << "\n";

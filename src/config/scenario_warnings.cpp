@@ -60,9 +60,13 @@ void check_degrees(const std::string& key, double theta_deg, const char* what, s
   }
 }
 
+// How far beyond the motor's top speed a segment may ask a wheel before it is warned of: the paper's
+// Table 3 asks its motors' no-load speed on purpose, which their friction keeps them a little under.
+constexpr double kBeyondTopSpeed = 1.1;
+
 void check_sequence(const std::string& path, const std::vector<bench::Segment>& sequence,
-                    const OmniKinematics& kinematics, double max_rad_s, const motion::Settings& motion,
-                    std::vector<plant::ConfigWarning>& out) {
+                    const OmniKinematics& kinematics, double max_rad_s, double top_rad_s,
+                    const motion::Settings& motion, std::vector<plant::ConfigWarning>& out) {
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     const bench::Segment& s = sequence[i];
     const bool has_speed = s.command == bench::CommandKind::kPath || s.command == bench::CommandKind::kCircle ||
@@ -95,11 +99,22 @@ void check_sequence(const std::string& path, const std::vector<bench::Segment>& 
     const WheelVector speeds = asked(s, kinematics);
     int wheel = 0;
     const double peak = speeds.maxCoeff(&wheel);
+    std::string what = bench::to_string(s.command);
+    what += " (" + plant::warning_number(s.values[0]) + ", " + plant::warning_number(s.values[1]) + ", " + plant::warning_number(s.values[2]) + ")";
+    // What the firmware passes on (it scales a setpoint beyond its limit back), against the motor.
+    const double passed = std::min(peak, max_rad_s);
+    if (passed > kBeyondTopSpeed * top_rad_s) {
+      out.push_back({path + "[" + std::to_string(i) + "].values",
+                     what + " asks wheel " + std::to_string(wheel + 1) + " for " + plant::warning_number(passed) +
+                         " rad/s" + (s.command == bench::CommandKind::kWorldTwist ? " at the worst heading" : "") +
+                         (passed < peak ? " (as the firmware scales it)" : "") +
+                         ", beyond what its motor turns at full PWM, " + plant::warning_number(top_rad_s) +
+                         " rad/s (sim.battery_v, the motor and its friction): the wheels saturate, each at its "
+                         "own speed, and the robot does not drive the twist asked"});
+    }
     if (!(peak > max_rad_s)) {
       continue;
     }
-    std::string what = bench::to_string(s.command);
-    what += " (" + plant::warning_number(s.values[0]) + ", " + plant::warning_number(s.values[1]) + ", " + plant::warning_number(s.values[2]) + ")";
     out.push_back(
         {path + "[" + std::to_string(i) + "].values",
          what + " asks wheel " + std::to_string(wheel + 1) + " for " + plant::warning_number(peak) + " rad/s" +
@@ -115,17 +130,18 @@ std::vector<plant::ConfigWarning> scenario_warnings(const bench::Scenario& scena
                                                     const plant::RobotConfig& robot) {
   const OmniKinematics kinematics(robot.geometry);
   const double max_rad_s = robot.firmware.max_wheel_speed_rad_s;
+  const double top_rad_s = plant::top_wheel_speed(robot);
   std::vector<plant::ConfigWarning> out;
-  check_sequence("sequence", scenario.sequence, kinematics, max_rad_s, robot.motion, out);
+  check_sequence("sequence", scenario.sequence, kinematics, max_rad_s, top_rad_s, robot.motion, out);
   for (std::size_t i = 0; i < scenario.cases.size(); ++i) {
     check_sequence("cases[" + std::to_string(i) + "].sequence", scenario.cases[i].sequence,
-                   kinematics, max_rad_s, robot.motion, out);
+                   kinematics, max_rad_s, top_rad_s, robot.motion, out);
   }
   // A team's members, on the scenario's robot (a member of its own robot file is judged on this
   // one too: the warnings are of the scenario).
   for (std::size_t i = 0; i < scenario.team.size(); ++i) {
     const std::string here = "team[" + std::to_string(i) + "]";
-    check_sequence(here + ".sequence", scenario.team[i].sequence, kinematics, max_rad_s, robot.motion, out);
+    check_sequence(here + ".sequence", scenario.team[i].sequence, kinematics, max_rad_s, top_rad_s, robot.motion, out);
     if (scenario.team[i].start_pose) {
       check_degrees(here + ".start_pose.theta_deg", scenario.team[i].start_pose->theta_deg, "the start heading", out);
     }

@@ -510,7 +510,7 @@ std::vector<double> simulated_values(const MeasuredRecord& record, const plant::
                                results.back().incomplete_reason());
     }
   }
-  const std::vector<bench::ReportRow> rows = bench::paper_rows(results);
+  const std::vector<bench::ReportRow> rows = bench::paper_rows(results, false);  // the values only
   std::vector<double> out;
   for (const MeasuredValue& v : record.values) {
     const auto row = std::find_if(rows.begin(), rows.end(), [&v](const bench::ReportRow& r) { return r.id == v.id; });

@@ -10,10 +10,13 @@
 #include "omni/plant/dc_motor.hpp"
 
 namespace omni::plant {
-namespace {
 
-
-}  // namespace
+double top_wheel_speed(const RobotConfig& c) {
+  const MotorConfig& m = c.motor;
+  const DcMotorParams motor{m.torque_constant_nm_per_a, m.resistance_ohm, m.efficiency, m.current_limit_a};
+  return free_speed(motor, terminal_voltage(1.0, c.sim.battery_v, m.driver_drop_v), m.coulomb_friction_nm,
+                    m.viscous_friction_nm_s);
+}
 
 std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
   std::vector<ConfigWarning> out;
@@ -47,7 +50,7 @@ std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
                                 "): the wheels cannot start"});
   }
 
-  const double top_rad_s = free_speed(motor, full_v, m.coulomb_friction_nm, m.viscous_friction_nm_s);
+  const double top_rad_s = top_wheel_speed(c);
   const double counts_per_period =
       top_rad_s * c.firmware.period_s * c.counts_per_rev() / (2.0 * std::numbers::pi);
   if (top_rad_s > 0.0 && counts_per_period < kMinCountsPerPeriodAtTopSpeed) {

@@ -449,7 +449,7 @@ TEST(PaperReportTest, RowsCarryTheDocumentedIdsAndJudgeTheirBands) {
   spin.run.case_name = "spin-open-loop";
   spin.metrics.set("limits.true.angular_speed_rad_s", 6.0);  // 20 % low
   result.cases = {linear, spin};
-  rows = paper_rows({result});
+  rows = paper_rows({result}, true);
   std::set<std::string> ids;
   for (const ReportRow& r : rows) {
     ids.insert(r.id);
@@ -478,6 +478,41 @@ TEST(PaperReportTest, RowsCarryTheDocumentedIdsAndJudgeTheirBands) {
   for (const char* key : {"id", "quantity", "unit", "paper", "omnibench", "band", "within", "note"}) {
     EXPECT_TRUE(first.contains(key)) << key;
   }
+}
+
+TEST(PaperReportTest, NotesSayWhyARowWasNotMeasuredAndSpeakOfThePaperRobotOnlyOnIt) {
+  // Found by a new-user trial: on a slower robot Fig. 10's run timed out before x = 4 m, and the
+  // note said "from odometry (no ground truth) at x = 4 m; y there nan m"; the Fig. 9 and Table 2
+  // notes spoke of robots/paper.yaml's fitted wheels on the user's own robot.
+  ScenarioResult fig10;
+  fig10.scenario.name = "fig10-manoeuvre";
+  CaseResult run;
+  run.metrics.set_missing("direction.true.direction_deg", "the robot's world x never moved 4 m from the start");
+  run.metrics.set_missing("direction.odometry.direction_deg", "the odometry's x never moved 4 m from the start");
+  fig10.cases = {run};
+  ScenarioResult fig9;
+  fig9.scenario.name = "fig9-forward";
+  CaseResult drift;
+  drift.metrics.set("drift.true.lateral_m", 0.0003);
+  drift.metrics.set("drift.odometry.lateral_m", 0.0001);
+  fig9.cases = {drift};
+  const auto note_of = [](const std::vector<ReportRow>& rows, const std::string& id) {
+    for (const ReportRow& r : rows) {
+      if (r.id == id) {
+        return r.note;
+      }
+    }
+    return std::string("(no row)");
+  };
+  const std::vector<ReportRow> mine = paper_rows({fig10, fig9}, false);
+  EXPECT_EQ(note_of(mine, "fig10.direction_deg"), "not measured: the robot's world x never moved 4 m from the start");
+  EXPECT_EQ(note_of(mine, "fig9.drift_y_m"), "|lateral drift| at 2.5 m along, from ground truth; the robot's odometry sees 0.000 m");
+  const std::vector<ReportRow> paper = paper_rows({fig9}, true);
+  EXPECT_NE(note_of(paper, "fig9.drift_y_m").find("robots/paper.yaml were fitted"), std::string::npos);
+  ReportRobot robot{"mine", "mine.yaml", "", ""};
+  robot.paper_robot = false;
+  EXPECT_NE(report_markdown(mine, {fig9}, robot).find("written for the paper's robot"), std::string::npos);
+  EXPECT_EQ(report_markdown(paper, {fig9}, ReportRobot{}).find("written for the paper's robot"), std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "omni/config/robot_file.hpp"
 #include "omni/config/scenario_file.hpp"
+#include "omni/plant/robot_warnings.hpp"
 
 namespace omni::config {
 namespace {
@@ -34,6 +35,14 @@ TEST(ScenarioWarningsTest, TheShippedScenariosAskNothingTheirRobotsCannotDo) {
   }
 }
 
+// The paper's robot on a 24 V battery: its motor turns beyond the firmware's 30 rad/s, so that only
+// the firmware's limit is judged.
+plant::RobotConfig strong_motor() {
+  plant::RobotConfig robot;
+  robot.sim.battery_v = 24.0;
+  return robot;
+}
+
 TEST(ScenarioWarningsTest, SegmentsBeyondTheFirmwaresWheelSpeedLimit) {
   const bench::Scenario s = parse_scenario(R"(
 name: fast
@@ -48,7 +57,7 @@ cases:
     sequence: [{command: body_twist, values: [0, 0, 12], until: {duration_s: 1}}]
 )",
                                            "fast.yaml");
-  const auto dut = scenario_warnings(s, plant::RobotConfig{});  // r 0.051 m, R 0.13 m, 30 rad/s
+  const auto dut = scenario_warnings(s, strong_motor());  // r 0.051 m, R 0.13 m, 30 rad/s
   // [0]: wheel 2 at 1 m/s: sin(120 deg) / 0.051 = 16.98 rad/s, within 30.
   // [1]: 33.96 rad/s. [2]: 31 rad/s. [3]: at the worst heading 1.5 / 0.051 = 29.41, within.
   // The case's spin: R omega / r = 0.13 x 12 / 0.051 = 30.59 rad/s on every wheel.
@@ -166,10 +175,36 @@ TEST(ScenarioWarningsTest, AWorldTwistIsJudgedAtItsWorstHeading) {
   seg.command = bench::CommandKind::kWorldTwist;
   seg.values = {1.6, 0.0, 0.0};  // 1.6 / 0.051 = 31.37 rad/s for the wheel driving along x
   s.sequence = {seg};
-  EXPECT_THAT(fields_of(scenario_warnings(s, plant::RobotConfig{})), ElementsAre("sequence[0].values"));
+  EXPECT_THAT(fields_of(scenario_warnings(s, strong_motor())), ElementsAre("sequence[0].values"));
   seg.command = bench::CommandKind::kBodyTwist;  // at heading 0 the largest is sin 120 deg of that
   s.sequence = {seg};
-  EXPECT_THAT(fields_of(scenario_warnings(s, plant::RobotConfig{})), IsEmpty());
+  EXPECT_THAT(fields_of(scenario_warnings(s, strong_motor())), IsEmpty());
+}
+
+TEST(ScenarioWarningsTest, AWheelSpeedBeyondWhatTheMotorTurnsIsNamed) {
+  // Found by a new-user trial: Fig. 10's 1 m/s on a 6 V robot whose wheels top out at 13.5 rad/s,
+  // under the firmware's 30 rad/s, ran in a circle without a word.
+  const plant::RobotConfig robot;
+  const double top = plant::top_wheel_speed(robot);  // the paper robot's motor at 12 V: about 20 rad/s
+  ASSERT_GT(top, 19.0);
+  ASSERT_LT(top, 21.0);
+  bench::Scenario s;
+  s.name = "m";
+  bench::Segment seg;
+  seg.command = bench::CommandKind::kWheelSpeeds;
+  seg.values = {1.05 * top, 0.0, 0.0};  // within 10 %: the paper's Table 3 asks the no-load speed
+  s.sequence = {seg};
+  EXPECT_THAT(fields_of(scenario_warnings(s, robot)), IsEmpty());
+  s.sequence[0].values = {0.0, 1.2 * top, 0.0};
+  const auto dut = scenario_warnings(s, robot);
+  ASSERT_THAT(fields_of(dut), ElementsAre("sequence[0].values"));
+  EXPECT_THAT(dut[0].text, HasSubstr("asks wheel 2 for"));
+  EXPECT_THAT(dut[0].text, HasSubstr("beyond what its motor turns at full PWM"));
+  plant::RobotConfig six_volts = robot;
+  six_volts.sim.battery_v = 6.0;
+  s.sequence[0].values = {0.0, 0.0, 0.8 * top};  // within 12 V's top, beyond 6 V's
+  EXPECT_THAT(fields_of(scenario_warnings(s, robot)), IsEmpty());
+  EXPECT_THAT(fields_of(scenario_warnings(s, six_volts)), ElementsAre("sequence[0].values"));
 }
 
 }  // namespace

@@ -76,8 +76,10 @@ struct Measurements {
 /// the measured value, and the note says so.
 void apply_measurements(std::vector<ReportRow>& rows, const Measurements& m);
 
-/// Rows for every experiment whose result is in results (found by scenario name).
-[[nodiscard]] std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results);
+/// Rows for every experiment whose result is in results (found by scenario name). paper_robot: the
+/// robot that ran is the shipped robots/paper.yaml, whose wheel deviations were fitted to Table 2
+/// and Fig. 9 (the notes say so only then).
+[[nodiscard]] std::vector<ReportRow> paper_rows(const std::vector<ScenarioResult>& results, bool paper_robot);
 
 /// Adds to the notes of Fig. 9's drift row and Fig. 10's direction row the odometry budget of their
 /// runs (keyed by scenario name, "fig9-forward" and "fig10-manoeuvre"; others are ignored): the
@@ -103,6 +105,7 @@ struct ReportRobot {
   std::string file;           ///< the robot file
   std::string measured_file;  ///< paper --measured: the file of measurements put beside it
   std::string firmware;       ///< what ran the firmware, in words (empty: not said)
+  bool paper_robot = true;    ///< the shipped robots/paper.yaml, which the scenarios' notes describe
 };
 
 /// The report as Markdown: which robot, the paper's table, the motion rows (ids "motion.") in a

@@ -33,6 +33,10 @@ inline constexpr double kMinCountsPerPeriodAtTopSpeed = 3.0;
 ///   firmware.command_timeout_s    shorter than one firmware period (0, off, is not warned).
 [[nodiscard]] std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& config);
 
+/// The wheel speed, rad/s, the motor turns at full PWM (the battery less the bridge drop) against
+/// its own gearbox friction alone: no firmware setpoint above it is reached.
+[[nodiscard]] double top_wheel_speed(const RobotConfig& config);
+
 /// A number as a warning shows it: four significant digits are what a person compares.
 [[nodiscard]] std::string warning_number(double value);
 
