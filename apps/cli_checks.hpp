@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -78,6 +79,23 @@ inline CLI::Validator robot_file() {
         return {};
       },
       allowed);
+}
+
+/// A record of a run (an LCM log or a telemetry.csv): an existing file; a folder is named as one,
+/// with the file in it a run folder keeps.
+inline CLI::Validator record_file() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (std::filesystem::is_directory(text)) {
+          return "'" + text + "' is a folder: give the record in it, " + text + "/telemetry.csv (a case's: " + text +
+                 "/CASE/telemetry.csv)";
+        }
+        if (!std::filesystem::exists(text)) {
+          return "'" + text + "': no such file";
+        }
+        return {};
+      },
+      "FILE");
 }
 
 }  // namespace omni::apps

@@ -163,7 +163,7 @@ int omni::apps::bench_main(int argc, char** argv) {
       "analyze", "Compute a scenario's metrics again from a record of a run: an LCM log (lcm-logger's "
                  "format) or a run folder's telemetry.csv.");
   analyze->add_option("log", analyze_args.record, "the LCM log file, or a telemetry.csv")
-      ->required()->check(CLI::ExistingFile);
+      ->required()->check(omni::apps::record_file());
   analyze->add_option("--robot-config", analyze_args.robot_config,
                       "with a telemetry.csv: the robot that ran (default: its run folder's robot.yaml)")
       ->transform(omni::apps::robot_file());

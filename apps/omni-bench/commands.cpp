@@ -754,6 +754,9 @@ int analyze_command(const AnalyzeArgs& args) {
   std::uint64_t seed = 0;
   std::string firmware;
   if (csv) {
+    if (!args.robot_config.empty()) {  // a robot of one's own in place of the folder's: said as every command does
+      (void)load_robot_saying("omni-bench", args.robot_config);
+    }
     const rig::CsvRecord record = rig::open_csv_record(log, args.scenario, args.robot_config, args.seed);
     scenario = record.scenario;
     seed = record.seed;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -133,6 +134,7 @@ CsvReplayLink::CsvReplayLink(std::unique_ptr<std::istream> in, std::string sourc
   in_->seekg(data_start_);
   line_no_ = data_line;
   last_tick_ = -1;
+  last_time_s_ = -1.0;
 }
 
 void CsvReplayLink::fail(const std::string& column, const std::string& what) const {
@@ -206,9 +208,17 @@ bool CsvReplayLink::read_row(Row& row) {
   }
   row.tick = std::llround(t_s / info_.period_s);
   if (row.tick <= last_tick_) {
+    if (t_s > last_time_s_) {  // later, by less than a period: the period is not the record's
+      char after[64];
+      std::snprintf(after, sizeof after, "%.6g s", t_s - last_time_s_);
+      fail("time_s", "'" + f[0] + "' comes " + after + " after the row before it, less than the robot's firmware "
+                     "period of " + format_value(info_.period_s) + " s: the robot given (its robot.yaml, or "
+                     "--robot-config) is not the one that ran this record");
+    }
     fail("time_s", "'" + f[0] + "' does not come after the row before it");
   }
   last_tick_ = row.tick;
+  last_time_s_ = t_s;
   link::Telemetry& t = row.telemetry;
   t.sequence = static_cast<std::uint32_t>(row.tick + 1);
   t.time_us = static_cast<std::uint32_t>(std::llround(t_s * 1e6));

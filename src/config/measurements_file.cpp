@@ -23,6 +23,49 @@ bool known(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// What a measured value of a report id can be on a small robot, wide, so that a unit slip (cm
+// typed as m) or a sign is caught where it was typed. lo_open: lo itself is not allowed.
+struct Allowed {
+  double lo;
+  double hi;
+  bool lo_open;
+  const char* unit;
+};
+
+Allowed allowed_for(const std::string& id) {
+  if (id.starts_with("sec42.")) {
+    return {-1000.0, 1000.0, false, "rad/s"};  // a wheel speed, either way
+  }
+  if (id.ends_with("overshoot_pct")) {
+    return {0.0, 1000.0, false, "%"};
+  }
+  if (id.starts_with("table1.")) {
+    return {0.0, 3600.0, true, "s"};  // a rise or settling time
+  }
+  if (id.starts_with("table2.")) {
+    return {0.0, 1000.0, false, "cm"};  // an end-point error
+  }
+  if (id == "table3.max_linear_velocity") {
+    return {0.0, 20.0, true, "m/s"};
+  }
+  if (id == "table3.max_linear_acceleration") {
+    return {0.0, 100.0, true, "m/s^2"};
+  }
+  if (id == "table3.max_angular_velocity") {
+    return {0.0, 200.0, true, "rad/s"};
+  }
+  if (id == "table3.max_angular_acceleration") {
+    return {0.0, 1000.0, true, "rad/s^2"};
+  }
+  if (id == "fig9.drift_y_m") {
+    return {-2.5, 2.5, false, "m"};  // across 2.5 m of travel
+  }
+  if (id == "fig10.direction_deg") {
+    return {-180.0, 360.0, false, "deg"};
+  }
+  return {-180.0, 180.0, false, "deg"};  // fig10.angle_error_deg
+}
+
 // return_errors: {scenario, placed_back, position_sd_cm, heading_sd_deg, runs: {case: [[dx_cm, dy_cm,
 // dtheta_deg], ...]}}.
 bench::ReturnErrors read_return_errors(Reader& r, const YAML::Node& node) {
@@ -99,6 +142,12 @@ void read_measurements(Reader& r, const YAML::Node& root, bench::Measurements& m
       r.number(values, "values", id.c_str(), v);
       if (!std::isfinite(v)) {
         r.fail(item.second.Mark(), key, "expected a finite number");
+      }
+      const Allowed a = allowed_for(id);
+      if (v < a.lo || v > a.hi || (a.lo_open && v == a.lo)) {
+        r.fail(item.second.Mark(), key,
+               format_value(v) + " " + a.unit + " is out of " + (a.lo_open ? "(" : "[") + format_value(a.lo) + ", " +
+                   format_value(a.hi) + "] " + a.unit + " (in " + a.unit + ": a unit slip?)");
       }
       m.values[id] = v;
     }

@@ -838,6 +838,11 @@ std::string resolve_scenario_path(const std::string& name_or_path) {
   const bool is_path = name_or_path.find('/') != std::string::npos ||
                        (name_or_path.size() > 5 &&
                         name_or_path.compare(name_or_path.size() - 5, 5, ".yaml") == 0);
+  if (std::filesystem::is_directory(name_or_path)) {  // a run folder, as budget takes one
+    const std::filesystem::path as_ran = std::filesystem::path(name_or_path) / "scenario.yaml";
+    throw FileError(name_or_path + ": a folder, not a scenario file" +
+                    (exists(as_ran.string()) ? "; the scenario as it ran there is " + as_ran.string() : std::string()));
+  }
   const std::string path =
       is_path ? name_or_path : data_dir() + "/scenarios/" + name_or_path + ".yaml";
   if (!exists(path)) {

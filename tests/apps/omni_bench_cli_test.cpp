@@ -203,6 +203,21 @@ std::string fresh_dir(const std::string& name) {
   return dir;
 }
 
+TEST(OmniBenchCliTest, ARunFolderGivenForAFileIsNamedAsOne) {
+  // Found by a new-user trial: `run DIR` looked for scenarios/DIR.yaml, `analyze DIR` said "File is
+  // actually a directory"; budget takes a run folder.
+  const std::string dir = fresh_dir("folder_arg");
+  ASSERT_EQ(run_cli("run fig9-forward --out " + dir).exit_code, 0);
+  const CliRun run = run_cli("run " + dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr(dir + ": a folder, not a scenario file; the scenario as it ran there is " + dir +
+                                 "/scenario.yaml"));
+  const CliRun analyze = run_cli("analyze " + dir);
+  EXPECT_EQ(analyze.exit_code, 2);
+  EXPECT_THAT(analyze.err, HasSubstr("is a folder: give the record in it, " + dir + "/telemetry.csv"));
+  EXPECT_EQ(run_cli("analyze " + dir + "/telemetry.csv").exit_code, 0);
+}
+
 // A command that fails before it has a result takes its --out folder away again: a sweep that no
 // robot answers leaves no unfinished sweep that the next sweep into the folder would be refused by
 // (memq:// in a process of its own: no robot is there).
@@ -759,7 +774,8 @@ TEST(OmniBenchCliTest, ARobotFileThatLeavesKeysOutSaysWhichCameFromTheDefaults) 
   EXPECT_THAT(r.err, HasSubstr("sim"));
   EXPECT_THAT(slurp(dir + "/out/robot.yaml"), HasSubstr("battery_v: 12  # default"));
   // Every command that reads a robot says so: those that only read its geometry too.
-  for (const std::string command : {"check-kinematics --vx 0.5", "sketch-config"}) {
+  for (const std::string& command : std::vector<std::string>{"check-kinematics --vx 0.5", "sketch-config",
+                                    "analyze " + dir + "/out/telemetry.csv"}) {
     SCOPED_TRACE(command);
     const CliRun other = run_cli(command + " --robot-config " + dir + "/six.yaml");
     ASSERT_EQ(other.exit_code, 0) << other.err;

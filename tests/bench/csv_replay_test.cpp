@@ -205,6 +205,14 @@ TEST(CsvReplayTest, AMalformedFileIsRefusedAtItsLineAndColumn) {
   EXPECT_THAT(refusal(header + "0.000000,0,0,0.5,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n"),
               StartsWith("t.csv:2: counts_1: '0.5' is not a whole number"));
   EXPECT_THAT(refusal(header + row + row), StartsWith("t.csv:3: time_s: '0.000000' does not come after"));
+  // A record of a 10 ms robot read on the 15 ms one: 0.010 rounds to the tick 0.000 was (a user
+  // read "does not come after" of rows that do).
+  const std::string at_10 = "0.010000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n";
+  const std::string at_20 = "0.020000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n";
+  EXPECT_THAT(refusal(header + row + at_10 + at_20),
+              StartsWith("t.csv:4: time_s: '0.020000' comes 0.01 s after the row before it, less than the robot's "
+                         "firmware period of 0.015 s: the robot given (its robot.yaml, or --robot-config) is not "
+                         "the one that ran this record"));
   EXPECT_THAT(refusal(header + "-1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,12,0,0,0,0\n"), HasSubstr("out of [0, 1e7] s"));
   // The present columns: the segment's name may be quoted; the counters are 16-bit.
   const std::string now = header.substr(0, header.size() - 1) +

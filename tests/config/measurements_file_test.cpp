@@ -56,6 +56,12 @@ TEST(MeasurementsFileTest, RefusesBadFilesWithLineAndKey) {
   EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: wide}\n"),
               AllOf(StartsWith("m.yaml:1:26: values.fig9.drift_y_m"), HasSubstr("expected a number")));
   EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: .inf}\n"), HasSubstr("expected a finite number"));
+  // Found by a new-user trial: a top speed of -1 m/s and a drift of 15 m (cm typed as m) were taken.
+  EXPECT_THAT(measurements_refusal("values: {table3.max_linear_velocity: -1}\n"),
+              AllOf(StartsWith("m.yaml:1:"), HasSubstr("values.table3.max_linear_velocity: -1 m/s is out of (0, 20] m/s")));
+  EXPECT_THAT(measurements_refusal("values: {fig9.drift_y_m: 15}\n"),
+              HasSubstr("values.fig9.drift_y_m: 15 m is out of [-2.5, 2.5] m (in m: a unit slip?)"));
+  EXPECT_THAT(measurements_refusal("values: {table1.0.1-0.3.ground.rise_time_s: 0}\n"), HasSubstr("is out of (0, 3600] s"));
   EXPECT_THAT(measurements_refusal("series: {table2.cycle_error_cm: [3, -1]}\n"),
               AllOf(HasSubstr("series.table2.cycle_error_cm[1]"), HasSubstr(">= 0 cm")));
   EXPECT_THAT(measurements_refusal("series: {table2.cycle_error_cm: []}\n"), HasSubstr("1 to 10000 numbers"));

@@ -74,6 +74,7 @@ class CsvReplayLink final : public link::RobotLink {
   bool counters_ = false;
   int line_no_ = 0;             // of the last line read
   std::int64_t last_tick_ = -1;
+  double last_time_s_ = -1.0;   // of that row
   std::streampos data_start_;   // where the rows begin
   std::size_t size_ = 0;
   std::uint32_t command_sequence_ = 0;
