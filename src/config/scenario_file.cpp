@@ -431,8 +431,11 @@ void read_scenario(Reader& r, const YAML::Node& root, bench::Scenario& s) {
              {"variation", "faults", "cases", "sequence", "metrics", "kinematics_check", "pose_source",
               "camera", "tracker", "expect", "team", "ball", "team_expect"});
   r.expect_map(root, "", top);
+  if (!root["name"]) {
+    r.fail(root.Mark(), "name", "missing: the scenario's name (what its results and run folders are called)");
+  }
   detail::read_present(r, root, "", s, bench::table(bench::kScenarioFields), nullptr);
-  r.remember("name", root["name"] ? root["name"].Mark() : root.Mark());
+  r.remember("name", root["name"].Mark());
   if (const YAML::Node v = root["variation"]) {
     detail::read_fields(r, v, "variation", s.variation, bench::table(bench::kVariationFields), nullptr);
   }

@@ -20,6 +20,20 @@ double top_wheel_speed(const RobotConfig& c) {
 
 std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
   std::vector<ConfigWarning> out;
+  // A wheel as large as the robot is a unit slip (a 30 mm wheel typed as 0.3 m) more often than a
+  // design: each wheel's centre is base_radius_m from the robot's.
+  if (c.geometry.wheel_radius_m > c.geometry.base_radius_m) {
+    out.push_back({"geometry.wheel_radius_m",
+                   "the wheels (radius " + warning_number(c.geometry.wheel_radius_m) + " m) are larger than the robot "
+                       "they sit on (geometry.base_radius_m = " + warning_number(c.geometry.base_radius_m) +
+                       " m from its centre): a unit slip?"});
+  }
+  // Rubber rollers on a floor grip at 0.3 to 1; below 0.1 the robot drives as on ice.
+  constexpr double kIceMu = 0.1;
+  if (!c.sim.lifted && c.traction.mu < kIceMu) {
+    out.push_back({"traction.mu", "traction.mu = " + warning_number(c.traction.mu) + " is below " +
+                                      warning_number(kIceMu) + ": the wheels slip as on ice (rubber on a floor: 0.3 to 1)"});
+  }
   if (c.geometry.base_radius_m > c.chassis.collision_radius_m) {
     out.push_back({"geometry.base_radius_m",
                    "the wheel contacts (" + warning_number(c.geometry.base_radius_m) +
@@ -87,7 +101,7 @@ std::vector<ConfigWarning> plausibility_warnings(const RobotConfig& c) {
       out.push_back({key, std::string(key) + " = " + warning_number(gain) + " 1/s times the wheels' lag (motion.lead_s = " +
                               warning_number(ms.lead_s) + " s) is " + warning_number(gain * lag_s) +
                               ", above 1.5: the tracker corrects faster than the wheels follow and the robot "
-                              "oscillates (on the paper's robot, gotos timed out from 1.8 up)"});
+                              "oscillates (on the paper's robot, lead 0.6 s, gotos timed out from 3 1/s up: a product of 1.8)"});
     }
   }
   return out;

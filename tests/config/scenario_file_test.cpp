@@ -256,7 +256,11 @@ TEST(ScenarioFileTest, RefusesBadFilesWithLineAndKey) {
               AllOf(StartsWith("s.yaml:2:9: cycles"), HasSubstr("[1, 10000]")));
   EXPECT_THAT(scenario_refusal("name: x\nsequence: []\n"), HasSubstr("sequence: must hold at least one segment"));
   EXPECT_THAT(scenario_refusal("name: x\nsequense: []\n"), HasSubstr("sequense: unknown key"));
+  // A missing name is said to be missing, as every other missing key is (a new-user trial read
+  // "must not be empty" of a key it had not written); one given empty is refused as such.
   EXPECT_THAT(scenario_refusal("sequence: [{command: stop, until: {duration_s: 1}}]\n"),
+              AllOf(StartsWith("s.yaml:1:1: name: missing"), HasSubstr("the scenario's name")));
+  EXPECT_THAT(scenario_refusal("name: ''\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("name: must not be empty"));
   EXPECT_THAT(scenario_refusal("name: x\nvariation: {battery_sd_v: .nan}\nsequence: [{command: stop, until: {duration_s: 1}}]\n"),
               HasSubstr("variation.battery_sd_v = nan"));

@@ -39,6 +39,25 @@ TEST(RobotWarningsTest, APlausibleRobotGivesNone) {
   EXPECT_THAT(fields_warned(lifted), IsEmpty());
 }
 
+TEST(RobotWarningsTest, WheelsLargerThanTheRobotAndAFloorOfIce) {
+  // Found by a new-user trial: a 0.3 m wheel (30 mm typed as 0.3) on a 0.09 m base, and mu 0.01,
+  // ran without a word.
+  RobotConfig c;
+  c.geometry.wheel_radius_m = 0.3;
+  c.geometry.base_radius_m = 0.09;
+  c.chassis.collision_radius_m = 0.35;
+  EXPECT_THAT(fields_warned(c), ::testing::Contains("geometry.wheel_radius_m"));
+  EXPECT_THAT(text_of(c, "geometry.wheel_radius_m"), HasSubstr("a unit slip?"));
+  RobotConfig ice;
+  ice.traction.mu = 0.01;
+  EXPECT_THAT(fields_warned(ice), ::testing::ElementsAre("traction.mu"));
+  ice.sim.lifted = true;  // on a stand the floor does not count
+  EXPECT_THAT(fields_warned(ice), IsEmpty());
+  ice.sim.lifted = false;
+  ice.traction.mu = 0.1;
+  EXPECT_THAT(fields_warned(ice), IsEmpty());
+}
+
 TEST(RobotWarningsTest, WheelsOutsideTheCollisionCircle) {
   RobotConfig c;
   c.chassis.collision_radius_m = 0.1;  // R = 0.13 m

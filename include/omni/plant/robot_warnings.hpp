@@ -23,6 +23,8 @@ inline constexpr double kMinCountsPerPeriodAtTopSpeed = 3.0;
 
 /// The warnings for a validated config, in file order; empty for a plausible robot (the built-in
 /// defaults and robots/paper.yaml give none). Each names its field and the numbers behind it:
+///   geometry.wheel_radius_m       larger than geometry.base_radius_m: a unit slip, most likely;
+///   traction.mu                   below 0.1 on the floor: the robot drives as on ice;
 ///   geometry.base_radius_m        the wheel contacts lie outside chassis.collision_radius_m;
 ///   motor                         the stall torque at full PWM (battery less the bridge drop,
 ///                                 current-limited) does not beat the gearbox's dry friction plus,
