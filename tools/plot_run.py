@@ -295,9 +295,10 @@ def plot_trajectory(cols, out, title, folder):
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal", adjustable="datalim" if span >= MIN_SPAN_M else "box")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    # Below the floor, not on it: "best" still lands on a path that fills the square (a user's).
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8, frameon=False)
     ax.set_title(title, fontsize=10)
-    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.09, top=top_for(title))
+    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.2, top=top_for(title))
     save(fig, out)
     plt.close(fig)
 
@@ -363,7 +364,11 @@ def main(argv):
         return 2
     jobs = [(folder, root) for folder, _, files in sorted(os.walk(root)) if "telemetry.csv" in files]
     if not jobs:
-        print(f"plot_run.py: {root}: no telemetry.csv below it", file=sys.stderr)
+        sweep = os.path.exists(os.path.join(root, "sweep.json"))
+        print(f"plot_run.py: {root}: no telemetry.csv below it" +
+              ("; a sweep's folder keeps a row per run, not its ticks: rerun one with --out (the "
+               "command in sweep.json, or omni-bench run DIR/scenario.yaml --seed SEED) and plot that folder"
+               if sweep else ""), file=sys.stderr)
         return 2
     # One folder per process: the figures are independent, and matplotlib is single-threaded.
     workers = min(len(jobs), len(os.sched_getaffinity(0)))

@@ -806,6 +806,12 @@ TEST(OmniBenchCliTest, PlotRefusesAFolderWithoutRuns) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no telemetry.csv"));
   EXPECT_EQ(run_cli("plot /nonexistent/folder").exit_code, 2);
+  // A sweep's folder: what to plot instead.
+  const std::string sweep = fresh_dir("plot_sweep");
+  ASSERT_EQ(run_cli("sweep fig9-forward --runs 2 --out " + sweep).exit_code, 0);
+  const CliRun s = run_cli("plot " + sweep);
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_THAT(s.err, HasSubstr("a sweep's folder keeps a row per run, not its ticks: rerun one with --out"));
 }
 
 TEST(OmniBenchCliTest, SweepPrintsSummariesAndRefusesBadCounts) {
