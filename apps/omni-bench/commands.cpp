@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -753,6 +754,9 @@ int analyze_command(const AnalyzeArgs& args) {
   std::optional<bench::MotionSetup> motion;
   std::uint64_t seed = 0;
   std::string firmware;
+  // A record of a run that was interrupted ends as one where its rows end, not as a robot lost.
+  std::atomic<bool> interrupted_at_end{false};
+  bool interrupted_record = false;
   if (csv) {
     if (!args.robot_config.empty()) {  // a robot of one's own in place of the folder's: said as every command does
       (void)load_robot_saying("omni-bench", args.robot_config);
@@ -762,7 +766,8 @@ int analyze_command(const AnalyzeArgs& args) {
     seed = record.seed;
     firmware = record.folder.firmware;
     motion = rig::motion_setup(record.robot);
-    replay = rig::csv_replay_factory(log, record.robot);
+    interrupted_record = record.folder.interrupted;
+    replay = rig::csv_replay_factory(log, record.robot, interrupted_record ? &interrupted_at_end : nullptr);
   } else {
     if (args.scenario.empty()) {
       throw std::invalid_argument(log + ": an LCM log names no scenario; give --scenario");
@@ -784,6 +789,9 @@ int analyze_command(const AnalyzeArgs& args) {
   bench::ScenarioOptions options;
   options.keep_ticks = false;  // a record of hours is measured in the memory of a minute
   options.motion = motion;
+  if (interrupted_record) {
+    options.cancel = &interrupted_at_end;
+  }
   bench::ScenarioResult result = bench::run_scenario(scenario, replay, seed, options);
   result.firmware = firmware;  // the record's, as its run folder says
   if (args.json) {

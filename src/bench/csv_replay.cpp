@@ -290,6 +290,9 @@ link::LinkStatus CsvReplayLink::next(link::TickSample& tick) {
   tick.utime_us = static_cast<std::uint64_t>(
       std::llround(static_cast<double>(row.tick) * info_.period_s * 1e6));
   tick.truth = row.truth;
+  if (++given_ == size_ && end_flag_ != nullptr) {
+    end_flag_->store(true);
+  }
   return link::LinkStatus::kOk;
 }
 

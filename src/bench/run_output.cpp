@@ -419,6 +419,17 @@ RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv) {
     if (j.is_object() && j.contains("firmware") && j["firmware"].is_string()) {
       r.firmware = j["firmware"].get<std::string>();
     }
+    // This record's case: the folder's one, or the one whose folder this is.
+    if (j.is_object() && j.contains("cases") && j["cases"].is_array()) {
+      for (const nlohmann::json& c : j["cases"]) {
+        const bool ours = j["cases"].size() == 1 ||
+                          (c.contains("name") && c["name"].is_string() &&
+                           case_folder_name(c["name"].get<std::string>()) == r.case_name);
+        if (ours && c.contains("incomplete_cause") && c["incomplete_cause"] == "interrupted") {
+          r.interrupted = true;
+        }
+      }
+    }
   }
   return r;
 }

@@ -368,11 +368,13 @@ bench::LinkFactory log_replay_factory(const std::string& log, const std::string&
   };
 }
 
-bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv, const plant::RobotConfig& base) {
+bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv, const plant::RobotConfig& base,
+                                      std::atomic<bool>* end_flag) {
   // CsvReplayLink sets `simulated` from the file: true columns or not. It streams the file.
-  return [telemetry_csv, base](const bench::Case& c, std::uint64_t seed) {
-    return std::unique_ptr<link::RobotLink>(
-        bench::CsvReplayLink::open(telemetry_csv, link::robot_info(case_robot(base, c, seed))));
+  return [telemetry_csv, base, end_flag](const bench::Case& c, std::uint64_t seed) {
+    auto replay = bench::CsvReplayLink::open(telemetry_csv, link::robot_info(case_robot(base, c, seed)));
+    replay->signal_end(end_flag);
+    return std::unique_ptr<link::RobotLink>(std::move(replay));
   };
 }
 

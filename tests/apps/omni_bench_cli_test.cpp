@@ -783,6 +783,28 @@ TEST(OmniBenchCliTest, ARobotFileThatLeavesKeysOutSaysWhichCameFromTheDefaults) 
   }
 }
 
+TEST(OmniBenchCliTest, AnInterruptedRunAnalysesAsInterruptedToTheSameMetrics) {
+  // Found by a new-user trial: analyze of a run stopped with Ctrl-C said the robot stopped
+  // sending telemetry (incomplete_cause lost), its metrics.json said interrupted.
+  const std::string dir = fresh_dir("interrupted");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  {
+    std::ofstream f(dir + "/long.yaml");
+    f << "name: long\nrobot: paper\nsequence:\n  - {command: body_twist, values: [0, 0, 1], until: {duration_s: 36000}}\n";
+  }
+  const std::string run = std::string(OMNI_BENCH_EXE) + " run '" + dir + "/long.yaml' --out '" + dir + "/out'";
+  // Ten hours of robot time: stopped long before its end, however fast the machine.
+  const int status = std::system(("sh -c \"" + run + " >/dev/null 2>&1 & pid=\\$!; sleep 0.5; kill -INT \\$pid; "
+                                  "wait \\$pid\"").c_str());
+  ASSERT_NE(status, -1);
+  const nlohmann::json recorded = nlohmann::json::parse(slurp(dir + "/out/metrics.json"));
+  ASSERT_EQ(recorded["cases"][0]["incomplete_cause"], "interrupted") << recorded.dump();
+  const CliRun analysed = run_cli("analyze " + dir + "/out/telemetry.csv --json");
+  EXPECT_EQ(analysed.exit_code, 1) << analysed.err;
+  EXPECT_THAT(analysed.err, HasSubstr("interrupted (Ctrl-C)"));
+  EXPECT_EQ(nlohmann::json::parse(analysed.out), recorded);
+}
+
 TEST(OmniBenchCliTest, LongPerCycleSeriesPrintSummarised) {
   const std::string dir = fresh_dir("series");
   std::system(("mkdir -p '" + dir + "'").c_str());

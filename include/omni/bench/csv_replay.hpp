@@ -4,6 +4,7 @@
 // elsewhere). The file is checked as it is read: a bad one is refused with its line and column.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <istream>
 #include <memory>
@@ -51,6 +52,9 @@ class CsvReplayLink final : public link::RobotLink {
 
   /// Rows (ticks) in the file.
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  /// Sets *flag once the last row has been given: a run cancelled on it ends as the recorded run
+  /// did when that was interrupted (analyze), not as a robot that fell silent.
+  void signal_end(std::atomic<bool>* flag) noexcept { end_flag_ = flag; }
 
  private:
   struct Row {
@@ -79,6 +83,8 @@ class CsvReplayLink final : public link::RobotLink {
   std::size_t size_ = 0;
   std::uint32_t command_sequence_ = 0;
   bool started_ = false;
+  std::size_t given_ = 0;                  // rows given by next()
+  std::atomic<bool>* end_flag_ = nullptr;  // see signal_end
 };
 
 }  // namespace omni::bench

@@ -146,6 +146,7 @@ struct RunFolderRecord {
   std::string case_name;           ///< the folder's name when one folder up (DIR/CASE: its case's
                                    ///< case_folder_name)
   std::string firmware;            ///< what ran the firmware, from metrics.json
+  bool interrupted = false;        ///< metrics.json says the record's case was interrupted (Ctrl-C)
 };
 [[nodiscard]] RunFolderRecord find_run_folder(const std::filesystem::path& telemetry_csv);
 

@@ -4,6 +4,7 @@
 // link from it, checking the robot that answers against the scenario's robot before the first
 // command. What the apps (omni-bench, omni-view) wire; tested over memq://.
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -47,9 +48,11 @@ struct LinkSpec {
                                             std::uint64_t seed);
 
 /// Each case's link as a replay of telemetry_csv, described as base runs that case (a run folder's
-/// record, for analyze and fit).
+/// record, for analyze and fit). end_flag, when given, is set once the last row has been given
+/// (CsvReplayLink::signal_end).
 [[nodiscard]] bench::LinkFactory csv_replay_factory(const std::string& telemetry_csv,
-                                                    const plant::RobotConfig& base);
+                                                    const plant::RobotConfig& base,
+                                                    std::atomic<bool>* end_flag = nullptr);
 
 /// Each case's link as a replay of the robot called name in an lcm-logger log (analyze and fit).
 [[nodiscard]] bench::LinkFactory log_replay_factory(const std::string& log, const std::string& name);
