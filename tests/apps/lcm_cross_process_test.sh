@@ -144,9 +144,15 @@ check "and is told to drop --lockstep" grep -q "drop --lockstep" "$work/flag1.er
 "$bin/omni-bench" run fig9-forward --link lcm --name six --lcm-url "$url" > /dev/null 2>"$work/flag2.err"
 check "a real-time bench on a lockstep robot is exit 2" test $? -eq 2
 check "and is told to pass --lockstep" grep -q "pass --lockstep" "$work/flag2.err"
-"$bin/omni-bench" run fig9-forward --link lcm --name rtid --lcm-url "$url" > /dev/null 2>"$work/two-a.err" &
+"$bin/omni-bench" run fig9-forward --link lcm --name rtid --lcm-url "$url" --out "$work/two-a-run" --force \
+  > /dev/null 2>"$work/two-a.err" &
 first=$!
-sleep 0.5
+# The second starts once the first is driving (its telemetry has rows), not after a fixed wait: on a
+# loaded machine the first had not yet sent a command 0.5 s on, and the two then took turns.
+for _ in $(seq 200); do
+  [[ $(wc -l < "$work/two-a-run/telemetry.csv.tmp" 2>/dev/null || echo 0) -ge 3 ]] && break
+  sleep 0.05
+done
 "$bin/omni-bench" run fig9-forward --link lcm --name rtid --lcm-url "$url" > /dev/null 2>"$work/two-b.err"
 second=$?
 wait "$first"
